@@ -1,0 +1,282 @@
+//! What every reader shares after parsing: dropping unusable faces and vertices, forming groups,
+//! orienting faces and computing normals.
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use super::{Ctx, Locate, NormalsSource, Stage};
+use crate::error::{ErrorKind, ParseError};
+use crate::mesh::{Group, Mesh};
+use crate::normals::compute_normals;
+use crate::orient::{OrientReport, Orientation, orient_outward};
+use crate::topology::Topology;
+use crate::warning::Warnings;
+
+/// A reader's output before the shared clean-up.
+#[derive(Debug, Default)]
+pub(crate) struct RawMesh {
+    pub positions: Vec<[f32; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// The file's per-vertex normals, when asked for and present.
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// Group runs in triangle order; a run lasts until the next one starts.
+    pub runs: Vec<Run>,
+    pub warnings: Warnings,
+}
+
+/// The start of a run of triangles that belong to one group.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Run {
+    pub start: u32,
+    pub name: String,
+    pub material: Option<String>,
+    pub color: Option<[f32; 3]>,
+}
+
+/// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
+pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Result<(Mesh, OrientReport), ParseError> {
+    ctx.check()?;
+    let declared = raw.triangles.len();
+    drop_unusable(&mut raw);
+    if raw.triangles.is_empty() {
+        let reason = if declared == 0 {
+            format!("the file has {} vertices and no faces (a point cloud or an empty model)", raw.positions.len())
+        } else {
+            format!("all {declared} faces were unusable (see the warnings: repeated or non-finite vertices)")
+        };
+        return Err(ErrorKind::NoTriangles(reason).into());
+    }
+    let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs));
+
+    ctx.stage(Stage::Orienting, 0.88);
+    ctx.check()?;
+    let mut report = OrientReport::default();
+    if ctx.options().orientation == Orientation::Outward {
+        let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
+        report = orient_outward(&raw.positions, &mut raw.triangles, &mut topology);
+        if report.made_consistent > 0 {
+            raw.warnings.add_many("made-consistent", None, report.made_consistent, || {
+                "triangle wound against its neighbours was flipped to match them".to_owned()
+            });
+        }
+        if report.flipped_patches > 0 {
+            let (p, t) = (report.flipped_patches, report.flipped_triangles);
+            raw.warnings.add("flipped-inward", None, || {
+                format!("{p} of {} surface patches faced inward and were turned outward ({t} triangles)", report.patches)
+            });
+        }
+        if report.non_orientable > 0 {
+            let n = report.non_orientable;
+            raw.warnings.add("non-orientable", None, || {
+                format!("{n} surface patches cannot be oriented consistently (a Möbius-like surface)")
+            });
+        }
+    }
+
+    ctx.stage(Stage::Normals, 0.95);
+    ctx.check()?;
+    let normals = match (ctx.options().normals, raw.normals.take()) {
+        (NormalsSource::File, Some(n)) if report.made_consistent == 0 && report.flipped_patches == 0 => n,
+        (NormalsSource::File, Some(_)) => {
+            raw.warnings.add("normals-recomputed", None, || {
+                "the file's normals belong to faces that were re-oriented, so normals were computed".to_owned()
+            });
+            compute_normals(&raw.positions, &raw.triangles)
+        }
+        _ => compute_normals(&raw.positions, &raw.triangles),
+    };
+    let mesh = Mesh {
+        positions: raw.positions,
+        triangles: raw.triangles,
+        normals: Some(normals),
+        colors: raw.colors,
+        groups,
+        warnings: raw.warnings.finish(|o| locate.locate(o)),
+    };
+    debug_assert_eq!(mesh.validate(), Ok(()));
+    Ok((mesh, report))
+}
+
+/// Removes vertices with non-finite coordinates, and triangles that use them or repeat a vertex.
+fn drop_unusable(raw: &mut RawMesh) {
+    let bad_vertex: Option<Vec<bool>> = raw
+        .positions
+        .par_iter()
+        .any(|p| !p.iter().all(|c| c.is_finite()))
+        .then(|| raw.positions.par_iter().map(|p| !p.iter().all(|c| c.is_finite())).collect());
+    let is_bad = |t: &[u32; 3]| {
+        t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || bad_vertex.as_ref().is_some_and(|b| t.iter().any(|&v| b[v as usize]))
+    };
+    let bad_count = raw.triangles.par_iter().filter(|t| is_bad(t)).count();
+    if bad_count > 0 {
+        let repeated = raw.triangles.par_iter().filter(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]).count();
+        let example = raw.triangles.iter().position(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]);
+        if let Some(first) = example {
+            let t = raw.triangles[first];
+            raw.warnings.add_many("repeated-vertex", None, repeated as u64, || {
+                format!(
+                    "degenerate face dropped: triangle {} uses vertex {} twice ({} {} {})",
+                    first + 1,
+                    if t[0] == t[1] || t[0] == t[2] { t[0] + 1 } else { t[1] + 1 },
+                    t[0] + 1,
+                    t[1] + 1,
+                    t[2] + 1
+                )
+            });
+        }
+        let nonfinite = (bad_count - repeated) as u64;
+        raw.warnings.add_many("dropped-nonfinite-faces", None, nonfinite, || {
+            "face dropped because a vertex has a non-finite coordinate".to_owned()
+        });
+        let mut kept = Vec::with_capacity(raw.triangles.len() - bad_count);
+        let mut runs = raw.runs.iter_mut().peekable();
+        for (i, t) in raw.triangles.iter().enumerate() {
+            while let Some(run) = runs.next_if(|r| r.start as usize <= i) {
+                run.start = kept.len() as u32;
+            }
+            if !is_bad(t) {
+                kept.push(*t);
+            }
+        }
+        for run in runs {
+            run.start = kept.len() as u32;
+        }
+        raw.triangles = kept;
+    }
+    if let Some(bad) = bad_vertex {
+        // Compact the vertex arrays so no NaN reaches bounds, normals or the GPU.
+        let mut remap = vec![u32::MAX; bad.len()];
+        let mut next = 0u32;
+        for (i, b) in bad.iter().enumerate() {
+            if !b {
+                remap[i] = next;
+                next += 1;
+            }
+        }
+        let keep = |v: &mut Vec<[f32; 3]>| {
+            let mut i = 0;
+            v.retain(|_| {
+                i += 1;
+                !bad[i - 1]
+            });
+        };
+        keep(&mut raw.positions);
+        if let Some(c) = raw.colors.as_mut() {
+            keep(c);
+        }
+        if let Some(n) = raw.normals.as_mut() {
+            keep(n);
+        }
+        for t in raw.triangles.iter_mut() {
+            for v in t.iter_mut() {
+                *v = remap[*v as usize];
+            }
+        }
+    }
+}
+
+/// Builds contiguous groups from runs, moving triangles so that each group is one range when the file
+/// comes back to a group it left (e.g. `g left`, `g right`, `g left`). Empty groups are dropped.
+fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>) -> Vec<Group> {
+    let n = triangles.len() as u32;
+    let mut runs: Vec<Run> = runs;
+    if runs.first().is_none_or(|r| r.start > 0) {
+        runs.insert(0, Run { start: 0, name: "default".to_owned(), material: None, color: None });
+    }
+    // (group key index, start, end) of each non-empty run.
+    let mut keys: Vec<(String, Option<String>, Option<[f32; 3]>)> = Vec::new();
+    let mut index: HashMap<(String, Option<String>), usize> = HashMap::new();
+    let mut spans: Vec<(usize, u32, u32)> = Vec::new();
+    for (i, run) in runs.iter().enumerate() {
+        let end = runs.get(i + 1).map_or(n, |r| r.start).min(n);
+        if end <= run.start {
+            continue;
+        }
+        let key = (run.name.clone(), run.material.clone());
+        let k = *index.entry(key).or_insert_with(|| {
+            keys.push((run.name.clone(), run.material.clone(), run.color));
+            keys.len() - 1
+        });
+        match spans.last_mut() {
+            Some(last) if last.0 == k && last.2 == run.start => last.2 = end,
+            _ => spans.push((k, run.start, end)),
+        }
+    }
+    let mut seen = vec![false; keys.len()];
+    let contiguous = spans.iter().all(|s| !std::mem::replace(&mut seen[s.0], true));
+    if !contiguous {
+        let mut order: Vec<&(usize, u32, u32)> = spans.iter().collect();
+        order.sort_by_key(|s| s.0); // stable: a group's runs keep their file order
+        let mut moved = Vec::with_capacity(triangles.len());
+        for s in &order {
+            moved.extend_from_slice(&triangles[s.1 as usize..s.2 as usize]);
+        }
+        *triangles = moved;
+    }
+    let mut sizes = vec![0u32; keys.len()];
+    for s in &spans {
+        sizes[s.0] += s.2 - s.1;
+    }
+    let mut name_uses: HashMap<&str, usize> = HashMap::new();
+    for k in &keys {
+        *name_uses.entry(k.0.as_str()).or_default() += 1;
+    }
+    let mut groups = Vec::with_capacity(keys.len());
+    let mut start = 0u32;
+    // Group order is the order of first appearance, which is also the triangle order now.
+    let mut key_order: Vec<usize> = (0..keys.len()).collect();
+    if contiguous {
+        key_order = spans.iter().map(|s| s.0).collect();
+    }
+    for k in key_order {
+        let (name, material, color) = &keys[k];
+        let name = match material {
+            Some(m) if name_uses[name.as_str()] > 1 => format!("{name} ({m})"),
+            _ => name.clone(),
+        };
+        groups.push(Group { name, material: material.clone(), color: *color, triangles: start..start + sizes[k] });
+        start += sizes[k];
+    }
+    groups
+}
+
+/// Faces as a reader meets them: triangles at once, larger polygons kept until all vertices are
+/// known (a file may list faces before vertices), then triangulated in place.
+#[derive(Debug, Default)]
+pub(crate) struct Faces {
+    pub triangles: Vec<[u32; 3]>,
+    /// (first triangle slot, first corner, corner count) per polygon.
+    polygons: Vec<(u32, u32, u32)>,
+    corners: Vec<u32>,
+}
+
+impl Faces {
+    /// Adds a face; `Err(corners)` when it has fewer than 3 corners.
+    pub fn push(&mut self, face: &[u32]) -> Result<(), ErrorKind> {
+        match face.len() {
+            0..=2 => return Err(ErrorKind::FaceTooSmall { corners: face.len() }),
+            3 => self.triangles.push([face[0], face[1], face[2]]),
+            n => {
+                if self.triangles.len() + n > u32::MAX as usize || self.corners.len() + n > u32::MAX as usize {
+                    return Err(ErrorKind::TooLarge("more than 4 billion triangles".to_owned()));
+                }
+                self.polygons.push((self.triangles.len() as u32, self.corners.len() as u32, n as u32));
+                self.corners.extend_from_slice(face);
+                self.triangles.resize(self.triangles.len() + n - 2, [0; 3]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Every face as triangles; indices must already be checked against `positions`.
+    pub fn into_triangles(mut self, positions: &[[f32; 3]]) -> Vec<[u32; 3]> {
+        for &(slot, first, len) in &self.polygons {
+            let corners = &self.corners[first as usize..(first + len) as usize];
+            let out = &mut self.triangles[slot as usize..(slot + len - 2) as usize];
+            crate::triangulate::triangulate_polygon(positions, corners, out);
+        }
+        self.triangles
+    }
+}

@@ -1,0 +1,272 @@
+//! Reading and writing mesh files: format detection, the shared load pipeline, progress and
+//! cancellation. Each format's parser lives in its own module and produces a [`RawMesh`]; everything
+//! after parsing (cleaning, groups, orientation, normals) is shared by [`finish`].
+
+mod build;
+mod mtl;
+pub(crate) mod obj;
+mod ply;
+pub(crate) mod source;
+mod stl;
+mod values;
+mod vtk;
+mod vtp;
+mod weld;
+pub mod write;
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+pub(crate) use build::RawMesh;
+
+use crate::error::{ErrorKind, LoadError, ParseError};
+use crate::mesh::Mesh;
+use crate::orient::Orientation;
+use crate::warning::Location;
+use source::Source;
+
+/// The file formats Vena reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Obj,
+    Stl,
+    Ply,
+    /// VTK legacy `.vtk` polydata.
+    Vtk,
+    /// VTK XML polydata.
+    Vtp,
+}
+
+impl Format {
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Obj => "OBJ",
+            Format::Stl => "STL",
+            Format::Ply => "PLY",
+            Format::Vtk => "VTK legacy",
+            Format::Vtp => "VTK XML (VTP)",
+        }
+    }
+
+    pub fn from_extension(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Some(match ext.as_str() {
+            "obj" => Format::Obj,
+            "stl" => Format::Stl,
+            "ply" => Format::Ply,
+            "vtk" => Format::Vtk,
+            "vtp" => Format::Vtp,
+            _ => return None,
+        })
+    }
+
+    /// Guesses the format from the first bytes, for files with a wrong or missing extension.
+    pub fn sniff(bytes: &[u8]) -> Option<Format> {
+        let head = &bytes[..bytes.len().min(512)];
+        let text = String::from_utf8_lossy(head);
+        let trimmed = text.trim_start();
+        if trimmed.starts_with("ply") {
+            Some(Format::Ply)
+        } else if trimmed.starts_with("# vtk DataFile") {
+            Some(Format::Vtk)
+        } else if trimmed.starts_with("<?xml") || trimmed.starts_with("<VTKFile") {
+            Some(Format::Vtp)
+        } else if trimmed.starts_with("solid") || stl::looks_binary(bytes) {
+            Some(Format::Stl)
+        } else if head.iter().all(|b| b.is_ascii_graphic() || b.is_ascii_whitespace())
+            && trimmed.lines().any(|l| l.starts_with("v ") || l.starts_with('#'))
+        {
+            Some(Format::Obj)
+        } else {
+            None
+        }
+    }
+}
+
+/// Where normals come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NormalsSource {
+    /// Computed from the (re-oriented) triangles per SPEC §2.1 — consistent whatever the file says.
+    #[default]
+    Compute,
+    /// The file's own normals where they are one per vertex; computed otherwise (with a warning).
+    File,
+}
+
+/// A stage of loading, for progress displays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    Reading,
+    Orienting,
+    Normals,
+}
+
+impl Stage {
+    pub fn label(self) -> &'static str {
+        match self {
+            Stage::Reading => "Reading",
+            Stage::Orienting => "Orienting faces",
+            Stage::Normals => "Computing normals",
+        }
+    }
+}
+
+/// Called from worker threads with the stage and the overall fraction done (0..=1).
+pub type ProgressFn = Arc<dyn Fn(Stage, f32) + Send + Sync>;
+
+/// How to load a file.
+#[derive(Clone, Default)]
+pub struct LoadOptions {
+    pub orientation: Orientation,
+    pub normals: NormalsSource,
+    /// Forces a format instead of going by the extension.
+    pub format: Option<Format>,
+    pub progress: Option<ProgressFn>,
+    /// Set it from another thread to stop loading with [`ErrorKind::Cancelled`].
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl std::fmt::Debug for LoadOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LoadOptions")
+            .field("orientation", &self.orientation)
+            .field("normals", &self.normals)
+            .field("format", &self.format)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A loaded mesh and what is known about the load.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    pub mesh: Mesh,
+    pub format: Format,
+    pub file_size: u64,
+    pub elapsed: Duration,
+    pub orientation: crate::orient::OrientReport,
+}
+
+/// Progress and cancellation shared by the parsing threads.
+pub(crate) struct Ctx<'a> {
+    options: &'a LoadOptions,
+    total: u64,
+    done: AtomicU64,
+    last_report: AtomicU64,
+}
+
+/// Reading takes this share of the progress bar; orienting and normals the rest.
+const READ_SHARE: f32 = 0.85;
+
+impl<'a> Ctx<'a> {
+    pub fn new(options: &'a LoadOptions, total: u64) -> Self {
+        Ctx { options, total: total.max(1), done: AtomicU64::new(0), last_report: AtomicU64::new(0) }
+    }
+
+    /// Records `bytes` more parsed; reports at most every 1% to keep callbacks cheap.
+    pub fn advance(&self, bytes: usize) {
+        let done = self.done.fetch_add(bytes as u64, Ordering::Relaxed) + bytes as u64;
+        if let Some(progress) = &self.options.progress {
+            let step = self.total / 100 + 1;
+            let last = self.last_report.load(Ordering::Relaxed);
+            if done >= last + step
+                && self.last_report.compare_exchange(last, done, Ordering::Relaxed, Ordering::Relaxed).is_ok()
+            {
+                progress(Stage::Reading, READ_SHARE * (done.min(self.total) as f32 / self.total as f32));
+            }
+        }
+    }
+
+    pub fn stage(&self, stage: Stage, fraction: f32) {
+        if let Some(progress) = &self.options.progress {
+            progress(stage, fraction);
+        }
+    }
+
+    pub fn check(&self) -> Result<(), ErrorKind> {
+        match &self.options.cancel {
+            Some(c) if c.load(Ordering::Relaxed) => Err(ErrorKind::Cancelled),
+            _ => Ok(()),
+        }
+    }
+
+    pub fn options(&self) -> &LoadOptions {
+        self.options
+    }
+}
+
+/// Loads a mesh file with default options.
+pub fn load(path: impl AsRef<Path>) -> Result<Mesh, LoadError> {
+    load_with(path, &LoadOptions::default()).map(|l| l.mesh)
+}
+
+/// Loads a mesh file: detects the format, parses, cleans, orients and computes normals.
+pub fn load_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    let path = path.as_ref();
+    let start = Instant::now();
+    let source = Source::open(path).map_err(|k| k.at(path, Location::None))?;
+    let format = match options.format.or_else(|| Format::from_extension(path)) {
+        Some(f) => f,
+        None => Format::sniff(&source).ok_or_else(|| {
+            let extension = path.extension().map(|e| e.to_string_lossy().into_owned());
+            ErrorKind::UnknownFormat { extension }.at(path, Location::None)
+        })?,
+    };
+    let ctx = Ctx::new(options, source.len() as u64);
+    let (raw, locate) = parse(format, &source, path, &ctx)?;
+    let (mesh, orientation) = build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
+    ctx.stage(Stage::Normals, 1.0);
+    Ok(Loaded { mesh, format, file_size: source.len() as u64, elapsed: start.elapsed(), orientation })
+}
+
+/// Turns a parser's byte offsets into what the user should see: lines for text, bytes for binary.
+pub(crate) enum Locate<'a> {
+    Lines(std::borrow::Cow<'a, [u8]>),
+    Bytes,
+}
+
+impl Locate<'_> {
+    pub fn locate(&self, offset: u64) -> Location {
+        match self {
+            Locate::Lines(text) => source::line_of(text, offset),
+            Locate::Bytes => Location::Byte(offset),
+        }
+    }
+}
+
+fn locate_error(path: &Path, e: ParseError, locate: &Locate<'_>) -> LoadError {
+    let location = e.offset.map_or(Location::None, |o| locate.locate(o));
+    e.kind.at(path, location)
+}
+
+fn parse<'s>(format: Format, source: &'s Source, path: &Path, ctx: &Ctx<'_>) -> Result<(RawMesh, Locate<'s>), LoadError> {
+    let result = match format {
+        Format::Obj => {
+            let text = source::decode_text(source);
+            let borrowed = matches!(text, std::borrow::Cow::Borrowed(_));
+            // Borrowed text starts at most 3 bytes (a UTF-8 mark) into the map.
+            let shift = source.len() - text.len();
+            let release = |r: std::ops::Range<usize>| {
+                if borrowed {
+                    source.release(r.start + shift..r.end + shift);
+                }
+            };
+            let result = obj::read(&text, path, ctx, &release);
+            let locate = Locate::Lines(text);
+            match result {
+                Ok(raw) => Ok((raw, locate)),
+                Err(e) => Err((e, locate)),
+            }
+        }
+        Format::Stl => stl::read(source, ctx),
+        Format::Ply => ply::read(source, ctx),
+        Format::Vtk => vtk::read(source, ctx),
+        Format::Vtp => vtp::read(source, ctx),
+    };
+    result.map_err(|(e, locate)| locate_error(path, e, &locate))
+}
+
+/// What every reader returns: the mesh so far and how to name places in the file, or an error and
+/// how to name its place.
+pub(crate) type ReadResult<'s> = Result<(RawMesh, Locate<'s>), (ParseError, Locate<'s>)>;

@@ -1,0 +1,411 @@
+//! VTK XML polydata (`.vtp`), as VTK and 3D Slicer write it: data arrays inline as text (`ascii`),
+//! inline base64 (`binary`), or in the `<AppendedData>` block (`raw` or `base64`), optionally
+//! zlib-compressed (`vtkZLibDataCompressor`), with 32- or 64-bit block headers. Several pieces are
+//! concatenated. Polys and strips become triangles; verts and lines are skipped.
+
+use std::io::Read;
+
+use base64::Engine;
+use quick_xml::events::{BytesStart, Event};
+
+use super::build::{Faces, RawMesh};
+use super::values::{Endian, Scalar, whole};
+use super::{Ctx, Locate, NormalsSource, ReadResult};
+use crate::error::{ErrorKind, ParseError, ParseResult};
+use crate::warning::Warnings;
+
+pub(crate) fn read<'s>(bytes: &'s [u8], ctx: &Ctx<'_>) -> ReadResult<'s> {
+    read_vtp(bytes, ctx).map(|r| (r, Locate::Bytes)).map_err(|e| (e, Locate::Bytes))
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Section {
+    Points,
+    Polys,
+    Strips,
+    Verts,
+    Lines,
+    PointData,
+    Other,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ArrayFormat {
+    Ascii,
+    Binary,
+    Appended,
+}
+
+#[derive(Debug, Clone)]
+struct Array {
+    section: Section,
+    name: String,
+    ty: Scalar,
+    components: usize,
+    format: ArrayFormat,
+    offset: usize,
+    /// Inline text (numbers or base64) for ascii and binary arrays.
+    text: String,
+    at: usize,
+}
+
+#[derive(Debug, Default)]
+struct Piece {
+    points: usize,
+    arrays: Vec<Array>,
+    normals_name: Option<String>,
+    at: usize,
+}
+
+/// File-level settings from `<VTKFile>`.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    endian: Endian,
+    header: Scalar,
+    compressed: bool,
+}
+
+fn attr(e: &BytesStart<'_>, name: &str) -> Option<String> {
+    e.attributes().flatten().find(|a| a.key.as_ref() == name).map(|a| a.value.into_owned())
+}
+
+fn syntax(at: usize, msg: impl Into<String>) -> ParseError {
+    ParseError::at(at, ErrorKind::syntax(msg))
+}
+
+fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
+    // Raw appended data is binary, so the XML parser only sees what comes before it.
+    let appended_tag = memchr::memmem::find(bytes, b"<AppendedData");
+    let xml_end = appended_tag.unwrap_or(bytes.len());
+    let xml = std::str::from_utf8(&bytes[..xml_end])
+        .map_err(|e| syntax(e.valid_up_to(), "the XML part of the file is not valid UTF-8"))?;
+    let appended = match appended_tag {
+        None => None,
+        Some(tag) => {
+            let close = memchr::memchr(b'>', &bytes[tag..]).map(|p| tag + p + 1).ok_or_else(|| syntax(tag, "unterminated <AppendedData> tag"))?;
+            let head = String::from_utf8_lossy(&bytes[tag..close]);
+            let base64 = head.contains("\"base64\"");
+            let underscore = memchr::memchr(b'_', &bytes[close..]).map(|p| close + p + 1).ok_or_else(|| syntax(close, "appended data must start with '_'"))?;
+            Some((underscore, base64))
+        }
+    };
+
+    let mut layout = Layout { endian: Endian::Little, header: Scalar::U32, compressed: false };
+    let mut pieces: Vec<Piece> = Vec::new();
+    let mut section = Section::Other;
+    let mut current: Option<Array> = None;
+    let mut saw_root = false;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    reader.config_mut().check_end_names = false;
+    loop {
+        let at = reader.buffer_position() as usize;
+        let event = match reader.read_event() {
+            Ok(e) => e,
+            // The XML was cut before <AppendedData>, so unclosed elements at its end are expected.
+            Err(_) if appended_tag.is_some() && reader.buffer_position() as usize >= xml.len() => break,
+            Err(e) => return Err(syntax(reader.error_position() as usize, format!("malformed XML: {e}"))),
+        };
+        let empty = matches!(event, Event::Empty(_));
+        match event {
+            Event::Start(e) | Event::Empty(e) => {
+                match e.name().as_ref() {
+                    "VTKFile" => {
+                        saw_root = true;
+                        if attr(&e, "type").is_some_and(|t| t != "PolyData") {
+                            let t = attr(&e, "type").unwrap_or_default();
+                            return Err(ParseError::at(at, ErrorKind::Unsupported(format!(
+                                "VTK XML type '{t}' is not supported: Vena reads surface models (PolyData, .vtp)"
+                            ))));
+                        }
+                        if attr(&e, "byte_order").is_some_and(|b| b == "BigEndian") {
+                            layout.endian = Endian::Big;
+                        }
+                        if attr(&e, "header_type").is_some_and(|h| h == "UInt64") {
+                            layout.header = Scalar::U64;
+                        }
+                        match attr(&e, "compressor").as_deref() {
+                            None | Some("") => {}
+                            Some("vtkZLibDataCompressor") => layout.compressed = true,
+                            Some(other) => {
+                                return Err(ParseError::at(at, ErrorKind::Unsupported(format!(
+                                    "compressor '{other}' is not supported (Vena reads uncompressed and zlib-compressed files)"
+                                ))));
+                            }
+                        }
+                    }
+                    "Piece" => {
+                        let points = attr(&e, "NumberOfPoints").and_then(|n| n.trim().parse().ok()).unwrap_or(0);
+                        pieces.push(Piece { points, at, ..Piece::default() });
+                    }
+                    "Points" => section = Section::Points,
+                    "Polys" => section = Section::Polys,
+                    "Strips" => section = Section::Strips,
+                    "Verts" => section = Section::Verts,
+                    "Lines" => section = Section::Lines,
+                    "PointData" => {
+                        section = Section::PointData;
+                        if let Some(p) = pieces.last_mut() {
+                            p.normals_name = attr(&e, "Normals");
+                        }
+                    }
+                    "CellData" | "FieldData" => section = Section::Other,
+                    "DataArray" => {
+                        let ty = attr(&e, "type").unwrap_or_default();
+                        let ty = Scalar::from_vtk(ty.as_bytes()).ok_or_else(|| syntax(at, format!("unknown DataArray type '{ty}'")))?;
+                        let format = match attr(&e, "format").as_deref() {
+                            Some("ascii") => ArrayFormat::Ascii,
+                            Some("binary") => ArrayFormat::Binary,
+                            Some("appended") => ArrayFormat::Appended,
+                            other => return Err(syntax(at, format!("unknown DataArray format '{}'", other.unwrap_or("")))),
+                        };
+                        let components = attr(&e, "NumberOfComponents").and_then(|n| n.trim().parse().ok()).unwrap_or(1usize).clamp(1, 64);
+                        let offset = attr(&e, "offset").and_then(|n| n.trim().parse().ok()).unwrap_or(0usize);
+                        let array = Array {
+                            section,
+                            name: attr(&e, "Name").unwrap_or_default(),
+                            ty,
+                            components,
+                            format,
+                            offset,
+                            text: String::new(),
+                            at,
+                        };
+                        if empty {
+                            push_array(&mut pieces, array, at)?;
+                        } else {
+                            current = Some(array);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::Text(t) => {
+                if let Some(a) = current.as_mut() {
+                    a.text.push_str(&t);
+                }
+            }
+            Event::CData(t) => {
+                if let Some(a) = current.as_mut() {
+                    a.text.push_str(&t);
+                }
+            }
+            Event::End(e) => match e.name().as_ref() {
+                "DataArray" => {
+                    if let Some(a) = current.take() {
+                        push_array(&mut pieces, a, at)?;
+                    }
+                }
+                "Points" | "Polys" | "Strips" | "Verts" | "Lines" | "PointData" | "CellData" | "FieldData" => section = Section::Other,
+                _ => {}
+            },
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    if !saw_root {
+        return Err(syntax(0, "not a VTK XML file: no <VTKFile> element"));
+    }
+    ctx.advance(xml_end);
+
+    let keep_normals = ctx.options().normals == NormalsSource::File;
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut normals: Vec<[f32; 3]> = Vec::new();
+    let mut faces = Faces::default();
+    let mut warnings = Warnings::default();
+    let mut normals_ok = keep_normals;
+    for piece in &pieces {
+        ctx.check()?;
+        let base = positions.len() as u64;
+        let find = |s: Section, name: Option<&str>| piece.arrays.iter().find(|a| a.section == s && name.is_none_or(|n| a.name == n));
+        let points = find(Section::Points, None).ok_or_else(|| syntax(piece.at, "a Piece has no Points array"))?;
+        let values = decode(points, bytes, appended, layout)?;
+        if points.components != 3 || values.len() != piece.points * 3 {
+            return Err(syntax(points.at, format!("Points has {} values, expected 3 × {} points", values.len(), piece.points)));
+        }
+        positions.extend(values.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]));
+        if positions.len() > u32::MAX as usize {
+            return Err(ErrorKind::TooLarge("more than 4 billion points".to_owned()).into());
+        }
+        if normals_ok {
+            let name = piece.normals_name.as_deref();
+            match name.and_then(|n| find(Section::PointData, Some(n))) {
+                Some(a) if a.components == 3 => {
+                    let v = decode(a, bytes, appended, layout)?;
+                    if v.len() == piece.points * 3 {
+                        normals.extend(v.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]));
+                    } else {
+                        normals_ok = false;
+                    }
+                }
+                _ => normals_ok = false,
+            }
+        }
+        for (s, strips) in [(Section::Polys, false), (Section::Strips, true), (Section::Verts, false), (Section::Lines, false)] {
+            let (Some(conn), Some(offs)) = (find(s, Some("connectivity")), find(s, Some("offsets"))) else { continue };
+            let conn = ints(conn, bytes, appended, layout)?;
+            let offs = ints(offs, bytes, appended, layout)?;
+            if matches!(s, Section::Verts | Section::Lines) {
+                if !offs.is_empty() {
+                    let what = if s == Section::Verts { "vertex" } else { "line" };
+                    warnings.add("skipped-cells", None, || format!("{what} cells are not surfaces and were skipped"));
+                }
+                continue;
+            }
+            let mut start = 0usize;
+            let mut face: Vec<u32> = Vec::new();
+            for &end in &offs {
+                if end < start as i64 || end as usize > conn.len() {
+                    return Err(syntax(piece.at, "cell offsets are not increasing or run past the connectivity"));
+                }
+                face.clear();
+                for &id in &conn[start..end as usize] {
+                    if id < 0 || id as u64 >= piece.points as u64 {
+                        let kind = ErrorKind::IndexOutOfRange { what: "point", index: id, count: piece.points as u64 };
+                        return Err(ParseError::at(piece.at, kind));
+                    }
+                    face.push((base + id as u64) as u32);
+                }
+                start = end as usize;
+                if strips {
+                    for k in 0..face.len().saturating_sub(2) {
+                        let t = if k % 2 == 0 { [face[k], face[k + 1], face[k + 2]] } else { [face[k + 1], face[k], face[k + 2]] };
+                        faces.triangles.push(t);
+                    }
+                } else {
+                    faces.push(&face).map_err(|k| ParseError::at(piece.at, k))?;
+                }
+            }
+        }
+    }
+    let triangles = faces.into_triangles(&positions);
+    let normals = (normals_ok && normals.len() == positions.len()).then_some(normals);
+    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings })
+}
+
+fn push_array(pieces: &mut [Piece], array: Array, at: usize) -> ParseResult<()> {
+    match pieces.last_mut() {
+        Some(p) => {
+            p.arrays.push(array);
+            Ok(())
+        }
+        None => Err(syntax(at, "a DataArray outside any <Piece>")),
+    }
+}
+
+fn ints(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layout) -> ParseResult<Vec<i64>> {
+    decode(a, bytes, appended, layout)?
+        .into_iter()
+        .map(|x| whole(x).ok_or_else(|| syntax(a.at, format!("array '{}' holds a value that is not a whole number", a.name))))
+        .collect()
+}
+
+/// An array's values, whatever its format and compression.
+fn decode(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layout) -> ParseResult<Vec<f64>> {
+    let raw: Vec<u8> = match a.format {
+        ArrayFormat::Ascii => {
+            let mut v = Vec::new();
+            for t in a.text.split_ascii_whitespace() {
+                v.push(fast_float2::parse::<f64, _>(t).map_err(|_| super::values::bad(t.as_bytes(), a.at))?);
+            }
+            return Ok(v);
+        }
+        ArrayFormat::Binary => {
+            let text: Vec<u8> = a.text.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
+            unpack_base64(&text, layout, a.at)?
+        }
+        ArrayFormat::Appended => {
+            let (start, base64) = appended.ok_or_else(|| syntax(a.at, "format=\"appended\" but the file has no <AppendedData>"))?;
+            let from = start.checked_add(a.offset).filter(|&f| f <= bytes.len()).ok_or_else(|| syntax(a.at, "appended offset past the end of the file"))?;
+            let data = &bytes[from..];
+            if base64 {
+                let end = data.iter().position(|b| *b == b'<' || b.is_ascii_whitespace()).unwrap_or(data.len());
+                unpack_base64(&data[..end], layout, a.at)?
+            } else {
+                unpack(data, layout, a.at)?.0
+            }
+        }
+    };
+    let size = a.ty.size();
+    if raw.len() % size != 0 {
+        return Err(syntax(a.at, format!("array '{}' has {} bytes, not a multiple of its {size}-byte type", a.name, raw.len())));
+    }
+    Ok(raw.chunks_exact(size).map(|b| a.ty.read_f64(b, layout.endian)).collect())
+}
+
+fn header_word(bytes: &[u8], layout: Layout, index: usize) -> Option<u64> {
+    let size = layout.header.size();
+    let b = bytes.get(index * size..(index + 1) * size)?;
+    layout.header.read_i64(b, layout.endian).and_then(|v| u64::try_from(v).ok())
+}
+
+/// Header + data (uncompressed: one length word; compressed: block table then zlib blocks).
+/// Returns the data and how many input bytes were used.
+fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usize)> {
+    let hs = layout.header.size();
+    let truncated = || ParseError::at(at, ErrorKind::Truncated("a data array ends early".to_owned()));
+    if !layout.compressed {
+        let n = header_word(bytes, layout, 0).ok_or_else(truncated)? as usize;
+        let data = bytes.get(hs..hs.checked_add(n).ok_or_else(truncated)?).ok_or_else(truncated)?;
+        return Ok((data.to_vec(), hs + n));
+    }
+    let blocks = header_word(bytes, layout, 0).ok_or_else(truncated)? as usize;
+    let block_size = header_word(bytes, layout, 1).ok_or_else(truncated)? as usize;
+    let last_size = header_word(bytes, layout, 2).ok_or_else(truncated)? as usize;
+    if blocks > bytes.len() / hs {
+        let kind = ErrorKind::ImpossibleCount { what: "compressed blocks", claimed: blocks as u64, room: (bytes.len() / hs) as u64 };
+        return Err(ParseError::at(at, kind));
+    }
+    let sizes: Vec<usize> = (0..blocks).map(|k| header_word(bytes, layout, 3 + k).map(|s| s as usize)).collect::<Option<_>>().ok_or_else(truncated)?;
+    let mut pos = (3 + blocks) * hs;
+    let total_in: usize = sizes.iter().sum();
+    // zlib cannot expand more than about 1032:1, which bounds what a header may claim.
+    let total_out = block_size.saturating_mul(blocks.saturating_sub(1)).saturating_add(if last_size == 0 { block_size } else { last_size });
+    if blocks > 0 && total_out > total_in.saturating_mul(1100).saturating_add(1 << 20) {
+        return Err(ParseError::at(at, ErrorKind::ImpossibleCount { what: "uncompressed bytes", claimed: total_out as u64, room: total_in as u64 * 1100 }));
+    }
+    let mut out = Vec::with_capacity(total_out);
+    for (k, &size) in sizes.iter().enumerate() {
+        let block = bytes.get(pos..pos.checked_add(size).ok_or_else(truncated)?).ok_or_else(truncated)?;
+        pos += size;
+        let expect = if k + 1 == blocks && last_size != 0 { last_size } else { block_size };
+        let before = out.len();
+        flate2::read::ZlibDecoder::new(block)
+            .take(expect as u64)
+            .read_to_end(&mut out)
+            .map_err(|e| ParseError::at(at, ErrorKind::syntax(format!("a compressed block is corrupt: {e}"))))?;
+        if out.len() - before != expect {
+            return Err(ParseError::at(at, ErrorKind::Truncated("a compressed block decompresses to fewer bytes than its header says".to_owned())));
+        }
+    }
+    Ok((out, pos))
+}
+
+/// Base64 data: VTK encodes the header and the (compressed) data separately when compressing, and as
+/// one stream when not; both are accepted.
+fn unpack_base64(text: &[u8], layout: Layout, at: usize) -> ParseResult<Vec<u8>> {
+    let engine = base64::engine::general_purpose::STANDARD;
+    let bad = |what: &str| ParseError::at(at, ErrorKind::syntax(format!("invalid base64 in a data array ({what})")));
+    let whole = engine.decode(text);
+    if let (Ok(all), false) = (&whole, layout.compressed) {
+        if let Ok((data, _)) = unpack(all, layout, at) {
+            return Ok(data);
+        }
+    }
+    let hs = layout.header.size();
+    let chars = |bytes: usize| bytes.div_ceil(3) * 4;
+    let header_words = if layout.compressed {
+        let first = engine.decode(text.get(..chars(hs)).ok_or_else(|| bad("header"))?).map_err(|_| bad("header"))?;
+        3 + header_word(&first, layout, 0).ok_or_else(|| bad("header"))? as usize
+    } else {
+        1
+    };
+    if header_words > text.len() {
+        return Err(bad("header"));
+    }
+    let header_len = chars(header_words * hs);
+    let header = engine.decode(text.get(..header_len).ok_or_else(|| bad("header"))?).map_err(|_| bad("header"))?;
+    let data = engine.decode(&text[header_len..]).map_err(|_| bad("data"))?;
+    let mut joined = header[..header_words * hs].to_vec();
+    joined.extend_from_slice(&data);
+    Ok(unpack(&joined, layout, at)?.0)
+}

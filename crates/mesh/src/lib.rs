@@ -1,0 +1,25 @@
+//! `vena-mesh` owns Vena's CPU geometry: the [`Mesh`] type, the readers (OBJ, STL, PLY, VTK legacy,
+//! VTP) and writers, vertex normals, edge topology and connected components, face orientation, and
+//! the built-in sample model. It depends on no other Vena crate and on nothing that draws: no GPU,
+//! no window, no UI, so the command line and tests can use it alone.
+
+pub mod error;
+pub mod io;
+pub mod mesh;
+pub mod normals;
+pub mod orient;
+pub mod samples;
+pub mod stats;
+pub mod topology;
+pub mod triangulate;
+pub mod warning;
+
+pub use error::{ErrorKind, LoadError};
+pub use io::write::{WriteFormat, save};
+pub use io::{Format, LoadOptions, Loaded, NormalsSource, Stage, load, load_with};
+pub use mesh::{Bounds, Group, Mesh};
+pub use normals::compute_normals;
+pub use orient::{OrientReport, Orientation};
+pub use stats::MeshStats;
+pub use topology::Topology;
+pub use warning::{Location, Warning};

@@ -1,0 +1,86 @@
+//! Vertex normals (SPEC §2.1): each triangle adds its unnormalised `AB × AC` to its three corners,
+//! so larger triangles weigh more, and each vertex's sum is normalised at the end.
+
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+
+/// Area-weighted vertex normals, unit length or exactly zero (isolated vertices, vertices whose
+/// triangles are all degenerate or cancel out). Never NaN, whatever the coordinates.
+pub fn compute_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
+    let n = positions.len();
+    // Each worker sums its share of triangles into a private array; the arrays are then added.
+    // On few cores this beats both atomics and a gather over a vertex → triangle table.
+    let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 100_000 + 1);
+    let part_len = triangles.len().div_ceil(parts).max(1);
+    let mut sums: Vec<Vec<Vec3>> = triangles
+        .par_chunks(part_len)
+        .map(|part| {
+            let mut acc = vec![Vec3::ZERO; n];
+            for t in part {
+                let w = face_weight(positions, t);
+                for &v in t {
+                    acc[v as usize] += w;
+                }
+            }
+            acc
+        })
+        .collect();
+    let mut total = sums.pop().unwrap_or_else(|| vec![Vec3::ZERO; n]);
+    let others = &sums;
+    total.par_chunks_mut(64 * 1024).enumerate().for_each(|(c, out)| {
+        let base = c * 64 * 1024;
+        for (k, s) in out.iter_mut().enumerate() {
+            let mut sum = *s;
+            for other in others {
+                sum += other[base + k];
+            }
+            *s = normalize_or_zero(sum);
+        }
+    });
+    // Vec3 and [f32; 3] share a layout, so this reuses the allocation.
+    total.into_iter().map(|v| v.to_array()).collect()
+}
+
+/// The triangle's `AB × AC`, finite even for absurdly large coordinates (then scaled down).
+#[inline]
+fn face_weight(positions: &[[f32; 3]], t: &[u32; 3]) -> Vec3 {
+    let a = Vec3::from(positions[t[0] as usize]);
+    let b = Vec3::from(positions[t[1] as usize]);
+    let c = Vec3::from(positions[t[2] as usize]);
+    let n = (b - a).cross(c - a);
+    if n.is_finite() {
+        return n;
+    }
+    let n = (b.as_dvec3() - a.as_dvec3()).cross(c.as_dvec3() - a.as_dvec3());
+    scale_into_f32(n)
+}
+
+fn scale_into_f32(n: DVec3) -> Vec3 {
+    let m = n.abs().max_element();
+    if !m.is_finite() || m == 0.0 { Vec3::ZERO } else { (n / m * f64::from(f32::MAX) * 1e-3).as_vec3() }
+}
+
+/// `v / |v|`, or zero when `v` has no usable direction.
+#[inline]
+pub fn normalize_or_zero(v: Vec3) -> Vec3 {
+    let len = v.length();
+    if len > 0.0 && len.is_finite() {
+        let u = v / len;
+        if u.is_finite() {
+            return u;
+        }
+    }
+    if !v.is_finite() {
+        return Vec3::ZERO;
+    }
+    // Sub-normal or overflowing length: rescale by the largest component first.
+    let m = v.abs().max_element();
+    if m > 0.0 {
+        let w = v / m;
+        let u = w / w.length();
+        if u.is_finite() {
+            return u;
+        }
+    }
+    Vec3::ZERO
+}

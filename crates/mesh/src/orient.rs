@@ -1,0 +1,184 @@
+//! Making faces consistently outward facing (SPEC §1.1a).
+//!
+//! Two steps. First, each surface patch (triangles connected across edges shared by exactly two
+//! triangles) is made consistent: neighbours must traverse their shared edge in opposite
+//! directions. Second, each patch is flipped if its signed volume is negative. Open patches — vessel
+//! tubes cut at the inlets and outlets — get each boundary loop closed by a cone to the loop's
+//! centroid before the volume is taken, so the sign is right even for bent tubes.
+
+use glam::DVec3;
+
+use crate::topology::{BOUNDARY, DisjointSets, NON_MANIFOLD, Topology};
+
+/// Whether to fix the file's face order or keep it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Orientation {
+    /// Make every patch consistent and outward facing (the default).
+    #[default]
+    Outward,
+    /// Keep the winding exactly as the file lists it.
+    KeepFile,
+}
+
+/// What orientation changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OrientReport {
+    pub patches: u32,
+    /// Triangles flipped to agree with their patch.
+    pub made_consistent: u64,
+    /// Patches flipped because they faced inward.
+    pub flipped_patches: u32,
+    pub flipped_triangles: u64,
+    /// Patches that cannot be oriented (Möbius-like): left as consistent as a spanning tree allows.
+    pub non_orientable: u32,
+}
+
+/// Orients `triangles` in place; `topology` must describe them and is updated if anything flips.
+pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topology: &mut Topology) -> OrientReport {
+    let n = triangles.len();
+    let mut report = OrientReport::default();
+    if n == 0 {
+        return report;
+    }
+    // Patch labels and the flips that make each patch consistent, by breadth-first search.
+    let mut patch = vec![u32::MAX; n];
+    let mut flip = vec![false; n];
+    let mut queue = Vec::new();
+    let mut conflicted = Vec::new();
+    for seed in 0..n {
+        if patch[seed] != u32::MAX {
+            continue;
+        }
+        let id = report.patches;
+        report.patches += 1;
+        patch[seed] = id;
+        queue.push(seed as u32);
+        let mut conflict = false;
+        while let Some(t) = queue.pop() {
+            let t = t as usize;
+            for i in 0..3 {
+                let o = topology.opposite[3 * t + i];
+                if o == BOUNDARY || o == NON_MANIFOLD {
+                    continue;
+                }
+                let s = (o / 3) as usize;
+                // Same direction across the shared edge means one of the two must flip.
+                let same_dir = triangles[s][(o % 3) as usize] == triangles[t][i];
+                let want = flip[t] ^ same_dir;
+                if patch[s] == u32::MAX {
+                    patch[s] = id;
+                    flip[s] = want;
+                    queue.push(s as u32);
+                } else if flip[s] != want {
+                    conflict = true;
+                }
+            }
+        }
+        if conflict {
+            conflicted.push(id);
+        }
+    }
+    report.non_orientable = conflicted.len() as u32;
+    // A patch's flips are relative to its seed; flipping the whole patch is the volume step's job,
+    // so keep the majority as it is to change as little of the file as possible.
+    let mut flips_per_patch = vec![0u64; report.patches as usize];
+    let mut size_per_patch = vec![0u64; report.patches as usize];
+    for t in 0..n {
+        size_per_patch[patch[t] as usize] += 1;
+        flips_per_patch[patch[t] as usize] += u64::from(flip[t]);
+    }
+    let invert: Vec<bool> = flips_per_patch.iter().zip(&size_per_patch).map(|(f, s)| 2 * f > *s).collect();
+    for t in 0..n {
+        flip[t] ^= invert[patch[t] as usize];
+    }
+    report.made_consistent = flip.iter().filter(|f| **f).count() as u64;
+
+    let (volumes, areas) = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize);
+    // A (nearly) flat patch has no inside: keep its file order. The threshold is far below any
+    // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5).
+    let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
+    report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
+    let mut changed = false;
+    for t in 0..n {
+        let f = flip[t] ^ flip_patch[patch[t] as usize];
+        if f {
+            triangles[t].swap(1, 2);
+            changed = true;
+            if flip_patch[patch[t] as usize] {
+                report.flipped_triangles += 1;
+            }
+        }
+    }
+    if changed {
+        *topology = Topology::build(positions.len(), triangles);
+    }
+    report
+}
+
+/// Signed volume of each patch as oriented by `flip`, with every boundary loop capped by a cone to
+/// its centroid (edges shared by three or more triangles count as boundary of each patch), and the
+/// area of each patch.
+fn patch_volumes(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    topology: &Topology,
+    patch: &[u32],
+    flip: &[bool],
+    patches: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
+    // Measure from a point inside the model's box to keep the sums well conditioned.
+    let origin = {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        for t in triangles.iter().step_by((triangles.len() / 4096).max(1)) {
+            lo = lo.min(p(t[0]));
+            hi = hi.max(p(t[0]));
+        }
+        (lo + hi) * 0.5
+    };
+    let mut volume = vec![0.0f64; patches];
+    let mut area = vec![0.0f64; patches];
+    // Oriented boundary half-edges (patch, from, to).
+    let mut boundary: Vec<(u32, u32, u32)> = Vec::new();
+    for (t, tri) in triangles.iter().enumerate() {
+        let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { *tri };
+        let (a, b, c) = (p(oriented[0]) - origin, p(oriented[1]) - origin, p(oriented[2]) - origin);
+        volume[patch[t] as usize] += a.dot(b.cross(c));
+        area[patch[t] as usize] += (b - a).cross(c - a).length() * 0.5;
+        for i in 0..3 {
+            // Oriented half-edge i of a flipped triangle is the original's half-edge 2 - i.
+            let original = if flip[t] { 2 - i } else { i };
+            let o = topology.opposite[3 * t + original];
+            if o == BOUNDARY || o == NON_MANIFOLD {
+                boundary.push((patch[t], oriented[i], oriented[(i + 1) % 3]));
+            }
+        }
+    }
+    if !boundary.is_empty() {
+        // Boundary loops: (patch, vertex) nodes joined by boundary edges.
+        let mut nodes: Vec<(u32, u32)> = boundary.iter().flat_map(|&(q, a, b)| [(q, a), (q, b)]).collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        let id = |q: u32, v: u32| nodes.binary_search(&(q, v)).unwrap_or(0) as u32;
+        let mut loops = DisjointSets::new(nodes.len());
+        for &(q, a, b) in &boundary {
+            loops.union(id(q, a), id(q, b));
+        }
+        let (label, count) = loops.labels();
+        let mut centroid = vec![(DVec3::ZERO, 0u32); count as usize];
+        for (k, &(_, v)) in nodes.iter().enumerate() {
+            let c = &mut centroid[label[k] as usize];
+            c.0 += p(v) - origin;
+            c.1 += 1;
+        }
+        for &(q, a, b) in &boundary {
+            let (sum, k) = centroid[label[id(q, a) as usize] as usize];
+            let c = sum / f64::from(k);
+            // The cap triangle runs the edge backwards: (b, a, centroid).
+            volume[q as usize] += (p(b) - origin).dot((p(a) - origin).cross(c));
+        }
+    }
+    volume.iter_mut().for_each(|v| *v /= 6.0);
+    (volume, area)
+}

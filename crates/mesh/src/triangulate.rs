@@ -1,0 +1,92 @@
+//! Triangulating polygon faces in their own plane: a fan when the polygon is convex (the result other
+//! readers give, so files compare equal), ear clipping (the `earcut` crate) when it is concave.
+
+use glam::DVec3;
+
+/// Writes the `corners.len() - 2` triangles of a polygon into `out`; returns whether it was concave.
+pub fn triangulate_polygon(positions: &[[f32; 3]], corners: &[u32], out: &mut [[u32; 3]]) -> bool {
+    debug_assert_eq!(out.len() + 2, corners.len());
+    let n = corners.len();
+    let p = |i: usize| DVec3::from(positions[corners[i] as usize].map(f64::from));
+    // Newell's normal: robust for non-planar and nearly degenerate polygons.
+    let mut normal = DVec3::ZERO;
+    for i in 0..n {
+        let (a, b) = (p(i), p((i + 1) % n));
+        normal += DVec3::new((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    }
+    let projected = project(&normal, n, p);
+    let convex = match &projected {
+        None => true,
+        Some(pts) => is_convex(pts),
+    };
+    if !convex {
+        if let Some(pts) = projected {
+            if ear_clip(&pts, corners, out) {
+                return true;
+            }
+        }
+    }
+    fan(corners, out);
+    !convex
+}
+
+fn fan(corners: &[u32], out: &mut [[u32; 3]]) {
+    for (k, t) in out.iter_mut().enumerate() {
+        *t = [corners[0], corners[k + 1], corners[k + 2]];
+    }
+}
+
+/// The polygon in 2D, dropping the normal's largest axis and keeping it counter-clockwise.
+fn project(normal: &DVec3, n: usize, p: impl Fn(usize) -> DVec3) -> Option<Vec<[f64; 2]>> {
+    let a = normal.abs();
+    if !(a.max_element() > 0.0) || !a.is_finite() {
+        return None;
+    }
+    let (axis, sign) = if a.x >= a.y && a.x >= a.z {
+        (0, normal.x)
+    } else if a.y >= a.z {
+        (1, normal.y)
+    } else {
+        (2, normal.z)
+    };
+    let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+    Some(
+        (0..n)
+            .map(|i| {
+                let q = p(i).to_array();
+                if sign >= 0.0 { [q[u], q[v]] } else { [q[v], q[u]] }
+            })
+            .collect(),
+    )
+}
+
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Every turn of a counter-clockwise polygon goes left (collinear corners allowed).
+fn is_convex(pts: &[[f64; 2]]) -> bool {
+    let n = pts.len();
+    let scale = pts.iter().fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs())).max(f64::MIN_POSITIVE);
+    let eps = 1e-12 * scale * scale;
+    (0..n).all(|i| cross(pts[i], pts[(i + 1) % n], pts[(i + 2) % n]) >= -eps)
+}
+
+/// Ear clipping; false when the polygon is too degenerate to give `n - 2` triangles.
+fn ear_clip(pts: &[[f64; 2]], corners: &[u32], out: &mut [[u32; 3]]) -> bool {
+    let mut triangles: Vec<u32> = Vec::with_capacity(out.len() * 3);
+    earcut::Earcut::new().earcut(pts.iter().copied(), &[] as &[u32], &mut triangles);
+    if triangles.len() != out.len() * 3 {
+        return false;
+    }
+    for (t, tri) in out.iter_mut().zip(triangles.chunks_exact(3)) {
+        let (i, j, k) = (tri[0] as usize, tri[1] as usize, tri[2] as usize);
+        // Keep the polygon's winding: counter-clockwise in the projection.
+        *t = if cross(pts[i], pts[j], pts[k]) >= 0.0 {
+            [corners[i], corners[j], corners[k]]
+        } else {
+            [corners[i], corners[k], corners[j]]
+        };
+    }
+    true
+}

@@ -1,0 +1,168 @@
+//! `vena info`: what a model file holds, for people (aligned text) and scripts (`--json`).
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde::Serialize;
+use vena_camera::Framing;
+use vena_mesh::{Loaded, MeshStats, Topology};
+
+use crate::cli::{InfoArgs, LoadArgs};
+use crate::load::{SAMPLE, load};
+
+/// Everything `vena info` reports about one file.
+#[derive(Debug, Serialize)]
+pub struct Report {
+    pub file: String,
+    pub format: String,
+    pub file_size: u64,
+    pub vertices: usize,
+    pub triangles: usize,
+    pub groups: Vec<GroupReport>,
+    pub components: u32,
+    pub closed_components: u32,
+    pub boundary_edges: u64,
+    pub non_manifold_edges: u64,
+    pub closed: bool,
+    pub bounds_min: [f32; 3],
+    pub bounds_max: [f32; 3],
+    /// Radius of the sphere around the bounding box: the model size that framing and stereo use.
+    pub radius: f32,
+    pub area: f64,
+    /// Enclosed volume of the closed components (null when none is closed).
+    pub volume: Option<f64>,
+    pub triangles_flipped: u64,
+    pub warnings: Vec<String>,
+    pub load_ms: f64,
+    pub analysis_ms: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct GroupReport {
+    pub name: String,
+    pub triangles: usize,
+}
+
+pub fn report(path: &Path, loaded: &Loaded) -> Report {
+    let start = Instant::now();
+    let mesh = &loaded.mesh;
+    let topology = Topology::build(mesh.positions.len(), &mesh.triangles);
+    let stats = MeshStats::compute(mesh, &topology);
+    let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, 1.0, 1.0);
+    Report {
+        file: path.display().to_string(),
+        format: if path.as_os_str() == SAMPLE { "built-in sample".to_owned() } else { loaded.format.name().to_owned() },
+        file_size: loaded.file_size,
+        vertices: stats.vertices,
+        triangles: stats.triangles,
+        groups: mesh.groups.iter().map(|g| GroupReport { name: g.name.clone(), triangles: g.len() }).collect(),
+        components: stats.components,
+        closed_components: stats.closed_components,
+        boundary_edges: stats.edges.boundary,
+        non_manifold_edges: stats.edges.non_manifold,
+        closed: stats.is_closed(),
+        bounds_min: stats.bounds.min.to_array(),
+        bounds_max: stats.bounds.max.to_array(),
+        radius: framing.radius,
+        area: stats.area,
+        volume: (stats.closed_components > 0).then_some(stats.closed_volume),
+        triangles_flipped: loaded.orientation.made_consistent + loaded.orientation.flipped_triangles,
+        warnings: mesh.warnings.iter().map(ToString::to_string).collect(),
+        load_ms: loaded.elapsed.as_secs_f64() * 1e3,
+        analysis_ms: start.elapsed().as_secs_f64() * 1e3,
+    }
+}
+
+pub fn run(args: &InfoArgs) -> Result<()> {
+    let mut reports = Vec::new();
+    let mut failed = None;
+    for path in &args.files {
+        match load(path, &args.load) {
+            Ok(loaded) => {
+                let r = report(path, &loaded);
+                if !args.json {
+                    print_text(&r);
+                }
+                reports.push(r);
+            }
+            Err(e) if args.files.len() == 1 => return Err(e),
+            Err(e) => {
+                eprintln!("vena: {e:#}");
+                failed = Some(e);
+            }
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&reports)?);
+    }
+    match failed {
+        Some(_) => anyhow::bail!("some files could not be read"),
+        None => Ok(()),
+    }
+}
+
+/// `vena [FILE]` until the viewer exists: the summary of the file or the built-in sample.
+pub fn summary(file: Option<&Path>) -> Result<()> {
+    let path = file.unwrap_or(Path::new(SAMPLE));
+    let loaded = load(path, &LoadArgs { keep_winding: false, file_normals: false })?;
+    print_text(&report(path, &loaded));
+    Ok(())
+}
+
+fn thousands(n: u64) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+fn vec3(v: [f32; 3]) -> String {
+    format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])
+}
+
+fn print_text(r: &Report) {
+    println!("{}", r.file);
+    let size = if r.file_size > 0 { format!(", {:.1} kB", r.file_size as f64 / 1e3) } else { String::new() };
+    println!("  format       {}{size}, loaded in {:.1} ms (+{:.1} ms analysis)", r.format, r.load_ms, r.analysis_ms);
+    println!("  vertices     {}", thousands(r.vertices as u64));
+    println!("  triangles    {}", thousands(r.triangles as u64));
+    println!("  groups       {}", r.groups.len());
+    for g in r.groups.iter().take(40) {
+        println!("               {} ({} triangles)", g.name, thousands(g.triangles as u64));
+    }
+    if r.groups.len() > 40 {
+        println!("               … and {} more", r.groups.len() - 40);
+    }
+    println!("  components   {} ({} closed)", r.components, r.closed_components);
+    println!(
+        "  edges        {} boundary, {} non-manifold: {}",
+        thousands(r.boundary_edges),
+        thousands(r.non_manifold_edges),
+        if r.closed { "closed" } else { "open" }
+    );
+    println!("  bounds       min {}  max {}", vec3(r.bounds_min), vec3(r.bounds_max));
+    let size = [0, 1, 2].map(|k| r.bounds_max[k] - r.bounds_min[k]);
+    println!("  size         {}  (bounding sphere radius {:.4})", vec3(size), r.radius);
+    println!("  area         {:.6}", r.area);
+    match r.volume {
+        Some(v) => println!("  volume       {v:.6} (closed components)"),
+        None => println!("  volume       none (no closed component)"),
+    }
+    if r.triangles_flipped > 0 {
+        println!("  orientation  {} triangles turned outward", thousands(r.triangles_flipped));
+    }
+    if r.warnings.is_empty() {
+        println!("  warnings     none");
+    } else {
+        println!("  warnings     {}", r.warnings.len());
+        for w in &r.warnings {
+            println!("               {w}");
+        }
+    }
+}

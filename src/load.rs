@@ -1,0 +1,75 @@
+//! Loading models for the command line, with a progress bar once loading takes over a second.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use vena_mesh::{LoadOptions, Loaded, NormalsSource, Orientation, WriteFormat};
+
+use crate::cli::{ConvertArgs, LoadArgs};
+
+/// The name that stands for the built-in sample model.
+pub const SAMPLE: &str = "sample";
+
+pub fn options(args: &LoadArgs) -> LoadOptions {
+    LoadOptions {
+        orientation: if args.keep_winding { Orientation::KeepFile } else { Orientation::Outward },
+        normals: if args.file_normals { NormalsSource::File } else { NormalsSource::Compute },
+        ..LoadOptions::default()
+    }
+}
+
+/// Loads `path` (or the sample), showing progress on stderr when it is slow.
+pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
+    if path.as_os_str() == SAMPLE && !path.exists() {
+        let start = Instant::now();
+        let mesh = vena_mesh::samples::neck_veins();
+        return Ok(Loaded {
+            mesh,
+            format: vena_mesh::Format::Obj,
+            file_size: 0,
+            elapsed: start.elapsed(),
+            orientation: Default::default(),
+        });
+    }
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let started = Instant::now();
+    let shown = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let progress_bar = bar.clone();
+    let mut opts = options(args);
+    opts.progress = Some(Arc::new(move |stage: vena_mesh::Stage, fraction: f32| {
+        if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            progress_bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        progress_bar.set_message(stage.label());
+        progress_bar.set_position((fraction * 1000.0) as u64);
+    }));
+    let loaded = vena_mesh::load_with(path, &opts);
+    bar.finish_and_clear();
+    Ok(loaded?)
+}
+
+pub fn convert(args: &ConvertArgs) -> Result<()> {
+    let Some(format) = WriteFormat::from_path(&args.output, args.ascii) else {
+        bail!("{}: cannot tell the output format: use a .obj, .stl or .ply extension", args.output.display());
+    };
+    let loaded = load(&args.input, &args.load)?;
+    for w in &loaded.mesh.warnings {
+        eprintln!("vena: warning: {}: {w}", args.input.display());
+    }
+    vena_mesh::save(&loaded.mesh, &args.output, format).with_context(|| format!("{}: cannot write", args.output.display()))?;
+    eprintln!(
+        "wrote {} ({} vertices, {} triangles)",
+        args.output.display(),
+        loaded.mesh.vertex_count(),
+        loaded.mesh.triangle_count()
+    );
+    Ok(())
+}

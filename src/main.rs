@@ -1,0 +1,28 @@
+//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert …` work
+//! headless. Errors print their whole chain on one line and exit with status 2.
+
+mod cli;
+mod info;
+mod load;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Info(args)) => info::run(&args),
+        Some(Command::Convert(args)) => load::convert(&args),
+        None => info::summary(cli.file.as_deref()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("vena: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
