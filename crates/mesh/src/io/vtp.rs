@@ -94,6 +94,8 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     let mut pieces: Vec<Piece> = Vec::new();
     let mut section = Section::Other;
     let mut current: Option<Array> = None;
+    // Elements open inside the current DataArray (e.g. <InformationKey>): their text is not data.
+    let mut nested = 0usize;
     let mut saw_root = false;
     let mut reader = quick_xml::Reader::from_str(xml);
     reader.config_mut().check_end_names = false;
@@ -107,6 +109,8 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
         };
         let empty = matches!(event, Event::Empty(_));
         match event {
+            Event::Start(_) if current.is_some() => nested += 1,
+            Event::End(_) if current.is_some() && nested > 0 => nested -= 1,
             Event::Start(e) | Event::Empty(e) => {
                 match e.name().as_ref() {
                     "VTKFile" => {
@@ -179,12 +183,12 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                     _ => {}
                 }
             }
-            Event::Text(t) => {
+            Event::Text(t) if nested == 0 => {
                 if let Some(a) = current.as_mut() {
                     a.text.push_str(&t);
                 }
             }
-            Event::CData(t) => {
+            Event::CData(t) if nested == 0 => {
                 if let Some(a) = current.as_mut() {
                     a.text.push_str(&t);
                 }
@@ -380,32 +384,46 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
     Ok((out, pos))
 }
 
-/// Base64 data: VTK encodes the header and the (compressed) data separately when compressing, and as
-/// one stream when not; both are accepted.
+/// Base64 data, which may be followed by other arrays' text (appended data is one run of base64).
+/// VTK encodes header and data as one stream when uncompressed and as two (header, then the
+/// compressed blocks) when compressed; the header says how much text each takes.
 fn unpack_base64(text: &[u8], layout: Layout, at: usize) -> ParseResult<Vec<u8>> {
     let engine = base64::engine::general_purpose::STANDARD;
     let bad = |what: &str| ParseError::at(at, ErrorKind::syntax(format!("invalid base64 in a data array ({what})")));
-    let whole = engine.decode(text);
-    if let (Ok(all), false) = (&whole, layout.compressed) {
-        if let Ok((data, _)) = unpack(all, layout, at) {
-            return Ok(data);
-        }
-    }
-    let hs = layout.header.size();
-    let chars = |bytes: usize| bytes.div_ceil(3) * 4;
-    let header_words = if layout.compressed {
-        let first = engine.decode(text.get(..chars(hs)).ok_or_else(|| bad("header"))?).map_err(|_| bad("header"))?;
-        3 + header_word(&first, layout, 0).ok_or_else(|| bad("header"))? as usize
-    } else {
-        1
+    let chars = |bytes: usize| bytes.div_ceil(3).saturating_mul(4);
+    let decode = |from: usize, len: usize, what: &str| -> ParseResult<Vec<u8>> {
+        let end = from.checked_add(len).filter(|&e| e <= text.len()).ok_or_else(|| bad(what))?;
+        engine.decode(&text[from..end]).map_err(|_| bad(what))
     };
-    if header_words > text.len() {
-        return Err(bad("header"));
+    let hs = layout.header.size();
+    let first = decode(0, chars(hs), "header")?;
+    let word0 = header_word(&first, layout, 0).ok_or_else(|| bad("header"))? as usize;
+    if !layout.compressed {
+        let n = word0;
+        if n > text.len() {
+            return Err(ParseError::at(at, ErrorKind::ImpossibleCount { what: "bytes", claimed: n as u64, room: text.len() as u64 }));
+        }
+        if let Ok(all) = decode(0, chars(hs + n), "data") {
+            if all.len() >= hs + n {
+                return Ok(all[hs..hs + n].to_vec());
+            }
+        }
+        let data = decode(chars(hs), chars(n), "data")?;
+        return data.get(..n).map(<[u8]>::to_vec).ok_or_else(|| bad("data"));
     }
-    let header_len = chars(header_words * hs);
-    let header = engine.decode(text.get(..header_len).ok_or_else(|| bad("header"))?).map_err(|_| bad("header"))?;
-    let data = engine.decode(&text[header_len..]).map_err(|_| bad("data"))?;
-    let mut joined = header[..header_words * hs].to_vec();
-    joined.extend_from_slice(&data);
+    let blocks = word0;
+    if blocks > text.len() / hs {
+        let kind = ErrorKind::ImpossibleCount { what: "compressed blocks", claimed: blocks as u64, room: (text.len() / hs) as u64 };
+        return Err(ParseError::at(at, kind));
+    }
+    let header_len = (3 + blocks) * hs;
+    let header = decode(0, chars(header_len), "header")?;
+    let compressed: usize = (0..blocks)
+        .map(|k| header_word(&header, layout, 3 + k).map(|s| s as usize))
+        .try_fold(0usize, |sum, s| s.and_then(|s| sum.checked_add(s)))
+        .ok_or_else(|| bad("header"))?;
+    let data = decode(chars(header_len), chars(compressed), "data")?;
+    let mut joined = header.get(..header_len).ok_or_else(|| bad("header"))?.to_vec();
+    joined.extend_from_slice(data.get(..compressed).ok_or_else(|| bad("data"))?);
     Ok(unpack(&joined, layout, at)?.0)
 }

@@ -1,0 +1,146 @@
+//! Every format variant VTK writes reads back as the same mesh; writers round-trip.
+
+mod common;
+
+use vena_mesh::{Format, LoadOptions, NormalsSource, WriteFormat};
+
+const SPHERE_VARIANTS: &[&str] = &[
+    "sphere_binary.vtk",
+    "sphere_51_ascii.vtk",
+    "sphere_51_binary.vtk",
+    "sphere_ascii.vtp",
+    "sphere_binary.vtp",
+    "sphere_binary_zlib.vtp",
+    "sphere_appended_raw.vtp",
+    "sphere_appended_raw_zlib64.vtp",
+    "sphere_appended_base64.vtp",
+    "sphere_ascii.ply",
+    "sphere_binary_le.ply",
+    "sphere_binary_be.ply",
+];
+
+/// Same vertices (within what a 6-digit ASCII writer keeps) and the same triangles, in order:
+/// VTK's writers keep point and cell order.
+fn assert_same(name: &str, a: &vena_mesh::Mesh, b: &vena_mesh::Mesh) {
+    assert_eq!((a.vertex_count(), a.triangle_count()), (b.vertex_count(), b.triangle_count()), "{name}: counts");
+    for (i, (p, q)) in a.positions.iter().zip(&b.positions).enumerate() {
+        let d = (glam::Vec3::from(*p) - glam::Vec3::from(*q)).abs().max_element();
+        assert!(d < 1e-4, "{name}: vertex {i} is {q:?}, expected {p:?}");
+    }
+    assert!(a.triangles == b.triangles, "{name}: triangles differ");
+}
+
+#[test]
+fn every_vtk_writer_variant_reads_as_the_same_sphere() {
+    let reference = common::load_keep(&common::fixture("sphere_ascii.vtk"));
+    assert_eq!((reference.vertex_count(), reference.triangle_count()), (162, 320));
+    for name in SPHERE_VARIANTS {
+        assert_same(name, &reference, &common::load_keep(&common::fixture(name)));
+    }
+}
+
+#[test]
+fn binary_variants_are_bit_exact() {
+    let a = common::load_keep(&common::fixture("sphere_binary.vtk"));
+    for name in ["sphere_51_binary.vtk", "sphere_binary.vtp", "sphere_binary_zlib.vtp", "sphere_appended_raw.vtp",
+        "sphere_appended_raw_zlib64.vtp", "sphere_appended_base64.vtp", "sphere_binary_le.ply", "sphere_binary_be.ply"]
+    {
+        let b = common::load_keep(&common::fixture(name));
+        assert!(a.positions == b.positions, "{name}: positions are not bit-identical");
+        assert!(a.triangles == b.triangles, "{name}: triangles differ");
+    }
+}
+
+#[test]
+fn binary_stl_is_welded_back_to_the_sphere() {
+    let stl = common::load_keep(&common::fixture("sphere_binary.stl"));
+    let vtk = common::load_keep(&common::fixture("sphere_binary.vtk"));
+    // VTK's sphere repeats no coordinates, so welding restores every shared vertex.
+    assert_eq!(stl.vertex_count(), vtk.vertex_count());
+    assert_eq!(common::mesh_corners(&stl), common::mesh_corners(&vtk));
+}
+
+#[test]
+fn the_sphere_is_closed_and_outward() {
+    for name in SPHERE_VARIANTS {
+        let m = common::load(&common::fixture(name));
+        let v = common::signed_volume(&m);
+        // A 16 × 12 sphere of radius 10 holds a little less than 4/3 π 10³ ≈ 4189.
+        assert!(v > 3600.0 && v < 4189.0, "{name}: volume {v}");
+    }
+}
+
+#[test]
+fn file_normals_are_used_when_asked_for() {
+    let opts = LoadOptions { normals: NormalsSource::File, ..LoadOptions::default() };
+    for name in ["sphere_ascii.vtk", "sphere_51_binary.vtk", "sphere_binary_zlib.vtp", "sphere_ascii.ply"] {
+        let path = common::fixture(name);
+        let file = vena_mesh::load_with(&path, &opts).unwrap().mesh;
+        let computed = common::load(&path);
+        let (nf, nc) = (file.normals.unwrap(), computed.normals.unwrap());
+        assert_ne!(nf, nc, "{name}: the file's normals are VTK's, not ours");
+        // Both point outward from the sphere's centre (1, 2, 3).
+        for (i, p) in file.positions.iter().enumerate() {
+            let radial = glam::Vec3::from(*p) - glam::Vec3::new(1.0, 2.0, 3.0);
+            assert!(glam::Vec3::from(nf[i]).dot(radial) > 0.0, "{name}: file normal {i} points inward");
+            assert!(glam::Vec3::from(nc[i]).dot(radial) > 0.0, "{name}: computed normal {i} points inward");
+        }
+    }
+}
+
+#[test]
+fn every_cell_type_is_handled() {
+    for name in ["mixed_cells.vtk", "mixed_cells_51.vtk", "mixed_cells.vtp"] {
+        let m = common::load_keep(&common::fixture(name));
+        // quad → 2, pentagon → 3, strip of 6 points → 4; the line and the vertex are skipped.
+        assert_eq!(m.triangle_count(), 9, "{name}");
+        assert!(m.warnings.iter().any(|w| w.kind == "skipped-cells"), "{name}: {:?}", m.warnings);
+        // Strips alternate their winding so that neighbours run their shared edge in opposite
+        // directions (consistently oriented).
+        let strip = &m.triangles[5..9];
+        for pair in strip.windows(2) {
+            let edges = |t: &[u32; 3]| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])];
+            let shared = edges(&pair[0]).iter().filter(|(a, b)| edges(&pair[1]).contains(&(*b, *a))).count();
+            assert_eq!(shared, 1, "{name}: strip triangles {pair:?} are not consistently wound");
+        }
+    }
+}
+
+#[test]
+fn writers_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let original = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let expected = common::mesh_corners(&original);
+    for (name, format) in [
+        ("a.obj", WriteFormat::Obj),
+        ("a.stl", WriteFormat::StlBinary),
+        ("b.stl", WriteFormat::StlAscii),
+        ("a.ply", WriteFormat::PlyBinary),
+        ("b.ply", WriteFormat::PlyAscii),
+    ] {
+        let path = dir.path().join(name);
+        vena_mesh::save(&original, &path, format).unwrap();
+        let back = common::load_keep(&path);
+        assert_eq!(back.vertex_count(), original.vertex_count(), "{name}");
+        assert_eq!(common::mesh_corners(&back), expected, "{name}: written with Rust's shortest round-trip floats");
+    }
+}
+
+#[test]
+fn format_detection_by_content() {
+    let dir = tempfile::tempdir().unwrap();
+    for (fixture, format) in [
+        ("sphere_ascii.vtk", Format::Vtk),
+        ("sphere_binary.vtp", Format::Vtp),
+        ("sphere_binary_le.ply", Format::Ply),
+        ("sphere_binary.stl", Format::Stl),
+    ] {
+        let path = dir.path().join(format!("{fixture}.model"));
+        std::fs::copy(common::fixture(fixture), &path).unwrap();
+        let loaded = vena_mesh::load_with(&path, &LoadOptions::default()).unwrap();
+        assert_eq!(loaded.format, format, "{fixture}");
+    }
+    let obj = dir.path().join("vessel.mesh");
+    std::fs::copy(common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj"), &obj).unwrap();
+    assert_eq!(vena_mesh::load_with(&obj, &LoadOptions::default()).unwrap().format, Format::Obj);
+}
