@@ -64,7 +64,8 @@ pub fn convert(args: &ConvertArgs) -> Result<()> {
     for w in &loaded.mesh.warnings {
         eprintln!("vena: warning: {}: {w}", args.input.display());
     }
-    vena_mesh::save(&loaded.mesh, &args.output, format).with_context(|| format!("{}: cannot write", args.output.display()))?;
+    vena_mesh::save(&loaded.mesh, &args.output, format)
+        .with_context(|| format!("{}: cannot write", args.output.display()))?;
     eprintln!(
         "wrote {} ({} vertices, {} triangles)",
         args.output.display(),

@@ -143,10 +143,10 @@ impl Mesh {
             return Err(format!("vertex {bad} has a non-finite coordinate"));
         }
         for (what, attr) in [("normals", &self.normals), ("colors", &self.colors)] {
-            if let Some(a) = attr {
-                if a.len() != n {
-                    return Err(format!("{} {what} for {n} vertices", a.len()));
-                }
+            if let Some(a) = attr
+                && a.len() != n
+            {
+                return Err(format!("{} {what} for {n} vertices", a.len()));
             }
         }
         let mut next = 0u32;

@@ -13,10 +13,13 @@ use glam::Vec3;
 use crate::mesh::{Group, Mesh};
 use crate::normals::compute_normals;
 
-/// A vessel: centre-line control points (mm) with the radius at each.
+/// A centre-line point (mm) and the vessel's radius there.
+type ControlPoint = ([f32; 3], f32);
+
+/// A vessel: centre-line control points with the radius at each.
 struct Vessel {
     name: &'static str,
-    points: &'static [([f32; 3], f32)],
+    points: &'static [ControlPoint],
 }
 
 /// Right-side vessels; the left side mirrors them across x = 0 (slightly smaller, as the left
@@ -47,15 +50,32 @@ const RIGHT: &[Vessel] = &[
     },
     Vessel {
         name: "facial vein",
-        points: &[([-60.0, 116.0, 32.0], 2.2), ([-55.0, 104.0, 22.0], 2.5), ([-48.0, 94.0, 6.0], 2.8), ([-43.0, 88.0, -4.0], 3.0)],
+        points: &[
+            ([-60.0, 116.0, 32.0], 2.2),
+            ([-55.0, 104.0, 22.0], 2.5),
+            ([-48.0, 94.0, 6.0], 2.8),
+            ([-43.0, 88.0, -4.0], 3.0),
+        ],
     },
     Vessel {
         name: "anterior jugular vein",
-        points: &[([-10.0, 92.0, 24.0], 1.8), ([-12.0, 60.0, 26.0], 2.0), ([-16.0, 28.0, 22.0], 2.2), ([-34.0, 8.0, 12.0], 2.4), ([-48.0, 2.0, 5.0], 2.6)],
+        points: &[
+            ([-10.0, 92.0, 24.0], 1.8),
+            ([-12.0, 60.0, 26.0], 2.0),
+            ([-16.0, 28.0, 22.0], 2.2),
+            ([-34.0, 8.0, 12.0], 2.4),
+            ([-48.0, 2.0, 5.0], 2.6),
+        ],
     },
     Vessel {
         name: "subclavian vein",
-        points: &[([-124.0, -10.0, -4.0], 5.4), ([-98.0, -5.0, 1.0], 5.6), ([-72.0, -1.0, 4.0], 6.0), ([-48.0, 0.5, 4.0], 6.4), ([-29.0, 0.0, 3.0], 7.2)],
+        points: &[
+            ([-124.0, -10.0, -4.0], 5.4),
+            ([-98.0, -5.0, 1.0], 5.6),
+            ([-72.0, -1.0, 4.0], 6.0),
+            ([-48.0, 0.5, 4.0], 6.4),
+            ([-29.0, 0.0, 3.0], 7.2),
+        ],
     },
     Vessel {
         name: "brachiocephalic vein",
@@ -129,7 +149,7 @@ pub fn neck_veins_with_voxel(voxel: f32) -> Mesh {
 
 /// Vessel names and their centre lines as short tapered segments along Catmull–Rom splines.
 fn centre_lines() -> (Vec<String>, Vec<Segment>) {
-    let mut vessels: Vec<(String, Vec<([f32; 3], f32)>)> = Vec::new();
+    let mut vessels: Vec<(String, Vec<ControlPoint>)> = Vec::new();
     for v in RIGHT {
         vessels.push((format!("right {}", v.name), v.points.to_vec()));
         let scale = if v.name == "internal jugular vein" { 0.85 } else { 0.95 };
@@ -151,9 +171,16 @@ fn centre_lines() -> (Vec<String>, Vec<Segment>) {
             let steps = (length / 2.0).ceil().max(1.0) as usize;
             let point = |t: f32| {
                 let c = |a: f32, b: f32, c: f32, d: f32| {
-                    0.5 * ((2.0 * b) + (-a + c) * t + (2.0 * a - 5.0 * b + 4.0 * c - d) * t * t + (-a + 3.0 * b - 3.0 * c + d) * t * t * t)
+                    0.5 * ((2.0 * b)
+                        + (-a + c) * t
+                        + (2.0 * a - 5.0 * b + 4.0 * c - d) * t * t
+                        + (-a + 3.0 * b - 3.0 * c + d) * t * t * t)
                 };
-                let p = Vec3::new(c(p0.0[0], p1.0[0], p2.0[0], p3.0[0]), c(p0.0[1], p1.0[1], p2.0[1], p3.0[1]), c(p0.0[2], p1.0[2], p2.0[2], p3.0[2]));
+                let p = Vec3::new(
+                    c(p0.0[0], p1.0[0], p2.0[0], p3.0[0]),
+                    c(p0.0[1], p1.0[1], p2.0[1], p3.0[1]),
+                    c(p0.0[2], p1.0[2], p2.0[2], p3.0[2]),
+                );
                 // A gentle, deterministic wobble of the radius, as segmented walls have.
                 let r = p1.1 + (p2.1 - p1.1) * t;
                 let wobble = 1.0 + 0.04 * (p.y * 0.21 + k as f32).sin() * (p.x * 0.13).cos();
@@ -304,9 +331,11 @@ impl<'a> Field<'a> {
 
     /// Marching tetrahedra: vertices on grid edges (shared through a map), triangles facing outward.
     fn contour(&self) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-        const CORNERS: [[usize; 3]; 8] = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
+        const CORNERS: [[usize; 3]; 8] =
+            [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
         // Kuhn's six tetrahedra: paths 000 → 111 stepping one axis at a time.
-        const TETS: [[usize; 4]; 6] = [[0, 1, 2, 6], [0, 1, 5, 6], [0, 4, 5, 6], [0, 4, 7, 6], [0, 3, 7, 6], [0, 3, 2, 6]];
+        const TETS: [[usize; 4]; 6] =
+            [[0, 1, 2, 6], [0, 1, 5, 6], [0, 4, 5, 6], [0, 4, 7, 6], [0, 3, 7, 6], [0, 3, 2, 6]];
         let mut positions: Vec<[f32; 3]> = Vec::new();
         let mut triangles: Vec<[u32; 3]> = Vec::new();
         let mut edges: HashMap<(usize, usize), u32> = HashMap::new();
@@ -327,7 +356,12 @@ impl<'a> Field<'a> {
                         let polygon: Vec<u32> = match (ins.len(), outs.len()) {
                             (1, 3) => outs.iter().map(|&o| vertex(ins[0], o)).collect(),
                             (3, 1) => ins.iter().map(|&i| vertex(i, outs[0])).collect(),
-                            (2, 2) => vec![vertex(ins[0], outs[0]), vertex(ins[0], outs[1]), vertex(ins[1], outs[1]), vertex(ins[1], outs[0])],
+                            (2, 2) => vec![
+                                vertex(ins[0], outs[0]),
+                                vertex(ins[0], outs[1]),
+                                vertex(ins[1], outs[1]),
+                                vertex(ins[1], outs[0]),
+                            ],
                             _ => continue,
                         };
                         let centre = |s: &[usize]| s.iter().map(|&i| self.grid_point(i)).sum::<Vec3>() / s.len() as f32;
@@ -354,7 +388,13 @@ impl<'a> Field<'a> {
         self.point(x, y, z)
     }
 
-    fn edge_vertex(&self, inside: usize, outside: usize, edges: &mut HashMap<(usize, usize), u32>, positions: &mut Vec<[f32; 3]>) -> u32 {
+    fn edge_vertex(
+        &self,
+        inside: usize,
+        outside: usize,
+        edges: &mut HashMap<(usize, usize), u32>,
+        positions: &mut Vec<[f32; 3]>,
+    ) -> u32 {
         let key = (inside.min(outside), inside.max(outside));
         *edges.entry(key).or_insert_with(|| {
             let (a, b) = (self.values[inside], self.values[outside]);

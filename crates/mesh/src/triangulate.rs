@@ -19,12 +19,11 @@ pub fn triangulate_polygon(positions: &[[f32; 3]], corners: &[u32], out: &mut [[
         None => true,
         Some(pts) => is_convex(pts),
     };
-    if !convex {
-        if let Some(pts) = projected {
-            if ear_clip(&pts, corners, out) {
-                return true;
-            }
-        }
+    if !convex
+        && let Some(pts) = projected
+        && ear_clip(&pts, corners, out)
+    {
+        return true;
     }
     fan(corners, out);
     !convex
@@ -39,7 +38,7 @@ fn fan(corners: &[u32], out: &mut [[u32; 3]]) {
 /// The polygon in 2D, dropping the normal's largest axis and keeping it counter-clockwise.
 fn project(normal: &DVec3, n: usize, p: impl Fn(usize) -> DVec3) -> Option<Vec<[f64; 2]>> {
     let a = normal.abs();
-    if !(a.max_element() > 0.0) || !a.is_finite() {
+    if a.max_element().partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !a.is_finite() {
         return None;
     }
     let (axis, sign) = if a.x >= a.y && a.x >= a.z {

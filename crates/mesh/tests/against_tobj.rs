@@ -52,8 +52,13 @@ fn same_triangles_as_tobj() {
     let mut failures = Vec::new();
     for path in &files {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        let Some(theirs) = tobj_triangles(path) else { continue };
-        let Ok(loaded) = vena_mesh::load_with(path, &vena_mesh::LoadOptions { orientation: vena_mesh::Orientation::KeepFile, ..Default::default() }) else {
+        let Some(theirs) = tobj_triangles(path) else {
+            continue;
+        };
+        let Ok(loaded) = vena_mesh::load_with(
+            path,
+            &vena_mesh::LoadOptions { orientation: vena_mesh::Orientation::KeepFile, ..Default::default() },
+        ) else {
             // Files Vena refuses (non-finite coordinates, 2-corner faces) are tested by name elsewhere.
             continue;
         };
@@ -74,7 +79,11 @@ fn same_triangles_as_tobj() {
             continue;
         }
         if key(&mine) != key(&theirs) {
-            failures.push(format!("{name}: {} triangles here, {} from tobj, not the same corners", mine.len(), theirs.len()));
+            failures.push(format!(
+                "{name}: {} triangles here, {} from tobj, not the same corners",
+                mine.len(),
+                theirs.len()
+            ));
         }
         compared += 1;
     }

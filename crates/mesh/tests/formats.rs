@@ -42,9 +42,16 @@ fn every_vtk_writer_variant_reads_as_the_same_sphere() {
 #[test]
 fn binary_variants_are_bit_exact() {
     let a = common::load_keep(&common::fixture("sphere_binary.vtk"));
-    for name in ["sphere_51_binary.vtk", "sphere_binary.vtp", "sphere_binary_zlib.vtp", "sphere_appended_raw.vtp",
-        "sphere_appended_raw_zlib64.vtp", "sphere_appended_base64.vtp", "sphere_binary_le.ply", "sphere_binary_be.ply"]
-    {
+    for name in [
+        "sphere_51_binary.vtk",
+        "sphere_binary.vtp",
+        "sphere_binary_zlib.vtp",
+        "sphere_appended_raw.vtp",
+        "sphere_appended_raw_zlib64.vtp",
+        "sphere_appended_base64.vtp",
+        "sphere_binary_le.ply",
+        "sphere_binary_be.ply",
+    ] {
         let b = common::load_keep(&common::fixture(name));
         assert!(a.positions == b.positions, "{name}: positions are not bit-identical");
         assert!(a.triangles == b.triangles, "{name}: triangles differ");

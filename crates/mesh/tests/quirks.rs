@@ -121,13 +121,16 @@ fn concave_polygon_keeps_its_area() {
         "triangulation covers {triangles_area}, the polygon is {polygon_area}"
     );
     // A fan would have covered area outside the polygon (overlapping triangles).
-    let fan_area: f64 = (1..face.len() - 1).map(|k| (p(face[k]) - p(face[0])).cross(p(face[k + 1]) - p(face[0])).length() / 2.0).sum();
+    let fan_area: f64 =
+        (1..face.len() - 1).map(|k| (p(face[k]) - p(face[0])).cross(p(face[k + 1]) - p(face[0])).length() / 2.0).sum();
     assert!(fan_area > polygon_area * 1.01, "the test polygon must be one a fan gets wrong");
 }
 
 #[test]
 fn polygons_are_triangulated_in_their_plane() {
-    for (rel, polygons) in [("quirks/draco/octagon.obj", 1), ("quirks/trimesh/rabbit.obj", 502), ("quirks/assimp/box_longline.obj", 1)] {
+    for (rel, polygons) in
+        [("quirks/draco/octagon.obj", 1), ("quirks/trimesh/rabbit.obj", 502), ("quirks/assimp/box_longline.obj", 1)]
+    {
         let m = common::load_keep(&common::shared_file(rel));
         assert!(m.triangle_count() > polygons, "{rel}");
         for t in &m.triangles {
@@ -161,11 +164,17 @@ fn inward_files_come_out_outward() {
     let inward = write(dir.path(), "inward.obj", reversed(&text(ANEURISM_OBJ)));
     let kept = common::load_keep(&inward);
     let fixed = common::load(&inward);
-    assert!(common::mesh_corners(&fixed) == common::mesh_corners(&original), "reversed file fixed to the original's winding");
+    assert!(
+        common::mesh_corners(&fixed) == common::mesh_corners(&original),
+        "reversed file fixed to the original's winding"
+    );
     assert!(common::mesh_corners(&kept) != common::mesh_corners(&original));
     // The original is outward: VTK's normals in the VTP point the same way as ours.
     let vtp = common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp");
-    let file = vena_mesh::load_with(&vtp, &vena_mesh::LoadOptions { normals: vena_mesh::NormalsSource::File, ..Default::default() });
+    let file = vena_mesh::load_with(
+        &vtp,
+        &vena_mesh::LoadOptions { normals: vena_mesh::NormalsSource::File, ..Default::default() },
+    );
     let file_normals = file.unwrap().mesh.normals.unwrap();
     let ours = original.normals.as_ref().unwrap();
     // A few vertices at the cut ends belong to a single sliver triangle (area ~1e-7), whose normal

@@ -23,7 +23,10 @@ fn table() -> Vec<(&'static str, Expect)> {
         // Real vascular meshes: counts from SOURCES.md.
         ("vascular/aneurisk_C0015_ica_vampy.vtp", Opens { vertices: 3862, triangles: 7485, boundary: 241, groups: 1 }),
         ("vascular/aneurisk_C0015_ica_vampy.obj", Opens { vertices: 3862, triangles: 7485, boundary: 241, groups: 1 }),
-        ("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl", Opens { vertices: 753, triangles: 1402, boundary: 106, groups: 1 }),
+        (
+            "vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl",
+            Opens { vertices: 753, triangles: 1402, boundary: 106, groups: 1 },
+        ),
         // trimesh
         ("quirks/trimesh/negative_indices.obj", Opens { vertices: 8, triangles: 12, boundary: 0, groups: 1 }),
         ("quirks/trimesh/wallhole.obj", Opens { vertices: 92, triangles: 66, boundary: 92, groups: 1 }),
@@ -32,7 +35,10 @@ fn table() -> Vec<(&'static str, Expect)> {
         ("quirks/trimesh/rabbit.obj", Opens { vertices: 644, triangles: 1252, boundary: 0, groups: 9 }),
         ("quirks/trimesh/polygonfaces.obj", Opens { vertices: 5, triangles: 3, boundary: 5, groups: 1 }),
         ("quirks/trimesh/face_in_group_name_mid_file.obj", Opens { vertices: 5, triangles: 2, boundary: 6, groups: 2 }),
-        ("quirks/trimesh/notenoughindices.obj", Fails { line: Some(9), what: |k| matches!(k, ErrorKind::FaceTooSmall { corners: 2 }) }),
+        (
+            "quirks/trimesh/notenoughindices.obj",
+            Fails { line: Some(9), what: |k| matches!(k, ErrorKind::FaceTooSmall { corners: 2 }) },
+        ),
         ("quirks/trimesh/jacked.obj", Opens { vertices: 8, triangles: 12, boundary: 0, groups: 1 }),
         ("quirks/trimesh/singlevn.obj", Opens { vertices: 4, triangles: 2, boundary: 4, groups: 1 }),
         ("quirks/trimesh/two_objects.obj", Opens { vertices: 12, triangles: 16, boundary: 0, groups: 2 }),
@@ -132,7 +138,9 @@ fn every_shared_file_opens_or_fails_as_it_deserves() {
                     failures.push(format!("{name}: the error must be one line naming the file: {text:?}"));
                 }
             }
-            (Fails { .. }, Ok(m)) => failures.push(format!("{name}: expected an error, opened {} triangles", m.triangle_count())),
+            (Fails { .. }, Ok(m)) => {
+                failures.push(format!("{name}: expected an error, opened {} triangles", m.triangle_count()))
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

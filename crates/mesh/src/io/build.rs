@@ -64,7 +64,10 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         if report.flipped_patches > 0 {
             let (p, t) = (report.flipped_patches, report.flipped_triangles);
             raw.warnings.add("flipped-inward", None, || {
-                format!("{p} of {} surface patches faced inward and were turned outward ({t} triangles)", report.patches)
+                format!(
+                    "{p} of {} surface patches faced inward and were turned outward ({t} triangles)",
+                    report.patches
+                )
             });
         }
         if report.non_orientable > 0 {
@@ -107,7 +110,10 @@ fn drop_unusable(raw: &mut RawMesh) {
         .any(|p| !p.iter().all(|c| c.is_finite()))
         .then(|| raw.positions.par_iter().map(|p| !p.iter().all(|c| c.is_finite())).collect());
     let is_bad = |t: &[u32; 3]| {
-        t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || bad_vertex.as_ref().is_some_and(|b| t.iter().any(|&v| b[v as usize]))
+        t[0] == t[1]
+            || t[1] == t[2]
+            || t[0] == t[2]
+            || bad_vertex.as_ref().is_some_and(|b| t.iter().any(|&v| b[v as usize]))
     };
     let bad_count = raw.triangles.par_iter().filter(|t| is_bad(t)).count();
     if bad_count > 0 {
@@ -256,7 +262,9 @@ impl Faces {
     /// Adds a face; `Err(corners)` when it has fewer than 3 corners.
     pub fn push(&mut self, face: &[u32]) -> Result<(), ErrorKind> {
         match face.len() {
-            0..=2 => return Err(ErrorKind::FaceTooSmall { corners: face.len() }),
+            0..=2 => {
+                return Err(ErrorKind::FaceTooSmall { corners: face.len() });
+            }
             3 => self.triangles.push([face[0], face[1], face[2]]),
             n => {
                 if self.triangles.len() + n > u32::MAX as usize || self.corners.len() + n > u32::MAX as usize {

@@ -240,13 +240,18 @@ fn locate_error(path: &Path, e: ParseError, locate: &Locate<'_>) -> LoadError {
     e.kind.at(path, location)
 }
 
-fn parse<'s>(format: Format, source: &'s Source, path: &Path, ctx: &Ctx<'_>) -> Result<(RawMesh, Locate<'s>), LoadError> {
+fn parse<'s>(
+    format: Format,
+    source: &'s Source,
+    path: &Path,
+    ctx: &Ctx<'_>,
+) -> Result<(RawMesh, Locate<'s>), LoadError> {
     let result = match format {
         Format::Obj => {
             let text = source::decode_text(source);
             let borrowed = matches!(text, std::borrow::Cow::Borrowed(_));
             // Borrowed text starts at most 3 bytes (a UTF-8 mark) into the map.
-            let shift = source.len() - text.len();
+            let shift = if borrowed { source.len() - text.len() } else { 0 };
             let release = |r: std::ops::Range<usize>| {
                 if borrowed {
                     source.release(r.start + shift..r.end + shift);

@@ -44,10 +44,10 @@ fn parse(text: &[u8], colors: &mut HashMap<String, [f32; 3]>) {
             current = Some(name.trim().to_owned());
         } else if let Some(rest) = line.strip_prefix("Kd") {
             let v: Vec<f32> = rest.split_whitespace().filter_map(|x| x.parse().ok()).collect();
-            if let (Some(name), [r, g, b, ..]) = (&current, v.as_slice()) {
-                if [r, g, b].iter().all(|c| c.is_finite()) {
-                    colors.insert(name.clone(), [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0)]);
-                }
+            if let (Some(name), [r, g, b, ..]) = (&current, v.as_slice())
+                && [r, g, b].iter().all(|c| c.is_finite())
+            {
+                colors.insert(name.clone(), [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0)]);
             }
         }
     }

@@ -119,7 +119,8 @@ pub(crate) fn read(
     let mut warnings = Warnings::default();
     for c in &mut chunks {
         if c.max_v.0 > totals.v {
-            let kind = ErrorKind::IndexOutOfRange { what: "vertex", index: i64::from(c.max_v.0), count: totals.v.into() };
+            let kind =
+                ErrorKind::IndexOutOfRange { what: "vertex", index: i64::from(c.max_v.0), count: totals.v.into() };
             return Err(ParseError { offset: Some(c.max_v.1), kind });
         }
         warnings.merge(std::mem::take(&mut c.warnings));
@@ -187,7 +188,9 @@ pub(crate) fn read(
     // Triangles and group runs in file order.
     let total_tris: usize = chunks.iter().map(|c| c.triangles.len()).sum();
     if total_tris > u32::MAX as usize {
-        return Err(ErrorKind::TooLarge(format!("{total_tris} triangles is more than Vena can index (4 billion)")).into());
+        return Err(
+            ErrorKind::TooLarge(format!("{total_tris} triangles is more than Vena can index (4 billion)")).into()
+        );
     }
     let mut triangles = Vec::with_capacity(total_tris);
     let mut corner_normals = keep_normals.then(|| Vec::with_capacity(total_tris));
@@ -217,7 +220,9 @@ pub(crate) fn read(
         run.color = run.material.as_ref().and_then(|m| materials.get(m).copied());
     }
     let normals = match (file_normals, corner_normals) {
-        (Some(n), Some(c)) if !n.is_empty() && bad_vn.is_none() => per_vertex_normals(&n, &c, &triangles, positions.len(), &mut warnings),
+        (Some(n), Some(c)) if !n.is_empty() && bad_vn.is_none() => {
+            per_vertex_normals(&n, &c, &triangles, positions.len(), &mut warnings)
+        }
         _ => None,
     };
     Ok(RawMesh { positions, triangles, colors, normals, runs, warnings })
@@ -302,7 +307,8 @@ fn per_vertex_normals(
             let slot = &mut map[t[k] as usize];
             if n[k] == NO_INDEX || (*slot != NO_INDEX && *slot != n[k]) {
                 warnings.add("normals-per-corner", None, || {
-                    "the file's normals are not one per vertex (or missing on some corners); normals were computed".to_owned()
+                    "the file's normals are not one per vertex (or missing on some corners); normals were computed"
+                        .to_owned()
                 });
                 return None;
             }
@@ -416,7 +422,9 @@ impl ChunkParser {
     fn line(&mut self, line: &[u8], offset: u64) -> ParseResult<()> {
         let i = skip_space(line, 0);
         let l = &line[i..];
-        let Some(&first) = l.first() else { return Ok(()) };
+        let Some(&first) = l.first() else {
+            return Ok(());
+        };
         let second = l.get(1).copied();
         let spaced = |k: usize| l.get(k).is_none_or(|&b| is_space(b));
         match first {
@@ -428,7 +436,10 @@ impl ChunkParser {
                     let mut n = [0.0f32; 3];
                     let count = self.numbers(l, 2, &mut n, offset)?;
                     if count < 3 {
-                        return Err(ParseError { offset: Some(offset), kind: ErrorKind::syntax("a normal (vn) needs 3 numbers") });
+                        return Err(ParseError {
+                            offset: Some(offset),
+                            kind: ErrorKind::syntax("a normal (vn) needs 3 numbers"),
+                        });
                     }
                     self.out.file_normals.push(n);
                 }
@@ -464,15 +475,15 @@ impl ChunkParser {
             b"s" => {}
             b"l" | b"p" => {
                 let what = if keyword == b"l" { "line (l)" } else { "point (p)" };
-                self.out.warnings.add(if keyword == b"l" { "line-element" } else { "point-element" }, Some(offset), || {
-                    format!("{what} elements are not surfaces and were skipped")
-                });
+                self.out.warnings.add(
+                    if keyword == b"l" { "line-element" } else { "point-element" },
+                    Some(offset),
+                    || format!("{what} elements are not surfaces and were skipped"),
+                );
             }
             _ => {
                 let k = String::from_utf8_lossy(keyword).chars().take(24).collect::<String>();
-                self.out.warnings.add("unknown-statement", Some(offset), || {
-                    format!("unknown statement '{k}' skipped")
-                });
+                self.out.warnings.add("unknown-statement", Some(offset), || format!("unknown statement '{k}' skipped"));
             }
         }
         Ok(())
@@ -548,7 +559,15 @@ impl ChunkParser {
 
     /// Parses an index; relative ones resolve against `count` (the number of elements so far).
     #[inline]
-    fn index(&mut self, l: &[u8], i: &mut usize, count: usize, base: Option<u32>, what: &'static str, offset: u64) -> ParseResult<Option<u32>> {
+    fn index(
+        &mut self,
+        l: &[u8],
+        i: &mut usize,
+        count: usize,
+        base: Option<u32>,
+        what: &'static str,
+        offset: u64,
+    ) -> ParseResult<Option<u32>> {
         let start = *i;
         let negative = l.get(*i) == Some(&b'-');
         if negative || l.get(*i) == Some(&b'+') {
@@ -598,7 +617,8 @@ impl ChunkParser {
         let mut corners = std::mem::take(&mut self.corners);
         corners.clear();
         let mut i = 1;
-        let (nv, nvt, nvn) = (self.out.positions.len(), self.out.texcoord_lines as usize, self.out.normal_lines as usize);
+        let (nv, nvt, nvn) =
+            (self.out.positions.len(), self.out.texcoord_lines as usize, self.out.normal_lines as usize);
         let bases = self.bases;
         loop {
             i = skip_space(l, i);

@@ -92,9 +92,9 @@ pub(crate) fn read<'s>(bytes: &'s [u8], ctx: &Ctx<'_>) -> ReadResult<'s> {
                 Err(e) => Err((e, locate)),
             }
         }
-        Encoding::Binary(_) => {
-            read_body(bytes, header_end, &header.0, &header.1, ctx).map(|r| (r, Locate::Bytes)).map_err(|e| (e, Locate::Bytes))
-        }
+        Encoding::Binary(_) => read_body(bytes, header_end, &header.0, &header.1, ctx)
+            .map(|r| (r, Locate::Bytes))
+            .map_err(|e| (e, Locate::Bytes)),
     }
 }
 
@@ -102,8 +102,9 @@ pub(crate) fn read<'s>(bytes: &'s [u8], ctx: &Ctx<'_>) -> ReadResult<'s> {
 fn find_end_header(bytes: &[u8]) -> ParseResult<usize> {
     let limit = bytes.len().min(1 << 20);
     let head = &bytes[..limit];
-    let at = memchr::memmem::find(head, b"end_header")
-        .ok_or_else(|| ParseError::whole(ErrorKind::syntax("the PLY header has no 'end_header' line (in its first MiB)")))?;
+    let at = memchr::memmem::find(head, b"end_header").ok_or_else(|| {
+        ParseError::whole(ErrorKind::syntax("the PLY header has no 'end_header' line (in its first MiB)"))
+    })?;
     let mut end = at + b"end_header".len();
     while end < bytes.len() && (bytes[end] == b' ' || bytes[end] == b'\t' || bytes[end] == b'\r') {
         end += 1;
@@ -123,7 +124,9 @@ fn parse_header(header: &[u8]) -> ParseResult<(Encoding, Vec<Element>)> {
         offset += raw_line.len() + 1;
         let line = raw_line.trim_ascii();
         let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
-        let Some(keyword) = words.next() else { continue };
+        let Some(keyword) = words.next() else {
+            continue;
+        };
         let err = |msg: &str| ParseError::at(line_at, ErrorKind::syntax(msg.to_owned()));
         if n == 0 {
             if keyword != b"ply" {
@@ -137,7 +140,11 @@ fn parse_header(header: &[u8]) -> ParseResult<(Encoding, Vec<Element>)> {
                     Some(b"ascii") => Encoding::Ascii,
                     Some(b"binary_little_endian") => Encoding::Binary(Endian::Little),
                     Some(b"binary_big_endian") => Encoding::Binary(Endian::Big),
-                    _ => return Err(err("unknown PLY format (expected ascii, binary_little_endian or binary_big_endian)")),
+                    _ => {
+                        return Err(err(
+                            "unknown PLY format (expected ascii, binary_little_endian or binary_big_endian)",
+                        ));
+                    }
                 });
             }
             b"element" => {
@@ -152,7 +159,8 @@ fn parse_header(header: &[u8]) -> ParseResult<(Encoding, Vec<Element>)> {
                 let element = elements.last_mut().ok_or_else(|| err("a property before any element"))?;
                 let ty = words.next().ok_or_else(|| err("a property needs a type"))?;
                 let property = if ty == b"list" {
-                    let count = words.next().and_then(Scalar::from_ply).ok_or_else(|| err("unknown list count type"))?;
+                    let count =
+                        words.next().and_then(Scalar::from_ply).ok_or_else(|| err("unknown list count type"))?;
                     let item = words.next().and_then(Scalar::from_ply).ok_or_else(|| err("unknown list item type"))?;
                     if count.is_float() {
                         return Err(err("a list count cannot be a floating-point type"));
@@ -170,7 +178,8 @@ fn parse_header(header: &[u8]) -> ParseResult<(Encoding, Vec<Element>)> {
             _ => return Err(err("unknown line in the PLY header")),
         }
     }
-    let encoding = encoding.ok_or_else(|| ParseError::whole(ErrorKind::syntax("the PLY header has no 'format' line")))?;
+    let encoding =
+        encoding.ok_or_else(|| ParseError::whole(ErrorKind::syntax("the PLY header has no 'format' line")))?;
     Ok((encoding, elements))
 }
 
@@ -210,7 +219,9 @@ fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
         }
         _ => None,
     };
-    let scalar = |o: &Option<[usize; 3]>| o.is_none_or(|ix| ix.iter().all(|&i| matches!(e.properties[i], Property::Scalar { .. })));
+    let scalar = |o: &Option<[usize; 3]>| {
+        o.is_none_or(|ix| ix.iter().all(|&i| matches!(e.properties[i], Property::Scalar { .. })))
+    };
     Ok(VertexLayout {
         xyz: [x, y, z],
         normal: normal.filter(|_| scalar(&normal)),
@@ -218,7 +229,13 @@ fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
     })
 }
 
-fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
+fn read_body(
+    data: &[u8],
+    start: usize,
+    encoding: &Encoding,
+    elements: &[Element],
+    ctx: &Ctx<'_>,
+) -> ParseResult<RawMesh> {
     let keep_normals = ctx.options().normals == NormalsSource::File;
     let mut positions: Vec<[f32; 3]> = Vec::new();
     let mut normals: Option<Vec<[f32; 3]>> = None;
@@ -250,14 +267,19 @@ fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element
         let is_vertex = element.name == b"vertex";
         let is_face = element.name == b"face";
         if is_vertex && !positions.is_empty() {
-            warnings.add("second-vertex-element", Some(element.at as u64), || "a second vertex element was skipped".to_owned());
+            warnings.add("second-vertex-element", Some(element.at as u64), || {
+                "a second vertex element was skipped".to_owned()
+            });
         }
         if is_vertex && positions.is_empty() {
             let layout = vertex_layout(element)?;
             if n > u32::MAX as usize {
                 return Err(ErrorKind::TooLarge(format!("{n} vertices is more than Vena can index")).into());
             }
-            let read_vertex = |vals: &[f64], positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, colors: &mut Vec<[f32; 3]>| {
+            let read_vertex = |vals: &[f64],
+                               positions: &mut Vec<[f32; 3]>,
+                               normals: &mut Vec<[f32; 3]>,
+                               colors: &mut Vec<[f32; 3]>| {
                 positions.push(layout.xyz.map(|i| vals[i] as f32));
                 if let Some(ix) = layout.normal {
                     normals.push(ix.map(|i| vals[i] as f32));
@@ -277,7 +299,9 @@ fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element
                         .properties
                         .iter()
                         .scan(0usize, |off, p| {
-                            let Property::Scalar { ty, .. } = p else { return None };
+                            let Property::Scalar { ty, .. } = p else {
+                                return None;
+                            };
                             let at = *off;
                             *off += ty.size();
                             Some((*ty, at))
@@ -286,7 +310,9 @@ fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element
                     let rows: Vec<Vec<f64>> = block
                         .par_chunks(size * 65536)
                         .map(|b| {
-                            b.chunks_exact(size).flat_map(|r| props.iter().map(|&(ty, at)| ty.read_f64(&r[at..], *endian))).collect()
+                            b.chunks_exact(size)
+                                .flat_map(|r| props.iter().map(|&(ty, at)| ty.read_f64(&r[at..], *endian)))
+                                .collect()
                         })
                         .collect();
                     for chunk in rows {
@@ -314,10 +340,12 @@ fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element
                 .find(&[b"vertex_indices", b"vertex_index"])
                 .or_else(|| element.properties.iter().position(|p| matches!(p, Property::List { .. })))
                 .filter(|&i| matches!(element.properties[i], Property::List { .. }))
-                .ok_or_else(|| ParseError::at(element.at, ErrorKind::syntax("the face element has no vertex_indices list")))?;
+                .ok_or_else(|| {
+                    ParseError::at(element.at, ErrorKind::syntax("the face element has no vertex_indices list"))
+                })?;
             faces.triangles.reserve(n.min(remaining / 4));
             for _ in 0..n {
-                let at = if *encoding == Encoding::Ascii { tokens.pos } else { pos };
+                let at = if *encoding == Encoding::Ascii { tokens.skip_space() } else { pos };
                 read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, Some((list, &mut face)))?;
                 for &v in face.iter() {
                     if i64::from(v) > max_index.0 {
@@ -329,7 +357,9 @@ fn read_body(data: &[u8], start: usize, encoding: &Encoding, elements: &[Element
         } else {
             if !element.properties.is_empty() && element.count > 0 {
                 let name = String::from_utf8_lossy(&element.name).into_owned();
-                warnings.add("skipped-element", Some(element.at as u64), || format!("element '{name}' is not used and was skipped"));
+                warnings.add("skipped-element", Some(element.at as u64), || {
+                    format!("element '{name}' is not used and was skipped")
+                });
             }
             for _ in 0..n {
                 read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, None)?;
@@ -390,7 +420,9 @@ fn read_element(
                 let bytes = take(data, pos, c as usize * item.size())?;
                 if wanted {
                     for b in bytes.chunks_exact(item.size()) {
-                        let v = item.read_i64(b, *e).ok_or_else(|| ParseError::at(at, ErrorKind::syntax("a face index is not a whole number")))?;
+                        let v = item.read_i64(b, *e).ok_or_else(|| {
+                            ParseError::at(at, ErrorKind::syntax("a face index is not a whole number"))
+                        })?;
                         push_index(&mut list, v, at)?;
                     }
                 }
@@ -424,7 +456,10 @@ fn push_index(list: &mut Option<(usize, &mut Vec<u32>)>, v: i64, at: usize) -> P
 
 fn take<'a>(data: &'a [u8], pos: &mut usize, n: usize) -> ParseResult<&'a [u8]> {
     if data.len() - *pos < n {
-        return Err(ParseError::at(*pos, ErrorKind::Truncated(format!("{n} more bytes needed, {} left", data.len() - *pos))));
+        return Err(ParseError::at(
+            *pos,
+            ErrorKind::Truncated(format!("{n} more bytes needed, {} left", data.len() - *pos)),
+        ));
     }
     let b = &data[*pos..*pos + n];
     *pos += n;

@@ -108,7 +108,9 @@ fn read_ascii(text: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
         }
         let line = text[start..end].trim_ascii();
         let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
-        let Some(keyword) = words.next() else { continue };
+        let Some(keyword) = words.next() else {
+            continue;
+        };
         let err = |msg: String| ParseError::at(start, ErrorKind::syntax(msg));
         match keyword {
             b"solid" => {
@@ -131,8 +133,9 @@ fn read_ascii(text: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 let mut v = [0.0f32; 3];
                 for c in &mut v {
                     let w = words.next().ok_or_else(|| err("a vertex needs 3 coordinates".to_owned()))?;
-                    *c = fast_float2::parse(w)
-                        .map_err(|_| ParseError::at(start, ErrorKind::BadNumber { token: String::from_utf8_lossy(w).into_owned() }))?;
+                    *c = fast_float2::parse(w).map_err(|_| {
+                        ParseError::at(start, ErrorKind::BadNumber { token: String::from_utf8_lossy(w).into_owned() })
+                    })?;
                 }
                 facet.push(v);
             }
@@ -149,7 +152,9 @@ fn read_ascii(text: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                     3 => corners.extend_from_slice(&facet),
                     n => {
                         // Not standard, but some writers put polygons in a loop: fan them.
-                        warnings.add("stl-polygon", Some(facet_at as u64), || format!("a facet with {n} vertices was split into triangles"));
+                        warnings.add("stl-polygon", Some(facet_at as u64), || {
+                            format!("a facet with {n} vertices was split into triangles")
+                        });
                         for k in 1..n - 1 {
                             corners.extend_from_slice(&[facet[0], facet[k], facet[k + 1]]);
                         }

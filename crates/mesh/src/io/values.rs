@@ -140,6 +140,14 @@ impl<'a> Tokens<'a> {
         Tokens { data, pos }
     }
 
+    /// Moves past white space; returns the new position.
+    pub fn skip_space(&mut self) -> usize {
+        while self.pos < self.data.len() && self.data[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+        self.pos
+    }
+
     /// The next token and its offset, or `None` at the end.
     pub fn next_token(&mut self) -> Option<(&'a [u8], usize)> {
         let d = self.data;

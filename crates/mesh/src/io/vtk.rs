@@ -88,7 +88,8 @@ impl<'a, 'c> Reader<'a, 'c> {
                 b"POINTS" => {
                     let n = self.count("a point count")?;
                     let ty = self.scalar_type()?;
-                    let values = self.values(n.checked_mul(3).ok_or_else(|| self.err(at, "absurd point count"))?, ty, at)?;
+                    let values =
+                        self.values(n.checked_mul(3).ok_or_else(|| self.err(at, "absurd point count"))?, ty, at)?;
                     if n > u32::MAX as usize {
                         return Err(ErrorKind::TooLarge(format!("{n} points is more than Vena can index")).into());
                     }
@@ -106,7 +107,14 @@ impl<'a, 'c> Reader<'a, 'c> {
                         let ids = &cells.connectivity[s as usize..e as usize];
                         for &id in ids {
                             if id < 0 || id > i64::from(u32::MAX) {
-                                return Err(ParseError::at(at, ErrorKind::IndexOutOfRange { what: "point", index: id, count: positions.len() as u64 }));
+                                return Err(ParseError::at(
+                                    at,
+                                    ErrorKind::IndexOutOfRange {
+                                        what: "point",
+                                        index: id,
+                                        count: positions.len() as u64,
+                                    },
+                                ));
                             }
                             if id > max_index.0 {
                                 max_index = (id, at);
@@ -118,7 +126,11 @@ impl<'a, 'c> Reader<'a, 'c> {
                             b"POLYGONS" => faces.push(&face).map_err(|k| ParseError::at(at, k))?,
                             b"TRIANGLE_STRIPS" => {
                                 for k in 0..face.len().saturating_sub(2) {
-                                    let t = if k % 2 == 0 { [face[k], face[k + 1], face[k + 2]] } else { [face[k + 1], face[k], face[k + 2]] };
+                                    let t = if k % 2 == 0 {
+                                        [face[k], face[k + 1], face[k + 2]]
+                                    } else {
+                                        [face[k + 1], face[k], face[k + 2]]
+                                    };
                                     faces.triangles.push(t);
                                 }
                             }
@@ -127,7 +139,9 @@ impl<'a, 'c> Reader<'a, 'c> {
                     }
                     if matches!(what.as_slice(), b"VERTICES" | b"LINES") && cells.offsets.len() > 1 {
                         let w = String::from_utf8_lossy(&what).to_lowercase();
-                        self.warnings.add("skipped-cells", Some(at as u64), || format!("{w} cells are not surfaces and were skipped"));
+                        self.warnings.add("skipped-cells", Some(at as u64), || {
+                            format!("{w} cells are not surfaces and were skipped")
+                        });
                     }
                 }
                 b"POINT_DATA" => {
@@ -144,7 +158,9 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let n = data_count;
                     let v = self.values(n * 3, ty, at)?;
                     if point_data && n == positions.len() && self.ctx.options().normals == NormalsSource::File {
-                        normals = Some(v.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]).collect::<Vec<_>>());
+                        normals = Some(
+                            v.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]).collect::<Vec<_>>(),
+                        );
                     }
                 }
                 b"COLOR_SCALARS" => {
@@ -156,7 +172,9 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let v = self.values(total, ty, at)?;
                     if point_data && n == positions.len() && comps >= 3 {
                         colors = Some(
-                            v.chunks_exact(comps).map(|c| [0, 1, 2].map(|k| ((c[k] * scale) as f32).clamp(0.0, 1.0))).collect::<Vec<_>>(),
+                            v.chunks_exact(comps)
+                                .map(|c| [0, 1, 2].map(|k| ((c[k] * scale) as f32).clamp(0.0, 1.0)))
+                                .collect::<Vec<_>>(),
                         );
                     }
                 }
@@ -252,9 +270,13 @@ impl<'a, 'c> Reader<'a, 'c> {
             let size = ty.size();
             let start = self.t.pos;
             if self.t.data.len() - start < n * size {
-                return Err(ParseError::at(start, ErrorKind::Truncated(format!("{n} values of {size} bytes expected"))));
+                return Err(ParseError::at(
+                    start,
+                    ErrorKind::Truncated(format!("{n} values of {size} bytes expected")),
+                ));
             }
-            let v = self.t.data[start..start + n * size].chunks_exact(size).map(|b| ty.read_f64(b, Endian::Big)).collect();
+            let v =
+                self.t.data[start..start + n * size].chunks_exact(size).map(|b| ty.read_f64(b, Endian::Big)).collect();
             self.t.pos = start + n * size;
             self.ctx.advance(n * size);
             Ok(v)
@@ -281,18 +303,18 @@ impl<'a, 'c> Reader<'a, 'c> {
         let b = self.count("a size")?;
         // 5.1 layout: the next keyword is OFFSETS.
         let save = self.t.pos;
-        if let Some((kw, _)) = self.t.next_token() {
-            if kw.eq_ignore_ascii_case(b"OFFSETS") {
-                let ty = self.scalar_type()?;
-                let offsets = self.ints(a, ty, at)?;
-                let (kw, cat) = self.t.expect("CONNECTIVITY")?;
-                if !kw.eq_ignore_ascii_case(b"CONNECTIVITY") {
-                    return Err(self.err(cat, "expected CONNECTIVITY after OFFSETS"));
-                }
-                let ty = self.scalar_type()?;
-                let connectivity = self.ints(b, ty, cat)?;
-                return Ok(Cells { offsets, connectivity });
+        if let Some((kw, _)) = self.t.next_token()
+            && kw.eq_ignore_ascii_case(b"OFFSETS")
+        {
+            let ty = self.scalar_type()?;
+            let offsets = self.ints(a, ty, at)?;
+            let (kw, cat) = self.t.expect("CONNECTIVITY")?;
+            if !kw.eq_ignore_ascii_case(b"CONNECTIVITY") {
+                return Err(self.err(cat, "expected CONNECTIVITY after OFFSETS"));
             }
+            let ty = self.scalar_type()?;
+            let connectivity = self.ints(b, ty, cat)?;
+            return Ok(Cells { offsets, connectivity });
         }
         self.t.pos = save;
         // Classic layout: `b` integers, each cell a count followed by its point ids.

@@ -82,10 +82,14 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     let appended = match appended_tag {
         None => None,
         Some(tag) => {
-            let close = memchr::memchr(b'>', &bytes[tag..]).map(|p| tag + p + 1).ok_or_else(|| syntax(tag, "unterminated <AppendedData> tag"))?;
+            let close = memchr::memchr(b'>', &bytes[tag..])
+                .map(|p| tag + p + 1)
+                .ok_or_else(|| syntax(tag, "unterminated <AppendedData> tag"))?;
             let head = String::from_utf8_lossy(&bytes[tag..close]);
             let base64 = head.contains("\"base64\"");
-            let underscore = memchr::memchr(b'_', &bytes[close..]).map(|p| close + p + 1).ok_or_else(|| syntax(close, "appended data must start with '_'"))?;
+            let underscore = memchr::memchr(b'_', &bytes[close..])
+                .map(|p| close + p + 1)
+                .ok_or_else(|| syntax(close, "appended data must start with '_'"))?;
             Some((underscore, base64))
         }
     };
@@ -104,85 +108,99 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
         let event = match reader.read_event() {
             Ok(e) => e,
             // The XML was cut before <AppendedData>, so unclosed elements at its end are expected.
-            Err(_) if appended_tag.is_some() && reader.buffer_position() as usize >= xml.len() => break,
-            Err(e) => return Err(syntax(reader.error_position() as usize, format!("malformed XML: {e}"))),
+            Err(_) if appended_tag.is_some() && reader.buffer_position() as usize >= xml.len() => {
+                break;
+            }
+            Err(e) => {
+                return Err(syntax(reader.error_position() as usize, format!("malformed XML: {e}")));
+            }
         };
         let empty = matches!(event, Event::Empty(_));
         match event {
             Event::Start(_) if current.is_some() => nested += 1,
             Event::End(_) if current.is_some() && nested > 0 => nested -= 1,
-            Event::Start(e) | Event::Empty(e) => {
-                match e.name().as_ref() {
-                    "VTKFile" => {
-                        saw_root = true;
-                        if attr(&e, "type").is_some_and(|t| t != "PolyData") {
-                            let t = attr(&e, "type").unwrap_or_default();
-                            return Err(ParseError::at(at, ErrorKind::Unsupported(format!(
-                                "VTK XML type '{t}' is not supported: Vena reads surface models (PolyData, .vtp)"
-                            ))));
-                        }
-                        if attr(&e, "byte_order").is_some_and(|b| b == "BigEndian") {
-                            layout.endian = Endian::Big;
-                        }
-                        if attr(&e, "header_type").is_some_and(|h| h == "UInt64") {
-                            layout.header = Scalar::U64;
-                        }
-                        match attr(&e, "compressor").as_deref() {
-                            None | Some("") => {}
-                            Some("vtkZLibDataCompressor") => layout.compressed = true,
-                            Some(other) => {
-                                return Err(ParseError::at(at, ErrorKind::Unsupported(format!(
-                                    "compressor '{other}' is not supported (Vena reads uncompressed and zlib-compressed files)"
-                                ))));
-                            }
-                        }
-                    }
-                    "Piece" => {
-                        let points = attr(&e, "NumberOfPoints").and_then(|n| n.trim().parse().ok()).unwrap_or(0);
-                        pieces.push(Piece { points, at, ..Piece::default() });
-                    }
-                    "Points" => section = Section::Points,
-                    "Polys" => section = Section::Polys,
-                    "Strips" => section = Section::Strips,
-                    "Verts" => section = Section::Verts,
-                    "Lines" => section = Section::Lines,
-                    "PointData" => {
-                        section = Section::PointData;
-                        if let Some(p) = pieces.last_mut() {
-                            p.normals_name = attr(&e, "Normals");
-                        }
-                    }
-                    "CellData" | "FieldData" => section = Section::Other,
-                    "DataArray" => {
-                        let ty = attr(&e, "type").unwrap_or_default();
-                        let ty = Scalar::from_vtk(ty.as_bytes()).ok_or_else(|| syntax(at, format!("unknown DataArray type '{ty}'")))?;
-                        let format = match attr(&e, "format").as_deref() {
-                            Some("ascii") => ArrayFormat::Ascii,
-                            Some("binary") => ArrayFormat::Binary,
-                            Some("appended") => ArrayFormat::Appended,
-                            other => return Err(syntax(at, format!("unknown DataArray format '{}'", other.unwrap_or("")))),
-                        };
-                        let components = attr(&e, "NumberOfComponents").and_then(|n| n.trim().parse().ok()).unwrap_or(1usize).clamp(1, 64);
-                        let offset = attr(&e, "offset").and_then(|n| n.trim().parse().ok()).unwrap_or(0usize);
-                        let array = Array {
-                            section,
-                            name: attr(&e, "Name").unwrap_or_default(),
-                            ty,
-                            components,
-                            format,
-                            offset,
-                            text: String::new(),
+            Event::Start(e) | Event::Empty(e) => match e.name().as_ref() {
+                "VTKFile" => {
+                    saw_root = true;
+                    if attr(&e, "type").is_some_and(|t| t != "PolyData") {
+                        let t = attr(&e, "type").unwrap_or_default();
+                        return Err(ParseError::at(
                             at,
-                        };
-                        if empty {
-                            push_array(&mut pieces, array, at)?;
-                        } else {
-                            current = Some(array);
+                            ErrorKind::Unsupported(format!(
+                                "VTK XML type '{t}' is not supported: Vena reads surface models (PolyData, .vtp)"
+                            )),
+                        ));
+                    }
+                    if attr(&e, "byte_order").is_some_and(|b| b == "BigEndian") {
+                        layout.endian = Endian::Big;
+                    }
+                    if attr(&e, "header_type").is_some_and(|h| h == "UInt64") {
+                        layout.header = Scalar::U64;
+                    }
+                    match attr(&e, "compressor").as_deref() {
+                        None | Some("") => {}
+                        Some("vtkZLibDataCompressor") => layout.compressed = true,
+                        Some(other) => {
+                            return Err(ParseError::at(
+                                at,
+                                ErrorKind::Unsupported(format!(
+                                    "compressor '{other}' is not supported (Vena reads uncompressed and zlib-compressed files)"
+                                )),
+                            ));
                         }
                     }
-                    _ => {}
                 }
-            }
+                "Piece" => {
+                    let points = attr(&e, "NumberOfPoints").and_then(|n| n.trim().parse().ok()).unwrap_or(0);
+                    pieces.push(Piece { points, at, ..Piece::default() });
+                }
+                "Points" => section = Section::Points,
+                "Polys" => section = Section::Polys,
+                "Strips" => section = Section::Strips,
+                "Verts" => section = Section::Verts,
+                "Lines" => section = Section::Lines,
+                "PointData" => {
+                    section = Section::PointData;
+                    if let Some(p) = pieces.last_mut() {
+                        p.normals_name = attr(&e, "Normals");
+                    }
+                }
+                "CellData" | "FieldData" => section = Section::Other,
+                "DataArray" => {
+                    let ty = attr(&e, "type").unwrap_or_default();
+                    let ty = Scalar::from_vtk(ty.as_bytes())
+                        .ok_or_else(|| syntax(at, format!("unknown DataArray type '{ty}'")))?;
+                    let format = match attr(&e, "format").as_deref() {
+                        Some("ascii") => ArrayFormat::Ascii,
+                        Some("binary") => ArrayFormat::Binary,
+                        Some("appended") => ArrayFormat::Appended,
+                        other => {
+                            return Err(syntax(at, format!("unknown DataArray format '{}'", other.unwrap_or(""))));
+                        }
+                    };
+                    let components = attr(&e, "NumberOfComponents")
+                        .and_then(|n| n.trim().parse().ok())
+                        .unwrap_or(1usize)
+                        .clamp(1, 64);
+                    let offset = attr(&e, "offset").and_then(|n| n.trim().parse().ok()).unwrap_or(0usize);
+                    let array = Array {
+                        section,
+                        name: attr(&e, "Name").unwrap_or_default(),
+                        ty,
+                        components,
+                        format,
+                        offset,
+                        text: String::new(),
+                        at,
+                    };
+                    if empty {
+                        push_array(&mut pieces, array, at)?;
+                    } else {
+                        current = Some(array);
+                    }
+                }
+                _ => {}
+            },
             Event::Text(t) if nested == 0 => {
                 if let Some(a) = current.as_mut() {
                     a.text.push_str(&t);
@@ -199,7 +217,9 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                         push_array(&mut pieces, a, at)?;
                     }
                 }
-                "Points" | "Polys" | "Strips" | "Verts" | "Lines" | "PointData" | "CellData" | "FieldData" => section = Section::Other,
+                "Points" | "Polys" | "Strips" | "Verts" | "Lines" | "PointData" | "CellData" | "FieldData" => {
+                    section = Section::Other
+                }
                 _ => {}
             },
             Event::Eof => break,
@@ -220,11 +240,16 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     for piece in &pieces {
         ctx.check()?;
         let base = positions.len() as u64;
-        let find = |s: Section, name: Option<&str>| piece.arrays.iter().find(|a| a.section == s && name.is_none_or(|n| a.name == n));
+        let find = |s: Section, name: Option<&str>| {
+            piece.arrays.iter().find(|a| a.section == s && name.is_none_or(|n| a.name == n))
+        };
         let points = find(Section::Points, None).ok_or_else(|| syntax(piece.at, "a Piece has no Points array"))?;
         let values = decode(points, bytes, appended, layout)?;
         if points.components != 3 || values.len() != piece.points * 3 {
-            return Err(syntax(points.at, format!("Points has {} values, expected 3 × {} points", values.len(), piece.points)));
+            return Err(syntax(
+                points.at,
+                format!("Points has {} values, expected 3 × {} points", values.len(), piece.points),
+            ));
         }
         positions.extend(values.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]));
         if positions.len() > u32::MAX as usize {
@@ -244,8 +269,12 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 _ => normals_ok = false,
             }
         }
-        for (s, strips) in [(Section::Polys, false), (Section::Strips, true), (Section::Verts, false), (Section::Lines, false)] {
-            let (Some(conn), Some(offs)) = (find(s, Some("connectivity")), find(s, Some("offsets"))) else { continue };
+        for (s, strips) in
+            [(Section::Polys, false), (Section::Strips, true), (Section::Verts, false), (Section::Lines, false)]
+        {
+            let (Some(conn), Some(offs)) = (find(s, Some("connectivity")), find(s, Some("offsets"))) else {
+                continue;
+            };
             let conn = ints(conn, bytes, appended, layout)?;
             let offs = ints(offs, bytes, appended, layout)?;
             if matches!(s, Section::Verts | Section::Lines) {
@@ -272,7 +301,11 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 start = end as usize;
                 if strips {
                     for k in 0..face.len().saturating_sub(2) {
-                        let t = if k % 2 == 0 { [face[k], face[k + 1], face[k + 2]] } else { [face[k + 1], face[k], face[k + 2]] };
+                        let t = if k % 2 == 0 {
+                            [face[k], face[k + 1], face[k + 2]]
+                        } else {
+                            [face[k + 1], face[k], face[k + 2]]
+                        };
                         faces.triangles.push(t);
                     }
                 } else {
@@ -299,7 +332,9 @@ fn push_array(pieces: &mut [Piece], array: Array, at: usize) -> ParseResult<()> 
 fn ints(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layout) -> ParseResult<Vec<i64>> {
     decode(a, bytes, appended, layout)?
         .into_iter()
-        .map(|x| whole(x).ok_or_else(|| syntax(a.at, format!("array '{}' holds a value that is not a whole number", a.name))))
+        .map(|x| {
+            whole(x).ok_or_else(|| syntax(a.at, format!("array '{}' holds a value that is not a whole number", a.name)))
+        })
         .collect()
 }
 
@@ -318,8 +353,12 @@ fn decode(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layo
             unpack_base64(&text, layout, a.at)?
         }
         ArrayFormat::Appended => {
-            let (start, base64) = appended.ok_or_else(|| syntax(a.at, "format=\"appended\" but the file has no <AppendedData>"))?;
-            let from = start.checked_add(a.offset).filter(|&f| f <= bytes.len()).ok_or_else(|| syntax(a.at, "appended offset past the end of the file"))?;
+            let (start, base64) =
+                appended.ok_or_else(|| syntax(a.at, "format=\"appended\" but the file has no <AppendedData>"))?;
+            let from = start
+                .checked_add(a.offset)
+                .filter(|&f| f <= bytes.len())
+                .ok_or_else(|| syntax(a.at, "appended offset past the end of the file"))?;
             let data = &bytes[from..];
             if base64 {
                 let end = data.iter().position(|b| *b == b'<' || b.is_ascii_whitespace()).unwrap_or(data.len());
@@ -330,8 +369,11 @@ fn decode(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layo
         }
     };
     let size = a.ty.size();
-    if raw.len() % size != 0 {
-        return Err(syntax(a.at, format!("array '{}' has {} bytes, not a multiple of its {size}-byte type", a.name, raw.len())));
+    if !raw.len().is_multiple_of(size) {
+        return Err(syntax(
+            a.at,
+            format!("array '{}' has {} bytes, not a multiple of its {size}-byte type", a.name, raw.len()),
+        ));
     }
     Ok(raw.chunks_exact(size).map(|b| a.ty.read_f64(b, layout.endian)).collect())
 }
@@ -356,16 +398,34 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
     let block_size = header_word(bytes, layout, 1).ok_or_else(truncated)? as usize;
     let last_size = header_word(bytes, layout, 2).ok_or_else(truncated)? as usize;
     if blocks > bytes.len() / hs {
-        let kind = ErrorKind::ImpossibleCount { what: "compressed blocks", claimed: blocks as u64, room: (bytes.len() / hs) as u64 };
+        let kind = ErrorKind::ImpossibleCount {
+            what: "compressed blocks",
+            claimed: blocks as u64,
+            room: (bytes.len() / hs) as u64,
+        };
         return Err(ParseError::at(at, kind));
     }
-    let sizes: Vec<usize> = (0..blocks).map(|k| header_word(bytes, layout, 3 + k).map(|s| s as usize)).collect::<Option<_>>().ok_or_else(truncated)?;
+    let sizes: Vec<usize> = (0..blocks)
+        .map(|k| header_word(bytes, layout, 3 + k).map(|s| s as usize))
+        .collect::<Option<_>>()
+        .ok_or_else(truncated)?;
     let mut pos = (3 + blocks) * hs;
     let total_in: usize = sizes.iter().sum();
     // zlib cannot expand more than about 1032:1, which bounds what a header may claim.
-    let total_out = block_size.saturating_mul(blocks.saturating_sub(1)).saturating_add(if last_size == 0 { block_size } else { last_size });
+    let total_out = block_size.saturating_mul(blocks.saturating_sub(1)).saturating_add(if last_size == 0 {
+        block_size
+    } else {
+        last_size
+    });
     if blocks > 0 && total_out > total_in.saturating_mul(1100).saturating_add(1 << 20) {
-        return Err(ParseError::at(at, ErrorKind::ImpossibleCount { what: "uncompressed bytes", claimed: total_out as u64, room: total_in as u64 * 1100 }));
+        return Err(ParseError::at(
+            at,
+            ErrorKind::ImpossibleCount {
+                what: "uncompressed bytes",
+                claimed: total_out as u64,
+                room: total_in as u64 * 1100,
+            },
+        ));
     }
     let mut out = Vec::with_capacity(total_out);
     for (k, &size) in sizes.iter().enumerate() {
@@ -378,7 +438,10 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
             .read_to_end(&mut out)
             .map_err(|e| ParseError::at(at, ErrorKind::syntax(format!("a compressed block is corrupt: {e}"))))?;
         if out.len() - before != expect {
-            return Err(ParseError::at(at, ErrorKind::Truncated("a compressed block decompresses to fewer bytes than its header says".to_owned())));
+            return Err(ParseError::at(
+                at,
+                ErrorKind::Truncated("a compressed block decompresses to fewer bytes than its header says".to_owned()),
+            ));
         }
     }
     Ok((out, pos))
@@ -401,19 +464,26 @@ fn unpack_base64(text: &[u8], layout: Layout, at: usize) -> ParseResult<Vec<u8>>
     if !layout.compressed {
         let n = word0;
         if n > text.len() {
-            return Err(ParseError::at(at, ErrorKind::ImpossibleCount { what: "bytes", claimed: n as u64, room: text.len() as u64 }));
+            return Err(ParseError::at(
+                at,
+                ErrorKind::ImpossibleCount { what: "bytes", claimed: n as u64, room: text.len() as u64 },
+            ));
         }
-        if let Ok(all) = decode(0, chars(hs + n), "data") {
-            if all.len() >= hs + n {
-                return Ok(all[hs..hs + n].to_vec());
-            }
+        if let Ok(all) = decode(0, chars(hs + n), "data")
+            && all.len() >= hs + n
+        {
+            return Ok(all[hs..hs + n].to_vec());
         }
         let data = decode(chars(hs), chars(n), "data")?;
         return data.get(..n).map(<[u8]>::to_vec).ok_or_else(|| bad("data"));
     }
     let blocks = word0;
     if blocks > text.len() / hs {
-        let kind = ErrorKind::ImpossibleCount { what: "compressed blocks", claimed: blocks as u64, room: (text.len() / hs) as u64 };
+        let kind = ErrorKind::ImpossibleCount {
+            what: "compressed blocks",
+            claimed: blocks as u64,
+            room: (text.len() / hs) as u64,
+        };
         return Err(ParseError::at(at, kind));
     }
     let header_len = (3 + blocks) * hs;

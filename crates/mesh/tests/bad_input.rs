@@ -1,0 +1,252 @@
+//! Bad input never panics, hangs or allocates without bound: it is an error naming the place, or a
+//! warning. Deterministic mutations of real files stand in for the fuzzers in every test run.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use vena_mesh::{ErrorKind, Location};
+
+fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+fn error(path: &Path) -> vena_mesh::LoadError {
+    match vena_mesh::load(path) {
+        Ok(m) => panic!("{}: expected an error, got {} triangles", path.display(), m.triangle_count()),
+        Err(e) => {
+            assert!(!e.to_string().contains('\n'), "one line: {e}");
+            e
+        }
+    }
+}
+
+#[test]
+fn empty_files_and_directories() {
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["obj", "stl", "ply", "vtk", "vtp"] {
+        let e = error(&write(dir.path(), &format!("empty.{ext}"), b""));
+        assert!(matches!(e.kind, ErrorKind::Empty), "{ext}: {e}");
+        assert!(e.to_string().contains(&format!("empty.{ext}")));
+    }
+    let folder = dir.path().join("folder.obj");
+    std::fs::create_dir(&folder).unwrap();
+    assert!(matches!(error(&folder).kind, ErrorKind::IsDirectory));
+    let missing = error(&dir.path().join("missing.obj"));
+    assert!(matches!(missing.kind, ErrorKind::Io(_)), "{missing}");
+    let unknown = error(&write(dir.path(), "notes.txt", b"\x00\x01\x02 not a mesh"));
+    assert!(matches!(unknown.kind, ErrorKind::UnknownFormat { .. }), "{unknown}");
+}
+
+#[test]
+fn obj_index_errors_name_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    type Case = (&'static str, u64, fn(&ErrorKind) -> bool);
+    let cases: &[Case] = &[
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", 4, |k| {
+            matches!(k, ErrorKind::IndexOutOfRange { index: 9, count: 3, .. })
+        }),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 0 1 2\n", 5, |k| matches!(k, ErrorKind::ZeroIndex { what: "vertex" })),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", 4, |k| matches!(k, ErrorKind::IndexOutOfRange { index: -4, .. })),
+        (
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999\n",
+            4,
+            |k| matches!(k, ErrorKind::Syntax(m) if m.contains("too large")),
+        ),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x3\n", 4, |k| matches!(k, ErrorKind::BadNumber { token } if token == "x3")),
+        ("v 0 0\n", 1, |k| matches!(k, ErrorKind::Syntax(m) if m.contains("3 coordinates"))),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", 4, |k| matches!(k, ErrorKind::BadNumber { .. })),
+        ("v 1e999999 0 0\n", 1, |_| true),
+    ];
+    for (i, (text, line, ok)) in cases.iter().enumerate() {
+        let path = write(dir.path(), &format!("case{i}.obj"), text);
+        match vena_mesh::load(&path) {
+            Err(e) => {
+                assert!(ok(&e.kind), "case {i}: {e}");
+                if *line > 1 || !text.starts_with("v 1e9") {
+                    assert_eq!(e.location, Location::Line(*line), "case {i}: {e}");
+                }
+            }
+            Ok(m) => assert!(text.starts_with("v 1e9"), "case {i} opened with {} triangles", m.triangle_count()),
+        }
+    }
+}
+
+#[test]
+fn non_finite_coordinates_drop_their_faces() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 5\n";
+    let m = common::load(&write(dir.path(), "nan.obj", obj));
+    assert_eq!((m.vertex_count(), m.triangle_count()), (4, 2), "the NaN vertex and its face are gone");
+    let w = m.warnings.iter().find(|w| w.kind == "non-finite-vertex").expect("warned");
+    assert_eq!(w.location, Location::Line(4));
+    assert!(m.bounds().max.is_finite());
+}
+
+#[test]
+fn absurd_header_counts_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    // Binary STL claiming 2^32 - 1 triangles in a 184-byte file.
+    let mut stl = vec![0u8; 80];
+    stl.extend_from_slice(&u32::MAX.to_le_bytes());
+    stl.extend_from_slice(&[0u8; 100]);
+    let e = error(&write(dir.path(), "huge.stl", &stl));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { claimed: 4294967295, room: 2, .. }), "{e}");
+    // One triangle short: truncated, at the byte where the missing record starts.
+    let mut short = vec![0u8; 80];
+    short.extend_from_slice(&3u32.to_le_bytes());
+    short.extend_from_slice(&[0u8; 100]);
+    let e = error(&write(dir.path(), "short.stl", &short));
+    assert!(matches!(e.kind, ErrorKind::Truncated(_)), "{e}");
+    assert_eq!(e.location, Location::Byte(184));
+    // PLY claiming 10^12 vertices.
+    let ply = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    let e = error(&write(dir.path(), "huge.ply", ply));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { claimed: 1_000_000_000_000, what: "vertices", .. }), "{e}");
+    let ply_ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n200000000 0 1 2\n";
+    let e = error(&write(dir.path(), "list.ply", ply_ascii));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { .. } | ErrorKind::Truncated(_)), "{e}");
+    // VTK claiming 10^15 points.
+    let vtk = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 1000000000000000 float\n0 0 0\n";
+    let e = error(&write(dir.path(), "huge.vtk", vtk));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { .. }), "{e}");
+    // VTP with a compressed array claiming 10^9 blocks.
+    let mut header = Vec::new();
+    for w in [1_000_000_000u32, 65536, 0, 10] {
+        header.extend_from_slice(&w.to_le_bytes());
+    }
+    let vtp = "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" compressor=\"vtkZLibDataCompressor\"><PolyData><Piece NumberOfPoints=\"1\"><Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"appended\" offset=\"0\"/></Points></Piece></PolyData><AppendedData encoding=\"raw\">_".to_string();
+    let mut bytes = vtp.into_bytes();
+    bytes.extend_from_slice(&header);
+    let e = error(&write(dir.path(), "huge.vtp", bytes));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { .. }), "{e}");
+}
+
+#[test]
+fn index_errors_in_other_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+    let e = error(&write(dir.path(), "index.ply", ply));
+    assert!(matches!(e.kind, ErrorKind::IndexOutOfRange { index: 7, count: 3, .. }), "{e}");
+    assert_eq!(e.location, Location::Line(13));
+    let vtk = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 5\n";
+    let e = error(&write(dir.path(), "index.vtk", vtk));
+    assert!(matches!(e.kind, ErrorKind::IndexOutOfRange { index: 5, count: 3, .. }), "{e}");
+    let grid = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n";
+    assert!(matches!(error(&write(dir.path(), "grid.vtk", grid)).kind, ErrorKind::Unsupported(_)));
+    let stl = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n";
+    let e = error(&write(dir.path(), "two.stl", stl));
+    assert!(matches!(e.kind, ErrorKind::FaceTooSmall { corners: 2 }), "{e}");
+    assert_eq!(e.location, Location::Line(2));
+}
+
+/// A tiny deterministic generator (xorshift) for the mutation tests.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+}
+
+fn seeds() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = [
+        "sphere_ascii.vtk",
+        "sphere_51_binary.vtk",
+        "sphere_binary.vtp",
+        "sphere_binary_zlib.vtp",
+        "sphere_appended_raw.vtp",
+        "sphere_appended_base64.vtp",
+        "sphere_ascii.ply",
+        "sphere_binary_be.ply",
+        "sphere_binary.stl",
+        "mixed_cells.vtk",
+    ]
+    .iter()
+    .map(|n| common::fixture(n))
+    .collect();
+    for rel in [
+        "quirks/trimesh/wallhole.obj",
+        "quirks/trimesh/negative_indices.obj",
+        "quirks/assimp/concave_polygon.obj",
+        "quirks/assimp/box_UTF16BE.obj",
+        "vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl",
+    ] {
+        v.push(common::shared_file(rel));
+    }
+    v
+}
+
+#[test]
+fn truncated_files_never_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    for seed in seeds() {
+        let bytes = std::fs::read(&seed).unwrap();
+        let ext = seed.extension().unwrap().to_str().unwrap().to_owned();
+        for k in 1..24 {
+            let cut = bytes.len() * k / 24;
+            let path = write(dir.path(), &format!("cut.{ext}"), &bytes[..cut]);
+            if let Ok(m) = vena_mesh::load(&path) {
+                m.validate().unwrap_or_else(|e| panic!("{} cut at {cut}: {e}", seed.display()));
+            }
+        }
+    }
+}
+
+#[test]
+fn mutated_files_never_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let interesting: &[&[u8]] =
+        &[b"-", b"0", b"9999999999", b"/", b"\n", b"\\\n", b"nan", b" ", b"\xff\xff\xff\xff", b"\0"];
+    for seed in seeds() {
+        let original = std::fs::read(&seed).unwrap();
+        let ext = seed.extension().unwrap().to_str().unwrap().to_owned();
+        for _ in 0..60 {
+            let mut bytes = original.clone();
+            for _ in 0..1 + rng.next() % 4 {
+                let at = (rng.next() % bytes.len() as u64) as usize;
+                match rng.next() % 3 {
+                    0 => bytes[at] = rng.next() as u8,
+                    1 => {
+                        let s = interesting[(rng.next() % interesting.len() as u64) as usize];
+                        bytes.splice(at..at, s.iter().copied());
+                    }
+                    _ => {
+                        let end = (at + (rng.next() % 64) as usize).min(bytes.len());
+                        bytes.drain(at..end);
+                    }
+                }
+                if bytes.is_empty() {
+                    bytes.push(b'x');
+                }
+            }
+            let path = write(dir.path(), &format!("mutant.{ext}"), &bytes);
+            if let Ok(m) = vena_mesh::load(&path) {
+                m.validate().unwrap_or_else(|e| panic!("{} mutant: {e}", seed.display()));
+            }
+        }
+    }
+}
+
+#[test]
+fn garbage_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = Rng(42);
+    for ext in ["obj", "stl", "ply", "vtk", "vtp"] {
+        for n in [1usize, 7, 83, 84, 134, 4096, 100_000] {
+            let bytes: Vec<u8> = (0..n).map(|_| rng.next() as u8).collect();
+            let path = write(dir.path(), &format!("garbage.{ext}"), &bytes);
+            if let Ok(m) = vena_mesh::load(&path) {
+                // Random bytes can form a valid binary STL (any 84 + 50n bytes are one).
+                assert_eq!(ext, "stl", "{n} random bytes opened as .{ext}");
+                m.validate().unwrap();
+            }
+        }
+    }
+}

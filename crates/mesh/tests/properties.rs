@@ -1,0 +1,161 @@
+//! Property tests: normals are unit length or zero for any mesh; orientation makes any scrambled
+//! closed surface or open tube face outward.
+
+mod common;
+
+use glam::Vec3;
+use proptest::prelude::*;
+use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
+use vena_mesh::{Topology, compute_normals, orient::orient_outward};
+
+fn coordinate() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        8 => -10.0f32..10.0,
+        1 => -1e30f32..1e30,
+        1 => -1e-30f32..1e-30,
+        1 => Just(0.0f32),
+    ]
+}
+
+fn any_mesh() -> impl Strategy<Value = (Vec<[f32; 3]>, Vec<[u32; 3]>)> {
+    (1usize..40).prop_flat_map(|n| {
+        let positions = prop::collection::vec([coordinate(), coordinate(), coordinate()], n);
+        let triangles = prop::collection::vec([0..n as u32, 0..n as u32, 0..n as u32], 0..80);
+        (positions, triangles)
+    })
+}
+
+proptest! {
+    #[test]
+    fn normals_are_unit_or_zero((positions, triangles) in any_mesh()) {
+        let normals = compute_normals(&positions, &triangles);
+        prop_assert_eq!(normals.len(), positions.len());
+        for n in normals {
+            let v = Vec3::from(n);
+            prop_assert!(v.is_finite(), "{:?}", n);
+            let len = v.length();
+            prop_assert!(len == 0.0 || (len - 1.0).abs() < 1e-5, "length {}", len);
+        }
+    }
+}
+
+/// A closed, star-shaped surface: a UV sphere with bumpy radius around `centre`.
+fn bumpy_sphere(rings: u32, segments: u32, bumps: &[f32], centre: Vec3) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    let mut positions = vec![(centre + Vec3::Y).to_array()];
+    for r in 1..rings {
+        let phi = std::f32::consts::PI * r as f32 / rings as f32;
+        for s in 0..segments {
+            let theta = std::f32::consts::TAU * s as f32 / segments as f32;
+            let k = (r * segments + s) as usize % bumps.len();
+            let radius = 1.0 + bumps[k];
+            positions.push(
+                (centre + radius * Vec3::new(phi.sin() * theta.cos(), phi.cos(), phi.sin() * theta.sin())).to_array(),
+            );
+        }
+    }
+    positions.push((centre - Vec3::Y).to_array());
+    let ring = |r: u32, s: u32| 1 + (r - 1) * segments + s % segments;
+    let bottom = positions.len() as u32 - 1;
+    let mut triangles = Vec::new();
+    for s in 0..segments {
+        triangles.push([0, ring(1, s + 1), ring(1, s)]);
+        triangles.push([bottom, ring(rings - 1, s), ring(rings - 1, s + 1)]);
+        for r in 1..rings - 1 {
+            triangles.push([ring(r, s), ring(r, s + 1), ring(r + 1, s)]);
+            triangles.push([ring(r, s + 1), ring(r + 1, s + 1), ring(r + 1, s)]);
+        }
+    }
+    (positions, triangles)
+}
+
+/// An open tube (no caps) bent along an arc: like a cut vessel.
+fn bent_tube(segments: u32, length: u32, bend: f32, radius: f32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>, Vec<Vec3>) {
+    let mut positions = Vec::new();
+    let mut centres = Vec::new();
+    for l in 0..=length {
+        let t = l as f32 / length as f32;
+        let angle = bend * t;
+        let c = Vec3::new(angle.sin() * 10.0, (1.0 - angle.cos()) * 10.0, 0.0);
+        let tangent = Vec3::new(angle.cos(), angle.sin(), 0.0);
+        let normal = Vec3::Z;
+        let binormal = tangent.cross(normal);
+        centres.push(c);
+        for s in 0..segments {
+            let theta = std::f32::consts::TAU * s as f32 / segments as f32;
+            positions.push((c + radius * (theta.cos() * normal + theta.sin() * binormal)).to_array());
+        }
+    }
+    let at = |l: u32, s: u32| l * segments + s % segments;
+    let mut triangles = Vec::new();
+    for l in 0..length {
+        for s in 0..segments {
+            triangles.push([at(l, s), at(l + 1, s), at(l, s + 1)]);
+            triangles.push([at(l, s + 1), at(l + 1, s), at(l + 1, s + 1)]);
+        }
+    }
+    let per_vertex = (0..positions.len()).map(|i| centres[i / segments as usize]).collect();
+    (positions, triangles, per_vertex)
+}
+
+fn scramble(triangles: &mut [[u32; 3]], flips: &[bool]) {
+    for (k, t) in triangles.iter_mut().enumerate() {
+        if flips[k % flips.len()] {
+            t.swap(1, 2);
+        }
+    }
+}
+
+fn assert_consistent(triangles: &[[u32; 3]], topology: &Topology) -> Result<(), TestCaseError> {
+    for (h, &o) in topology.opposite.iter().enumerate() {
+        if o == BOUNDARY || o == NON_MANIFOLD {
+            continue;
+        }
+        let (t, i) = (h / 3, h % 3);
+        let (ot, oi) = (o as usize / 3, o as usize % 3);
+        prop_assert_eq!(triangles[t][i], triangles[ot][(oi + 1) % 3], "neighbours run their edge the same way");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn closed_surfaces_end_up_with_positive_volume(
+        rings in 3u32..12,
+        segments in 3u32..16,
+        bumps in prop::collection::vec(-0.4f32..0.4, 1..20),
+        flips in prop::collection::vec(any::<bool>(), 1..30),
+        centre in [-100.0f32..100.0, -100.0f32..100.0, -100.0f32..100.0],
+    ) {
+        let (positions, mut triangles) = bumpy_sphere(rings, segments, &bumps, Vec3::from(centre));
+        scramble(&mut triangles, &flips);
+        let mut topology = Topology::build(positions.len(), &triangles);
+        orient_outward(&positions, &mut triangles, &mut topology);
+        assert_consistent(&triangles, &topology)?;
+        let mesh = vena_mesh::Mesh { positions, triangles, ..Default::default() };
+        prop_assert!(common::signed_volume(&mesh) > 0.0);
+    }
+
+    #[test]
+    fn open_tubes_face_away_from_their_centre_line(
+        segments in 3u32..24,
+        length in 1u32..40,
+        bend in 0.0f32..5.5,
+        radius in 0.2f32..3.0,
+        flips in prop::collection::vec(any::<bool>(), 1..30),
+    ) {
+        let (positions, mut triangles, centres) = bent_tube(segments, length, bend, radius);
+        scramble(&mut triangles, &flips);
+        let mut topology = Topology::build(positions.len(), &triangles);
+        orient_outward(&positions, &mut triangles, &mut topology);
+        assert_consistent(&triangles, &topology)?;
+        for t in &triangles {
+            let p = t.map(|i| Vec3::from(positions[i as usize]));
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            let c = t.iter().map(|&i| centres[i as usize]).sum::<Vec3>() / 3.0;
+            let away = (p[0] + p[1] + p[2]) / 3.0 - c;
+            prop_assert!(n.dot(away) > 0.0, "a triangle faces the tube's axis");
+        }
+    }
+}

@@ -1,0 +1,85 @@
+//! The `vena` binary as a user runs it, on real files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn vena(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vena")).args(args).output().expect("run vena")
+}
+
+fn shared(rel: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(rel);
+    assert!(p.is_file(), "missing {}", p.display());
+    p
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn info_json_reports_the_real_vessel() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let out = vena(&["info", "--json", s(&vtp)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &json[0];
+    assert_eq!(r["format"], "VTK XML (VTP)");
+    assert_eq!(r["vertices"], 3862);
+    assert_eq!(r["triangles"], 7485);
+    assert_eq!(r["boundary_edges"], 241);
+    assert_eq!(r["non_manifold_edges"], 0);
+    assert_eq!(r["components"], 1);
+    assert_eq!(r["closed"], false);
+    assert!(r["volume"].is_null(), "an open tube has no volume");
+    assert!((r["area"].as_f64().unwrap() - 197.484).abs() < 0.01);
+    assert!((r["radius"].as_f64().unwrap() - 9.921).abs() < 0.01);
+}
+
+#[test]
+fn info_text_lists_groups_and_warnings() {
+    let out = vena(&["info", s(&shared("quirks/assimp/testmixed.obj"))]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("triangles    12"), "{text}");
+    assert!(text.contains("line 15: line (l) elements are not surfaces and were skipped (6 times)"), "{text}");
+    let sample = vena(&["info", "sample"]);
+    let text = String::from_utf8(sample.stdout).unwrap();
+    assert!(text.contains("right internal jugular vein") && text.contains("closed"), "{text}");
+}
+
+#[test]
+fn errors_are_one_line_with_file_and_line_and_exit_2() {
+    let bad = shared("quirks/trimesh/notenoughindices.obj");
+    let out = vena(&["info", s(&bad)]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("notenoughindices.obj:9: a face needs at least 3 vertices, this one has 2"), "{err}");
+    // Several files: the good ones are still reported.
+    let good = shared("quirks/draco/octagon.obj");
+    let out = vena(&["info", "--json", s(&good), s(&bad)]);
+    assert_eq!(out.status.code(), Some(2));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json.as_array().unwrap().len(), 1);
+    let missing = vena(&["info", "/no/such/file.obj"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/no/such/file.obj: cannot read the file"));
+}
+
+#[test]
+fn convert_between_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = shared("vascular/aneurisk_C0015_ica_vampy.obj");
+    for name in ["a.ply", "a.stl", "a.obj"] {
+        let target = dir.path().join(name);
+        let out = vena(&["convert", s(&obj), s(&target)]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let info = vena(&["info", "--json", s(&target)]);
+        let json: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!((json[0]["vertices"].as_u64(), json[0]["triangles"].as_u64()), (Some(3862), Some(7485)), "{name}");
+    }
+    let out = vena(&["convert", s(&obj), s(&dir.path().join("a.xyz"))]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot tell the output format"));
+}
