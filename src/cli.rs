@@ -41,6 +41,9 @@ pub struct InfoArgs {
     /// Print JSON (one object per file, in an array) for scripts.
     #[arg(long)]
     pub json: bool,
+    /// Also print how long each step of loading took.
+    #[arg(long)]
+    pub timings: bool,
     #[command(flatten)]
     pub load: LoadArgs,
 }

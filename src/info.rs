@@ -36,6 +36,8 @@ pub struct Report {
     pub warnings: Vec<String>,
     pub load_ms: f64,
     pub analysis_ms: f64,
+    /// Each step of loading and its milliseconds.
+    pub timings: Vec<(String, f64)>,
 }
 
 #[derive(Debug, Serialize)]
@@ -71,6 +73,7 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         warnings: mesh.warnings.iter().map(ToString::to_string).collect(),
         load_ms: loaded.elapsed.as_secs_f64() * 1e3,
         analysis_ms: start.elapsed().as_secs_f64() * 1e3,
+        timings: loaded.timings.iter().map(|(s, d)| (s.to_string(), d.as_secs_f64() * 1e3)).collect(),
     }
 }
 
@@ -83,6 +86,10 @@ pub fn run(args: &InfoArgs) -> Result<()> {
                 let r = report(path, &loaded);
                 if !args.json {
                     print_text(&r);
+                    if args.timings {
+                        let steps: Vec<String> = r.timings.iter().map(|(s, ms)| format!("{s} {ms:.1}")).collect();
+                        println!("  timings (ms) {}", steps.join(", "));
+                    }
                 }
                 reports.push(r);
             }

@@ -32,6 +32,7 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             file_size: 0,
             elapsed: start.elapsed(),
             orientation: Default::default(),
+            timings: vec![("generate", start.elapsed())],
         });
     }
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());

@@ -37,6 +37,7 @@ pub(crate) struct Run {
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
 pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Result<(Mesh, OrientReport), ParseError> {
+    ctx.mark("parse");
     ctx.check()?;
     let declared = raw.triangles.len();
     drop_unusable(&mut raw);
@@ -49,13 +50,16 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         return Err(ErrorKind::NoTriangles(reason).into());
     }
     let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs));
+    ctx.mark("clean");
 
     ctx.stage(Stage::Orienting, 0.88);
     ctx.check()?;
     let mut report = OrientReport::default();
     if ctx.options().orientation == Orientation::Outward {
         let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
+        ctx.mark("topology");
         report = orient_outward(&raw.positions, &mut raw.triangles, &mut topology);
+        ctx.mark("orient");
         if report.made_consistent > 0 {
             raw.warnings.add_many("made-consistent", None, report.made_consistent, || {
                 "triangle wound against its neighbours was flipped to match them".to_owned()
@@ -90,6 +94,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         }
         _ => compute_normals(&raw.positions, &raw.triangles),
     };
+    ctx.mark("normals");
     let mesh = Mesh {
         positions: raw.positions,
         triangles: raw.triangles,

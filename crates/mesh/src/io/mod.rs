@@ -4,6 +4,7 @@
 
 mod build;
 mod mtl;
+mod number;
 pub(crate) mod obj;
 mod ply;
 pub(crate) mod source;
@@ -146,6 +147,8 @@ pub struct Loaded {
     pub file_size: u64,
     pub elapsed: Duration,
     pub orientation: crate::orient::OrientReport,
+    /// Time spent in each step of the load, in order (for `vena info --timings` and benchmarks).
+    pub timings: Vec<(&'static str, Duration)>,
 }
 
 /// Progress and cancellation shared by the parsing threads.
@@ -154,6 +157,7 @@ pub(crate) struct Ctx<'a> {
     total: u64,
     done: AtomicU64,
     last_report: AtomicU64,
+    timings: std::sync::Mutex<(Instant, Vec<(&'static str, Duration)>)>,
 }
 
 /// Reading takes this share of the progress bar; orienting and normals the rest.
@@ -161,7 +165,27 @@ const READ_SHARE: f32 = 0.85;
 
 impl<'a> Ctx<'a> {
     pub fn new(options: &'a LoadOptions, total: u64) -> Self {
-        Ctx { options, total: total.max(1), done: AtomicU64::new(0), last_report: AtomicU64::new(0) }
+        Ctx {
+            options,
+            total: total.max(1),
+            done: AtomicU64::new(0),
+            last_report: AtomicU64::new(0),
+            timings: std::sync::Mutex::new((Instant::now(), Vec::new())),
+        }
+    }
+
+    /// Records the time since the previous mark under `step`.
+    pub fn mark(&self, step: &'static str) {
+        if let Ok(mut t) = self.timings.lock() {
+            let now = Instant::now();
+            let since = now - t.0;
+            t.0 = now;
+            t.1.push((step, since));
+        }
+    }
+
+    fn take_timings(&self) -> Vec<(&'static str, Duration)> {
+        self.timings.lock().map(|mut t| std::mem::take(&mut t.1)).unwrap_or_default()
     }
 
     /// Records `bytes` more parsed; reports at most every 1% to keep callbacks cheap.
@@ -214,10 +238,12 @@ pub fn load_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded
         })?,
     };
     let ctx = Ctx::new(options, source.len() as u64);
+    ctx.mark("open");
     let (raw, locate) = parse(format, &source, path, &ctx)?;
     let (mesh, orientation) = build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
     ctx.stage(Stage::Normals, 1.0);
-    Ok(Loaded { mesh, format, file_size: source.len() as u64, elapsed: start.elapsed(), orientation })
+    let timings = ctx.take_timings();
+    Ok(Loaded { mesh, format, file_size: source.len() as u64, elapsed: start.elapsed(), orientation, timings })
 }
 
 /// Turns a parser's byte offsets into what the user should see: lines for text, bytes for binary.

@@ -93,6 +93,7 @@ pub(crate) fn read(
         })
         .collect::<ParseResult<_>>()?;
     ctx.check()?;
+    ctx.mark("parse chunks");
 
     // Bases from the counts, then a second parse of chunks that needed them.
     let mut bases = Vec::with_capacity(chunks.len());
@@ -185,6 +186,7 @@ pub(crate) fn read(
     });
     let _ = concave;
 
+    ctx.mark("merge vertices, polygons");
     // Triangles and group runs in file order.
     let total_tris: usize = chunks.iter().map(|c| c.triangles.len()).sum();
     if total_tris > u32::MAX as usize {
@@ -370,6 +372,20 @@ fn parse_chunk(data: &[u8], start: usize, bases: Option<Bases>, keep_normals: bo
     let mut pos = 0;
     while pos < data.len() {
         let line_start = pos;
+        // Fast paths for the plain forms that make up big files; anything unusual falls through to
+        // the general line parser, which reads the line again from its start.
+        let fast = match (data[pos], data.get(pos + 1).copied()) {
+            (b'f', Some(b' ')) => p.fast_face(data, pos + 2, (start + pos) as u64),
+            (b'v', Some(b' ')) => p.fast_vertex(data, pos + 2),
+            (b'v', Some(b'n' | b't')) if data.get(pos + 2) == Some(&b' ') && !(keep_normals && data[pos + 1] == b'n') => {
+                skip_counted_line(data, pos, &mut p.out)
+            }
+            _ => None,
+        };
+        if let Some(next) = fast {
+            pos = next;
+            continue;
+        }
         let (line, next) = match memchr::memchr(b'\n', &data[pos..]) {
             Some(n) => (&data[pos..pos + n], pos + n + 1),
             None => (&data[pos..], data.len()),
@@ -408,6 +424,54 @@ fn parse_chunk(data: &[u8], start: usize, bases: Option<Bases>, keep_normals: bo
     Ok(p.out)
 }
 
+/// Skips a `vn`/`vt` line whose values are not needed, counting it; `None` if it is continued.
+#[inline]
+fn skip_counted_line(data: &[u8], pos: usize, out: &mut ChunkOut) -> Option<usize> {
+    let end = memchr::memchr(b'\n', &data[pos..]).map_or(data.len(), |n| pos + n);
+    if continues(&data[pos..end]) {
+        return None;
+    }
+    if data[pos + 1] == b'n' {
+        out.normal_lines += 1;
+    } else {
+        out.texcoord_lines += 1;
+    }
+    Some((end + 1).min(data.len()))
+}
+
+/// Reads the digits at `*i` as a positive index (1-based, at most 10 digits); `None` otherwise.
+#[inline]
+fn fast_digits(data: &[u8], i: &mut usize) -> Option<u32> {
+    let start = *i;
+    let mut v: u64 = 0;
+    while let Some(&b) = data.get(*i) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        v = v * 10 + u64::from(d);
+        *i += 1;
+    }
+    let n = *i - start;
+    if n == 0 || n > 10 || v == 0 || v > u64::from(u32::MAX) {
+        return None;
+    }
+    Some(v as u32)
+}
+
+/// After the last value: optional spaces and `\r`, then the line end. Returns the next line's start.
+#[inline]
+fn fast_line_end(data: &[u8], mut i: usize) -> Option<usize> {
+    while let Some(&b) = data.get(i) {
+        match b {
+            b' ' | b'\t' | b'\r' => i += 1,
+            b'\n' => return Some(i + 1),
+            _ => return None,
+        }
+    }
+    Some(i)
+}
+
 struct ChunkParser {
     out: ChunkOut,
     bases: Option<Bases>,
@@ -418,6 +482,90 @@ struct ChunkParser {
 }
 
 impl ChunkParser {
+    /// `f` with up to 8 corners of positive indices (`v`, `v/t`, `v//n`, `v/t/n`), from just after `f `.
+    #[inline]
+    fn fast_face(&mut self, data: &[u8], mut i: usize, offset: u64) -> Option<usize> {
+        let mut v = [0u32; 8];
+        let mut n = [NO_INDEX; 8];
+        let mut k = 0;
+        loop {
+            while data.get(i) == Some(&b' ') {
+                i += 1;
+            }
+            match data.get(i) {
+                Some(b'0'..=b'9') => {}
+                _ => break,
+            }
+            if k == 8 {
+                return None;
+            }
+            v[k] = fast_digits(data, &mut i)?;
+            if data.get(i) == Some(&b'/') {
+                i += 1;
+                if data.get(i) != Some(&b'/') {
+                    let t = fast_digits(data, &mut i)?;
+                    if t > self.out.max_vt.0 {
+                        self.out.max_vt = (t, offset);
+                    }
+                }
+                if data.get(i) == Some(&b'/') {
+                    i += 1;
+                    n[k] = fast_digits(data, &mut i)?;
+                    if n[k] > self.out.max_vn.0 {
+                        self.out.max_vn = (n[k], offset);
+                    }
+                    n[k] -= 1;
+                }
+            }
+            if v[k] > self.out.max_v.0 {
+                self.out.max_v = (v[k], offset);
+            }
+            v[k] -= 1;
+            k += 1;
+        }
+        let next = fast_line_end(data, i)?;
+        if k == 3 {
+            self.out.triangles.push([v[0], v[1], v[2]]);
+            if self.keep_normals {
+                self.out.corner_normals.push([n[0], n[1], n[2]]);
+            }
+            return Some(next);
+        }
+        if k < 3 {
+            return None;
+        }
+        let mut corners = std::mem::take(&mut self.corners);
+        corners.clear();
+        corners.extend((0..k).map(|j| (v[j], n[j])));
+        let ok = self.push_face(&corners, offset).is_ok();
+        self.corners = corners;
+        ok.then_some(next)
+    }
+
+    /// `v x y z` with three plain decimals, from just after `v `.
+    #[inline]
+    fn fast_vertex(&mut self, data: &[u8], mut i: usize) -> Option<usize> {
+        let mut p = [0.0f32; 3];
+        for c in &mut p {
+            while data.get(i) == Some(&b' ') {
+                i += 1;
+            }
+            let (value, used) = super::number::fast_path(&data[i.min(data.len())..])?;
+            *c = value;
+            i += used;
+            match data.get(i) {
+                None | Some(b' ' | b'\t' | b'\r' | b'\n') => {}
+                _ => return None,
+            }
+        }
+        let next = fast_line_end(data, i)?;
+        if !self.out.colors.is_empty() {
+            self.out.colors.push([1.0; 3]);
+        }
+        self.out.positions.push(p);
+        Some(next)
+    }
+
     #[inline]
     fn line(&mut self, line: &[u8], offset: u64) -> ParseResult<()> {
         let i = skip_space(line, 0);
@@ -499,9 +647,8 @@ impl ChunkParser {
             if i >= l.len() || l[i] == b'#' {
                 return Ok(count);
             }
-            let (value, used) = match fast_float2::parse_partial::<f32, _>(&l[i..]) {
-                Ok(r) => r,
-                Err(_) => return Err(bad_number(l, i, offset)),
+            let Some((value, used)) = super::number::parse_f32(&l[i..]) else {
+                return Err(bad_number(l, i, offset));
             };
             if used == 0 || (i + used < l.len() && !is_space(l[i + used]) && l[i + used] != b'#') {
                 return Err(bad_number(l, i, offset));
@@ -576,15 +723,19 @@ impl ChunkParser {
         let digits_start = *i;
         let mut value: u64 = 0;
         while let Some(&b) = l.get(*i) {
-            if !b.is_ascii_digit() {
+            let d = b.wrapping_sub(b'0');
+            if d > 9 {
                 break;
             }
-            value = value * 10 + u64::from(b - b'0');
-            if value > u64::from(u32::MAX) {
-                let msg = format!("{what} index {} is too large (Vena indexes up to 4 billion)", token_at(l, start));
-                return Err(ParseError { offset: Some(offset), kind: ErrorKind::syntax(msg) });
-            }
+            value = value * 10 + u64::from(d);
             *i += 1;
+            if *i - digits_start > 10 {
+                break;
+            }
+        }
+        if value > u64::from(u32::MAX) || l.get(*i).is_some_and(u8::is_ascii_digit) {
+            let msg = format!("{what} index {} is too large (Vena indexes up to 4 billion)", token_at(l, start));
+            return Err(ParseError { offset: Some(offset), kind: ErrorKind::syntax(msg) });
         }
         if *i == digits_start {
             if *i == start {
