@@ -49,8 +49,15 @@ pub struct GroupReport {
 pub fn report(path: &Path, loaded: &Loaded) -> Report {
     let start = Instant::now();
     let mesh = &loaded.mesh;
-    let topology = Topology::build(mesh.positions.len(), &mesh.triangles);
-    let stats = MeshStats::compute(mesh, &topology);
+    let built;
+    let topology = match &loaded.topology {
+        Some(t) => t,
+        None => {
+            built = Topology::build(mesh.positions.len(), &mesh.triangles);
+            &built
+        }
+    };
+    let stats = MeshStats::compute(mesh, topology);
     let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, 1.0, 1.0);
     Report {
         file: path.display().to_string(),

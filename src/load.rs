@@ -33,6 +33,7 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             elapsed: start.elapsed(),
             orientation: Default::default(),
             timings: vec![("generate", start.elapsed())],
+            topology: None,
         });
     }
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());

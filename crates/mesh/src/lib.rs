@@ -21,5 +21,5 @@ pub use mesh::{Bounds, Group, Mesh};
 pub use normals::compute_normals;
 pub use orient::{OrientReport, Orientation};
 pub use stats::MeshStats;
-pub use topology::Topology;
+pub use topology::{Topology, VertexFans};
 pub use warning::{Location, Warning};

@@ -8,6 +8,8 @@
 
 use glam::DVec3;
 
+use rayon::prelude::*;
+
 use crate::topology::{BOUNDARY, DisjointSets, NON_MANIFOLD, Topology};
 
 /// Whether to fix the file's face order or keep it.
@@ -40,17 +42,60 @@ pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topolo
     if n == 0 {
         return report;
     }
-    // Patch labels and the flips that make each patch consistent, by breadth-first search.
+    let (patch, mut flip) = if topology.inconsistent_edges == 0 {
+        // Already consistent (the usual case): patches are just triangles joined across manifold edges.
+        let sets = DisjointSets::new(n);
+        topology.opposite.par_iter().enumerate().with_min_len(1 << 14).for_each(|(h, &o)| {
+            if o < NON_MANIFOLD && (h as u32) < o {
+                sets.union((h / 3) as u32, o / 3);
+            }
+        });
+        let (labels, count) = sets.labels();
+        report.patches = count;
+        (labels, vec![false; n])
+    } else {
+        let (labels, flip, count, conflicted) = make_consistent(triangles, topology);
+        report.patches = count;
+        report.non_orientable = conflicted;
+        report.made_consistent = flip.iter().filter(|f| **f).count() as u64;
+        (labels, flip)
+    };
+
+    let (volumes, areas) = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize);
+    // A (nearly) flat patch has no inside: keep its file order. The threshold is far below any
+    // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5).
+    let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
+    report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
+    if report.flipped_patches == 0 && report.made_consistent == 0 {
+        return report;
+    }
+    flip.par_iter_mut().zip(triangles.par_iter_mut()).zip(patch.par_iter()).for_each(|((f, t), &p)| {
+        *f ^= flip_patch[p as usize];
+        if *f {
+            t.swap(1, 2);
+        }
+    });
+    report.flipped_triangles = patch.par_iter().filter(|&&p| flip_patch[p as usize]).count() as u64;
+    topology.apply_flips(triangles, &flip);
+    report
+}
+
+/// Breadth-first search over manifold edges: patch labels, the flips that make each patch
+/// consistent (keeping the majority of its triangles as they are), the patch count, and how many
+/// patches cannot be made consistent (Möbius-like).
+fn make_consistent(triangles: &[[u32; 3]], topology: &Topology) -> (Vec<u32>, Vec<bool>, u32, u32) {
+    let n = triangles.len();
     let mut patch = vec![u32::MAX; n];
     let mut flip = vec![false; n];
     let mut queue = Vec::new();
-    let mut conflicted = Vec::new();
+    let mut patches = 0u32;
+    let mut conflicted = 0u32;
     for seed in 0..n {
         if patch[seed] != u32::MAX {
             continue;
         }
-        let id = report.patches;
-        report.patches += 1;
+        let id = patches;
+        patches += 1;
         patch[seed] = id;
         queue.push(seed as u32);
         let mut conflict = false;
@@ -74,45 +119,20 @@ pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topolo
                 }
             }
         }
-        if conflict {
-            conflicted.push(id);
-        }
+        conflicted += u32::from(conflict);
     }
-    report.non_orientable = conflicted.len() as u32;
-    // A patch's flips are relative to its seed; flipping the whole patch is the volume step's job,
-    // so keep the majority as it is to change as little of the file as possible.
-    let mut flips_per_patch = vec![0u64; report.patches as usize];
-    let mut size_per_patch = vec![0u64; report.patches as usize];
+    // Flips are relative to each seed; keep the majority as the file has it.
+    let mut flips_per_patch = vec![0u64; patches as usize];
+    let mut size_per_patch = vec![0u64; patches as usize];
     for t in 0..n {
         size_per_patch[patch[t] as usize] += 1;
         flips_per_patch[patch[t] as usize] += u64::from(flip[t]);
     }
-    let invert: Vec<bool> = flips_per_patch.iter().zip(&size_per_patch).map(|(f, s)| 2 * f > *s).collect();
     for t in 0..n {
-        flip[t] ^= invert[patch[t] as usize];
+        let p = patch[t] as usize;
+        flip[t] ^= 2 * flips_per_patch[p] > size_per_patch[p];
     }
-    report.made_consistent = flip.iter().filter(|f| **f).count() as u64;
-
-    let (volumes, areas) = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize);
-    // A (nearly) flat patch has no inside: keep its file order. The threshold is far below any
-    // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5).
-    let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
-    report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
-    let mut changed = false;
-    for t in 0..n {
-        let f = flip[t] ^ flip_patch[patch[t] as usize];
-        if f {
-            triangles[t].swap(1, 2);
-            changed = true;
-            if flip_patch[patch[t] as usize] {
-                report.flipped_triangles += 1;
-            }
-        }
-    }
-    if changed {
-        *topology = Topology::build(positions.len(), triangles);
-    }
-    report
+    (patch, flip, patches, conflicted)
 }
 
 /// Signed volume of each patch as oriented by `flip`, with every boundary loop capped by a cone to
@@ -137,31 +157,70 @@ fn patch_volumes(
         }
         (lo + hi) * 0.5
     };
-    let mut volume = vec![0.0f64; patches];
-    let mut area = vec![0.0f64; patches];
-    // Oriented boundary half-edges (patch, from, to).
-    let mut boundary: Vec<(u32, u32, u32)> = Vec::new();
-    for (t, tri) in triangles.iter().enumerate() {
-        let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { *tri };
+    // Per triangle: its patch's share of volume (cone from the origin) and area.
+    let contribution = |t: usize| {
+        let tri = triangles[t];
+        let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { tri };
         let (a, b, c) = (p(oriented[0]) - origin, p(oriented[1]) - origin, p(oriented[2]) - origin);
-        volume[patch[t] as usize] += a.dot(b.cross(c));
-        area[patch[t] as usize] += (b - a).cross(c - a).length() * 0.5;
-        for i in 0..3 {
-            // Oriented half-edge i of a flipped triangle is the original's half-edge 2 - i.
-            let original = if flip[t] { 2 - i } else { i };
-            let o = topology.opposite[3 * t + original];
-            if o == BOUNDARY || o == NON_MANIFOLD {
-                boundary.push((patch[t], oriented[i], oriented[(i + 1) % 3]));
-            }
+        (a.dot(b.cross(c)), (b - a).cross(c - a).length() * 0.5)
+    };
+    let (mut volume, area) = if patches <= 4096 {
+        let sums = (0..triangles.len())
+            .into_par_iter()
+            .with_min_len(1 << 14)
+            .fold(
+                || vec![(0.0f64, 0.0f64); patches],
+                |mut acc, t| {
+                    let (v, a) = contribution(t);
+                    let e = &mut acc[patch[t] as usize];
+                    e.0 += v;
+                    e.1 += a;
+                    acc
+                },
+            )
+            .reduce(
+                || vec![(0.0f64, 0.0f64); patches],
+                |mut x, y| {
+                    x.iter_mut().zip(y).for_each(|(a, b)| {
+                        a.0 += b.0;
+                        a.1 += b.1;
+                    });
+                    x
+                },
+            );
+        sums.into_iter().unzip()
+    } else {
+        let mut volume = vec![0.0f64; patches];
+        let mut area = vec![0.0f64; patches];
+        for t in 0..triangles.len() {
+            let (v, a) = contribution(t);
+            volume[patch[t] as usize] += v;
+            area[patch[t] as usize] += a;
         }
-    }
+        (volume, area)
+    };
+    // Oriented boundary half-edges (patch, from, to).
+    let boundary: Vec<(u32, u32, u32)> = (0..triangles.len())
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .flat_map_iter(|t| {
+            let tri = triangles[t];
+            let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { tri };
+            (0..3).filter_map(move |i| {
+                // Oriented half-edge i of a flipped triangle is the original's half-edge 2 - i.
+                let original = if flip[t] { 2 - i } else { i };
+                let o = topology.opposite[3 * t + original];
+                (o == BOUNDARY || o == NON_MANIFOLD).then_some((patch[t], oriented[i], oriented[(i + 1) % 3]))
+            })
+        })
+        .collect();
     if !boundary.is_empty() {
         // Boundary loops: (patch, vertex) nodes joined by boundary edges.
         let mut nodes: Vec<(u32, u32)> = boundary.iter().flat_map(|&(q, a, b)| [(q, a), (q, b)]).collect();
         nodes.sort_unstable();
         nodes.dedup();
         let id = |q: u32, v: u32| nodes.binary_search(&(q, v)).unwrap_or(0) as u32;
-        let mut loops = DisjointSets::new(nodes.len());
+        let loops = DisjointSets::new(nodes.len());
         for &(q, a, b) in &boundary {
             loops.union(id(q, a), id(q, b));
         }

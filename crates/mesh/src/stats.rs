@@ -26,29 +26,54 @@ impl MeshStats {
     pub fn compute(mesh: &Mesh, topology: &Topology) -> MeshStats {
         let components = Components::compute(mesh.positions.len(), &mesh.triangles);
         let count = components.count as usize;
-        // Per component: open? and signed volume (meaningful only when closed).
-        let mut open = vec![false; count];
-        let mut volume = vec![0.0f64; count];
         let bounds = mesh.bounds();
         let origin = bounds.center().as_dvec3();
-        let per_triangle: Vec<(bool, f64)> = mesh
-            .triangles
-            .par_iter()
-            .enumerate()
-            .map(|(t, tri)| {
-                let o = &topology.opposite[3 * t..3 * t + 3];
-                let is_open = o.iter().any(|&h| h == BOUNDARY || h == NON_MANIFOLD);
-                let p = |i: u32| DVec3::from(mesh.positions[i as usize].map(f64::from)) - origin;
-                (is_open, p(tri[0]).dot(p(tri[1]).cross(p(tri[2]))) / 6.0)
-            })
-            .collect();
-        for (t, (is_open, v)) in per_triangle.into_iter().enumerate() {
-            let c = components.triangle_labels[t] as usize;
-            open[c] |= is_open;
-            volume[c] += v;
-        }
-        let closed_components = open.iter().filter(|o| !**o).count() as u32;
-        let closed_volume = volume.iter().zip(&open).filter(|(_, o)| !**o).map(|(v, _)| *v).sum();
+        // Per component: whether any triangle has an open edge, and the signed volume (meaningful
+        // only when closed), summed in parallel when there are few components.
+        let contribution = |t: usize| {
+            let tri = mesh.triangles[t];
+            let o = &topology.opposite[3 * t..3 * t + 3];
+            let is_open = o.iter().any(|&h| h == BOUNDARY || h == NON_MANIFOLD);
+            let p = |i: u32| DVec3::from(mesh.positions[i as usize].map(f64::from)) - origin;
+            (is_open, p(tri[0]).dot(p(tri[1]).cross(p(tri[2]))) / 6.0)
+        };
+        let labels = &components.triangle_labels;
+        let per_component: Vec<(bool, f64)> = if count <= 4096 {
+            (0..mesh.triangles.len())
+                .into_par_iter()
+                .with_min_len(1 << 14)
+                .fold(
+                    || vec![(false, 0.0f64); count],
+                    |mut acc, t| {
+                        let (open, v) = contribution(t);
+                        let e = &mut acc[labels[t] as usize];
+                        e.0 |= open;
+                        e.1 += v;
+                        acc
+                    },
+                )
+                .reduce(
+                    || vec![(false, 0.0f64); count],
+                    |mut x, y| {
+                        x.iter_mut().zip(y).for_each(|(a, b)| {
+                            a.0 |= b.0;
+                            a.1 += b.1;
+                        });
+                        x
+                    },
+                )
+        } else {
+            let mut acc = vec![(false, 0.0f64); count];
+            for t in 0..mesh.triangles.len() {
+                let (open, v) = contribution(t);
+                let e = &mut acc[labels[t] as usize];
+                e.0 |= open;
+                e.1 += v;
+            }
+            acc
+        };
+        let closed_components = per_component.iter().filter(|c| !c.0).count() as u32;
+        let closed_volume = per_component.iter().filter(|c| !c.0).map(|c| c.1).sum();
         MeshStats {
             vertices: mesh.positions.len(),
             triangles: mesh.triangles.len(),

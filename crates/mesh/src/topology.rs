@@ -1,6 +1,6 @@
 //! Edge and adjacency structure, built once per mesh: which triangles meet at each vertex, which
 //! triangle lies across each edge, and the connected components. Orientation, statistics and
-//! subdivision all read it.
+//! subdivision all read it. Everything is built in parallel.
 
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -11,37 +11,64 @@ pub const BOUNDARY: u32 = u32::MAX;
 /// Marks a half-edge whose edge is shared by three or more triangles.
 pub const NON_MANIFOLD: u32 = u32::MAX - 1;
 
-/// Adjacency of a triangle mesh.
-#[derive(Debug, Clone)]
+/// Which triangles meet at each vertex, as a compressed table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VertexFans {
+    /// `triangles[offsets[v]..offsets[v + 1]]` are the triangles around `v`, in increasing order.
+    pub offsets: Vec<u32>,
+    pub triangles: Vec<u32>,
+}
+
+impl VertexFans {
+    pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> VertexFans {
+        let (offsets, triangles) = vertex_fans(vertex_count, triangles);
+        VertexFans { offsets, triangles }
+    }
+
+    pub fn around(&self, vertex: u32) -> &[u32] {
+        let v = vertex as usize;
+        &self.triangles[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+    }
+}
+
+/// Edge adjacency of a triangle mesh: the triangle across each edge.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Topology {
-    /// `vertex_triangles[vertex_offsets[v]..vertex_offsets[v + 1]]` are the triangles around `v`,
-    /// in increasing order.
-    pub vertex_offsets: Vec<u32>,
-    pub vertex_triangles: Vec<u32>,
     /// For each half-edge, the neighbour's half-edge along the same edge, or [`BOUNDARY`] / [`NON_MANIFOLD`].
     pub opposite: Vec<u32>,
+    /// Edges shared by two triangles that run it the same way (faces wound against each other).
+    pub inconsistent_edges: u64,
 }
 
 impl Topology {
-    /// Builds the adjacency; `triangles` must not repeat a vertex within a triangle.
+    /// Builds the adjacency; `triangles` must not repeat a vertex within a triangle. The vertex
+    /// fans it needs are dropped afterwards (build them with [`VertexFans`] where they are wanted).
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
-        let (vertex_offsets, vertex_triangles) = vertex_fans(vertex_count, triangles);
-        let mut opposite = vec![BOUNDARY; triangles.len() * 3];
-        let fans = Fans { offsets: &vertex_offsets, triangles: &vertex_triangles };
-        opposite.par_chunks_mut(3 * 4096).enumerate().for_each(|(chunk, out)| {
-            let first = chunk * 4096;
-            for (k, slot) in out.iter_mut().enumerate() {
-                let t = first + k / 3;
-                let i = k % 3;
-                *slot = find_opposite(triangles, &fans, t as u32, i);
-            }
-        });
-        Topology { vertex_offsets, vertex_triangles, opposite }
+        Topology::from_fans(&VertexFans::build(vertex_count, triangles), triangles)
     }
 
-    pub fn triangles_around(&self, vertex: u32) -> &[u32] {
-        let v = vertex as usize;
-        &self.vertex_triangles[self.vertex_offsets[v] as usize..self.vertex_offsets[v + 1] as usize]
+    pub fn from_fans(fans: &VertexFans, triangles: &[[u32; 3]]) -> Topology {
+        let (opposite, inconsistent_half_edges) = opposites(triangles, &fans.offsets, &fans.triangles);
+        Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }
+    }
+
+    /// Updates the structure after the triangles marked in `flipped` had corners 1 and 2 swapped
+    /// (the fans stay; half-edge `i` of a flipped triangle becomes `2 - i`).
+    pub fn apply_flips(&mut self, triangles: &[[u32; 3]], flipped: &[bool]) {
+        let map = |h: u32| if h >= NON_MANIFOLD || !flipped[(h / 3) as usize] { h } else { h - h % 3 + (2 - h % 3) };
+        let old = &self.opposite;
+        let new: Vec<u32> = (0..old.len())
+            .into_par_iter()
+            .with_min_len(1 << 14)
+            .map(|h| {
+                let t = h / 3;
+                let i = h % 3;
+                let before = if flipped[t] { 3 * t + (2 - i) } else { h };
+                map(old[before])
+            })
+            .collect();
+        self.opposite = new;
+        self.inconsistent_edges = count_inconsistent(triangles, &self.opposite) / 2;
     }
 
     /// Counts boundary edges and non-manifold edges (each edge once, not each half-edge).
@@ -84,44 +111,74 @@ impl EdgeCounts {
     }
 }
 
-struct Fans<'a> {
-    offsets: &'a [u32],
-    triangles: &'a [u32],
+/// Whether half-edge `h` and its manifold neighbour `o` run their edge the same way.
+#[inline]
+fn same_direction(triangles: &[[u32; 3]], h: usize, o: u32) -> bool {
+    let o = o as usize;
+    triangles[h / 3][h % 3] == triangles[o / 3][o % 3]
 }
 
-/// The half-edge across from half-edge `i` of triangle `t`, found by scanning the fan of its start vertex.
-fn find_opposite(triangles: &[[u32; 3]], fans: &Fans<'_>, t: u32, i: usize) -> u32 {
-    let tri = triangles[t as usize];
-    let a = tri[i];
-    let b = tri[(i + 1) % 3];
-    let fan = &fans.triangles[fans.offsets[a as usize] as usize..fans.offsets[a as usize + 1] as usize];
-    let mut found = BOUNDARY;
-    for &s in fan {
-        if s == t {
-            continue;
-        }
-        let o = triangles[s as usize];
-        // Position of `a` in `o`, then whether `b` follows or precedes it.
-        let j = if o[0] == a {
-            0
-        } else if o[1] == a {
-            1
-        } else {
-            2
-        };
-        let k = if o[(j + 2) % 3] == b {
-            (j + 2) % 3 // half-edge b -> a: consistent orientation
-        } else if o[(j + 1) % 3] == b {
-            j // half-edge a -> b: the neighbour is wound the other way
-        } else {
-            continue;
-        };
-        if found != BOUNDARY {
-            return NON_MANIFOLD;
-        }
-        found = s * 3 + k as u32;
-    }
-    found
+fn count_inconsistent(triangles: &[[u32; 3]], opposite: &[u32]) -> u64 {
+    opposite
+        .par_iter()
+        .enumerate()
+        .with_min_len(1 << 14)
+        .filter(|&(h, &o)| o < NON_MANIFOLD && same_direction(triangles, h, o))
+        .count() as u64
+}
+
+/// The opposite of every half-edge, found at its start vertex: each vertex's fan is read once, and
+/// the half-edges leaving it are matched against the fan's other triangles, which hold the edge
+/// either way round (consistent: `b → a`; wound against: `a → b`). Also counts the half-edges whose
+/// single neighbour runs the edge the same way.
+fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>, u64) {
+    let opposite: Vec<AtomicU32> = (0..triangles.len() * 3).map(|_| AtomicU32::new(BOUNDARY)).collect();
+    let vertices = offsets.len().saturating_sub(1);
+    let inconsistent = (0..vertices)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map_init(Vec::new, |around: &mut Vec<(u32, u32, u32, u32)>, a| {
+            let fan = &fans[offsets[a] as usize..offsets[a + 1] as usize];
+            // Per triangle: the half-edge leaving a and its end, the half-edge entering a and its start.
+            around.clear();
+            for &t in fan {
+                let tri = triangles[t as usize];
+                let j = if tri[0] == a as u32 {
+                    0
+                } else if tri[1] == a as u32 {
+                    1
+                } else {
+                    2
+                };
+                around.push((3 * t + j as u32, tri[(j + 1) % 3], 3 * t + ((j + 2) % 3) as u32, tri[(j + 2) % 3]));
+            }
+            let mut inconsistent = 0u64;
+            for (k, &(out, b, _, _)) in around.iter().enumerate() {
+                let mut found = BOUNDARY;
+                let mut same = false;
+                for (m, &(other_out, other_b, other_in, other_prev)) in around.iter().enumerate() {
+                    if m == k {
+                        continue;
+                    }
+                    let hit = if other_prev == b {
+                        other_in
+                    } else if other_b == b {
+                        same = true;
+                        other_out
+                    } else {
+                        continue;
+                    };
+                    found = if found == BOUNDARY { hit } else { NON_MANIFOLD };
+                }
+                if found < NON_MANIFOLD && same {
+                    inconsistent += 1;
+                }
+                opposite[out as usize].store(found, Ordering::Relaxed);
+            }
+            inconsistent
+        })
+        .sum();
+    (opposite.into_iter().map(AtomicU32::into_inner).collect(), inconsistent)
 }
 
 /// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
@@ -186,48 +243,67 @@ fn count_non_manifold_edges(opposite: &[u32], triangles: &[[u32; 3]]) -> u64 {
     edges.len() as u64
 }
 
-/// Disjoint sets over `0..n` with path halving; roots are the smallest member, so labels are stable.
-#[derive(Debug, Clone)]
+/// Disjoint sets over `0..n` that many threads may join at once (lock-free: every link points a
+/// root at a smaller root with a compare-and-swap), so the sets, and the smallest member that
+/// represents each, do not depend on thread timing.
+#[derive(Debug)]
 pub struct DisjointSets {
-    parent: Vec<u32>,
+    parent: Vec<AtomicU32>,
 }
 
 impl DisjointSets {
     pub fn new(n: usize) -> Self {
-        Self { parent: (0..n as u32).collect() }
+        Self { parent: (0..n as u32).map(AtomicU32::new).collect() }
     }
 
-    pub fn find(&mut self, mut x: u32) -> u32 {
-        while self.parent[x as usize] != x {
-            let grand = self.parent[self.parent[x as usize] as usize];
-            self.parent[x as usize] = grand;
-            x = grand;
+    pub fn find(&self, mut x: u32) -> u32 {
+        loop {
+            let p = self.parent[x as usize].load(Ordering::Relaxed);
+            if p == x {
+                return x;
+            }
+            let g = self.parent[p as usize].load(Ordering::Relaxed);
+            if g != p {
+                // Path halving; losing the race only skips a shortcut.
+                let _ = self.parent[x as usize].compare_exchange_weak(p, g, Ordering::Relaxed, Ordering::Relaxed);
+            }
+            x = g;
         }
-        x
     }
 
-    pub fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
-            self.parent[hi as usize] = lo;
+    pub fn union(&self, a: u32, b: u32) {
+        let (mut a, mut b) = (a, b);
+        loop {
+            a = self.find(a);
+            b = self.find(b);
+            if a == b {
+                return;
+            }
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            if self.parent[hi as usize].compare_exchange(hi, lo, Ordering::AcqRel, Ordering::Relaxed).is_ok() {
+                return;
+            }
         }
+    }
+
+    /// The smallest member of each element's set.
+    pub fn roots(&self) -> Vec<u32> {
+        (0..self.parent.len() as u32).into_par_iter().with_min_len(1 << 14).map(|x| self.find(x)).collect()
     }
 
     /// Dense labels `0..count` in order of each set's smallest member, and the count.
-    pub fn labels(&mut self) -> (Vec<u32>, u32) {
-        let n = self.parent.len();
-        let mut label = vec![u32::MAX; n];
+    pub fn labels(&self) -> (Vec<u32>, u32) {
+        let roots = self.roots();
+        let mut label = vec![u32::MAX; roots.len()];
         let mut count = 0u32;
-        for x in 0..n as u32 {
-            let r = self.find(x);
-            if label[r as usize] == u32::MAX {
-                label[r as usize] = count;
+        for (x, &r) in roots.iter().enumerate() {
+            if r as usize == x {
+                label[x] = count;
                 count += 1;
             }
-            label[x as usize] = label[r as usize];
         }
-        (label, count)
+        let labels = roots.par_iter().map(|&r| label[r as usize]).collect();
+        (labels, count)
     }
 }
 
@@ -241,25 +317,22 @@ pub struct Components {
 
 impl Components {
     pub fn compute(vertex_count: usize, triangles: &[[u32; 3]]) -> Components {
-        let mut sets = DisjointSets::new(vertex_count);
-        for t in triangles {
+        let sets = DisjointSets::new(vertex_count);
+        triangles.par_iter().with_min_len(1 << 12).for_each(|t| {
             sets.union(t[0], t[1]);
             sets.union(t[0], t[2]);
-        }
+        });
+        let roots: Vec<u32> = triangles.par_iter().with_min_len(1 << 14).map(|t| sets.find(t[0])).collect();
         // Label by first triangle, not by smallest vertex, so labels follow the file's order.
         let mut root_label = vec![u32::MAX; vertex_count];
         let mut count = 0u32;
-        let triangle_labels = triangles
-            .iter()
-            .map(|t| {
-                let r = sets.find(t[0]) as usize;
-                if root_label[r] == u32::MAX {
-                    root_label[r] = count;
-                    count += 1;
-                }
-                root_label[r]
-            })
-            .collect();
+        for &r in &roots {
+            if root_label[r as usize] == u32::MAX {
+                root_label[r as usize] = count;
+                count += 1;
+            }
+        }
+        let triangle_labels = roots.par_iter().map(|&r| root_label[r as usize]).collect();
         Components { triangle_labels, count }
     }
 

@@ -179,10 +179,10 @@ fn inward_files_come_out_outward() {
     let ours = original.normals.as_ref().unwrap();
     // A few vertices at the cut ends belong to a single sliver triangle (area ~1e-7), whose normal
     // is all SPEC §2.1 has for them; everywhere else the two agree closely.
-    let topology = Topology::build(original.vertex_count(), &original.triangles);
+    let fans = vena_mesh::VertexFans::build(original.vertex_count(), &original.triangles);
     let mut compared = 0;
     for (v, (f, o)) in file_normals.iter().zip(ours).enumerate() {
-        if topology.triangles_around(v as u32).len() >= 3 {
+        if fans.around(v as u32).len() >= 3 {
             let d = glam::Vec3::from(*f).dot(glam::Vec3::from(*o));
             assert!(d > 0.9, "vertex {v}: ours {o:?}, VTK's {f:?}");
             compared += 1;

@@ -36,7 +36,10 @@ pub(crate) struct Run {
 }
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
-pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Result<(Mesh, OrientReport), ParseError> {
+/// The mesh, what orientation changed, and the topology of the final triangles when it was built.
+pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>);
+
+pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Result<Finished, ParseError> {
     ctx.mark("parse");
     ctx.check()?;
     let declared = raw.triangles.len();
@@ -55,11 +58,13 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
     ctx.stage(Stage::Orienting, 0.88);
     ctx.check()?;
     let mut report = OrientReport::default();
+    let mut kept_topology = None;
     if ctx.options().orientation == Orientation::Outward {
         let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
         ctx.mark("topology");
         report = orient_outward(&raw.positions, &mut raw.triangles, &mut topology);
         ctx.mark("orient");
+        kept_topology = Some(topology);
         if report.made_consistent > 0 {
             raw.warnings.add_many("made-consistent", None, report.made_consistent, || {
                 "triangle wound against its neighbours was flipped to match them".to_owned()
@@ -104,7 +109,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         warnings: raw.warnings.finish(|o| locate.locate(o)),
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
-    Ok((mesh, report))
+    Ok((mesh, report, kept_topology))
 }
 
 /// Removes vertices with non-finite coordinates, and triangles that use them or repeat a vertex.

@@ -149,6 +149,8 @@ pub struct Loaded {
     pub orientation: crate::orient::OrientReport,
     /// Time spent in each step of the load, in order (for `vena info --timings` and benchmarks).
     pub timings: Vec<(&'static str, Duration)>,
+    /// The adjacency of the final triangles, when orienting built it (saves building it again).
+    pub topology: Option<crate::topology::Topology>,
 }
 
 /// Progress and cancellation shared by the parsing threads.
@@ -240,10 +242,19 @@ pub fn load_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded
     let ctx = Ctx::new(options, source.len() as u64);
     ctx.mark("open");
     let (raw, locate) = parse(format, &source, path, &ctx)?;
-    let (mesh, orientation) = build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
+    let (mesh, orientation, topology) =
+        build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
     ctx.stage(Stage::Normals, 1.0);
     let timings = ctx.take_timings();
-    Ok(Loaded { mesh, format, file_size: source.len() as u64, elapsed: start.elapsed(), orientation, timings })
+    Ok(Loaded {
+        mesh,
+        format,
+        file_size: source.len() as u64,
+        elapsed: start.elapsed(),
+        orientation,
+        timings,
+        topology,
+    })
 }
 
 /// Turns a parser's byte offsets into what the user should see: lines for text, bytes for binary.

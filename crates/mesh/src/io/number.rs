@@ -8,8 +8,8 @@
 //! general parser of `fast-float2` decides.
 
 const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
-    1e20, 1e21, 1e22,
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
 ];
 
 /// Parses a number at the start of `s`; returns it and how many bytes it used.
@@ -93,9 +93,25 @@ mod tests {
 
     #[test]
     fn plain_decimals_round_like_std() {
-        for s in ["0", "-0", "1", "+1", "2.", "0.5", "-12.345678", "39.0304642", "0.000001", "123456789.123456789",
-            "1e2", "-3.1e-2", "16777217", "16777219", "0.1", "3.4028235e38", "1.17549435e-38"]
-        {
+        for s in [
+            "0",
+            "-0",
+            "1",
+            "+1",
+            "2.",
+            "0.5",
+            "-12.345678",
+            "39.0304642",
+            "0.000001",
+            "123456789.123456789",
+            "1e2",
+            "-3.1e-2",
+            "16777217",
+            "16777219",
+            "0.1",
+            "3.4028235e38",
+            "1.17549435e-38",
+        ] {
             check(s);
         }
         // Pseudo-random decimals with up to 17 digits around typical model sizes.

@@ -377,7 +377,9 @@ fn parse_chunk(data: &[u8], start: usize, bases: Option<Bases>, keep_normals: bo
         let fast = match (data[pos], data.get(pos + 1).copied()) {
             (b'f', Some(b' ')) => p.fast_face(data, pos + 2, (start + pos) as u64),
             (b'v', Some(b' ')) => p.fast_vertex(data, pos + 2),
-            (b'v', Some(b'n' | b't')) if data.get(pos + 2) == Some(&b' ') && !(keep_normals && data[pos + 1] == b'n') => {
+            (b'v', Some(b'n' | b't'))
+                if data.get(pos + 2) == Some(&b' ') && !(keep_normals && data[pos + 1] == b'n') =>
+            {
                 skip_counted_line(data, pos, &mut p.out)
             }
             _ => None,
