@@ -250,3 +250,12 @@ fn garbage_is_an_error() {
         }
     }
 }
+
+#[test]
+fn fuzzer_findings_stay_fixed() {
+    let dir = tempfile::tempdir().unwrap();
+    // An index of 30 digits once overflowed the fast face parser (found by cargo fuzz, obj target).
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 123456789012345678901234567890\n";
+    let e = error(&write(dir.path(), "digits.obj", obj));
+    assert!(matches!(e.kind, ErrorKind::Syntax(ref m) if m.contains("too large")), "{e}");
+}

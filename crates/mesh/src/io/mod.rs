@@ -232,6 +232,20 @@ pub fn load_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded
     let path = path.as_ref();
     let start = Instant::now();
     let source = Source::open(path).map_err(|k| k.at(path, Location::None))?;
+    load_source(source, path, options, start)
+}
+
+/// Reads a mesh from bytes in memory; `name` stands in for the file name in messages (and an
+/// OBJ's material libraries are looked for beside it).
+pub fn load_bytes(bytes: &[u8], name: impl AsRef<Path>, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    let path = name.as_ref();
+    if bytes.is_empty() {
+        return Err(ErrorKind::Empty.at(path, Location::None));
+    }
+    load_source(Source::Owned(bytes.to_vec()), path, options, Instant::now())
+}
+
+fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instant) -> Result<Loaded, LoadError> {
     let format = match options.format.or_else(|| Format::from_extension(path)) {
         Some(f) => f,
         None => Format::sniff(&source).ok_or_else(|| {

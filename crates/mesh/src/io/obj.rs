@@ -453,6 +453,9 @@ fn fast_digits(data: &[u8], i: &mut usize) -> Option<u32> {
         }
         v = v * 10 + u64::from(d);
         *i += 1;
+        if *i - start > 10 {
+            return None;
+        }
     }
     let n = *i - start;
     if n == 0 || n > 10 || v == 0 || v > u64::from(u32::MAX) {
