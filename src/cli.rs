@@ -20,6 +20,8 @@ pub enum Command {
     Info(InfoArgs),
     /// Convert a model between OBJ, STL and PLY (chosen by the output's extension).
     Convert(ConvertArgs),
+    /// Render a model to a PNG without a window: any shading mode, view and size.
+    Render(RenderArgs),
 }
 
 /// How files are read; shared by every subcommand that loads.
@@ -58,4 +60,83 @@ pub struct ConvertArgs {
     pub ascii: bool,
     #[command(flatten)]
     pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The model; without one, the built-in sample vessel tree.
+    pub file: Option<PathBuf>,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "vena.png")]
+    pub output: PathBuf,
+    /// Picture size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: [u32; 2],
+    /// 0–5 or a name: gouraud, diffuse-vertex, diffuse, ambient, blinn-phong, phong; or flat.
+    #[arg(long, default_value = "5", value_parser = parse_shading)]
+    pub shading: vena_render::ShadingMode,
+    /// front, back, left, right, top, bottom or iso.
+    #[arg(long, default_value = "front", value_parser = parse_view)]
+    pub view: vena_camera::StandardView,
+    /// Degrees the camera moves right around the model from the view.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub azimuth: f32,
+    /// Degrees the camera moves up around the model.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub elevation: f32,
+    /// Degrees the picture turns clockwise.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub roll: f32,
+    /// Orthographic instead of perspective projection.
+    #[arg(long)]
+    pub ortho: bool,
+    /// Samples per pixel for anti-aliasing: 1 or 4.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
+    pub msaa: u32,
+    /// Model colour, #rrggbb (sRGB).
+    #[arg(long, value_parser = parse_color)]
+    pub color: Option<vena_render::Srgb>,
+    /// Background: #rrggbb, or #top,#bottom for a vertical gradient.
+    #[arg(long, value_parser = parse_background)]
+    pub background: Option<vena_render::Background>,
+    /// Draw the triangle edges over the surface.
+    #[arg(long)]
+    pub wireframe: bool,
+    /// Use the adapter whose name contains this (see the error message for the list).
+    #[arg(long)]
+    pub adapter: Option<String>,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s.split_once(['x', 'X', '×']).ok_or("expected WIDTHxHEIGHT, e.g. 1920x1080")?;
+    let n = |t: &str| t.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v));
+    match (n(w), n(h)) {
+        (Some(w), Some(h)) => Ok([w, h]),
+        _ => Err("width and height must be whole numbers from 1 to 16384".to_owned()),
+    }
+}
+
+fn parse_shading(s: &str) -> Result<vena_render::ShadingMode, String> {
+    vena_render::ShadingMode::parse(s)
+        .ok_or_else(|| "expected 0-5, gouraud, diffuse-vertex, diffuse, ambient, blinn-phong, phong or flat".to_owned())
+}
+
+fn parse_view(s: &str) -> Result<vena_camera::StandardView, String> {
+    vena_camera::StandardView::from_name(s)
+        .ok_or_else(|| "expected front, back, left, right, top, bottom or iso".to_owned())
+}
+
+fn parse_color(s: &str) -> Result<vena_render::Srgb, String> {
+    vena_render::Srgb::parse(s).ok_or_else(|| format!("'{s}' is not a colour: expected #rrggbb"))
+}
+
+fn parse_background(s: &str) -> Result<vena_render::Background, String> {
+    match s.split_once(',') {
+        Some((top, bottom)) => {
+            Ok(vena_render::Background::Gradient { top: parse_color(top)?, bottom: parse_color(bottom)? })
+        }
+        None => Ok(vena_render::Background::Solid(parse_color(s)?)),
+    }
 }

@@ -4,6 +4,7 @@
 mod cli;
 mod info;
 mod load;
+mod render;
 
 use std::process::ExitCode;
 
@@ -16,6 +17,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Info(args)) => info::run(&args),
         Some(Command::Convert(args)) => load::convert(&args),
+        Some(Command::Render(args)) => render::run(&args),
         None => info::summary(cli.file.as_deref()),
     };
     match result {

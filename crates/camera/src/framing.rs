@@ -2,7 +2,9 @@
 //! d = r / tan(θ/2), where r is the radius of the sphere around the model's bounding box and θ the
 //! smaller of the vertical and horizontal fields of view.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
+
+use crate::{Camera, Projection};
 
 /// Where the model and camera go so that the whole model is in view.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +24,17 @@ impl Framing {
         let centre = (min + max) * 0.5;
         let radius = ((max - min).length() * 0.5).max(f32::MIN_POSITIVE);
         Framing { model_offset: -centre, radius, distance: fit_distance(radius, fov_y, aspect) }
+    }
+
+    /// The camera that frames the centred model from `orientation`. An orthographic camera shows the
+    /// same sphere: half its height is the radius over the smaller of 1 and the aspect ratio.
+    pub fn camera(&self, orientation: Quat, orthographic: bool, fov_y: f32, aspect: f32) -> Camera {
+        let projection = if orthographic {
+            Projection::Orthographic { half_height: self.radius / aspect.clamp(1e-6, 1.0) }
+        } else {
+            Projection::Perspective { fov_y }
+        };
+        Camera::orbiting(Vec3::ZERO, orientation, self.distance, projection)
     }
 }
 

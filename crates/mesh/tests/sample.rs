@@ -53,3 +53,15 @@ fn sample_is_deterministic() {
     let (a, b) = (samples::neck_veins_with_voxel(3.0), samples::neck_veins_with_voxel(3.0));
     assert!(a.positions == b.positions && a.triangles == b.triangles && a.groups == b.groups);
 }
+
+#[test]
+fn icosphere_is_a_closed_outward_unit_sphere() {
+    for level in [0, 1, 3] {
+        let m = samples::icosphere(level);
+        assert_eq!(m.triangle_count(), 20 * 4usize.pow(level));
+        let stats = MeshStats::compute(&m, &Topology::build(m.vertex_count(), &m.triangles));
+        assert!(stats.is_closed() && stats.components == 1);
+        assert!(stats.closed_volume > 0.6 && stats.closed_volume < 4.19, "{}", stats.closed_volume);
+        assert!(m.positions.iter().all(|p| (glam::Vec3::from(*p).length() - 1.0).abs() < 1e-5));
+    }
+}

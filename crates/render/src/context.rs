@@ -1,0 +1,108 @@
+//! The GPU context: picking an adapter (`WGPU_BACKEND` and a name choice respected; on machines
+//! without a GPU, Mesa's lavapipe), or wrapping the device the window toolkit already made.
+
+use crate::RenderError;
+
+/// Which adapter to use.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct AdapterRequest {
+    /// Part of the adapter's name (case-insensitive), e.g. `llvmpipe` or `nvidia`.
+    pub name: Option<String>,
+    /// Prefer a software adapter (lavapipe): the same pictures on every machine, for tests.
+    pub prefer_cpu: bool,
+}
+
+impl AdapterRequest {
+    /// The request tests use: a CPU adapter (lavapipe), unless `VENA_ADAPTER` names another.
+    pub fn for_tests() -> AdapterRequest {
+        AdapterRequest { name: std::env::var("VENA_ADAPTER").ok(), prefer_cpu: true }
+    }
+}
+
+/// A device and queue, and what they run on.
+#[derive(Debug, Clone)]
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+}
+
+impl GpuContext {
+    /// Opens an adapter as requested; fails with advice when there is none.
+    pub fn new(request: &AdapterRequest) -> Result<GpuContext, RenderError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        // Native APIs first; OpenGL only when there is nothing else (probing it prints EGL noise).
+        let adapters = match wgpu::Backends::from_env() {
+            Some(backends) => pollster::block_on(instance.enumerate_adapters(backends)),
+            None => {
+                let primary = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::PRIMARY));
+                if primary.is_empty() {
+                    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+                } else {
+                    primary
+                }
+            }
+        };
+        let names: Vec<String> = adapters.iter().map(|a| describe(&a.get_info())).collect();
+        let adapter = match &request.name {
+            Some(name) => {
+                let wanted = name.to_ascii_lowercase();
+                let mut matching: Vec<wgpu::Adapter> =
+                    adapters.into_iter().filter(|a| a.get_info().name.to_ascii_lowercase().contains(&wanted)).collect();
+                matching.sort_by_key(|a| rank(&a.get_info(), false));
+                matching
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| RenderError::AdapterNotFound { name: name.clone(), available: names })?
+            }
+            None => {
+                let mut all = adapters;
+                all.sort_by_key(|a| rank(&a.get_info(), request.prefer_cpu));
+                all.into_iter().next().ok_or(RenderError::NoAdapter)?
+            }
+        };
+        let info = adapter.get_info();
+        let limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
+        let limits = wgpu::Limits { max_buffer_size: adapter.limits().max_buffer_size, ..limits };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("vena device"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits,
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        Ok(GpuContext { device, queue, info })
+    }
+
+    /// Wraps a device made elsewhere (the window's), so the viewer and the command line share one renderer.
+    pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> GpuContext {
+        GpuContext { device, queue, info }
+    }
+
+    pub fn describe(&self) -> String {
+        describe(&self.info)
+    }
+}
+
+fn describe(info: &wgpu::AdapterInfo) -> String {
+    format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+}
+
+/// Lower is better: real GPUs first (or CPU first for tests), native APIs before OpenGL.
+fn rank(info: &wgpu::AdapterInfo, prefer_cpu: bool) -> (u8, u8) {
+    let kind = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    };
+    let kind = if prefer_cpu && info.device_type == wgpu::DeviceType::Cpu { 0 } else { kind + u8::from(prefer_cpu) };
+    let api = match info.backend {
+        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 0,
+        _ => 1,
+    };
+    (kind, api)
+}

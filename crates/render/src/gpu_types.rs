@@ -1,0 +1,34 @@
+//! Data shared with the shaders. Each struct is `#[repr(C)]` and Pod, and names the WGSL struct
+//! whose layout it must match.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Matches `Uniforms` in shaders/mesh.wgsl and shaders/background.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Uniforms {
+    pub model_view: [[f32; 4]; 4],
+    pub projection: [[f32; 4]; 4],
+    /// Inverse transpose of the model-view's upper 3×3, padded to 4×4.
+    pub normal_matrix: [[f32; 4]; 4],
+    /// Material colour, linear RGB; w unused.
+    pub color: [f32; 4],
+    /// View-space light position (w = 1) or direction towards the light (w = 0).
+    pub light: [f32; 4],
+    /// x ambient, y specular strength, z Phong exponent, w light intensity.
+    pub params: [f32; 4],
+    pub wire_color: [f32; 4],
+    /// Background: top and bottom colours, linear RGB.
+    pub background_top: [f32; 4],
+    pub background_bottom: [f32; 4],
+    /// x shading mode, y use vertex colours, z orthographic projection, w unused.
+    pub mode: [u32; 4],
+}
+
+/// Matches `VertexIn` locations 0 and 1 in shaders/mesh.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}

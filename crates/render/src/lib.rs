@@ -1,0 +1,33 @@
+//! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
+//! mode, offscreen targets with depth and MSAA, readback to images, and the one [`RenderOptions`]
+//! type. It uses wgpu only — no window, no UI toolkit, no camera logic (it takes matrices) — so the
+//! command line renders exactly what the viewer shows, without linking either.
+
+mod context;
+mod gpu_mesh;
+pub mod gpu_types;
+pub mod offscreen;
+pub mod options;
+mod renderer;
+
+pub use context::{AdapterRequest, GpuContext};
+pub use gpu_mesh::GpuMesh;
+pub use offscreen::OffscreenTarget;
+pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb};
+pub use renderer::{FrameCamera, Renderer};
+
+/// What can go wrong while rendering.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error(
+        "no graphics adapter found: install a Vulkan driver (without a GPU on Debian or Ubuntu: \
+         apt-get install mesa-vulkan-drivers), or choose a backend with WGPU_BACKEND=vulkan|gl"
+    )]
+    NoAdapter,
+    #[error("no adapter's name contains '{name}'; available: {}", if available.is_empty() { "none".to_owned() } else { available.join(", ") })]
+    AdapterNotFound { name: String, available: Vec<String> },
+    #[error("the graphics device could not be opened: {0}")]
+    Device(String),
+    #[error("a {width}×{height} picture is not possible: each side must be 1 to {max} pixels")]
+    Size { width: u32, height: u32, max: u32 },
+}

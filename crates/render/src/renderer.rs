@@ -1,0 +1,267 @@
+//! The mesh renderer: long-lived pipelines (made once per sample count), and per-frame draws that
+//! only write a uniform block, bind and draw.
+
+use std::collections::HashMap;
+
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::gpu_types::{Uniforms, Vertex};
+use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
+use crate::options::{Background, LightKind, RenderOptions, Srgb};
+use crate::{GpuContext, GpuMesh, RenderError};
+
+/// The camera matrices for one picture (one eye, in stereo).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameCamera {
+    pub view: Mat4,
+    pub projection: Mat4,
+    pub orthographic: bool,
+}
+
+struct Pipelines {
+    mesh: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    background: wgpu::RenderPipeline,
+}
+
+pub struct Renderer {
+    mesh_shader: wgpu::ShaderModule,
+    background_shader: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    pipelines: HashMap<u32, Pipelines>,
+}
+
+impl Renderer {
+    pub fn new(ctx: &GpuContext) -> Renderer {
+        let device = &ctx.device;
+        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("shaders/mesh.wgsl"));
+        let background_shader = device.create_shader_module(wgpu::include_wgsl!("shaders/background.wgsl"));
+        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("uniforms layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh pipeline layout"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("uniforms"),
+            size: size_of::<Uniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("uniforms"),
+            layout: &bind_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+        });
+        Renderer { mesh_shader, background_shader, layout, uniforms, bind_group, pipelines: HashMap::new() }
+    }
+
+    fn pipelines(&mut self, ctx: &GpuContext, samples: u32) -> &Pipelines {
+        let (mesh_shader, background_shader, layout) = (&self.mesh_shader, &self.background_shader, &self.layout);
+        self.pipelines
+            .entry(samples)
+            .or_insert_with(|| make_pipelines(ctx, mesh_shader, background_shader, layout, samples))
+    }
+
+    /// Draws `mesh` (placed by `model`) into `target` and submits the work.
+    pub fn draw(
+        &mut self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        mesh: &GpuMesh,
+        model: Mat4,
+        camera: &FrameCamera,
+        options: &RenderOptions,
+    ) {
+        let uniforms = uniforms(mesh, model, camera, options);
+        ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let edges = options.wireframe.then(|| mesh.edges(ctx));
+        let bind_group = self.bind_group.clone();
+        let pipelines = self.pipelines(ctx, target.samples);
+        let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("mesh pass"),
+                color_attachments: &[Some(target.color_attachment(wgpu::Color::BLACK))],
+                depth_stencil_attachment: Some(target.depth_attachment()),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_pipeline(&pipelines.background);
+            pass.draw(0..3, 0..1);
+            pass.set_pipeline(&pipelines.mesh);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, mesh.colors.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            if let Some((edges, count)) = edges {
+                pass.set_pipeline(&pipelines.lines);
+                pass.set_index_buffer(edges.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..count, 0, 0..1);
+            }
+        }
+        ctx.queue.submit([encoder.finish()]);
+    }
+
+    /// Renders one picture into a new target of `options.size` and reads it back.
+    pub fn render_image(
+        &mut self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        model: Mat4,
+        camera: &FrameCamera,
+        options: &RenderOptions,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let target = OffscreenTarget::new(ctx, options.size, options.sample_count())?;
+        self.draw(ctx, &target, mesh, model, camera, options);
+        target.read(ctx)
+    }
+}
+
+fn linear4(c: Srgb) -> [f32; 4] {
+    let [r, g, b] = c.to_linear();
+    [r, g, b, 1.0]
+}
+
+fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, options: &RenderOptions) -> Uniforms {
+    let model_view = camera.view * model;
+    let normal = Mat3::from_mat4(model_view).inverse().transpose();
+    let light = match options.light.kind {
+        LightKind::Headlight => [0.0, 0.0, 0.0, 1.0],
+        LightKind::Directional { direction } => {
+            let d = Vec3::from(direction).try_normalize().unwrap_or(Vec3::Z);
+            [d.x, d.y, d.z, 0.0]
+        }
+    };
+    let (top, bottom) = match options.background {
+        Background::Solid(c) => (c, c),
+        Background::Gradient { top, bottom } => (top, bottom),
+    };
+    let m = &options.material;
+    Uniforms {
+        model_view: model_view.to_cols_array_2d(),
+        projection: camera.projection.to_cols_array_2d(),
+        normal_matrix: Mat4::from_mat3(normal).to_cols_array_2d(),
+        color: linear4(m.color),
+        light,
+        params: [m.ambient, m.specular, m.shininess.max(1.0), options.light.intensity],
+        wire_color: linear4(options.wireframe_color),
+        background_top: linear4(top),
+        background_bottom: linear4(bottom),
+        mode: [
+            options.shading.index(),
+            u32::from(mesh.has_colors && m.vertex_colors),
+            u32::from(camera.orthographic),
+            0,
+        ],
+    }
+}
+
+fn make_pipelines(
+    ctx: &GpuContext,
+    mesh_shader: &wgpu::ShaderModule,
+    background_shader: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    samples: u32,
+) -> Pipelines {
+    let device = &ctx.device;
+    let buffers = [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: 4,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![2 => Unorm8x4],
+        }),
+    ];
+    let multisample = wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false };
+    let targets =
+        [Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+    let depth = |write: bool, compare| {
+        Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(compare),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        })
+    };
+    let pipeline =
+        |label, module, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], topology, depth_stencil| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology,
+                    // No culling: open vessels show their inside through the cut ends.
+                    cull_mode: None,
+                    front_face: wgpu::FrontFace::Ccw,
+                    ..Default::default()
+                },
+                depth_stencil,
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+    Pipelines {
+        mesh: pipeline(
+            "mesh",
+            mesh_shader,
+            "vs_main",
+            "fs_main",
+            &buffers,
+            wgpu::PrimitiveTopology::TriangleList,
+            depth(true, wgpu::CompareFunction::Less),
+        ),
+        lines: pipeline(
+            "wireframe",
+            mesh_shader,
+            "vs_lines",
+            "fs_lines",
+            &buffers[..1],
+            wgpu::PrimitiveTopology::LineList,
+            depth(false, wgpu::CompareFunction::LessEqual),
+        ),
+        background: pipeline(
+            "background",
+            background_shader,
+            "vs_main",
+            "fs_main",
+            &[],
+            wgpu::PrimitiveTopology::TriangleList,
+            depth(false, wgpu::CompareFunction::Always),
+        ),
+    }
+}

@@ -1,0 +1,172 @@
+// The surface in every shading mode of SPEC §3.2, and the wireframe overlay.
+// One lighting function, `shade`, serves all modes; each mode picks which of its terms to use and
+// whether it runs per vertex (0, 1) or per fragment (2-5, flat). Lighting is two-sided: the back of
+// a surface (seen through an open vessel end) is lit with its normal turned towards the viewer.
+
+struct Uniforms {
+    model_view: mat4x4<f32>,
+    projection: mat4x4<f32>,
+    normal_matrix: mat4x4<f32>,
+    color: vec4<f32>,
+    light: vec4<f32>,
+    params: vec4<f32>,
+    wire_color: vec4<f32>,
+    background_top: vec4<f32>,
+    background_bottom: vec4<f32>,
+    mode: vec4<u32>,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+
+const MODE_GOURAUD: u32 = 0u;
+const MODE_DIFFUSE_VERTEX: u32 = 1u;
+const MODE_DIFFUSE: u32 = 2u;
+const MODE_AMBIENT: u32 = 3u;
+const MODE_BLINN_PHONG: u32 = 4u;
+const MODE_PHONG: u32 = 5u;
+const MODE_FLAT: u32 = 6u;
+
+const SPECULAR_NONE: u32 = 0u;
+// Half vector with the viewer at infinity (0, 0, 1), as fixed-function OpenGL did.
+const SPECULAR_BLINN: u32 = 1u;
+// Reflection vector against the direction to the viewer from the fragment's own position.
+const SPECULAR_PHONG: u32 = 2u;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) view_position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) albedo: vec3<f32>,
+    // Per-vertex lighting (modes 0 and 1) for the front and the back of the surface.
+    @location(3) lit_front: vec3<f32>,
+    @location(4) lit_back: vec3<f32>,
+};
+
+fn to_light(p: vec3<f32>) -> vec3<f32> {
+    if u.light.w > 0.5 {
+        return normalize(u.light.xyz - p);
+    }
+    return normalize(u.light.xyz);
+}
+
+fn to_viewer(p: vec3<f32>) -> vec3<f32> {
+    if u.mode.z == 1u {
+        return vec3<f32>(0.0, 0.0, 1.0);
+    }
+    return normalize(-p);
+}
+
+// Ambient + diffuse + specular at view-space position `p` with unit normal `n`.
+fn shade(n: vec3<f32>, p: vec3<f32>, albedo: vec3<f32>, ambient: bool, specular: u32) -> vec3<f32> {
+    let l = to_light(p);
+    let intensity = u.params.w;
+    let n_dot_l = max(dot(n, l), 0.0);
+    var c = albedo * n_dot_l * intensity;
+    if ambient {
+        c += albedo * u.params.x;
+    }
+    if n_dot_l > 0.0 {
+        if specular == SPECULAR_BLINN {
+            let h = normalize(l + vec3<f32>(0.0, 0.0, 1.0));
+            c += vec3<f32>(u.params.y * pow(max(dot(n, h), 0.0), 4.0 * u.params.z) * intensity);
+        } else if specular == SPECULAR_PHONG {
+            let r = reflect(-l, n);
+            c += vec3<f32>(u.params.y * pow(max(dot(r, to_viewer(p)), 0.0), u.params.z) * intensity);
+        }
+    }
+    return c;
+}
+
+fn albedo_of(v: VertexIn) -> vec3<f32> {
+    if u.mode.y == 1u {
+        return v.color.rgb;
+    }
+    return u.color.rgb;
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    let p = u.model_view * vec4<f32>(v.position, 1.0);
+    out.clip = u.projection * p;
+    out.view_position = p.xyz;
+    let n = (u.normal_matrix * vec4<f32>(v.normal, 0.0)).xyz;
+    let len = length(n);
+    var unit = vec3<f32>(0.0, 0.0, 1.0);
+    if len > 0.0 {
+        unit = n / len;
+    }
+    out.normal = unit;
+    out.albedo = albedo_of(v);
+    out.lit_front = vec3<f32>(0.0);
+    out.lit_back = vec3<f32>(0.0);
+    if u.mode.x == MODE_GOURAUD {
+        out.lit_front = shade(unit, p.xyz, out.albedo, true, SPECULAR_BLINN);
+        out.lit_back = shade(-unit, p.xyz, out.albedo, true, SPECULAR_BLINN);
+    } else if u.mode.x == MODE_DIFFUSE_VERTEX {
+        out.lit_front = shade(unit, p.xyz, out.albedo, false, SPECULAR_NONE);
+        out.lit_back = shade(-unit, p.xyz, out.albedo, false, SPECULAR_NONE);
+    }
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let mode = u.mode.x;
+    if mode == MODE_GOURAUD || mode == MODE_DIFFUSE_VERTEX {
+        return vec4<f32>(select(in.lit_back, in.lit_front, front), 1.0);
+    }
+    var n: vec3<f32>;
+    if mode == MODE_FLAT {
+        // The triangle's own normal from screen-space derivatives, turned towards the viewer.
+        n = normalize(cross(dpdx(in.view_position), dpdy(in.view_position)));
+        if dot(n, to_viewer(in.view_position)) < 0.0 {
+            n = -n;
+        }
+    } else {
+        n = normalize(in.normal);
+        if !front {
+            n = -n;
+        }
+    }
+    var c: vec3<f32>;
+    switch mode {
+        case MODE_DIFFUSE: {
+            c = shade(n, in.view_position, in.albedo, false, SPECULAR_NONE);
+        }
+        case MODE_AMBIENT: {
+            c = shade(n, in.view_position, in.albedo, true, SPECULAR_NONE);
+        }
+        case MODE_BLINN_PHONG: {
+            c = shade(n, in.view_position, in.albedo, true, SPECULAR_BLINN);
+        }
+        default: {
+            c = shade(n, in.view_position, in.albedo, true, SPECULAR_PHONG);
+        }
+    }
+    return vec4<f32>(c, 1.0);
+}
+
+struct LineOut {
+    @builtin(position) clip: vec4<f32>,
+};
+
+@vertex
+fn vs_lines(@location(0) position: vec3<f32>) -> LineOut {
+    var out: LineOut;
+    let clip = u.projection * u.model_view * vec4<f32>(position, 1.0);
+    // Pulled a little towards the viewer so the edges win the depth test against their own faces.
+    out.clip = vec4<f32>(clip.xy, clip.z - 2.0e-4 * clip.w, clip.w);
+    return out;
+}
+
+@fragment
+fn fs_lines() -> @location(0) vec4<f32> {
+    return vec4<f32>(u.wire_color.rgb, 1.0);
+}
