@@ -105,6 +105,9 @@ pub struct RenderArgs {
     /// Use the adapter whose name contains this (see the error message for the list).
     #[arg(long)]
     pub adapter: Option<String>,
+    /// Print how long each step took.
+    #[arg(long)]
+    pub timings: bool,
     #[command(flatten)]
     pub load: LoadArgs,
 }

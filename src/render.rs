@@ -53,18 +53,35 @@ pub fn frame_camera(camera: &Camera, aspect: f32, radius: f32) -> FrameCamera {
 
 pub fn run(args: &RenderArgs) -> Result<()> {
     let start = Instant::now();
+    let mut steps = Steps::new(args.timings);
+    let options = options(args);
+    // Opening the adapter and compiling the pipelines overlaps with reading the model.
+    let request = AdapterRequest { name: args.adapter.clone(), prefer_cpu: false };
+    let samples = options.sample_count();
+    let gpu = std::thread::spawn(move || {
+        GpuContext::new(&request).map(|ctx| {
+            let mut renderer = Renderer::new(&ctx);
+            renderer.prepare(&ctx, samples);
+            (ctx, renderer)
+        })
+    });
     let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());
     let loaded = load(&path, &args.load)?;
+    steps.mark("load");
     let mesh = &loaded.mesh;
-    let options = options(args);
-    let ctx = GpuContext::new(&AdapterRequest { name: args.adapter.clone(), prefer_cpu: false })?;
+    let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
+    steps.mark("wait for the adapter");
     let gpu_mesh = GpuMesh::upload(&ctx, mesh);
-    let mut renderer = Renderer::new(&ctx);
+    steps.mark("upload");
     let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
     let (model, camera, radius) = framed_camera(&mesh.bounds(), &options, orientation, args.ortho);
-    let image =
-        renderer.render_image(&ctx, &gpu_mesh, model, &frame_camera(&camera, options.aspect(), radius), &options)?;
+    let target = vena_render::OffscreenTarget::new(&ctx, options.size, options.sample_count())?;
+    renderer.draw(&ctx, &target, &gpu_mesh, model, &frame_camera(&camera, options.aspect(), radius), &options);
+    let image = target.read(&ctx)?;
+    steps.mark("draw + readback");
     save_png(&image, &args.output)?;
+    steps.mark("png");
+    steps.print();
     eprintln!(
         "wrote {} ({}×{}, {} triangles, {} on {}, {:.2} s)",
         args.output.display(),
@@ -86,4 +103,30 @@ pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {
         image::codecs::png::FilterType::Adaptive,
     );
     image.write_with_encoder(encoder).with_context(|| format!("{}: cannot write the PNG", path.display()))
+}
+
+/// Optional per-step timings for `--timings`.
+struct Steps {
+    on: bool,
+    last: Instant,
+    steps: Vec<(&'static str, f64)>,
+}
+
+impl Steps {
+    fn new(on: bool) -> Steps {
+        Steps { on, last: Instant::now(), steps: Vec::new() }
+    }
+
+    fn mark(&mut self, step: &'static str) {
+        let now = Instant::now();
+        self.steps.push((step, (now - self.last).as_secs_f64() * 1e3));
+        self.last = now;
+    }
+
+    fn print(&self) {
+        if self.on {
+            let s: Vec<String> = self.steps.iter().map(|(n, ms)| format!("{n} {ms:.0}")).collect();
+            eprintln!("timings (ms): {}", s.join(", "));
+        }
+    }
 }

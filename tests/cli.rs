@@ -83,3 +83,56 @@ fn convert_between_formats() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot tell the output format"));
 }
+
+#[test]
+fn render_writes_the_picture_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("aneurysm.png");
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let run = vena(&[
+        "render",
+        s(&vtp),
+        "-o",
+        s(&out),
+        "--size",
+        "320x200",
+        "--shading",
+        "gouraud",
+        "--view",
+        "iso",
+        "--background",
+        "#000000",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let image = image::open(&out).unwrap().to_rgb8();
+    assert_eq!(image.dimensions(), (320, 200));
+    let lit = image.pixels().filter(|p| p[0] > 40).count();
+    assert!(lit > 2000, "the vessel covers part of the picture: {lit} red pixels");
+    assert_eq!(*image.get_pixel(0, 0), image::Rgb([0, 0, 0]), "the background asked for");
+    // Without a file: the built-in sample.
+    let sample = dir.path().join("sample.png");
+    let run = vena(&["render", "-o", s(&sample), "--size", "64x64", "--msaa", "1"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(image::open(&sample).is_ok());
+}
+
+#[test]
+fn render_refuses_bad_requests_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    for args in [
+        vec!["render", "--size", "0x10", "-o", s(&out)],
+        vec!["render", "--shading", "7", "-o", s(&out)],
+        vec!["render", "--view", "sideways", "-o", s(&out)],
+        vec!["render", "--color", "red", "-o", s(&out)],
+        vec!["render", "--adapter", "no-such-adapter", "-o", s(&out)],
+        vec!["render", "/no/such.obj", "-o", s(&out)],
+    ] {
+        let run = vena(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(!run.stderr.is_empty(), "{args:?}");
+    }
+    let run = vena(&["render", "--adapter", "no-such-adapter", "-o", s(&out)]);
+    assert!(String::from_utf8_lossy(&run.stderr).contains("no adapter's name contains 'no-such-adapter'; available:"));
+    assert!(!out.exists());
+}

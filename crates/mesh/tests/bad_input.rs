@@ -259,3 +259,29 @@ fn fuzzer_findings_stay_fixed() {
     let e = error(&write(dir.path(), "digits.obj", obj));
     assert!(matches!(e.kind, ErrorKind::Syntax(ref m) if m.contains("too large")), "{e}");
 }
+
+#[test]
+fn compressed_vtp_cannot_claim_more_than_it_holds() {
+    // Block sizes that add up to far more than the file (cargo fuzz, vtp target, found a header
+    // that made the reader reserve 4 TiB).
+    let dir = tempfile::tempdir().unwrap();
+    let mut header = Vec::new();
+    for w in [1u64, 1 << 40, 1 << 40, 1 << 36] {
+        header.extend_from_slice(&w.to_le_bytes());
+    }
+    let xml = "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\"><PolyData><Piece NumberOfPoints=\"1\"><Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"appended\" offset=\"0\"/></Points></Piece></PolyData><AppendedData encoding=\"raw\">_";
+    let mut bytes = xml.as_bytes().to_vec();
+    bytes.extend_from_slice(&header);
+    bytes.extend_from_slice(&[0x78, 0x9c, 0x03, 0x00]);
+    let e = error(&write(dir.path(), "claims.vtp", bytes));
+    assert!(matches!(e.kind, ErrorKind::Truncated(_) | ErrorKind::ImpossibleCount { .. }), "{e}");
+    // No blocks at all but a huge block size: nothing to decompress, so nothing to reserve.
+    let mut header = Vec::new();
+    for w in [0u64, 1 << 42, 0] {
+        header.extend_from_slice(&w.to_le_bytes());
+    }
+    let mut bytes = xml.as_bytes().to_vec();
+    bytes.extend_from_slice(&header);
+    let e = error(&write(dir.path(), "zero_blocks.vtp", bytes));
+    assert!(matches!(e.kind, ErrorKind::Syntax(_)), "{e}");
+}

@@ -70,6 +70,12 @@ impl Renderer {
         Renderer { mesh_shader, background_shader, layout, uniforms, bind_group, pipelines: HashMap::new() }
     }
 
+    /// Makes the pipelines for `samples` ahead of the first draw (compiling shaders takes a while
+    /// on software adapters, and can overlap with loading the model).
+    pub fn prepare(&mut self, ctx: &GpuContext, samples: u32) {
+        self.pipelines(ctx, samples);
+    }
+
     fn pipelines(&mut self, ctx: &GpuContext, samples: u32) -> &Pipelines {
         let (mesh_shader, background_shader, layout) = (&self.mesh_shader, &self.background_shader, &self.layout);
         self.pipelines

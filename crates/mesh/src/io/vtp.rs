@@ -410,14 +410,20 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
         .collect::<Option<_>>()
         .ok_or_else(truncated)?;
     let mut pos = (3 + blocks) * hs;
-    let total_in: usize = sizes.iter().sum();
+    let total_in = sizes.iter().try_fold(0usize, |a, s| a.checked_add(*s)).ok_or_else(truncated)?;
+    if pos.checked_add(total_in).is_none_or(|end| end > bytes.len()) {
+        return Err(truncated());
+    }
     // zlib cannot expand more than about 1032:1, which bounds what a header may claim.
     let total_out = block_size.saturating_mul(blocks.saturating_sub(1)).saturating_add(if last_size == 0 {
         block_size
     } else {
         last_size
     });
-    if blocks > 0 && total_out > total_in.saturating_mul(1100).saturating_add(1 << 20) {
+    if blocks == 0 {
+        return Ok((Vec::new(), pos));
+    }
+    if total_out > total_in.saturating_mul(1100).saturating_add(1 << 20) {
         return Err(ParseError::at(
             at,
             ErrorKind::ImpossibleCount {
