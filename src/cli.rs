@@ -108,6 +108,10 @@ pub struct RenderArgs {
     /// Print how long each step took.
     #[arg(long)]
     pub timings: bool,
+    /// After the picture, draw this many more frames and print the mean time per frame (the
+    /// interactive budget: draw and wait for the GPU, no readback).
+    #[arg(long, default_value_t = 0)]
+    pub frames: u32,
     #[command(flatten)]
     pub load: LoadArgs,
 }

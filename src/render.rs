@@ -71,7 +71,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let mesh = &loaded.mesh;
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
-    let gpu_mesh = GpuMesh::upload(&ctx, mesh);
+    let mut gpu_mesh = GpuMesh::upload(&ctx, mesh);
+    if options.wireframe {
+        gpu_mesh.prepare_wireframe(&ctx, mesh);
+    }
     steps.mark("upload");
     let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
     let (model, camera, radius) = framed_camera(&mesh.bounds(), &options, orientation, args.ortho);
@@ -82,6 +85,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     save_png(&image, &args.output)?;
     steps.mark("png");
     steps.print();
+    if args.frames > 0 {
+        let frame = frame_camera(&camera, options.aspect(), radius);
+        let t = Instant::now();
+        for _ in 0..args.frames {
+            renderer.draw(&ctx, &target, &gpu_mesh, model, &frame, &options);
+            ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| anyhow::anyhow!("{e}"))?;
+        }
+        let ms = t.elapsed().as_secs_f64() * 1e3 / f64::from(args.frames);
+        println!("frame time: {ms:.1} ms ({:.1} frames/s) over {} frames", 1e3 / ms, args.frames);
+    }
     eprintln!(
         "wrote {} ({}×{}, {} triangles, {} on {}, {:.2} s)",
         args.output.display(),

@@ -24,11 +24,3 @@ pub struct Uniforms {
     /// x shading mode, y use vertex colours, z orthographic projection, w unused.
     pub mode: [u32; 4],
 }
-
-/// Matches `VertexIn` locations 0 and 1 in shaders/mesh.wgsl.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-}

@@ -5,9 +5,9 @@ use std::collections::HashMap;
 
 use glam::{Mat3, Mat4, Vec3};
 
-use crate::gpu_types::{Uniforms, Vertex};
+use crate::gpu_types::Uniforms;
 use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
-use crate::options::{Background, LightKind, RenderOptions, Srgb};
+use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb};
 use crate::{GpuContext, GpuMesh, RenderError};
 
 /// The camera matrices for one picture (one eye, in stereo).
@@ -19,7 +19,8 @@ pub struct FrameCamera {
 }
 
 struct Pipelines {
-    mesh: wgpu::RenderPipeline,
+    fragment_lit: wgpu::RenderPipeline,
+    vertex_lit: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     background: wgpu::RenderPipeline,
 }
@@ -95,7 +96,8 @@ impl Renderer {
     ) {
         let uniforms = uniforms(mesh, model, camera, options);
         ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let edges = options.wireframe.then(|| mesh.edges(ctx));
+        let edges = if options.wireframe { mesh.edges() } else { None };
+        let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
         let bind_group = self.bind_group.clone();
         let pipelines = self.pipelines(ctx, target.samples);
         let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
@@ -111,9 +113,10 @@ impl Renderer {
             pass.set_bind_group(0, &bind_group, &[]);
             pass.set_pipeline(&pipelines.background);
             pass.draw(0..3, 0..1);
-            pass.set_pipeline(&pipelines.mesh);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_vertex_buffer(1, mesh.colors.slice(..));
+            pass.set_pipeline(if per_vertex { &pipelines.vertex_lit } else { &pipelines.fragment_lit });
+            pass.set_vertex_buffer(0, mesh.positions.slice(..));
+            pass.set_vertex_buffer(1, mesh.normals.slice(..));
+            pass.set_vertex_buffer(2, mesh.colors.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             if let Some((edges, count)) = edges {
@@ -189,9 +192,14 @@ fn make_pipelines(
     let device = &ctx.device;
     let buffers = [
         Some(wgpu::VertexBufferLayout {
-            array_stride: size_of::<Vertex>() as u64,
+            array_stride: 12,
             step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: 12,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![1 => Float32x3],
         }),
         Some(wgpu::VertexBufferLayout {
             array_stride: 4,
@@ -242,11 +250,20 @@ fn make_pipelines(
             })
         };
     Pipelines {
-        mesh: pipeline(
-            "mesh",
+        fragment_lit: pipeline(
+            "mesh, lit per fragment",
             mesh_shader,
-            "vs_main",
-            "fs_main",
+            "vs_fragment_lit",
+            "fs_fragment_lit",
+            &buffers,
+            wgpu::PrimitiveTopology::TriangleList,
+            depth(true, wgpu::CompareFunction::Less),
+        ),
+        vertex_lit: pipeline(
+            "mesh, lit per vertex",
+            mesh_shader,
+            "vs_vertex_lit",
+            "fs_vertex_lit",
             &buffers,
             wgpu::PrimitiveTopology::TriangleList,
             depth(true, wgpu::CompareFunction::Less),

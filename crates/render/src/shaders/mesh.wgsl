@@ -38,14 +38,19 @@ struct VertexIn {
     @location(2) color: vec4<f32>,
 };
 
-struct VertexOut {
+// Modes 2-5 and flat light each fragment; they interpolate its position, normal and colour.
+struct FragmentLitOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) albedo: vec3<f32>,
-    // Per-vertex lighting (modes 0 and 1) for the front and the back of the surface.
-    @location(3) lit_front: vec3<f32>,
-    @location(4) lit_back: vec3<f32>,
+};
+
+// Modes 0 and 1 light each vertex and interpolate the results, for the front and the back.
+struct VertexLitOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) front: vec3<f32>,
+    @location(1) back: vec3<f32>,
 };
 
 fn to_light(p: vec3<f32>) -> vec3<f32> {
@@ -90,38 +95,30 @@ fn albedo_of(v: VertexIn) -> vec3<f32> {
     return u.color.rgb;
 }
 
+// The vertex in view space and its unit normal (the normal matrix keeps it perpendicular).
+fn view_normal(v: VertexIn) -> vec3<f32> {
+    let n = (u.normal_matrix * vec4<f32>(v.normal, 0.0)).xyz;
+    let len = length(n);
+    if len > 0.0 {
+        return n / len;
+    }
+    return vec3<f32>(0.0, 0.0, 1.0);
+}
+
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
-    var out: VertexOut;
+fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
+    var out: FragmentLitOut;
     let p = u.model_view * vec4<f32>(v.position, 1.0);
     out.clip = u.projection * p;
     out.view_position = p.xyz;
-    let n = (u.normal_matrix * vec4<f32>(v.normal, 0.0)).xyz;
-    let len = length(n);
-    var unit = vec3<f32>(0.0, 0.0, 1.0);
-    if len > 0.0 {
-        unit = n / len;
-    }
-    out.normal = unit;
+    out.normal = view_normal(v);
     out.albedo = albedo_of(v);
-    out.lit_front = vec3<f32>(0.0);
-    out.lit_back = vec3<f32>(0.0);
-    if u.mode.x == MODE_GOURAUD {
-        out.lit_front = shade(unit, p.xyz, out.albedo, true, SPECULAR_BLINN);
-        out.lit_back = shade(-unit, p.xyz, out.albedo, true, SPECULAR_BLINN);
-    } else if u.mode.x == MODE_DIFFUSE_VERTEX {
-        out.lit_front = shade(unit, p.xyz, out.albedo, false, SPECULAR_NONE);
-        out.lit_back = shade(-unit, p.xyz, out.albedo, false, SPECULAR_NONE);
-    }
     return out;
 }
 
 @fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let mode = u.mode.x;
-    if mode == MODE_GOURAUD || mode == MODE_DIFFUSE_VERTEX {
-        return vec4<f32>(select(in.lit_back, in.lit_front, front), 1.0);
-    }
     var n: vec3<f32>;
     if mode == MODE_FLAT {
         // The triangle's own normal from screen-space derivatives, turned towards the viewer.
@@ -151,6 +148,28 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
         }
     }
     return vec4<f32>(c, 1.0);
+}
+
+@vertex
+fn vs_vertex_lit(v: VertexIn) -> VertexLitOut {
+    var out: VertexLitOut;
+    let p = u.model_view * vec4<f32>(v.position, 1.0);
+    out.clip = u.projection * p;
+    let n = view_normal(v);
+    let albedo = albedo_of(v);
+    if u.mode.x == MODE_GOURAUD {
+        out.front = shade(n, p.xyz, albedo, true, SPECULAR_BLINN);
+        out.back = shade(-n, p.xyz, albedo, true, SPECULAR_BLINN);
+    } else {
+        out.front = shade(n, p.xyz, albedo, false, SPECULAR_NONE);
+        out.back = shade(-n, p.xyz, albedo, false, SPECULAR_NONE);
+    }
+    return out;
+}
+
+@fragment
+fn fs_vertex_lit(in: VertexLitOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(select(in.back, in.front, front), 1.0);
 }
 
 struct LineOut {

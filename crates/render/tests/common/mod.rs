@@ -43,7 +43,10 @@ pub fn options(size: u32, shading: ShadingMode) -> RenderOptions {
 /// Renders `mesh` framed per SPEC §1.5 from `orientation`.
 pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, ortho: bool) -> image::RgbaImage {
     let ctx = ctx();
-    let gpu = GpuMesh::upload(ctx, mesh);
+    let mut gpu = GpuMesh::upload(ctx, mesh);
+    if options.wireframe {
+        gpu.prepare_wireframe(ctx, mesh);
+    }
     let b = mesh.bounds();
     let fov = options.fov_y_degrees.to_radians();
     let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
