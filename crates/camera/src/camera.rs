@@ -30,6 +30,22 @@ impl Camera {
         self.projection.matrix(aspect, near, far)
     }
 
+    /// The ray from the camera through a point of the view given in normalised device coordinates
+    /// (x right, y up, both −1..1), for a view of `aspect` = width / height.
+    pub fn ray_through(&self, ndc_x: f32, ndc_y: f32, aspect: f32) -> crate::Ray {
+        match self.projection {
+            Projection::Perspective { fov_y } => {
+                let t = (fov_y * 0.5).tan();
+                let local = Vec3::new(ndc_x * t * aspect, ndc_y * t, -1.0).normalize();
+                crate::Ray { origin: self.position, direction: self.orientation * local }
+            }
+            Projection::Orthographic { half_height } => {
+                let offset = self.orientation * Vec3::new(ndc_x * half_height * aspect, ndc_y * half_height, 0.0);
+                crate::Ray { origin: self.position + offset, direction: self.forward() }
+            }
+        }
+    }
+
     pub fn forward(&self) -> Vec3 {
         self.orientation * Vec3::NEG_Z
     }
@@ -46,6 +62,21 @@ impl Camera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rays_pass_through_the_pixels_they_name() {
+        for projection in [Projection::Perspective { fov_y: 0.7 }, Projection::Orthographic { half_height: 3.0 }] {
+            let cam = Camera::orbiting(Vec3::ZERO, Quat::from_rotation_y(0.5), 8.0, projection);
+            let aspect = 1.6;
+            let vp = cam.projection_matrix(aspect, 2.0) * cam.view_matrix();
+            for (x, y) in [(0.0, 0.0), (0.5, -0.25), (-0.9, 0.8)] {
+                let ray = cam.ray_through(x, y, aspect);
+                let p = ray.origin + ray.direction * 7.0;
+                let ndc = vp.project_point3(p);
+                assert!((ndc.x - x).abs() < 1e-4 && (ndc.y - y).abs() < 1e-4, "{projection:?}: {ndc} for ({x}, {y})");
+            }
+        }
+    }
 
     #[test]
     fn view_matrix_puts_the_target_in_front() {

@@ -1,13 +1,17 @@
 //! `vena-camera` owns the camera maths: framing a model (SPEC §1.5), projections, standard views,
-//! and later the arcball, the free camera and the stereo rig. It depends only on glam: plain
+//! the arcball (§4.1), the free camera (§4.2) and, later, the stereo rig. It depends only on glam: plain
 //! matrices and quaternions that the renderer consumes, with no knowledge of meshes, GPUs or windows.
 
+pub mod arcball;
 pub mod camera;
+pub mod fly;
 pub mod framing;
 pub mod projection;
 pub mod views;
 
+pub use arcball::{Arcball, Ray};
 pub use camera::Camera;
+pub use fly::FlyInput;
 pub use framing::{Framing, fit_distance};
 pub use projection::{Projection, clip_planes};
 pub use views::{StandardView, orbit};
