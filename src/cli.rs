@@ -12,6 +12,10 @@ pub struct Cli {
     pub command: Option<Command>,
     /// A model to open (OBJ, STL, PLY, VTK, VTP); without one, the built-in sample vessel tree.
     pub file: Option<PathBuf>,
+    /// Benchmark: once the model is shown, draw this many frames while turning it, print the mean
+    /// frame time, and quit.
+    #[arg(long)]
+    pub frames: Option<u32>,
 }
 
 #[derive(Debug, Subcommand)]

@@ -8,7 +8,7 @@ use serde::Serialize;
 use vena_camera::Framing;
 use vena_mesh::{Loaded, MeshStats, Topology};
 
-use crate::cli::{InfoArgs, LoadArgs};
+use crate::cli::InfoArgs;
 use crate::load::{SAMPLE, load};
 
 /// Everything `vena info` reports about one file.
@@ -114,14 +114,6 @@ pub fn run(args: &InfoArgs) -> Result<()> {
         Some(_) => anyhow::bail!("some files could not be read"),
         None => Ok(()),
     }
-}
-
-/// `vena [FILE]` until the viewer exists: the summary of the file or the built-in sample.
-pub fn summary(file: Option<&Path>) -> Result<()> {
-    let path = file.unwrap_or(Path::new(SAMPLE));
-    let loaded = load(path, &LoadArgs { keep_winding: false, file_normals: false })?;
-    print_text(&report(path, &loaded));
-    Ok(())
 }
 
 fn thousands(n: u64) -> String {

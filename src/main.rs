@@ -18,7 +18,7 @@ fn main() -> ExitCode {
         Some(Command::Info(args)) => info::run(&args),
         Some(Command::Convert(args)) => load::convert(&args),
         Some(Command::Render(args)) => render::run(&args),
-        None => info::summary(cli.file.as_deref()),
+        None => vena_app::run(cli.file, cli.frames),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -13,6 +13,9 @@ pub struct OffscreenTarget {
     /// The single-sample texture that holds the finished picture (and can be sampled or copied).
     pub resolved: wgpu::Texture,
     pub resolved_view: wgpu::TextureView,
+    /// The same texture seen as plain `Rgba8Unorm`: the encoded bytes, which is what a UI toolkit
+    /// that blends in gamma space (egui) wants to sample.
+    pub display_view: wgpu::TextureView,
     /// The multisampled texture drawn into when `samples > 1`.
     multisampled: Option<wgpu::TextureView>,
     pub depth_view: wgpu::TextureView,
@@ -25,7 +28,7 @@ impl OffscreenTarget {
             return Err(RenderError::Size { width: size[0], height: size[1], max });
         }
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
-        let texture = |label, format, samples, usage| {
+        let texture = |label, format, samples, usage, view_formats: &[wgpu::TextureFormat]| {
             ctx.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size: extent,
@@ -34,7 +37,7 @@ impl OffscreenTarget {
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage,
-                view_formats: &[],
+                view_formats,
             })
         };
         let resolved = texture(
@@ -44,16 +47,22 @@ impl OffscreenTarget {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
+            &[wgpu::TextureFormat::Rgba8Unorm],
         );
         let multisampled = (samples > 1).then(|| {
-            texture("multisampled colour", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+            texture("multisampled colour", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
                 .create_view(&Default::default())
         });
-        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT, &[]);
         Ok(OffscreenTarget {
             size,
             samples,
             resolved_view: resolved.create_view(&Default::default()),
+            display_view: resolved.create_view(&wgpu::TextureViewDescriptor {
+                label: Some("resolved colour, unorm view"),
+                format: Some(wgpu::TextureFormat::Rgba8Unorm),
+                ..Default::default()
+            }),
             resolved,
             multisampled,
             depth_view: depth.create_view(&Default::default()),

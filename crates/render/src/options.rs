@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// The shading modes of SPEC §3.2, each one step further towards Phong shading.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "snake_case")]
 pub enum ShadingMode {
     /// 0: Blinn–Phong lighting per vertex, colours interpolated (the fixed-function look).
     Gouraud,
@@ -140,7 +140,7 @@ impl Default for Material {
 
 /// Where the light is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "snake_case")]
 pub enum LightKind {
     /// A point light at the camera: what is seen is lit.
     Headlight,
@@ -163,7 +163,7 @@ impl Default for Light {
 
 /// What is behind the model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "snake_case")]
 pub enum Background {
     Solid(Srgb),
     /// From `top` at the top of the view to `bottom` at its bottom.

@@ -1,0 +1,186 @@
+//! Every command and the key that runs it, in one table: the input code dispatches from it and the
+//! help window is generated from it, so the two cannot disagree.
+
+use egui::{Key, Modifiers};
+use vena_camera::StandardView;
+use vena_render::ShadingMode;
+
+/// Something the user can ask for, from a key or a menu.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    Open,
+    Reload,
+    SaveImage,
+    Quit,
+    Shading(ShadingMode),
+    View(StandardView),
+    Fit,
+    ToggleOrthographic,
+    ToggleWireframe,
+    ToggleHud,
+    ToggleHelp,
+    ToggleFullscreen,
+    CancelLoad,
+}
+
+impl Action {
+    pub fn label(self) -> String {
+        match self {
+            Action::Open => "Open a model…".to_owned(),
+            Action::Reload => "Reload the model from disk".to_owned(),
+            Action::SaveImage => "Save the view as a PNG at full resolution".to_owned(),
+            Action::Quit => "Quit (settings are saved)".to_owned(),
+            Action::Shading(m) => format!("Shading {}", m.description()),
+            Action::View(v) => format!("{} view", capitalised(v.name())),
+            Action::Fit => "Fit the model in the view (reset the camera distance)".to_owned(),
+            Action::ToggleOrthographic => "Orthographic / perspective projection".to_owned(),
+            Action::ToggleWireframe => "Wireframe over the surface".to_owned(),
+            Action::ToggleHud => "Show or hide the on-screen move and turn pads".to_owned(),
+            Action::ToggleHelp => "This help".to_owned(),
+            Action::ToggleFullscreen => "Fullscreen".to_owned(),
+            Action::CancelLoad => "Cancel loading".to_owned(),
+        }
+    }
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+}
+
+/// A key (with modifiers) that runs an action when pressed.
+#[derive(Debug, Clone, Copy)]
+pub struct Binding {
+    pub key: Key,
+    pub modifiers: Modifiers,
+    pub action: Action,
+}
+
+const NONE: Modifiers = Modifiers::NONE;
+const CTRL: Modifiers = Modifiers::COMMAND;
+
+pub const BINDINGS: &[Binding] = &[
+    Binding { key: Key::O, modifiers: CTRL, action: Action::Open },
+    Binding { key: Key::F5, modifiers: NONE, action: Action::Reload },
+    Binding { key: Key::F12, modifiers: NONE, action: Action::SaveImage },
+    Binding { key: Key::Q, modifiers: CTRL, action: Action::Quit },
+    Binding { key: Key::Num0, modifiers: NONE, action: Action::Shading(ShadingMode::Gouraud) },
+    Binding { key: Key::Num1, modifiers: NONE, action: Action::Shading(ShadingMode::DiffuseVertex) },
+    Binding { key: Key::Num2, modifiers: NONE, action: Action::Shading(ShadingMode::Diffuse) },
+    Binding { key: Key::Num3, modifiers: NONE, action: Action::Shading(ShadingMode::Ambient) },
+    Binding { key: Key::Num4, modifiers: NONE, action: Action::Shading(ShadingMode::BlinnPhong) },
+    Binding { key: Key::Num5, modifiers: NONE, action: Action::Shading(ShadingMode::Phong) },
+    Binding { key: Key::Num6, modifiers: NONE, action: Action::Shading(ShadingMode::Flat) },
+    Binding { key: Key::Num1, modifiers: CTRL, action: Action::View(StandardView::Front) },
+    Binding { key: Key::Num2, modifiers: CTRL, action: Action::View(StandardView::Back) },
+    Binding { key: Key::Num3, modifiers: CTRL, action: Action::View(StandardView::Left) },
+    Binding { key: Key::Num4, modifiers: CTRL, action: Action::View(StandardView::Right) },
+    Binding { key: Key::Num5, modifiers: CTRL, action: Action::View(StandardView::Top) },
+    Binding { key: Key::Num6, modifiers: CTRL, action: Action::View(StandardView::Bottom) },
+    Binding { key: Key::Num7, modifiers: CTRL, action: Action::View(StandardView::Iso) },
+    Binding { key: Key::Home, modifiers: NONE, action: Action::Fit },
+    Binding { key: Key::O, modifiers: NONE, action: Action::ToggleOrthographic },
+    Binding { key: Key::L, modifiers: NONE, action: Action::ToggleWireframe },
+    Binding { key: Key::H, modifiers: NONE, action: Action::ToggleHud },
+    Binding { key: Key::F1, modifiers: NONE, action: Action::ToggleHelp },
+    Binding { key: Key::F11, modifiers: NONE, action: Action::ToggleFullscreen },
+    Binding { key: Key::Escape, modifiers: NONE, action: Action::CancelLoad },
+];
+
+/// The key that runs `action`, for menus.
+pub fn shortcut(action: Action) -> Option<&'static Binding> {
+    BINDINGS.iter().find(|b| b.action == action)
+}
+
+/// How a binding is written: `Ctrl+O`, `F5`, `3`.
+pub fn key_text(b: &Binding) -> String {
+    let mut s = String::new();
+    if b.modifiers.command || b.modifiers.ctrl {
+        s.push_str("Ctrl+");
+    }
+    if b.modifiers.shift {
+        s.push_str("Shift+");
+    }
+    if b.modifiers.alt {
+        s.push_str("Alt+");
+    }
+    s.push_str(b.key.symbol_or_name());
+    s
+}
+
+/// What a held key does to the free camera: an axis of [`vena_camera::FlyInput`] and a direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlyAxis {
+    Forward,
+    Right,
+    Up,
+    Yaw,
+    Pitch,
+    Roll,
+}
+
+/// Keys held down to fly the camera: key, axis, sign, what the help says.
+pub const FLY_KEYS: &[(Key, FlyAxis, f32, &str)] = &[
+    (Key::W, FlyAxis::Forward, 1.0, "move forward"),
+    (Key::S, FlyAxis::Forward, -1.0, "move back"),
+    (Key::A, FlyAxis::Right, -1.0, "move left"),
+    (Key::D, FlyAxis::Right, 1.0, "move right"),
+    (Key::R, FlyAxis::Up, 1.0, "move up"),
+    (Key::F, FlyAxis::Up, -1.0, "move down"),
+    (Key::ArrowLeft, FlyAxis::Yaw, -1.0, "turn left"),
+    (Key::ArrowRight, FlyAxis::Yaw, 1.0, "turn right"),
+    (Key::ArrowUp, FlyAxis::Pitch, 1.0, "look up"),
+    (Key::ArrowDown, FlyAxis::Pitch, -1.0, "look down"),
+    (Key::Q, FlyAxis::Roll, -1.0, "roll left"),
+    (Key::E, FlyAxis::Roll, 1.0, "roll right"),
+];
+
+/// The mouse controls, for the help window.
+pub const MOUSE: &[(&str, &str)] = &[
+    ("Left drag", "rotate the model: the point you grab follows the cursor (arcball)"),
+    ("Right drag", "turn the camera (yaw and pitch)"),
+    ("Middle drag", "pan"),
+    ("Wheel", "move towards or away from the point under the cursor"),
+    ("Shift (held)", "free camera four times faster"),
+    ("Drop a file", "open it"),
+    (
+        "Move pad (HUD, left)",
+        "press the circle to move in the view's plane; its top and bottom ends move forward and back",
+    ),
+    ("Turn pad (HUD, right)", "press the circle to turn; its left and right ends roll"),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_key_does_two_things() {
+        for (i, a) in BINDINGS.iter().enumerate() {
+            for b in &BINDINGS[i + 1..] {
+                assert!(
+                    !(a.key == b.key && a.modifiers == b.modifiers),
+                    "{:?} and {:?} share {}",
+                    a.action,
+                    b.action,
+                    key_text(a)
+                );
+            }
+            if a.modifiers == NONE {
+                assert!(FLY_KEYS.iter().all(|(k, ..)| *k != a.key), "{} is also a camera key", key_text(a));
+            }
+        }
+    }
+
+    #[test]
+    fn every_shading_mode_and_view_has_a_key() {
+        for m in ShadingMode::ALL {
+            assert!(shortcut(Action::Shading(m)).is_some(), "{m:?}");
+        }
+        for v in StandardView::ALL {
+            assert!(shortcut(Action::View(v)).is_some(), "{v:?}");
+        }
+        assert_eq!(key_text(shortcut(Action::Open).unwrap()), "Ctrl+O");
+        assert_eq!(key_text(shortcut(Action::Shading(ShadingMode::Ambient)).unwrap()), "3");
+    }
+}

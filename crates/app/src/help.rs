@@ -1,0 +1,87 @@
+//! Help (F1), generated from the key-binding table the input code uses, and the licences of every
+//! bundled crate.
+
+use crate::bindings::{BINDINGS, FLY_KEYS, MOUSE, key_text};
+use crate::licences::{CRATES, PROBLEM, TEXTS};
+
+/// Every line of the help, as (keys, what they do): what the window shows and the tests check.
+pub fn help_lines() -> Vec<(String, String)> {
+    let mut lines: Vec<(String, String)> = BINDINGS.iter().map(|b| (key_text(b), b.action.label())).collect();
+    for (key, _, _, what) in FLY_KEYS {
+        lines.push((key.symbol_or_name().to_owned(), format!("free camera: {what} (hold; Shift: faster)")));
+    }
+    for (input, what) in MOUSE {
+        lines.push(((*input).to_owned(), (*what).to_owned()));
+    }
+    lines
+}
+
+pub fn help_window(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("Help").open(open).default_width(560.0).show(ctx, |ui| {
+        ui.label("Vena shows surface models of blood vessels. Open OBJ, STL, PLY, VTK or VTP files from File, or drop them on the window.");
+        ui.separator();
+        egui::ScrollArea::vertical().max_height(420.0).show(ui, |ui| {
+            egui::Grid::new("keys").striped(true).num_columns(2).show(ui, |ui| {
+                for (keys, what) in help_lines() {
+                    ui.monospace(keys);
+                    ui.label(what);
+                    ui.end_row();
+                }
+            });
+        });
+        ui.separator();
+        ui.label(
+            "Shading modes 0–5 build up Phong shading step by step: 0 Blinn–Phong per vertex (Gouraud), \
+             1 diffuse per vertex, 2 diffuse per fragment, 3 plus ambient, 4 plus a Blinn–Phong highlight \
+             (viewer at infinity), 5 Phong highlight from the fragment's own position (default).",
+        );
+        ui.label(
+            "Display: View > Display lists the monitor's video modes. Exclusive fullscreen in a chosen mode \
+             works where the platform offers it (X11, Windows, macOS); Wayland offers only borderless fullscreen (F11).",
+        );
+    });
+}
+
+pub fn licences_window(ctx: &egui::Context, open: &mut bool) {
+    let id = egui::Id::unique("licence shown");
+    egui::Window::new("Licences").open(open).default_width(640.0).default_height(480.0).show(ctx, |ui| {
+        if let Some(p) = PROBLEM {
+            ui.colored_label(egui::Color32::YELLOW, format!("The licence list could not be generated: {p}"));
+        }
+        ui.label(format!("Vena is built from {} crates. Click one to read its licence.", CRATES.len()));
+        let mut shown: Option<usize> = ui.data(|d| d.get_temp(id));
+        ui.columns(2, |cols| {
+            egui::ScrollArea::vertical().id_salt("crates").max_height(400.0).show(&mut cols[0], |ui| {
+                for (i, c) in CRATES.iter().enumerate() {
+                    let text = format!("{} {} — {}", c.name, c.version, c.license);
+                    if ui.selectable_label(shown == Some(i), text).clicked() {
+                        shown = Some(i);
+                    }
+                }
+            });
+            egui::ScrollArea::vertical().id_salt("text").max_height(400.0).show(&mut cols[1], |ui| {
+                match shown.and_then(|i| CRATES.get(i)) {
+                    None => {
+                        ui.label("(choose a crate)");
+                    }
+                    Some(c) => {
+                        ui.heading(format!("{} {}", c.name, c.version));
+                        ui.label(format!("Licence: {}", c.license));
+                        if !c.repository.is_empty() {
+                            ui.label(c.repository);
+                        }
+                        if c.texts.is_empty() {
+                            ui.label("The crate ships no licence file; its licence is the SPDX expression above.");
+                        }
+                        for (file, index) in c.texts {
+                            ui.separator();
+                            ui.strong(*file);
+                            ui.monospace(TEXTS.get(*index).copied().unwrap_or_default());
+                        }
+                    }
+                }
+            });
+        });
+        ui.data_mut(|d| d.insert_temp(id, shown));
+    });
+}
