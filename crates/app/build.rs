@@ -20,6 +20,9 @@ fn main() {
     let root = manifest.join("../..");
     println!("cargo::rerun-if-changed={}", root.join("Cargo.lock").display());
     println!("cargo::rerun-if-changed=build.rs");
+    for f in ["LICENSE-MIT", "LICENSE-APACHE"] {
+        println!("cargo::rerun-if-changed={}", root.join(f).display());
+    }
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap_or_default()).join("licences.rs");
     let code = match generate(&root) {
         Ok(code) => code,

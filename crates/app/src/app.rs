@@ -68,10 +68,13 @@ pub struct VenaApp {
     /// Smoothed time between frames, in milliseconds.
     pub frame_ms: f32,
     view_size: [u32; 2],
+    /// Where the 3D view was last laid out, in points.
+    pub view_rect: egui::Rect,
     /// Set when the view has been shown at least once (tests wait for it).
     pub frames_drawn: u64,
     quit: bool,
     benchmark: Option<Benchmark>,
+    title: String,
 }
 
 impl VenaApp {
@@ -100,8 +103,10 @@ impl VenaApp {
             last_frame: None,
             frame_ms: 0.0,
             view_size: [1, 1],
+            view_rect: egui::Rect::NOTHING,
             frames_drawn: 0,
             quit: false,
+            title: String::new(),
             benchmark: startup.benchmark_frames.map(|frames| Benchmark {
                 frames,
                 done: 0,
@@ -444,6 +449,7 @@ impl VenaApp {
         let available = ui.available_rect_before_wrap();
         let (rect, size) = pixel_rect(available, ppp);
         self.view_size = size;
+        self.view_rect = rect;
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         let aspect = self.aspect();
         let pads = hud::pads(rect);
@@ -455,7 +461,8 @@ impl VenaApp {
 
         // Drags: which button started them decides what they do.
         if response.drag_started() {
-            let p = response.interact_pointer_pos().unwrap_or(rect.center());
+            // Where the button went down, not where the drag was recognised a few pixels later.
+            let p = ui.input(|i| i.pointer.press_origin()).or(response.interact_pointer_pos()).unwrap_or(rect.center());
             self.drag = if ui.input(|i| i.pointer.button_down(PointerButton::Middle)) {
                 Some(Drag::Pan(p))
             } else if ui.input(|i| i.pointer.button_down(PointerButton::Secondary)) {
@@ -674,7 +681,10 @@ impl eframe::App for VenaApp {
             Some(m) => format!("Vena — {}", m.name()),
             None => "Vena".to_owned(),
         };
-        ctx.send_viewport_cmd(egui::ViewportCommand::Title(title));
+        if self.title != title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
 
         self.benchmark_step(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));

@@ -104,8 +104,20 @@ pub fn key_text(b: &Binding) -> String {
     if b.modifiers.alt {
         s.push_str("Alt+");
     }
-    s.push_str(b.key.symbol_or_name());
+    s.push_str(&key_name(b.key));
     s
+}
+
+/// A key's name in plain text (the arrow symbols are not in every font).
+pub fn key_name(key: Key) -> String {
+    match key {
+        Key::ArrowLeft => "Left".to_owned(),
+        Key::ArrowRight => "Right".to_owned(),
+        Key::ArrowUp => "Up".to_owned(),
+        Key::ArrowDown => "Down".to_owned(),
+        Key::Escape => "Esc".to_owned(),
+        k => k.name().to_owned(),
+    }
 }
 
 /// What a held key does to the free camera: an axis of [`vena_camera::FlyInput`] and a direction.

@@ -8,7 +8,7 @@ use crate::licences::{CRATES, PROBLEM, TEXTS};
 pub fn help_lines() -> Vec<(String, String)> {
     let mut lines: Vec<(String, String)> = BINDINGS.iter().map(|b| (key_text(b), b.action.label())).collect();
     for (key, _, _, what) in FLY_KEYS {
-        lines.push((key.symbol_or_name().to_owned(), format!("free camera: {what} (hold; Shift: faster)")));
+        lines.push((crate::bindings::key_name(*key), format!("free camera: {what} (hold; Shift: faster)")));
     }
     for (input, what) in MOUSE {
         lines.push(((*input).to_owned(), (*what).to_owned()));

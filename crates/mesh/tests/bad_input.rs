@@ -285,3 +285,12 @@ fn compressed_vtp_cannot_claim_more_than_it_holds() {
     let e = error(&write(dir.path(), "zero_blocks.vtp", bytes));
     assert!(matches!(e.kind, ErrorKind::Syntax(_)), "{e}");
 }
+
+#[test]
+fn vtk_cell_counts_are_checked_against_the_section_size() {
+    // cargo fuzz (vtk target) found a POLYGONS line whose cell count made the reader reserve 98 PB.
+    let dir = tempfile::tempdir().unwrap();
+    let vtk = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 97656250000000000 4\n3 0 1 2\n";
+    let e = error(&write(dir.path(), "cells.vtk", vtk));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { what: "cells", .. }), "{e}");
+}

@@ -320,6 +320,11 @@ impl<'a, 'c> Reader<'a, 'c> {
         // Classic layout: `b` integers, each cell a count followed by its point ids.
         let ty = Scalar::I32;
         let raw = self.ints(b, ty, at)?;
+        // Every cell takes at least its count: more cells than integers is impossible.
+        if a > raw.len() {
+            let kind = ErrorKind::ImpossibleCount { what: "cells", claimed: a as u64, room: raw.len() as u64 };
+            return Err(ParseError::at(at, kind));
+        }
         let mut offsets = Vec::with_capacity(a + 1);
         let mut connectivity = Vec::with_capacity(b.saturating_sub(a));
         let mut i = 0;

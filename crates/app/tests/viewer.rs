@@ -1,0 +1,304 @@
+//! The viewer driven through egui_kittest with the real app state and a real GPU adapter (lavapipe):
+//! files dropped and opened, keys, the arcball, the free camera, the HUD pads, settings and help.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use egui::{Key, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use glam::Vec3;
+use vena_app::bindings::{BINDINGS, key_text};
+use vena_app::settings::SettingsStore;
+use vena_app::{Startup, VenaApp};
+use vena_render::ShadingMode;
+
+fn shared(rel: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data").join(rel);
+    assert!(p.is_file(), "missing {}", p.display());
+    p
+}
+
+const SIZE: Vec2 = Vec2::new(800.0, 600.0);
+
+fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'static, VenaApp> {
+    let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {
+        assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
+        VenaApp::new(cc, Startup { file, settings: Some(settings), benchmark_frames: None })
+    });
+    wait_until(&mut h, |app| app.job.is_none() && app.model.is_some() && app.frames_drawn > 0);
+    h
+}
+
+fn aneurysm() -> Harness<'static, VenaApp> {
+    harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::none())
+}
+
+/// Lets the viewer finish reacting (a few frames; it repaints on its own while notices are shown).
+fn settle(h: &mut Harness<'_, VenaApp>) {
+    h.run_steps(4);
+}
+
+fn wait_until(h: &mut Harness<'_, VenaApp>, done: impl Fn(&VenaApp) -> bool) {
+    let start = Instant::now();
+    while !done(h.state()) {
+        assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the viewer");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.step();
+}
+
+/// The centre of the 3D view in points.
+fn view_centre(h: &Harness<'_, VenaApp>) -> Pos2 {
+    view_rect(h).center()
+}
+
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(h: &mut Harness<'_, VenaApp>, path: &Path) {
+    h.input_mut().dropped_files.push(Arc::new(Dropped(path.to_path_buf())));
+    h.step();
+}
+
+#[test]
+fn dropped_files_open_and_bad_ones_keep_the_old_model() {
+    let mut h = aneurysm();
+    assert_eq!(h.state().model.as_ref().unwrap().mesh.triangle_count(), 7485);
+    drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
+    wait_until(&mut h, |app| app.job.is_none());
+    assert_eq!(h.state().model.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
+    drop_file(&mut h, &shared("quirks/trimesh/notenoughindices.obj"));
+    wait_until(&mut h, |app| app.job.is_none());
+    let app = h.state();
+    assert_eq!(app.model.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
+    assert_eq!(app.errors.len(), 1);
+    assert!(app.errors[0].contains("notenoughindices.obj:9: a face needs at least 3 vertices"), "{}", app.errors[0]);
+    // The message is on screen and can be dismissed.
+    h.get_by_label("OK").click();
+    settle(&mut h);
+    assert!(h.state().errors.is_empty());
+}
+
+#[test]
+fn keys_0_to_5_change_the_shading_and_the_picture() {
+    let mut h = aneurysm();
+    let mut pictures = Vec::new();
+    for (key, mode) in [Key::Num0, Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5].into_iter().zip(ShadingMode::NUMBERED) {
+        h.key_press(key);
+        settle(&mut h);
+        assert_eq!(h.state().settings.render.shading, mode, "{key:?}");
+        pictures.push(h.render().expect("render the window"));
+    }
+    for i in 1..pictures.len() {
+        assert_ne!(pictures[i - 1].as_raw(), pictures[i].as_raw(), "modes {} and {} look the same", i - 1, i);
+    }
+}
+
+fn pointer(h: &mut Harness<'_, VenaApp>, event: egui::Event) {
+    h.event(event);
+    h.step();
+}
+
+fn drag(h: &mut Harness<'_, VenaApp>, button: egui::PointerButton, path: &[Pos2]) {
+    pointer(h, egui::Event::PointerMoved(path[0]));
+    pointer(h, egui::Event::PointerButton { pos: path[0], button, pressed: true, modifiers: egui::Modifiers::NONE });
+    for p in &path[1..] {
+        pointer(h, egui::Event::PointerMoved(*p));
+    }
+    let last = *path.last().unwrap();
+    pointer(h, egui::Event::PointerButton { pos: last, button, pressed: false, modifiers: egui::Modifiers::NONE });
+    settle(h);
+}
+
+#[test]
+fn arcball_drag_turns_the_model_about_its_centre_with_the_grabbed_point_under_the_cursor() {
+    let mut h = aneurysm();
+    let centre = view_centre(&h);
+    let start = centre + Vec2::new(20.0, -15.0);
+    let end = centre + Vec2::new(90.0, 40.0);
+    let steps: Vec<Pos2> = (0..=10).map(|k| start + (end - start) * (k as f32 / 10.0)).collect();
+    // The view's rectangle: everything below the menu and above the status bar.
+    let (before, aspect, ndc) = {
+        let app = h.state();
+        let scene = app.scene.clone().unwrap();
+        let rect = view_rect(&h);
+        let ndc = move |p: Pos2| glam::Vec2::new((p.x - rect.left()) / rect.width() * 2.0 - 1.0, 1.0 - (p.y - rect.top()) / rect.height() * 2.0);
+        (scene, rect.width() / rect.height(), ndc)
+    };
+    // The point the arcball grabs, in the model's own (unturned) frame.
+    let ray = before.camera.ray_through(ndc(start).x, ndc(start).y, aspect);
+    let grabbed = before.model_rotation.inverse() * vena_camera::arcball::sphere_point(&ray, before.radius);
+    drag(&mut h, egui::PointerButton::Primary, &steps);
+    let after = h.state().scene.clone().unwrap();
+    assert!(after.model_rotation.angle_between(before.model_rotation) > 0.2, "the model turned");
+    assert_eq!(after.camera, before.camera, "an arcball drag moves the model, not the camera");
+    let model_centre = -before.model_offset;
+    let c = after.project(model_centre, aspect);
+    assert!(c.x.abs() < 1e-4 && c.y.abs() < 1e-4, "the centre stays put: {c}");
+    let frame = after.frame(aspect);
+    let under = (frame.projection * frame.view).project_point3(after.model_rotation * grabbed);
+    let target = ndc(end);
+    assert!((under.x - target.x).abs() < 0.01 && (under.y - target.y).abs() < 0.01, "grabbed point at {under}, cursor at {target}");
+}
+
+/// Where the 3D view is, as the app laid it out.
+fn view_rect(h: &Harness<'_, VenaApp>) -> egui::Rect {
+    h.state().view_rect
+}
+
+#[test]
+fn free_camera_keys_move_and_turn_in_the_camera_frame() {
+    let mut h = aneurysm();
+    let before = h.state().scene.clone().unwrap().camera;
+    h.key_down(Key::W);
+    for _ in 0..10 {
+        h.step();
+    }
+    h.key_up(Key::W);
+    settle(&mut h);
+    let moved = h.state().scene.clone().unwrap().camera;
+    let delta = moved.position - before.position;
+    assert!(delta.length() > 0.0, "W moves the camera");
+    assert!(delta.normalize().dot(before.forward()) > 0.999, "along its own forward axis: {delta}");
+    assert_eq!(moved.orientation, before.orientation);
+
+    h.key_down(Key::ArrowRight);
+    for _ in 0..10 {
+        h.step();
+    }
+    h.key_up(Key::ArrowRight);
+    settle(&mut h);
+    let turned = h.state().scene.clone().unwrap().camera;
+    // Turning right is a right-multiplication by a rotation about the camera's own up axis.
+    let relative = moved.orientation.inverse() * turned.orientation;
+    let (axis, angle) = relative.to_axis_angle();
+    assert!(angle > 0.01, "the arrow key turns the camera");
+    assert!((axis - Vec3::NEG_Y).length() < 1e-3 || (axis - Vec3::Y).length() < 1e-3 && angle < 0.0, "{axis} {angle}");
+    assert!(turned.forward().dot(moved.right()) > 0.0, "towards the camera's right");
+    assert_eq!(turned.position, moved.position);
+
+    h.key_down(Key::D);
+    for _ in 0..5 {
+        h.step();
+    }
+    h.key_up(Key::D);
+    settle(&mut h);
+    let strafed = h.state().scene.clone().unwrap().camera;
+    let d = strafed.position - turned.position;
+    assert!(d.normalize().dot(turned.right()) > 0.999, "D strafes along the camera's right: {d}");
+}
+
+#[test]
+fn hud_pads_move_and_turn_the_camera() {
+    let mut h = aneurysm();
+    let rect = view_rect(&h);
+    let pads = vena_app::hud::pads(rect);
+    // Hold the move pad's top end: forward.
+    let before = h.state().scene.clone().unwrap().camera;
+    let top = pads[0].centre - Vec2::new(0.0, pads[0].a * 0.85);
+    pointer(&mut h, egui::Event::PointerMoved(top));
+    pointer(&mut h, egui::Event::PointerButton { pos: top, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    for _ in 0..8 {
+        h.step();
+    }
+    assert!(h.state().pad_active.is_some(), "the pad is shown pressed (with its arrow)");
+    let pressed_picture = h.render().unwrap();
+    pointer(&mut h, egui::Event::PointerButton { pos: top, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    settle(&mut h);
+    let after = h.state().scene.clone().unwrap().camera;
+    let delta = after.position - before.position;
+    assert!(delta.length() > 0.0 && delta.normalize().dot(before.forward()) > 0.999, "forward: {delta}");
+    assert_eq!(h.state().scene.clone().unwrap().model_rotation, glam::Quat::IDENTITY, "the pad does not turn the model");
+    let released_picture = h.render().unwrap();
+    assert_ne!(pressed_picture.as_raw(), released_picture.as_raw(), "the arrow is drawn while the pad is held");
+
+    // Hold the turn pad's right end: roll right, position unchanged.
+    let right = pads[1].centre + Vec2::new(pads[1].a * 0.85, 0.0);
+    pointer(&mut h, egui::Event::PointerMoved(right));
+    pointer(&mut h, egui::Event::PointerButton { pos: right, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    for _ in 0..8 {
+        h.step();
+    }
+    pointer(&mut h, egui::Event::PointerButton { pos: right, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    settle(&mut h);
+    let rolled = h.state().scene.clone().unwrap().camera;
+    assert_eq!(rolled.position, after.position);
+    let (axis, angle) = (after.orientation.inverse() * rolled.orientation).to_axis_angle();
+    assert!(angle > 0.01 && (axis.z.abs() - 1.0).abs() < 1e-3, "a roll about the line of sight: {axis} {angle}");
+    assert!(rolled.up().dot(after.right()) > 0.0, "rolled clockwise: the up axis leans right");
+
+    // The centre circle turns in proportion: a point right of centre yaws right.
+    let c = pads[1].centre + Vec2::new(pads[1].circle_radius * 0.5, 0.0);
+    pointer(&mut h, egui::Event::PointerMoved(c));
+    pointer(&mut h, egui::Event::PointerButton { pos: c, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    for _ in 0..8 {
+        h.step();
+    }
+    pointer(&mut h, egui::Event::PointerButton { pos: c, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    settle(&mut h);
+    let yawed = h.state().scene.clone().unwrap().camera;
+    assert!(yawed.forward().dot(rolled.right()) > 0.0, "turned right");
+}
+
+#[test]
+fn settings_survive_a_corrupt_file_and_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("settings.ron");
+    std::fs::write(&path, "(version: 1, render: (shading: !!!").unwrap();
+    let mut h = harness(None, SettingsStore::at(&path));
+    assert!(h.state().notices.iter().any(|(n, _)| n.contains("damaged")), "a notice says what happened");
+    assert_eq!(h.state().model.as_ref().unwrap().path, None, "the sample opens");
+    h.key_press(Key::Num2);
+    h.key_press(Key::H);
+    settle(&mut h);
+    h.state_mut().save_settings();
+    let (saved, notice) = SettingsStore::at(&path).load();
+    assert_eq!(notice, None);
+    assert_eq!(saved.render.shading, ShadingMode::Diffuse);
+    assert!(!saved.hud);
+    // A new viewer starts with them.
+    let h2 = harness(None, SettingsStore::at(&path));
+    assert_eq!(h2.state().settings.render.shading, ShadingMode::Diffuse);
+}
+
+#[test]
+fn help_lists_every_binding() {
+    let mut h = aneurysm();
+    h.key_press(Key::F1);
+    settle(&mut h);
+    assert!(h.state().help_open);
+    let lines = vena_app::help::help_lines();
+    for b in BINDINGS {
+        let (keys, what) = (key_text(b), b.action.label());
+        assert!(lines.iter().any(|(k, w)| *k == keys && *w == what), "{keys} — {what} missing from the help");
+    }
+    for (keys, what) in &lines {
+        // Each line is on screen: its key and its description.
+        let _ = h.get_by_label(what);
+        assert!(h.query_all_by_label(keys).count() >= 1, "{keys}");
+    }
+}
+
+#[test]
+fn save_image_writes_the_view_at_full_resolution() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = aneurysm();
+    let out = dir.path().join("view.png");
+    h.state_mut().save_image(Some(out.clone()));
+    let image = image::open(&out).unwrap();
+    let rect = view_rect(&h);
+    assert_eq!((image.width() as f32, image.height() as f32), (rect.width().round(), rect.height().round()));
+}
