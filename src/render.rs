@@ -72,6 +72,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
     let mut gpu_mesh = GpuMesh::upload(&ctx, mesh);
+    gpu_mesh.closed = loaded.closed_outward();
     if options.wireframe {
         gpu_mesh.prepare_wireframe(&ctx, mesh);
     }

@@ -112,17 +112,22 @@ fn load(
     gpu: Option<&GpuContext>,
     started: Instant,
 ) -> Result<Model, String> {
-    let (mesh, topology) = match &path {
+    let (mesh, topology, closed) = match &path {
         Some(p) => {
             let loaded = vena_mesh::load_with(p, options).map_err(|e| e.to_string())?;
-            (loaded.mesh, loaded.topology)
+            let closed = loaded.closed_outward();
+            (loaded.mesh, loaded.topology, closed)
         }
-        None => (vena_mesh::samples::neck_veins(), None),
+        None => (vena_mesh::samples::neck_veins(), None, true),
     };
     let topology = topology.unwrap_or_else(|| Topology::build(mesh.positions.len(), &mesh.triangles));
     let stats = MeshStats::compute(&mesh, &topology);
     drop(topology);
-    let gpu = gpu.map(|ctx| GpuMesh::upload(ctx, &mesh));
+    let gpu = gpu.map(|ctx| {
+        let mut g = GpuMesh::upload(ctx, &mesh);
+        g.closed = closed;
+        g
+    });
     Ok(Model { path, mesh: Arc::new(mesh), gpu, stats, load_time: started.elapsed() })
 }
 

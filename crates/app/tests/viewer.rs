@@ -96,7 +96,9 @@ fn dropped_files_open_and_bad_ones_keep_the_old_model() {
 fn keys_0_to_5_change_the_shading_and_the_picture() {
     let mut h = aneurysm();
     let mut pictures = Vec::new();
-    for (key, mode) in [Key::Num0, Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5].into_iter().zip(ShadingMode::NUMBERED) {
+    for (key, mode) in
+        [Key::Num0, Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5].into_iter().zip(ShadingMode::NUMBERED)
+    {
         h.key_press(key);
         settle(&mut h);
         assert_eq!(h.state().settings.render.shading, mode, "{key:?}");
@@ -135,7 +137,12 @@ fn arcball_drag_turns_the_model_about_its_centre_with_the_grabbed_point_under_th
         let app = h.state();
         let scene = app.scene.clone().unwrap();
         let rect = view_rect(&h);
-        let ndc = move |p: Pos2| glam::Vec2::new((p.x - rect.left()) / rect.width() * 2.0 - 1.0, 1.0 - (p.y - rect.top()) / rect.height() * 2.0);
+        let ndc = move |p: Pos2| {
+            glam::Vec2::new(
+                (p.x - rect.left()) / rect.width() * 2.0 - 1.0,
+                1.0 - (p.y - rect.top()) / rect.height() * 2.0,
+            )
+        };
         (scene, rect.width() / rect.height(), ndc)
     };
     // The point the arcball grabs, in the model's own (unturned) frame.
@@ -151,7 +158,10 @@ fn arcball_drag_turns_the_model_about_its_centre_with_the_grabbed_point_under_th
     let frame = after.frame(aspect);
     let under = (frame.projection * frame.view).project_point3(after.model_rotation * grabbed);
     let target = ndc(end);
-    assert!((under.x - target.x).abs() < 0.01 && (under.y - target.y).abs() < 0.01, "grabbed point at {under}, cursor at {target}");
+    assert!(
+        (under.x - target.x).abs() < 0.01 && (under.y - target.y).abs() < 0.01,
+        "grabbed point at {under}, cursor at {target}"
+    );
 }
 
 /// Where the 3D view is, as the app laid it out.
@@ -210,29 +220,65 @@ fn hud_pads_move_and_turn_the_camera() {
     let before = h.state().scene.clone().unwrap().camera;
     let top = pads[0].centre - Vec2::new(0.0, pads[0].a * 0.85);
     pointer(&mut h, egui::Event::PointerMoved(top));
-    pointer(&mut h, egui::Event::PointerButton { pos: top, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: top,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     for _ in 0..8 {
         h.step();
     }
     assert!(h.state().pad_active.is_some(), "the pad is shown pressed (with its arrow)");
     let pressed_picture = h.render().unwrap();
-    pointer(&mut h, egui::Event::PointerButton { pos: top, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: top,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     settle(&mut h);
     let after = h.state().scene.clone().unwrap().camera;
     let delta = after.position - before.position;
     assert!(delta.length() > 0.0 && delta.normalize().dot(before.forward()) > 0.999, "forward: {delta}");
-    assert_eq!(h.state().scene.clone().unwrap().model_rotation, glam::Quat::IDENTITY, "the pad does not turn the model");
+    assert_eq!(
+        h.state().scene.clone().unwrap().model_rotation,
+        glam::Quat::IDENTITY,
+        "the pad does not turn the model"
+    );
     let released_picture = h.render().unwrap();
     assert_ne!(pressed_picture.as_raw(), released_picture.as_raw(), "the arrow is drawn while the pad is held");
 
     // Hold the turn pad's right end: roll right, position unchanged.
     let right = pads[1].centre + Vec2::new(pads[1].a * 0.85, 0.0);
     pointer(&mut h, egui::Event::PointerMoved(right));
-    pointer(&mut h, egui::Event::PointerButton { pos: right, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: right,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     for _ in 0..8 {
         h.step();
     }
-    pointer(&mut h, egui::Event::PointerButton { pos: right, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: right,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     settle(&mut h);
     let rolled = h.state().scene.clone().unwrap().camera;
     assert_eq!(rolled.position, after.position);
@@ -243,11 +289,27 @@ fn hud_pads_move_and_turn_the_camera() {
     // The centre circle turns in proportion: a point right of centre yaws right.
     let c = pads[1].centre + Vec2::new(pads[1].circle_radius * 0.5, 0.0);
     pointer(&mut h, egui::Event::PointerMoved(c));
-    pointer(&mut h, egui::Event::PointerButton { pos: c, button: egui::PointerButton::Primary, pressed: true, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: c,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     for _ in 0..8 {
         h.step();
     }
-    pointer(&mut h, egui::Event::PointerButton { pos: c, button: egui::PointerButton::Primary, pressed: false, modifiers: egui::Modifiers::NONE });
+    pointer(
+        &mut h,
+        egui::Event::PointerButton {
+            pos: c,
+            button: egui::PointerButton::Primary,
+            pressed: false,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
     settle(&mut h);
     let yawed = h.state().scene.clone().unwrap().camera;
     assert!(yawed.forward().dot(rolled.right()) > 0.0, "turned right");

@@ -2,7 +2,7 @@
 //! triangle lies across each edge, and the connected components. Orientation, statistics and
 //! subdivision all read it. Everything is built in parallel.
 
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
@@ -44,7 +44,8 @@ impl Topology {
     /// Builds the adjacency; `triangles` must not repeat a vertex within a triangle. The vertex
     /// fans it needs are dropped afterwards (build them with [`VertexFans`] where they are wanted).
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
-        Topology::from_fans(&VertexFans::build(vertex_count, triangles), triangles)
+        let (opposite, inconsistent_half_edges) = opposites_by_edge(vertex_count, triangles);
+        Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }
     }
 
     pub fn from_fans(fans: &VertexFans, triangles: &[[u32; 3]]) -> Topology {
@@ -69,6 +70,12 @@ impl Topology {
             .collect();
         self.opposite = new;
         self.inconsistent_edges = count_inconsistent(triangles, &self.opposite) / 2;
+    }
+
+    /// Every edge shared by exactly two triangles that run it in opposite directions: a closed,
+    /// consistently oriented surface (after orientation: outward, so its back faces are never seen).
+    pub fn is_closed_and_consistent(&self) -> bool {
+        self.inconsistent_edges == 0 && !self.opposite.par_iter().with_min_len(1 << 14).any(|&o| o >= NON_MANIFOLD)
     }
 
     /// Counts boundary edges and non-manifold edges (each edge once, not each half-edge).
@@ -181,6 +188,111 @@ fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>
     (opposite.into_iter().map(AtomicU32::into_inner).collect(), inconsistent)
 }
 
+/// The opposite of every half-edge, by bucketing each half-edge under the smaller vertex of its
+/// edge (a CSR table built in parallel, as for the fans) and matching within each small bucket.
+/// Each entry carries what matching needs — the half-edge, the edge's other vertex, its direction —
+/// so no triangle is read at random.
+fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, u64) {
+    let halves = triangles.len() * 3;
+    let key = |t: &[u32; 3], i: usize| t[i].min(t[(i + 1) % 3]);
+    let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
+    let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
+    let counts: Vec<Vec<u32>> = triangles
+        .par_chunks(part_len)
+        .map(|part| {
+            let mut c = vec![0u32; vertex_count];
+            for t in part {
+                for i in 0..3 {
+                    c[key(t, i) as usize] += 1;
+                }
+            }
+            c
+        })
+        .collect();
+    let mut offsets = vec![0u32; vertex_count + 1];
+    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; vertex_count]).collect();
+    let mut running = 0u32;
+    for v in 0..vertex_count {
+        offsets[v] = running;
+        for (p, c) in counts.iter().enumerate() {
+            starts[p][v] = running;
+            running += c[v];
+        }
+    }
+    offsets[vertex_count] = running;
+    drop(counts);
+    // Entry: half-edge index (low 32 bits), the edge's larger vertex (bits 32..63), and whether
+    // the half-edge runs from the smaller vertex to the larger (bit 63).
+    let mut entry_storage = vec![0u64; halves];
+    let entries = atomic_u64(&mut entry_storage);
+    triangles.par_chunks(part_len).zip(starts.par_iter_mut()).enumerate().for_each(|(p, (part, cursor))| {
+        for (k, t) in part.iter().enumerate() {
+            let tri = p * part_len + k;
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                let (lo, hi, up) = if a < b { (a, b, 1u64) } else { (b, a, 0u64) };
+                let slot = &mut cursor[lo as usize];
+                let value = (3 * tri + i) as u64 | (u64::from(hi) << 32) | (up << 63);
+                entries[*slot as usize].store(value, Ordering::Relaxed);
+                *slot += 1;
+            }
+        }
+    });
+    drop(starts);
+    let mut opposite = vec![BOUNDARY; halves];
+    let shared = atomic_u32(&mut opposite);
+    let inconsistent = (0..vertex_count)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map(|v| {
+            let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
+            let mut inconsistent = 0u64;
+            for (k, e) in bucket.iter().enumerate() {
+                let e = e.load(Ordering::Relaxed);
+                let other = (e >> 32) & 0x7FFF_FFFF;
+                let mut found = BOUNDARY;
+                let mut same = false;
+                for (m, f) in bucket.iter().enumerate() {
+                    let f = f.load(Ordering::Relaxed);
+                    if m == k || (f >> 32) & 0x7FFF_FFFF != other {
+                        continue;
+                    }
+                    same = (f >> 63) == (e >> 63);
+                    found = if found == BOUNDARY { f as u32 } else { NON_MANIFOLD };
+                }
+                if found < NON_MANIFOLD && same {
+                    inconsistent += 1;
+                }
+                shared[(e as u32) as usize].store(found, Ordering::Relaxed);
+            }
+            inconsistent
+        })
+        .sum();
+    (opposite, inconsistent)
+}
+
+/// Lets parallel workers write disjoint, interleaved elements of one array without locks.
+fn atomic_u32(v: &mut [u32]) -> &[AtomicU32] {
+    // SAFETY: AtomicU32 has the size and alignment of u32 (documented by std), the exclusive
+    // borrow guarantees no other access for the returned lifetime, and all access through the
+    // returned slice is atomic.
+    #[allow(unsafe_code)]
+    unsafe {
+        std::slice::from_raw_parts(v.as_mut_ptr().cast::<AtomicU32>(), v.len())
+    }
+}
+
+/// As [`atomic_u32`], for 64-bit entries.
+fn atomic_u64(v: &mut [u64]) -> &[AtomicU64] {
+    assert_eq!(align_of::<u64>(), align_of::<AtomicU64>(), "64-bit atomics need 8-byte alignment here");
+    // SAFETY: same size, and (checked above) the same alignment; the exclusive borrow guarantees no
+    // other access for the returned lifetime, and all access through the returned slice is atomic.
+    #[allow(unsafe_code)]
+    unsafe {
+        std::slice::from_raw_parts(v.as_mut_ptr().cast::<AtomicU64>(), v.len())
+    }
+}
+
 /// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
 fn vertex_fans(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
     let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
@@ -210,20 +322,20 @@ fn vertex_fans(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u3
     }
     offsets[vertex_count] = running;
     drop(counts);
-    // Parts write disjoint slots of one array; relaxed atomic stores are plain stores on common
-    // hardware and let the parts share it without unsafe code.
-    let fans: Vec<AtomicU32> = (0..running).map(|_| AtomicU32::new(0)).collect();
+    // Parts write disjoint, interleaved slots of one array: relaxed atomic stores, which are plain
+    // stores on common hardware.
+    let mut fans = vec![0u32; running as usize];
+    let shared = atomic_u32(&mut fans);
     triangles.par_chunks(part_len).zip(starts.par_iter_mut()).enumerate().for_each(|(p, (part, cursor))| {
         for (k, t) in part.iter().enumerate() {
             let tri = (p * part_len + k) as u32;
             for &v in t {
                 let slot = &mut cursor[v as usize];
-                fans[*slot as usize].store(tri, Ordering::Relaxed);
+                shared[*slot as usize].store(tri, Ordering::Relaxed);
                 *slot += 1;
             }
         }
     });
-    let fans: Vec<u32> = fans.into_iter().map(AtomicU32::into_inner).collect();
     (offsets, fans)
 }
 
@@ -253,7 +365,7 @@ pub struct DisjointSets {
 
 impl DisjointSets {
     pub fn new(n: usize) -> Self {
-        Self { parent: (0..n as u32).map(AtomicU32::new).collect() }
+        Self { parent: (0..n as u32).into_par_iter().with_min_len(1 << 16).map(AtomicU32::new).collect() }
     }
 
     pub fn find(&self, mut x: u32) -> u32 {

@@ -159,3 +159,16 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #[test]
+    fn both_ways_of_building_the_topology_agree(
+        (n, triangles) in (3usize..30).prop_flat_map(|n| (Just(n), prop::collection::vec([0..n as u32, 0..n as u32, 0..n as u32], 0..60)))
+    ) {
+        // Random soups: shared, boundary, non-manifold and wound-against edges all occur.
+        let triangles: Vec<[u32; 3]> = triangles.into_iter().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
+        let by_edges = Topology::build(n, &triangles);
+        let by_fans = Topology::from_fans(&vena_mesh::VertexFans::build(n, &triangles), &triangles);
+        prop_assert_eq!(by_edges, by_fans);
+    }
+}

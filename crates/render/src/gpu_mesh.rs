@@ -13,6 +13,9 @@ pub struct GpuMesh {
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     pub has_colors: bool,
+    /// Closed and outward facing, so back faces can be culled (set by the caller, who knows the
+    /// topology; false shows both sides, which is always correct).
+    pub closed: bool,
     /// Edges as a line list for the wireframe overlay, made by [`GpuMesh::prepare_wireframe`].
     edges: Option<(wgpu::Buffer, u32)>,
 }
@@ -48,6 +51,7 @@ impl GpuMesh {
             indices: buffer("mesh indices", bytemuck::cast_slice(&mesh.triangles), wgpu::BufferUsages::INDEX),
             index_count: (mesh.triangles.len() * 3) as u32,
             has_colors: mesh.colors.is_some(),
+            closed: false,
             edges: None,
         }
     }

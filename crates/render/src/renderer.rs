@@ -21,6 +21,9 @@ pub struct FrameCamera {
 struct Pipelines {
     fragment_lit: wgpu::RenderPipeline,
     vertex_lit: wgpu::RenderPipeline,
+    /// The same with back faces culled, for closed outward surfaces whose inside cannot be seen.
+    fragment_lit_culled: wgpu::RenderPipeline,
+    vertex_lit_culled: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     background: wgpu::RenderPipeline,
 }
@@ -113,7 +116,13 @@ impl Renderer {
             pass.set_bind_group(0, &bind_group, &[]);
             pass.set_pipeline(&pipelines.background);
             pass.draw(0..3, 0..1);
-            pass.set_pipeline(if per_vertex { &pipelines.vertex_lit } else { &pipelines.fragment_lit });
+            let pipeline = match (per_vertex, mesh.closed) {
+                (true, false) => &pipelines.vertex_lit,
+                (false, false) => &pipelines.fragment_lit,
+                (true, true) => &pipelines.vertex_lit_culled,
+                (false, true) => &pipelines.fragment_lit_culled,
+            };
+            pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, mesh.positions.slice(..));
             pass.set_vertex_buffer(1, mesh.normals.slice(..));
             pass.set_vertex_buffer(2, mesh.colors.slice(..));
@@ -219,55 +228,51 @@ fn make_pipelines(
             bias: wgpu::DepthBiasState::default(),
         })
     };
-    let pipeline =
-        |label, module, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], topology, depth_stencil| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
+    let pipeline = |label,
                     module,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState {
+                    vs,
+                    fs,
+                    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
                     topology,
-                    // No culling: open vessels show their inside through the cut ends.
-                    cull_mode: None,
-                    front_face: wgpu::FrontFace::Ccw,
-                    ..Default::default()
-                },
-                depth_stencil,
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
+                    depth_stencil,
+                    cull: bool| {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology,
+                // Open vessels show their inside through the cut ends: cull only closed surfaces.
+                cull_mode: if cull { Some(wgpu::Face::Back) } else { None },
+                front_face: wgpu::FrontFace::Ccw,
+                ..Default::default()
+            },
+            depth_stencil,
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let mesh = |label, vs, fs, cull| {
+        let depth = depth(true, wgpu::CompareFunction::Less);
+        pipeline(label, mesh_shader, vs, fs, &buffers, wgpu::PrimitiveTopology::TriangleList, depth, cull)
+    };
     Pipelines {
-        fragment_lit: pipeline(
-            "mesh, lit per fragment",
-            mesh_shader,
-            "vs_fragment_lit",
-            "fs_fragment_lit",
-            &buffers,
-            wgpu::PrimitiveTopology::TriangleList,
-            depth(true, wgpu::CompareFunction::Less),
-        ),
-        vertex_lit: pipeline(
-            "mesh, lit per vertex",
-            mesh_shader,
-            "vs_vertex_lit",
-            "fs_vertex_lit",
-            &buffers,
-            wgpu::PrimitiveTopology::TriangleList,
-            depth(true, wgpu::CompareFunction::Less),
-        ),
+        fragment_lit: mesh("mesh, lit per fragment", "vs_fragment_lit", "fs_fragment_lit", false),
+        vertex_lit: mesh("mesh, lit per vertex", "vs_vertex_lit", "fs_vertex_lit", false),
+        fragment_lit_culled: mesh("closed mesh, lit per fragment", "vs_fragment_lit", "fs_fragment_lit", true),
+        vertex_lit_culled: mesh("closed mesh, lit per vertex", "vs_vertex_lit", "fs_vertex_lit", true),
         lines: pipeline(
             "wireframe",
             mesh_shader,
@@ -276,6 +281,7 @@ fn make_pipelines(
             &buffers[..1],
             wgpu::PrimitiveTopology::LineList,
             depth(false, wgpu::CompareFunction::LessEqual),
+            false,
         ),
         background: pipeline(
             "background",
@@ -285,6 +291,7 @@ fn make_pipelines(
             &[],
             wgpu::PrimitiveTopology::TriangleList,
             depth(false, wgpu::CompareFunction::Always),
+            false,
         ),
     }
 }

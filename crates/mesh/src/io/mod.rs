@@ -153,6 +153,14 @@ pub struct Loaded {
     pub topology: Option<crate::topology::Topology>,
 }
 
+impl Loaded {
+    /// Whether the mesh is known to be closed and outward facing (its back faces can be culled):
+    /// only when orientation ran and every surface patch could be oriented.
+    pub fn closed_outward(&self) -> bool {
+        self.orientation.non_orientable == 0 && self.topology.as_ref().is_some_and(|t| t.is_closed_and_consistent())
+    }
+}
+
 /// Progress and cancellation shared by the parsing threads.
 pub(crate) struct Ctx<'a> {
     options: &'a LoadOptions,
