@@ -38,6 +38,15 @@ pub fn run(file: Option<PathBuf>, frames: Option<u32>) -> anyhow::Result<()> {
         // The 3D view must reach the screen unchanged (pixel-exact stereo rows): no dithering.
         dithering: false,
         persist_window: false,
+        wgpu_options: eframe::egui_wgpu::WgpuConfiguration {
+            // The 3D view is the heavy part of a frame: let the GPU queue two frames, and do not
+            // wait for vertical blank when there is none to wait for (virtual displays).
+            surface: eframe::egui_wgpu::SurfaceConfig {
+                present_mode: wgpu::PresentMode::AutoNoVsync,
+                ..eframe::egui_wgpu::SurfaceConfig::HIGH_THROUGHPUT
+            },
+            ..Default::default()
+        },
         ..Default::default()
     };
     let startup = Startup { file, settings: Some(store), benchmark_frames: frames };
