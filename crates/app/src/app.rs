@@ -31,10 +31,15 @@ pub struct Startup {
 #[derive(Debug, Clone, Copy)]
 struct Benchmark {
     frames: u32,
+    /// 0: the view moving (what turning the model feels like); 1: every frame in full detail.
+    phase: u32,
     done: u32,
     started: Option<Instant>,
     draw_ms: f32,
 }
+
+/// How long after the last motion the view is drawn in full again.
+const MOTION_SETTLE: std::time::Duration = std::time::Duration::from_millis(250);
 
 /// Which button started a drag in the view, and where it was last.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,6 +80,8 @@ pub struct VenaApp {
     quit: bool,
     benchmark: Option<Benchmark>,
     title: String,
+    /// The view counts as moving (coarse, fast pictures) until then.
+    moving_until: Option<Instant>,
 }
 
 impl VenaApp {
@@ -107,8 +114,10 @@ impl VenaApp {
             frames_drawn: 0,
             quit: false,
             title: String::new(),
+            moving_until: None,
             benchmark: startup.benchmark_frames.map(|frames| Benchmark {
                 frames,
+                phase: 0,
                 done: 0,
                 started: None,
                 draw_ms: 0.0,
@@ -541,11 +550,19 @@ impl VenaApp {
         if !input.is_idle() || self.pad_active.is_some() || scroll != 0.0 {
             ui.ctx().request_repaint();
         }
+        if !input.is_idle() || self.drag.is_some() || scroll != 0.0 || self.benchmark.is_some_and(|b| b.phase == 0) {
+            self.moving_until = Some(Instant::now() + MOTION_SETTLE);
+        }
 
         let painter = ui.painter_at(rect);
         match (&mut self.view, &self.model, &self.scene) {
             (Some(view), Some(model), Some(scene)) => {
-                view.paint(&painter, rect, size, model, scene, &self.settings.render);
+                let moving = self.moving_until.is_some_and(|t| Instant::now() < t);
+                view.paint(&painter, rect, size, model, scene, &self.settings.render, moving);
+                if moving {
+                    // Come back for the full picture once the motion stops.
+                    ui.ctx().request_repaint_after(MOTION_SETTLE);
+                }
                 self.frames_drawn += 1;
             }
             _ => {
@@ -616,11 +633,15 @@ impl VenaApp {
         }
     }
 
-    /// In benchmark mode: turn the model a little each frame and time the frames.
+    /// In benchmark mode: turn the model a little each frame and time the frames, first as the
+    /// view moves (a large model drawn as its stand-in), then in full detail.
     fn benchmark_step(&mut self, ctx: &egui::Context) {
         let Some(b) = &mut self.benchmark else { return };
-        let (Some(scene), Some(_)) = (&mut self.scene, &self.model) else { return };
+        let (Some(scene), Some(model)) = (&mut self.scene, &self.model) else { return };
         ctx.request_repaint();
+        if b.phase == 1 {
+            self.moving_until = None;
+        }
         if b.started.is_none() {
             b.started = Some(Instant::now());
             return;
@@ -628,21 +649,31 @@ impl VenaApp {
         scene.model_rotation = glam::Quat::from_rotation_y(0.01) * scene.model_rotation;
         b.done += 1;
         b.draw_ms += self.view.as_ref().map_or(0.0, |v| v.draw_ms);
-        if b.done >= b.frames {
-            let elapsed = b.started.map_or(0.0, |s| s.elapsed().as_secs_f32() * 1e3);
-            let per = elapsed / b.done as f32;
-            let [w, h] = self.view_size;
-            let triangles = self.model.as_ref().map_or(0, |m| m.mesh.triangle_count());
-            println!(
-                "viewer frame time: {per:.1} ms ({:.1} frames/s; 3D draw {:.1} ms) over {} frames, {w}×{h} view, {triangles} triangles",
-                1e3 / per,
-                b.draw_ms / b.done as f32,
-                b.done
-            );
-            self.benchmark = None;
-            self.quit = true;
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        if b.done < b.frames {
+            return;
         }
+        let elapsed = b.started.map_or(0.0, |s| s.elapsed().as_secs_f32() * 1e3);
+        let per = elapsed / b.done as f32;
+        let [w, h] = self.view_size;
+        let what = match (b.phase, model.proxy.is_some()) {
+            (0, true) => format!("moving (stand-in of {} triangles, 1 sample)", model.proxy_triangles),
+            (0, false) => "moving".to_owned(),
+            _ => format!("full detail ({}× MSAA)", self.settings.render.sample_count()),
+        };
+        println!(
+            "viewer frame time, {what}: {per:.1} ms ({:.1} frames/s; 3D draw {:.1} ms) over {} frames, {w}×{h} view, {} triangles",
+            1e3 / per,
+            b.draw_ms / b.done as f32,
+            b.done,
+            model.mesh.triangle_count()
+        );
+        if b.phase == 0 {
+            *b = Benchmark { phase: 1, done: 0, started: None, draw_ms: 0.0, ..*b };
+            return;
+        }
+        self.benchmark = None;
+        self.quit = true;
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
     }
 
     pub fn save_settings(&mut self) {

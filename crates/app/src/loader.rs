@@ -9,12 +9,21 @@ use std::time::{Duration, Instant};
 use vena_mesh::{LoadOptions, Mesh, MeshStats, Stage, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
+/// Models larger than this get a coarse stand-in for moving the view (software rendering on two
+/// cores draws about ten million triangles a second).
+pub const PROXY_ABOVE: usize = 300_000;
+/// The stand-in's size.
+pub const PROXY_TRIANGLES: usize = 60_000;
+
 /// A model ready to show.
 pub struct Model {
     /// `None` for the built-in sample.
     pub path: Option<PathBuf>,
     pub mesh: Arc<Mesh>,
     pub gpu: Option<GpuMesh>,
+    /// A coarse stand-in drawn while the view moves, for models too large to move smoothly.
+    pub proxy: Option<GpuMesh>,
+    pub proxy_triangles: usize,
     pub stats: MeshStats,
     pub load_time: Duration,
 }
@@ -123,12 +132,21 @@ fn load(
     let topology = topology.unwrap_or_else(|| Topology::build(mesh.positions.len(), &mesh.triangles));
     let stats = MeshStats::compute(&mesh, &topology);
     drop(topology);
-    let gpu = gpu.map(|ctx| {
-        let mut g = GpuMesh::upload(ctx, &mesh);
-        g.closed = closed;
-        g
-    });
-    Ok(Model { path, mesh: Arc::new(mesh), gpu, stats, load_time: started.elapsed() })
+    let upload = |m: &Mesh, closed: bool| {
+        gpu.map(|ctx| {
+            let mut g = GpuMesh::upload(ctx, m);
+            g.closed = closed;
+            g
+        })
+    };
+    let full = upload(&mesh, closed);
+    let (proxy, proxy_triangles) = if mesh.triangle_count() > PROXY_ABOVE {
+        let coarse = vena_mesh::simplify::cluster(&mesh, PROXY_TRIANGLES);
+        (upload(&coarse, closed), coarse.triangle_count())
+    } else {
+        (None, 0)
+    };
+    Ok(Model { path, mesh: Arc::new(mesh), gpu: full, proxy, proxy_triangles, stats, load_time: started.elapsed() })
 }
 
 /// A file name for messages.

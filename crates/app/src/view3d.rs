@@ -1,11 +1,13 @@
 //! The 3D view: vena-render draws into an offscreen texture of exactly the view's physical pixel
-//! size, which egui shows 1:1 (nearest sampling, pixel-aligned rectangle, no dithering) — the same
-//! code path as `vena render`, and no resampling, so row-interlaced stereo can be pixel exact.
+//! size — the same code path as `vena render` — and a paint callback copies it into the window
+//! texel for texel (a blit with no filtering or colour conversion, at a pixel-aligned place), so
+//! row-interlaced stereo is pixel exact and the copy costs as little as possible.
 
 use std::sync::Arc;
 
-use egui::{Color32, Pos2, Rect, TextureId};
-use vena_render::{GpuContext, OffscreenTarget, RenderOptions, Renderer};
+use eframe::egui_wgpu;
+use egui::{Pos2, Rect};
+use vena_render::{Blit, GpuContext, OffscreenTarget, RenderOptions, Renderer};
 
 use crate::loader::Model;
 use crate::scene::Scene;
@@ -16,17 +18,29 @@ struct Drawn {
     model: usize,
     scene: Scene,
     options: RenderOptions,
+    moving: bool,
+}
+
+/// An offscreen picture and the blit's binding of it.
+struct Slot {
+    target: OffscreenTarget,
+    source: wgpu::BindGroup,
 }
 
 pub struct View3d {
     pub ctx: GpuContext,
     renderer: Renderer,
-    egui_renderer: Arc<egui::mutex::RwLock<eframe::egui_wgpu::Renderer>>,
-    target: Option<OffscreenTarget>,
-    texture: Option<TextureId>,
+    blit: Arc<Blit>,
+    /// Whether the window's format encodes sRGB (then the blit reads the sRGB view).
+    srgb_window: bool,
+    /// Pictures drawn while the view moves (one sample per pixel) and at rest (the chosen MSAA).
+    moving_slot: Option<Slot>,
+    still_slot: Option<Slot>,
     drawn: Option<Drawn>,
     /// Milliseconds the last draw took, waiting for the GPU.
     pub draw_ms: f32,
+    /// Whether the last picture was the moving one (coarse model, no MSAA).
+    pub drew_moving: bool,
 }
 
 /// A rectangle snapped to whole physical pixels, and its size in pixels.
@@ -42,22 +56,44 @@ pub fn pixel_rect(rect: Rect, pixels_per_point: f32) -> (Rect, [u32; 2]) {
 }
 
 impl View3d {
-    pub fn new(state: &eframe::egui_wgpu::RenderState) -> View3d {
+    pub fn new(state: &egui_wgpu::RenderState) -> View3d {
         let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), state.adapter.get_info());
         let renderer = Renderer::new(&ctx);
+        let blit = Arc::new(Blit::new(&ctx, state.target_format));
         View3d {
             ctx,
             renderer,
-            egui_renderer: state.renderer.clone(),
-            target: None,
-            texture: None,
+            blit,
+            srgb_window: state.target_format.is_srgb(),
+            moving_slot: None,
+            still_slot: None,
             drawn: None,
             draw_ms: 0.0,
+            drew_moving: false,
         }
     }
 
+    fn slot(&mut self, moving: bool, size: [u32; 2], samples: u32) -> Option<&Slot> {
+        let current = if moving { &self.moving_slot } else { &self.still_slot };
+        if current.as_ref().is_none_or(|s| s.target.size != size || s.target.samples != samples) {
+            let target = OffscreenTarget::new(&self.ctx, size, samples).ok()?;
+            let view = if self.srgb_window { &target.resolved_view } else { &target.display_view };
+            let source = self.blit.bind(&self.ctx, view);
+            let slot = Some(Slot { target, source });
+            if moving {
+                self.moving_slot = slot;
+            } else {
+                self.still_slot = slot;
+            }
+            self.drawn = None;
+        }
+        if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() }
+    }
+
     /// Draws the model (when anything changed) and paints it over `rect`, which must come from
-    /// [`pixel_rect`] with `size` pixels.
+    /// [`pixel_rect`] with `size` pixels. While `moving`, a large model is drawn as its coarse
+    /// stand-in without MSAA, so the view follows the hand; at rest, in full.
+    #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
         painter: &egui::Painter,
@@ -66,50 +102,40 @@ impl View3d {
         model: &Model,
         scene: &Scene,
         options: &RenderOptions,
+        moving: bool,
     ) {
-        let Some(gpu) = &model.gpu else { return };
-        let options = RenderOptions { size, ..options.clone() };
-        let resized = self.target.as_ref().is_none_or(|t| t.size != size || t.samples != options.sample_count());
-        if resized {
-            match OffscreenTarget::new(&self.ctx, size, options.sample_count()) {
-                Ok(target) => {
-                    let mut egui_renderer = self.egui_renderer.write();
-                    match self.texture {
-                        Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                            &self.ctx.device,
-                            &target.display_view,
-                            wgpu::FilterMode::Nearest,
-                            id,
-                        ),
-                        None => {
-                            self.texture = Some(egui_renderer.register_native_texture(
-                                &self.ctx.device,
-                                &target.display_view,
-                                wgpu::FilterMode::Nearest,
-                            ))
-                        }
-                    }
-                    self.target = Some(target);
-                    self.drawn = None;
-                }
-                Err(_) => return,
-            }
+        let Some(full) = &model.gpu else { return };
+        let gpu = if moving { model.proxy.as_ref().unwrap_or(full) } else { full };
+        let samples = if moving { 1 } else { options.sample_count() };
+        // Large views move at half resolution: a quarter of the pixels to shade.
+        let scale = if moving && (model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000) {
+            2
+        } else {
+            1
+        };
+        let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
+        let options = RenderOptions { size: drawn_size, msaa: samples, ..options.clone() };
+        if self.slot(moving, drawn_size, samples).is_none() {
+            return;
         }
-        let now = Drawn { model: Arc::as_ptr(&model.mesh) as usize, scene: scene.clone(), options: options.clone() };
-        if let Some(target) = &self.target
-            && self.drawn.as_ref() != Some(&now)
-        {
+        let slot = if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() };
+        let Some(slot) = slot else { return };
+        let now =
+            Drawn { model: Arc::as_ptr(&model.mesh) as usize, scene: scene.clone(), options: options.clone(), moving };
+        if self.drawn.as_ref() != Some(&now) {
             let start = std::time::Instant::now();
             let aspect = size[0] as f32 / size[1] as f32;
-            self.renderer.draw(&self.ctx, target, gpu, scene.model_matrix(), &scene.frame(aspect), &options);
+            // The scene's camera is for the view's own aspect, which the half-size picture keeps.
+            self.renderer.draw(&self.ctx, &slot.target, gpu, scene.model_matrix(), &scene.frame(aspect), &options);
             let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
             self.draw_ms = start.elapsed().as_secs_f32() * 1e3;
             self.drawn = Some(now);
+            self.drew_moving = moving;
         }
-        if let Some(id) = self.texture {
-            let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
-            painter.image(id, rect, uv, Color32::WHITE);
-        }
+        let ppp = painter.pixels_per_point();
+        let origin = [(rect.min.x * ppp).round() as u32, (rect.min.y * ppp).round() as u32];
+        let callback = ViewCallback { blit: self.blit.clone(), source: slot.source.clone(), origin, scale };
+        painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 
     /// Renders the current view again at `size` and reads it back (for saving images).
@@ -126,5 +152,36 @@ impl View3d {
         self.renderer
             .render_image(&self.ctx, gpu, scene.model_matrix(), &scene.frame(aspect), &options)
             .map_err(|e| e.to_string())
+    }
+}
+
+/// Copies the view's picture into egui's render pass.
+struct ViewCallback {
+    blit: Arc<Blit>,
+    source: wgpu::BindGroup,
+    origin: [u32; 2],
+    scale: u32,
+}
+
+impl egui_wgpu::CallbackTrait for ViewCallback {
+    fn prepare(
+        &self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &egui_wgpu::ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        _resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        self.blit.set_origin(queue, self.origin, self.scale);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        self.blit.draw(pass, &self.source);
     }
 }

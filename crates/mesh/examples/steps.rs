@@ -45,4 +45,6 @@ fn main() {
     println!("components: {ms:.1} ms");
     let (ms, _) = best(n, || vena_mesh::MeshStats::compute(&m, &topo));
     println!("stats: {ms:.1} ms");
+    let (ms, proxy) = best(n, || vena_mesh::simplify::cluster(&m, 150_000));
+    println!("level-of-detail proxy ({} triangles): {ms:.1} ms", proxy.triangle_count());
 }

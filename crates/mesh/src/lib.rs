@@ -9,6 +9,7 @@ pub mod mesh;
 pub mod normals;
 pub mod orient;
 pub mod samples;
+pub mod simplify;
 pub mod stats;
 pub mod topology;
 pub mod triangulate;

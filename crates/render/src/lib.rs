@@ -3,6 +3,7 @@
 //! type. It uses wgpu only — no window, no UI toolkit, no camera logic (it takes matrices) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 
+mod blit;
 mod context;
 mod gpu_mesh;
 pub mod gpu_types;
@@ -10,6 +11,7 @@ pub mod offscreen;
 pub mod options;
 mod renderer;
 
+pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext};
 pub use gpu_mesh::GpuMesh;
 pub use offscreen::OffscreenTarget;

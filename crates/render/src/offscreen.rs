@@ -46,6 +46,7 @@ impl OffscreenTarget {
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST
                 | wgpu::TextureUsages::TEXTURE_BINDING,
             &[wgpu::TextureFormat::Rgba8Unorm],
         );

@@ -181,3 +181,63 @@ fn readback_of_odd_sizes_is_exact() {
     let (cx, cy) = ((x0 + x1) as f32 / 2.0, (y0 + y1) as f32 / 2.0);
     assert!((cx - 150.0).abs() < 2.0 && (cy - 99.0).abs() < 2.0, "sphere centred at ({cx}, {cy})");
 }
+
+#[test]
+fn blit_copies_pixels_exactly_at_an_offset_and_scales_by_two() {
+    let ctx = common::ctx();
+    let mesh = sphere(3);
+    let options = RenderOptions { size: [97, 61], ..common::options(97, ShadingMode::Phong) };
+    let picture = common::render(&mesh, &options);
+    // Upload the picture as the source, copy it into a larger target at (13, 7).
+    let source = vena_render::OffscreenTarget::new(ctx, [97, 61], 1).unwrap();
+    ctx.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &source.resolved,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        picture.as_raw(),
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(97 * 4), rows_per_image: Some(61) },
+        wgpu::Extent3d { width: 97, height: 61, depth_or_array_layers: 1 },
+    );
+    for scale in [1u32, 2] {
+        let target = vena_render::OffscreenTarget::new(ctx, [256, 160], 1).unwrap();
+        let blit = vena_render::Blit::new(ctx, wgpu::TextureFormat::Rgba8Unorm);
+        let bind = blit.bind(ctx, &source.display_view);
+        blit.set_origin(&ctx.queue, [13, 7], scale);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: None,
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.display_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_viewport(13.0, 7.0, 97.0 * scale as f32, 61.0 * scale as f32, 0.0, 1.0);
+            blit.draw(&mut pass, &bind);
+        }
+        ctx.queue.submit([encoder.finish()]);
+        let out = target.read(ctx).unwrap();
+        for y in 0..61 * scale {
+            for x in 0..97 * scale {
+                assert_eq!(
+                    out.get_pixel(13 + x, 7 + y),
+                    picture.get_pixel(x / scale, y / scale),
+                    "scale {scale}, pixel ({x}, {y})"
+                );
+            }
+        }
+        assert_eq!(out.get_pixel(12, 7)[0], 255, "nothing is drawn outside the viewport");
+    }
+}

@@ -1,0 +1,115 @@
+//! A coarse stand-in for very large models (SPEC §7.5), drawn while the view moves: vertex
+//! clustering (Rossignac–Borrel). Vertices are snapped to a uniform grid, each occupied cell keeps
+//! the mean of its vertices, and triangles whose corners fall into three different cells survive.
+//! It is fast (a sort and two parallel passes), keeps groups, and never invents geometry; it is
+//! not meant for measurement or export, only for the moving picture.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::mesh::{Group, Mesh};
+use crate::normals::compute_normals;
+
+/// A mesh of roughly `target` triangles that looks like `mesh` from afar; `mesh` itself (cloned)
+/// when it is already that small.
+pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
+    if mesh.triangles.len() <= target.max(1) || mesh.positions.is_empty() {
+        return mesh.clone();
+    }
+    let bounds = mesh.bounds();
+    let area = mesh.area();
+    // A surface of area A cut into cells of side s keeps about 2.5 A / s² triangles (measured on
+    // scanned and segmented models; a flat grid would give 2).
+    let cell = (2.5 * area / target as f64).sqrt().max(f64::from(bounds.size().max_element()) / 2_000_000.0) as f32;
+    let cell = if cell > 0.0 && cell.is_finite() { cell } else { return mesh.clone() };
+    let origin = bounds.min;
+    let key = |p: [f32; 3]| -> u64 {
+        let q = ((Vec3::from(p) - origin) / cell).floor().max(Vec3::ZERO).min(Vec3::splat(2_097_151.0));
+        (q.x as u64) | ((q.y as u64) << 21) | ((q.z as u64) << 42)
+    };
+    let mut order: Vec<(u64, u32)> = mesh.positions.par_iter().enumerate().map(|(i, p)| (key(*p), i as u32)).collect();
+    order.par_sort_unstable();
+    // Each run of equal keys is one cell: one new vertex at the mean of its members.
+    let mut remap = vec![0u32; mesh.positions.len()];
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && order[end].0 == order[start].0 {
+            end += 1;
+        }
+        let sum: Vec3 = order[start..end].iter().map(|(_, i)| Vec3::from(mesh.positions[*i as usize])).sum();
+        let id = positions.len() as u32;
+        positions.push((sum / (end - start) as f32).to_array());
+        for (_, i) in &order[start..end] {
+            remap[*i as usize] = id;
+        }
+        start = end;
+    }
+    // Triangles and groups, in order.
+    let mut triangles = Vec::with_capacity(target + target / 2);
+    let mut groups = Vec::with_capacity(mesh.groups.len());
+    for g in &mesh.groups {
+        let first = triangles.len() as u32;
+        let kept: Vec<[u32; 3]> = mesh.triangles[g.triangles.start as usize..g.triangles.end as usize]
+            .par_iter()
+            .filter_map(|t| {
+                let mut c = t.map(|v| remap[v as usize]);
+                if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] {
+                    return None;
+                }
+                // Snapping can fold a triangle over; turn it back to face the way the original did,
+                // so the stand-in of a closed surface can still have its back faces culled.
+                let p = |i: u32| Vec3::from(positions[i as usize]);
+                let now = (p(c[1]) - p(c[0])).cross(p(c[2]) - p(c[0]));
+                if now.dot(mesh.triangle_cross(t)) < 0.0 {
+                    c.swap(1, 2);
+                }
+                Some(c)
+            })
+            .collect();
+        triangles.extend(kept);
+        let end = triangles.len() as u32;
+        if end > first {
+            groups.push(Group { triangles: first..end, ..g.clone() });
+        }
+    }
+    let colors = mesh.colors.as_ref().map(|c| {
+        let mut out = vec![[0.0f32; 3]; positions.len()];
+        let mut n = vec![0u32; positions.len()];
+        for (i, col) in c.iter().enumerate() {
+            let k = remap[i] as usize;
+            out[k] = (Vec3::from(out[k]) + Vec3::from(*col)).to_array();
+            n[k] += 1;
+        }
+        out.iter_mut().zip(n).for_each(|(o, k)| *o = (Vec3::from(*o) / k.max(1) as f32).to_array());
+        out
+    });
+    let normals = compute_normals(&positions, &triangles);
+    Mesh { positions, triangles, normals: Some(normals), colors, groups, warnings: Vec::new() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fine_sphere_clusters_to_about_the_target() {
+        let sphere = crate::samples::icosphere(6); // 81,920 triangles
+        let coarse = cluster(&sphere, 5_000);
+        coarse.validate().unwrap();
+        assert!(coarse.triangle_count() > 2_000 && coarse.triangle_count() < 12_000, "{}", coarse.triangle_count());
+        // Still a unit sphere: every vertex close to radius 1.
+        assert!(coarse.positions.iter().all(|p| (Vec3::from(*p).length() - 1.0).abs() < 0.05));
+        assert_eq!(cluster(&sphere, 100_000).triangle_count(), sphere.triangle_count(), "small meshes are kept");
+    }
+
+    #[test]
+    fn groups_are_kept() {
+        let sample = crate::samples::neck_veins_with_voxel(2.0);
+        let coarse = cluster(&sample, sample.triangle_count() / 4);
+        coarse.validate().unwrap();
+        let names = |m: &Mesh| m.groups.iter().map(|g| g.name.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&coarse), names(&sample));
+    }
+}
