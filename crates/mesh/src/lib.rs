@@ -11,6 +11,7 @@ pub mod orient;
 pub mod samples;
 pub mod simplify;
 pub mod stats;
+pub mod subdivide;
 pub mod topology;
 pub mod triangulate;
 pub mod warning;

@@ -44,8 +44,15 @@ impl Topology {
     /// Builds the adjacency; `triangles` must not repeat a vertex within a triangle. The vertex
     /// fans it needs are dropped afterwards (build them with [`VertexFans`] where they are wanted).
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
-        let (opposite, inconsistent_half_edges) = opposites_by_edge(vertex_count, triangles);
+        let (opposite, inconsistent_half_edges, _) = opposites_by_edge(vertex_count, triangles, false);
         Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }
+    }
+
+    /// The adjacency and the undirected edges (numbered, with their ends), in one pass.
+    pub fn build_with_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Topology, Edges) {
+        let (opposite, inconsistent_half_edges, edges) = opposites_by_edge(vertex_count, triangles, true);
+        let edges = edges.unwrap_or(Edges { of_half_edge: Vec::new(), ends: Vec::new() });
+        (Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }, edges)
     }
 
     pub fn from_fans(fans: &VertexFans, triangles: &[[u32; 3]]) -> Topology {
@@ -97,6 +104,20 @@ impl Topology {
             .reduce(|| (0, 0, 0), |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2));
         let non_manifold = if non_manifold_half == 0 { 0 } else { count_non_manifold_edges(opp, triangles) };
         EdgeCounts { boundary, non_manifold, interior: interior_half / 2, non_manifold_half_edges: non_manifold_half }
+    }
+}
+
+/// The undirected edges of a mesh: every half-edge's edge number, and each edge's two ends (the
+/// smaller vertex first). Half-edges along a non-manifold edge share its number too.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Edges {
+    pub of_half_edge: Vec<u32>,
+    pub ends: Vec<[u32; 2]>,
+}
+
+impl Edges {
+    pub fn count(&self) -> usize {
+        self.ends.len()
     }
 }
 
@@ -192,46 +213,78 @@ fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>
 /// edge (a CSR table built in parallel, as for the fans) and matching within each small bucket.
 /// Each entry carries what matching needs — the half-edge, the edge's other vertex, its direction —
 /// so no triangle is read at random.
-fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, u64) {
+fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]], want_edges: bool) -> (Vec<u32>, u64, Option<Edges>) {
     let halves = triangles.len() * 3;
-    let key = |t: &[u32; 3], i: usize| t[i].min(t[(i + 1) % 3]);
+    let mut opposite = vec![BOUNDARY; halves];
+    let mut edge_of = if want_edges { vec![0u32; halves] } else { Vec::new() };
+    let mut ends: Vec<[u32; 2]> = Vec::new();
+    // Buckets for a range of smaller vertices at a time: each pass's table stays under ~48 MB,
+    // so the whole structure never needs much more memory than the result.
+    let passes = (halves * 8).div_ceil(48 << 20).clamp(1, 16);
+    let range = vertex_count.div_ceil(passes).max(1);
+    let mut inconsistent = 0;
+    for first in (0..vertex_count).step_by(range) {
+        let last = (first + range).min(vertex_count);
+        let edges = want_edges.then(|| (atomic_u32(&mut edge_of), &mut ends));
+        inconsistent += bucket_pass(triangles, first as u32..last as u32, atomic_u32(&mut opposite), edges);
+    }
+    let edges = want_edges.then_some(Edges { of_half_edge: edge_of, ends });
+    (opposite, inconsistent, edges)
+}
+
+/// One pass of [`opposites_by_edge`]: the half-edges whose edge's smaller vertex is in `vertices`.
+/// With `edges`, also numbers the undirected edges (after those of earlier passes).
+fn bucket_pass(
+    triangles: &[[u32; 3]],
+    vertices: std::ops::Range<u32>,
+    opposite: &[AtomicU32],
+    edges: Option<(&[AtomicU32], &mut Vec<[u32; 2]>)>,
+) -> u64 {
+    let (base, len) = (vertices.start, (vertices.end - vertices.start) as usize);
+    let key = |t: &[u32; 3], i: usize| {
+        let k = t[i].min(t[(i + 1) % 3]);
+        vertices.contains(&k).then(|| (k - base) as usize)
+    };
     let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
     let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
     let counts: Vec<Vec<u32>> = triangles
         .par_chunks(part_len)
         .map(|part| {
-            let mut c = vec![0u32; vertex_count];
+            let mut c = vec![0u32; len];
             for t in part {
                 for i in 0..3 {
-                    c[key(t, i) as usize] += 1;
+                    if let Some(k) = key(t, i) {
+                        c[k] += 1;
+                    }
                 }
             }
             c
         })
         .collect();
-    let mut offsets = vec![0u32; vertex_count + 1];
-    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; vertex_count]).collect();
+    let mut offsets = vec![0u32; len + 1];
+    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; len]).collect();
     let mut running = 0u32;
-    for v in 0..vertex_count {
+    for v in 0..len {
         offsets[v] = running;
         for (p, c) in counts.iter().enumerate() {
             starts[p][v] = running;
             running += c[v];
         }
     }
-    offsets[vertex_count] = running;
+    offsets[len] = running;
     drop(counts);
-    // Entry: half-edge index (low 32 bits), the edge's larger vertex (bits 32..63), and whether
+    // Entry: half-edge index (low 32 bits), the edge's larger vertex (bits 32..62), and whether
     // the half-edge runs from the smaller vertex to the larger (bit 63).
-    let mut entry_storage = vec![0u64; halves];
+    let mut entry_storage = vec![0u64; running as usize];
     let entries = atomic_u64(&mut entry_storage);
     triangles.par_chunks(part_len).zip(starts.par_iter_mut()).enumerate().for_each(|(p, (part, cursor))| {
         for (k, t) in part.iter().enumerate() {
             let tri = p * part_len + k;
             for i in 0..3 {
+                let Some(bucket) = key(t, i) else { continue };
                 let (a, b) = (t[i], t[(i + 1) % 3]);
-                let (lo, hi, up) = if a < b { (a, b, 1u64) } else { (b, a, 0u64) };
-                let slot = &mut cursor[lo as usize];
+                let (hi, up) = if a < b { (b, 1u64) } else { (a, 0u64) };
+                let slot = &mut cursor[bucket];
                 let value = (3 * tri + i) as u64 | (u64::from(hi) << 32) | (up << 63);
                 entries[*slot as usize].store(value, Ordering::Relaxed);
                 *slot += 1;
@@ -239,9 +292,59 @@ fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, 
         }
     });
     drop(starts);
-    let mut opposite = vec![BOUNDARY; halves];
-    let shared = atomic_u32(&mut opposite);
-    let inconsistent = (0..vertex_count)
+    let other_of = |e: u64| ((e >> 32) & 0x7FFF_FFFF) as u32;
+    if let Some((edge_of, ends)) = edges {
+        // Edge numbers: the distinct larger vertices of each bucket, in bucket order.
+        let distinct: Vec<u32> = (0..len)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|v| {
+                let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
+                let firsts = bucket.iter().enumerate().filter(|(k, e)| {
+                    let o = other_of(e.load(Ordering::Relaxed));
+                    !bucket[..*k].iter().any(|f| other_of(f.load(Ordering::Relaxed)) == o)
+                });
+                firsts.count() as u32
+            })
+            .collect();
+        let first_id = ends.len() as u32;
+        let mut starts = Vec::with_capacity(len);
+        let mut next = first_id;
+        for d in &distinct {
+            starts.push(next);
+            next += d;
+        }
+        ends.resize(next as usize, [0, 0]);
+        let (shared_ends, _) = ends.split_at_mut(next as usize);
+        let new_ends = &mut shared_ends[first_id as usize..];
+        // Each vertex's edges are a contiguous run of ids: split the ends array by vertex.
+        let mut runs: Vec<&mut [[u32; 2]]> = Vec::with_capacity(len);
+        let mut rest = new_ends;
+        for d in &distinct {
+            let (run, tail) = rest.split_at_mut(*d as usize);
+            runs.push(run);
+            rest = tail;
+        }
+        runs.into_par_iter().enumerate().with_min_len(4096).for_each(|(v, run)| {
+            let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
+            let mut seen: Vec<(u32, u32)> = Vec::new();
+            for e in bucket {
+                let e = e.load(Ordering::Relaxed);
+                let o = other_of(e);
+                let id = match seen.iter().find(|(other, _)| *other == o) {
+                    Some((_, id)) => *id,
+                    None => {
+                        let id = starts[v] + seen.len() as u32;
+                        run[seen.len()] = [base + v as u32, o];
+                        seen.push((o, id));
+                        id
+                    }
+                };
+                edge_of[(e as u32) as usize].store(id, Ordering::Relaxed);
+            }
+        });
+    }
+    (0..len)
         .into_par_iter()
         .with_min_len(4096)
         .map(|v| {
@@ -263,12 +366,11 @@ fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, 
                 if found < NON_MANIFOLD && same {
                     inconsistent += 1;
                 }
-                shared[(e as u32) as usize].store(found, Ordering::Relaxed);
+                opposite[(e as u32) as usize].store(found, Ordering::Relaxed);
             }
             inconsistent
         })
-        .sum();
-    (opposite, inconsistent)
+        .sum()
 }
 
 /// Lets parallel workers write disjoint, interleaved elements of one array without locks.

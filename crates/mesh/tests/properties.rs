@@ -172,3 +172,23 @@ proptest! {
         prop_assert_eq!(by_edges, by_fans);
     }
 }
+
+proptest! {
+    #[test]
+    fn edges_are_numbered_once_each(
+        (n, triangles) in (3usize..30).prop_flat_map(|n| (Just(n), prop::collection::vec([0..n as u32, 0..n as u32, 0..n as u32], 0..60)))
+    ) {
+        let triangles: Vec<[u32; 3]> = triangles.into_iter().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
+        let (topology, edges) = Topology::build_with_edges(n, &triangles);
+        prop_assert_eq!(&topology, &Topology::build(n, &triangles));
+        let mut distinct: Vec<[u32; 2]> = triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
+        distinct.sort();
+        distinct.dedup();
+        prop_assert_eq!(edges.count(), distinct.len());
+        for (h, &e) in edges.of_half_edge.iter().enumerate() {
+            let t = triangles[h / 3];
+            let (a, b) = (t[h % 3], t[(h + 1) % 3]);
+            prop_assert_eq!(edges.ends[e as usize], [a.min(b), a.max(b)]);
+        }
+    }
+}
