@@ -1,12 +1,27 @@
 //! Triangulating polygon faces in their own plane: a fan when the polygon is convex (the result other
-//! readers give, so files compare equal), ear clipping (the `earcut` crate) when it is concave.
+//! readers give, so files compare equal), ear clipping (the `earcut` crate) when it is concave, and a
+//! fan again for polygons that keep revisiting their own corners (not simple polygons at all, on
+//! which ear clipping can take quadratic time).
 
 use glam::DVec3;
 
-/// Writes the `corners.len() - 2` triangles of a polygon into `out`; returns whether it was concave.
-pub fn triangulate_polygon(positions: &[[f32; 3]], corners: &[u32], out: &mut [[u32; 3]]) -> bool {
+/// How a polygon was split.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Split {
+    Convex,
+    Concave,
+    /// It revisits its corners more than a bridge between holes would: split as a fan.
+    Degenerate,
+}
+
+/// Writes the `corners.len() - 2` triangles of a polygon into `out`.
+pub fn triangulate_polygon(positions: &[[f32; 3]], corners: &[u32], out: &mut [[u32; 3]]) -> Split {
     debug_assert_eq!(out.len() + 2, corners.len());
     let n = corners.len();
+    if n > 8 && revisits(corners) > 2 + n / 16 {
+        fan(corners, out);
+        return Split::Degenerate;
+    }
     let p = |i: usize| DVec3::from(positions[corners[i] as usize].map(f64::from));
     // Newell's normal: robust for non-planar and nearly degenerate polygons.
     let mut normal = DVec3::ZERO;
@@ -23,10 +38,17 @@ pub fn triangulate_polygon(positions: &[[f32; 3]], corners: &[u32], out: &mut [[
         && let Some(pts) = projected
         && ear_clip(&pts, corners, out)
     {
-        return true;
+        return Split::Concave;
     }
     fan(corners, out);
-    !convex
+    if convex { Split::Convex } else { Split::Degenerate }
+}
+
+/// How many corners repeat an earlier corner's vertex.
+fn revisits(corners: &[u32]) -> usize {
+    let mut sorted = corners.to_vec();
+    sorted.sort_unstable();
+    sorted.windows(2).filter(|w| w[0] == w[1]).count()
 }
 
 fn fan(corners: &[u32], out: &mut [[u32; 3]]) {

@@ -294,3 +294,18 @@ fn vtk_cell_counts_are_checked_against_the_section_size() {
     let e = error(&write(dir.path(), "cells.vtk", vtk));
     assert!(matches!(e.kind, ErrorKind::ImpossibleCount { what: "cells", .. }), "{e}");
 }
+
+#[test]
+fn polygons_that_revisit_their_corners_are_fanned() {
+    // cargo fuzz (obj target) found that a 1,600-corner face cycling over 8 vertices kept the ear
+    // clipper busy for seconds; such faces are not simple polygons and are split as a fan.
+    let dir = tempfile::tempdir().unwrap();
+    let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf");
+    for k in 0..1600 {
+        obj.push_str(&format!(" {}", [1, 3, 2, 4, 6, 5, 8, 7][k % 8]));
+    }
+    obj.push('\n');
+    let m = common::load(&write(dir.path(), "revisits.obj", obj));
+    assert!(m.warnings.iter().any(|w| w.kind == "degenerate-polygon"), "{:?}", m.warnings);
+    assert!(m.triangle_count() > 0);
+}

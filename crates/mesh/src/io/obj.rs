@@ -13,7 +13,7 @@ use super::build::{RawMesh, Run};
 use super::source::{chunk_size, continues, line_chunks};
 use super::{Ctx, NormalsSource, mtl};
 use crate::error::{ErrorKind, ParseError, ParseResult};
-use crate::triangulate::triangulate_polygon;
+use crate::triangulate::{Split, triangulate_polygon};
 use crate::warning::Warnings;
 
 /// Vertex, texture and normal counts before a chunk: what relative indices count back from.
@@ -169,13 +169,13 @@ pub(crate) fn read(
     }
 
     // Polygons into their reserved slots, each chunk in parallel.
-    let concave = std::sync::atomic::AtomicU64::new(0);
+    let degenerate = std::sync::atomic::AtomicU64::new(0);
     chunks.par_iter_mut().for_each(|c| {
         for p in &c.polygons {
             let corners = &c.poly_corners[p.corners as usize..(p.corners + p.len) as usize];
             let slots = &mut c.triangles[p.slot as usize..(p.slot + p.len - 2) as usize];
-            if triangulate_polygon(&positions, corners, slots) {
-                concave.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if triangulate_polygon(&positions, corners, slots) == Split::Degenerate {
+                degenerate.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             }
             if keep_normals {
                 let normals = &c.poly_normals[p.corners as usize..(p.corners + p.len) as usize];
@@ -184,7 +184,9 @@ pub(crate) fn read(
             }
         }
     });
-    let _ = concave;
+    warnings.add_many("degenerate-polygon", None, degenerate.into_inner(), || {
+        "polygon that revisits its own corners was split as a fan".to_owned()
+    });
 
     ctx.mark("merge vertices, polygons");
     // Triangles and group runs in file order.
