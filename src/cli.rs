@@ -26,6 +26,53 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Render a model to a PNG without a window: any shading mode, view and size.
     Render(RenderArgs),
+    /// Smooth a model by subdivision (the original 6× scheme or Loop) and write it out.
+    Subdivide(SubdivideArgs),
+}
+
+/// How to subdivide; shared by `vena subdivide` and `vena render --subdivide`.
+#[derive(Debug, Args, Clone)]
+pub struct SubdivisionArgs {
+    /// original (the Catmull–Clark variant on triangles, 6× per level) or loop (4× per level).
+    #[arg(long, default_value = "original", value_parser = parse_scheme)]
+    pub scheme: vena_mesh::subdivide::Scheme,
+    /// The original scheme's vertex rule: original (mean of the new edge points) or textbook (mean of
+    /// the edge midpoints).
+    #[arg(long, default_value = "original", value_parser = parse_rule)]
+    pub rule: vena_mesh::subdivide::VertexRule,
+    /// Keep the borders between groups sharp.
+    #[arg(long)]
+    pub crease_groups: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SubdivideArgs {
+    pub input: PathBuf,
+    /// Output file: .obj, .stl or .ply.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// How many times to subdivide.
+    #[arg(long, default_value_t = 1)]
+    pub levels: u32,
+    #[command(flatten)]
+    pub how: SubdivisionArgs,
+    /// Write the text variant of STL or PLY (default: binary).
+    #[arg(long)]
+    pub ascii: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+fn parse_scheme(s: &str) -> Result<vena_mesh::subdivide::Scheme, String> {
+    vena_mesh::subdivide::Scheme::parse(s).ok_or_else(|| "expected original or loop".to_owned())
+}
+
+fn parse_rule(s: &str) -> Result<vena_mesh::subdivide::VertexRule, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "original" => Ok(vena_mesh::subdivide::VertexRule::Original),
+        "textbook" => Ok(vena_mesh::subdivide::VertexRule::Textbook),
+        _ => Err("expected original or textbook".to_owned()),
+    }
 }
 
 /// How files are read; shared by every subcommand that loads.
@@ -112,6 +159,11 @@ pub struct RenderArgs {
     /// Print how long each step took.
     #[arg(long)]
     pub timings: bool,
+    /// Subdivide the model this many times before drawing it.
+    #[arg(long, default_value_t = 0)]
+    pub subdivide: u32,
+    #[command(flatten)]
+    pub how: SubdivisionArgs,
     /// After the picture, draw this many more frames and print the mean time per frame (the
     /// interactive budget: draw and wait for the GPU, no readback).
     #[arg(long, default_value_t = 0)]

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use vena_mesh::{LoadOptions, Loaded, NormalsSource, Orientation, WriteFormat};
 
-use crate::cli::{ConvertArgs, LoadArgs};
+use crate::cli::{ConvertArgs, LoadArgs, SubdivideArgs, SubdivisionArgs};
 
 /// The name that stands for the built-in sample model.
 pub const SAMPLE: &str = "sample";
@@ -73,6 +73,61 @@ pub fn convert(args: &ConvertArgs) -> Result<()> {
         args.output.display(),
         loaded.mesh.vertex_count(),
         loaded.mesh.triangle_count()
+    );
+    Ok(())
+}
+
+/// Subdivides `mesh` as asked, with a progress bar when it takes over a second.
+pub fn subdivide_mesh(mesh: &vena_mesh::Mesh, levels: u32, how: &SubdivisionArgs) -> Result<vena_mesh::Mesh> {
+    if levels == 0 {
+        return Ok(mesh.clone());
+    }
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message("Subdividing");
+    let started = Instant::now();
+    let shown = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let progress_bar = bar.clone();
+    let options = vena_mesh::subdivide::SubdivideOptions {
+        scheme: how.scheme,
+        rule: how.rule,
+        levels,
+        crease_groups: how.crease_groups,
+        progress: Some(Arc::new(move |f: f32| {
+            if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                progress_bar.set_draw_target(ProgressDrawTarget::stderr());
+            }
+            progress_bar.set_position((f * 1000.0) as u64);
+        })),
+        cancel: None,
+    };
+    let result = vena_mesh::subdivide::subdivide(mesh, &options);
+    bar.finish_and_clear();
+    Ok(result?)
+}
+
+pub fn subdivide(args: &SubdivideArgs) -> Result<()> {
+    let Some(format) = WriteFormat::from_path(&args.output, args.ascii) else {
+        bail!("{}: cannot tell the output format: use a .obj, .stl or .ply extension", args.output.display());
+    };
+    let loaded = load(&args.input, &args.load)?;
+    let start = Instant::now();
+    let mesh = subdivide_mesh(&loaded.mesh, args.levels, &args.how)
+        .with_context(|| format!("{}: cannot subdivide", args.input.display()))?;
+    let took = start.elapsed();
+    vena_mesh::save(&mesh, &args.output, format).with_context(|| format!("{}: cannot write", args.output.display()))?;
+    eprintln!(
+        "wrote {} ({} vertices, {} triangles; {} level(s) of {} subdivision in {:.2} s)",
+        args.output.display(),
+        mesh.vertex_count(),
+        mesh.triangle_count(),
+        args.levels,
+        args.how.scheme.name(),
+        took.as_secs_f64()
     );
     Ok(())
 }

@@ -18,6 +18,7 @@ fn main() -> ExitCode {
         Some(Command::Info(args)) => info::run(&args),
         Some(Command::Convert(args)) => load::convert(&args),
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Subdivide(args)) => load::subdivide(&args),
         None => vena_app::run(cli.file, cli.frames),
     };
     match result {

@@ -68,7 +68,14 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());
     let loaded = load(&path, &args.load)?;
     steps.mark("load");
-    let mesh = &loaded.mesh;
+    let subdivided;
+    let mesh = if args.subdivide > 0 {
+        subdivided = crate::load::subdivide_mesh(&loaded.mesh, args.subdivide, &args.how)?;
+        steps.mark("subdivide");
+        &subdivided
+    } else {
+        &loaded.mesh
+    };
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
     let mut gpu_mesh = GpuMesh::upload(&ctx, mesh);

@@ -54,8 +54,15 @@ pub struct VenaApp {
     pub settings: Settings,
     store: SettingsStore,
     pub scene: Option<Scene>,
+    /// The model as loaded (subdivision level 0).
     pub model: Option<Model>,
+    /// Its subdivided levels, 1 onwards, kept so that going back and forth is instant.
+    pub levels: Vec<Model>,
+    /// The level shown.
+    pub level: usize,
     pub job: Option<LoadJob>,
+    /// A subdivision running in the background.
+    pub subdivide_job: Option<LoadJob>,
     view: Option<View3d>,
     gpu: Option<GpuContext>,
     drag: Option<Drag>,
@@ -95,7 +102,10 @@ impl VenaApp {
             store,
             scene: None,
             model: None,
+            levels: Vec::new(),
+            level: 0,
             job: None,
+            subdivide_job: None,
             view,
             gpu,
             drag: None,
@@ -146,6 +156,46 @@ impl VenaApp {
         self.job = Some(LoadJob::start(path, self.load_options(), self.gpu.clone(), ctx.clone()));
     }
 
+    /// The model on screen: the loaded one or one of its subdivided levels.
+    pub fn shown(&self) -> Option<&Model> {
+        match self.level {
+            0 => self.model.as_ref(),
+            l => self.levels.get(l - 1),
+        }
+    }
+
+    fn shown_mut(&mut self) -> Option<&mut Model> {
+        match self.level {
+            0 => self.model.as_mut(),
+            l => self.levels.get_mut(l - 1),
+        }
+    }
+
+    /// Forgets the subdivided levels (a new model, or other subdivision settings).
+    fn drop_levels(&mut self) {
+        if let Some(job) = self.subdivide_job.take() {
+            job.cancel();
+        }
+        self.levels.clear();
+        self.level = 0;
+    }
+
+    fn poll_subdivision(&mut self) {
+        let Some(job) = &self.subdivide_job else { return };
+        let Some(result) = job.poll() else { return };
+        self.subdivide_job = None;
+        match result {
+            Ok(model) if model.level as usize == self.levels.len() + 1 => {
+                self.levels.push(model);
+                self.level = self.levels.len();
+                self.prepare_wireframe();
+            }
+            Ok(_) => {}
+            Err(e) if e.ends_with("cancelled") => {}
+            Err(e) => self.errors.push(format!("Could not subdivide.\n\n{e}")),
+        }
+    }
+
     fn aspect(&self) -> f32 {
         self.view_size[0].max(1) as f32 / self.view_size[1].max(1) as f32
     }
@@ -163,6 +213,7 @@ impl VenaApp {
                 if let Some(p) = &model.path {
                     self.settings.remember(p);
                 }
+                self.drop_levels();
                 for w in model.mesh.warnings.iter().take(3) {
                     let n = format!("{}: {w}", model.name());
                     self.notify(n);
@@ -231,6 +282,42 @@ impl VenaApp {
                 if let Some(job) = &self.job {
                     job.cancel();
                 }
+                if let Some(job) = self.subdivide_job.take() {
+                    job.cancel();
+                }
+            }
+            Action::SubdivideMore => {
+                if self.level < self.levels.len() {
+                    self.level += 1;
+                    self.prepare_wireframe();
+                } else if self.subdivide_job.is_none()
+                    && let Some(base) = self.shown()
+                {
+                    let options = self.settings.subdivision.options();
+                    let next = self.level as u32 + 1;
+                    let est = vena_mesh::subdivide::estimate(&base.mesh, options.scheme, 1);
+                    let available = vena_mesh::subdivide::available_memory().unwrap_or(u64::MAX);
+                    if est.peak_bytes > available / 2 {
+                        self.errors.push(format!(
+                            "Level {next} would have {} triangles and need about {} MB while it is made, more than the {} MB \
+                             this viewer can spare now.",
+                            est.triangles,
+                            est.peak_bytes >> 20,
+                            (available / 2) >> 20
+                        ));
+                    } else {
+                        self.subdivide_job =
+                            Some(crate::loader::subdivide(base, next, options, self.gpu.clone(), ctx.clone()));
+                    }
+                }
+            }
+            Action::SubdivideLess => {
+                if let Some(job) = self.subdivide_job.take() {
+                    job.cancel();
+                } else if self.level > 0 {
+                    self.level -= 1;
+                    self.prepare_wireframe();
+                }
             }
         }
     }
@@ -239,10 +326,11 @@ impl VenaApp {
         if !self.settings.render.wireframe {
             return;
         }
-        if let (Some(model), Some(ctx)) = (&mut self.model, &self.gpu) {
+        let ctx = self.gpu.clone();
+        if let (Some(model), Some(ctx)) = (self.shown_mut(), ctx) {
             let mesh = model.mesh.clone();
             if let Some(gpu) = &mut model.gpu {
-                gpu.prepare_wireframe(ctx, &mesh);
+                gpu.prepare_wireframe(&ctx, &mesh);
             }
         }
     }
@@ -251,7 +339,11 @@ impl VenaApp {
     /// file in the pictures folder.
     pub fn save_image(&mut self, path: Option<PathBuf>) {
         let path = path.unwrap_or_else(default_image_path);
-        let (Some(view), Some(model), Some(scene)) = (&mut self.view, &self.model, &self.scene) else {
+        let model = match self.level {
+            0 => self.model.as_ref(),
+            l => self.levels.get(l - 1),
+        };
+        let (Some(view), Some(model), Some(scene)) = (&mut self.view, model, &self.scene) else {
             self.errors.push("There is no picture to save yet.".to_owned());
             return;
         };
@@ -399,6 +491,7 @@ impl VenaApp {
                     ui.close();
                 }
             });
+            ui.menu_button("Subdivide", |ui| self.subdivide_menu(ui, &ctx));
             ui.menu_button("Help", |ui| {
                 self.menu_item(ui, Action::ToggleHelp, &ctx);
                 if ui.button("Licences").clicked() {
@@ -407,6 +500,30 @@ impl VenaApp {
                 }
             });
         });
+    }
+
+    fn subdivide_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        ui.label(format!("Level {} of {} made", self.level, self.levels.len()));
+        self.menu_item(ui, Action::SubdivideMore, ctx);
+        self.menu_item(ui, Action::SubdivideLess, ctx);
+        if ui.button("Back to the model as loaded").clicked() {
+            self.level = 0;
+            ui.close();
+        }
+        ui.separator();
+        let before = self.settings.subdivision;
+        let s = &mut self.settings.subdivision;
+        ui.radio_value(&mut s.loop_scheme, false, "Original scheme (6 triangles per triangle)");
+        ui.radio_value(&mut s.loop_scheme, true, "Loop (4 triangles per triangle)");
+        ui.add_enabled_ui(!s.loop_scheme, |ui| {
+            ui.radio_value(&mut s.textbook_rule, false, "  Vertex rule: the original's (mean of edge points)");
+            ui.radio_value(&mut s.textbook_rule, true, "  Vertex rule: textbook (mean of edge midpoints)");
+        });
+        ui.checkbox(&mut s.crease_groups, "Keep group borders sharp");
+        if self.settings.subdivision != before {
+            // Levels made another way are no longer what the menu says.
+            self.drop_levels();
+        }
     }
 
     fn menu_item(&mut self, ui: &mut egui::Ui, action: Action, ctx: &egui::Context) {
@@ -422,7 +539,7 @@ impl VenaApp {
 
     fn status_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            match &self.model {
+            match self.shown() {
                 Some(m) => {
                     ui.label(m.name());
                     ui.separator();
@@ -441,10 +558,10 @@ impl VenaApp {
             ui.separator();
             let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
             ui.label(format!("frame {:.1} ms (draw {:.1} ms)", self.frame_ms, draw));
-            if let Some(job) = &self.job {
+            for job in [&self.job, &self.subdivide_job].into_iter().flatten() {
                 ui.separator();
                 let (stage, fraction) = job.progress();
-                ui.label(format!("{} {}…", stage.label(), job.label()));
+                ui.label(format!("{stage} {}…", job.label()));
                 ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
                 if ui.button("Cancel").clicked() {
                     job.cancel();
@@ -555,7 +672,11 @@ impl VenaApp {
         }
 
         let painter = ui.painter_at(rect);
-        match (&mut self.view, &self.model, &self.scene) {
+        let model = match self.level {
+            0 => self.model.as_ref(),
+            l => self.levels.get(l - 1),
+        };
+        match (&mut self.view, model, &self.scene) {
             (Some(view), Some(model), Some(scene)) => {
                 let moving = self.moving_until.is_some_and(|t| Instant::now() < t);
                 view.paint(&painter, rect, size, model, scene, &self.settings.render, moving);
@@ -637,7 +758,11 @@ impl VenaApp {
     /// view moves (a large model drawn as its stand-in), then in full detail.
     fn benchmark_step(&mut self, ctx: &egui::Context) {
         let Some(b) = &mut self.benchmark else { return };
-        let (Some(scene), Some(model)) = (&mut self.scene, &self.model) else { return };
+        let model = match self.level {
+            0 => self.model.as_ref(),
+            l => self.levels.get(l - 1),
+        };
+        let (Some(scene), Some(model)) = (&mut self.scene, model) else { return };
         ctx.request_repaint();
         if b.phase == 1 {
             self.moving_until = None;
@@ -693,12 +818,13 @@ impl eframe::App for VenaApp {
         }
         self.last_frame = Some(now);
         self.poll_job();
+        self.poll_subdivision();
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
         if let Some(p) = dropped.into_iter().next() {
             self.open(Some(p), &ctx);
         }
         self.keyboard(&ctx);
-        if self.job.is_some() {
+        if self.job.is_some() || self.subdivide_job.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         if let Some(size) = ctx.input(|i| i.viewport().inner_rect.map(|r| r.size()))
@@ -708,7 +834,7 @@ impl eframe::App for VenaApp {
         {
             self.settings.window.size = [size.x, size.y];
         }
-        let title = match &self.model {
+        let title = match self.shown() {
             Some(m) => format!("Vena — {}", m.name()),
             None => "Vena".to_owned(),
         };

@@ -21,6 +21,8 @@ pub enum Action {
     ToggleHelp,
     ToggleFullscreen,
     CancelLoad,
+    SubdivideMore,
+    SubdivideLess,
 }
 
 impl Action {
@@ -38,7 +40,9 @@ impl Action {
             Action::ToggleHud => "Show or hide the on-screen move and turn pads".to_owned(),
             Action::ToggleHelp => "This help".to_owned(),
             Action::ToggleFullscreen => "Fullscreen".to_owned(),
-            Action::CancelLoad => "Cancel loading".to_owned(),
+            Action::CancelLoad => "Cancel loading or subdividing".to_owned(),
+            Action::SubdivideMore => "Subdivide one level more (cached levels come back at once)".to_owned(),
+            Action::SubdivideLess => "Back one subdivision level".to_owned(),
         }
     }
 }
@@ -85,6 +89,9 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::F1, modifiers: NONE, action: Action::ToggleHelp },
     Binding { key: Key::F11, modifiers: NONE, action: Action::ToggleFullscreen },
     Binding { key: Key::Escape, modifiers: NONE, action: Action::CancelLoad },
+    Binding { key: Key::Plus, modifiers: NONE, action: Action::SubdivideMore },
+    Binding { key: Key::Equals, modifiers: NONE, action: Action::SubdivideMore },
+    Binding { key: Key::Minus, modifiers: NONE, action: Action::SubdivideLess },
 ];
 
 /// The key that runs `action`, for menus.

@@ -1,5 +1,5 @@
-//! Loading a model off the UI thread: parsing, orienting, normals and the GPU upload all happen in a
-//! worker, with progress and cancellation, while the previous model stays on screen.
+//! Work off the UI thread: loading a model (parsing, orienting, normals, the GPU upload) and
+//! subdividing it, with progress and cancellation, while the previous picture stays on screen.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
@@ -26,22 +26,44 @@ pub struct Model {
     pub proxy_triangles: usize,
     pub stats: MeshStats,
     pub load_time: Duration,
+    /// Subdivision level (0: as loaded).
+    pub level: u32,
 }
 
 impl Model {
     pub fn name(&self) -> String {
-        self.path.as_deref().map_or_else(|| "built-in sample: neck veins".to_owned(), display_name)
+        let name = self.path.as_deref().map_or_else(|| "built-in sample: neck veins".to_owned(), display_name);
+        if self.level > 0 { format!("{name}, subdivided ×{}", self.level) } else { name }
     }
 }
 
-/// A load in progress.
+/// Reports a background job's progress to the UI.
+#[derive(Clone)]
+pub struct Progress {
+    fraction: Arc<AtomicU32>,
+    stage: Arc<Mutex<String>>,
+    repaint: egui::Context,
+}
+
+impl Progress {
+    pub fn set(&self, stage: &str, fraction: f32) {
+        self.fraction.store((fraction.clamp(0.0, 1.0) * 1000.0) as u32, Ordering::Relaxed);
+        if let Ok(mut s) = self.stage.lock()
+            && *s != stage
+        {
+            *s = stage.to_owned();
+        }
+        self.repaint.request_repaint();
+    }
+}
+
+/// A load (or subdivision) running in a worker thread.
 pub struct LoadJob {
     pub path: Option<PathBuf>,
     pub started: Instant,
+    what: String,
     cancel: Arc<AtomicBool>,
-    /// Progress in thousandths and the stage, updated by the worker.
-    progress: Arc<AtomicU32>,
-    stage: Arc<Mutex<Stage>>,
+    progress: Progress,
     result: mpsc::Receiver<Result<Model, String>>,
 }
 
@@ -53,37 +75,40 @@ impl LoadJob {
         gpu: Option<GpuContext>,
         repaint: egui::Context,
     ) -> LoadJob {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let progress = Arc::new(AtomicU32::new(0));
-        let stage = Arc::new(Mutex::new(Stage::Reading));
-        let (tx, result) = mpsc::channel();
-        let job = LoadJob {
-            path: path.clone(),
-            started: Instant::now(),
-            cancel: cancel.clone(),
-            progress: progress.clone(),
-            stage: stage.clone(),
-            result,
-        };
-        let worker = move || {
+        let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
+        LoadJob::spawn(what, path.clone(), repaint, move |cancel, progress| {
             let started = Instant::now();
             let mut options = options;
             options.cancel = Some(cancel);
-            let report = repaint.clone();
-            options.progress = Some(Arc::new(move |s: Stage, f: f32| {
-                progress.store((f.clamp(0.0, 1.0) * 1000.0) as u32, Ordering::Relaxed);
-                if let Ok(mut st) = stage.lock() {
-                    *st = s;
-                }
-                report.request_repaint();
-            }));
-            let outcome = load(path, &options, gpu.as_ref(), started);
+            let report = progress.clone();
+            options.progress = Some(Arc::new(move |s: Stage, f: f32| report.set(s.label(), f)));
+            load(path, &options, gpu.as_ref(), started)
+        })
+    }
+
+    /// Runs `work` in a worker thread; it gets the cancel flag and a progress handle.
+    pub fn spawn(
+        what: String,
+        path: Option<PathBuf>,
+        repaint: egui::Context,
+        work: impl FnOnce(Arc<AtomicBool>, Progress) -> Result<Model, String> + Send + 'static,
+    ) -> LoadJob {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Progress {
+            fraction: Arc::new(AtomicU32::new(0)),
+            stage: Arc::new(Mutex::new("Reading".to_owned())),
+            repaint: repaint.clone(),
+        };
+        let (tx, result) = mpsc::channel();
+        let job =
+            LoadJob { path, started: Instant::now(), what, cancel: cancel.clone(), progress: progress.clone(), result };
+        let worker = move || {
+            let outcome = work(cancel, progress);
             let _ = tx.send(outcome);
             repaint.request_repaint();
         };
-        if std::thread::Builder::new().name("vena loader".to_owned()).spawn(worker).is_err() {
-            // Without a thread the receiver reports a disconnect, which `poll` turns into an error.
-        }
+        // Without a thread the receiver reports a disconnect, which `poll` turns into an error.
+        let _ = std::thread::Builder::new().name("vena worker".to_owned()).spawn(worker);
         job
     }
 
@@ -92,27 +117,52 @@ impl LoadJob {
         match self.result.try_recv() {
             Ok(r) => Some(r),
             Err(mpsc::TryRecvError::Empty) => None,
-            Err(mpsc::TryRecvError::Disconnected) => Some(Err("the loading thread stopped unexpectedly".to_owned())),
+            Err(mpsc::TryRecvError::Disconnected) => Some(Err("the worker thread stopped unexpectedly".to_owned())),
         }
     }
 
     /// Waits for the result (tests and the command line).
     pub fn wait(&self) -> Result<Model, String> {
-        self.result.recv().unwrap_or_else(|_| Err("the loading thread stopped unexpectedly".to_owned()))
+        self.result.recv().unwrap_or_else(|_| Err("the worker thread stopped unexpectedly".to_owned()))
     }
 
     pub fn cancel(&self) {
         self.cancel.store(true, Ordering::Relaxed);
     }
 
-    pub fn progress(&self) -> (Stage, f32) {
-        let stage = self.stage.lock().map(|s| *s).unwrap_or(Stage::Reading);
-        (stage, self.progress.load(Ordering::Relaxed) as f32 / 1000.0)
+    pub fn progress(&self) -> (String, f32) {
+        let stage = self.progress.stage.lock().map(|s| s.clone()).unwrap_or_default();
+        (stage, self.progress.fraction.load(Ordering::Relaxed) as f32 / 1000.0)
     }
 
     pub fn label(&self) -> String {
-        self.path.as_deref().map_or_else(|| "the sample".to_owned(), display_name)
+        self.what.clone()
     }
+}
+
+/// Subdivides `base` once more (giving `level`), in a worker.
+pub fn subdivide(
+    base: &Model,
+    level: u32,
+    options: vena_mesh::subdivide::SubdivideOptions,
+    gpu: Option<GpuContext>,
+    repaint: egui::Context,
+) -> LoadJob {
+    let mesh = base.mesh.clone();
+    let (path, closed) = (base.path.clone(), base.gpu.as_ref().is_some_and(|g| g.closed));
+    LoadJob::spawn(format!("level {level}"), path.clone(), repaint, move |cancel, progress| {
+        let started = Instant::now();
+        let report = progress.clone();
+        let options = vena_mesh::subdivide::SubdivideOptions {
+            levels: 1,
+            cancel: Some(cancel),
+            progress: Some(Arc::new(move |f: f32| report.set("Subdividing", f))),
+            ..options
+        };
+        let next = vena_mesh::subdivide::subdivide(&mesh, &options).map_err(|e| e.to_string())?;
+        let model = finish(path, next, gpu.as_ref(), closed, None, started, level);
+        Ok(model)
+    })
 }
 
 fn load(
@@ -129,24 +179,37 @@ fn load(
         }
         None => (vena_mesh::samples::neck_veins(), None, true),
     };
+    Ok(finish(path, mesh, gpu, closed, topology, started, 0))
+}
+
+/// Statistics, the GPU upload and, for large models, the moving stand-in.
+fn finish(
+    path: Option<PathBuf>,
+    mesh: Mesh,
+    gpu: Option<&GpuContext>,
+    closed: bool,
+    topology: Option<Topology>,
+    started: Instant,
+    level: u32,
+) -> Model {
     let topology = topology.unwrap_or_else(|| Topology::build(mesh.positions.len(), &mesh.triangles));
     let stats = MeshStats::compute(&mesh, &topology);
     drop(topology);
-    let upload = |m: &Mesh, closed: bool| {
+    let upload = |m: &Mesh| {
         gpu.map(|ctx| {
             let mut g = GpuMesh::upload(ctx, m);
             g.closed = closed;
             g
         })
     };
-    let full = upload(&mesh, closed);
+    let full = upload(&mesh);
     let (proxy, proxy_triangles) = if mesh.triangle_count() > PROXY_ABOVE {
         let coarse = vena_mesh::simplify::cluster(&mesh, PROXY_TRIANGLES);
-        (upload(&coarse, closed), coarse.triangle_count())
+        (upload(&coarse), coarse.triangle_count())
     } else {
         (None, 0)
     };
-    Ok(Model { path, mesh: Arc::new(mesh), gpu: full, proxy, proxy_triangles, stats, load_time: started.elapsed() })
+    Model { path, mesh: Arc::new(mesh), gpu: full, proxy, proxy_triangles, stats, load_time: started.elapsed(), level }
 }
 
 /// A file name for messages.

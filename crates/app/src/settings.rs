@@ -23,6 +23,30 @@ pub struct Settings {
     pub camera_speed: f32,
     pub hud: bool,
     pub recent: Vec<PathBuf>,
+    pub subdivision: SubdivisionSettings,
+}
+
+/// How the viewer subdivides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SubdivisionSettings {
+    /// Loop instead of the original 6× scheme.
+    pub loop_scheme: bool,
+    /// The textbook vertex rule instead of the original's (original scheme only).
+    pub textbook_rule: bool,
+    pub crease_groups: bool,
+}
+
+impl SubdivisionSettings {
+    pub fn options(&self) -> vena_mesh::subdivide::SubdivideOptions {
+        use vena_mesh::subdivide::{Scheme, VertexRule};
+        vena_mesh::subdivide::SubdivideOptions {
+            scheme: if self.loop_scheme { Scheme::Loop } else { Scheme::Original },
+            rule: if self.textbook_rule { VertexRule::Textbook } else { VertexRule::Original },
+            crease_groups: self.crease_groups,
+            ..Default::default()
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,6 +73,7 @@ impl Default for Settings {
             camera_speed: 0.5,
             hud: true,
             recent: Vec::new(),
+            subdivision: SubdivisionSettings::default(),
         }
     }
 }

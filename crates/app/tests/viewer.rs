@@ -349,7 +349,7 @@ fn help_lists_every_binding() {
     }
     for (keys, what) in &lines {
         // Each line is on screen: its key and its description.
-        let _ = h.get_by_label(what);
+        assert!(h.query_all_by_label(what).count() >= 1, "{what}");
         assert!(h.query_all_by_label(keys).count() >= 1, "{keys}");
     }
 }
@@ -363,4 +363,33 @@ fn save_image_writes_the_view_at_full_resolution() {
     let image = image::open(&out).unwrap();
     let rect = view_rect(&h);
     assert_eq!((image.width() as f32, image.height() as f32), (rect.width().round(), rect.height().round()));
+}
+
+#[test]
+fn subdivision_keys_make_levels_in_the_background_and_come_back_at_once() {
+    let mut h = aneurysm();
+    let base = h.state().model.as_ref().unwrap().mesh.triangle_count();
+    h.key_press(Key::Plus);
+    h.step();
+    assert!(h.state().subdivide_job.is_some(), "the level is made in the background");
+    wait_until(&mut h, |app| app.subdivide_job.is_none());
+    assert_eq!(h.state().level, 1);
+    assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 6, "the original scheme: 6 per triangle");
+    let subdivided_picture = h.render().unwrap();
+    h.key_press(Key::Minus);
+    settle(&mut h);
+    assert_eq!(h.state().level, 0);
+    assert!(h.state().subdivide_job.is_none());
+    assert_ne!(h.render().unwrap().as_raw(), subdivided_picture.as_raw(), "the picture follows the level");
+    h.key_press(Key::Plus);
+    h.step();
+    assert!(h.state().subdivide_job.is_none() && h.state().level == 1, "a level already made comes back at once");
+    // Loop instead: the cache is dropped and the next level has 4 triangles per triangle.
+    h.state_mut().settings.subdivision.loop_scheme = true;
+    h.state_mut().levels.clear();
+    h.state_mut().level = 0;
+    h.key_press(Key::Plus);
+    wait_until(&mut h, |app| app.subdivide_job.is_none() && app.level == 1);
+    assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 4);
+    assert!(h.state().shown().unwrap().name().contains("subdivided ×1"));
 }

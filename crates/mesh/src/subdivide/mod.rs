@@ -154,16 +154,16 @@ pub fn subdivide(mesh: &Mesh, options: &SubdivideOptions) -> Result<Mesh, Subdiv
     if est.triangles > u64::from(u32::MAX) || est.vertices > u64::from(u32::MAX) {
         return Err(SubdivideError::TooManyTriangles { levels: options.levels, scheme, triangles: est.triangles });
     }
-    if let Some(available) = available_memory() {
-        if est.peak_bytes > available {
-            return Err(SubdivideError::TooLarge {
-                levels: options.levels,
-                scheme,
-                triangles: est.triangles,
-                need_mb: est.peak_bytes >> 20,
-                available_mb: available >> 20,
-            });
-        }
+    if let Some(available) = available_memory()
+        && est.peak_bytes > available
+    {
+        return Err(SubdivideError::TooLarge {
+            levels: options.levels,
+            scheme,
+            triangles: est.triangles,
+            need_mb: est.peak_bytes >> 20,
+            available_mb: available >> 20,
+        });
     }
     let mut current = std::borrow::Cow::Borrowed(mesh);
     for level in 0..options.levels {
