@@ -51,7 +51,7 @@ impl Topology {
     /// The adjacency and the undirected edges (numbered, with their ends), in one pass.
     pub fn build_with_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Topology, Edges) {
         let (opposite, inconsistent_half_edges, edges) = opposites_by_edge(vertex_count, triangles, true);
-        let edges = edges.unwrap_or(Edges { of_half_edge: Vec::new(), ends: Vec::new() });
+        let edges = edges.unwrap_or(Edges { of_half_edge: Vec::new(), ends: Vec::new(), first_half: Vec::new() });
         (Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }, edges)
     }
 
@@ -107,12 +107,14 @@ impl Topology {
     }
 }
 
-/// The undirected edges of a mesh: every half-edge's edge number, and each edge's two ends (the
-/// smaller vertex first). Half-edges along a non-manifold edge share its number too.
+/// The undirected edges of a mesh, numbered in the order of their smallest half-edge: every
+/// half-edge's edge number, each edge's two ends (the smaller vertex first) and its smallest
+/// half-edge. Half-edges along a non-manifold edge share its number too.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Edges {
     pub of_half_edge: Vec<u32>,
     pub ends: Vec<[u32; 2]>,
+    pub first_half: Vec<u32>,
 }
 
 impl Edges {
@@ -216,30 +218,30 @@ fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>
 fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]], want_edges: bool) -> (Vec<u32>, u64, Option<Edges>) {
     let halves = triangles.len() * 3;
     let mut opposite = vec![BOUNDARY; halves];
-    let mut edge_of = if want_edges { vec![0u32; halves] } else { Vec::new() };
-    let mut ends: Vec<[u32; 2]> = Vec::new();
     // Buckets for a range of smaller vertices at a time: each pass's table stays under ~48 MB,
     // so the whole structure never needs much more memory than the result.
     let passes = (halves * 8).div_ceil(48 << 20).clamp(1, 16);
     let range = vertex_count.div_ceil(passes).max(1);
     let mut inconsistent = 0;
+    let mut later_non_manifold = Vec::new();
     for first in (0..vertex_count).step_by(range) {
         let last = (first + range).min(vertex_count);
-        let edges = want_edges.then(|| (atomic_u32(&mut edge_of), &mut ends));
-        inconsistent += bucket_pass(triangles, first as u32..last as u32, atomic_u32(&mut opposite), edges);
+        let (found, later) = bucket_pass(triangles, first as u32..last as u32, atomic_u32(&mut opposite));
+        inconsistent += found;
+        later_non_manifold.extend(later);
     }
-    let edges = want_edges.then_some(Edges { of_half_edge: edge_of, ends });
+    let edges = want_edges.then(|| number_edges(triangles, &opposite, later_non_manifold));
     (opposite, inconsistent, edges)
 }
 
 /// One pass of [`opposites_by_edge`]: the half-edges whose edge's smaller vertex is in `vertices`.
-/// With `edges`, also numbers the undirected edges (after those of earlier passes).
+/// Returns the inconsistent half-edges, and each half-edge of a non-manifold edge that is not the
+/// edge's smallest, with that smallest one.
 fn bucket_pass(
     triangles: &[[u32; 3]],
     vertices: std::ops::Range<u32>,
     opposite: &[AtomicU32],
-    edges: Option<(&[AtomicU32], &mut Vec<[u32; 2]>)>,
-) -> u64 {
+) -> (u64, Vec<(u32, u32)>) {
     let (base, len) = (vertices.start, (vertices.end - vertices.start) as usize);
     let key = |t: &[u32; 3], i: usize| {
         let k = t[i].min(t[(i + 1) % 3]);
@@ -292,85 +294,114 @@ fn bucket_pass(
         }
     });
     drop(starts);
-    let other_of = |e: u64| ((e >> 32) & 0x7FFF_FFFF) as u32;
-    if let Some((edge_of, ends)) = edges {
-        // Edge numbers: the distinct larger vertices of each bucket, in bucket order.
-        let distinct: Vec<u32> = (0..len)
-            .into_par_iter()
-            .with_min_len(4096)
-            .map(|v| {
-                let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
-                let firsts = bucket.iter().enumerate().filter(|(k, e)| {
-                    let o = other_of(e.load(Ordering::Relaxed));
-                    !bucket[..*k].iter().any(|f| other_of(f.load(Ordering::Relaxed)) == o)
-                });
-                firsts.count() as u32
-            })
-            .collect();
-        let first_id = ends.len() as u32;
-        let mut starts = Vec::with_capacity(len);
-        let mut next = first_id;
-        for d in &distinct {
-            starts.push(next);
-            next += d;
-        }
-        ends.resize(next as usize, [0, 0]);
-        let (shared_ends, _) = ends.split_at_mut(next as usize);
-        let new_ends = &mut shared_ends[first_id as usize..];
-        // Each vertex's edges are a contiguous run of ids: split the ends array by vertex.
-        let mut runs: Vec<&mut [[u32; 2]]> = Vec::with_capacity(len);
-        let mut rest = new_ends;
-        for d in &distinct {
-            let (run, tail) = rest.split_at_mut(*d as usize);
-            runs.push(run);
-            rest = tail;
-        }
-        runs.into_par_iter().enumerate().with_min_len(4096).for_each(|(v, run)| {
-            let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
-            let mut seen: Vec<(u32, u32)> = Vec::new();
-            for e in bucket {
-                let e = e.load(Ordering::Relaxed);
-                let o = other_of(e);
-                let id = match seen.iter().find(|(other, _)| *other == o) {
-                    Some((_, id)) => *id,
-                    None => {
-                        let id = starts[v] + seen.len() as u32;
-                        run[seen.len()] = [base + v as u32, o];
-                        seen.push((o, id));
-                        id
-                    }
-                };
-                edge_of[(e as u32) as usize].store(id, Ordering::Relaxed);
-            }
-        });
-    }
+    // Sorted by larger vertex, then half-edge, each edge's half-edges form one run.
     (0..len)
         .into_par_iter()
         .with_min_len(4096)
-        .map(|v| {
-            let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
-            let mut inconsistent = 0u64;
-            for (k, e) in bucket.iter().enumerate() {
-                let e = e.load(Ordering::Relaxed);
-                let other = (e >> 32) & 0x7FFF_FFFF;
-                let mut found = BOUNDARY;
-                let mut same = false;
-                for (m, f) in bucket.iter().enumerate() {
-                    let f = f.load(Ordering::Relaxed);
-                    if m == k || (f >> 32) & 0x7FFF_FFFF != other {
-                        continue;
+        .fold(
+            || (0u64, Vec::new(), Vec::new()),
+            |(mut inconsistent, mut later, mut run), v| {
+                run.clear();
+                let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
+                run.extend(bucket.iter().map(|e| e.load(Ordering::Relaxed)));
+                run.sort_unstable_by_key(|e| e & !(1 << 63));
+                let other = |e: u64| (e >> 32) & 0x7FFF_FFFF;
+                let mut i = 0;
+                while i < run.len() {
+                    let mut j = i + 1;
+                    while j < run.len() && other(run[j]) == other(run[i]) {
+                        j += 1;
                     }
-                    same = (f >> 63) == (e >> 63);
-                    found = if found == BOUNDARY { f as u32 } else { NON_MANIFOLD };
+                    let h = |e: u64| e as u32 as usize;
+                    match j - i {
+                        1 => opposite[h(run[i])].store(BOUNDARY, Ordering::Relaxed),
+                        2 => {
+                            let (e, f) = (run[i], run[i + 1]);
+                            opposite[h(e)].store(f as u32, Ordering::Relaxed);
+                            opposite[h(f)].store(e as u32, Ordering::Relaxed);
+                            if (e >> 63) == (f >> 63) {
+                                inconsistent += 2;
+                            }
+                        }
+                        _ => {
+                            for &e in &run[i..j] {
+                                opposite[h(e)].store(NON_MANIFOLD, Ordering::Relaxed);
+                            }
+                            later.extend(run[i + 1..j].iter().map(|&e| (e as u32, run[i] as u32)));
+                        }
+                    }
+                    i = j;
                 }
-                if found < NON_MANIFOLD && same {
-                    inconsistent += 1;
-                }
-                opposite[(e as u32) as usize].store(found, Ordering::Relaxed);
+                (inconsistent, later, run)
+            },
+        )
+        .map(|(inconsistent, later, _)| (inconsistent, later))
+        .reduce(
+            || (0, Vec::new()),
+            |(a, mut x), (b, y)| {
+                x.extend(y);
+                (a + b, x)
+            },
+        )
+}
+
+/// Numbers the undirected edges in the order of their smallest half-edge, so that edges come in
+/// triangle order (what reads them next walks the triangles too). `later_non_manifold` maps each
+/// half-edge of a non-manifold edge, other than the edge's smallest, to that smallest.
+fn number_edges(triangles: &[[u32; 3]], opposite: &[u32], mut later_non_manifold: Vec<(u32, u32)>) -> Edges {
+    later_non_manifold.sort_unstable();
+    let owner_of = |h: usize| -> Option<u32> {
+        match opposite[h] {
+            BOUNDARY => None,
+            NON_MANIFOLD => {
+                later_non_manifold.binary_search_by_key(&(h as u32), |&(x, _)| x).ok().map(|i| later_non_manifold[i].1)
             }
-            inconsistent
-        })
-        .sum()
+            o => (o < h as u32).then_some(o),
+        }
+    };
+    const CHUNK: usize = 3 * 8192;
+    let halves = opposite.len();
+    let counts: Vec<usize> = (0..halves.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| (c * CHUNK..((c + 1) * CHUNK).min(halves)).filter(|&h| owner_of(h).is_none()).count())
+        .collect();
+    let total: usize = counts.iter().sum();
+    let mut ends = vec![[0u32; 2]; total];
+    let mut first_half = vec![0u32; total];
+    let mut of_half_edge = vec![0u32; halves];
+    // Each chunk's edges are one contiguous run of numbers: hand each chunk its runs.
+    let mut runs = Vec::with_capacity(counts.len());
+    let (mut rest_ends, mut rest_first, mut next) = (&mut ends[..], &mut first_half[..], 0u32);
+    for &c in &counts {
+        let (e, re) = rest_ends.split_at_mut(c);
+        let (f, rf) = rest_first.split_at_mut(c);
+        runs.push((next, e, f));
+        (rest_ends, rest_first, next) = (re, rf, next + c as u32);
+    }
+    let edge_of = atomic_u32(&mut of_half_edge);
+    runs.into_par_iter().enumerate().for_each(|(c, (first_id, ends, first_half))| {
+        let mut k = 0;
+        for h in c * CHUNK..((c + 1) * CHUNK).min(halves) {
+            if owner_of(h).is_some() {
+                continue;
+            }
+            let t = triangles[h / 3];
+            let (a, b) = (t[h % 3], t[(h + 1) % 3]);
+            ends[k] = [a.min(b), a.max(b)];
+            first_half[k] = h as u32;
+            edge_of[h].store(first_id + k as u32, Ordering::Relaxed);
+            k += 1;
+        }
+    });
+    // The other half-edges take their owner's number (owners were all numbered above).
+    (0..halves.div_ceil(CHUNK)).into_par_iter().for_each(|c| {
+        for h in c * CHUNK..((c + 1) * CHUNK).min(halves) {
+            if let Some(o) = owner_of(h) {
+                edge_of[h].store(edge_of[o as usize].load(Ordering::Relaxed), Ordering::Relaxed);
+            }
+        }
+    });
+    Edges { of_half_edge, ends, first_half }
 }
 
 /// Lets parallel workers write disjoint, interleaved elements of one array without locks.

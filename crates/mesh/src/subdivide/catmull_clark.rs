@@ -30,7 +30,7 @@ pub(super) fn level(
             if creases.crease[e] {
                 return (p(a) + p(b)) * 0.5;
             }
-            let h = creases.first_half[e] as usize;
+            let h = edges.first_half[e] as usize;
             let o = topology.opposite[h] as usize;
             (p(a) + p(b) + face[h / 3] + face[o / 3]) * 0.25
         })

@@ -42,7 +42,7 @@ pub(super) fn level(
         if creases.crease[e] {
             return ((p(a) + p(b)) * 0.5).to_array();
         }
-        let h = creases.first_half[e] as usize;
+        let h = edges.first_half[e] as usize;
         let o = topology.opposite[h] as usize;
         ((p(a) + p(b)) * 0.375 + (p(across(mesh, h)) + p(across(mesh, o))) * 0.125).to_array()
     }));

@@ -12,7 +12,7 @@ mod catmull_clark;
 mod loop_subdivision;
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -218,20 +218,13 @@ fn child_colors(colors: &[[f32; 3]], mesh: &Mesh, edges: &Edges, scheme: Scheme)
     out
 }
 
-/// Which edges are creases, and one half-edge of each edge.
+/// Which edges are creases.
 pub(crate) struct Creases {
-    /// The smallest half-edge of each edge.
-    pub first_half: Vec<u32>,
     pub crease: Vec<bool>,
 }
 
 impl Creases {
     fn new(mesh: &Mesh, topology: &Topology, edges: &Edges, crease_groups: bool) -> Creases {
-        let first: Vec<AtomicU32> = (0..edges.count()).into_par_iter().map(|_| AtomicU32::new(u32::MAX)).collect();
-        edges.of_half_edge.par_iter().enumerate().with_min_len(1 << 14).for_each(|(h, &e)| {
-            first[e as usize].fetch_min(h as u32, Ordering::Relaxed);
-        });
-        let first_half: Vec<u32> = first.into_iter().map(AtomicU32::into_inner).collect();
         let group_of: Option<Vec<u32>> = (crease_groups && mesh.groups.len() > 1).then(|| {
             let mut g = vec![0u32; mesh.triangles.len()];
             for (i, group) in mesh.groups.iter().enumerate() {
@@ -239,7 +232,8 @@ impl Creases {
             }
             g
         });
-        let crease = first_half
+        let crease = edges
+            .first_half
             .par_iter()
             .map(|&h| {
                 let o = topology.opposite[h as usize];
@@ -248,7 +242,7 @@ impl Creases {
                     || group_of.as_ref().is_some_and(|g| g[h as usize / 3] != g[o as usize / 3])
             })
             .collect();
-        Creases { first_half, crease }
+        Creases { crease }
     }
 }
 
@@ -290,7 +284,7 @@ pub(crate) fn gather_rings(
                 r.sum2 += s2;
                 r.valence += 1;
                 let e = edges.of_half_edge[h] as usize;
-                if creases.crease[e] && creases.first_half[e] == h as u32 {
+                if creases.crease[e] && edges.first_half[e] == h as u32 {
                     let ra = &mut acc[a as usize];
                     ra.crease_sum += p(b);
                     ra.creases += 1;
