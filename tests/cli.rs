@@ -136,3 +136,73 @@ fn render_refuses_bad_requests_with_exit_2() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("no adapter's name contains 'no-such-adapter'; available:"));
     assert!(!out.exists());
 }
+
+#[test]
+fn subdivide_writes_the_finer_model_with_exact_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let before: serde_json::Value = serde_json::from_slice(&vena(&["info", "--json", s(&vtp)]).stdout).unwrap();
+    let count = |key: &str| before[0][key].as_u64().unwrap();
+    let (v, f, b) = (count("vertices"), count("triangles"), count("boundary_edges"));
+    // Every edge has two triangles but the boundary's one: E = (3F + B) / 2. Each level halves
+    // the boundary edges.
+    let e = (3 * f + b) / 2;
+    let e1 = (3 * 4 * f + 2 * b) / 2;
+    for (scheme, levels, name, vertices, triangles, boundary) in [
+        ("loop", "1", "loop.ply", v + e, 4 * f, 2 * b),
+        ("original", "1", "original.obj", v + e + f, 6 * f, 2 * b),
+        ("loop", "2", "loop2.stl", v + e + e1, 16 * f, 4 * b),
+    ] {
+        let target = dir.path().join(name);
+        let run = vena(&["subdivide", s(&vtp), "-o", s(&target), "--scheme", scheme, "--levels", levels]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let info: serde_json::Value = serde_json::from_slice(&vena(&["info", "--json", s(&target)]).stdout).unwrap();
+        assert_eq!(info[0]["triangles"].as_u64(), Some(triangles), "{name}");
+        assert_eq!(info[0]["vertices"].as_u64(), Some(vertices), "{name}");
+        assert_eq!(info[0]["boundary_edges"].as_u64(), Some(boundary), "{name}");
+        assert_eq!(info[0]["non_manifold_edges"].as_u64(), Some(0), "{name}");
+    }
+    // The textbook rule moves the vertices differently from the original rule.
+    let textbook = dir.path().join("textbook.obj");
+    let run = vena(&["subdivide", s(&vtp), "-o", s(&textbook), "--rule", "textbook"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let a = std::fs::read_to_string(dir.path().join("original.obj")).unwrap();
+    let b = std::fs::read_to_string(&textbook).unwrap();
+    assert_ne!(a, b);
+    assert_eq!(a.lines().count(), b.lines().count());
+    // Bad requests: exit 2 and a reason.
+    for args in [
+        vec!["subdivide", s(&vtp), "-o", s(&textbook), "--scheme", "butterfly"],
+        vec!["subdivide", s(&vtp), "-o", s(&textbook), "--levels", "30"],
+        vec!["subdivide", "/no/such.obj", "-o", s(&textbook)],
+    ] {
+        let run = vena(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(!run.stderr.is_empty(), "{args:?}");
+    }
+    let run = vena(&["subdivide", s(&vtp), "-o", s(&textbook), "--levels", "30"]);
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("more than Vena can index"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+#[test]
+fn render_draws_the_subdivided_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let picture = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec!["render", s(&vtp), "-o", s(&out), "--size", "96x96", "--shading", "flat"];
+        args.extend_from_slice(extra);
+        let run = vena(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        image::open(&out).unwrap().to_rgb8()
+    };
+    let coarse = picture("coarse.png", &[]);
+    let fine = picture("fine.png", &["--subdivide", "1", "--scheme", "loop"]);
+    assert_eq!(fine.dimensions(), (96, 96));
+    let changed = coarse.pixels().zip(fine.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 100, "the subdivided render differs from the plain one in only {changed} pixels");
+}

@@ -299,4 +299,9 @@ fn levels_that_cannot_be_indexed_are_refused() {
     let e = subdivide(&m, &options(Scheme::Original, 12)).unwrap_err();
     assert!(matches!(e, SubdivideError::TooManyTriangles { .. } | SubdivideError::TooLarge { .. }), "{e}");
     assert!(e.to_string().contains("choose fewer levels") || e.to_string().contains("4 billion"), "{e}");
+    // Absurd level counts are refused at once, without overflowing the estimate.
+    for levels in [30, 64, u32::MAX] {
+        let e = subdivide(&m, &options(Scheme::Loop, levels)).unwrap_err();
+        assert!(matches!(e, SubdivideError::TooManyTriangles { .. }), "{levels}: {e}");
+    }
 }

@@ -1,4 +1,5 @@
-//! Golden images: the real aneurysm model and a sphere in every shading mode, 256 × 256 on lavapipe.
+//! Golden images: the real aneurysm model and a sphere in every shading mode, and the aneurysm
+//! subdivided once by each scheme, 256 × 256 on lavapipe.
 
 mod common;
 
@@ -28,4 +29,43 @@ fn wireframe_over_the_clipped_artery() {
     let options = RenderOptions { size: [256, 256], wireframe: true, ..RenderOptions::default() };
     let image = common::render_oriented(&mesh, &options, vena_camera::StandardView::Iso.orientation(), true);
     common::check_golden("clip_wireframe_iso_ortho", &image);
+}
+
+/// How much the shading jumps between neighbouring pixels of the model: the mean absolute
+/// difference of each pixel's luma from its four neighbours', over pixels whose neighbours are all
+/// on the model (black is the background). Facets make it large; a smooth surface small.
+fn shading_roughness(image: &image::RgbaImage) -> f64 {
+    let (w, h) = image.dimensions();
+    let on = |x: u32, y: u32| image.get_pixel(x, y).0[..3].iter().any(|&c| c > 0);
+    let (mut sum, mut n) = (0.0f64, 0u32);
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let around = [(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)];
+            if !on(x, y) || !around.iter().all(|&(a, b)| on(a, b)) {
+                continue;
+            }
+            let mean = around.iter().map(|&(a, b)| common::luma(image.get_pixel(a, b))).sum::<f32>() / 4.0;
+            sum += f64::from((common::luma(image.get_pixel(x, y)) - mean).abs());
+            n += 1;
+        }
+    }
+    assert!(n > 1000, "the model covers too little of the picture ({n} pixels)");
+    sum / f64::from(n)
+}
+
+#[test]
+fn subdivided_aneurysm_looks_smoother() {
+    use vena_mesh::subdivide::{Scheme, SubdivideOptions, subdivide};
+    let mesh = common::aneurism();
+    // Flat shading shows every facet, so it shows what subdivision smooths.
+    let options = common::options(256, ShadingMode::Flat);
+    let before = shading_roughness(&common::render(&mesh, &options));
+    for scheme in [Scheme::Loop, Scheme::Original] {
+        let smooth = subdivide(&mesh, &SubdivideOptions { scheme, levels: 1, ..Default::default() }).unwrap();
+        let image = common::render(&smooth, &options);
+        common::check_golden(&format!("aneurysm_{}1_flat", scheme.name()), &image);
+        let after = shading_roughness(&image);
+        assert!(after < before * 0.85, "{}: roughness {after:.3} is not well below {before:.3}", scheme.name());
+        eprintln!("{}: shading roughness {before:.3} → {after:.3}", scheme.name());
+    }
 }

@@ -119,10 +119,14 @@ pub struct Estimate {
 /// The size of `levels` levels of `scheme` on `mesh`: exact triangle count, and a vertex count
 /// from Euler's formula (exact for closed manifold meshes, close otherwise).
 pub fn estimate(mesh: &Mesh, scheme: Scheme, levels: u32) -> Estimate {
-    let mut v = mesh.positions.len() as u64;
-    let mut f = mesh.triangles.len() as u64;
-    let mut peak = 0u64;
+    // In 128 bits, stopping once past 64: absurd level counts must be refused, not overflow or spin.
+    let mut v = mesh.positions.len() as u128;
+    let mut f = mesh.triangles.len() as u128;
+    let mut peak = 0u128;
     for _ in 0..levels {
+        if f > u128::from(u64::MAX) {
+            break;
+        }
         let e = f * 3 / 2 + 1;
         let (nv, nf) = match scheme {
             Scheme::Original => (v + e + f, f * 6),
@@ -135,7 +139,8 @@ pub fn estimate(mesh: &Mesh, scheme: Scheme, levels: u32) -> Estimate {
         peak = peak.max(output + input + working);
         (v, f) = (nv, nf);
     }
-    Estimate { vertices: v, triangles: f, peak_bytes: peak }
+    let clamp = |x: u128| u64::try_from(x).unwrap_or(u64::MAX);
+    Estimate { vertices: clamp(v), triangles: clamp(f), peak_bytes: clamp(peak) }
 }
 
 /// Memory the system says is available, where it says so (Linux: MemAvailable).
