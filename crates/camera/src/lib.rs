@@ -1,5 +1,5 @@
 //! `vena-camera` owns the camera maths: framing a model (SPEC §1.5), projections, standard views,
-//! the arcball (§4.1), the free camera (§4.2) and, later, the stereo rig. It depends only on glam: plain
+//! the arcball (§4.1), the free camera (§4.2) and the stereo rig (§5). It depends only on glam: plain
 //! matrices and quaternions that the renderer consumes, with no knowledge of meshes, GPUs or windows.
 
 pub mod arcball;
@@ -7,6 +7,7 @@ pub mod camera;
 pub mod fly;
 pub mod framing;
 pub mod projection;
+pub mod stereo;
 pub mod views;
 
 pub use arcball::{Arcball, Ray};
@@ -14,4 +15,5 @@ pub use camera::Camera;
 pub use fly::FlyInput;
 pub use framing::{Framing, fit_distance};
 pub use projection::{Projection, clip_planes};
+pub use stereo::{Eye, StereoRig};
 pub use views::{StandardView, orbit};

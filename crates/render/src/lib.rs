@@ -1,6 +1,6 @@
 //! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
-//! mode, offscreen targets with depth and MSAA, readback to images, and the one [`RenderOptions`]
-//! type. It uses wgpu only — no window, no UI toolkit, no camera logic (it takes matrices) — so the
+//! mode, offscreen targets with depth and MSAA, the stereo compositor, readback to images, and the
+//! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera logic (it takes matrices) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 
 mod blit;
@@ -10,12 +10,13 @@ pub mod gpu_types;
 pub mod offscreen;
 pub mod options;
 mod renderer;
+mod stereo;
 
 pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext};
 pub use gpu_mesh::GpuMesh;
 pub use offscreen::OffscreenTarget;
-pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb};
+pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode};
 pub use renderer::{FrameCamera, Renderer};
 
 /// What can go wrong while rendering.

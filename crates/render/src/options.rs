@@ -179,6 +179,150 @@ impl Default for Background {
     }
 }
 
+/// How the two eyes' pictures become one (SPEC §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StereoMode {
+    /// No stereo: one camera.
+    #[default]
+    Mono,
+    /// The left eye alone, for checking.
+    Left,
+    /// The right eye alone.
+    Right,
+    /// Even screen rows the left eye, odd rows the right (passive 3D monitors; the original's mode).
+    RowInterlaced,
+    /// Even screen columns the left eye, odd columns the right.
+    ColumnInterlaced,
+    /// Pixels whose screen column + row is even the left eye, the others the right (DLP 3D).
+    Checkerboard,
+    /// Red from the left eye, green and blue from the right (red–cyan glasses).
+    Anaglyph,
+    /// Red–cyan with Dubois' least-squares matrices: colours survive, less ghosting.
+    AnaglyphDubois,
+    /// Left eye in the left half, right eye in the right half, each with its own proportions
+    /// (for cross or parallel viewing, or a double-width output).
+    SideBySide,
+    /// Each eye squeezed to half the width (frame-compatible 3D TVs stretch it back).
+    SideBySideHalf,
+    /// Left eye on top, right eye below, each with its own proportions.
+    TopBottom,
+    /// Each eye squeezed to half the height (frame-compatible).
+    TopBottomHalf,
+}
+
+impl StereoMode {
+    pub const ALL: [StereoMode; 12] = [
+        StereoMode::Mono,
+        StereoMode::Left,
+        StereoMode::Right,
+        StereoMode::RowInterlaced,
+        StereoMode::ColumnInterlaced,
+        StereoMode::Checkerboard,
+        StereoMode::Anaglyph,
+        StereoMode::AnaglyphDubois,
+        StereoMode::SideBySide,
+        StereoMode::SideBySideHalf,
+        StereoMode::TopBottom,
+        StereoMode::TopBottomHalf,
+    ];
+
+    /// The mode turning stereo on gives: the original's.
+    pub const DEFAULT_STEREO: StereoMode = StereoMode::RowInterlaced;
+
+    pub fn name(self) -> &'static str {
+        match self {
+            StereoMode::Mono => "mono",
+            StereoMode::Left => "left",
+            StereoMode::Right => "right",
+            StereoMode::RowInterlaced => "row-interlaced",
+            StereoMode::ColumnInterlaced => "column-interlaced",
+            StereoMode::Checkerboard => "checkerboard",
+            StereoMode::Anaglyph => "anaglyph",
+            StereoMode::AnaglyphDubois => "anaglyph-dubois",
+            StereoMode::SideBySide => "side-by-side",
+            StereoMode::SideBySideHalf => "side-by-side-half",
+            StereoMode::TopBottom => "top-bottom",
+            StereoMode::TopBottomHalf => "top-bottom-half",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            StereoMode::Mono => "Off (mono)",
+            StereoMode::Left => "Left eye only",
+            StereoMode::Right => "Right eye only",
+            StereoMode::RowInterlaced => "Row-interlaced (passive 3D monitor)",
+            StereoMode::ColumnInterlaced => "Column-interlaced",
+            StereoMode::Checkerboard => "Checkerboard",
+            StereoMode::Anaglyph => "Anaglyph red–cyan",
+            StereoMode::AnaglyphDubois => "Anaglyph red–cyan, Dubois colours",
+            StereoMode::SideBySide => "Side by side",
+            StereoMode::SideBySideHalf => "Side by side, half width",
+            StereoMode::TopBottom => "Top and bottom",
+            StereoMode::TopBottomHalf => "Top and bottom, half height",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<StereoMode> {
+        let s = s.trim().to_ascii_lowercase().replace('_', "-");
+        Self::ALL.into_iter().find(|m| m.name() == s)
+    }
+
+    pub fn is_stereo(self) -> bool {
+        self != StereoMode::Mono
+    }
+
+    /// Whether both eyes are drawn and composited (not mono or a single eye).
+    pub fn composites(self) -> bool {
+        !matches!(self, StereoMode::Mono | StereoMode::Left | StereoMode::Right)
+    }
+
+    /// Whether the result depends on where the picture sits on the screen (the interlaced modes).
+    pub fn uses_screen_parity(self) -> bool {
+        matches!(self, StereoMode::RowInterlaced | StereoMode::ColumnInterlaced | StereoMode::Checkerboard)
+    }
+
+    /// The size each eye is drawn at for a picture of `size`: the whole picture, or its half
+    /// (the first half gets the odd pixel).
+    pub fn eye_size(self, size: [u32; 2]) -> [u32; 2] {
+        let [w, h] = size;
+        match self {
+            StereoMode::SideBySide | StereoMode::SideBySideHalf => [w.div_ceil(2).max(1), h],
+            StereoMode::TopBottom | StereoMode::TopBottomHalf => [w, h.div_ceil(2).max(1)],
+            _ => size,
+        }
+    }
+
+    /// The aspect ratio each eye's camera uses: its own picture's, except in the squeezed modes,
+    /// which draw the whole picture's proportions into half of it.
+    pub fn eye_aspect(self, size: [u32; 2]) -> f32 {
+        let s = match self {
+            StereoMode::SideBySideHalf | StereoMode::TopBottomHalf => size,
+            _ => self.eye_size(size),
+        };
+        s[0].max(1) as f32 / s[1].max(1) as f32
+    }
+}
+
+/// Stereo settings: the mode and the rig. Separation and convergence are in model units; `None`
+/// lets the camera derive them from the model (vena-camera's `StereoRig::for_camera`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Stereo {
+    pub mode: StereoMode,
+    /// Distance between the eyes; negative swaps them.
+    pub eye_separation: Option<f32>,
+    /// Distance of the zero-parallax plane from the camera.
+    pub convergence: Option<f32>,
+    /// Give each eye the other's rows, columns, half or colours.
+    pub swap_eyes: bool,
+    /// Where the picture's top-left pixel is on the screen, in physical pixels: the interlaced
+    /// modes count rows and columns from the screen's corner, not the picture's.
+    #[serde(skip)]
+    pub screen_offset: [i32; 2],
+}
+
 /// Everything about how a picture looks (not where the camera is).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -196,6 +340,7 @@ pub struct RenderOptions {
     pub wireframe_color: Srgb,
     /// Vertical field of view of the perspective camera, in degrees.
     pub fov_y_degrees: f32,
+    pub stereo: Stereo,
 }
 
 impl Default for RenderOptions {
@@ -210,6 +355,7 @@ impl Default for RenderOptions {
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
             fov_y_degrees: 30.0,
+            stereo: Stereo::default(),
         }
     }
 }

@@ -7,7 +7,8 @@ use glam::{Mat3, Mat4, Vec3};
 
 use crate::gpu_types::Uniforms;
 use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
-use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb};
+use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb, StereoMode};
+use crate::stereo::{Compositor, EyeTargets};
 use crate::{GpuContext, GpuMesh, RenderError};
 
 /// The camera matrices for one picture (one eye, in stereo).
@@ -35,6 +36,9 @@ pub struct Renderer {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipelines: HashMap<u32, Pipelines>,
+    compositor: Option<Compositor>,
+    /// The eyes' targets of the last sizes drawn (the viewer alternates two: moving and at rest).
+    eyes: Vec<EyeTargets>,
 }
 
 impl Renderer {
@@ -71,7 +75,16 @@ impl Renderer {
             layout: &bind_layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
         });
-        Renderer { mesh_shader, background_shader, layout, uniforms, bind_group, pipelines: HashMap::new() }
+        Renderer {
+            mesh_shader,
+            background_shader,
+            layout,
+            uniforms,
+            bind_group,
+            pipelines: HashMap::new(),
+            compositor: None,
+            eyes: Vec::new(),
+        }
     }
 
     /// Makes the pipelines for `samples` ahead of the first draw (compiling shaders takes a while
@@ -135,6 +148,64 @@ impl Renderer {
             }
         }
         ctx.queue.submit([encoder.finish()]);
+    }
+
+    /// Draws the picture of `options.stereo.mode` into `target`: `eyes` are the left and right
+    /// eye's cameras (vena-camera's stereo rig makes them; mono draws the first). The compositing
+    /// modes draw each eye into its own target and compose them into `target`'s finished picture.
+    pub fn draw_stereo(
+        &mut self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        mesh: &GpuMesh,
+        model: Mat4,
+        eyes: &[FrameCamera; 2],
+        options: &RenderOptions,
+    ) -> Result<(), RenderError> {
+        let stereo = options.stereo;
+        let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
+        match stereo.mode {
+            StereoMode::Mono | StereoMode::Left => {
+                self.draw(ctx, target, mesh, model, first, options);
+                return Ok(());
+            }
+            StereoMode::Right => {
+                self.draw(ctx, target, mesh, model, second, options);
+                return Ok(());
+            }
+            _ => {}
+        }
+        let size = stereo.mode.eye_size(target.size);
+        let samples = options.sample_count();
+        let eye_targets = match self.eyes.iter().position(|e| e.fits(size, samples)) {
+            Some(i) => self.eyes.swap_remove(i),
+            None => EyeTargets::new(ctx, size, samples)?,
+        };
+        self.draw(ctx, &eye_targets.left, mesh, model, first, options);
+        self.draw(ctx, &eye_targets.right, mesh, model, second, options);
+        let compositor = self.compositor.get_or_insert_with(|| Compositor::new(ctx));
+        compositor.compose(ctx, &eye_targets.left, &eye_targets.right, target, &stereo);
+        if self.eyes.len() >= 2 {
+            self.eyes.remove(0);
+        }
+        self.eyes.push(eye_targets);
+        Ok(())
+    }
+
+    /// Renders the stereo picture of `options.stereo` into a new target and reads it back.
+    pub fn render_stereo_image(
+        &mut self,
+        ctx: &GpuContext,
+        mesh: &GpuMesh,
+        model: Mat4,
+        eyes: &[FrameCamera; 2],
+        options: &RenderOptions,
+    ) -> Result<image::RgbaImage, RenderError> {
+        // A composed picture is only ever written single-sampled.
+        let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+        let target = OffscreenTarget::new(ctx, options.size, samples)?;
+        self.draw_stereo(ctx, &target, mesh, model, eyes, options)?;
+        target.read(ctx)
     }
 
     /// Renders one picture into a new target of `options.size` and reads it back.

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use glam::{Mat4, Quat};
-use vena_camera::{Framing, StandardView};
+use vena_camera::{Eye, Framing, StandardView, StereoRig};
 use vena_mesh::Mesh;
 use vena_render::{
     AdapterRequest, Background, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer, ShadingMode, Srgb,
@@ -58,6 +58,36 @@ pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, 
     };
     let mut renderer = Renderer::new(ctx);
     renderer.render_image(ctx, &gpu, Mat4::from_translation(framing.model_offset), &frame, options).unwrap()
+}
+
+/// The model matrix and the two eyes' cameras for `options.stereo`, framed for a view of
+/// `aspect` from the front.
+pub fn eyes(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> (Mat4, [FrameCamera; 2]) {
+    let b = mesh.bounds();
+    let fov = options.fov_y_degrees.to_radians();
+    let framing = Framing::for_box(b.min, b.max, fov, aspect);
+    let camera = framing.camera(StandardView::Front.orientation(), false, fov, aspect);
+    // Mono: both "eyes" are the camera itself.
+    let separation = if options.stereo.mode.is_stereo() { options.stereo.eye_separation } else { Some(0.0) };
+    let rig = StereoRig::for_camera(&camera, framing.radius, separation, options.stereo.convergence);
+    let eye = |e| FrameCamera {
+        view: rig.view(&camera, e),
+        projection: rig.projection(&camera, e, aspect, framing.radius),
+        orthographic: false,
+    };
+    (Mat4::from_translation(framing.model_offset), [eye(Eye::Left), eye(Eye::Right)])
+}
+
+/// The stereo picture of `options.stereo`, each eye framed as the mode asks.
+pub fn render_stereo(mesh: &Mesh, options: &RenderOptions) -> image::RgbaImage {
+    render_stereo_with_aspect(mesh, options, options.stereo.mode.eye_aspect(options.size))
+}
+
+pub fn render_stereo_with_aspect(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> image::RgbaImage {
+    let ctx = ctx();
+    let gpu = GpuMesh::upload(ctx, mesh);
+    let (model, eyes) = eyes(mesh, options, aspect);
+    Renderer::new(ctx).render_stereo_image(ctx, &gpu, model, &eyes, options).unwrap()
 }
 
 pub fn render(mesh: &Mesh, options: &RenderOptions) -> image::RgbaImage {

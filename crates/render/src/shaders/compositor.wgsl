@@ -1,0 +1,120 @@
+// The stereo compositor (SPEC §5): one pass that makes the stereo picture from the two eyes'
+// pictures. Every output pixel takes whole texels (textureLoad, no filtering), so the interlaced
+// modes are pixel exact. Sources and target are the pictures' plain Rgba8Unorm views: bytes are
+// copied as they are, except by the Dubois anaglyph, which mixes colours in linear light.
+
+@group(0) @binding(0) var left: texture_2d<f32>;
+@group(0) @binding(1) var right: texture_2d<f32>;
+
+struct Params {
+    // The mode's index in StereoMode::ALL.
+    mode: u32,
+    pad: u32,
+    // Where the picture's top-left pixel is on the screen: rows and columns count from there.
+    screen_offset: vec2<i32>,
+    // The size of each eye's picture (half the output in the side-by-side and top-bottom modes).
+    eye_size: vec2<i32>,
+    pad2: vec2<i32>,
+};
+@group(0) @binding(2) var<uniform> params: Params;
+
+const LEFT: u32 = 1u;
+const RIGHT: u32 = 2u;
+const ROWS: u32 = 3u;
+const COLUMNS: u32 = 4u;
+const CHECKERBOARD: u32 = 5u;
+const ANAGLYPH: u32 = 6u;
+const ANAGLYPH_DUBOIS: u32 = 7u;
+const SIDE_BY_SIDE: u32 = 8u;
+const SIDE_BY_SIDE_HALF: u32 = 9u;
+const TOP_BOTTOM: u32 = 10u;
+const TOP_BOTTOM_HALF: u32 = 11u;
+
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let x = f32((i << 1u) & 2u) * 2.0 - 1.0;
+    let y = f32(i & 2u) * 2.0 - 1.0;
+    return vec4<f32>(x, y, 0.0, 1.0);
+}
+
+fn load_left(p: vec2<i32>) -> vec4<f32> {
+    return textureLoad(left, clamp(p, vec2<i32>(0), vec2<i32>(textureDimensions(left)) - vec2<i32>(1)), 0);
+}
+
+fn load_right(p: vec2<i32>) -> vec4<f32> {
+    return textureLoad(right, clamp(p, vec2<i32>(0), vec2<i32>(textureDimensions(right)) - vec2<i32>(1)), 0);
+}
+
+// Even (two's complement: also for negative offsets) screen coordinate: the left eye's.
+fn even(v: i32) -> bool {
+    return (v & 1) == 0;
+}
+
+fn to_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
+}
+
+fn to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let l = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    return select(1.055 * pow(l, vec3<f32>(1.0 / 2.4)) - 0.055, l * 12.92, l <= vec3<f32>(0.0031308));
+}
+
+// Eric Dubois' least-squares red–cyan matrices (2001), applied in linear light; columns are
+// the source's r, g and b.
+fn dubois(l: vec3<f32>, r: vec3<f32>) -> vec3<f32> {
+    let ml = mat3x3<f32>(
+        vec3<f32>(0.456, -0.040, -0.015),
+        vec3<f32>(0.500, -0.038, -0.021),
+        vec3<f32>(0.176, -0.016, -0.005),
+    );
+    let mr = mat3x3<f32>(
+        vec3<f32>(-0.043, 0.378, -0.072),
+        vec3<f32>(-0.088, 0.734, -0.113),
+        vec3<f32>(-0.002, -0.018, 1.226),
+    );
+    return to_srgb(ml * to_linear(l) + mr * to_linear(r));
+}
+
+@fragment
+fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(floor(frag.xy));
+    let screen = p + params.screen_offset;
+    switch params.mode {
+        case LEFT: {
+            return load_left(p);
+        }
+        case RIGHT: {
+            return load_right(p);
+        }
+        case ROWS: {
+            return select(load_right(p), load_left(p), even(screen.y));
+        }
+        case COLUMNS: {
+            return select(load_right(p), load_left(p), even(screen.x));
+        }
+        case CHECKERBOARD: {
+            return select(load_right(p), load_left(p), even(screen.x + screen.y));
+        }
+        case ANAGLYPH: {
+            return vec4<f32>(load_left(p).r, load_right(p).gb, 1.0);
+        }
+        case ANAGLYPH_DUBOIS: {
+            return vec4<f32>(dubois(load_left(p).rgb, load_right(p).rgb), 1.0);
+        }
+        case SIDE_BY_SIDE, SIDE_BY_SIDE_HALF: {
+            if p.x < params.eye_size.x {
+                return load_left(p);
+            }
+            return load_right(p - vec2<i32>(params.eye_size.x, 0));
+        }
+        case TOP_BOTTOM, TOP_BOTTOM_HALF: {
+            if p.y < params.eye_size.y {
+                return load_left(p);
+            }
+            return load_right(p - vec2<i32>(0, params.eye_size.y));
+        }
+        default: {
+            return load_left(p);
+        }
+    }
+}
