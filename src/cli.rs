@@ -168,8 +168,50 @@ pub struct RenderArgs {
     /// interactive budget: draw and wait for the GPU, no readback).
     #[arg(long, default_value_t = 0)]
     pub frames: u32,
+    /// Stereo 3D: mono, left, right, row-interlaced, column-interlaced, checkerboard, anaglyph,
+    /// anaglyph-dubois, side-by-side, side-by-side-half, top-bottom or top-bottom-half.
+    #[arg(long, default_value = "mono", value_parser = parse_stereo)]
+    pub stereo: vena_render::StereoMode,
+    /// Distance between the eyes in model units; negative swaps them [default: a thirtieth of the
+    /// convergence distance].
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_finite)]
+    pub eye_separation: Option<f32>,
+    /// Distance from the camera, in model units, of the plane that appears at the screen (no
+    /// parallax) [default: the model's centre, the framing distance `vena info` prints].
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_positive)]
+    pub convergence: Option<f32>,
+    /// Give each eye the other's rows, columns, half or colours.
+    #[arg(long)]
+    pub swap_eyes: bool,
+    /// Where the picture's top-left pixel would be on the screen, X,Y in pixels: the interlaced
+    /// modes count rows and columns from the screen's corner.
+    #[arg(long, default_value = "0,0", value_parser = parse_offset, allow_hyphen_values = true)]
+    pub screen_offset: [i32; 2],
     #[command(flatten)]
     pub load: LoadArgs,
+}
+
+fn parse_stereo(s: &str) -> Result<vena_render::StereoMode, String> {
+    vena_render::StereoMode::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = vena_render::StereoMode::ALL.iter().map(|m| m.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+fn parse_finite(s: &str) -> Result<f32, String> {
+    s.trim().parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("'{s}' is not a number"))
+}
+
+fn parse_positive(s: &str) -> Result<f32, String> {
+    parse_finite(s).and_then(|v| if v > 0.0 { Ok(v) } else { Err(format!("{v} must be greater than 0")) })
+}
+
+fn parse_offset(s: &str) -> Result<[i32; 2], String> {
+    let (x, y) = s.split_once(',').ok_or("expected X,Y in pixels, e.g. 0,1")?;
+    match (x.trim().parse(), y.trim().parse()) {
+        (Ok(x), Ok(y)) => Ok([x, y]),
+        _ => Err(format!("'{s}' is not X,Y in whole pixels")),
+    }
 }
 
 fn parse_size(s: &str) -> Result<[u32; 2], String> {

@@ -29,6 +29,11 @@ pub struct Report {
     pub bounds_max: [f32; 3],
     /// Radius of the sphere around the bounding box: the model size that framing and stereo use.
     pub radius: f32,
+    /// The camera's distance from the centre when framed in a square 30° view: the default
+    /// stereo convergence distance, in model units.
+    pub framing_distance: f32,
+    /// The default eye separation there (a thirtieth of it).
+    pub default_eye_separation: f32,
     pub area: f64,
     /// Enclosed volume of the closed components (null when none is closed).
     pub volume: Option<f64>,
@@ -58,7 +63,8 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         }
     };
     let stats = MeshStats::compute(mesh, topology);
-    let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, 1.0, 1.0);
+    let fov = vena_render::RenderOptions::default().fov_y_degrees.to_radians();
+    let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, fov, 1.0);
     Report {
         file: path.display().to_string(),
         format: if path.as_os_str() == SAMPLE { "built-in sample".to_owned() } else { loaded.format.name().to_owned() },
@@ -74,6 +80,8 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         bounds_min: stats.bounds.min.to_array(),
         bounds_max: stats.bounds.max.to_array(),
         radius: framing.radius,
+        framing_distance: framing.distance,
+        default_eye_separation: framing.distance * vena_camera::StereoRig::SEPARATION_PER_CONVERGENCE,
         area: stats.area,
         volume: (stats.closed_components > 0).then_some(stats.closed_volume),
         triangles_flipped: loaded.orientation.made_consistent + loaded.orientation.flipped_triangles,
@@ -155,6 +163,10 @@ fn print_text(r: &Report) {
     println!("  bounds       min {}  max {}", vec3(r.bounds_min), vec3(r.bounds_max));
     let size = [0, 1, 2].map(|k| r.bounds_max[k] - r.bounds_min[k]);
     println!("  size         {}  (bounding sphere radius {:.4})", vec3(size), r.radius);
+    println!(
+        "  stereo       framed at distance {:.4} (square 30° view): default convergence there, eye separation {:.4}",
+        r.framing_distance, r.default_eye_separation
+    );
     println!("  area         {:.6}", r.area);
     match r.volume {
         Some(v) => println!("  volume       {v:.6} (closed components)"),

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use glam::Mat4;
-use vena_camera::{Camera, Framing, orbit};
+use vena_camera::{Camera, Framing, StereoRig, orbit};
 use vena_render::{AdapterRequest, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer};
 
 use crate::cli::RenderArgs;
@@ -18,6 +18,13 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
         shading: args.shading,
         msaa: args.msaa,
         wireframe: args.wireframe,
+        stereo: vena_render::Stereo {
+            mode: args.stereo,
+            eye_separation: args.eye_separation,
+            convergence: args.convergence,
+            swap_eyes: args.swap_eyes,
+            screen_offset: args.screen_offset,
+        },
         ..Default::default()
     };
     if let Some(c) = args.color {
@@ -29,26 +36,29 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
     o
 }
 
-/// The camera of SPEC §1.5 for a model with these bounds: centred, at d = r / tan(θ/2). Returns
-/// the model matrix, the camera and the model's radius.
+/// The camera of SPEC §1.5 for a model with these bounds, for a view of `aspect`: centred, at
+/// d = r / tan(θ/2). Returns the model matrix, the camera and the model's radius.
 pub fn framed_camera(
     bounds: &vena_mesh::Bounds,
     options: &RenderOptions,
+    aspect: f32,
     orientation: glam::Quat,
     ortho: bool,
 ) -> (Mat4, Camera, f32) {
     let fov = options.fov_y_degrees.to_radians();
-    let framing = Framing::for_box(bounds.min, bounds.max, fov, options.aspect());
-    let camera = framing.camera(orientation, ortho, fov, options.aspect());
+    let framing = Framing::for_box(bounds.min, bounds.max, fov, aspect);
+    let camera = framing.camera(orientation, ortho, fov, aspect);
     (Mat4::from_translation(framing.model_offset), camera, framing.radius)
 }
 
-pub fn frame_camera(camera: &Camera, aspect: f32, radius: f32) -> FrameCamera {
-    FrameCamera {
-        view: camera.view_matrix(),
-        projection: camera.projection_matrix(aspect, radius),
+/// The left and right eye's cameras for `stereo` (mono: the camera itself, twice).
+pub fn eye_cameras(camera: &Camera, stereo: &vena_render::Stereo, aspect: f32, radius: f32) -> [FrameCamera; 2] {
+    let rig = StereoRig::for_camera(camera, radius, stereo.rig_separation(), stereo.convergence);
+    rig.eye_matrices(camera, aspect, radius).map(|(view, projection)| FrameCamera {
+        view,
+        projection,
         orthographic: camera.projection.is_orthographic(),
-    }
+    })
 }
 
 pub fn run(args: &RenderArgs) -> Result<()> {
@@ -85,23 +95,31 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     steps.mark("upload");
     let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
-    let (model, camera, radius) = framed_camera(&mesh.bounds(), &options, orientation, args.ortho);
-    let target = vena_render::OffscreenTarget::new(&ctx, options.size, options.sample_count())?;
-    renderer.draw(&ctx, &target, &gpu_mesh, model, &frame_camera(&camera, options.aspect(), radius), &options);
+    // Each eye's camera frames the model for the eye's own picture (half of it, side by side).
+    let aspect = options.stereo.mode.eye_aspect(options.size);
+    let (model, camera, radius) = framed_camera(&mesh.bounds(), &options, aspect, orientation, args.ortho);
+    let eyes = eye_cameras(&camera, &options.stereo, aspect, radius);
+    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+    let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
+    renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
     let image = target.read(&ctx)?;
     steps.mark("draw + readback");
     save_png(&image, &args.output)?;
     steps.mark("png");
     steps.print();
     if args.frames > 0 {
-        let frame = frame_camera(&camera, options.aspect(), radius);
         let t = Instant::now();
         for _ in 0..args.frames {
-            renderer.draw(&ctx, &target, &gpu_mesh, model, &frame, &options);
+            renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
             ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| anyhow::anyhow!("{e}"))?;
         }
         let ms = t.elapsed().as_secs_f64() * 1e3 / f64::from(args.frames);
-        println!("frame time: {ms:.1} ms ({:.1} frames/s) over {} frames", 1e3 / ms, args.frames);
+        let what = if options.stereo.mode.is_stereo() {
+            format!(" ({} stereo)", options.stereo.mode.name())
+        } else {
+            String::new()
+        };
+        println!("frame time{what}: {ms:.1} ms ({:.1} frames/s) over {} frames", 1e3 / ms, args.frames);
     }
     eprintln!(
         "wrote {} ({}×{}, {} triangles, {} on {}, {:.2} s)",

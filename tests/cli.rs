@@ -206,3 +206,45 @@ fn render_draws_the_subdivided_model() {
     let changed = coarse.pixels().zip(fine.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 100, "the subdivided render differs from the plain one in only {changed} pixels");
 }
+
+#[test]
+fn render_stereo_interlaces_rows_from_the_screen_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let picture = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec!["render", s(&vtp), "-o", s(&out), "--size", "90x70"];
+        args.extend_from_slice(extra);
+        if !extra.iter().any(|a| a.starts_with("--eye-separation")) {
+            args.extend_from_slice(&["--eye-separation", "2"]);
+        }
+        let run = vena(&args);
+        assert!(run.status.success(), "{args:?}: {}", String::from_utf8_lossy(&run.stderr));
+        image::open(&out).unwrap().to_rgb8()
+    };
+    let left = picture("l.png", &["--stereo", "left"]);
+    let right = picture("r.png", &["--stereo", "right"]);
+    assert_ne!(left, right);
+    let rows = picture("rows.png", &["--stereo", "row-interlaced"]);
+    let shifted = picture("shifted.png", &["--stereo", "row-interlaced", "--screen-offset", "5,-3"]);
+    let swapped = picture("swapped.png", &["--stereo", "row-interlaced", "--swap-eyes"]);
+    let negative = picture("negative.png", &["--stereo", "row-interlaced", "--eye-separation=-2"]);
+    for (x, y, p) in rows.enumerate_pixels() {
+        let (even, odd) = (left.get_pixel(x, y), right.get_pixel(x, y));
+        assert_eq!(p, if y % 2 == 0 { even } else { odd }, "({x}, {y})");
+        // Starting on an odd screen row swaps which rows each eye gets.
+        assert_eq!(shifted.get_pixel(x, y), if y % 2 == 0 { odd } else { even }, "({x}, {y})");
+    }
+    assert_eq!(swapped, shifted);
+    assert_eq!(negative, swapped);
+    for args in [
+        vec!["render", s(&vtp), "--stereo", "sideways"],
+        vec!["render", s(&vtp), "--stereo", "left", "--convergence", "-1"],
+        vec!["render", s(&vtp), "--stereo", "left", "--screen-offset", "3"],
+        vec!["render", s(&vtp), "--stereo", "left", "--eye-separation", "inf"],
+    ] {
+        let run = vena(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(!run.stderr.is_empty());
+    }
+}

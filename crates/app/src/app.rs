@@ -7,14 +7,14 @@ use egui::{Key, Modifiers, PointerButton, Sense};
 use glam::Vec2;
 use vena_camera::FlyInput;
 use vena_mesh::{LoadOptions, NormalsSource, Orientation};
-use vena_render::{GpuContext, ShadingMode};
+use vena_render::{GpuContext, RenderOptions, ShadingMode, StereoMode};
 
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis, key_text, shortcut};
 use crate::display::Display;
 use crate::hud::{self, PadPart};
 use crate::loader::{LoadJob, Model, display_name};
 use crate::scene::Scene;
-use crate::settings::{Settings, SettingsStore};
+use crate::settings::{Settings, SettingsStore, StereoSettings};
 use crate::view3d::{View3d, pixel_rect};
 
 /// How the viewer starts.
@@ -82,6 +82,8 @@ pub struct VenaApp {
     view_size: [u32; 2],
     /// Where the 3D view was last laid out, in points.
     pub view_rect: egui::Rect,
+    /// Where the view's top-left pixel was last on the monitor, in physical pixels.
+    pub view_corner: [i32; 2],
     /// Set when the view has been shown at least once (tests wait for it).
     pub frames_drawn: u64,
     quit: bool,
@@ -121,6 +123,7 @@ impl VenaApp {
             frame_ms: 0.0,
             view_size: [1, 1],
             view_rect: egui::Rect::NOTHING,
+            view_corner: [0, 0],
             frames_drawn: 0,
             quit: false,
             title: String::new(),
@@ -311,6 +314,8 @@ impl VenaApp {
                     }
                 }
             }
+            Action::ToggleStereo => self.settings.stereo.on = !self.settings.stereo.on,
+            Action::SwapEyes => self.settings.stereo.swap_eyes = !self.settings.stereo.swap_eyes,
             Action::SubdivideLess => {
                 if let Some(job) = self.subdivide_job.take() {
                     job.cancel();
@@ -347,8 +352,9 @@ impl VenaApp {
             self.errors.push("There is no picture to save yet.".to_owned());
             return;
         };
+        let options = view_options(&self.settings, scene, self.view_corner);
         let result = view
-            .capture(model, scene, &self.settings.render, self.view_size)
+            .capture(model, scene, &options, self.view_size)
             .and_then(|img| img.save(&path).map_err(|e| e.to_string()));
         match result {
             Ok(()) => self.notify(format!("Saved {}", path.display())),
@@ -492,6 +498,7 @@ impl VenaApp {
                 }
             });
             ui.menu_button("Subdivide", |ui| self.subdivide_menu(ui, &ctx));
+            ui.menu_button("Stereo", |ui| self.stereo_menu(ui, &ctx));
             ui.menu_button("Help", |ui| {
                 self.menu_item(ui, Action::ToggleHelp, &ctx);
                 if ui.button("Licences").clicked() {
@@ -499,7 +506,52 @@ impl VenaApp {
                     ui.close();
                 }
             });
+            let mut on = self.settings.stereo.on;
+            let hint = format!(
+                "{}  ({})",
+                Action::ToggleStereo.label(),
+                shortcut(Action::ToggleStereo).map(key_text).unwrap_or_default()
+            );
+            if ui.toggle_value(&mut on, "Stereo 3D").on_hover_text(hint).changed() {
+                self.act(Action::ToggleStereo, &ctx);
+            }
         });
+    }
+
+    fn stereo_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        let mut on = self.settings.stereo.on;
+        let label = format!("Stereo 3D  ({})", shortcut(Action::ToggleStereo).map(key_text).unwrap_or_default());
+        if ui.checkbox(&mut on, label).changed() {
+            self.act(Action::ToggleStereo, ctx);
+        }
+        ui.separator();
+        let s = &mut self.settings.stereo;
+        for mode in StereoMode::ALL.into_iter().filter(|m| m.is_stereo()) {
+            if ui.radio(s.mode == mode, mode.description()).clicked() {
+                s.mode = mode;
+                s.on = true;
+            }
+        }
+        ui.separator();
+        ui.label("Eye separation (× the default; below 0 swaps the eyes)");
+        ui.add(egui::Slider::new(&mut s.separation, StereoSettings::SEPARATION_RANGE).step_by(0.05));
+        ui.label("Convergence distance (× the distance to the model's centre)");
+        ui.add(egui::Slider::new(&mut s.convergence, StereoSettings::CONVERGENCE_RANGE).logarithmic(true));
+        let mut swap = s.swap_eyes;
+        let label = format!("Swap eyes  ({})", shortcut(Action::SwapEyes).map(key_text).unwrap_or_default());
+        if ui.checkbox(&mut swap, label).changed() {
+            self.act(Action::SwapEyes, ctx);
+        }
+        if ui.button("Defaults").clicked() {
+            self.settings.stereo =
+                StereoSettings { on: self.settings.stereo.on, mode: self.settings.stereo.mode, ..Default::default() };
+        }
+        if let Some(scene) = &self.scene {
+            let stereo = self.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]);
+            if let (Some(sep), Some(conv)) = (stereo.eye_separation, stereo.convergence) {
+                ui.weak(format!("Now: eyes {sep:.3} apart, converging at {conv:.3} (model units)"));
+            }
+        }
     }
 
     fn subdivide_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
@@ -555,6 +607,10 @@ impl VenaApp {
             }
             ui.separator();
             ui.label(self.settings.render.shading.description());
+            if self.settings.stereo.on {
+                ui.separator();
+                ui.label(format!("stereo: {}", self.settings.stereo.mode.description()));
+            }
             ui.separator();
             let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
             ui.label(format!("frame {:.1} ms (draw {:.1} ms)", self.frame_ms, draw));
@@ -679,7 +735,17 @@ impl VenaApp {
         match (&mut self.view, model, &self.scene) {
             (Some(view), Some(model), Some(scene)) => {
                 let moving = self.moving_until.is_some_and(|t| Instant::now() < t);
-                view.paint(&painter, rect, size, model, scene, &self.settings.render, moving);
+                // Interlaced rows and columns count from the monitor's corner: where the view is on it.
+                let window = ui.ctx().input(|i| i.viewport().inner_rect).map_or(egui::Pos2::ZERO, |r| r.min);
+                let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
+                self.view_corner = [corner.x as i32, corner.y as i32];
+                let options = view_options(&self.settings, scene, self.view_corner);
+                view.paint(&painter, rect, size, model, scene, &options, moving);
+                if let Some(e) = view.error.take()
+                    && !self.errors.contains(&e)
+                {
+                    self.errors.push(e);
+                }
                 if moving {
                     // Come back for the full picture once the motion stops.
                     ui.ctx().request_repaint_after(MOTION_SETTLE);
@@ -857,6 +923,12 @@ impl eframe::App for VenaApp {
     fn on_exit(&mut self) {
         self.save_settings();
     }
+}
+
+/// What the 3D view draws with: the chosen look, and stereo for the current camera with the
+/// view's top-left corner at `corner` on the monitor.
+fn view_options(settings: &Settings, scene: &Scene, corner: [i32; 2]) -> RenderOptions {
+    RenderOptions { stereo: settings.stereo.stereo(&scene.camera, scene.radius, corner), ..settings.render.clone() }
 }
 
 fn thousands(n: usize) -> String {

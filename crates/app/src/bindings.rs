@@ -23,6 +23,8 @@ pub enum Action {
     CancelLoad,
     SubdivideMore,
     SubdivideLess,
+    ToggleStereo,
+    SwapEyes,
 }
 
 impl Action {
@@ -43,6 +45,8 @@ impl Action {
             Action::CancelLoad => "Cancel loading or subdividing".to_owned(),
             Action::SubdivideMore => "Subdivide one level more (cached levels come back at once)".to_owned(),
             Action::SubdivideLess => "Back one subdivision level".to_owned(),
+            Action::ToggleStereo => "Stereo 3D on or off (the mode is in View > Stereo 3D)".to_owned(),
+            Action::SwapEyes => "Swap the eyes (when the wrong eye sees each row)".to_owned(),
         }
     }
 }
@@ -92,6 +96,8 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::Plus, modifiers: NONE, action: Action::SubdivideMore },
     Binding { key: Key::Equals, modifiers: NONE, action: Action::SubdivideMore },
     Binding { key: Key::Minus, modifiers: NONE, action: Action::SubdivideLess },
+    Binding { key: Key::F3, modifiers: NONE, action: Action::ToggleStereo },
+    Binding { key: Key::F4, modifiers: NONE, action: Action::SwapEyes },
 ];
 
 /// The key that runs `action`, for menus.

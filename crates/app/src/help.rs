@@ -39,6 +39,13 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
             "Display: View > Display lists the monitor's video modes. Exclusive fullscreen in a chosen mode \
              works where the platform offers it (X11, Windows, macOS); Wayland offers only borderless fullscreen (F11).",
         );
+        ui.label(
+            "Stereo 3D (F3, the Stereo menu): row-interlaced for passive 3D monitors by default, and column-interlaced, \
+             checkerboard, anaglyph, side by side and top and bottom. Interlaced rows are counted on the monitor, so moving \
+             the window keeps each eye on its rows. Where the platform does not tell windows where they are (Wayland), \
+             rows are counted from the window's corner: if each eye sees the other's picture, swap the eyes (F4) or make \
+             the separation negative.",
+        );
     });
 }
 

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use vena_render::RenderOptions;
+use vena_render::{RenderOptions, Stereo, StereoMode};
 
 /// The version this build writes; older files are read with defaults for what they lack.
 pub const VERSION: u32 = 1;
@@ -16,7 +16,8 @@ const MAX_RECENT: usize = 10;
 pub struct Settings {
     pub version: u32,
     pub window: WindowSettings,
-    /// Shading, colours, MSAA, wireframe, field of view (the size is the view's, not kept).
+    /// Shading, colours, MSAA, wireframe, field of view (the size is the view's, not kept; the
+    /// stereo part is made from `stereo` each frame).
     pub render: RenderOptions,
     pub orthographic: bool,
     /// Free-camera speed in model radii per second.
@@ -24,6 +25,60 @@ pub struct Settings {
     pub hud: bool,
     pub recent: Vec<PathBuf>,
     pub subdivision: SubdivisionSettings,
+    pub stereo: StereoSettings,
+}
+
+/// Stereo 3D in the viewer (SPEC §5). Separation and convergence are kept relative to the
+/// defaults the rig derives from the model, so they suit every model, large or small.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct StereoSettings {
+    pub on: bool,
+    /// The mode shown while stereo is on.
+    pub mode: StereoMode,
+    /// Eye separation as a multiple of the default (a thirtieth of the convergence distance);
+    /// negative swaps the eyes.
+    pub separation: f32,
+    /// Convergence distance as a multiple of the distance to the model's centre.
+    pub convergence: f32,
+    pub swap_eyes: bool,
+}
+
+impl StereoSettings {
+    pub const SEPARATION_RANGE: std::ops::RangeInclusive<f32> = -4.0..=4.0;
+    pub const CONVERGENCE_RANGE: std::ops::RangeInclusive<f32> = 0.25..=4.0;
+
+    /// The renderer's stereo options for `camera` and a model of `radius`, the picture's top-left
+    /// corner at `screen_offset` on the monitor.
+    pub fn stereo(&self, camera: &vena_camera::Camera, radius: f32, screen_offset: [i32; 2]) -> Stereo {
+        if !self.on {
+            return Stereo::default();
+        }
+        let convergence = vena_camera::StereoRig::default_convergence(camera, radius)
+            * self.convergence.clamp(*Self::CONVERGENCE_RANGE.start(), *Self::CONVERGENCE_RANGE.end());
+        let separation = convergence
+            * vena_camera::StereoRig::SEPARATION_PER_CONVERGENCE
+            * self.separation.clamp(*Self::SEPARATION_RANGE.start(), *Self::SEPARATION_RANGE.end());
+        Stereo {
+            mode: self.mode,
+            eye_separation: Some(separation),
+            convergence: Some(convergence),
+            swap_eyes: self.swap_eyes,
+            screen_offset,
+        }
+    }
+}
+
+impl Default for StereoSettings {
+    fn default() -> Self {
+        StereoSettings {
+            on: false,
+            mode: StereoMode::DEFAULT_STEREO,
+            separation: 1.0,
+            convergence: 1.0,
+            swap_eyes: false,
+        }
+    }
 }
 
 /// How the viewer subdivides.
@@ -74,6 +129,7 @@ impl Default for Settings {
             hud: true,
             recent: Vec::new(),
             subdivision: SubdivisionSettings::default(),
+            stereo: StereoSettings::default(),
         }
     }
 }

@@ -41,6 +41,8 @@ pub struct View3d {
     pub draw_ms: f32,
     /// Whether the last picture was the moving one (coarse model, no MSAA).
     pub drew_moving: bool,
+    /// Why the last picture could not be drawn, if it could not.
+    pub error: Option<String>,
 }
 
 /// A rectangle snapped to whole physical pixels, and its size in pixels.
@@ -70,6 +72,7 @@ impl View3d {
             drawn: None,
             draw_ms: 0.0,
             drew_moving: false,
+            error: None,
         }
     }
 
@@ -107,15 +110,15 @@ impl View3d {
         let Some(full) = &model.gpu else { return };
         let gpu = if moving { model.proxy.as_ref().unwrap_or(full) } else { full };
         let samples = if moving { 1 } else { options.sample_count() };
-        // Large views move at half resolution: a quarter of the pixels to shade.
-        let scale = if moving && (model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000) {
-            2
-        } else {
-            1
-        };
+        // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
+        // whose rows and columns must reach the screen exactly.
+        let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
+        let scale = if moving && big && !options.stereo.mode.is_stereo() { 2 } else { 1 };
         let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
         let options = RenderOptions { size: drawn_size, msaa: samples, ..options.clone() };
-        if self.slot(moving, drawn_size, samples).is_none() {
+        // A composed stereo picture is written single-sampled; the eyes have their own targets.
+        let slot_samples = if options.stereo.mode.composites() { 1 } else { samples };
+        if self.slot(moving, drawn_size, slot_samples).is_none() {
             return;
         }
         let slot = if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() };
@@ -124,9 +127,16 @@ impl View3d {
             Drawn { model: Arc::as_ptr(&model.mesh) as usize, scene: scene.clone(), options: options.clone(), moving };
         if self.drawn.as_ref() != Some(&now) {
             let start = std::time::Instant::now();
-            let aspect = size[0] as f32 / size[1] as f32;
-            // The scene's camera is for the view's own aspect, which the half-size picture keeps.
-            self.renderer.draw(&self.ctx, &slot.target, gpu, scene.model_matrix(), &scene.frame(aspect), &options);
+            // The scene's camera is for the view's own aspect, which the half-size picture keeps
+            // (and for each eye's, in stereo).
+            let aspect = options.stereo.mode.eye_aspect(size);
+            let eyes = scene.eye_frames(aspect, &options.stereo);
+            if let Err(e) =
+                self.renderer.draw_stereo(&self.ctx, &slot.target, gpu, scene.model_matrix(), &eyes, &options)
+            {
+                self.error = Some(e.to_string());
+                return;
+            }
             let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
             self.draw_ms = start.elapsed().as_secs_f32() * 1e3;
             self.drawn = Some(now);
@@ -148,9 +158,9 @@ impl View3d {
     ) -> Result<image::RgbaImage, String> {
         let gpu = model.gpu.as_ref().ok_or("the model is not on the GPU")?;
         let options = RenderOptions { size, ..options.clone() };
-        let aspect = size[0] as f32 / size[1] as f32;
+        let eyes = scene.eye_frames(options.stereo.mode.eye_aspect(size), &options.stereo);
         self.renderer
-            .render_image(&self.ctx, gpu, scene.model_matrix(), &scene.frame(aspect), &options)
+            .render_stereo_image(&self.ctx, gpu, scene.model_matrix(), &eyes, &options)
             .map_err(|e| e.to_string())
     }
 }

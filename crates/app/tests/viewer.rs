@@ -393,3 +393,62 @@ fn subdivision_keys_make_levels_in_the_background_and_come_back_at_once() {
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 4);
     assert!(h.state().shown().unwrap().name().contains("subdivided ×1"));
 }
+
+/// The window's pixels inside the 3D view, and the view's top row in window pixels.
+fn view_pixels(h: &mut Harness<'_, VenaApp>) -> (image::RgbaImage, u32) {
+    settle(h);
+    let window = h.render().expect("render the window");
+    let ppp = h.ctx.pixels_per_point();
+    let r = view_rect(h);
+    let (x, y) = ((r.min.x * ppp).round() as u32, (r.min.y * ppp).round() as u32);
+    let (w, hgt) = ((r.width() * ppp).round() as u32, (r.height() * ppp).round() as u32);
+    (image::imageops::crop_imm(&window, x, y, w, hgt).to_image(), y)
+}
+
+#[test]
+fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
+    use vena_render::StereoMode;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("settings.ron");
+    let mut h = harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
+    h.key_press(Key::H); // The pads would cover part of the view.
+    h.state_mut().settings.stereo.separation = 4.0;
+    let (mono, _) = view_pixels(&mut h);
+    h.key_press(Key::F3);
+    let (rows, top) = view_pixels(&mut h);
+    // The menu bar puts the view's first row on an odd screen row, so counting rows from the view
+    // instead of the screen would fail below.
+    assert_eq!(top % 2, 1, "the view's top row ({top}) is no longer odd: move the view to keep this test sharp");
+    assert!(h.state().settings.stereo.on);
+    assert_eq!(h.state().settings.stereo.mode, StereoMode::RowInterlaced, "stereo starts row-interlaced");
+    assert_ne!(rows, mono);
+    let mut eye = |mode| {
+        h.state_mut().settings.stereo.mode = mode;
+        view_pixels(&mut h).0
+    };
+    let (left, right) = (eye(StereoMode::Left), eye(StereoMode::Right));
+    assert_ne!(left, right);
+    for (x, y, p) in rows.enumerate_pixels() {
+        // Even rows of the screen (not of the view) are the left eye's.
+        let expected = if (top + y) % 2 == 0 { left.get_pixel(x, y) } else { right.get_pixel(x, y) };
+        assert_eq!(p, expected, "view pixel ({x}, {y}), screen row {}", top + y);
+    }
+    h.state_mut().settings.stereo.mode = StereoMode::RowInterlaced;
+    h.key_press(Key::F4);
+    let (swapped, _) = view_pixels(&mut h);
+    assert!(h.state().settings.stereo.swap_eyes);
+    for (x, y, p) in swapped.enumerate_pixels() {
+        let expected = if (top + y) % 2 == 0 { right.get_pixel(x, y) } else { left.get_pixel(x, y) };
+        assert_eq!(p, expected, "swapped: view pixel ({x}, {y})");
+    }
+    // The status bar says so, and the settings keep it.
+    assert!(h.query_all_by_label_contains("stereo: Row-interlaced").count() >= 1);
+    h.state_mut().save_settings();
+    let (saved, _) = SettingsStore::at(&path).load();
+    assert!(saved.stereo.on && saved.stereo.swap_eyes);
+    assert_eq!((saved.stereo.mode, saved.stereo.separation), (StereoMode::RowInterlaced, 4.0));
+    // Off again: the mono picture.
+    h.key_press(Key::F3);
+    h.key_press(Key::F4);
+    assert_eq!(view_pixels(&mut h).0, mono);
+}

@@ -63,6 +63,11 @@ impl StereoRig {
         StereoRig { eye_separation, convergence }
     }
 
+    /// The view and projection matrices of the left and the right eye.
+    pub fn eye_matrices(&self, camera: &Camera, aspect: f32, radius: f32) -> [(Mat4, Mat4); 2] {
+        Eye::BOTH.map(|eye| (self.view(camera, eye), self.projection(camera, eye, aspect, radius)))
+    }
+
     /// The eye's displacement along the camera's right axis.
     pub fn offset(&self, eye: Eye) -> f32 {
         eye.sign() * self.eye_separation * 0.5

@@ -323,6 +323,14 @@ pub struct Stereo {
     pub screen_offset: [i32; 2],
 }
 
+impl Stereo {
+    /// The separation to give the stereo rig: none (the default) or the chosen one in stereo,
+    /// zero in mono, whose two "eyes" are then the camera itself.
+    pub fn rig_separation(&self) -> Option<f32> {
+        if self.mode.is_stereo() { self.eye_separation } else { Some(0.0) }
+    }
+}
+
 /// Everything about how a picture looks (not where the camera is).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]

@@ -2,7 +2,7 @@
 //! writes the stereo picture into the output target's single-sample texture at its exact size.
 
 use crate::blit::full_screen_pipeline;
-use crate::offscreen::OffscreenTarget;
+use crate::offscreen::{COLOR_FORMAT, OffscreenTarget};
 use crate::options::{Stereo, StereoMode};
 use crate::{GpuContext, RenderError};
 
@@ -21,7 +21,10 @@ struct Params {
 }
 
 pub struct Compositor {
+    /// Copies bytes: the pictures' plain views in, a plain view out.
     pipeline: wgpu::RenderPipeline,
+    /// Mixes colours in linear light (the Dubois anaglyph): sRGB views in and out.
+    linear_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     params: wgpu::Buffer,
 }
@@ -63,23 +66,25 @@ impl Compositor {
             immediate_size: 0,
         });
         let pipeline = full_screen_pipeline(device, "stereo compositor", &shader, &pipeline_layout, FORMAT);
+        let linear_pipeline =
+            full_screen_pipeline(device, "stereo compositor, linear light", &shader, &pipeline_layout, COLOR_FORMAT);
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("compositor parameters"),
             size: size_of::<Params>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        Compositor { pipeline, layout, params }
+        Compositor { pipeline, linear_pipeline, layout, params }
     }
 
     /// Composes `left` and `right` (already swapped if the user asked) into `out`'s finished
     /// picture, per `stereo.mode`, counting rows and columns from `stereo.screen_offset`.
-    pub fn compose(
+    pub fn compose<'a>(
         &self,
         ctx: &GpuContext,
-        left: &OffscreenTarget,
-        right: &OffscreenTarget,
-        out: &OffscreenTarget,
+        left: &'a OffscreenTarget,
+        right: &'a OffscreenTarget,
+        out: &'a OffscreenTarget,
         stereo: &Stereo,
     ) {
         let mode = StereoMode::ALL.iter().position(|m| *m == stereo.mode).unwrap_or(0) as u32;
@@ -92,12 +97,14 @@ impl Compositor {
             pad2: [0; 2],
         };
         ctx.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        let linear = stereo.mode == StereoMode::AnaglyphDubois;
+        let view = |t: &'a OffscreenTarget| if linear { &t.resolved_view } else { &t.display_view };
         let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("compositor sources"),
             layout: &self.layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&left.display_view) },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&right.display_view) },
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view(left)) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(view(right)) },
                 wgpu::BindGroupEntry { binding: 2, resource: self.params.as_entire_binding() },
             ],
         });
@@ -106,7 +113,7 @@ impl Compositor {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("stereo compositor"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &out.display_view,
+                    view: view(out),
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
@@ -119,7 +126,7 @@ impl Compositor {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
+            pass.set_pipeline(if linear { &self.linear_pipeline } else { &self.pipeline });
             pass.set_bind_group(0, &bind_group, &[]);
             pass.draw(0..3, 0..1);
         }

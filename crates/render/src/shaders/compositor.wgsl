@@ -1,7 +1,8 @@
 // The stereo compositor (SPEC §5): one pass that makes the stereo picture from the two eyes'
 // pictures. Every output pixel takes whole texels (textureLoad, no filtering), so the interlaced
-// modes are pixel exact. Sources and target are the pictures' plain Rgba8Unorm views: bytes are
-// copied as they are, except by the Dubois anaglyph, which mixes colours in linear light.
+// modes are pixel exact. Sources and target are the pictures' plain Rgba8Unorm views, so bytes are
+// copied as they are — except for the Dubois anaglyph, which mixes colours in linear light: for it
+// the Rust side binds the sRGB views, and the texture units decode and encode.
 
 @group(0) @binding(0) var left: texture_2d<f32>;
 @group(0) @binding(1) var right: texture_2d<f32>;
@@ -50,17 +51,8 @@ fn even(v: i32) -> bool {
     return (v & 1) == 0;
 }
 
-fn to_linear(c: vec3<f32>) -> vec3<f32> {
-    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
-}
-
-fn to_srgb(c: vec3<f32>) -> vec3<f32> {
-    let l = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
-    return select(1.055 * pow(l, vec3<f32>(1.0 / 2.4)) - 0.055, l * 12.92, l <= vec3<f32>(0.0031308));
-}
-
-// Eric Dubois' least-squares red–cyan matrices (2001), applied in linear light; columns are
-// the source's r, g and b.
+// Eric Dubois' least-squares red–cyan matrices (2001), for linear light; columns are the
+// source's r, g and b.
 fn dubois(l: vec3<f32>, r: vec3<f32>) -> vec3<f32> {
     let ml = mat3x3<f32>(
         vec3<f32>(0.456, -0.040, -0.015),
@@ -72,7 +64,7 @@ fn dubois(l: vec3<f32>, r: vec3<f32>) -> vec3<f32> {
         vec3<f32>(-0.088, 0.734, -0.113),
         vec3<f32>(-0.002, -0.018, 1.226),
     );
-    return to_srgb(ml * to_linear(l) + mr * to_linear(r));
+    return clamp(ml * l + mr * r, vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
 @fragment

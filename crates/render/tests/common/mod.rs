@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use glam::{Mat4, Quat};
-use vena_camera::{Eye, Framing, StandardView, StereoRig};
+use vena_camera::{Framing, StandardView, StereoRig};
 use vena_mesh::Mesh;
 use vena_render::{
     AdapterRequest, Background, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer, ShadingMode, Srgb,
@@ -67,15 +67,14 @@ pub fn eyes(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> (Mat4, [FrameC
     let fov = options.fov_y_degrees.to_radians();
     let framing = Framing::for_box(b.min, b.max, fov, aspect);
     let camera = framing.camera(StandardView::Front.orientation(), false, fov, aspect);
-    // Mono: both "eyes" are the camera itself.
-    let separation = if options.stereo.mode.is_stereo() { options.stereo.eye_separation } else { Some(0.0) };
-    let rig = StereoRig::for_camera(&camera, framing.radius, separation, options.stereo.convergence);
-    let eye = |e| FrameCamera {
-        view: rig.view(&camera, e),
-        projection: rig.projection(&camera, e, aspect, framing.radius),
+    let stereo = &options.stereo;
+    let rig = StereoRig::for_camera(&camera, framing.radius, stereo.rig_separation(), stereo.convergence);
+    let eyes = rig.eye_matrices(&camera, aspect, framing.radius).map(|(view, projection)| FrameCamera {
+        view,
+        projection,
         orthographic: false,
-    };
-    (Mat4::from_translation(framing.model_offset), [eye(Eye::Left), eye(Eye::Right)])
+    });
+    (Mat4::from_translation(framing.model_offset), eyes)
 }
 
 /// The stereo picture of `options.stereo`, each eye framed as the mode asks.
