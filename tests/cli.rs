@@ -237,6 +237,10 @@ fn render_stereo_interlaces_rows_from_the_screen_row() {
     }
     assert_eq!(swapped, shifted);
     assert_eq!(negative, swapped);
+    // `vena info` tells the model units the separation is given in.
+    let info: serde_json::Value = serde_json::from_slice(&vena(&["info", "--json", s(&vtp)]).stdout).unwrap();
+    let (d, e) = (info[0]["framing_distance"].as_f64().unwrap(), info[0]["default_eye_separation"].as_f64().unwrap());
+    assert!(d > info[0]["radius"].as_f64().unwrap() && (e * 30.0 - d).abs() < 1e-3, "{d} {e}");
     for args in [
         vec!["render", s(&vtp), "--stereo", "sideways"],
         vec!["render", s(&vtp), "--stereo", "left", "--convergence", "-1"],
