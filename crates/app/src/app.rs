@@ -38,6 +38,9 @@ struct Benchmark {
     draw_ms: f32,
 }
 
+/// How often the window's place on the monitor is read while interlaced stereo is on.
+const WINDOW_POSITION_POLL: std::time::Duration = std::time::Duration::from_millis(100);
+
 /// How long after the last motion the view is drawn in full again.
 const MOTION_SETTLE: std::time::Duration = std::time::Duration::from_millis(250);
 
@@ -739,6 +742,11 @@ impl VenaApp {
                 let window = ui.ctx().input(|i| i.viewport().inner_rect).map_or(egui::Pos2::ZERO, |r| r.min);
                 let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
                 self.view_corner = [corner.x as i32, corner.y as i32];
+                if self.settings.stereo.on && self.settings.stereo.mode.uses_screen_parity() {
+                    // Moving the window sends no event that repaints: look again shortly, so that
+                    // the rows follow the window (the picture is redrawn only if they must).
+                    ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
+                }
                 let options = view_options(&self.settings, scene, self.view_corner);
                 view.paint(&painter, rect, size, model, scene, &options, moving);
                 if let Some(e) = view.error.take()
