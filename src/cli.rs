@@ -16,6 +16,9 @@ pub struct Cli {
     /// frame time, and quit.
     #[arg(long)]
     pub frames: Option<u32>,
+    /// Append one JSON object per frame to FILE: t, frame_ms, draw_ms, ui_ms, triangles, level, state.
+    #[arg(long, value_name = "FILE")]
+    pub frame_log: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -141,8 +144,9 @@ pub struct RenderArgs {
     /// Orthographic instead of perspective projection.
     #[arg(long)]
     pub ortho: bool,
-    /// Samples per pixel for anti-aliasing: 1 or 4.
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
+    /// Samples per pixel for anti-aliasing: 1 (off) or 4, or another count the adapter supports
+    /// (a count it does not is refused with the list it does).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
     pub msaa: u32,
     /// Model colour, #rrggbb (sRGB).
     #[arg(long, value_parser = parse_color)]

@@ -63,7 +63,7 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         }
     };
     let stats = MeshStats::compute(mesh, topology);
-    let fov = vena_render::RenderOptions::default().fov_y_degrees.to_radians();
+    let fov = vena_camera::DEFAULT_FOV_Y_DEGREES.to_radians();
     let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, fov, 1.0);
     Report {
         file: path.display().to_string(),
@@ -124,18 +124,6 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     }
 }
 
-fn thousands(n: u64) -> String {
-    let s = n.to_string();
-    let mut out = String::new();
-    for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 fn vec3(v: [f32; 3]) -> String {
     format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])
 }
@@ -144,11 +132,11 @@ fn print_text(r: &Report) {
     println!("{}", r.file);
     let size = if r.file_size > 0 { format!(", {:.1} kB", r.file_size as f64 / 1e3) } else { String::new() };
     println!("  format       {}{size}, loaded in {:.1} ms (+{:.1} ms analysis)", r.format, r.load_ms, r.analysis_ms);
-    println!("  vertices     {}", thousands(r.vertices as u64));
-    println!("  triangles    {}", thousands(r.triangles as u64));
+    println!("  vertices     {}", vena_mesh::stats::thousands(r.vertices as u64));
+    println!("  triangles    {}", vena_mesh::stats::thousands(r.triangles as u64));
     println!("  groups       {}", r.groups.len());
     for g in r.groups.iter().take(40) {
-        println!("               {} ({} triangles)", g.name, thousands(g.triangles as u64));
+        println!("               {} ({} triangles)", g.name, vena_mesh::stats::thousands(g.triangles as u64));
     }
     if r.groups.len() > 40 {
         println!("               … and {} more", r.groups.len() - 40);
@@ -156,8 +144,8 @@ fn print_text(r: &Report) {
     println!("  components   {} ({} closed)", r.components, r.closed_components);
     println!(
         "  edges        {} boundary, {} non-manifold: {}",
-        thousands(r.boundary_edges),
-        thousands(r.non_manifold_edges),
+        vena_mesh::stats::thousands(r.boundary_edges),
+        vena_mesh::stats::thousands(r.non_manifold_edges),
         if r.closed { "closed" } else { "open" }
     );
     println!("  bounds       min {}  max {}", vec3(r.bounds_min), vec3(r.bounds_max));
@@ -173,7 +161,7 @@ fn print_text(r: &Report) {
         None => println!("  volume       none (no closed component)"),
     }
     if r.triangles_flipped > 0 {
-        println!("  orientation  {} triangles turned outward", thousands(r.triangles_flipped));
+        println!("  orientation  {} triangles turned outward", vena_mesh::stats::thousands(r.triangles_flipped));
     }
     if r.warnings.is_empty() {
         println!("  warnings     none");

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
@@ -11,7 +12,7 @@ use vena_mesh::{LoadOptions, Loaded, NormalsSource, Orientation, WriteFormat};
 use crate::cli::{ConvertArgs, LoadArgs, SubdivideArgs, SubdivisionArgs};
 
 /// The name that stands for the built-in sample model.
-pub const SAMPLE: &str = "sample";
+pub const SAMPLE: &str = vena_mesh::samples::SAMPLE_NAME;
 
 pub fn options(args: &LoadArgs) -> LoadOptions {
     LoadOptions {
@@ -23,9 +24,8 @@ pub fn options(args: &LoadArgs) -> LoadOptions {
 
 /// Loads `path` (or the sample), showing progress on stderr when it is slow.
 pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
-    if path.as_os_str() == SAMPLE && !path.exists() {
-        let start = Instant::now();
-        let mesh = vena_mesh::samples::neck_veins();
+    let start = Instant::now();
+    if let Some(mesh) = vena_mesh::samples::named(path) {
         return Ok(Loaded {
             mesh,
             format: vena_mesh::Format::Obj,
@@ -36,6 +36,17 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             topology: None,
         });
     }
+    let (bar, report) = late_progress_bar();
+    let mut opts = options(args);
+    opts.progress = Some(Arc::new(move |stage: vena_mesh::Stage, fraction: f32| report(Some(stage.label()), fraction)));
+    let loaded = vena_mesh::load_with(path, &opts);
+    bar.finish_and_clear();
+    Ok(loaded?)
+}
+
+/// A progress bar on stderr that appears only once the work has taken over a second, and the
+/// function that moves it (with a new stage name, or `None` to keep the message).
+fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + Sync + 'static) {
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")
@@ -43,19 +54,18 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             .progress_chars("=> "),
     );
     let started = Instant::now();
-    let shown = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let shown = AtomicBool::new(false);
     let progress_bar = bar.clone();
-    let mut opts = options(args);
-    opts.progress = Some(Arc::new(move |stage: vena_mesh::Stage, fraction: f32| {
-        if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, std::sync::atomic::Ordering::Relaxed) {
+    let report = move |stage: Option<&str>, fraction: f32| {
+        if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, Ordering::Relaxed) {
             progress_bar.set_draw_target(ProgressDrawTarget::stderr());
         }
-        progress_bar.set_message(stage.label());
+        if let Some(stage) = stage {
+            progress_bar.set_message(stage.to_owned());
+        }
         progress_bar.set_position((fraction * 1000.0) as u64);
-    }));
-    let loaded = vena_mesh::load_with(path, &opts);
-    bar.finish_and_clear();
-    Ok(loaded?)
+    };
+    (bar, report)
 }
 
 pub fn convert(args: &ConvertArgs) -> Result<()> {
@@ -82,27 +92,14 @@ pub fn subdivide_mesh(mesh: &vena_mesh::Mesh, levels: u32, how: &SubdivisionArgs
     if levels == 0 {
         return Ok(mesh.clone());
     }
-    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    let (bar, report) = late_progress_bar();
     bar.set_message("Subdividing");
-    let started = Instant::now();
-    let shown = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let progress_bar = bar.clone();
     let options = vena_mesh::subdivide::SubdivideOptions {
         scheme: how.scheme,
         rule: how.rule,
         levels,
         crease_groups: how.crease_groups,
-        progress: Some(Arc::new(move |f: f32| {
-            if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, std::sync::atomic::Ordering::Relaxed) {
-                progress_bar.set_draw_target(ProgressDrawTarget::stderr());
-            }
-            progress_bar.set_position((f * 1000.0) as u64);
-        })),
+        progress: Some(Arc::new(move |f: f32| report(None, f))),
         cancel: None,
     };
     let result = vena_mesh::subdivide::subdivide(mesh, &options);

@@ -19,7 +19,7 @@ fn main() -> ExitCode {
         Some(Command::Convert(args)) => load::convert(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Subdivide(args)) => load::subdivide(&args),
-        None => vena_app::run(cli.file, cli.frames),
+        None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use glam::Mat4;
-use vena_camera::{Camera, Framing, StereoRig, orbit};
-use vena_render::{AdapterRequest, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer};
+use vena_camera::{Camera, Framing, orbit};
+use vena_render::{AdapterRequest, GpuContext, GpuMesh, RenderOptions, Renderer};
 
 use crate::cli::RenderArgs;
 use crate::load::{SAMPLE, load};
@@ -20,10 +20,10 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
         wireframe: args.wireframe,
         stereo: vena_render::Stereo {
             mode: args.stereo,
-            eye_separation: args.eye_separation,
-            convergence: args.convergence,
+            rig: vena_camera::RigParams { eye_separation: args.eye_separation, convergence: args.convergence },
             swap_eyes: args.swap_eyes,
             screen_offset: args.screen_offset,
+            preview: false,
         },
         ..Default::default()
     };
@@ -40,25 +40,14 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
 /// d = r / tan(θ/2). Returns the model matrix, the camera and the model's radius.
 pub fn framed_camera(
     bounds: &vena_mesh::Bounds,
-    options: &RenderOptions,
     aspect: f32,
     orientation: glam::Quat,
     ortho: bool,
 ) -> (Mat4, Camera, f32) {
-    let fov = options.fov_y_degrees.to_radians();
+    let fov = vena_camera::DEFAULT_FOV_Y_DEGREES.to_radians();
     let framing = Framing::for_box(bounds.min, bounds.max, fov, aspect);
     let camera = framing.camera(orientation, ortho, fov, aspect);
     (Mat4::from_translation(framing.model_offset), camera, framing.radius)
-}
-
-/// The left and right eye's cameras for `stereo` (mono: the camera itself, twice).
-pub fn eye_cameras(camera: &Camera, stereo: &vena_render::Stereo, aspect: f32, radius: f32) -> [FrameCamera; 2] {
-    let rig = StereoRig::for_camera(camera, radius, stereo.rig_separation(), stereo.convergence);
-    rig.eye_matrices(camera, aspect, radius).map(|(view, projection)| FrameCamera {
-        view,
-        projection,
-        orthographic: camera.projection.is_orthographic(),
-    })
 }
 
 pub fn run(args: &RenderArgs) -> Result<()> {
@@ -88,17 +77,17 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
-    let mut gpu_mesh = GpuMesh::upload(&ctx, mesh);
+    let mut gpu_mesh = GpuMesh::upload(&ctx, mesh)?;
     gpu_mesh.closed = loaded.closed_outward();
     if options.wireframe {
-        gpu_mesh.prepare_wireframe(&ctx, mesh);
+        gpu_mesh.prepare_wireframe(&ctx, mesh)?;
     }
     steps.mark("upload");
     let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
     // Each eye's camera frames the model for the eye's own picture (half of it, side by side).
     let aspect = options.stereo.mode.eye_aspect(options.size);
-    let (model, camera, radius) = framed_camera(&mesh.bounds(), &options, aspect, orientation, args.ortho);
-    let eyes = eye_cameras(&camera, &options.stereo, aspect, radius);
+    let (model, camera, radius) = framed_camera(&mesh.bounds(), aspect, orientation, args.ortho);
+    let eyes = options.stereo.eye_frames(&camera, radius, aspect);
     let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;

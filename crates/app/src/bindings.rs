@@ -23,6 +23,7 @@ pub enum Action {
     CancelLoad,
     SubdivideMore,
     SubdivideLess,
+    ShowBase,
     ToggleStereo,
     SwapEyes,
 }
@@ -34,7 +35,7 @@ impl Action {
             Action::Reload => "Reload the model from disk".to_owned(),
             Action::SaveImage => "Save the view as a PNG at full resolution".to_owned(),
             Action::Quit => "Quit (settings are saved)".to_owned(),
-            Action::Shading(m) => format!("Shading {}", m.description()),
+            Action::Shading(m) => format!("Shading {}", crate::labels::shading(m)),
             Action::View(v) => format!("{} view", capitalised(v.name())),
             Action::Fit => "Fit the model in the view (reset the camera distance)".to_owned(),
             Action::ToggleOrthographic => "Orthographic / perspective projection".to_owned(),
@@ -45,7 +46,8 @@ impl Action {
             Action::CancelLoad => "Cancel loading or subdividing".to_owned(),
             Action::SubdivideMore => "Subdivide one level more (cached levels come back at once)".to_owned(),
             Action::SubdivideLess => "Back one subdivision level".to_owned(),
-            Action::ToggleStereo => "Stereo 3D on or off (the mode is in View > Stereo 3D)".to_owned(),
+            Action::ShowBase => "Back to the model as loaded".to_owned(),
+            Action::ToggleStereo => "Stereo 3D on or off (the mode is in the Stereo menu)".to_owned(),
             Action::SwapEyes => "Swap the eyes (when the wrong eye sees each row)".to_owned(),
         }
     }
@@ -96,6 +98,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::Plus, modifiers: NONE, action: Action::SubdivideMore },
     Binding { key: Key::Equals, modifiers: NONE, action: Action::SubdivideMore },
     Binding { key: Key::Minus, modifiers: NONE, action: Action::SubdivideLess },
+    Binding { key: Key::Num0, modifiers: CTRL, action: Action::ShowBase },
     Binding { key: Key::F3, modifiers: NONE, action: Action::ToggleStereo },
     Binding { key: Key::F4, modifiers: NONE, action: Action::SwapEyes },
 ];

@@ -4,6 +4,24 @@
 use crate::bindings::{BINDINGS, FLY_KEYS, MOUSE, key_text};
 use crate::licences::{CRATES, PROBLEM, TEXTS};
 
+/// The paragraphs under the key table. Menu paths are written "Menu > Item", as the menus name
+/// them (a test checks each against the menus).
+pub const NOTES: &[&str] = &[
+    "Shading modes 0–5 build up Phong shading step by step: 0 Blinn–Phong per vertex (Gouraud), \
+     1 diffuse per vertex, 2 diffuse per fragment, 3 plus ambient, 4 plus a Blinn–Phong highlight \
+     (viewer at infinity), 5 Phong highlight from the fragment's own position (default).",
+    "Display: View > Display and window size… lists the monitor's video modes. Exclusive fullscreen in a \
+     chosen mode works where the platform offers it (X11, Windows, macOS); Wayland offers only borderless \
+     fullscreen (F11).",
+    "Stereo 3D (F3, the Stereo menu): row-interlaced for passive 3D monitors by default, and column-interlaced, \
+     checkerboard, anaglyph, side by side and top and bottom. Interlaced rows are counted on the monitor, so moving \
+     the window keeps each eye on its rows. Where the platform does not tell windows where they are (Wayland), \
+     rows are counted from the window's corner: if each eye sees the other's picture, swap the eyes (F4) or make \
+     the separation negative.",
+    "Subdivide (+ and −, the Subdivide menu): each level is made in the background and kept, so going back and \
+     forth between levels made is instant; other scheme settings drop the levels made the old way.",
+];
+
 /// Every line of the help, as (keys, what they do): what the window shows and the tests check.
 pub fn help_lines() -> Vec<(String, String)> {
     let mut lines: Vec<(String, String)> = BINDINGS.iter().map(|b| (key_text(b), b.action.label())).collect();
@@ -29,23 +47,10 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
                 }
             });
         });
-        ui.separator();
-        ui.label(
-            "Shading modes 0–5 build up Phong shading step by step: 0 Blinn–Phong per vertex (Gouraud), \
-             1 diffuse per vertex, 2 diffuse per fragment, 3 plus ambient, 4 plus a Blinn–Phong highlight \
-             (viewer at infinity), 5 Phong highlight from the fragment's own position (default).",
-        );
-        ui.label(
-            "Display: View > Display lists the monitor's video modes. Exclusive fullscreen in a chosen mode \
-             works where the platform offers it (X11, Windows, macOS); Wayland offers only borderless fullscreen (F11).",
-        );
-        ui.label(
-            "Stereo 3D (F3, the Stereo menu): row-interlaced for passive 3D monitors by default, and column-interlaced, \
-             checkerboard, anaglyph, side by side and top and bottom. Interlaced rows are counted on the monitor, so moving \
-             the window keeps each eye on its rows. Where the platform does not tell windows where they are (Wayland), \
-             rows are counted from the window's corner: if each eye sees the other's picture, swap the eyes (F4) or make \
-             the separation negative.",
-        );
+        for note in NOTES {
+            ui.separator();
+            ui.label(*note);
+        }
     });
 }
 

@@ -3,35 +3,63 @@
 //! background loading, settings, help and licences. Only the `vena` binary depends on it, so the
 //! headless paths never link egui or winit.
 
+mod actions;
 pub mod app;
+mod benchmark;
 pub mod bindings;
+mod dialogs;
 pub mod display;
+mod frame_log;
 pub mod help;
 pub mod hud;
+pub mod labels;
 pub mod licences;
 pub mod loader;
+pub mod menus;
+pub mod models;
 pub mod scene;
 pub mod settings;
 pub mod view3d;
+pub mod view_input;
+mod view_panel;
 
 use std::path::PathBuf;
 
 pub use app::{Startup, VenaApp};
 pub use settings::{Settings, SettingsStore};
 
-/// Opens the viewer window; returns when it is closed. With `frames`, draws that many frames of
-/// the model turning, prints the mean frame time and closes (a benchmark).
-pub fn run(file: Option<PathBuf>, frames: Option<u32>) -> anyhow::Result<()> {
-    let store = SettingsStore::default_location();
-    let (settings, _) = store.load();
-    let [w, h] = settings.window.size;
+/// How `vena` opens the viewer.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    pub file: Option<PathBuf>,
+    /// Draw this many frames of the model turning, print the mean frame time and close.
+    pub frames: Option<u32>,
+    /// Append one JSON object per frame to this file.
+    pub frame_log: Option<PathBuf>,
+}
+
+/// Opens the viewer window; returns when it is closed, with an error when the viewer had to stop
+/// (a benchmark whose model could not be shown).
+pub fn run(run: RunOptions) -> anyhow::Result<()> {
+    let mut startup = Startup::new(SettingsStore::default_location(), run.file);
+    startup.benchmark_frames = run.frames;
+    startup.frame_log = run.frame_log;
+    let failure = startup.failure.clone();
+    let [w, h] = startup.settings.window.size;
     let viewport = egui::ViewportBuilder::default()
         .with_title("Vena")
         .with_app_id("vena")
         .with_inner_size([w.max(320.0), h.max(240.0)])
         .with_min_inner_size([320.0, 240.0])
-        .with_fullscreen(settings.window.fullscreen)
+        .with_fullscreen(startup.settings.window.fullscreen)
         .with_drag_and_drop(true);
+    let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    // The adapter's real buffer sizes (wgpu's defaults stop at 256 MiB, a 15 M-triangle model).
+    setup.device_descriptor = std::sync::Arc::new(|adapter| wgpu::DeviceDescriptor {
+        label: Some("vena window device"),
+        required_limits: vena_render::device_limits(adapter),
+        ..Default::default()
+    });
     let options = eframe::NativeOptions {
         viewport,
         renderer: eframe::Renderer::Wgpu,
@@ -45,11 +73,15 @@ pub fn run(file: Option<PathBuf>, frames: Option<u32>) -> anyhow::Result<()> {
                 present_mode: wgpu::PresentMode::AutoNoVsync,
                 ..eframe::egui_wgpu::SurfaceConfig::HIGH_THROUGHPUT
             },
+            wgpu_setup: eframe::egui_wgpu::WgpuSetup::CreateNew(setup),
             ..Default::default()
         },
         ..Default::default()
     };
-    let startup = Startup { file, settings: Some(store), benchmark_frames: frames };
     eframe::run_native("Vena", options, Box::new(move |cc| Ok(Box::new(VenaApp::new(cc, startup)))))
-        .map_err(|e| anyhow::anyhow!("the window could not be opened: {e}"))
+        .map_err(|e| anyhow::anyhow!("the window could not be opened: {e}"))?;
+    match failure.lock().ok().and_then(|f| f.clone()) {
+        Some(why) => Err(anyhow::anyhow!("{why}")),
+        None => Ok(()),
+    }
 }

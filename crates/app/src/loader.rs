@@ -1,12 +1,13 @@
-//! Work off the UI thread: loading a model (parsing, orienting, normals, the GPU upload) and
-//! subdividing it, with progress and cancellation, while the previous picture stays on screen.
+//! Work off the UI thread: loading a model (parsing, orienting, normals, statistics, the GPU
+//! upload and the moving stand-in), subdividing it and making its wireframe, each a [`Job`] with
+//! progress and cancellation, while the previous picture stays on screen.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
 
-use vena_mesh::{LoadOptions, Mesh, MeshStats, Stage, Topology};
+use vena_mesh::{ErrorKind, LoadOptions, Mesh, MeshStats, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
 /// Models larger than this get a coarse stand-in for moving the view (software rendering on two
@@ -14,6 +15,44 @@ use vena_render::{GpuContext, GpuMesh};
 pub const PROXY_ABOVE: usize = 300_000;
 /// The stand-in's size.
 pub const PROXY_TRIANGLES: usize = 60_000;
+
+/// Why a job gave no result.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum JobError {
+    /// The user (or a newer job) cancelled it: nothing to report.
+    #[error("cancelled")]
+    Cancelled,
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl From<vena_mesh::LoadError> for JobError {
+    fn from(e: vena_mesh::LoadError) -> Self {
+        match e.kind {
+            ErrorKind::Cancelled => JobError::Cancelled,
+            _ => JobError::Failed(e.to_string()),
+        }
+    }
+}
+
+impl From<vena_mesh::subdivide::SubdivideError> for JobError {
+    fn from(e: vena_mesh::subdivide::SubdivideError) -> Self {
+        match e {
+            vena_mesh::subdivide::SubdivideError::Cancelled => JobError::Cancelled,
+            e => JobError::Failed(e.to_string()),
+        }
+    }
+}
+
+impl From<vena_render::RenderError> for JobError {
+    fn from(e: vena_render::RenderError) -> Self {
+        JobError::Failed(e.to_string())
+    }
+}
+
+/// Every model made gets the next number, so that caches can tell models apart for certain
+/// (an address can be reused once a model is dropped).
+static GENERATION: AtomicU64 = AtomicU64::new(1);
 
 /// A model ready to show.
 pub struct Model {
@@ -28,12 +67,20 @@ pub struct Model {
     pub load_time: Duration,
     /// Subdivision level (0: as loaded).
     pub level: u32,
+    /// Unique among every model made in this process.
+    pub generation: u64,
 }
 
 impl Model {
     pub fn name(&self) -> String {
         let name = self.path.as_deref().map_or_else(|| "built-in sample: neck veins".to_owned(), display_name);
         if self.level > 0 { format!("{name}, subdivided ×{}", self.level) } else { name }
+    }
+
+    /// Bytes its GPU buffers take (full model and stand-in), for the level cache's budget.
+    pub fn gpu_bytes(&self) -> u64 {
+        let full: u64 = GpuMesh::byte_sizes(&self.mesh).iter().map(|(_, b)| b).sum();
+        full + self.proxy_triangles as u64 * 24
     }
 }
 
@@ -57,53 +104,53 @@ impl Progress {
     }
 }
 
-/// A load (or subdivision) running in a worker thread.
-pub struct LoadJob {
-    pub path: Option<PathBuf>,
+/// Work running in a worker thread, giving a `T` or a [`JobError`].
+pub struct Job<T> {
     pub started: Instant,
     what: String,
     cancel: Arc<AtomicBool>,
     progress: Progress,
-    result: mpsc::Receiver<Result<Model, String>>,
+    result: mpsc::Receiver<Result<T, JobError>>,
 }
 
-impl LoadJob {
-    /// Starts loading `path` (or generating the sample); `gpu` uploads the mesh in the worker too.
-    pub fn start(
-        path: Option<PathBuf>,
-        options: LoadOptions,
-        gpu: Option<GpuContext>,
-        repaint: egui::Context,
-    ) -> LoadJob {
-        let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
-        LoadJob::spawn(what, path.clone(), repaint, move |cancel, progress| {
-            let started = Instant::now();
-            let mut options = options;
-            options.cancel = Some(cancel);
-            let report = progress.clone();
-            options.progress = Some(Arc::new(move |s: Stage, f: f32| report.set(s.label(), f)));
-            load(path, &options, gpu.as_ref(), started)
-        })
-    }
+/// The job that loads or subdivides a model.
+pub type LoadJob = Job<Model>;
 
-    /// Runs `work` in a worker thread; it gets the cancel flag and a progress handle.
+const STOPPED: &str = "the worker thread stopped unexpectedly";
+
+impl<T: Send + 'static> Job<T> {
+    /// Runs `work` in a worker thread; it gets the cancel flag and a progress handle. A panic in
+    /// the worker comes back as an error, not as a lost thread.
     pub fn spawn(
-        what: String,
-        path: Option<PathBuf>,
+        what: impl Into<String>,
+        stage: &str,
         repaint: egui::Context,
-        work: impl FnOnce(Arc<AtomicBool>, Progress) -> Result<Model, String> + Send + 'static,
-    ) -> LoadJob {
+        work: impl FnOnce(Arc<AtomicBool>, Progress) -> Result<T, JobError> + Send + 'static,
+    ) -> Job<T> {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Progress {
             fraction: Arc::new(AtomicU32::new(0)),
-            stage: Arc::new(Mutex::new("Reading".to_owned())),
+            stage: Arc::new(Mutex::new(stage.to_owned())),
             repaint: repaint.clone(),
         };
         let (tx, result) = mpsc::channel();
-        let job =
-            LoadJob { path, started: Instant::now(), what, cancel: cancel.clone(), progress: progress.clone(), result };
+        let job = Job {
+            started: Instant::now(),
+            what: what.into(),
+            cancel: cancel.clone(),
+            progress: progress.clone(),
+            result,
+        };
         let worker = move || {
-            let outcome = work(cancel, progress);
+            let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(cancel, progress)))
+                .unwrap_or_else(|panic| {
+                    let why = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+                        .unwrap_or_default();
+                    Err(JobError::Failed(format!("{STOPPED} ({why})")))
+                });
             let _ = tx.send(outcome);
             repaint.request_repaint();
         };
@@ -112,20 +159,22 @@ impl LoadJob {
         job
     }
 
-    /// The finished model or error, once there is one.
-    pub fn poll(&self) -> Option<Result<Model, String>> {
+    /// The result, once there is one.
+    pub fn poll(&self) -> Option<Result<T, JobError>> {
         match self.result.try_recv() {
             Ok(r) => Some(r),
             Err(mpsc::TryRecvError::Empty) => None,
-            Err(mpsc::TryRecvError::Disconnected) => Some(Err("the worker thread stopped unexpectedly".to_owned())),
+            Err(mpsc::TryRecvError::Disconnected) => Some(Err(JobError::Failed(STOPPED.to_owned()))),
         }
     }
 
     /// Waits for the result (tests and the command line).
-    pub fn wait(&self) -> Result<Model, String> {
-        self.result.recv().unwrap_or_else(|_| Err("the worker thread stopped unexpectedly".to_owned()))
+    pub fn wait(&self) -> Result<T, JobError> {
+        self.result.recv().unwrap_or_else(|_| Err(JobError::Failed(STOPPED.to_owned())))
     }
+}
 
+impl<T> Job<T> {
     pub fn cancel(&self) {
         self.cancel.store(true, Ordering::Relaxed);
     }
@@ -135,9 +184,33 @@ impl LoadJob {
         (stage, self.progress.fraction.load(Ordering::Relaxed) as f32 / 1000.0)
     }
 
-    pub fn label(&self) -> String {
-        self.what.clone()
+    pub fn label(&self) -> &str {
+        &self.what
     }
+}
+
+/// Starts loading `path` (the sample when `None` or named so); `gpu` uploads it in the worker too.
+pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>, repaint: egui::Context) -> LoadJob {
+    let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
+    Job::spawn(what, "Reading", repaint, move |cancel, progress| {
+        let started = Instant::now();
+        let mut options = options;
+        options.cancel = Some(cancel);
+        let report = progress.clone();
+        options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
+        let sample = path.as_deref().map_or_else(|| Some(vena_mesh::samples::neck_veins()), vena_mesh::samples::named);
+        let (path, mesh, topology, closed) = match (sample, path) {
+            (Some(mesh), _) => (None, mesh, None, true),
+            (None, Some(p)) => {
+                let loaded = vena_mesh::load_with(&p, &options)?;
+                let closed = loaded.closed_outward();
+                (Some(p), loaded.mesh, loaded.topology, closed)
+            }
+            (None, None) => unreachable!("no path means the sample"),
+        };
+        progress.set("Preparing the picture", 0.97);
+        finish(path, mesh, gpu.as_ref(), closed, topology, started, 0)
+    })
 }
 
 /// Subdivides `base` once more (giving `level`), in a worker.
@@ -150,36 +223,24 @@ pub fn subdivide(
 ) -> LoadJob {
     let mesh = base.mesh.clone();
     let (path, closed) = (base.path.clone(), base.gpu.as_ref().is_some_and(|g| g.closed));
-    LoadJob::spawn(format!("level {level}"), path.clone(), repaint, move |cancel, progress| {
+    Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
         let started = Instant::now();
         let report = progress.clone();
         let options = vena_mesh::subdivide::SubdivideOptions {
             levels: 1,
             cancel: Some(cancel),
-            progress: Some(Arc::new(move |f: f32| report.set("Subdividing", f))),
+            progress: Some(Arc::new(move |f: f32| report.set("Subdividing", f * 0.9))),
             ..options
         };
-        let next = vena_mesh::subdivide::subdivide(&mesh, &options).map_err(|e| e.to_string())?;
-        let model = finish(path, next, gpu.as_ref(), closed, None, started, level);
-        Ok(model)
+        let next = vena_mesh::subdivide::subdivide(&mesh, &options)?;
+        progress.set("Preparing the picture", 0.9);
+        finish(path, next, gpu.as_ref(), closed, None, started, level)
     })
 }
 
-fn load(
-    path: Option<PathBuf>,
-    options: &LoadOptions,
-    gpu: Option<&GpuContext>,
-    started: Instant,
-) -> Result<Model, String> {
-    let (mesh, topology, closed) = match &path {
-        Some(p) => {
-            let loaded = vena_mesh::load_with(p, options).map_err(|e| e.to_string())?;
-            let closed = loaded.closed_outward();
-            (loaded.mesh, loaded.topology, closed)
-        }
-        None => (vena_mesh::samples::neck_veins(), None, true),
-    };
-    Ok(finish(path, mesh, gpu, closed, topology, started, 0))
+/// Makes the wireframe's edges of `mesh` on the GPU, in a worker.
+pub fn wireframe(mesh: Arc<Mesh>, gpu: GpuContext, repaint: egui::Context) -> Job<vena_render::Wireframe> {
+    Job::spawn("the wireframe", "Making", repaint, move |_, _| Ok(vena_render::Wireframe::make(&gpu, &mesh)?))
 }
 
 /// Statistics, the GPU upload and, for large models, the moving stand-in.
@@ -191,25 +252,41 @@ fn finish(
     topology: Option<Topology>,
     started: Instant,
     level: u32,
-) -> Model {
+) -> Result<Model, JobError> {
     let topology = topology.unwrap_or_else(|| Topology::build(mesh.positions.len(), &mesh.triangles));
     let stats = MeshStats::compute(&mesh, &topology);
     drop(topology);
-    let upload = |m: &Mesh| {
+    let upload = |m: &Mesh| -> Result<Option<GpuMesh>, JobError> {
         gpu.map(|ctx| {
-            let mut g = GpuMesh::upload(ctx, m);
+            let mut g = GpuMesh::upload(ctx, m)?;
             g.closed = closed;
-            g
+            Ok(g)
         })
+        .transpose()
     };
-    let full = upload(&mesh);
+    let full = upload(&mesh)?;
     let (proxy, proxy_triangles) = if mesh.triangle_count() > PROXY_ABOVE {
         let coarse = vena_mesh::simplify::cluster(&mesh, PROXY_TRIANGLES);
-        (upload(&coarse), coarse.triangle_count())
+        (upload(&coarse)?, coarse.triangle_count())
     } else {
         (None, 0)
     };
-    Model { path, mesh: Arc::new(mesh), gpu: full, proxy, proxy_triangles, stats, load_time: started.elapsed(), level }
+    // Wait here, in the worker, until the uploads are on the device, so the first frame that
+    // shows the model does not wait for them.
+    if let Some(ctx) = gpu {
+        let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+    Ok(Model {
+        path,
+        mesh: Arc::new(mesh),
+        gpu: full,
+        proxy,
+        proxy_triangles,
+        stats,
+        load_time: started.elapsed(),
+        level,
+        generation: GENERATION.fetch_add(1, Ordering::Relaxed),
+    })
 }
 
 /// A file name for messages.

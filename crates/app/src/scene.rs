@@ -2,9 +2,8 @@
 //! its centre; the free camera, wheel and pan move the camera. Pure state, no GPU, no UI.
 
 use glam::{Mat4, Quat, Vec2, Vec3};
-use vena_camera::{Arcball, Camera, FlyInput, Framing, Projection, StandardView, StereoRig, fly};
+use vena_camera::{Arcball, Camera, FlyInput, FrameCamera, Framing, Projection, StandardView, fly};
 use vena_mesh::Bounds;
-use vena_render::FrameCamera;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -78,16 +77,6 @@ impl Scene {
             projection: self.camera.projection_matrix(aspect, self.radius),
             orthographic: self.orthographic,
         }
-    }
-
-    /// The left and right eye's cameras for `stereo` (in mono, the camera itself twice).
-    pub fn eye_frames(&self, aspect: f32, stereo: &vena_render::Stereo) -> [FrameCamera; 2] {
-        let rig = StereoRig::for_camera(&self.camera, self.radius, stereo.rig_separation(), stereo.convergence);
-        rig.eye_matrices(&self.camera, aspect, self.radius).map(|(view, projection)| FrameCamera {
-            view,
-            projection,
-            orthographic: self.orthographic,
-        })
     }
 
     /// Starts an arcball drag at a point of the view in normalised device coordinates.

@@ -16,9 +16,11 @@ const MAX_RECENT: usize = 10;
 pub struct Settings {
     pub version: u32,
     pub window: WindowSettings,
-    /// Shading, colours, MSAA, wireframe, field of view (the size is the view's, not kept; the
-    /// stereo part is made from `stereo` each frame).
+    /// Shading, colours, MSAA, wireframe (the size is the view's, not kept; the stereo part is
+    /// made from `stereo` each frame).
     pub render: RenderOptions,
+    /// The perspective camera's vertical field of view, in degrees.
+    pub fov_y_degrees: f32,
     pub orthographic: bool,
     /// Free-camera speed in model radii per second.
     pub camera_speed: f32,
@@ -61,10 +63,10 @@ impl StereoSettings {
             * self.separation.clamp(*Self::SEPARATION_RANGE.start(), *Self::SEPARATION_RANGE.end());
         Stereo {
             mode: self.mode,
-            eye_separation: Some(separation),
-            convergence: Some(convergence),
+            rig: vena_camera::RigParams { eye_separation: Some(separation), convergence: Some(convergence) },
             swap_eyes: self.swap_eyes,
             screen_offset,
+            preview: false,
         }
     }
 }
@@ -124,6 +126,7 @@ impl Default for Settings {
             version: VERSION,
             window: WindowSettings::default(),
             render: RenderOptions::default(),
+            fov_y_degrees: vena_camera::DEFAULT_FOV_Y_DEGREES,
             orthographic: false,
             camera_speed: 0.5,
             hud: true,
@@ -183,7 +186,14 @@ impl SettingsStore {
         match ron::from_str::<Settings>(&text) {
             Ok(mut s) => {
                 s.version = VERSION;
-                s.render.msaa = s.render.sample_count();
+                // The menu offers what every adapter supports; anything else in the file is a
+                // hand edit or an old version's, and gets the default.
+                if !matches!(s.render.msaa, 1 | 4) {
+                    s.render.msaa = RenderOptions::default().msaa;
+                }
+                if !(5.0..=120.0).contains(&s.fov_y_degrees) {
+                    s.fov_y_degrees = vena_camera::DEFAULT_FOV_Y_DEGREES;
+                }
                 (s, None)
             }
             Err(e) => {

@@ -5,6 +5,8 @@
 
 use std::sync::Arc;
 
+use vena_render::GpuMesh;
+
 use eframe::egui_wgpu;
 use egui::{Pos2, Rect};
 use vena_render::{Blit, GpuContext, OffscreenTarget, RenderOptions, Renderer};
@@ -15,7 +17,8 @@ use crate::scene::Scene;
 /// What was last drawn, to skip drawing an unchanged frame again.
 #[derive(Debug, Clone, PartialEq)]
 struct Drawn {
-    model: usize,
+    /// The model's generation (unique per model made).
+    model: u64,
     scene: Scene,
     options: RenderOptions,
     moving: bool,
@@ -59,7 +62,7 @@ pub fn pixel_rect(rect: Rect, pixels_per_point: f32) -> (Rect, [u32; 2]) {
 
 impl View3d {
     pub fn new(state: &egui_wgpu::RenderState) -> View3d {
-        let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), state.adapter.get_info());
+        let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter);
         let renderer = Renderer::new(&ctx);
         let blit = Arc::new(Blit::new(&ctx, state.target_format));
         View3d {
@@ -76,10 +79,10 @@ impl View3d {
         }
     }
 
-    fn slot(&mut self, moving: bool, size: [u32; 2], samples: u32) -> Option<&Slot> {
+    fn slot(&mut self, moving: bool, size: [u32; 2], samples: u32) -> Result<(), String> {
         let current = if moving { &self.moving_slot } else { &self.still_slot };
         if current.as_ref().is_none_or(|s| s.target.size != size || s.target.samples != samples) {
-            let target = OffscreenTarget::new(&self.ctx, size, samples).ok()?;
+            let target = OffscreenTarget::new(&self.ctx, size, samples).map_err(|e| e.to_string())?;
             let view = if self.srgb_window { &target.resolved_view } else { &target.display_view };
             let source = self.blit.bind(&self.ctx, view);
             let slot = Some(Slot { target, source });
@@ -90,12 +93,13 @@ impl View3d {
             }
             self.drawn = None;
         }
-        if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() }
+        Ok(())
     }
 
     /// Draws the model (when anything changed) and paints it over `rect`, which must come from
     /// [`pixel_rect`] with `size` pixels. While `moving`, a large model is drawn as its coarse
-    /// stand-in without MSAA, so the view follows the hand; at rest, in full.
+    /// stand-in without MSAA (and without the wireframe, which is the full model's), so the view
+    /// follows the hand; at rest, in full. Returns the draw's milliseconds (0: not drawn again).
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -106,39 +110,47 @@ impl View3d {
         scene: &Scene,
         options: &RenderOptions,
         moving: bool,
-    ) {
-        let Some(full) = &model.gpu else { return };
-        let gpu = if moving { model.proxy.as_ref().unwrap_or(full) } else { full };
+    ) -> f32 {
+        let Some(full) = &model.gpu else { return 0.0 };
+        let stand_in = if moving { model.proxy.as_ref() } else { None };
+        let gpu = stand_in.unwrap_or(full);
         let samples = if moving { 1 } else { options.sample_count() };
         // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
-        // whose rows and columns must reach the screen exactly.
+        // whose rows and columns must reach the screen exactly (they draw a cheaper preview).
         let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
         let scale = if moving && big && !options.stereo.mode.is_stereo() { 2 } else { 1 };
         let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
-        let options = RenderOptions { size: drawn_size, msaa: samples, ..options.clone() };
+        // The wireframe is drawn once its edges are made (a worker makes them; the status bar
+        // shows it), and never over the stand-in.
+        let wireframe = options.wireframe && stand_in.is_none() && gpu.has_wireframe();
+        let mut options = RenderOptions { size: drawn_size, msaa: samples, wireframe, ..options.clone() };
+        // In stereo, moving draws each interlaced eye at half resolution across its rows instead.
+        options.stereo.preview = moving && big;
         // A composed stereo picture is written single-sampled; the eyes have their own targets.
         let slot_samples = if options.stereo.mode.composites() { 1 } else { samples };
-        if self.slot(moving, drawn_size, slot_samples).is_none() {
-            return;
+        if let Err(e) = self.slot(moving, drawn_size, slot_samples) {
+            self.error = Some(e);
+            return 0.0;
         }
         let slot = if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() };
-        let Some(slot) = slot else { return };
-        let now =
-            Drawn { model: Arc::as_ptr(&model.mesh) as usize, scene: scene.clone(), options: options.clone(), moving };
+        let Some(slot) = slot else { return 0.0 };
+        let now = Drawn { model: model.generation, scene: scene.clone(), options: options.clone(), moving };
+        let mut draw_ms = 0.0;
         if self.drawn.as_ref() != Some(&now) {
             let start = std::time::Instant::now();
             // The scene's camera is for the view's own aspect, which the half-size picture keeps
             // (and for each eye's, in stereo).
             let aspect = options.stereo.mode.eye_aspect(size);
-            let eyes = scene.eye_frames(aspect, &options.stereo);
+            let eyes = options.stereo.eye_frames(&scene.camera, scene.radius, aspect);
             if let Err(e) =
                 self.renderer.draw_stereo(&self.ctx, &slot.target, gpu, scene.model_matrix(), &eyes, &options)
             {
                 self.error = Some(e.to_string());
-                return;
+                return 0.0;
             }
             let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
             self.draw_ms = start.elapsed().as_secs_f32() * 1e3;
+            draw_ms = self.draw_ms;
             self.drawn = Some(now);
             self.drew_moving = moving;
         }
@@ -146,6 +158,7 @@ impl View3d {
         let origin = [(rect.min.x * ppp).round() as u32, (rect.min.y * ppp).round() as u32];
         let callback = ViewCallback { blit: self.blit.clone(), source: slot.source.clone(), origin, scale };
         painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+        draw_ms
     }
 
     /// Renders the current view again at `size` and reads it back (for saving images).
@@ -156,9 +169,12 @@ impl View3d {
         options: &RenderOptions,
         size: [u32; 2],
     ) -> Result<image::RgbaImage, String> {
-        let gpu = model.gpu.as_ref().ok_or("the model is not on the GPU")?;
+        let gpu: &GpuMesh = model.gpu.as_ref().ok_or("the model is not on the GPU")?;
+        if options.wireframe && !gpu.has_wireframe() {
+            return Err("the wireframe is still being made; save again in a moment".to_owned());
+        }
         let options = RenderOptions { size, ..options.clone() };
-        let eyes = scene.eye_frames(options.stereo.mode.eye_aspect(size), &options.stereo);
+        let eyes = options.stereo.eye_frames(&scene.camera, scene.radius, options.stereo.mode.eye_aspect(size));
         self.renderer
             .render_stereo_image(&self.ctx, gpu, scene.model_matrix(), &eyes, &options)
             .map_err(|e| e.to_string())

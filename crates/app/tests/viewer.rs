@@ -25,9 +25,9 @@ const SIZE: Vec2 = Vec2::new(800.0, 600.0);
 fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'static, VenaApp> {
     let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {
         assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
-        VenaApp::new(cc, Startup { file, settings: Some(settings), benchmark_frames: None })
+        VenaApp::new(cc, Startup::new(settings, file))
     });
-    wait_until(&mut h, |app| app.job.is_none() && app.model.is_some() && app.frames_drawn > 0);
+    wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.is_some() && app.frames_drawn > 0);
     h
 }
 
@@ -76,14 +76,14 @@ fn drop_file(h: &mut Harness<'_, VenaApp>, path: &Path) {
 #[test]
 fn dropped_files_open_and_bad_ones_keep_the_old_model() {
     let mut h = aneurysm();
-    assert_eq!(h.state().model.as_ref().unwrap().mesh.triangle_count(), 7485);
+    assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 7485);
     drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
-    wait_until(&mut h, |app| app.job.is_none());
-    assert_eq!(h.state().model.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
+    wait_until(&mut h, |app| app.models.load.is_none());
+    assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
     drop_file(&mut h, &shared("quirks/trimesh/notenoughindices.obj"));
-    wait_until(&mut h, |app| app.job.is_none());
+    wait_until(&mut h, |app| app.models.load.is_none());
     let app = h.state();
-    assert_eq!(app.model.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
+    assert_eq!(app.models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
     assert_eq!(app.errors.len(), 1);
     assert!(app.errors[0].contains("notenoughindices.obj:9: a face needs at least 3 vertices"), "{}", app.errors[0]);
     // The message is on screen and can be dismissed.
@@ -196,7 +196,9 @@ fn free_camera_keys_move_and_turn_in_the_camera_frame() {
     let relative = moved.orientation.inverse() * turned.orientation;
     let (axis, angle) = relative.to_axis_angle();
     assert!(angle > 0.01, "the arrow key turns the camera");
-    assert!((axis - Vec3::NEG_Y).length() < 1e-3 || (axis - Vec3::Y).length() < 1e-3 && angle < 0.0, "{axis} {angle}");
+    // `to_axis_angle` gives angles of 0 to π, so the sense is in the axis: turning right is a
+    // positive turn about the camera's down axis (−y in its own frame).
+    assert!((axis - Vec3::NEG_Y).length() < 1e-3, "{axis} {angle}");
     assert!(turned.forward().dot(moved.right()) > 0.0, "towards the camera's right");
     assert_eq!(turned.position, moved.position);
 
@@ -232,7 +234,7 @@ fn hud_pads_move_and_turn_the_camera() {
     for _ in 0..8 {
         h.step();
     }
-    assert!(h.state().pad_active.is_some(), "the pad is shown pressed (with its arrow)");
+    assert!(h.state().control.pad_active.is_some(), "the pad is shown pressed (with its arrow)");
     let pressed_picture = h.render().unwrap();
     pointer(
         &mut h,
@@ -322,7 +324,7 @@ fn settings_survive_a_corrupt_file_and_round_trip() {
     std::fs::write(&path, "(version: 1, render: (shading: !!!").unwrap();
     let mut h = harness(None, SettingsStore::at(&path));
     assert!(h.state().notices.iter().any(|(n, _)| n.contains("damaged")), "a notice says what happened");
-    assert_eq!(h.state().model.as_ref().unwrap().path, None, "the sample opens");
+    assert_eq!(h.state().models.base.as_ref().unwrap().path, None, "the sample opens");
     h.key_press(Key::Num2);
     h.key_press(Key::H);
     settle(&mut h);
@@ -368,28 +370,33 @@ fn save_image_writes_the_view_at_full_resolution() {
 #[test]
 fn subdivision_keys_make_levels_in_the_background_and_come_back_at_once() {
     let mut h = aneurysm();
-    let base = h.state().model.as_ref().unwrap().mesh.triangle_count();
+    let base = h.state().models.base.as_ref().unwrap().mesh.triangle_count();
     h.key_press(Key::Plus);
     h.step();
-    assert!(h.state().subdivide_job.is_some(), "the level is made in the background");
-    wait_until(&mut h, |app| app.subdivide_job.is_none());
-    assert_eq!(h.state().level, 1);
+    assert!(h.state().models.subdivide.is_some(), "the level is made in the background");
+    wait_until(&mut h, |app| app.models.subdivide.is_none());
+    assert_eq!(h.state().models.level, 1);
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 6, "the original scheme: 6 per triangle");
     let subdivided_picture = h.render().unwrap();
     h.key_press(Key::Minus);
     settle(&mut h);
-    assert_eq!(h.state().level, 0);
-    assert!(h.state().subdivide_job.is_none());
+    assert_eq!(h.state().models.level, 0);
+    assert!(h.state().models.subdivide.is_none());
     assert_ne!(h.render().unwrap().as_raw(), subdivided_picture.as_raw(), "the picture follows the level");
     h.key_press(Key::Plus);
     h.step();
-    assert!(h.state().subdivide_job.is_none() && h.state().level == 1, "a level already made comes back at once");
-    // Loop instead: the cache is dropped and the next level has 4 triangles per triangle.
+    assert!(
+        h.state().models.subdivide.is_none() && h.state().models.level == 1,
+        "a level already made comes back at once"
+    );
+    // Loop instead: the levels made the other way are dropped by the viewer itself, and the next
+    // level has 4 triangles per triangle.
     h.state_mut().settings.subdivision.loop_scheme = true;
-    h.state_mut().levels.clear();
-    h.state_mut().level = 0;
+    h.step();
+    assert!(h.state().models.levels.is_empty(), "the levels of the original scheme are dropped");
+    assert_eq!(h.state().models.level, 0);
     h.key_press(Key::Plus);
-    wait_until(&mut h, |app| app.subdivide_job.is_none() && app.level == 1);
+    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 4);
     assert!(h.state().shown().unwrap().name().contains("subdivided ×1"));
 }

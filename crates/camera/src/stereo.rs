@@ -31,6 +31,25 @@ impl Eye {
     }
 }
 
+/// The camera matrices for one picture (one eye, in stereo), as the renderer takes them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameCamera {
+    pub view: Mat4,
+    pub projection: Mat4,
+    pub orthographic: bool,
+}
+
+/// Where a stereo rig's eyes go, in model units; `None` lets [`StereoRig::for_camera`] derive
+/// them from the model. Kept with the picture's stereo options, used only here.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct RigParams {
+    /// Distance between the eyes; negative swaps them.
+    pub eye_separation: Option<f32>,
+    /// Distance of the zero-parallax plane from the camera.
+    pub convergence: Option<f32>,
+}
+
 /// How far apart the eyes are and where their views meet, in model units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StereoRig {
@@ -61,6 +80,25 @@ impl StereoRig {
         let eye_separation =
             separation.filter(|s| s.is_finite()).unwrap_or(convergence * Self::SEPARATION_PER_CONVERGENCE);
         StereoRig { eye_separation, convergence }
+    }
+
+    /// The left and right eye's cameras for `camera` with a rig of `separation` and
+    /// `convergence` (`None`: the defaults; a separation of zero gives mono, the camera twice):
+    /// the one place the command line, the viewer and the tests turn a camera into eyes.
+    pub fn eye_frames(
+        camera: &Camera,
+        radius: f32,
+        separation: Option<f32>,
+        convergence: Option<f32>,
+        aspect: f32,
+    ) -> [FrameCamera; 2] {
+        let rig = StereoRig::for_camera(camera, radius, separation, convergence);
+        let orthographic = camera.projection.is_orthographic();
+        rig.eye_matrices(camera, aspect, radius).map(|(view, projection)| FrameCamera {
+            view,
+            projection,
+            orthographic,
+        })
     }
 
     /// The view and projection matrices of the left and the right eye.

@@ -88,6 +88,14 @@ impl Bounds {
 }
 
 impl Mesh {
+    /// The most triangles a mesh may have: half-edges are numbered `3t + i` in `u32` with the
+    /// two highest values kept as sentinels (topology.rs), and the GPU's index count is `3t` in
+    /// `u32`. Every reader and subdivision refuses more, with a clear error, instead of wrapping.
+    pub const MAX_TRIANGLES: usize = ((u32::MAX - 1) / 3) as usize;
+
+    /// The most vertices a mesh may have: indices are `u32`.
+    pub const MAX_VERTICES: usize = u32::MAX as usize;
+
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
@@ -141,6 +149,18 @@ impl Mesh {
         }
         if let Some(bad) = self.positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
             return Err(format!("vertex {bad} has a non-finite coordinate"));
+        }
+        if self.triangles.len() > Self::MAX_TRIANGLES {
+            return Err(format!(
+                "{} triangles, more than the {} a mesh may have",
+                self.triangles.len(),
+                Self::MAX_TRIANGLES
+            ));
+        }
+        if let Some(bad) =
+            self.colors.as_ref().and_then(|c| c.iter().position(|c| !c.iter().all(|x| (0.0..=1.0).contains(x))))
+        {
+            return Err(format!("vertex {bad} has a colour component that is not a number from 0 to 1"));
         }
         for (what, attr) in [("normals", &self.normals), ("colors", &self.colors)] {
             if let Some(a) = attr

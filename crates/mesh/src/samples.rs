@@ -115,6 +115,16 @@ impl Segment {
 /// Blend radius of the smooth union between vessels (mm): the fillet at each confluence.
 const BLEND: f32 = 4.0;
 
+/// The name that stands for the built-in sample wherever a file name is taken (`vena sample`,
+/// `vena render sample`, the viewer's command line), unless a file of that name exists.
+pub const SAMPLE_NAME: &str = "sample";
+
+/// The built-in sample when `path` names it (and no such file exists), else `None`: the one
+/// place the command line and the viewer resolve the name.
+pub fn named(path: &std::path::Path) -> Option<Mesh> {
+    (path.as_os_str() == SAMPLE_NAME && !path.exists()).then(neck_veins)
+}
+
 /// The sample model at its default resolution (1.5 mm voxels).
 pub fn neck_veins() -> Mesh {
     neck_veins_with_voxel(1.5)

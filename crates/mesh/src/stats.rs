@@ -90,3 +90,16 @@ impl MeshStats {
         self.edges.boundary == 0 && self.edges.non_manifold == 0
     }
 }
+
+/// A count as people read it: `3,762,176` (the command line and the viewer print counts so).
+pub fn thousands(n: u64) -> String {
+    let s = n.to_string();
+    let mut out = String::with_capacity(s.len() + s.len() / 3);
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}

@@ -129,13 +129,36 @@ fn concave_polygon_keeps_its_area() {
 #[test]
 fn polygons_are_triangulated_in_their_plane() {
     for (rel, polygons) in
-        [("quirks/draco/octagon.obj", 1), ("quirks/trimesh/rabbit.obj", 502), ("quirks/assimp/box_longline.obj", 1)]
+        [("quirks/draco/octagon.obj", 1), ("quirks/trimesh/rabbit.obj", 502), ("quirks/assimp/box_longline.obj", 6)]
     {
         let m = common::load_keep(&common::shared_file(rel));
-        assert!(m.triangle_count() > polygons, "{rel}");
+        // The file's polygons (more than three corners), as vertex indices, read independently.
+        let faces: Vec<Vec<u32>> = text(rel)
+            .lines()
+            .filter_map(|l| l.strip_prefix("f "))
+            .map(|f| f.split_whitespace().map(|t| t.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect())
+            .filter(|f: &Vec<u32>| f.len() > 3)
+            .collect();
+        assert_eq!(faces.len(), polygons, "{rel}: polygons in the file");
+        let p = |i: u32| glam::DVec3::from(m.positions[i as usize].map(f64::from));
+        let mut checked = 0;
         for t in &m.triangles {
             assert!(t[0] != t[1] && t[1] != t[2] && t[0] != t[2], "{rel}: a triangle repeats a vertex");
+            let Some(face) = faces.iter().find(|f| t.iter().all(|v| f.contains(v))) else { continue };
+            // Newell's normal of the polygon: its plane's orientation and twice its area.
+            let newell: glam::DVec3 = (0..face.len()).map(|k| p(face[k]).cross(p(face[(k + 1) % face.len()]))).sum();
+            let normal = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
+            let size = newell.length().sqrt();
+            // Each corner lies in the polygon's plane, and the triangle faces the polygon's way
+            // (a triangulation that left the plane or folded over would fail one of these).
+            for v in t {
+                let off = (p(*v) - p(face[0])).dot(newell.normalize());
+                assert!(off.abs() < 1e-5 * size, "{rel}: corner {v} is {off} off its polygon's plane");
+            }
+            assert!(normal.dot(newell) > 0.0, "{rel}: triangle {t:?} faces against its polygon");
+            checked += 1;
         }
+        assert!(checked >= polygons, "{rel}: only {checked} triangles came from polygons");
     }
 }
 

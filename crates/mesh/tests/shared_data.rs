@@ -19,6 +19,9 @@ enum Expect {
 use Expect::*;
 
 fn table() -> Vec<(&'static str, Expect)> {
+    // Boundary-edge counts are derived without Vena's code by tests/fixtures/boundary_edges.py
+    // (OBJ: the file's face loops by vertex index, which no triangulation changes; STL: trimesh
+    // 4.x after welding by position); its output for every file below matches these numbers.
     vec![
         // Real vascular meshes: counts from SOURCES.md.
         ("vascular/aneurisk_C0015_ica_vampy.vtp", Opens { vertices: 3862, triangles: 7485, boundary: 241, groups: 1 }),

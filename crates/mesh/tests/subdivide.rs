@@ -298,7 +298,12 @@ fn levels_that_cannot_be_indexed_are_refused() {
     let m = vena_mesh::samples::icosphere(3);
     let e = subdivide(&m, &options(Scheme::Original, 12)).unwrap_err();
     assert!(matches!(e, SubdivideError::TooManyTriangles { .. } | SubdivideError::TooLarge { .. }), "{e}");
-    assert!(e.to_string().contains("choose fewer levels") || e.to_string().contains("4 billion"), "{e}");
+    assert!(e.to_string().contains("choose fewer levels") || e.to_string().contains("Vena can index"), "{e}");
+    // 1280 × 6⁸ = 2.15 G triangles: fits u32, but not the half-edge numbering (3t + i below the
+    // two sentinels), so it is refused as unindexable rather than attempted.
+    let e = subdivide(&m, &options(Scheme::Original, 8)).unwrap_err();
+    assert!(matches!(e, SubdivideError::TooManyTriangles { triangles: 2_149_908_480, .. }), "{e}");
+    assert!(e.to_string().contains(&Mesh::MAX_TRIANGLES.to_string()), "{e}");
     // Absurd level counts are refused at once, without overflowing the estimate.
     for levels in [30, 64, u32::MAX] {
         let e = subdivide(&m, &options(Scheme::Loop, levels)).unwrap_err();

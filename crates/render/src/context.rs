@@ -25,6 +25,34 @@ pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
+    /// The MSAA sample counts the adapter supports for both target formats (1 and 4 at least).
+    pub sample_counts: Vec<u32>,
+}
+
+/// The limits to open a device with: the adapter's own buffer and texture sizes (wgpu's
+/// defaults cap buffers at 256 MiB, which a 15 M-triangle model already passes).
+pub fn device_limits(adapter: &wgpu::Adapter) -> wgpu::Limits {
+    let real = adapter.limits();
+    let base = if adapter.get_info().backend == wgpu::Backend::Gl {
+        wgpu::Limits::downlevel_webgl2_defaults()
+    } else {
+        wgpu::Limits::downlevel_defaults()
+    };
+    wgpu::Limits {
+        max_buffer_size: real.max_buffer_size,
+        max_texture_dimension_2d: real.max_texture_dimension_2d,
+        ..base.using_resolution(real)
+    }
+}
+
+/// Sample counts usable for both the colour and the depth target on `adapter`.
+fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
+    let color = adapter.get_texture_format_features(crate::offscreen::COLOR_FORMAT).flags;
+    let depth = adapter.get_texture_format_features(crate::offscreen::DEPTH_FORMAT).flags;
+    [1, 2, 4, 8, 16]
+        .into_iter()
+        .filter(|&n| n == 1 || (color.sample_count_supported(n) && depth.sample_count_supported(n)))
+        .collect()
 }
 
 impl GpuContext {
@@ -61,9 +89,7 @@ impl GpuContext {
                 all.into_iter().next().ok_or(RenderError::NoAdapter)?
             }
         };
-        let info = adapter.get_info();
-        let limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
-        let limits = wgpu::Limits { max_buffer_size: adapter.limits().max_buffer_size, ..limits };
+        let limits = device_limits(&adapter);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("vena device"),
             required_features: wgpu::Features::empty(),
@@ -73,12 +99,30 @@ impl GpuContext {
             trace: wgpu::Trace::Off,
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        Ok(GpuContext { device, queue, info })
+        Ok(GpuContext::from_device(device, queue, &adapter))
     }
 
     /// Wraps a device made elsewhere (the window's), so the viewer and the command line share one renderer.
-    pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> GpuContext {
-        GpuContext { device, queue, info }
+    pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter) -> GpuContext {
+        // wgpu's default handler panics on any error; ours are checked where they can happen
+        // (sizes before creating, error scopes around uploads), so the rest is logged, never fatal.
+        device.on_uncaptured_error(std::sync::Arc::new(|e: wgpu::Error| eprintln!("vena: graphics error: {e}")));
+        GpuContext { device, queue, info: adapter.get_info(), sample_counts: sample_counts(adapter) }
+    }
+
+    /// Refuses a sample count the adapter cannot draw with, naming the ones it can.
+    pub fn check_samples(&self, samples: u32) -> Result<(), RenderError> {
+        if self.sample_counts.contains(&samples) {
+            Ok(())
+        } else {
+            Err(RenderError::Msaa { samples, allowed: self.sample_counts.clone(), adapter: self.info.name.clone() })
+        }
+    }
+
+    /// Refuses a buffer larger than the device allows, before wgpu would fail on it.
+    pub fn check_buffer(&self, what: &'static str, bytes: u64) -> Result<(), RenderError> {
+        let max = self.device.limits().max_buffer_size;
+        if bytes > max { Err(RenderError::TooLarge { what, bytes, max }) } else { Ok(()) }
     }
 
     pub fn describe(&self) -> String {

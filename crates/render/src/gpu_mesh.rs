@@ -1,8 +1,10 @@
 //! A mesh on the GPU: uploaded once (vertices, colours, triangle indices), then only bound and drawn.
+//! Every buffer's size is checked against the device before it is made, and uploads run inside
+//! an error scope, so a model that does not fit is an error to show, never a panic.
 
 use wgpu::util::DeviceExt;
 
-use crate::GpuContext;
+use crate::{GpuContext, RenderError};
 use vena_mesh::Mesh;
 
 pub struct GpuMesh {
@@ -16,13 +18,63 @@ pub struct GpuMesh {
     /// Closed and outward facing, so back faces can be culled (set by the caller, who knows the
     /// topology; false shows both sides, which is always correct).
     pub closed: bool,
-    /// Edges as a line list for the wireframe overlay, made by [`GpuMesh::prepare_wireframe`].
-    edges: Option<(wgpu::Buffer, u32)>,
+    /// Edges for the wireframe overlay, once made by [`Wireframe::make`] and attached.
+    edges: Option<Wireframe>,
+}
+
+/// The triangle edges (each shared edge once) as a line-list index buffer: made apart from the
+/// mesh, so that a worker thread can make it while the mesh is drawn.
+pub struct Wireframe {
+    buffer: wgpu::Buffer,
+    count: u32,
+}
+
+/// Runs `make` in an out-of-memory and validation error scope, so a failed allocation comes back
+/// as an error instead of reaching the device's handler.
+fn scoped<T>(ctx: &GpuContext, doing: &'static str, make: impl FnOnce() -> T) -> Result<T, RenderError> {
+    let oom = ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = make();
+    let invalid = pollster::block_on(validation.pop());
+    let out_of_memory = pollster::block_on(oom.pop());
+    match (out_of_memory, invalid) {
+        (None, None) => Ok(value),
+        (Some(_), _) => Err(RenderError::OutOfMemory(doing)),
+        (None, Some(e)) => Err(RenderError::Device(format!("while {doing}: {e}"))),
+    }
+}
+
+fn buffer(ctx: &GpuContext, label: &'static str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: if bytes.is_empty() { &[0; 12] } else { bytes },
+        usage,
+    })
 }
 
 impl GpuMesh {
-    /// Uploads straight from the mesh's arrays (no interleaving copy).
-    pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> GpuMesh {
+    /// The bytes each buffer of `mesh` takes, for checks and memory budgets.
+    pub fn byte_sizes(mesh: &Mesh) -> [(&'static str, u64); 4] {
+        let v = mesh.positions.len() as u64;
+        [
+            ("positions", v * 12),
+            ("normals", v * 12),
+            ("colours", v * 4),
+            ("triangle indices", mesh.triangles.len() as u64 * 12),
+        ]
+    }
+
+    /// Uploads straight from the mesh's arrays (no interleaving copy); refuses, before making
+    /// anything, a mesh whose buffers the device cannot hold.
+    pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> Result<GpuMesh, RenderError> {
+        for (what, bytes) in Self::byte_sizes(mesh) {
+            ctx.check_buffer(what, bytes)?;
+        }
+        let index_count = u32::try_from(mesh.triangles.len() * 3).map_err(|_| RenderError::TooLarge {
+            what: "triangle indices",
+            bytes: mesh.triangles.len() as u64 * 12,
+            max: u64::from(u32::MAX),
+        })?;
         let computed;
         let normals = match &mesh.normals {
             Some(n) => n,
@@ -37,31 +89,44 @@ impl GpuMesh {
             }
             None => vec![[255; 4]; mesh.positions.len().max(1)],
         };
-        let buffer = |label, bytes: &[u8], usage| {
-            ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: if bytes.is_empty() { &[0; 12] } else { bytes },
-                usage,
-            })
-        };
-        GpuMesh {
-            positions: buffer("mesh positions", bytemuck::cast_slice(&mesh.positions), wgpu::BufferUsages::VERTEX),
-            normals: buffer("mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
-            colors: buffer("mesh colours", bytemuck::cast_slice(&colors), wgpu::BufferUsages::VERTEX),
-            indices: buffer("mesh indices", bytemuck::cast_slice(&mesh.triangles), wgpu::BufferUsages::INDEX),
-            index_count: (mesh.triangles.len() * 3) as u32,
+        scoped(ctx, "uploading the model", || GpuMesh {
+            positions: buffer(ctx, "mesh positions", bytemuck::cast_slice(&mesh.positions), wgpu::BufferUsages::VERTEX),
+            normals: buffer(ctx, "mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
+            colors: buffer(ctx, "mesh colours", bytemuck::cast_slice(&colors), wgpu::BufferUsages::VERTEX),
+            indices: buffer(ctx, "mesh indices", bytemuck::cast_slice(&mesh.triangles), wgpu::BufferUsages::INDEX),
+            index_count,
             has_colors: mesh.colors.is_some(),
             closed: false,
             edges: None,
-        }
+        })
     }
 
-    /// Makes the line-list index buffer of the triangle edges (each shared edge once) that the
-    /// wireframe overlay draws; `mesh` must be the mesh this was uploaded from.
-    pub fn prepare_wireframe(&mut self, ctx: &GpuContext, mesh: &Mesh) {
-        if self.edges.is_some() {
-            return;
+    /// Makes and attaches the wireframe's edges on this thread (the command line and tests; the
+    /// viewer makes them in a worker with [`Wireframe::make`]).
+    pub fn prepare_wireframe(&mut self, ctx: &GpuContext, mesh: &Mesh) -> Result<(), RenderError> {
+        if self.edges.is_none() {
+            self.edges = Some(Wireframe::make(ctx, mesh)?);
         }
+        Ok(())
+    }
+
+    pub fn set_wireframe(&mut self, wireframe: Wireframe) {
+        self.edges = Some(wireframe);
+    }
+
+    pub fn has_wireframe(&self) -> bool {
+        self.edges.is_some()
+    }
+
+    /// The wireframe's index buffer and index count, once prepared.
+    pub fn edges(&self) -> Option<(&wgpu::Buffer, u32)> {
+        self.edges.as_ref().map(|w| (&w.buffer, w.count))
+    }
+}
+
+impl Wireframe {
+    /// The edges of `mesh` (the mesh a [`GpuMesh`] was uploaded from), on the GPU.
+    pub fn make(ctx: &GpuContext, mesh: &Mesh) -> Result<Wireframe, RenderError> {
         let mut edges: Vec<[u32; 2]> = mesh
             .triangles
             .iter()
@@ -70,17 +135,15 @@ impl GpuMesh {
             .collect();
         edges.sort_unstable();
         edges.dedup();
+        ctx.check_buffer("wireframe edges", edges.len() as u64 * 8)?;
+        let count = u32::try_from(edges.len() * 2).map_err(|_| RenderError::TooLarge {
+            what: "wireframe edges",
+            bytes: edges.len() as u64 * 8,
+            max: u64::from(u32::MAX),
+        })?;
         let bytes: &[u8] = if edges.is_empty() { &[0; 8] } else { bytemuck::cast_slice(&edges) };
-        let buffer = ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh edges"),
-            contents: bytes,
-            usage: wgpu::BufferUsages::INDEX,
-        });
-        self.edges = Some((buffer, (edges.len() * 2) as u32));
-    }
-
-    /// The wireframe's index buffer and index count, once prepared.
-    pub fn edges(&self) -> Option<(&wgpu::Buffer, u32)> {
-        self.edges.as_ref().map(|(b, n)| (b, *n))
+        let buffer =
+            scoped(ctx, "making the wireframe", || buffer(ctx, "mesh edges", bytes, wgpu::BufferUsages::INDEX))?;
+        Ok(Wireframe { buffer, count })
     }
 }

@@ -1,6 +1,6 @@
 //! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
 //! mode, offscreen targets with depth and MSAA, the stereo compositor, readback to images, and the
-//! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera logic (it takes matrices) — so the
+//! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera maths (vena-camera makes the matrices it takes) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 
 mod blit;
@@ -13,8 +13,8 @@ mod renderer;
 mod stereo;
 
 pub use blit::Blit;
-pub use context::{AdapterRequest, GpuContext};
-pub use gpu_mesh::GpuMesh;
+pub use context::{AdapterRequest, GpuContext, device_limits};
+pub use gpu_mesh::{GpuMesh, Wireframe};
 pub use offscreen::OffscreenTarget;
 pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode};
 pub use renderer::{FrameCamera, Renderer};
@@ -33,4 +33,20 @@ pub enum RenderError {
     Device(String),
     #[error("a {width}×{height} picture is not possible: each side must be 1 to {max} pixels")]
     Size { width: u32, height: u32, max: u32 },
+    #[error("{samples}× MSAA is not supported by {adapter}: use one of {}", list(.allowed))]
+    Msaa { samples: u32, allowed: Vec<u32>, adapter: String },
+    #[error(
+        "the model is too large for this graphics device: its {what} need {} MB in one buffer, and the \
+         device allows at most {} MB",
+        bytes >> 20, max >> 20
+    )]
+    TooLarge { what: &'static str, bytes: u64, max: u64 },
+    #[error("the graphics device ran out of memory while {0}")]
+    OutOfMemory(&'static str),
+    #[error("the wireframe was asked for, but its edges were not prepared for this model")]
+    WireframeNotPrepared,
+}
+
+fn list(values: &[u32]) -> String {
+    values.iter().map(u32::to_string).collect::<Vec<_>>().join(", ")
 }

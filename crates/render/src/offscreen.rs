@@ -27,6 +27,7 @@ impl OffscreenTarget {
         if size[0] == 0 || size[1] == 0 || size[0] > max || size[1] > max {
             return Err(RenderError::Size { width: size[0], height: size[1], max });
         }
+        ctx.check_samples(samples)?;
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
         let texture = |label, format, samples, usage, view_formats: &[wgpu::TextureFormat]| {
             ctx.device.create_texture(&wgpu::TextureDescriptor {

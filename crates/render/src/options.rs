@@ -62,18 +62,6 @@ impl ShadingMode {
         }
     }
 
-    pub fn description(self) -> &'static str {
-        match self {
-            ShadingMode::Gouraud => "0 · Gouraud: Blinn–Phong per vertex",
-            ShadingMode::DiffuseVertex => "1 · diffuse per vertex",
-            ShadingMode::Diffuse => "2 · diffuse per fragment",
-            ShadingMode::Ambient => "3 · + ambient",
-            ShadingMode::BlinnPhong => "4 · + Blinn–Phong highlight",
-            ShadingMode::Phong => "5 · Phong (reflection vector)",
-            ShadingMode::Flat => "flat · faceted",
-        }
-    }
-
     /// `0`–`5`, `flat`, or a mode's name.
     pub fn parse(s: &str) -> Option<ShadingMode> {
         let s = s.trim().to_ascii_lowercase();
@@ -247,23 +235,6 @@ impl StereoMode {
         }
     }
 
-    pub fn description(self) -> &'static str {
-        match self {
-            StereoMode::Mono => "Off (mono)",
-            StereoMode::Left => "Left eye only",
-            StereoMode::Right => "Right eye only",
-            StereoMode::RowInterlaced => "Row-interlaced (passive 3D monitor)",
-            StereoMode::ColumnInterlaced => "Column-interlaced",
-            StereoMode::Checkerboard => "Checkerboard",
-            StereoMode::Anaglyph => "Anaglyph red–cyan",
-            StereoMode::AnaglyphDubois => "Anaglyph red–cyan, Dubois colours",
-            StereoMode::SideBySide => "Side by side",
-            StereoMode::SideBySideHalf => "Side by side, half width",
-            StereoMode::TopBottom => "Top and bottom",
-            StereoMode::TopBottomHalf => "Top and bottom, half height",
-        }
-    }
-
     pub fn parse(s: &str) -> Option<StereoMode> {
         let s = s.trim().to_ascii_lowercase().replace('_', "-");
         Self::ALL.into_iter().find(|m| m.name() == s)
@@ -305,29 +276,54 @@ impl StereoMode {
     }
 }
 
-/// Stereo settings: the mode and the rig. Separation and convergence are in model units; `None`
-/// lets the camera derive them from the model (vena-camera's `StereoRig::for_camera`).
+/// Stereo settings: how the eyes' pictures are composed, and where vena-camera's rig puts the
+/// eyes (its own type; the renderer only passes it on).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Stereo {
     pub mode: StereoMode,
-    /// Distance between the eyes; negative swaps them.
-    pub eye_separation: Option<f32>,
-    /// Distance of the zero-parallax plane from the camera.
-    pub convergence: Option<f32>,
+    #[serde(flatten)]
+    pub rig: vena_camera::RigParams,
     /// Give each eye the other's rows, columns, half or colours.
     pub swap_eyes: bool,
     /// Where the picture's top-left pixel is on the screen, in physical pixels: the interlaced
     /// modes count rows and columns from the screen's corner, not the picture's.
     #[serde(skip)]
     pub screen_offset: [i32; 2],
+    /// The quick picture while the view moves: the interlaced modes draw each eye at half
+    /// resolution across the interlacing (each eye sees only every other row or column anyway),
+    /// so that stereo turns as fast as mono. Not pixel exact; the picture at rest is.
+    #[serde(skip)]
+    pub preview: bool,
 }
 
 impl Stereo {
+    /// How many output pixels each eye pixel spans across and down: 2 along the interlacing in a
+    /// preview of an interlaced mode, else 1.
+    pub fn eye_scale(&self) -> [u32; 2] {
+        match (self.preview, self.mode) {
+            (true, StereoMode::RowInterlaced) => [1, 2],
+            (true, StereoMode::ColumnInterlaced | StereoMode::Checkerboard) => [2, 1],
+            _ => [1, 1],
+        }
+    }
+
+    /// The size each eye is drawn at for a picture of `size`.
+    pub fn eye_size(&self, size: [u32; 2]) -> [u32; 2] {
+        let [w, h] = self.mode.eye_size(size);
+        let [sx, sy] = self.eye_scale();
+        [w.div_ceil(sx), h.div_ceil(sy)]
+    }
+
     /// The separation to give the stereo rig: none (the default) or the chosen one in stereo,
     /// zero in mono, whose two "eyes" are then the camera itself.
     pub fn rig_separation(&self) -> Option<f32> {
-        if self.mode.is_stereo() { self.eye_separation } else { Some(0.0) }
+        if self.mode.is_stereo() { self.rig.eye_separation } else { Some(0.0) }
+    }
+
+    /// The left and right eye's cameras for `camera` (in mono, the camera itself twice).
+    pub fn eye_frames(&self, camera: &vena_camera::Camera, radius: f32, aspect: f32) -> [vena_camera::FrameCamera; 2] {
+        vena_camera::StereoRig::eye_frames(camera, radius, self.rig_separation(), self.rig.convergence, aspect)
     }
 }
 
@@ -346,8 +342,6 @@ pub struct RenderOptions {
     /// Draw the triangle edges over the surface.
     pub wireframe: bool,
     pub wireframe_color: Srgb,
-    /// Vertical field of view of the perspective camera, in degrees.
-    pub fov_y_degrees: f32,
     pub stereo: Stereo,
 }
 
@@ -362,7 +356,6 @@ impl Default for RenderOptions {
             msaa: 4,
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
-            fov_y_degrees: 30.0,
             stereo: Stereo::default(),
         }
     }
@@ -373,8 +366,8 @@ impl RenderOptions {
         self.size[0].max(1) as f32 / self.size[1].max(1) as f32
     }
 
-    /// MSAA must be 1 or 4 (what every adapter supports for our formats).
+    /// Samples per pixel; the target refuses a count the adapter does not support.
     pub fn sample_count(&self) -> u32 {
-        if self.msaa >= 4 { 4 } else { 1 }
+        self.msaa.max(1)
     }
 }

@@ -11,13 +11,7 @@ use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb, St
 use crate::stereo::{Compositor, EyeTargets};
 use crate::{GpuContext, GpuMesh, RenderError};
 
-/// The camera matrices for one picture (one eye, in stereo).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrameCamera {
-    pub view: Mat4,
-    pub projection: Mat4,
-    pub orthographic: bool,
-}
+pub use vena_camera::FrameCamera;
 
 struct Pipelines {
     fragment_lit: wgpu::RenderPipeline,
@@ -100,7 +94,8 @@ impl Renderer {
             .or_insert_with(|| make_pipelines(ctx, mesh_shader, background_shader, layout, samples))
     }
 
-    /// Draws `mesh` (placed by `model`) into `target` and submits the work.
+    /// Draws `mesh` (placed by `model`) into `target` and submits the work. A requested
+    /// wireframe whose edges were not prepared is an error, not a picture without it.
     pub fn draw(
         &mut self,
         ctx: &GpuContext,
@@ -109,10 +104,14 @@ impl Renderer {
         model: Mat4,
         camera: &FrameCamera,
         options: &RenderOptions,
-    ) {
+    ) -> Result<(), RenderError> {
+        let edges = match (options.wireframe, mesh.edges()) {
+            (false, _) => None,
+            (true, Some(edges)) => Some(edges),
+            (true, None) => return Err(RenderError::WireframeNotPrepared),
+        };
         let uniforms = uniforms(mesh, model, camera, options);
         ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let edges = if options.wireframe { mesh.edges() } else { None };
         let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
         let bind_group = self.bind_group.clone();
         let pipelines = self.pipelines(ctx, target.samples);
@@ -148,6 +147,7 @@ impl Renderer {
             }
         }
         ctx.queue.submit([encoder.finish()]);
+        Ok(())
     }
 
     /// Draws the picture of `options.stereo.mode` into `target`: `eyes` are the left and right
@@ -165,24 +165,18 @@ impl Renderer {
         let stereo = options.stereo;
         let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
         match stereo.mode {
-            StereoMode::Mono | StereoMode::Left => {
-                self.draw(ctx, target, mesh, model, first, options);
-                return Ok(());
-            }
-            StereoMode::Right => {
-                self.draw(ctx, target, mesh, model, second, options);
-                return Ok(());
-            }
+            StereoMode::Mono | StereoMode::Left => return self.draw(ctx, target, mesh, model, first, options),
+            StereoMode::Right => return self.draw(ctx, target, mesh, model, second, options),
             _ => {}
         }
-        let size = stereo.mode.eye_size(target.size);
+        let size = stereo.eye_size(target.size);
         let samples = options.sample_count();
         let eye_targets = match self.eyes.iter().position(|e| e.fits(size, samples)) {
             Some(i) => self.eyes.swap_remove(i),
             None => EyeTargets::new(ctx, size, samples)?,
         };
-        self.draw(ctx, &eye_targets.left, mesh, model, first, options);
-        self.draw(ctx, &eye_targets.right, mesh, model, second, options);
+        self.draw(ctx, &eye_targets.left, mesh, model, first, options)?;
+        self.draw(ctx, &eye_targets.right, mesh, model, second, options)?;
         let compositor = self.compositor.get_or_insert_with(|| Compositor::new(ctx));
         compositor.compose(ctx, &eye_targets.left, &eye_targets.right, target, &stereo);
         if self.eyes.len() >= 2 {
@@ -218,7 +212,7 @@ impl Renderer {
         options: &RenderOptions,
     ) -> Result<image::RgbaImage, RenderError> {
         let target = OffscreenTarget::new(ctx, options.size, options.sample_count())?;
-        self.draw(ctx, &target, mesh, model, camera, options);
+        self.draw(ctx, &target, mesh, model, camera, options)?;
         target.read(ctx)
     }
 }

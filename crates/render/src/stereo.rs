@@ -17,7 +17,7 @@ struct Params {
     pad: u32,
     screen_offset: [i32; 2],
     eye_size: [i32; 2],
-    pad2: [i32; 2],
+    eye_scale: [i32; 2],
 }
 
 pub struct Compositor {
@@ -89,12 +89,13 @@ impl Compositor {
     ) {
         let mode = StereoMode::ALL.iter().position(|m| *m == stereo.mode).unwrap_or(0) as u32;
         let eye = stereo.mode.eye_size(out.size);
+        let scale = stereo.eye_scale();
         let params = Params {
             mode,
             pad: 0,
             screen_offset: stereo.screen_offset,
             eye_size: [eye[0] as i32, eye[1] as i32],
-            pad2: [0; 2],
+            eye_scale: [scale[0] as i32, scale[1] as i32],
         };
         ctx.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
         let linear = stereo.mode == StereoMode::AnaglyphDubois;

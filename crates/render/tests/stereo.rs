@@ -9,7 +9,11 @@ use vena_render::{RenderOptions, Stereo, StereoMode};
 fn options(size: [u32; 2], mode: StereoMode, separation: Option<f32>) -> RenderOptions {
     RenderOptions {
         size,
-        stereo: Stereo { mode, eye_separation: separation, ..Stereo::default() },
+        stereo: Stereo {
+            mode,
+            rig: vena_camera::RigParams { eye_separation: separation, convergence: None },
+            ..Stereo::default()
+        },
         ..RenderOptions::default()
     }
 }
@@ -48,7 +52,7 @@ fn with_no_separation_both_eyes_are_the_mono_picture() {
         let picture = common::render_stereo(&mesh, &o);
         match mode {
             // Colours mixed by the matrices: not the mono picture, but the same shape.
-            StereoMode::AnaglyphDubois => assert!(differing_pixels(&picture, &mono) > 0),
+            StereoMode::AnaglyphDubois => assert_dubois(&picture, &mono, &mono),
             StereoMode::SideBySide | StereoMode::SideBySideHalf => {
                 let half = mode.eye_size(size)[0];
                 let (l, r) = (
@@ -68,6 +72,46 @@ fn with_no_separation_both_eyes_are_the_mono_picture() {
             _ => assert_eq!(differing_pixels(&picture, &mono), 0, "{mode:?} with separation 0 is the mono picture"),
         }
     }
+}
+
+/// Each pixel of a Dubois anaglyph is Dubois' matrices (2001, red–cyan; rows are the output's r,
+/// g, b) applied to the two eyes' pixels in linear light, clamped and encoded as sRGB again.
+fn assert_dubois(picture: &RgbaImage, left: &RgbaImage, right: &RgbaImage) {
+    const ML: [[f32; 3]; 3] = [[0.456, 0.500, 0.176], [-0.040, -0.038, -0.016], [-0.015, -0.021, -0.005]];
+    const MR: [[f32; 3]; 3] = [[-0.043, -0.088, -0.002], [0.378, 0.734, -0.018], [-0.072, -0.113, 1.226]];
+    let linear = |c: u8| {
+        let c = f32::from(c) / 255.0;
+        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    };
+    let encode = |x: f32| {
+        let x = x.clamp(0.0, 1.0);
+        let s = if x <= 0.003_130_8 { x * 12.92 } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+        (s * 255.0).round()
+    };
+    let mut worst = 0.0f32;
+    for ((p, l), r) in picture.pixels().zip(left.pixels()).zip(right.pixels()) {
+        let (l, r) = ([0, 1, 2].map(|k| linear(l[k])), [0, 1, 2].map(|k| linear(r[k])));
+        for row in 0..3 {
+            let v: f32 = (0..3).map(|k| ML[row][k] * l[k] + MR[row][k] * r[k]).sum();
+            worst = worst.max((encode(v) - f32::from(p[row])).abs());
+        }
+    }
+    // One step of 8-bit rounding on each side of the sRGB encoding.
+    assert!(worst <= 2.0, "a Dubois pixel is {worst}/255 off the matrices' value");
+}
+
+#[test]
+fn dubois_anaglyph_mixes_the_eyes_with_dubois_matrices() {
+    let mesh = common::aneurism();
+    let size = [96, 72];
+    let base = options(size, StereoMode::Mono, separation(&mesh));
+    let (left, right) = eye_pictures(&mesh, &base, size, size[0] as f32 / size[1] as f32);
+    assert!(differing_pixels(&left, &right) > 200, "the eyes must differ for this test to mean anything");
+    let picture = common::render_stereo(&mesh, &with(&base, |s| s.mode = StereoMode::AnaglyphDubois));
+    assert_dubois(&picture, &left, &right);
+    // Known colours: the background's grey goes to a red–cyan pair, not to itself.
+    let mono = common::render_stereo(&mesh, &base);
+    assert!(differing_pixels(&picture, &mono) > 0);
 }
 
 #[test]
@@ -101,7 +145,8 @@ fn interlaced_modes_take_each_pixel_from_the_eye_its_screen_parity_names() {
             }
             // Swapping the eyes and a negative separation both give each eye the other's pixels.
             let swapped = common::render_stereo(&mesh, &with(&o, |s| s.swap_eyes = true));
-            let negative = common::render_stereo(&mesh, &with(&o, |s| s.eye_separation = s.eye_separation.map(|v| -v)));
+            let negative =
+                common::render_stereo(&mesh, &with(&o, |s| s.rig.eye_separation = s.rig.eye_separation.map(|v| -v)));
             assert_eq!(swapped, negative, "{mode:?}: negative separation is swapped eyes");
             let shifted = common::render_stereo(
                 &mesh,
@@ -174,4 +219,41 @@ fn golden_aneurysm_in_every_stereo_mode() {
         let picture = common::render_stereo(&mesh, &options([256, 256], mode, None));
         common::check_golden(&format!("stereo_{}", mode.name()), &picture);
     }
+}
+
+#[test]
+fn the_moving_preview_draws_interlaced_eyes_at_half_resolution_across_the_interlacing() {
+    let mesh = common::aneurism();
+    let size = [121, 91];
+    let aspect = size[0] as f32 / size[1] as f32;
+    for (mode, eye_size) in [
+        (StereoMode::RowInterlaced, [121, 46]),
+        (StereoMode::ColumnInterlaced, [61, 91]),
+        (StereoMode::Checkerboard, [61, 91]),
+    ] {
+        let o = with(&options(size, mode, separation(&mesh)), |s| {
+            s.preview = true;
+            s.screen_offset = [0, 1];
+        });
+        assert_eq!(o.stereo.eye_size(size), eye_size, "{mode:?}");
+        // Each eye squeezed into its half, with the whole picture's proportions.
+        let (left, right) = eye_pictures(&mesh, &o, eye_size, aspect);
+        let picture = common::render_stereo(&mesh, &o);
+        assert_eq!(picture.dimensions(), (121, 91));
+        let [sx, sy] = o.stereo.eye_scale();
+        for (x, y, p) in picture.enumerate_pixels() {
+            let (cx, cy) = (x as i32, y as i32 + 1);
+            let left_here = match mode {
+                StereoMode::RowInterlaced => cy % 2 == 0,
+                StereoMode::ColumnInterlaced => cx % 2 == 0,
+                _ => (cx + cy) % 2 == 0,
+            };
+            let (ex, ey) = (x / sx, y / sy);
+            let expected = if left_here { left.get_pixel(ex, ey) } else { right.get_pixel(ex, ey) };
+            assert_eq!(p, expected, "{mode:?} at ({x}, {y})");
+        }
+    }
+    // Modes that do not interlace ignore it.
+    let o = with(&options(size, StereoMode::Anaglyph, None), |s| s.preview = true);
+    assert_eq!(o.stereo.eye_size(size), size);
 }

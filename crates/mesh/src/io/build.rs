@@ -39,9 +39,24 @@ pub(crate) struct Run {
 /// The mesh, what orientation changed, and the topology of the final triangles when it was built.
 pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>);
 
+/// Refuses a mesh past [`Mesh::MAX_TRIANGLES`], which the topology and the GPU cannot number.
+pub(crate) fn check_triangle_count(triangles: usize) -> Result<(), ErrorKind> {
+    if triangles > Mesh::MAX_TRIANGLES {
+        return Err(ErrorKind::TooLarge(format!(
+            "{triangles} triangles is more than Vena can index (at most {} triangles)",
+            Mesh::MAX_TRIANGLES
+        )));
+    }
+    Ok(())
+}
+
 pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Result<Finished, ParseError> {
     ctx.mark("parse");
     ctx.check()?;
+    check_triangle_count(raw.triangles.len())?;
+    if let Some(colors) = raw.colors.as_mut() {
+        sanitise_colors(colors, &mut raw.warnings);
+    }
     let declared = raw.triangles.len();
     drop_unusable(&mut raw);
     if raw.triangles.is_empty() {
@@ -110,6 +125,28 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
     Ok((mesh, report, kept_topology))
+}
+
+/// Colour components that are not numbers become white, with a warning; the rest are clamped
+/// to 0–1 (every reader's colours pass here, so none reaches the GPU undefined).
+pub(crate) fn sanitise_colors(colors: &mut [[f32; 3]], warnings: &mut Warnings) {
+    let nonfinite: u64 = colors
+        .par_iter_mut()
+        .map(|c| {
+            let mut n = 0;
+            for x in c.iter_mut() {
+                if !x.is_finite() {
+                    *x = 1.0;
+                    n += 1;
+                }
+                *x = x.clamp(0.0, 1.0);
+            }
+            n
+        })
+        .sum();
+    warnings.add_many("non-finite-color", None, nonfinite, || {
+        "vertex colour component is not a number; white is used instead".to_owned()
+    });
 }
 
 /// Removes vertices with non-finite coordinates, and triangles that use them or repeat a vertex.
@@ -277,8 +314,9 @@ impl Faces {
             }
             3 => self.triangles.push([face[0], face[1], face[2]]),
             n => {
-                if self.triangles.len() + n > u32::MAX as usize || self.corners.len() + n > u32::MAX as usize {
-                    return Err(ErrorKind::TooLarge("more than 4 billion triangles".to_owned()));
+                check_triangle_count(self.triangles.len() + n)?;
+                if self.corners.len() + n > u32::MAX as usize {
+                    return Err(ErrorKind::TooLarge("more than 4 billion polygon corners".to_owned()));
                 }
                 self.polygons.push((self.triangles.len() as u32, self.corners.len() as u32, n as u32));
                 self.corners.extend_from_slice(face);

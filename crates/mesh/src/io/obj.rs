@@ -165,7 +165,7 @@ pub(crate) fn read(
         }
     }
     if let Some(colors) = colors.as_mut() {
-        normalise_colors(colors, &mut warnings);
+        normalise_colors(colors);
     }
 
     // Polygons into their reserved slots, each chunk in parallel.
@@ -191,11 +191,7 @@ pub(crate) fn read(
     ctx.mark("merge vertices, polygons");
     // Triangles and group runs in file order.
     let total_tris: usize = chunks.iter().map(|c| c.triangles.len()).sum();
-    if total_tris > u32::MAX as usize {
-        return Err(
-            ErrorKind::TooLarge(format!("{total_tris} triangles is more than Vena can index (4 billion)")).into()
-        );
-    }
+    super::build::check_triangle_count(total_tris)?;
     let mut triangles = Vec::with_capacity(total_tris);
     let mut corner_normals = keep_normals.then(|| Vec::with_capacity(total_tris));
     let mut runs = Vec::new();
@@ -264,27 +260,14 @@ impl GroupState {
     }
 }
 
-/// Colours written as 0–255 are scaled to 0–1; unreadable ones become white.
-fn normalise_colors(colors: &mut [[f32; 3]], warnings: &mut Warnings) {
-    let mut nonfinite = 0u64;
-    let mut max = 0.0f32;
-    for c in colors.iter_mut() {
-        for x in c.iter_mut() {
-            if !x.is_finite() {
-                *x = 1.0;
-                nonfinite += 1;
-            }
-            max = max.max(*x);
-        }
-    }
-    warnings.add_many("non-finite-color", None, nonfinite, || {
-        "vertex colour component is not a number; white is used instead".to_owned()
-    });
+/// Colours written as 0–255 are scaled to 0–1; unreadable ones become white later, in the
+/// shared clean-up (`sanitise_colors`).
+fn normalise_colors(colors: &mut [[f32; 3]]) {
+    let max = colors.iter().flatten().filter(|x| x.is_finite()).fold(0.0f32, |m, x| m.max(*x));
     if max > 1.0 {
         let scale = if max <= 255.0 { 1.0 / 255.0 } else { 1.0 / max };
-        colors.iter_mut().flatten().for_each(|x| *x = (*x * scale).clamp(0.0, 1.0));
+        colors.iter_mut().flatten().for_each(|x| *x *= scale);
     }
-    colors.iter_mut().flatten().for_each(|x| *x = x.clamp(0.0, 1.0));
 }
 
 /// The normal index of each polygon triangle's corners, looked up by vertex.
@@ -824,9 +807,7 @@ impl ChunkParser {
                 Ok(())
             }
             n => {
-                if out.triangles.len() + n > u32::MAX as usize {
-                    return Err(ErrorKind::TooLarge("more than 4 billion triangles".to_owned()).into());
-                }
+                super::build::check_triangle_count(out.triangles.len() + n)?;
                 out.polygons.push(Polygon {
                     slot: out.triangles.len() as u32,
                     corners: out.poly_corners.len() as u32,

@@ -285,7 +285,7 @@ fn read_body(
                     normals.push(ix.map(|i| vals[i] as f32));
                 }
                 if let Some((ix, scale)) = layout.color {
-                    colors.push(ix.map(|i| (vals[i] as f32 * scale).clamp(0.0, 1.0)));
+                    colors.push(ix.map(|i| vals[i] as f32 * scale));
                 }
             };
             let mut ns = Vec::new();

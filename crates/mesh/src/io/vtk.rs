@@ -172,9 +172,7 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let v = self.values(total, ty, at)?;
                     if point_data && n == positions.len() && comps >= 3 {
                         colors = Some(
-                            v.chunks_exact(comps)
-                                .map(|c| [0, 1, 2].map(|k| ((c[k] * scale) as f32).clamp(0.0, 1.0)))
-                                .collect::<Vec<_>>(),
+                            v.chunks_exact(comps).map(|c| [0, 1, 2].map(|k| (c[k] * scale) as f32)).collect::<Vec<_>>(),
                         );
                     }
                 }

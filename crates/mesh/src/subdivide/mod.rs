@@ -100,7 +100,9 @@ pub enum SubdivideError {
     )]
     TooLarge { levels: u32, scheme: &'static str, triangles: u64, need_mb: u64, available_mb: u64 },
     #[error(
-        "{levels} levels of {scheme} subdivision would make {triangles} triangles, more than Vena can index (4 billion)"
+        "{levels} levels of {scheme} subdivision would make {triangles} triangles, more than Vena can index \
+         (at most {} triangles)",
+        Mesh::MAX_TRIANGLES
     )]
     TooManyTriangles { levels: u32, scheme: &'static str, triangles: u64 },
     #[error("subdivision was cancelled")]
@@ -156,7 +158,7 @@ pub fn available_memory() -> Option<u64> {
 pub fn subdivide(mesh: &Mesh, options: &SubdivideOptions) -> Result<Mesh, SubdivideError> {
     let est = estimate(mesh, options.scheme, options.levels);
     let scheme = options.scheme.name();
-    if est.triangles > u64::from(u32::MAX) || est.vertices > u64::from(u32::MAX) {
+    if est.triangles > Mesh::MAX_TRIANGLES as u64 || est.vertices > Mesh::MAX_VERTICES as u64 {
         return Err(SubdivideError::TooManyTriangles { levels: options.levels, scheme, triangles: est.triangles });
     }
     if let Some(available) = available_memory()

@@ -13,9 +13,11 @@ struct Params {
     pad: u32,
     // Where the picture's top-left pixel is on the screen: rows and columns count from there.
     screen_offset: vec2<i32>,
-    // The size of each eye's picture (half the output in the side-by-side and top-bottom modes).
+    // The part of the output each eye fills (half of it in the side-by-side and top-bottom modes).
     eye_size: vec2<i32>,
-    pad2: vec2<i32>,
+    // Output pixels per eye pixel: 2 along the interlacing when the eyes were drawn at half
+    // resolution (the preview while moving), else 1.
+    eye_scale: vec2<i32>,
 };
 @group(0) @binding(2) var<uniform> params: Params;
 
@@ -71,27 +73,29 @@ fn dubois(l: vec3<f32>, r: vec3<f32>) -> vec3<f32> {
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(floor(frag.xy));
     let screen = p + params.screen_offset;
+    // Where p is in a full-size eye picture (the interlaced and anaglyph modes).
+    let e = p / params.eye_scale;
     switch params.mode {
         case LEFT: {
-            return load_left(p);
+            return load_left(e);
         }
         case RIGHT: {
-            return load_right(p);
+            return load_right(e);
         }
         case ROWS: {
-            return select(load_right(p), load_left(p), even(screen.y));
+            return select(load_right(e), load_left(e), even(screen.y));
         }
         case COLUMNS: {
-            return select(load_right(p), load_left(p), even(screen.x));
+            return select(load_right(e), load_left(e), even(screen.x));
         }
         case CHECKERBOARD: {
-            return select(load_right(p), load_left(p), even(screen.x + screen.y));
+            return select(load_right(e), load_left(e), even(screen.x + screen.y));
         }
         case ANAGLYPH: {
-            return vec4<f32>(load_left(p).r, load_right(p).gb, 1.0);
+            return vec4<f32>(load_left(e).r, load_right(e).gb, 1.0);
         }
         case ANAGLYPH_DUBOIS: {
-            return vec4<f32>(dubois(load_left(p).rgb, load_right(p).rgb), 1.0);
+            return vec4<f32>(dubois(load_left(e).rgb, load_right(e).rgb), 1.0);
         }
         case SIDE_BY_SIDE, SIDE_BY_SIDE_HALF: {
             if p.x < params.eye_size.x {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use glam::{Mat4, Quat};
-use vena_camera::{Framing, StandardView, StereoRig};
+use vena_camera::{DEFAULT_FOV_Y_DEGREES as FOV_Y_DEGREES, Framing, StandardView};
 use vena_mesh::Mesh;
 use vena_render::{
     AdapterRequest, Background, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer, ShadingMode, Srgb,
@@ -43,12 +43,12 @@ pub fn options(size: u32, shading: ShadingMode) -> RenderOptions {
 /// Renders `mesh` framed per SPEC §1.5 from `orientation`.
 pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, ortho: bool) -> image::RgbaImage {
     let ctx = ctx();
-    let mut gpu = GpuMesh::upload(ctx, mesh);
+    let mut gpu = GpuMesh::upload(ctx, mesh).unwrap();
     if options.wireframe {
-        gpu.prepare_wireframe(ctx, mesh);
+        gpu.prepare_wireframe(ctx, mesh).unwrap();
     }
     let b = mesh.bounds();
-    let fov = options.fov_y_degrees.to_radians();
+    let fov = FOV_Y_DEGREES.to_radians();
     let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
     let camera = framing.camera(orientation, ortho, fov, options.aspect());
     let frame = FrameCamera {
@@ -64,17 +64,10 @@ pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, 
 /// `aspect` from the front.
 pub fn eyes(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> (Mat4, [FrameCamera; 2]) {
     let b = mesh.bounds();
-    let fov = options.fov_y_degrees.to_radians();
+    let fov = FOV_Y_DEGREES.to_radians();
     let framing = Framing::for_box(b.min, b.max, fov, aspect);
     let camera = framing.camera(StandardView::Front.orientation(), false, fov, aspect);
-    let stereo = &options.stereo;
-    let rig = StereoRig::for_camera(&camera, framing.radius, stereo.rig_separation(), stereo.convergence);
-    let eyes = rig.eye_matrices(&camera, aspect, framing.radius).map(|(view, projection)| FrameCamera {
-        view,
-        projection,
-        orthographic: false,
-    });
-    (Mat4::from_translation(framing.model_offset), eyes)
+    (Mat4::from_translation(framing.model_offset), options.stereo.eye_frames(&camera, framing.radius, aspect))
 }
 
 /// The stereo picture of `options.stereo`, each eye framed as the mode asks.
@@ -84,7 +77,7 @@ pub fn render_stereo(mesh: &Mesh, options: &RenderOptions) -> image::RgbaImage {
 
 pub fn render_stereo_with_aspect(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> image::RgbaImage {
     let ctx = ctx();
-    let gpu = GpuMesh::upload(ctx, mesh);
+    let gpu = GpuMesh::upload(ctx, mesh).unwrap();
     let (model, eyes) = eyes(mesh, options, aspect);
     Renderer::new(ctx).render_stereo_image(ctx, &gpu, model, &eyes, options).unwrap()
 }

@@ -1,0 +1,150 @@
+//! What each [`Action`] does, and the keys that ask for them: one dispatch for keys and menus.
+
+use std::path::{Path, PathBuf};
+
+use egui::{Key, Modifiers};
+use vena_camera::FlyInput;
+
+use crate::app::VenaApp;
+use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
+
+impl VenaApp {
+    /// Runs an action from a key or a menu.
+    pub fn act(&mut self, action: Action, ctx: &egui::Context) {
+        let aspect = self.aspect();
+        match action {
+            Action::Open => {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("Surface models", &["obj", "stl", "ply", "vtk", "vtp"])
+                    .add_filter("All files", &["*"])
+                    .pick_file();
+                match picked {
+                    Some(p) => self.open(Some(p), ctx),
+                    None => self.open_path_open = true,
+                }
+            }
+            Action::Reload => {
+                let path = self.models.base.as_ref().and_then(|m| m.path.clone());
+                self.open(path, ctx);
+            }
+            Action::SaveImage => self.save_image(None),
+            Action::Quit => {
+                self.quit = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            Action::Shading(m) => self.settings.render.shading = m,
+            Action::View(v) => {
+                if let Some(s) = &mut self.scene {
+                    s.standard_view(v, aspect);
+                }
+            }
+            Action::Fit => {
+                if let Some(s) = &mut self.scene {
+                    s.fit(aspect);
+                }
+            }
+            Action::ToggleOrthographic => {
+                self.settings.orthographic = !self.settings.orthographic;
+                if let Some(s) = &mut self.scene {
+                    s.set_orthographic(self.settings.orthographic);
+                }
+            }
+            // The models make the edges in a worker on the next poll.
+            Action::ToggleWireframe => self.settings.render.wireframe = !self.settings.render.wireframe,
+            Action::ToggleHud => self.settings.hud = !self.settings.hud,
+            Action::ToggleHelp => self.help_open = !self.help_open,
+            Action::ToggleFullscreen => {
+                self.settings.window.fullscreen = !self.settings.window.fullscreen;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
+            }
+            Action::CancelLoad => self.models.cancel(),
+            Action::SubdivideMore => {
+                self.models.follow_settings(self.settings.subdivision);
+                if let Err(e) = self.models.subdivide_more(self.gpu.as_ref(), ctx) {
+                    self.errors.push(e);
+                }
+            }
+            Action::SubdivideLess => self.models.subdivide_less(),
+            Action::ShowBase => self.models.show_base(),
+            Action::ToggleStereo => self.settings.stereo.on = !self.settings.stereo.on,
+            Action::SwapEyes => self.settings.stereo.swap_eyes = !self.settings.stereo.swap_eyes,
+        }
+    }
+
+    /// Saves the view at its full resolution through the headless path; to `path`, or to a new
+    /// file in the pictures folder.
+    pub fn save_image(&mut self, path: Option<PathBuf>) {
+        let path = path.unwrap_or_else(default_image_path);
+        let (Some(view), Some(model), Some(scene)) = (&mut self.view, self.models.shown(), &self.scene) else {
+            self.errors.push("There is no picture to save yet.".to_owned());
+            return;
+        };
+        let options = crate::view_panel::view_options(&self.settings, scene, self.view_corner);
+        let result = view
+            .capture(model, scene, &options, self.view_size)
+            .and_then(|img| img.save(&path).map_err(|e| e.to_string()));
+        match result {
+            Ok(()) => self.notify(format!("Saved {}", path.display())),
+            Err(e) => self.errors.push(format!("Could not save {}: {e}", path.display())),
+        }
+    }
+
+    pub(crate) fn keyboard(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let pressed: Vec<(Key, Modifiers)> = ctx.input(|i| {
+            i.events
+                .iter()
+                .filter_map(|e| match e {
+                    egui::Event::Key { key, pressed: true, repeat: false, modifiers, .. } => Some((*key, *modifiers)),
+                    _ => None,
+                })
+                .collect()
+        });
+        for (key, modifiers) in pressed {
+            let ctrl = modifiers.command || modifiers.ctrl;
+            if let Some(b) = BINDINGS.iter().find(|b| {
+                b.key == key && (b.modifiers.command || b.modifiers.ctrl) == ctrl && b.modifiers.alt == modifiers.alt
+            }) {
+                self.act(b.action, ctx);
+            }
+        }
+    }
+}
+
+/// The free camera's input from held keys.
+pub(crate) fn fly_keys(ctx: &egui::Context) -> FlyInput {
+    if ctx.egui_wants_keyboard_input() {
+        return FlyInput::default();
+    }
+    ctx.input(|i| {
+        let mut input = FlyInput::default();
+        if i.modifiers.command || i.modifiers.ctrl || i.modifiers.alt {
+            return input;
+        }
+        for (key, axis, sign, _) in FLY_KEYS {
+            if i.key_down(*key) {
+                match axis {
+                    FlyAxis::Forward => input.translate.z += sign,
+                    FlyAxis::Right => input.translate.x += sign,
+                    FlyAxis::Up => input.translate.y += sign,
+                    FlyAxis::Yaw => input.rotate.x += sign,
+                    FlyAxis::Pitch => input.rotate.y += sign,
+                    FlyAxis::Roll => input.rotate.z += sign,
+                }
+            }
+        }
+        input
+    })
+}
+
+/// A new file name in the pictures folder (or the home or current folder).
+fn default_image_path() -> PathBuf {
+    let dir = directories::UserDirs::new()
+        .and_then(|u| u.picture_dir().map(Path::to_path_buf).or_else(|| Some(u.home_dir().to_path_buf())))
+        .unwrap_or_else(|| PathBuf::from("."));
+    let stamp =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or_default();
+    dir.join(format!("vena-{stamp}.png"))
+}

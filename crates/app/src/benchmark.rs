@@ -1,0 +1,82 @@
+//! `vena --frames N`: once the model is shown, turn it a little each frame and time the frames,
+//! first as the view moves (a large model drawn as its stand-in), then in full detail; print both
+//! and quit. A model that cannot be shown ends the benchmark with its error.
+
+use std::time::Instant;
+
+use crate::app::VenaApp;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Benchmark {
+    frames: u32,
+    /// 0: the view moving (what turning the model feels like); 1: every frame in full detail.
+    phase: u32,
+    done: u32,
+    started: Option<Instant>,
+    draw_ms: f32,
+    /// The model could not be loaded or made: stop with the error.
+    pub failed: bool,
+}
+
+impl Benchmark {
+    pub fn new(frames: u32) -> Benchmark {
+        Benchmark { frames, phase: 0, done: 0, started: None, draw_ms: 0.0, failed: false }
+    }
+
+    /// Whether this frame counts as moving.
+    pub fn moving(&self) -> bool {
+        self.phase == 0
+    }
+}
+
+impl VenaApp {
+    pub(crate) fn benchmark_step(&mut self, ctx: &egui::Context) {
+        let Some(b) = self.benchmark else { return };
+        if b.failed {
+            let why = self.errors.first().cloned().unwrap_or_else(|| "the model could not be shown".to_owned());
+            self.benchmark = None;
+            self.fail(why.replace("\n\n", " "), ctx);
+            return;
+        }
+        if b.moving() {
+            self.moving_until = Some(Instant::now() + std::time::Duration::from_millis(250));
+        } else {
+            self.moving_until = None;
+        }
+        let (Some(scene), Some(model)) = (&mut self.scene, self.models.shown()) else { return };
+        ctx.request_repaint();
+        let Some(b) = &mut self.benchmark else { return };
+        if b.started.is_none() {
+            b.started = Some(Instant::now());
+            return;
+        }
+        scene.model_rotation = glam::Quat::from_rotation_y(0.01) * scene.model_rotation;
+        b.done += 1;
+        b.draw_ms += self.view.as_ref().map_or(0.0, |v| v.draw_ms);
+        if b.done < b.frames {
+            return;
+        }
+        let elapsed = b.started.map_or(0.0, |s| s.elapsed().as_secs_f32() * 1e3);
+        let per = elapsed / b.done as f32;
+        let [w, h] = self.view_size;
+        let what = match (b.phase, model.proxy.is_some()) {
+            (0, true) => format!("moving (stand-in of {} triangles, 1 sample)", model.proxy_triangles),
+            (0, false) => "moving".to_owned(),
+            _ => format!("full detail ({}× MSAA)", self.settings.render.sample_count()),
+        };
+        println!(
+            "viewer frame time, {what}: {per:.1} ms ({:.1} frames/s; 3D draw {:.1} ms) over {} frames, {w}×{h} view, {} triangles",
+            1e3 / per,
+            b.draw_ms / b.done as f32,
+            b.done,
+            model.mesh.triangle_count()
+        );
+        if b.phase == 0 {
+            *b = Benchmark { phase: 1, done: 0, started: None, draw_ms: 0.0, ..*b };
+            return;
+        }
+        self.benchmark = None;
+        self.quit = true;
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+    }
+}

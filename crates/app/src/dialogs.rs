@@ -1,0 +1,65 @@
+//! The viewer's windows over the view: help, licences, "open a path", problems (one at a time,
+//! until dismissed) and passing notices.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use egui::Key;
+
+use crate::app::VenaApp;
+
+/// How long a notice stays.
+const NOTICE_SECONDS: u64 = 8;
+
+impl VenaApp {
+    pub(crate) fn windows(&mut self, ctx: &egui::Context) {
+        crate::help::help_window(ctx, &mut self.help_open);
+        crate::help::licences_window(ctx, &mut self.licences_open);
+        self.open_path_window(ctx);
+        if !self.errors.is_empty() {
+            let mut dismiss = false;
+            egui::Window::new("Problem").collapsible(false).resizable(false).show(ctx, |ui| {
+                ui.label(&self.errors[0]);
+                if ui.button("OK").clicked() {
+                    dismiss = true;
+                }
+            });
+            if dismiss {
+                self.errors.remove(0);
+            }
+        }
+        self.notices.retain(|(_, t)| t.elapsed().as_secs() < NOTICE_SECONDS);
+        if !self.notices.is_empty() {
+            let area =
+                egui::Area::new(egui::Id::unique("notices")).anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 30.0));
+            area.show(ctx, |ui| {
+                for (n, _) in &self.notices {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.set_max_width(420.0);
+                        ui.label(n);
+                    });
+                }
+            });
+            ctx.request_repaint_after(Duration::from_millis(500));
+        }
+    }
+
+    fn open_path_window(&mut self, ctx: &egui::Context) {
+        if !self.open_path_open {
+            return;
+        }
+        let mut open_path = None;
+        let mut open = true;
+        egui::Window::new("Open a path").open(&mut open).collapsible(false).show(ctx, |ui| {
+            ui.label("Path of an OBJ, STL, PLY, VTK or VTP file:");
+            let edit = ui.text_edit_singleline(&mut self.open_path_text);
+            if ui.button("Open").clicked() || (edit.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter))) {
+                open_path = Some(PathBuf::from(self.open_path_text.trim()));
+            }
+        });
+        self.open_path_open = open && open_path.is_none();
+        if let Some(p) = open_path {
+            self.open(Some(p), ctx);
+        }
+    }
+}

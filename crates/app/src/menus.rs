@@ -1,0 +1,275 @@
+//! The menu bar and the status bar. Menu names are constants, and [`MENU_PATHS`] lists every
+//! menu and submenu, so the help can be checked against the menus it names.
+
+use vena_render::{ShadingMode, StereoMode};
+
+use crate::app::VenaApp;
+use crate::bindings::{Action, key_text, shortcut};
+use crate::settings::StereoSettings;
+
+pub const FILE: &str = "File";
+pub const RECENT: &str = "Recent";
+pub const VIEW: &str = "View";
+pub const SHADING: &str = "Shading";
+pub const STANDARD_VIEWS: &str = "Standard views";
+pub const ANTI_ALIASING: &str = "Anti-aliasing";
+pub const COLOURS: &str = "Colours";
+pub const DISPLAY_ITEM: &str = "Display and window size…";
+pub const SUBDIVIDE: &str = "Subdivide";
+pub const STEREO: &str = "Stereo";
+pub const HELP: &str = "Help";
+
+/// Every menu, submenu and window-opening item as the help writes it ("View > Shading").
+pub const MENU_PATHS: &[&str] = &[
+    "File",
+    "File > Recent",
+    "View",
+    "View > Shading",
+    "View > Standard views",
+    "View > Anti-aliasing",
+    "View > Colours",
+    "View > Display and window size…",
+    "Subdivide",
+    "Stereo",
+    "Help",
+];
+
+/// The MSAA choices the menu offers: what every adapter supports.
+const MSAA_CHOICES: [(u32, &str); 2] = [(1, "Off"), (4, "4× MSAA")];
+
+impl VenaApp {
+    pub(crate) fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button(FILE, |ui| self.file_menu(ui, &ctx));
+            ui.menu_button(VIEW, |ui| self.view_menu(ui, &ctx));
+            ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui, &ctx));
+            ui.menu_button(STEREO, |ui| self.stereo_menu(ui, &ctx));
+            ui.menu_button(HELP, |ui| {
+                self.menu_item(ui, Action::ToggleHelp, &ctx);
+                if ui.button("Licences").clicked() {
+                    self.licences_open = true;
+                    ui.close();
+                }
+            });
+            let mut on = self.settings.stereo.on;
+            let hint = format!("{}  ({})", Action::ToggleStereo.label(), shortcut_text(Action::ToggleStereo));
+            if ui.toggle_value(&mut on, "Stereo 3D").on_hover_text(hint).changed() {
+                self.act(Action::ToggleStereo, &ctx);
+            }
+        });
+    }
+
+    fn file_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        self.menu_item(ui, Action::Open, ctx);
+        if ui.button("Open a path…").clicked() {
+            self.open_path_open = true;
+        }
+        ui.menu_button(RECENT, |ui| {
+            if self.settings.recent.is_empty() {
+                ui.label("(none yet)");
+            }
+            for p in self.settings.recent.clone() {
+                if ui.button(p.display().to_string()).clicked() {
+                    self.open(Some(p), ctx);
+                    ui.close();
+                }
+            }
+        });
+        if ui.button("Open the built-in sample").clicked() {
+            self.open(None, ctx);
+            ui.close();
+        }
+        self.menu_item(ui, Action::Reload, ctx);
+        ui.separator();
+        self.menu_item(ui, Action::SaveImage, ctx);
+        ui.separator();
+        self.menu_item(ui, Action::Quit, ctx);
+    }
+
+    fn view_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        ui.menu_button(SHADING, |ui| {
+            for m in ShadingMode::ALL {
+                let text = format!("{}    {}", crate::labels::shading(m), shortcut_text(Action::Shading(m)));
+                if ui.radio(self.settings.render.shading == m, text).clicked() {
+                    self.act(Action::Shading(m), ctx);
+                    ui.close();
+                }
+            }
+        });
+        ui.menu_button(STANDARD_VIEWS, |ui| {
+            for v in vena_camera::StandardView::ALL {
+                self.menu_item(ui, Action::View(v), ctx);
+            }
+        });
+        self.menu_item(ui, Action::Fit, ctx);
+        ui.separator();
+        for (on, action, label) in [
+            (self.settings.orthographic, Action::ToggleOrthographic, "Orthographic projection"),
+            (self.settings.render.wireframe, Action::ToggleWireframe, "Wireframe"),
+            (self.settings.hud, Action::ToggleHud, "Move and turn pads (HUD)"),
+        ] {
+            let mut ticked = on;
+            if ui.checkbox(&mut ticked, format!("{label}  ({})", shortcut_text(action))).changed() {
+                self.act(action, ctx);
+            }
+        }
+        ui.menu_button(ANTI_ALIASING, |ui| {
+            for (n, label) in MSAA_CHOICES {
+                if ui.radio(self.settings.render.msaa == n, label).clicked() {
+                    self.settings.render.msaa = n;
+                    ui.close();
+                }
+            }
+        });
+        ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.settings.render));
+        ui.horizontal(|ui| {
+            ui.label("Camera speed");
+            ui.add(egui::Slider::new(&mut self.settings.camera_speed, 0.05..=5.0).logarithmic(true).suffix(" radii/s"));
+        });
+        ui.separator();
+        self.menu_item(ui, Action::ToggleFullscreen, ctx);
+        if ui.button(DISPLAY_ITEM).clicked() {
+            self.display.open = true;
+            ui.close();
+        }
+    }
+
+    fn stereo_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        let mut on = self.settings.stereo.on;
+        if ui.checkbox(&mut on, format!("Stereo 3D  ({})", shortcut_text(Action::ToggleStereo))).changed() {
+            self.act(Action::ToggleStereo, ctx);
+        }
+        ui.separator();
+        let s = &mut self.settings.stereo;
+        for mode in StereoMode::ALL.into_iter().filter(|m| m.is_stereo()) {
+            if ui.radio(s.mode == mode, crate::labels::stereo(mode)).clicked() {
+                s.mode = mode;
+                s.on = true;
+            }
+        }
+        ui.separator();
+        ui.label("Eye separation (× the default; below 0 swaps the eyes)");
+        ui.add(egui::Slider::new(&mut s.separation, StereoSettings::SEPARATION_RANGE).step_by(0.05));
+        ui.label("Convergence distance (× the distance to the model's centre)");
+        ui.add(egui::Slider::new(&mut s.convergence, StereoSettings::CONVERGENCE_RANGE).logarithmic(true));
+        let mut swap = s.swap_eyes;
+        if ui.checkbox(&mut swap, format!("Swap eyes  ({})", shortcut_text(Action::SwapEyes))).changed() {
+            self.act(Action::SwapEyes, ctx);
+        }
+        if ui.button("Defaults").clicked() {
+            self.settings.stereo =
+                StereoSettings { on: self.settings.stereo.on, mode: self.settings.stereo.mode, ..Default::default() };
+        }
+        if let Some(scene) = &self.scene {
+            let rig = self.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]).rig;
+            if let (Some(sep), Some(conv)) = (rig.eye_separation, rig.convergence) {
+                ui.weak(format!("Now: eyes {sep:.3} apart, converging at {conv:.3} (model units)"));
+            }
+        }
+    }
+
+    fn subdivide_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        ui.label(format!("Level {} of {} made", self.models.level, self.models.levels.len()));
+        self.menu_item(ui, Action::SubdivideMore, ctx);
+        self.menu_item(ui, Action::SubdivideLess, ctx);
+        self.menu_item(ui, Action::ShowBase, ctx);
+        ui.separator();
+        // Changed settings drop the levels made the other way (the models follow them each frame).
+        let s = &mut self.settings.subdivision;
+        ui.radio_value(&mut s.loop_scheme, false, "Original scheme (6 triangles per triangle)");
+        ui.radio_value(&mut s.loop_scheme, true, "Loop (4 triangles per triangle)");
+        ui.add_enabled_ui(!s.loop_scheme, |ui| {
+            ui.radio_value(&mut s.textbook_rule, false, "  Vertex rule: the original's (mean of edge points)");
+            ui.radio_value(&mut s.textbook_rule, true, "  Vertex rule: textbook (mean of edge midpoints)");
+        });
+        ui.checkbox(&mut s.crease_groups, "Keep group borders sharp");
+    }
+
+    fn menu_item(&mut self, ui: &mut egui::Ui, action: Action, ctx: &egui::Context) {
+        let mut button = egui::Button::new(action.label());
+        if let Some(b) = shortcut(action) {
+            button = button.shortcut_text(key_text(b));
+        }
+        if ui.add(button).clicked() {
+            self.act(action, ctx);
+            ui.close();
+        }
+    }
+
+    pub(crate) fn status_bar(&mut self, ui: &mut egui::Ui) {
+        use vena_mesh::stats::thousands;
+        ui.horizontal(|ui| {
+            match self.models.shown() {
+                Some(m) => {
+                    ui.label(m.name());
+                    ui.separator();
+                    ui.label(format!(
+                        "{} vertices, {} triangles",
+                        thousands(m.mesh.vertex_count() as u64),
+                        thousands(m.mesh.triangle_count() as u64)
+                    ));
+                }
+                None => {
+                    ui.label("no model");
+                }
+            }
+            ui.separator();
+            ui.label(crate::labels::shading(self.settings.render.shading));
+            if self.settings.stereo.on {
+                ui.separator();
+                ui.label(format!("stereo: {}", crate::labels::stereo(self.settings.stereo.mode)));
+            }
+            ui.separator();
+            let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
+            ui.label(format!("frame {:.1} ms (draw {:.1} ms)", self.frame_ms, draw));
+            let mut cancel = false;
+            for (label, (stage, fraction)) in self.models.jobs() {
+                ui.separator();
+                ui.label(format!("{stage} {label}…"));
+                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
+                cancel |= ui.button("Cancel").clicked();
+            }
+            if cancel {
+                self.models.cancel();
+            }
+        });
+    }
+}
+
+fn shortcut_text(action: Action) -> String {
+    shortcut(action).map(key_text).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every "A > B" in the help names a menu path that exists, and every "the X menu" a menu.
+    #[test]
+    fn every_menu_the_help_names_exists() {
+        let mut texts: Vec<String> = crate::help::help_lines().into_iter().map(|(_, what)| what).collect();
+        texts.extend(crate::help::NOTES.iter().map(|s| (*s).to_owned()));
+        let mut named = 0;
+        for text in &texts {
+            for (at, _) in text.match_indices(" > ") {
+                let found = MENU_PATHS
+                    .iter()
+                    .any(|path| path.match_indices(" > ").any(|(k, _)| at >= k && text[at - k..].starts_with(path)));
+                assert!(found, "the help names a menu path that does not exist: {text}");
+                named += 1;
+            }
+            for (at, _) in text.match_indices(" menu") {
+                let before = text[..at].split_whitespace().last().unwrap_or_default();
+                if text[..at].trim_end().ends_with(before) && before.chars().next().is_some_and(char::is_uppercase) {
+                    assert!(
+                        MENU_PATHS.contains(&before),
+                        "the help names a '{before}' menu that does not exist: {text}"
+                    );
+                    named += 1;
+                }
+            }
+        }
+        assert!(named >= 3, "the help names menus ({named} found): the test must see them");
+    }
+}

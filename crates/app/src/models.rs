@@ -1,0 +1,251 @@
+//! The model on screen and everything made from it: the model as loaded, its subdivision levels
+//! (kept, so going back and forth is instant), and the jobs that make them and their wireframes.
+//! No UI: the app asks it to start work and polls it once a frame for what finished.
+
+use std::path::PathBuf;
+
+use vena_mesh::LoadOptions;
+use vena_render::GpuContext;
+
+use crate::loader::{self, Job, JobError, LoadJob, Model, display_name};
+use crate::settings::SubdivisionSettings;
+
+/// What finished since the last poll, for the app to act on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// A new model replaced the old one: frame it.
+    Opened,
+    /// A subdivision level is shown.
+    Subdivided,
+    /// A problem to show until dismissed.
+    Error(String),
+    /// Something to mention in passing.
+    Notice(String),
+}
+
+#[derive(Default)]
+pub struct Models {
+    /// The model as loaded (subdivision level 0).
+    pub base: Option<Model>,
+    /// Its subdivided levels, 1 onwards.
+    pub levels: Vec<Model>,
+    /// The level shown.
+    pub level: usize,
+    pub load: Option<LoadJob>,
+    /// What `load` is opening (`None`: the sample).
+    loading: Option<PathBuf>,
+    pub subdivide: Option<LoadJob>,
+    /// How `levels` were made; other settings make other levels.
+    made_with: SubdivisionSettings,
+    /// The wireframe being made, and for which model.
+    wireframe: Option<(u64, Job<vena_render::Wireframe>)>,
+}
+
+impl Models {
+    /// Starts loading `path` (or the sample); the current model stays until the new one is ready.
+    pub fn open(&mut self, path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>, ctx: &egui::Context) {
+        if let Some(job) = &self.load {
+            job.cancel();
+        }
+        self.loading = path.clone();
+        self.load = Some(loader::load(path, options, gpu, ctx.clone()));
+    }
+
+    /// The model on screen: the loaded one or one of its subdivided levels.
+    pub fn shown(&self) -> Option<&Model> {
+        match self.level {
+            0 => self.base.as_ref(),
+            l => self.levels.get(l - 1),
+        }
+    }
+
+    fn shown_mut(&mut self) -> Option<&mut Model> {
+        match self.level {
+            0 => self.base.as_mut(),
+            l => self.levels.get_mut(l - 1),
+        }
+    }
+
+    /// Jobs still running, for the status bar and for repainting while they run.
+    pub fn jobs(&self) -> impl Iterator<Item = (&str, (String, f32))> {
+        let models = [&self.load, &self.subdivide].into_iter().flatten().map(|j| (j.label(), j.progress()));
+        models.chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
+    }
+
+    pub fn busy(&self) -> bool {
+        self.load.is_some() || self.subdivide.is_some() || self.wireframe.is_some()
+    }
+
+    /// A short word for what is going on (the frame log's `state`).
+    pub fn state(&self) -> &'static str {
+        if self.load.is_some() {
+            "loading"
+        } else if self.subdivide.is_some() {
+            "subdividing"
+        } else if self.wireframe.is_some() {
+            "wireframe"
+        } else {
+            "idle"
+        }
+    }
+
+    /// Cancels whatever runs: the load and the subdivision (a wireframe is quick, and wanted).
+    pub fn cancel(&mut self) {
+        if let Some(job) = &self.load {
+            job.cancel();
+        }
+        if let Some(job) = self.subdivide.take() {
+            job.cancel();
+        }
+    }
+
+    /// Forgets the subdivided levels (a new model, or other subdivision settings).
+    fn drop_levels(&mut self) {
+        if let Some(job) = self.subdivide.take() {
+            job.cancel();
+        }
+        self.levels.clear();
+        self.level = 0;
+    }
+
+    /// Levels made another way are no longer what the menu says: drop them when the settings change.
+    pub fn follow_settings(&mut self, subdivision: SubdivisionSettings) {
+        if subdivision != self.made_with {
+            self.made_with = subdivision;
+            self.drop_levels();
+        }
+    }
+
+    /// Collects what finished; keeps the wireframe ready on the shown model when it is wanted.
+    pub fn poll(&mut self, wireframe: bool, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
+        let mut events = Vec::new();
+        if let Some(result) = self.load.as_ref().and_then(Job::poll) {
+            self.load = None;
+            match result {
+                Ok(model) => {
+                    self.drop_levels();
+                    for w in model.mesh.warnings.iter().take(3) {
+                        events.push(Event::Notice(format!("{}: {w}", model.name())));
+                    }
+                    self.base = Some(model);
+                    events.push(Event::Opened);
+                }
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => {
+                    let what = self.loading.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
+                    events.push(Event::Error(format!("Could not open {what}.\n\n{e}")));
+                }
+            }
+        }
+        if let Some(result) = self.subdivide.as_ref().and_then(Job::poll) {
+            self.subdivide = None;
+            match result {
+                Ok(model) if model.level as usize == self.levels.len() + 1 => {
+                    self.levels.push(model);
+                    self.level = self.levels.len();
+                    events.push(Event::Subdivided);
+                }
+                Ok(_) | Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not subdivide.\n\n{e}"))),
+            }
+        }
+        if let Some((generation, job)) = &self.wireframe
+            && let Some(result) = job.poll()
+        {
+            let generation = *generation;
+            self.wireframe = None;
+            match result {
+                Ok(edges) => {
+                    if let Some(gpu) = self.find_mut(generation).and_then(|m| m.gpu.as_mut()) {
+                        gpu.set_wireframe(edges);
+                    }
+                }
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not show the wireframe.\n\n{e}"))),
+            }
+        }
+        if wireframe {
+            self.prepare_wireframe(gpu, ctx);
+        }
+        events
+    }
+
+    fn find_mut(&mut self, generation: u64) -> Option<&mut Model> {
+        self.base.iter_mut().chain(self.levels.iter_mut()).find(|m| m.generation == generation)
+    }
+
+    /// Starts making the shown model's wireframe in a worker, unless it has one or one is coming.
+    fn prepare_wireframe(&mut self, gpu: Option<&GpuContext>, ctx: &egui::Context) {
+        let (Some(gpu), None) = (gpu, &self.wireframe) else { return };
+        let Some(model) = self.shown_mut() else { return };
+        if model.gpu.as_ref().is_none_or(|g| g.has_wireframe()) {
+            return;
+        }
+        let job = loader::wireframe(model.mesh.clone(), gpu.clone(), ctx.clone());
+        self.wireframe = Some((model.generation, job));
+    }
+
+    /// One level more: a level already made comes back at once, the next is made in a worker.
+    /// Refuses, before any work, a level that would not fit in memory or on the GPU.
+    pub fn subdivide_more(&mut self, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Result<(), String> {
+        if self.level < self.levels.len() {
+            self.level += 1;
+            return Ok(());
+        }
+        if self.subdivide.is_some() {
+            return Ok(());
+        }
+        let Some(base) = self.shown() else { return Ok(()) };
+        let options = self.made_with.options();
+        let next = self.level as u32 + 1;
+        let est = vena_mesh::subdivide::estimate(&base.mesh, options.scheme, 1);
+        let available = vena_mesh::subdivide::available_memory().unwrap_or(u64::MAX);
+        if est.peak_bytes > available / 2 {
+            return Err(format!(
+                "Level {next} would have {} triangles and need about {} MB while it is made, more than the {} MB \
+                 this viewer can spare now.",
+                vena_mesh::stats::thousands(est.triangles),
+                est.peak_bytes >> 20,
+                (available / 2) >> 20
+            ));
+        }
+        if est.triangles > vena_mesh::Mesh::MAX_TRIANGLES as u64 {
+            return Err(format!(
+                "Level {next} would have {} triangles, more than Vena can index ({}).",
+                vena_mesh::stats::thousands(est.triangles),
+                vena_mesh::stats::thousands(vena_mesh::Mesh::MAX_TRIANGLES as u64)
+            ));
+        }
+        if let Some(gpu) = gpu {
+            let max = gpu.device.limits().max_buffer_size;
+            if est.triangles * 12 > max {
+                return Err(format!(
+                    "Level {next} would have {} triangles, whose indices need {} MB in one buffer; this graphics \
+                     device allows at most {} MB.",
+                    vena_mesh::stats::thousands(est.triangles),
+                    (est.triangles * 12) >> 20,
+                    max >> 20
+                ));
+            }
+        }
+        self.subdivide = Some(loader::subdivide(base, next, options, gpu.cloned(), ctx.clone()));
+        Ok(())
+    }
+
+    /// One level back, or stops the level being made.
+    pub fn subdivide_less(&mut self) {
+        if let Some(job) = self.subdivide.take() {
+            job.cancel();
+        } else if self.level > 0 {
+            self.level -= 1;
+        }
+    }
+
+    /// Back to the model as loaded (the levels stay made).
+    pub fn show_base(&mut self) {
+        if let Some(job) = self.subdivide.take() {
+            job.cancel();
+        }
+        self.level = 0;
+    }
+}
