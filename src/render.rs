@@ -58,10 +58,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let request = AdapterRequest { name: args.adapter.clone(), prefer_cpu: false };
     let samples = options.sample_count();
     let gpu = std::thread::spawn(move || {
-        GpuContext::new(&request).map(|ctx| {
+        GpuContext::new(&request).and_then(|ctx| {
+            ctx.check_samples(samples)?;
             let mut renderer = Renderer::new(&ctx);
             renderer.prepare(&ctx, samples);
-            (ctx, renderer)
+            Ok((ctx, renderer))
         })
     });
     let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());

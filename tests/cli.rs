@@ -113,7 +113,34 @@ fn render_writes_the_picture_asked_for() {
     let sample = dir.path().join("sample.png");
     let run = vena(&["render", "-o", s(&sample), "--size", "64x64", "--msaa", "1"]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    assert!(image::open(&sample).is_ok());
+    let sample = image::open(&sample).unwrap().to_rgb8();
+    assert_eq!(sample.dimensions(), (64, 64));
+    // The neck veins are blood red over the dark default background.
+    let red = sample.pixels().filter(|p| p[0] > 60 && u16::from(p[0]) > 2 * u16::from(p[1])).count();
+    assert!(red > 200, "the built-in sample is in the picture: {red} red pixels");
+    // `sample` names it too, in the one place every command resolves it.
+    let named = dir.path().join("named.png");
+    let run = vena(&["render", "sample", "-o", s(&named), "--size", "64x64", "--msaa", "1"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(image::open(&named).unwrap().to_rgb8(), sample, "`sample` is the built-in sample");
+}
+
+#[test]
+fn msaa_takes_the_sample_counts_the_adapter_supports_and_names_them_otherwise() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.png");
+    for n in ["1", "4"] {
+        let run = vena(&["render", "-o", s(&out), "--size", "32x32", "--msaa", n]);
+        assert!(run.status.success(), "--msaa {n}: {}", String::from_utf8_lossy(&run.stderr));
+    }
+    for n in ["2", "3"] {
+        let run = vena(&["render", "-o", s(&out), "--size", "32x32", "--msaa", n]);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "--msaa {n} is refused: {err}");
+        assert!(err.contains(&format!("{n}× MSAA is not supported")) && err.contains("use one of 1, 4"), "{err}");
+        let ours: Vec<&str> = err.lines().filter(|l| l.starts_with("vena")).collect();
+        assert_eq!(ours.len(), 1, "one line: {err}");
+    }
 }
 
 #[test]

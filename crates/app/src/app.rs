@@ -174,6 +174,11 @@ impl VenaApp {
         }
     }
 
+    /// Where the reason the viewer stopped is kept (see [`Startup::failure`]).
+    pub fn failure(&self) -> Arc<Mutex<Option<String>>> {
+        self.failure.clone()
+    }
+
     /// Stops the viewer for a reason the caller reports (the window closes, `run` returns it).
     pub(crate) fn fail(&mut self, why: String, ctx: &egui::Context) {
         if let Ok(mut f) = self.failure.lock() {

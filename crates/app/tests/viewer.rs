@@ -459,3 +459,68 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
     h.key_press(Key::F4);
     assert_eq!(view_pixels(&mut h).0, mono);
 }
+
+#[test]
+fn the_name_sample_opens_the_built_in_sample() {
+    let h = harness(Some(PathBuf::from(vena_mesh::samples::SAMPLE_NAME)), SettingsStore::none());
+    let app = h.state();
+    assert!(app.errors.is_empty(), "{:?}", app.errors);
+    let model = app.models.base.as_ref().unwrap();
+    assert_eq!(model.path, None, "the built-in sample, not a file");
+    assert_eq!(model.mesh.triangle_count(), vena_mesh::samples::neck_veins().triangle_count());
+}
+
+#[test]
+fn a_benchmark_whose_model_cannot_be_opened_stops_with_the_error() {
+    let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(|cc| {
+        let mut startup = Startup::new(SettingsStore::none(), Some(PathBuf::from("/no/such/model.obj")));
+        startup.benchmark_frames = Some(5);
+        VenaApp::new(cc, startup)
+    });
+    let failure = h.state().failure();
+    wait_until(&mut h, |_| failure.lock().unwrap().is_some());
+    let why = failure.lock().unwrap().clone().unwrap();
+    assert!(why.contains("Could not open model.obj") && why.contains("/no/such/model.obj"), "{why}");
+}
+
+#[test]
+fn a_saved_wireframe_is_drawn_on_every_model_shown() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("settings.ron");
+    let mut s = vena_app::Settings::default();
+    s.render.wireframe = true;
+    s.hud = false;
+    SettingsStore::at(&path).save(&s).unwrap();
+    let mut h = harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
+    let has_wireframe = |app: &VenaApp| app.shown().and_then(|m| m.gpu.as_ref()).is_some_and(|g| g.has_wireframe());
+    wait_until(&mut h, has_wireframe);
+    let (wired, _) = view_pixels(&mut h);
+    h.key_press(Key::L);
+    let (bare, _) = view_pixels(&mut h);
+    assert!(wired.pixels().zip(bare.pixels()).filter(|(a, b)| a != b).count() > 1000, "the wireframe is drawn");
+    // On again, one level up and back to the model as loaded: each shown model has its edges.
+    h.key_press(Key::L);
+    h.key_press(Key::Plus);
+    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, has_wireframe);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Num0);
+    settle(&mut h);
+    assert_eq!(h.state().models.level, 0, "Ctrl+0: back to the model as loaded");
+    assert!(has_wireframe(h.state()));
+    assert_eq!(view_pixels(&mut h).0, wired, "the same wireframe picture as before");
+}
+
+#[test]
+fn cancelled_loads_are_silent_and_models_are_told_apart() {
+    let mut h = aneurysm();
+    let first = h.state().models.base.as_ref().unwrap().generation;
+    let ctx = h.ctx.clone();
+    h.state_mut().open(Some(shared("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
+    h.key_press(Key::Escape);
+    wait_until(&mut h, |app| app.models.load.is_none());
+    assert!(h.state().errors.is_empty(), "a cancelled load says nothing: {:?}", h.state().errors);
+    h.state_mut().open(Some(shared("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
+    wait_until(&mut h, |app| app.models.load.is_none());
+    let second = h.state().models.base.as_ref().unwrap().generation;
+    assert_ne!(first, second, "a new model, a new generation (the view's cache keys on it)");
+}

@@ -58,20 +58,18 @@ fn obj_index_errors_name_their_line() {
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x3\n", 4, |k| matches!(k, ErrorKind::BadNumber { token } if token == "x3")),
         ("v 0 0\n", 1, |k| matches!(k, ErrorKind::Syntax(m) if m.contains("3 coordinates"))),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", 4, |k| matches!(k, ErrorKind::BadNumber { .. })),
-        ("v 1e999999 0 0\n", 1, |_| true),
     ];
     for (i, (text, line, ok)) in cases.iter().enumerate() {
         let path = write(dir.path(), &format!("case{i}.obj"), text);
-        match vena_mesh::load(&path) {
-            Err(e) => {
-                assert!(ok(&e.kind), "case {i}: {e}");
-                if *line > 1 || !text.starts_with("v 1e9") {
-                    assert_eq!(e.location, Location::Line(*line), "case {i}: {e}");
-                }
-            }
-            Ok(m) => assert!(text.starts_with("v 1e9"), "case {i} opened with {} triangles", m.triangle_count()),
-        }
+        let e = error(&path);
+        assert!(ok(&e.kind), "case {i}: {e}");
+        assert_eq!(e.location, Location::Line(*line), "case {i}: {e}");
     }
+    // A coordinate past f32's range is infinite: the vertex is dropped with a warning, and a file
+    // with nothing else has nothing to show (an error for the whole file, not for a line).
+    let e = error(&write(dir.path(), "huge.obj", "v 1e999999 0 0\n"));
+    assert!(matches!(&e.kind, ErrorKind::NoTriangles(why) if why.contains("0 vertices")), "{e}");
+    assert_eq!(e.location, Location::None, "{e}");
 }
 
 #[test]
@@ -308,4 +306,29 @@ fn polygons_that_revisit_their_corners_are_fanned() {
     let m = common::load(&write(dir.path(), "revisits.obj", obj));
     assert!(m.warnings.iter().any(|w| w.kind == "degenerate-polygon"), "{:?}", m.warnings);
     assert!(m.triangle_count() > 0);
+}
+
+#[test]
+fn non_finite_vertex_colours_become_white_with_a_warning_in_every_reader() {
+    let dir = tempfile::tempdir().unwrap();
+    let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+               property float red\nproperty float green\nproperty float blue\nelement face 1\n\
+               property list uchar int vertex_indices\nend_header\n\
+               0 0 0 nan 0.5 0.5\n1 0 0 0.25 inf 0.5\n0 1 0 0.1 0.2 0.3\n3 0 1 2\n";
+    let vtk = "# vtk DataFile Version 3.0\ncolours\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n\
+               POLYGONS 1 4\n3 0 1 2\nPOINT_DATA 3\nCOLOR_SCALARS rgb 3\nnan 0.5 0.5\n0.25 inf 0.5\n0.1 0.2 0.3\n";
+    for (name, text) in [("nan.ply", ply), ("nan.vtk", vtk)] {
+        let m = common::load(&write(dir.path(), name, text));
+        assert_eq!(m.validate(), Ok(()), "{name}");
+        let colors = m.colors.as_ref().unwrap_or_else(|| panic!("{name}: colours kept"));
+        assert_eq!(colors[0], [1.0, 0.5, 0.5], "{name}: the NaN component becomes white");
+        assert_eq!(colors[1], [0.25, 1.0, 0.5], "{name}: so does the infinite one");
+        assert!((colors[2][2] - 0.3).abs() < 1e-6, "{name}: the others are kept");
+        let w = m.warnings.iter().find(|w| w.kind == "non-finite-color").unwrap_or_else(|| panic!("{name}: warned"));
+        assert_eq!(w.count, 2, "{name}");
+    }
+    // And the check that every reader's output passes says so when it does not.
+    let mut bad = common::load(&write(dir.path(), "ok.ply", ply));
+    bad.colors.as_mut().unwrap()[2][0] = f32::NAN;
+    assert!(bad.validate().unwrap_err().contains("colour"), "validate() checks colours");
 }

@@ -1,0 +1,99 @@
+//! What the renderer refuses instead of panicking or drawing less than asked: buffers the device
+//! cannot hold, sample counts the adapter does not support, and a wireframe never prepared.
+
+mod common;
+
+use glam::Mat4;
+use vena_render::{FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer};
+
+/// A device on the test adapter that allows buffers of at most `max_buffer_size` bytes.
+fn small_device(max_buffer_size: u64) -> GpuContext {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::VULKAN));
+    let adapter = adapters
+        .into_iter()
+        .find(|a| a.get_info().device_type == wgpu::DeviceType::Cpu)
+        .expect("the limits tests need lavapipe (mesa-vulkan-drivers)");
+    let limits = wgpu::Limits { max_buffer_size, ..vena_render::device_limits(&adapter) };
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("small device"),
+        required_limits: limits,
+        ..Default::default()
+    }))
+    .unwrap();
+    GpuContext::from_device(device, queue, &adapter)
+}
+
+#[test]
+fn a_model_too_large_for_one_buffer_is_refused_before_anything_is_made() {
+    let mesh = common::aneurism();
+    // 7,485 triangles: 89,820 bytes of indices; 3,862 vertices: 46,344 bytes of positions.
+    let ctx = small_device(64 * 1024);
+    match GpuMesh::upload(&ctx, &mesh) {
+        Err(RenderError::TooLarge { what, bytes, max }) => {
+            assert_eq!((what, bytes, max), ("triangle indices", 89_820, 65_536));
+        }
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a 90 kB index buffer was made on a device that allows 64 kB"),
+    }
+    let message = GpuMesh::upload(&ctx, &mesh).err().unwrap().to_string();
+    assert!(message.contains("too large for this graphics device"), "{message}");
+    // The same device takes a model that fits.
+    let small = vena_mesh::samples::icosphere(2);
+    assert!(GpuMesh::upload(&ctx, &small).is_ok());
+    // The real limits of the adapter are far above wgpu's 256 MiB default.
+    assert!(common::ctx().device.limits().max_buffer_size > 256 << 20);
+}
+
+#[test]
+fn sample_counts_the_adapter_lacks_are_refused_with_the_ones_it_has() {
+    let ctx = common::ctx();
+    assert!(ctx.sample_counts.contains(&1) && ctx.sample_counts.contains(&4), "{:?}", ctx.sample_counts);
+    for n in [2, 3, 5] {
+        if ctx.sample_counts.contains(&n) {
+            continue;
+        }
+        let e = OffscreenTarget::new(ctx, [8, 8], n).err().expect("refused");
+        assert!(
+            matches!(&e, RenderError::Msaa { samples, allowed, .. } if *samples == n && *allowed == ctx.sample_counts),
+            "{e}"
+        );
+        assert!(e.to_string().contains("use one of 1, 4"), "{e}");
+    }
+}
+
+#[test]
+fn a_wireframe_asked_for_but_not_prepared_is_an_error_not_a_bare_surface() {
+    let ctx = common::ctx();
+    let mesh = vena_mesh::samples::icosphere(2);
+    let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
+    let options = RenderOptions { size: [32, 32], msaa: 1, wireframe: true, ..RenderOptions::default() };
+    let fov = vena_camera::DEFAULT_FOV_Y_DEGREES.to_radians();
+    let b = mesh.bounds();
+    let framing = vena_camera::Framing::for_box(b.min, b.max, fov, 1.0);
+    let eye = framing.camera(vena_camera::StandardView::Front.orientation(), false, fov, 1.0);
+    let camera = FrameCamera {
+        view: eye.view_matrix(),
+        projection: eye.projection_matrix(1.0, framing.radius),
+        orthographic: false,
+    };
+    let mut renderer = Renderer::new(ctx);
+    let e = renderer
+        .render_image(ctx, &gpu, Mat4::from_translation(framing.model_offset), &camera, &options)
+        .err()
+        .expect("refused");
+    assert!(matches!(e, RenderError::WireframeNotPrepared), "{e}");
+    gpu.prepare_wireframe(ctx, &mesh).unwrap();
+    let with =
+        renderer.render_image(ctx, &gpu, Mat4::from_translation(framing.model_offset), &camera, &options).unwrap();
+    let without = renderer
+        .render_image(
+            ctx,
+            &gpu,
+            Mat4::from_translation(framing.model_offset),
+            &camera,
+            &RenderOptions { wireframe: false, ..options },
+        )
+        .unwrap();
+    assert_ne!(with, without, "the prepared wireframe is drawn");
+}
