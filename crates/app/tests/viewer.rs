@@ -114,6 +114,12 @@ fn pointer(h: &mut Harness<'_, VenaApp>, event: egui::Event) {
     h.step();
 }
 
+/// Presses or releases the primary button at `pos`.
+fn button(h: &mut Harness<'_, VenaApp>, pos: Pos2, pressed: bool) {
+    let button = egui::PointerButton::Primary;
+    pointer(h, egui::Event::PointerButton { pos, button, pressed, modifiers: egui::Modifiers::NONE });
+}
+
 fn drag(h: &mut Harness<'_, VenaApp>, button: egui::PointerButton, path: &[Pos2]) {
     pointer(h, egui::Event::PointerMoved(path[0]));
     pointer(h, egui::Event::PointerButton { pos: path[0], button, pressed: true, modifiers: egui::Modifiers::NONE });
@@ -222,29 +228,13 @@ fn hud_pads_move_and_turn_the_camera() {
     let before = h.state().scene.clone().unwrap().camera;
     let top = pads[0].centre - Vec2::new(0.0, pads[0].a * 0.85);
     pointer(&mut h, egui::Event::PointerMoved(top));
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: top,
-            button: egui::PointerButton::Primary,
-            pressed: true,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, top, true);
     for _ in 0..8 {
         h.step();
     }
     assert!(h.state().control.pad_active.is_some(), "the pad is shown pressed (with its arrow)");
     let pressed_picture = h.render().unwrap();
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: top,
-            button: egui::PointerButton::Primary,
-            pressed: false,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, top, false);
     settle(&mut h);
     let after = h.state().scene.clone().unwrap().camera;
     let delta = after.position - before.position;
@@ -260,27 +250,11 @@ fn hud_pads_move_and_turn_the_camera() {
     // Hold the turn pad's right end: roll right, position unchanged.
     let right = pads[1].centre + Vec2::new(pads[1].a * 0.85, 0.0);
     pointer(&mut h, egui::Event::PointerMoved(right));
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: right,
-            button: egui::PointerButton::Primary,
-            pressed: true,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, right, true);
     for _ in 0..8 {
         h.step();
     }
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: right,
-            button: egui::PointerButton::Primary,
-            pressed: false,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, right, false);
     settle(&mut h);
     let rolled = h.state().scene.clone().unwrap().camera;
     assert_eq!(rolled.position, after.position);
@@ -291,27 +265,11 @@ fn hud_pads_move_and_turn_the_camera() {
     // The centre circle turns in proportion: a point right of centre yaws right.
     let c = pads[1].centre + Vec2::new(pads[1].circle_radius * 0.5, 0.0);
     pointer(&mut h, egui::Event::PointerMoved(c));
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: c,
-            button: egui::PointerButton::Primary,
-            pressed: true,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, c, true);
     for _ in 0..8 {
         h.step();
     }
-    pointer(
-        &mut h,
-        egui::Event::PointerButton {
-            pos: c,
-            button: egui::PointerButton::Primary,
-            pressed: false,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
+    button(&mut h, c, false);
     settle(&mut h);
     let yawed = h.state().scene.clone().unwrap().camera;
     assert!(yawed.forward().dot(rolled.right()) > 0.0, "turned right");

@@ -247,34 +247,13 @@ fn bucket_pass(
         let k = t[i].min(t[(i + 1) % 3]);
         vertices.contains(&k).then(|| (k - base) as usize)
     };
-    let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
-    let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
-    let counts: Vec<Vec<u32>> = triangles
-        .par_chunks(part_len)
-        .map(|part| {
-            let mut c = vec![0u32; len];
-            for t in part {
-                for i in 0..3 {
-                    if let Some(k) = key(t, i) {
-                        c[k] += 1;
-                    }
-                }
+    let (part_len, offsets, mut starts, running) = counted_slots(triangles, len, |t, slot| {
+        for i in 0..3 {
+            if let Some(k) = key(t, i) {
+                slot(k);
             }
-            c
-        })
-        .collect();
-    let mut offsets = vec![0u32; len + 1];
-    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; len]).collect();
-    let mut running = 0u32;
-    for v in 0..len {
-        offsets[v] = running;
-        for (p, c) in counts.iter().enumerate() {
-            starts[p][v] = running;
-            running += c[v];
         }
-    }
-    offsets[len] = running;
-    drop(counts);
+    });
     // Entry: half-edge index (low 32 bits), the edge's larger vertex (bits 32..62), and whether
     // the half-edge runs from the smaller vertex to the larger (bit 63).
     let mut entry_storage = vec![0u64; running as usize];
@@ -426,35 +405,48 @@ fn atomic_u64(v: &mut [u64]) -> &[AtomicU64] {
     }
 }
 
-/// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
-fn vertex_fans(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+/// The counting pass of a parallel CSR fill: triangles are cut into parts, each part counts the
+/// entries `keys` gives each of `len` buckets, and each part gets its own running slot in every
+/// bucket, after the earlier parts' (so entries keep triangle order). Returns the part length,
+/// the buckets' offsets (`len + 1`), each part's first slot per bucket, and the total.
+fn counted_slots(
+    triangles: &[[u32; 3]],
+    len: usize,
+    keys: impl Fn(&[u32; 3], &mut dyn FnMut(usize)) + Sync,
+) -> (usize, Vec<u32>, Vec<Vec<u32>>, u32) {
     let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
     let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
     let counts: Vec<Vec<u32>> = triangles
         .par_chunks(part_len)
         .map(|part| {
-            let mut c = vec![0u32; vertex_count];
+            let mut c = vec![0u32; len];
             for t in part {
-                for &v in t {
-                    c[v as usize] += 1;
-                }
+                keys(t, &mut |k| c[k] += 1);
             }
             c
         })
         .collect();
-    // offsets[v] = fans before v; each part starts where the earlier parts' share of v ends.
-    let mut offsets = vec![0u32; vertex_count + 1];
-    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; vertex_count]).collect();
+    let mut offsets = vec![0u32; len + 1];
+    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; len]).collect();
     let mut running = 0u32;
-    for v in 0..vertex_count {
+    for v in 0..len {
         offsets[v] = running;
         for (p, c) in counts.iter().enumerate() {
             starts[p][v] = running;
             running += c[v];
         }
     }
-    offsets[vertex_count] = running;
-    drop(counts);
+    offsets[len] = running;
+    (part_len, offsets, starts, running)
+}
+
+/// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
+fn vertex_fans(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+    let (part_len, offsets, mut starts, running) = counted_slots(triangles, vertex_count, |t, slot| {
+        for &v in t {
+            slot(v as usize);
+        }
+    });
     // Parts write disjoint, interleaved slots of one array: relaxed atomic stores, which are plain
     // stores on common hardware.
     let mut fans = vec![0u32; running as usize];

@@ -13,7 +13,10 @@ impl Blit {
     /// A blit into targets of `format` (single-sampled, no depth).
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Blit {
         let device = &ctx.device;
-        let shader = device.create_shader_module(wgpu::include_wgsl!("shaders/blit.wgsl"));
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("blit.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::blit().into()),
+        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit layout"),
             entries: &[
@@ -27,16 +30,7 @@ impl Blit {
                     },
                     count: None,
                 },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(16),
-                    },
-                    count: None,
-                },
+                uniform_entry(1, 16),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -112,4 +106,18 @@ pub(crate) fn full_screen_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// A fragment-stage uniform buffer of `size` bytes at `binding` (the blit's and compositor's parameters).
+pub(crate) fn uniform_entry(binding: u32, size: u64) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(size),
+        },
+        count: None,
+    }
 }

@@ -3,7 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-/// Matches `Uniforms` in shaders/mesh.wgsl and shaders/background.wgsl.
+/// Matches `Uniforms` in shaders/uniforms.wgsl (tests/shaders.rs checks size and offsets).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct Uniforms {

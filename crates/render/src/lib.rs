@@ -10,6 +10,7 @@ pub mod gpu_types;
 pub mod offscreen;
 pub mod options;
 mod renderer;
+pub mod shaders;
 mod stereo;
 
 pub use blit::Blit;

@@ -38,8 +38,14 @@ pub struct Renderer {
 impl Renderer {
     pub fn new(ctx: &GpuContext) -> Renderer {
         let device = &ctx.device;
-        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("shaders/mesh.wgsl"));
-        let background_shader = device.create_shader_module(wgpu::include_wgsl!("shaders/background.wgsl"));
+        let module = |label, source: String| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        let mesh_shader = module("mesh.wgsl", crate::shaders::mesh());
+        let background_shader = module("background.wgsl", crate::shaders::background());
         let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("uniforms layout"),
             entries: &[wgpu::BindGroupLayoutEntry {

@@ -32,7 +32,10 @@ pub struct Compositor {
 impl Compositor {
     pub fn new(ctx: &GpuContext) -> Compositor {
         let device = &ctx.device;
-        let shader = device.create_shader_module(wgpu::include_wgsl!("shaders/compositor.wgsl"));
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("compositor.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::compositor().into()),
+        });
         let texture = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::FRAGMENT,
@@ -45,20 +48,7 @@ impl Compositor {
         };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compositor layout"),
-            entries: &[
-                texture(0),
-                texture(1),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(size_of::<Params>() as u64),
-                    },
-                    count: None,
-                },
-            ],
+            entries: &[texture(0), texture(1), crate::blit::uniform_entry(2, size_of::<Params>() as u64)],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("compositor pipeline layout"),

@@ -306,6 +306,19 @@ pub(crate) struct Faces {
 }
 
 impl Faces {
+    /// Adds a triangle strip's triangles, every other one turned so that the strip keeps one
+    /// winding (VTK's convention).
+    pub fn push_strip(&mut self, strip: &[u32]) {
+        for k in 0..strip.len().saturating_sub(2) {
+            let t = if k % 2 == 0 {
+                [strip[k], strip[k + 1], strip[k + 2]]
+            } else {
+                [strip[k + 1], strip[k], strip[k + 2]]
+            };
+            self.triangles.push(t);
+        }
+    }
+
     /// Adds a face; `Err(corners)` when it has fewer than 3 corners.
     pub fn push(&mut self, face: &[u32]) -> Result<(), ErrorKind> {
         match face.len() {

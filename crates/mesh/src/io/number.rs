@@ -39,29 +39,13 @@ pub(crate) fn fast_path(s: &[u8]) -> Option<(f32, usize)> {
     let mut m: u64 = 0;
     let mut digits = 0u32;
     let start = i;
-    while let Some(&b) = s.get(i) {
-        let d = b.wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-        digits += 1;
-        i += 1;
-    }
+    i = accumulate_digits(s, i, &mut m, &mut digits);
     let int_digits = i - start;
     let mut frac = 0usize;
     if s.get(i) == Some(&b'.') {
         i += 1;
         let fs = i;
-        while let Some(&b) = s.get(i) {
-            let d = b.wrapping_sub(b'0');
-            if d > 9 {
-                break;
-            }
-            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-            digits += 1;
-            i += 1;
-        }
+        i = accumulate_digits(s, i, &mut m, &mut digits);
         frac = i - fs;
     }
     if int_digits + frac == 0 || digits > 19 || frac > 22 || m >= 1 << 53 {
@@ -145,4 +129,20 @@ mod tests {
         assert!(parse_f32(b".").is_none());
         assert!(parse_f32(b"-").is_none());
     }
+}
+
+/// Adds the decimal digits at `s[i..]` to the mantissa `m` (wrapping: the caller checks the digit
+/// count), counting them; returns where they end.
+#[inline(always)]
+fn accumulate_digits(s: &[u8], mut i: usize, m: &mut u64, digits: &mut u32) -> usize {
+    while let Some(&b) = s.get(i) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        *digits += 1;
+        i += 1;
+    }
+    i
 }

@@ -23,6 +23,18 @@ pub(crate) enum Endian {
     Big,
 }
 
+/// A `$t` of `$n` bytes from the front of `$b`, in byte order `$e`.
+macro_rules! get {
+    ($b:expr, $e:expr, $t:ty, $n:expr) => {{
+        let mut a = [0u8; $n];
+        a.copy_from_slice(&$b[..$n]);
+        match $e {
+            Endian::Little => <$t>::from_le_bytes(a),
+            Endian::Big => <$t>::from_be_bytes(a),
+        }
+    }};
+}
+
 impl Scalar {
     pub fn size(self) -> usize {
         match self {
@@ -73,52 +85,32 @@ impl Scalar {
     /// Reads one value from the front of `b` (which must hold at least `size()` bytes) as `f64`.
     #[inline]
     pub fn read_f64(self, b: &[u8], e: Endian) -> f64 {
-        macro_rules! get {
-            ($t:ty, $n:expr) => {{
-                let mut a = [0u8; $n];
-                a.copy_from_slice(&b[..$n]);
-                match e {
-                    Endian::Little => <$t>::from_le_bytes(a),
-                    Endian::Big => <$t>::from_be_bytes(a),
-                }
-            }};
-        }
         match self {
             Scalar::I8 => f64::from(b[0] as i8),
             Scalar::U8 => f64::from(b[0]),
-            Scalar::I16 => f64::from(get!(i16, 2)),
-            Scalar::U16 => f64::from(get!(u16, 2)),
-            Scalar::I32 => f64::from(get!(i32, 4)),
-            Scalar::U32 => f64::from(get!(u32, 4)),
-            Scalar::I64 => get!(i64, 8) as f64,
-            Scalar::U64 => get!(u64, 8) as f64,
-            Scalar::F32 => f64::from(get!(f32, 4)),
-            Scalar::F64 => get!(f64, 8),
+            Scalar::I16 => f64::from(get!(b, e, i16, 2)),
+            Scalar::U16 => f64::from(get!(b, e, u16, 2)),
+            Scalar::I32 => f64::from(get!(b, e, i32, 4)),
+            Scalar::U32 => f64::from(get!(b, e, u32, 4)),
+            Scalar::I64 => get!(b, e, i64, 8) as f64,
+            Scalar::U64 => get!(b, e, u64, 8) as f64,
+            Scalar::F32 => f64::from(get!(b, e, f32, 4)),
+            Scalar::F64 => get!(b, e, f64, 8),
         }
     }
 
     /// Reads one value as an integer; floats must be whole numbers.
     #[inline]
     pub fn read_i64(self, b: &[u8], e: Endian) -> Option<i64> {
-        macro_rules! get {
-            ($t:ty, $n:expr) => {{
-                let mut a = [0u8; $n];
-                a.copy_from_slice(&b[..$n]);
-                match e {
-                    Endian::Little => <$t>::from_le_bytes(a),
-                    Endian::Big => <$t>::from_be_bytes(a),
-                }
-            }};
-        }
         Some(match self {
             Scalar::I8 => i64::from(b[0] as i8),
             Scalar::U8 => i64::from(b[0]),
-            Scalar::I16 => i64::from(get!(i16, 2)),
-            Scalar::U16 => i64::from(get!(u16, 2)),
-            Scalar::I32 => i64::from(get!(i32, 4)),
-            Scalar::U32 => i64::from(get!(u32, 4)),
-            Scalar::I64 => get!(i64, 8),
-            Scalar::U64 => i64::try_from(get!(u64, 8)).ok()?,
+            Scalar::I16 => i64::from(get!(b, e, i16, 2)),
+            Scalar::U16 => i64::from(get!(b, e, u16, 2)),
+            Scalar::I32 => i64::from(get!(b, e, i32, 4)),
+            Scalar::U32 => i64::from(get!(b, e, u32, 4)),
+            Scalar::I64 => get!(b, e, i64, 8),
+            Scalar::U64 => i64::try_from(get!(b, e, u64, 8)).ok()?,
             Scalar::F32 | Scalar::F64 => whole(self.read_f64(b, e))?,
         })
     }

@@ -124,16 +124,7 @@ impl<'a, 'c> Reader<'a, 'c> {
                         face.extend(ids.iter().map(|&i| i as u32));
                         match what.as_slice() {
                             b"POLYGONS" => faces.push(&face).map_err(|k| ParseError::at(at, k))?,
-                            b"TRIANGLE_STRIPS" => {
-                                for k in 0..face.len().saturating_sub(2) {
-                                    let t = if k % 2 == 0 {
-                                        [face[k], face[k + 1], face[k + 2]]
-                                    } else {
-                                        [face[k + 1], face[k], face[k + 2]]
-                                    };
-                                    faces.triangles.push(t);
-                                }
-                            }
+                            b"TRIANGLE_STRIPS" => faces.push_strip(&face),
                             _ => {}
                         }
                     }

@@ -300,14 +300,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 }
                 start = end as usize;
                 if strips {
-                    for k in 0..face.len().saturating_sub(2) {
-                        let t = if k % 2 == 0 {
-                            [face[k], face[k + 1], face[k + 2]]
-                        } else {
-                            [face[k + 1], face[k], face[k + 2]]
-                        };
-                        faces.triangles.push(t);
-                    }
+                    faces.push_strip(&face);
                 } else {
                     faces.push(&face).map_err(|k| ParseError::at(piece.at, k))?;
                 }

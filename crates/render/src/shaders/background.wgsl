@@ -1,19 +1,6 @@
 // The background: one triangle over the whole view, coloured from top to bottom.
 
-struct Uniforms {
-    model_view: mat4x4<f32>,
-    projection: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
-    color: vec4<f32>,
-    light: vec4<f32>,
-    params: vec4<f32>,
-    wire_color: vec4<f32>,
-    background_top: vec4<f32>,
-    background_bottom: vec4<f32>,
-    mode: vec4<u32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
+// `Uniforms` and its binding `u` come from uniforms.wgsl, which the renderer puts first.
 
 struct Out {
     @builtin(position) clip: vec4<f32>,

@@ -3,20 +3,7 @@
 // whether it runs per vertex (0, 1) or per fragment (2-5, flat). Lighting is two-sided: the back of
 // a surface (seen through an open vessel end) is lit with its normal turned towards the viewer.
 
-struct Uniforms {
-    model_view: mat4x4<f32>,
-    projection: mat4x4<f32>,
-    normal_matrix: mat4x4<f32>,
-    color: vec4<f32>,
-    light: vec4<f32>,
-    params: vec4<f32>,
-    wire_color: vec4<f32>,
-    background_top: vec4<f32>,
-    background_bottom: vec4<f32>,
-    mode: vec4<u32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
+// `Uniforms` and its binding `u` come from uniforms.wgsl, which the renderer puts first.
 
 const MODE_GOURAUD: u32 = 0u;
 const MODE_DIFFUSE_VERTEX: u32 = 1u;

@@ -1,0 +1,30 @@
+//! The WGSL sources as the renderer compiles them: the mesh and background shaders share one
+//! `Uniforms` block (uniforms.wgsl), put before each, so it is written once.
+
+pub const UNIFORMS: &str = include_str!("shaders/uniforms.wgsl");
+
+pub fn mesh() -> String {
+    format!("{UNIFORMS}\n{}", include_str!("shaders/mesh.wgsl"))
+}
+
+pub fn background() -> String {
+    format!("{UNIFORMS}\n{}", include_str!("shaders/background.wgsl"))
+}
+
+pub fn compositor() -> &'static str {
+    include_str!("shaders/compositor.wgsl")
+}
+
+pub fn blit() -> &'static str {
+    include_str!("shaders/blit.wgsl")
+}
+
+/// Every shader as compiled, with its file name (for validation tests).
+pub fn all() -> Vec<(&'static str, String)> {
+    vec![
+        ("mesh.wgsl", mesh()),
+        ("background.wgsl", background()),
+        ("compositor.wgsl", compositor().to_owned()),
+        ("blit.wgsl", blit().to_owned()),
+    ]
+}
