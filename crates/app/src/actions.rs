@@ -7,6 +7,7 @@ use vena_camera::FlyInput;
 
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
+use crate::loader::Job;
 
 impl VenaApp {
     /// Runs an action from a key or a menu.
@@ -14,13 +15,15 @@ impl VenaApp {
         let aspect = self.aspect();
         match action {
             Action::Open => {
-                let picked = rfd::FileDialog::new()
-                    .add_filter("Surface models", &["obj", "stl", "ply", "vtk", "vtp"])
-                    .add_filter("All files", &["*"])
-                    .pick_file();
-                match picked {
-                    Some(p) => self.open(Some(p), ctx),
-                    None => self.open_path_open = true,
+                // The platform's dialog runs in a worker: it can take long to appear (or never
+                // answer, without a desktop portal), and the window must keep drawing meanwhile.
+                if self.file_dialog.is_none() {
+                    self.file_dialog = Some(Job::spawn("the file dialog", "Waiting for", ctx.clone(), |_, _| {
+                        Ok(rfd::FileDialog::new()
+                            .add_filter("Surface models", &["obj", "stl", "ply", "vtk", "vtp"])
+                            .add_filter("All files", &["*"])
+                            .pick_file())
+                    }));
                 }
             }
             Action::Reload => {
@@ -89,10 +92,21 @@ impl VenaApp {
         }
     }
 
-    pub(crate) fn keyboard(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
+    /// Opens what the file dialog picked; without a choice (or a dialog), the "open a path" window.
+    pub(crate) fn poll_file_dialog(&mut self, ctx: &egui::Context) {
+        let Some(result) = self.file_dialog.as_ref().and_then(Job::poll) else { return };
+        self.file_dialog = None;
+        match result {
+            Ok(Some(path)) => self.open(Some(path), ctx),
+            Ok(None) | Err(_) => self.open_path_open = true,
         }
+    }
+
+    /// Keys run their actions unless text is being typed; Ctrl shortcuts run even then (Ctrl+Q
+    /// quits from a text field too). A button or slider that has focus after a click does not
+    /// take the keys away.
+    pub(crate) fn keyboard(&mut self, ctx: &egui::Context) {
+        let typing = ctx.text_edit_focused();
         let pressed: Vec<(Key, Modifiers)> = ctx.input(|i| {
             i.events
                 .iter()
@@ -104,6 +118,9 @@ impl VenaApp {
         });
         for (key, modifiers) in pressed {
             let ctrl = modifiers.command || modifiers.ctrl;
+            if typing && !ctrl {
+                continue;
+            }
             if let Some(b) = BINDINGS.iter().find(|b| {
                 b.key == key && (b.modifiers.command || b.modifiers.ctrl) == ctrl && b.modifiers.alt == modifiers.alt
             }) {
@@ -115,7 +132,7 @@ impl VenaApp {
 
 /// The free camera's input from held keys.
 pub(crate) fn fly_keys(ctx: &egui::Context) -> FlyInput {
-    if ctx.egui_wants_keyboard_input() {
+    if ctx.text_edit_focused() {
         return FlyInput::default();
     }
     ctx.input(|i| {

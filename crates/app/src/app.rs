@@ -55,6 +55,8 @@ pub struct VenaApp {
     pub licences_open: bool,
     pub open_path_open: bool,
     pub(crate) open_path_text: String,
+    /// The platform's file dialog, while it is open (in a worker).
+    pub(crate) file_dialog: Option<crate::loader::Job<Option<PathBuf>>>,
     pub(crate) display: Display,
     /// Messages for the user: errors stay until dismissed.
     pub errors: Vec<String>,
@@ -102,6 +104,7 @@ impl VenaApp {
             licences_open: false,
             open_path_open: false,
             open_path_text: String::new(),
+            file_dialog: None,
             display: Display::default(),
             errors,
             notices: Vec::new(),
@@ -223,6 +226,7 @@ impl eframe::App for VenaApp {
         }
         self.last_frame = Some(now);
         self.poll_models(&ctx);
+        self.poll_file_dialog(&ctx);
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
         if let Some(p) = dropped.into_iter().next() {
             self.open(Some(p), &ctx);

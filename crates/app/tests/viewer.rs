@@ -482,3 +482,29 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     let second = h.state().models.base.as_ref().unwrap().generation;
     assert_ne!(first, second, "a new model, a new generation (the view's cache keys on it)");
 }
+
+#[test]
+fn keys_still_work_after_a_menu_click_and_ctrl_shortcuts_while_typing() {
+    let mut h = aneurysm();
+    h.get_by_label("View").click();
+    settle(&mut h);
+    h.get_by_label_contains("Wireframe").click();
+    settle(&mut h);
+    assert!(h.state().settings.render.wireframe, "the menu's checkbox ticked");
+    h.key_press(Key::Escape);
+    h.key_press(Key::Num2);
+    settle(&mut h);
+    assert_eq!(h.state().settings.render.shading, ShadingMode::Diffuse, "a clicked widget does not take the keys");
+    // While a path is typed, plain keys are text, but Ctrl shortcuts still act.
+    h.state_mut().open_path_open = true;
+    settle(&mut h);
+    h.get_by_role(egui::accesskit::Role::TextInput).focus();
+    settle(&mut h);
+    h.key_press(Key::Num4);
+    settle(&mut h);
+    assert_eq!(h.state().settings.render.shading, ShadingMode::Diffuse, "typing a 4 is not shading mode 4");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Num5);
+    settle(&mut h);
+    let top = h.state().scene.clone().unwrap().camera.orientation;
+    assert_eq!(top, vena_camera::StandardView::Top.orientation(), "Ctrl+5 (top view) acts while typing");
+}
