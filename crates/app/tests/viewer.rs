@@ -508,3 +508,16 @@ fn keys_still_work_after_a_menu_click_and_ctrl_shortcuts_while_typing() {
     let top = h.state().scene.clone().unwrap().camera.orientation;
     assert_eq!(top, vena_camera::StandardView::Top.orientation(), "Ctrl+5 (top view) acts while typing");
 }
+
+#[test]
+fn plus_twice_makes_two_levels() {
+    let mut h = aneurysm();
+    for level in 1..=2 {
+        h.key_press(Key::Plus);
+        h.step();
+        wait_until(&mut h, |app| app.models.subdivide.is_none());
+        assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+        assert_eq!(h.state().models.level, level);
+    }
+    assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), 7485 * 36);
+}

@@ -80,8 +80,7 @@ fn a_wireframe_asked_for_but_not_prepared_is_an_error_not_a_bare_surface() {
     let mut renderer = Renderer::new(ctx);
     let e = renderer
         .render_image(ctx, &gpu, Mat4::from_translation(framing.model_offset), &camera, &options)
-        .err()
-        .expect("refused");
+        .expect_err("refused");
     assert!(matches!(e, RenderError::WireframeNotPrepared), "{e}");
     gpu.prepare_wireframe(ctx, &mesh).unwrap();
     let with =

@@ -64,6 +64,22 @@ pub(crate) fn fast_path(s: &[u8]) -> Option<(f32, usize)> {
     Some((if negative { -v } else { v }, i))
 }
 
+/// Adds the decimal digits at `s[i..]` to the mantissa `m` (wrapping: the caller checks the digit
+/// count), counting them; returns where they end.
+#[inline(always)]
+fn accumulate_digits(s: &[u8], mut i: usize, m: &mut u64, digits: &mut u32) -> usize {
+    while let Some(&b) = s.get(i) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        *digits += 1;
+        i += 1;
+    }
+    i
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,20 +145,4 @@ mod tests {
         assert!(parse_f32(b".").is_none());
         assert!(parse_f32(b"-").is_none());
     }
-}
-
-/// Adds the decimal digits at `s[i..]` to the mantissa `m` (wrapping: the caller checks the digit
-/// count), counting them; returns where they end.
-#[inline(always)]
-fn accumulate_digits(s: &[u8], mut i: usize, m: &mut u64, digits: &mut u32) -> usize {
-    while let Some(&b) = s.get(i) {
-        let d = b.wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        *m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-        *digits += 1;
-        i += 1;
-    }
-    i
 }
