@@ -95,6 +95,14 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
         h.input_mut().dropped_files.push(Arc::new(Dropped(file.clone())));
         h.step();
         settle(&mut h);
+        // The dropped file is shown, or the viewer says why not.
+        let app = h.state();
+        if app.models.base.as_ref().is_some_and(|m| m.path.as_deref() == Some(file.as_path())) {
+            shown += 1;
+        } else {
+            assert!(!app.errors.is_empty(), "{}: neither shown nor refused with a message", file.display());
+            refused += 1;
+        }
         for _ in 0..40 {
             match rng.below(5) {
                 0 | 1 => {
@@ -164,15 +172,19 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
             }
         }
         settle(&mut h);
+        // The input may have opened another model (reload, recent files, the sample): whatever
+        // it did, a model is on screen or a message says why not, and frames keep coming.
         let app = h.state();
-        let opened = app.models.base.as_ref().is_some_and(|m| m.path.as_deref() == Some(file.as_path()));
-        if opened {
-            shown += 1;
-        } else {
-            assert!(!app.errors.is_empty(), "{}: neither shown nor refused with a message", file.display());
-            refused += 1;
-        }
+        assert!(app.models.base.is_some() || !app.errors.is_empty(), "{}: no model and no message", file.display());
+        let drawn = app.frames_drawn;
         h.state_mut().errors.clear();
+        h.step();
+        h.step();
+        assert!(
+            h.state().models.base.is_none() || h.state().frames_drawn > drawn,
+            "{}: the view stopped drawing",
+            file.display()
+        );
         h.step();
     }
     eprintln!("monkey: {shown} files shown, {refused} refused with a message, {} files", files.len());
