@@ -60,27 +60,16 @@ fn scale_into_f32(n: DVec3) -> Vec3 {
     if !m.is_finite() || m == 0.0 { Vec3::ZERO } else { (n / m * f64::from(f32::MAX) * 1e-3).as_vec3() }
 }
 
-/// `v / |v|`, or zero when `v` has no usable direction.
+/// `v / |v|`, or zero when `v` has no usable direction. Scaled by its largest component first,
+/// so that neither an overflowing nor a partly sub-normal squared length (which loses digits and
+/// gives a vector that is not unit) can spoil it.
 #[inline]
 pub fn normalize_or_zero(v: Vec3) -> Vec3 {
-    let len = v.length();
-    if len > 0.0 && len.is_finite() {
-        let u = v / len;
-        if u.is_finite() {
-            return u;
-        }
-    }
-    if !v.is_finite() {
+    let m = v.abs().max_element();
+    if !(m > 0.0 && m.is_finite()) {
         return Vec3::ZERO;
     }
-    // Sub-normal or overflowing length: rescale by the largest component first.
-    let m = v.abs().max_element();
-    if m > 0.0 {
-        let w = v / m;
-        let u = w / w.length();
-        if u.is_finite() {
-            return u;
-        }
-    }
-    Vec3::ZERO
+    let w = v / m;
+    let u = w / w.length();
+    if u.is_finite() { u } else { Vec3::ZERO }
 }

@@ -192,3 +192,23 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn normalising_keeps_unit_length_at_the_ends_of_f32() {
+    // A squared length that is partly sub-normal lost digits and gave a normal of length 0.79
+    // (found by `normals_are_unit_or_zero` with coordinates near 1e30 and triangles that cancel).
+    for v in [
+        Vec3::new(1e-20, 3e-21, 0.0),
+        Vec3::new(3e-23, -2e-22, 1e-22),
+        Vec3::new(3e38, 3e38, -3e38),
+        Vec3::new(1e-45, 0.0, 0.0),
+        Vec3::new(0.3, -0.4, 12.0),
+    ] {
+        let n = vena_mesh::normals::normalize_or_zero(v);
+        assert!((n.length() - 1.0).abs() < 1e-6, "{v}: {n} has length {}", n.length());
+        assert!(n.dot(v.signum()) >= 0.0 || v.min_element() < 0.0, "{v}: {n}");
+    }
+    for v in [Vec3::ZERO, Vec3::new(f32::NAN, 1.0, 0.0), Vec3::new(f32::INFINITY, 0.0, 0.0)] {
+        assert_eq!(vena_mesh::normals::normalize_or_zero(v), Vec3::ZERO, "{v}");
+    }
+}
