@@ -133,8 +133,10 @@ impl VenaApp {
         self.notices.push((text.into(), Instant::now()));
     }
 
-    /// Starts loading `path` (or the sample); the current model stays until the new one is ready.
+    /// Starts loading `path` (or the sample, also when `path` names it); the current model stays
+    /// until the new one is ready.
     pub fn open(&mut self, path: Option<PathBuf>, ctx: &egui::Context) {
+        let path = path.filter(|p| !vena_mesh::samples::names_sample(p));
         let options = LoadOptions {
             orientation: Orientation::Outward,
             normals: NormalsSource::Compute,
@@ -165,10 +167,10 @@ impl VenaApp {
                         self.settings.remember(&p);
                     }
                 }
-                Event::Subdivided => {}
                 Event::Error(e) => {
-                    if let Some(b) = &mut self.benchmark {
-                        b.failed = true;
+                    // A benchmark cannot go on without its model: stop and report why.
+                    if self.benchmark.take().is_some() {
+                        self.fail(e.replace("\n\n", " "), ctx);
                     }
                     self.errors.push(e);
                 }

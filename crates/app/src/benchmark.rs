@@ -1,6 +1,6 @@
 //! `vena --frames N`: once the model is shown, turn it a little each frame and time the frames,
 //! first as the view moves (a large model drawn as its stand-in), then in full detail; print both
-//! and quit. A model that cannot be shown ends the benchmark with its error.
+//! and quit. A model that cannot be shown ends the benchmark with its error (app.rs).
 
 use std::time::Instant;
 
@@ -14,13 +14,11 @@ pub struct Benchmark {
     done: u32,
     started: Option<Instant>,
     draw_ms: f32,
-    /// The model could not be loaded or made: stop with the error.
-    pub failed: bool,
 }
 
 impl Benchmark {
     pub fn new(frames: u32) -> Benchmark {
-        Benchmark { frames, phase: 0, done: 0, started: None, draw_ms: 0.0, failed: false }
+        Benchmark { frames, phase: 0, done: 0, started: None, draw_ms: 0.0 }
     }
 
     /// Whether this frame counts as moving.
@@ -32,12 +30,6 @@ impl Benchmark {
 impl VenaApp {
     pub(crate) fn benchmark_step(&mut self, ctx: &egui::Context) {
         let Some(b) = self.benchmark else { return };
-        if b.failed {
-            let why = self.errors.first().cloned().unwrap_or_else(|| "the model could not be shown".to_owned());
-            self.benchmark = None;
-            self.fail(why.replace("\n\n", " "), ctx);
-            return;
-        }
         if b.moving() {
             self.moving_until = Some(Instant::now() + std::time::Duration::from_millis(250));
         } else {

@@ -76,12 +76,6 @@ impl Model {
         let name = self.path.as_deref().map_or_else(|| "built-in sample: neck veins".to_owned(), display_name);
         if self.level > 0 { format!("{name}, subdivided ×{}", self.level) } else { name }
     }
-
-    /// Bytes its GPU buffers take (full model and stand-in), for the level cache's budget.
-    pub fn gpu_bytes(&self) -> u64 {
-        let full: u64 = GpuMesh::byte_sizes(&self.mesh).iter().map(|(_, b)| b).sum();
-        full + self.proxy_triangles as u64 * 24
-    }
 }
 
 /// Reports a background job's progress to the UI.
@@ -189,7 +183,7 @@ impl<T> Job<T> {
     }
 }
 
-/// Starts loading `path` (the sample when `None` or named so); `gpu` uploads it in the worker too.
+/// Starts loading `path` (the sample when `None`); `gpu` uploads it in the worker too.
 pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>, repaint: egui::Context) -> LoadJob {
     let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
     Job::spawn(what, "Reading", repaint, move |cancel, progress| {
@@ -198,15 +192,13 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         options.cancel = Some(cancel);
         let report = progress.clone();
         options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
-        let sample = path.as_deref().map_or_else(|| Some(vena_mesh::samples::neck_veins()), vena_mesh::samples::named);
-        let (path, mesh, topology, closed) = match (sample, path) {
-            (Some(mesh), _) => (None, mesh, None, true),
-            (None, Some(p)) => {
+        let (path, mesh, topology, closed) = match path {
+            None => (None, vena_mesh::samples::neck_veins(), None, true),
+            Some(p) => {
                 let loaded = vena_mesh::load_with(&p, &options)?;
                 let closed = loaded.closed_outward();
                 (Some(p), loaded.mesh, loaded.topology, closed)
             }
-            (None, None) => unreachable!("no path means the sample"),
         };
         progress.set("Preparing the picture", 0.97);
         finish(path, mesh, gpu.as_ref(), closed, topology, started, 0)

@@ -15,8 +15,6 @@ use crate::settings::SubdivisionSettings;
 pub enum Event {
     /// A new model replaced the old one: frame it.
     Opened,
-    /// A subdivision level is shown.
-    Subdivided,
     /// A problem to show until dismissed.
     Error(String),
     /// Something to mention in passing.
@@ -143,7 +141,6 @@ impl Models {
                 Ok(model) if model.level as usize == self.levels.len() + 1 => {
                     self.levels.push(model);
                     self.level = self.levels.len();
-                    events.push(Event::Subdivided);
                 }
                 Ok(_) | Err(JobError::Cancelled) => {}
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not subdivide.\n\n{e}"))),

@@ -3,8 +3,9 @@
 //! button, wheel turns and menu clicks. Nothing may panic, every frame must come back, and after
 //! each file the viewer shows a model or says why it could not.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use egui::{Pos2, Vec2};
@@ -31,19 +32,6 @@ impl Rng {
 
     fn point(&mut self, size: Vec2) -> Pos2 {
         Pos2::new(self.below(size.x as usize) as f32, self.below(size.y as usize) as f32)
-    }
-}
-
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
     }
 }
 
@@ -74,7 +62,7 @@ fn settle(h: &mut Harness<'_, VenaApp>) {
 
 #[test]
 fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let data = common::shared_data();
     let mut files = Vec::new();
     corpus(&data, &mut files);
     files.sort();
@@ -92,8 +80,7 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
     let mut rng = Rng(0x5eed_1234_abcd_ef01);
     let (mut shown, mut refused) = (0, 0);
     for file in &files {
-        h.input_mut().dropped_files.push(Arc::new(Dropped(file.clone())));
-        h.step();
+        common::drop_file(&mut h, file);
         settle(&mut h);
         // The dropped file is shown, or the viewer says why not.
         let app = h.state();

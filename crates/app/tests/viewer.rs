@@ -1,24 +1,22 @@
 //! The viewer driven through egui_kittest with the real app state and a real GPU adapter (lavapipe):
 //! files dropped and opened, keys, the arcball, the free camera, the HUD pads, settings and help.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+mod common;
+
+use common::{drop_file, shared};
 use egui::{Key, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::Vec3;
 use vena_app::bindings::{BINDINGS, key_text};
+use vena_app::loader::{Job, JobError};
 use vena_app::settings::SettingsStore;
 use vena_app::{Startup, VenaApp};
 use vena_render::ShadingMode;
-
-fn shared(rel: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data").join(rel);
-    assert!(p.is_file(), "missing {}", p.display());
-    p
-}
 
 const SIZE: Vec2 = Vec2::new(800.0, 600.0);
 
@@ -53,24 +51,6 @@ fn wait_until(h: &mut Harness<'_, VenaApp>, done: impl Fn(&VenaApp) -> bool) {
 /// The centre of the 3D view in points.
 fn view_centre(h: &Harness<'_, VenaApp>) -> Pos2 {
     view_rect(h).center()
-}
-
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
-
-fn drop_file(h: &mut Harness<'_, VenaApp>, path: &Path) {
-    h.input_mut().dropped_files.push(Arc::new(Dropped(path.to_path_buf())));
-    h.step();
 }
 
 #[test]
@@ -481,6 +461,20 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     wait_until(&mut h, |app| app.models.load.is_none());
     let second = h.state().models.base.as_ref().unwrap().generation;
     assert_ne!(first, second, "a new model, a new generation (the view's cache keys on it)");
+    // The same without a race: a reader's own cancellation is the typed Cancelled, which the
+    // viewer keeps quiet about, while a failure is shown.
+    let options = vena_mesh::LoadOptions {
+        cancel: Some(Arc::new(std::sync::atomic::AtomicBool::new(true))),
+        ..Default::default()
+    };
+    let e = vena_mesh::load_with(shared("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();
+    assert_eq!(JobError::from(e), JobError::Cancelled);
+    for (outcome, shown) in [(JobError::Cancelled, false), (JobError::Failed("the disk is gone".to_owned()), true)] {
+        h.state_mut().models.load = Some(Job::spawn("a test", "Reading", ctx.clone(), move |_, _| Err(outcome)));
+        wait_until(&mut h, |app| app.models.load.is_none());
+        assert_eq!(h.state().errors.iter().any(|e| e.contains("the disk is gone")), shown, "{:?}", h.state().errors);
+        assert_eq!(h.state().models.base.as_ref().unwrap().generation, second, "the model shown stays");
+    }
 }
 
 #[test]

@@ -60,11 +60,15 @@ fn scale_into_f32(n: DVec3) -> Vec3 {
     if !m.is_finite() || m == 0.0 { Vec3::ZERO } else { (n / m * f64::from(f32::MAX) * 1e-3).as_vec3() }
 }
 
-/// `v / |v|`, or zero when `v` has no usable direction. Scaled by its largest component first,
-/// so that neither an overflowing nor a partly sub-normal squared length (which loses digits and
-/// gives a vector that is not unit) can spoil it.
+/// `v / |v|`, or zero when `v` has no usable direction. A squared length that overflows or is
+/// sub-normal (which loses digits and gives a vector that is not unit) is avoided by scaling by
+/// the largest component first; the common case divides once.
 #[inline]
 pub fn normalize_or_zero(v: Vec3) -> Vec3 {
+    let squared = v.length_squared();
+    if squared.is_finite() && squared >= f32::MIN_POSITIVE {
+        return v / squared.sqrt();
+    }
     let m = v.abs().max_element();
     if !(m > 0.0 && m.is_finite()) {
         return Vec3::ZERO;

@@ -119,10 +119,15 @@ const BLEND: f32 = 4.0;
 /// `vena render sample`, the viewer's command line), unless a file of that name exists.
 pub const SAMPLE_NAME: &str = "sample";
 
-/// The built-in sample when `path` names it (and no such file exists), else `None`: the one
-/// place the command line and the viewer resolve the name.
+/// Whether `path` names the built-in sample (and no file of that name exists): the one place
+/// the command line and the viewer resolve the name.
+pub fn names_sample(path: &std::path::Path) -> bool {
+    path.as_os_str() == SAMPLE_NAME && !path.exists()
+}
+
+/// The built-in sample when `path` names it, else `None`.
 pub fn named(path: &std::path::Path) -> Option<Mesh> {
-    (path.as_os_str() == SAMPLE_NAME && !path.exists()).then(neck_veins)
+    names_sample(path).then(neck_veins)
 }
 
 /// The sample model at its default resolution (1.5 mm voxels).

@@ -247,10 +247,10 @@ fn bucket_pass(
         let k = t[i].min(t[(i + 1) % 3]);
         vertices.contains(&k).then(|| (k - base) as usize)
     };
-    let (part_len, offsets, mut starts, running) = counted_slots(triangles, len, |t, slot| {
+    let (part_len, offsets, mut starts, running) = counted_slots(triangles, len, |t, c| {
         for i in 0..3 {
             if let Some(k) = key(t, i) {
-                slot(k);
+                c[k] += 1;
             }
         }
     });
@@ -406,13 +406,13 @@ fn atomic_u64(v: &mut [u64]) -> &[AtomicU64] {
 }
 
 /// The counting pass of a parallel CSR fill: triangles are cut into parts, each part counts the
-/// entries `keys` gives each of `len` buckets, and each part gets its own running slot in every
+/// entries `count` adds to each of `len` buckets (a generic closure, inlined: a hot loop), and each part gets its own running slot in every
 /// bucket, after the earlier parts' (so entries keep triangle order). Returns the part length,
 /// the buckets' offsets (`len + 1`), each part's first slot per bucket, and the total.
 fn counted_slots(
     triangles: &[[u32; 3]],
     len: usize,
-    keys: impl Fn(&[u32; 3], &mut dyn FnMut(usize)) + Sync,
+    count: impl Fn(&[u32; 3], &mut [u32]) + Sync,
 ) -> (usize, Vec<u32>, Vec<Vec<u32>>, u32) {
     let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
     let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
@@ -421,7 +421,7 @@ fn counted_slots(
         .map(|part| {
             let mut c = vec![0u32; len];
             for t in part {
-                keys(t, &mut |k| c[k] += 1);
+                count(t, &mut c);
             }
             c
         })
@@ -442,9 +442,9 @@ fn counted_slots(
 
 /// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
 fn vertex_fans(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
-    let (part_len, offsets, mut starts, running) = counted_slots(triangles, vertex_count, |t, slot| {
+    let (part_len, offsets, mut starts, running) = counted_slots(triangles, vertex_count, |t, c| {
         for &v in t {
-            slot(v as usize);
+            c[v as usize] += 1;
         }
     });
     // Parts write disjoint, interleaved slots of one array: relaxed atomic stores, which are plain

@@ -13,10 +13,7 @@ impl Blit {
     /// A blit into targets of `format` (single-sampled, no depth).
     pub fn new(ctx: &GpuContext, format: wgpu::TextureFormat) -> Blit {
         let device = &ctx.device;
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("blit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::blit().into()),
-        });
+        let shader = crate::shaders::module(device, "blit.wgsl", crate::shaders::blit());
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit layout"),
             entries: &[

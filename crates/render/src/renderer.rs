@@ -38,14 +38,8 @@ pub struct Renderer {
 impl Renderer {
     pub fn new(ctx: &GpuContext) -> Renderer {
         let device = &ctx.device;
-        let module = |label, source: String| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            })
-        };
-        let mesh_shader = module("mesh.wgsl", crate::shaders::mesh());
-        let background_shader = module("background.wgsl", crate::shaders::background());
+        let mesh_shader = crate::shaders::module(device, "mesh.wgsl", crate::shaders::mesh());
+        let background_shader = crate::shaders::module(device, "background.wgsl", crate::shaders::background());
         let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("uniforms layout"),
             entries: &[wgpu::BindGroupLayoutEntry {

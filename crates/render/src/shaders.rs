@@ -1,6 +1,18 @@
 //! The WGSL sources as the renderer compiles them: the mesh and background shaders share one
 //! `Uniforms` block (uniforms.wgsl), put before each, so it is written once.
 
+/// A shader module from WGSL source, labelled with its file's name.
+pub(crate) fn module(
+    device: &wgpu::Device,
+    file: &'static str,
+    source: impl Into<std::borrow::Cow<'static, str>>,
+) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(file),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
 pub const UNIFORMS: &str = include_str!("shaders/uniforms.wgsl");
 
 pub fn mesh() -> String {

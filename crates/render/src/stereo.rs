@@ -32,10 +32,7 @@ pub struct Compositor {
 impl Compositor {
     pub fn new(ctx: &GpuContext) -> Compositor {
         let device = &ctx.device;
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("compositor.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::compositor().into()),
-        });
+        let shader = crate::shaders::module(device, "compositor.wgsl", crate::shaders::compositor());
         let texture = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::FRAGMENT,
