@@ -7,7 +7,7 @@ use vena_camera::FlyInput;
 
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
-use crate::loader::Job;
+use crate::loader::{Job, JobError};
 
 impl VenaApp {
     /// Runs an action from a key or a menu.
@@ -76,20 +76,44 @@ impl VenaApp {
 
     /// Saves the view at its full resolution through the headless path; to `path`, or to a new
     /// file in the pictures folder.
+    /// Saves the view's full picture, at the view's resolution, to `path` (a default name when
+    /// `None`): once the full picture is finished (at once if it is on screen), written in a worker.
     pub fn save_image(&mut self, path: Option<PathBuf>) {
-        let path = path.unwrap_or_else(default_image_path);
-        let (Some(view), Some(model), Some(scene)) = (&mut self.view, self.models.shown(), &self.scene) else {
+        if self.view.is_none() || self.models.shown().is_none() || self.scene.is_none() {
             self.errors.push("There is no picture to save yet.".to_owned());
+            return;
+        }
+        self.save_pending = Some(path.unwrap_or_else(default_image_path));
+    }
+
+    /// Hands the finished picture to a worker that writes it, and reports what the worker did.
+    pub(crate) fn save_when_ready(&mut self, ctx: &egui::Context) {
+        if let Some(result) = self.save_job.as_ref().and_then(Job::poll) {
+            self.save_job = None;
+            match result {
+                Ok(path) => self.notify(format!("Saved {}", path.display())),
+                Err(e) => self.errors.push(e.to_string()),
+            }
+        }
+        let (Some(path), None) = (&self.save_pending, &self.save_job) else { return };
+        let (Some(view), Some(model), Some(scene)) = (&self.view, self.models.shown(), &self.scene) else {
+            self.save_pending = None;
             return;
         };
         let options = crate::view_panel::view_options(&self.settings, scene, self.view_corner);
-        let result = view
-            .capture(model, scene, &options, self.view_size)
-            .and_then(|img| img.save(&path).map_err(|e| e.to_string()));
-        match result {
-            Ok(()) => self.notify(format!("Saved {}", path.display())),
-            Err(e) => self.errors.push(format!("Could not save {}: {e}", path.display())),
-        }
+        let Some(picture) = view.read_full(model, scene, &options, self.view_size) else {
+            // Not finished yet: the view is drawing it (or the view moves, or edges are coming).
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            return;
+        };
+        let path = path.clone();
+        self.save_pending = None;
+        let what = path.display().to_string();
+        self.save_job = Some(Job::spawn(what, "Saving", ctx.clone(), move |_, _| {
+            let fail = |e: String| JobError::Failed(format!("Could not save {}: {e}", path.display()));
+            picture.map_err(fail)?.save(&path).map_err(|e| fail(e.to_string()))?;
+            Ok(path)
+        }));
     }
 
     /// Opens what the file dialog picked; without a choice (or a dialog), the "open a path" window.

@@ -55,6 +55,10 @@ pub struct VenaApp {
     pub licences_open: bool,
     pub open_path_open: bool,
     pub(crate) open_path_text: String,
+    /// Where to save the view's picture once its full picture is finished.
+    pub(crate) save_pending: Option<PathBuf>,
+    /// The picture being written (encoding a PNG takes a while), in a worker.
+    pub(crate) save_job: Option<crate::loader::Job<PathBuf>>,
     /// The platform's file dialog, while it is open (in a worker).
     pub(crate) file_dialog: Option<crate::loader::Job<Option<PathBuf>>>,
     pub(crate) display: Display,
@@ -76,13 +80,19 @@ pub struct VenaApp {
     failure: Arc<Mutex<Option<String>>>,
     frame_log: Option<FrameLog>,
     title: String,
+    /// The 3D drawing of the last frame, in milliseconds.
+    pub(crate) frame_draw_ms: f32,
     /// The view counts as moving (coarse, fast pictures) until then.
     pub(crate) moving_until: Option<Instant>,
 }
 
 impl VenaApp {
     pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup) -> VenaApp {
-        let view = cc.wgpu_render_state.as_ref().map(View3d::new);
+        // The view's likely size: the window's, less the menu and status bars.
+        let ppp = cc.egui_ctx.pixels_per_point();
+        let [w, h] = startup.settings.window.size;
+        let size = [(w * ppp).round().max(1.0) as u32, ((h - 50.0).max(1.0) * ppp).round() as u32];
+        let view = cc.wgpu_render_state.as_ref().map(|state| View3d::new(state, size));
         let gpu = view.as_ref().map(|v| v.ctx.clone());
         let mut errors = Vec::new();
         let frame_log = startup.frame_log.as_deref().and_then(|p| match FrameLog::create(p) {
@@ -104,6 +114,8 @@ impl VenaApp {
             licences_open: false,
             open_path_open: false,
             open_path_text: String::new(),
+            save_pending: None,
+            save_job: None,
             file_dialog: None,
             display: Display::default(),
             errors,
@@ -120,6 +132,7 @@ impl VenaApp {
             frame_log,
             title: String::new(),
             moving_until: None,
+            frame_draw_ms: 0.0,
         };
         if let Some(n) = startup.notice {
             app.notify(n);
@@ -143,6 +156,12 @@ impl VenaApp {
             ..LoadOptions::default()
         };
         self.models.open(path, options, self.gpu.clone(), ctx);
+    }
+
+    /// What the 3D view shows now: the picture's triangles and level, and whether it is the full
+    /// picture (a large model's full picture is drawn over several frames, after its stand-in).
+    pub fn on_screen(&self) -> Option<crate::view3d::OnScreen> {
+        self.view.as_ref().and_then(View3d::on_screen)
     }
 
     /// The model on screen.
@@ -242,15 +261,33 @@ impl eframe::App for VenaApp {
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
         let draw_ms = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view_panel(ui)).inner;
+        self.frame_draw_ms = draw_ms;
+        self.save_when_ready(&ctx);
         self.windows(&ctx);
         self.display.window(&ctx, frame, &mut self.settings);
         if self.quit {
             self.save_settings();
         }
         if let Some(log) = &mut self.frame_log {
-            let triangles = self.models.shown().map_or(0, |m| m.mesh.triangle_count());
+            let on_screen = self.view.as_ref().and_then(View3d::on_screen);
             let ui_ms = now.elapsed().as_secs_f32() * 1e3;
-            log.record(since_last.unwrap_or(0.0), draw_ms, ui_ms, triangles, self.models.level, self.models.state());
+            let state = match on_screen {
+                _ if self.models.busy() => self.models.state(),
+                Some(s) if s.drawing => "drawing",
+                _ if self.save_pending.is_some() || self.save_job.is_some() => "saving",
+                _ => "idle",
+            };
+            // The keys of the frame, so that a log can time what followed a key press.
+            let keys: Vec<String> = ctx.input(|i| {
+                i.events
+                    .iter()
+                    .filter_map(|e| match e {
+                        egui::Event::Key { key, pressed: true, .. } => Some(key.name().to_owned()),
+                        _ => None,
+                    })
+                    .collect()
+            });
+            log.record(since_last.unwrap_or(0.0), draw_ms, ui_ms, on_screen, state, &keys);
         }
     }
 

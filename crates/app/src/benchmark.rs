@@ -1,6 +1,6 @@
 //! `vena --frames N`: once the model is shown, turn it a little each frame and time the frames,
-//! first as the view moves (a large model drawn as its stand-in), then in full detail; print both
-//! and quit. A model that cannot be shown ends the benchmark with its error (app.rs).
+//! first as the view moves (a large model drawn as its stand-in), then in full detail (turning it
+//! each time its full picture is finished, which may take several frames); print both and quit. A model that cannot be shown ends the benchmark with its error (app.rs).
 
 use std::time::Instant;
 
@@ -9,16 +9,19 @@ use crate::app::VenaApp;
 #[derive(Debug, Clone, Copy)]
 pub struct Benchmark {
     frames: u32,
-    /// 0: the view moving (what turning the model feels like); 1: every frame in full detail.
+    /// 0: the view moving (what turning the model feels like); 1: every picture in full detail.
     phase: u32,
+    /// Pictures finished.
     done: u32,
+    /// Frames drawn.
+    frames_drawn: u32,
     started: Option<Instant>,
     draw_ms: f32,
 }
 
 impl Benchmark {
     pub fn new(frames: u32) -> Benchmark {
-        Benchmark { frames, phase: 0, done: 0, started: None, draw_ms: 0.0 }
+        Benchmark { frames, phase: 0, done: 0, frames_drawn: 0, started: None, draw_ms: 0.0 }
     }
 
     /// Whether this frame counts as moving.
@@ -42,9 +45,16 @@ impl VenaApp {
             b.started = Some(Instant::now());
             return;
         }
+        b.frames_drawn += 1;
+        b.draw_ms += self.frame_draw_ms;
+        // At rest, the next turn waits for the full picture of the last one.
+        let finished =
+            self.view.as_ref().and_then(crate::view3d::View3d::on_screen).is_some_and(|s| s.full && !s.drawing);
+        if !b.moving() && !finished {
+            return;
+        }
         scene.model_rotation = glam::Quat::from_rotation_y(0.01) * scene.model_rotation;
         b.done += 1;
-        b.draw_ms += self.view.as_ref().map_or(0.0, |v| v.draw_ms);
         if b.done < b.frames {
             return;
         }
@@ -56,15 +66,24 @@ impl VenaApp {
             (0, false) => "moving".to_owned(),
             _ => format!("full detail ({}× MSAA)", self.settings.render.sample_count()),
         };
+        let frames = if b.moving() {
+            String::new()
+        } else {
+            format!(
+                ", {:.1} frames each ({:.1} ms a frame)",
+                b.frames_drawn as f32 / b.done as f32,
+                elapsed / b.frames_drawn as f32
+            )
+        };
         println!(
-            "viewer frame time, {what}: {per:.1} ms ({:.1} frames/s; 3D draw {:.1} ms) over {} frames, {w}×{h} view, {} triangles",
+            "viewer frame time, {what}: {per:.1} ms ({:.1} pictures/s; 3D draw {:.1} ms{frames}) over {} pictures, {w}×{h} view, {} triangles",
             1e3 / per,
             b.draw_ms / b.done as f32,
             b.done,
             model.mesh.triangle_count()
         );
         if b.phase == 0 {
-            *b = Benchmark { phase: 1, done: 0, started: None, draw_ms: 0.0, ..*b };
+            *b = Benchmark { phase: 1, done: 0, frames_drawn: 0, started: None, draw_ms: 0.0, ..*b };
             return;
         }
         self.benchmark = None;

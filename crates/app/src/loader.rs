@@ -63,12 +63,22 @@ pub struct Model {
     /// A coarse stand-in drawn while the view moves, for models too large to move smoothly.
     pub proxy: Option<GpuMesh>,
     pub proxy_triangles: usize,
+    /// Whether the surface is closed and outward, so back faces can be culled (kept for uploading
+    /// it again).
+    pub closed: bool,
     pub stats: MeshStats,
     pub load_time: Duration,
     /// Subdivision level (0: as loaded).
     pub level: u32,
     /// Unique among every model made in this process.
     pub generation: u64,
+}
+
+impl Model {
+    /// The bytes the model and its stand-in hold on the GPU.
+    pub fn gpu_bytes(&self) -> u64 {
+        self.gpu.iter().chain(&self.proxy).map(GpuMesh::gpu_bytes).sum()
+    }
 }
 
 impl Model {
@@ -214,7 +224,7 @@ pub fn subdivide(
     repaint: egui::Context,
 ) -> LoadJob {
     let mesh = base.mesh.clone();
-    let (path, closed) = (base.path.clone(), base.gpu.as_ref().is_some_and(|g| g.closed));
+    let (path, closed) = (base.path.clone(), base.closed);
     Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
         let started = Instant::now();
         let report = progress.clone();
@@ -233,6 +243,16 @@ pub fn subdivide(
 /// Makes the wireframe's edges of `mesh` on the GPU, in a worker.
 pub fn wireframe(mesh: Arc<Mesh>, gpu: GpuContext, repaint: egui::Context) -> Job<vena_render::Wireframe> {
     Job::spawn("the wireframe", "Making", repaint, move |_, _| Ok(vena_render::Wireframe::make(&gpu, &mesh)?))
+}
+
+/// Puts `mesh` on the GPU again (after it was let go to stay within the memory budget), in a worker.
+pub fn upload(mesh: Arc<Mesh>, closed: bool, gpu: GpuContext, repaint: egui::Context) -> Job<GpuMesh> {
+    Job::spawn("the model", "Uploading", repaint, move |_, _| {
+        let mut g = GpuMesh::upload(&gpu, &mesh)?;
+        g.closed = closed;
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        Ok(g)
+    })
 }
 
 /// Statistics, the GPU upload and, for large models, the moving stand-in.
@@ -274,6 +294,7 @@ fn finish(
         gpu: full,
         proxy,
         proxy_triangles,
+        closed,
         stats,
         load_time: started.elapsed(),
         level,

@@ -223,6 +223,14 @@ impl VenaApp {
             ui.separator();
             let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
             ui.label(format!("frame {:.1} ms (draw {:.1} ms)", self.frame_ms, draw));
+            if self.view.as_ref().and_then(crate::view3d::View3d::on_screen).is_some_and(|s| s.drawing) {
+                ui.separator();
+                ui.label("drawing in full…");
+            }
+            if let Some(job) = &self.save_job {
+                ui.separator();
+                ui.label(format!("Saving {}…", job.label()));
+            }
             let mut cancel = false;
             for (label, (stage, fraction)) in self.models.jobs() {
                 ui.separator();

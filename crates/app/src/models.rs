@@ -1,6 +1,10 @@
 //! The model on screen and everything made from it: the model as loaded, its subdivision levels
 //! (kept, so going back and forth is instant), and the jobs that make them and their wireframes.
 //! No UI: the app asks it to start work and polls it once a frame for what finished.
+//!
+//! The levels' GPU buffers stay within a memory budget: past it, the least recently shown levels
+//! let theirs go (keeping their stand-in), and a level shown again is uploaded in a worker while
+//! its stand-in is drawn.
 
 use std::path::PathBuf;
 
@@ -21,6 +25,19 @@ pub enum Event {
     Notice(String),
 }
 
+/// The GPU memory the models may hold together (wgpu cannot ask a device how much it has).
+pub const GPU_BUDGET: u64 = 2 << 30;
+
+/// The GPU memory budget, in bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GpuBudget(pub u64);
+
+impl Default for GpuBudget {
+    fn default() -> Self {
+        GpuBudget(GPU_BUDGET)
+    }
+}
+
 #[derive(Default)]
 pub struct Models {
     /// The model as loaded (subdivision level 0).
@@ -37,6 +54,12 @@ pub struct Models {
     made_with: SubdivisionSettings,
     /// The wireframe being made, and for which model.
     wireframe: Option<(u64, Job<vena_render::Wireframe>)>,
+    /// The shown model's buffers being uploaded again, and for which model.
+    upload: Option<(u64, Job<vena_render::GpuMesh>)>,
+    pub gpu_budget: GpuBudget,
+    /// When each model (by generation) was last shown, in frames of `poll`.
+    last_shown: std::collections::HashMap<u64, u64>,
+    polls: u64,
 }
 
 impl Models {
@@ -67,11 +90,12 @@ impl Models {
     /// Jobs still running, for the status bar and for repainting while they run.
     pub fn jobs(&self) -> impl Iterator<Item = (&str, (String, f32))> {
         let models = [&self.load, &self.subdivide].into_iter().flatten().map(|j| (j.label(), j.progress()));
-        models.chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
+        let upload = self.upload.as_ref().map(|(_, j)| (j.label(), j.progress()));
+        models.chain(upload).chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
     }
 
     pub fn busy(&self) -> bool {
-        self.load.is_some() || self.subdivide.is_some() || self.wireframe.is_some()
+        self.load.is_some() || self.subdivide.is_some() || self.wireframe.is_some() || self.upload.is_some()
     }
 
     /// A short word for what is going on (the frame log's `state`).
@@ -80,6 +104,8 @@ impl Models {
             "loading"
         } else if self.subdivide.is_some() {
             "subdividing"
+        } else if self.upload.is_some() {
+            "uploading"
         } else if self.wireframe.is_some() {
             "wireframe"
         } else {
@@ -161,10 +187,60 @@ impl Models {
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not show the wireframe.\n\n{e}"))),
             }
         }
+        if let Some((generation, job)) = &self.upload
+            && let Some(result) = job.poll()
+        {
+            let generation = *generation;
+            self.upload = None;
+            match result {
+                Ok(uploaded) => {
+                    if let Some(model) = self.find_mut(generation) {
+                        model.gpu = Some(uploaded);
+                    }
+                }
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not show the level.\n\n{e}"))),
+            }
+        }
+        self.keep_within_budget(gpu, ctx);
         if wireframe {
             self.prepare_wireframe(gpu, ctx);
         }
         events
+    }
+
+    /// Lets the least recently shown models' buffers go while they are over the budget, and
+    /// uploads the shown model's again if it had let them go.
+    fn keep_within_budget(&mut self, gpu: Option<&GpuContext>, ctx: &egui::Context) {
+        self.polls += 1;
+        let Some(shown) = self.shown().map(|m| m.generation) else { return };
+        self.last_shown.insert(shown, self.polls);
+        let models: Vec<u64> = self.base.iter().chain(&self.levels).map(|m| m.generation).collect();
+        self.last_shown.retain(|g, _| models.contains(g));
+        let mut total: u64 = self.base.iter().chain(&self.levels).map(Model::gpu_bytes).sum();
+        while total > self.gpu_budget.0 {
+            let used = |m: &&Model| self.last_shown.get(&m.generation).copied().unwrap_or(0);
+            let victim = self
+                .base
+                .iter()
+                .chain(&self.levels)
+                .filter(|m| m.generation != shown && m.gpu.is_some())
+                .min_by_key(used)
+                .map(|m| m.generation);
+            let Some(victim) = victim else { break };
+            if let Some(model) = self.find_mut(victim)
+                && let Some(gone) = model.gpu.take()
+            {
+                total -= gone.gpu_bytes();
+            }
+        }
+        if let (Some(gpu), None) = (gpu, &self.upload)
+            && let Some(model) = self.shown()
+            && model.gpu.is_none()
+        {
+            let job = loader::upload(model.mesh.clone(), model.closed, gpu.clone(), ctx.clone());
+            self.upload = Some((model.generation, job));
+        }
     }
 
     fn find_mut(&mut self, generation: u64) -> Option<&mut Model> {

@@ -2,26 +2,64 @@
 //! size — the same code path as `vena render` — and a paint callback copies it into the window
 //! texel for texel (a blit with no filtering or colour conversion, at a pixel-aligned place), so
 //! row-interlaced stereo is pixel exact and the copy costs as little as possible.
+//!
+//! No frame waits long for the 3D draw: the full picture of a large model is drawn in parts, about
+//! [`PART_MS`] of drawing a frame, into a target that is not on screen, while the last finished
+//! picture stays there; when the model or the camera changed, the model's coarse stand-in is shown
+//! first, in the same frame. The picture on screen changes only when a new one is finished.
 
 use std::sync::Arc;
 
-use vena_render::GpuMesh;
-
 use eframe::egui_wgpu;
 use egui::{Pos2, Rect};
-use vena_render::{Blit, GpuContext, OffscreenTarget, RenderOptions, Renderer};
+use vena_render::{Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer};
 
 use crate::loader::Model;
 use crate::scene::Scene;
 
-/// What was last drawn, to skip drawing an unchanged frame again.
+/// About how long one frame's part of a full picture may take to draw.
+pub const PART_MS: f64 = 12.0;
+/// The fewest triangles a part draws, so that a slow start still ends.
+const MIN_PART: u64 = 20_000;
+
+/// What a picture shows, to tell whether it must be drawn again.
 #[derive(Debug, Clone, PartialEq)]
 struct Drawn {
     /// The model's generation (unique per model made).
     model: u64,
     scene: Scene,
+    /// As drawn: the picture's size, samples and wireframe included.
     options: RenderOptions,
-    moving: bool,
+    /// The quick picture: the stand-in (if the model has one), one sample, maybe half size.
+    preview: bool,
+    /// The view's size in pixels (the picture may be half of it).
+    view_size: [u32; 2],
+}
+
+/// How to draw a picture of the current state.
+struct Plan {
+    drawn: Drawn,
+    stand_in: bool,
+    /// 2: drawn at half size and doubled by the blit.
+    scale: u32,
+    /// The target's samples (a composed stereo picture is written single-sampled).
+    samples: u32,
+}
+
+/// A picture in a slot.
+#[derive(Debug, Clone)]
+struct Picture {
+    slot: usize,
+    drawn: Drawn,
+    scale: u32,
+    triangles: usize,
+    level: u32,
+}
+
+/// A full picture being drawn in parts.
+struct Build {
+    picture: Picture,
+    progress: DrawProgress,
 }
 
 /// An offscreen picture and the blit's binding of it.
@@ -30,22 +68,42 @@ struct Slot {
     source: wgpu::BindGroup,
 }
 
+/// The slot of quick pictures (moving, and the stand-in shown while a full one is drawn); the
+/// full pictures alternate between the other two, so that one is on screen while the next is drawn.
+const QUICK: usize = 0;
+
 pub struct View3d {
     pub ctx: GpuContext,
-    renderer: Renderer,
+    /// Made with its pipelines in a worker (compiling shaders takes a while on a software
+    /// rasteriser), which sends it here.
+    renderer: Option<Renderer>,
+    making_renderer: Option<std::sync::mpsc::Receiver<Renderer>>,
     blit: Arc<Blit>,
     /// Whether the window's format encodes sRGB (then the blit reads the sRGB view).
     srgb_window: bool,
-    /// Pictures drawn while the view moves (one sample per pixel) and at rest (the chosen MSAA).
-    moving_slot: Option<Slot>,
-    still_slot: Option<Slot>,
-    drawn: Option<Drawn>,
-    /// Milliseconds the last draw took, waiting for the GPU.
+    slots: [Option<Slot>; 3],
+    /// The picture on screen.
+    shown: Option<Picture>,
+    build: Option<Build>,
+    /// Triangles drawn per millisecond, as measured: how large the next part may be.
+    rate: f64,
+    /// Whether this frame waited for the GPU.
+    ctx_waited: bool,
+    /// Milliseconds the last drawing took (a part or a quick picture), waiting for the GPU.
     pub draw_ms: f32,
-    /// Whether the last picture was the moving one (coarse model, no MSAA).
-    pub drew_moving: bool,
     /// Why the last picture could not be drawn, if it could not.
     pub error: Option<String>,
+}
+
+/// What is on screen, for the status bar and the frame log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OnScreen {
+    pub triangles: usize,
+    pub level: u32,
+    /// The full picture (not the stand-in or a quick one).
+    pub full: bool,
+    /// A full picture is being drawn in parts.
+    pub drawing: bool,
 }
 
 /// A rectangle snapped to whole physical pixels, and its size in pixels.
@@ -60,46 +118,89 @@ pub fn pixel_rect(rect: Rect, pixels_per_point: f32) -> (Rect, [u32; 2]) {
     (snapped, size)
 }
 
+/// The picture of `model` to draw: quick (`preview`) or in full.
+fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], preview: bool) -> Plan {
+    let stand_in = model.proxy.is_some() && (preview || model.gpu.is_none());
+    let samples = if preview { 1 } else { options.sample_count() };
+    // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
+    // whose rows and columns must reach the screen exactly (they draw a cheaper preview).
+    let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
+    let scale = if preview && big && !options.stereo.mode.is_stereo() { 2 } else { 1 };
+    let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
+    // The wireframe is drawn once its edges are made (a worker makes them; the status bar shows
+    // it), and never over the stand-in.
+    let wireframe = options.wireframe && !stand_in && model.gpu.as_ref().is_some_and(GpuMesh::has_wireframe);
+    let mut options = RenderOptions { size: drawn_size, msaa: samples, wireframe, ..options.clone() };
+    // In stereo, the quick picture draws each interlaced eye at half resolution across its rows.
+    options.stereo.preview = preview && big;
+    let samples = if options.stereo.mode.composites() { 1 } else { samples };
+    Plan {
+        drawn: Drawn { model: model.generation, scene: scene.clone(), options, preview, view_size: size },
+        stand_in,
+        scale,
+        samples,
+    }
+}
+
 impl View3d {
-    pub fn new(state: &egui_wgpu::RenderState) -> View3d {
+    /// `size`: the view's likely size in pixels, to prepare the renderer for (in a worker).
+    pub fn new(state: &egui_wgpu::RenderState, size: [u32; 2]) -> View3d {
         let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter);
-        let renderer = Renderer::new(&ctx);
+        let (send, making_renderer) = std::sync::mpsc::channel();
+        let worker_ctx = ctx.clone();
+        let _ = std::thread::Builder::new().name("vena pipelines".to_owned()).spawn(move || {
+            let mut renderer = Renderer::new(&worker_ctx);
+            // The moving pictures' single sample, and every MSAA count the settings may ask for.
+            for &samples in &worker_ctx.sample_counts {
+                if let Err(e) = renderer.warm_up(&worker_ctx, samples, size) {
+                    eprintln!("vena: could not prepare the {samples}-sample pipelines: {e}");
+                }
+            }
+            let _ = send.send(renderer);
+        });
         let blit = Arc::new(Blit::new(&ctx, state.target_format));
         View3d {
             ctx,
-            renderer,
+            renderer: None,
+            making_renderer: Some(making_renderer),
             blit,
             srgb_window: state.target_format.is_srgb(),
-            moving_slot: None,
-            still_slot: None,
-            drawn: None,
+            slots: [None, None, None],
+            shown: None,
+            build: None,
+            rate: 3_000.0,
+            ctx_waited: false,
             draw_ms: 0.0,
-            drew_moving: false,
             error: None,
         }
     }
 
-    fn slot(&mut self, moving: bool, size: [u32; 2], samples: u32) -> Result<(), String> {
-        let current = if moving { &self.moving_slot } else { &self.still_slot };
-        if current.as_ref().is_none_or(|s| s.target.size != size || s.target.samples != samples) {
+    /// Makes slot `i` fit a picture of `size` and `samples`.
+    fn slot(&mut self, i: usize, size: [u32; 2], samples: u32) -> Result<(), String> {
+        if self.slots[i].as_ref().is_none_or(|s| s.target.size != size || s.target.samples != samples) {
             let target = OffscreenTarget::new(&self.ctx, size, samples).map_err(|e| e.to_string())?;
             let view = if self.srgb_window { &target.resolved_view } else { &target.display_view };
             let source = self.blit.bind(&self.ctx, view);
-            let slot = Some(Slot { target, source });
-            if moving {
-                self.moving_slot = slot;
-            } else {
-                self.still_slot = slot;
-            }
-            self.drawn = None;
+            self.slots[i] = Some(Slot { target, source });
         }
         Ok(())
     }
 
-    /// Draws the model (when anything changed) and paints it over `rect`, which must come from
+    /// What is on screen now.
+    pub fn on_screen(&self) -> Option<OnScreen> {
+        self.shown.as_ref().map(|p| OnScreen {
+            triangles: p.triangles,
+            level: p.level,
+            full: !p.drawn.preview,
+            drawing: self.build.is_some(),
+        })
+    }
+
+    /// Draws whatever the view needs this frame (a quick picture at once, or the next part of the
+    /// full one) and paints the newest finished picture over `rect`, which must come from
     /// [`pixel_rect`] with `size` pixels. While `moving`, a large model is drawn as its coarse
     /// stand-in without MSAA (and without the wireframe, which is the full model's), so the view
-    /// follows the hand; at rest, in full. Returns the draw's milliseconds (0: not drawn again).
+    /// follows the hand; at rest, in full. Returns the milliseconds spent drawing.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -111,73 +212,172 @@ impl View3d {
         options: &RenderOptions,
         moving: bool,
     ) -> f32 {
-        let Some(full) = &model.gpu else { return 0.0 };
-        let stand_in = if moving { model.proxy.as_ref() } else { None };
-        let gpu = stand_in.unwrap_or(full);
-        let samples = if moving { 1 } else { options.sample_count() };
-        // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
-        // whose rows and columns must reach the screen exactly (they draw a cheaper preview).
-        let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
-        let scale = if moving && big && !options.stereo.mode.is_stereo() { 2 } else { 1 };
-        let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
-        // The wireframe is drawn once its edges are made (a worker makes them; the status bar
-        // shows it), and never over the stand-in.
-        let wireframe = options.wireframe && stand_in.is_none() && gpu.has_wireframe();
-        let mut options = RenderOptions { size: drawn_size, msaa: samples, wireframe, ..options.clone() };
-        // In stereo, moving draws each interlaced eye at half resolution across its rows instead.
-        options.stereo.preview = moving && big;
-        // A composed stereo picture is written single-sampled; the eyes have their own targets.
-        let slot_samples = if options.stereo.mode.composites() { 1 } else { samples };
-        if let Err(e) = self.slot(moving, drawn_size, slot_samples) {
-            self.error = Some(e);
-            return 0.0;
-        }
-        let slot = if moving { self.moving_slot.as_ref() } else { self.still_slot.as_ref() };
-        let Some(slot) = slot else { return 0.0 };
-        let now = Drawn { model: model.generation, scene: scene.clone(), options: options.clone(), moving };
-        let mut draw_ms = 0.0;
-        if self.drawn.as_ref() != Some(&now) {
-            let start = std::time::Instant::now();
-            // The scene's camera is for the view's own aspect, which the half-size picture keeps
-            // (and for each eye's, in stereo).
-            let aspect = options.stereo.mode.eye_aspect(size);
-            let eyes = options.stereo.eye_frames(&scene.camera, scene.radius, aspect);
-            if let Err(e) =
-                self.renderer.draw_stereo(&self.ctx, &slot.target, gpu, scene.model_matrix(), &eyes, &options)
-            {
-                self.error = Some(e.to_string());
-                return 0.0;
+        let start = std::time::Instant::now();
+        if let Some(making) = &self.making_renderer {
+            match making.try_recv() {
+                Ok(renderer) => self.renderer = Some(renderer),
+                Err(std::sync::mpsc::TryRecvError::Empty) => {}
+                // The worker could not start or stopped: make it here instead.
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => self.renderer = Some(Renderer::new(&self.ctx)),
             }
-            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
-            self.draw_ms = start.elapsed().as_secs_f32() * 1e3;
-            draw_ms = self.draw_ms;
-            self.drawn = Some(now);
-            self.drew_moving = moving;
+            if self.renderer.is_some() {
+                self.making_renderer = None;
+            } else {
+                painter.ctx().request_repaint_after(std::time::Duration::from_millis(10));
+            }
         }
-        let ppp = painter.pixels_per_point();
-        let origin = [(rect.min.x * ppp).round() as u32, (rect.min.y * ppp).round() as u32];
-        let callback = ViewCallback { blit: self.blit.clone(), source: slot.source.clone(), origin, scale };
-        painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+        if self.renderer.is_some()
+            && let Err(e) = self.update(model, scene, options, size, moving)
+        {
+            self.error = Some(e);
+        }
+        if self.build.is_some() {
+            painter.ctx().request_repaint();
+        }
+        let draw_ms = if self.ctx_waited { start.elapsed().as_secs_f32() * 1e3 } else { 0.0 };
+        self.ctx_waited = false;
+        if draw_ms > 0.0 {
+            self.draw_ms = draw_ms;
+        }
+        if let Some(picture) = &self.shown
+            && let Some(slot) = &self.slots[picture.slot]
+        {
+            let ppp = painter.pixels_per_point();
+            let origin = [(rect.min.x * ppp).round() as u32, (rect.min.y * ppp).round() as u32];
+            let callback =
+                ViewCallback { blit: self.blit.clone(), source: slot.source.clone(), origin, scale: picture.scale };
+            painter.add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+        }
         draw_ms
     }
 
-    /// Renders the current view again at `size` and reads it back (for saving images).
-    pub fn capture(
+    fn update(
         &mut self,
         model: &Model,
         scene: &Scene,
         options: &RenderOptions,
         size: [u32; 2],
-    ) -> Result<image::RgbaImage, String> {
-        let gpu: &GpuMesh = model.gpu.as_ref().ok_or("the model is not on the GPU")?;
-        if options.wireframe && !gpu.has_wireframe() {
-            return Err("the wireframe is still being made; save again in a moment".to_owned());
+        moving: bool,
+    ) -> Result<(), String> {
+        if model.gpu.is_none() && model.proxy.is_none() {
+            return Ok(());
         }
-        let options = RenderOptions { size, ..options.clone() };
-        let eyes = options.stereo.eye_frames(&scene.camera, scene.radius, options.stereo.mode.eye_aspect(size));
-        self.renderer
-            .render_stereo_image(&self.ctx, gpu, scene.model_matrix(), &eyes, &options)
-            .map_err(|e| e.to_string())
+        let shows = |p: &Plan| self.shown.as_ref().is_some_and(|s| s.drawn == p.drawn);
+        if moving || model.gpu.is_none() {
+            self.build = None;
+            let quick = plan(model, scene, options, size, true);
+            if !shows(&quick) {
+                self.draw_quick(model, quick)?;
+            }
+            return Ok(());
+        }
+        let full = plan(model, scene, options, size, false);
+        if shows(&full) {
+            self.build = None;
+            return Ok(());
+        }
+        // A picture of another model, camera or size is wrong, not just coarse: show a quick
+        // picture at once (the stand-in, or a model without one drawn with one sample if that
+        // takes no longer than two parts and the full picture more than one), then the full one.
+        let stale = self.shown.as_ref().is_none_or(|s| {
+            s.drawn.model != full.drawn.model || s.drawn.scene != full.drawn.scene || s.drawn.view_size != size
+        });
+        let triangles = model.mesh.triangle_count() as f64;
+        let quick_pays =
+            model.proxy.is_some() || (triangles > self.rate * PART_MS && triangles <= 2.0 * self.rate * PART_MS);
+        let quick = plan(model, scene, options, size, true);
+        if stale && quick_pays && !shows(&quick) {
+            return self.draw_quick(model, quick);
+        }
+        self.draw_part(model, full)
+    }
+
+    fn draw_quick(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
+        let gpu = if plan.stand_in { model.proxy.as_ref() } else { model.gpu.as_ref() };
+        let Some(gpu) = gpu else { return Ok(()) };
+        self.slot(QUICK, plan.drawn.options.size, plan.samples)?;
+        let Some(slot) = &self.slots[QUICK] else { return Ok(()) };
+        let d = &plan.drawn;
+        let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+        let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+        let Some(renderer) = &mut self.renderer else { return Ok(()) };
+        renderer
+            .draw_stereo(&self.ctx, &slot.target, gpu, d.scene.model_matrix(), &eyes, &d.options)
+            .map_err(|e| e.to_string())?;
+        self.wait();
+        let triangles = if plan.stand_in { model.proxy_triangles } else { model.mesh.triangle_count() };
+        self.shown = Some(Picture { slot: QUICK, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level });
+        Ok(())
+    }
+
+    /// Draws the next part of the full picture; shows it once it is finished.
+    fn draw_part(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
+        let Some(gpu) = model.gpu.as_ref() else { return Ok(()) };
+        if self.build.as_ref().is_none_or(|b| b.picture.drawn != plan.drawn) {
+            // Into the full slot that is not on screen.
+            let slot = if self.shown.as_ref().is_some_and(|s| s.slot == 1) { 2 } else { 1 };
+            self.slot(slot, plan.drawn.options.size, plan.samples)?;
+            let triangles = model.mesh.triangle_count();
+            let picture = Picture { slot, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level };
+            self.build = Some(Build { picture, progress: DrawProgress::default() });
+        }
+        let Some(build) = &mut self.build else { return Ok(()) };
+        let Some(slot) = &self.slots[build.picture.slot] else { return Ok(()) };
+        let d = &build.picture.drawn;
+        let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+        let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+        let budget = ((self.rate * PART_MS) as u64).max(MIN_PART);
+        let start = std::time::Instant::now();
+        let Some(renderer) = &mut self.renderer else { return Ok(()) };
+        let drawn = renderer
+            .draw_stereo_part(
+                &self.ctx,
+                &slot.target,
+                gpu,
+                d.scene.model_matrix(),
+                &eyes,
+                &d.options,
+                &mut build.progress,
+                budget,
+            )
+            .map_err(|e| e.to_string());
+        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        self.ctx_waited = true;
+        let drawn = drawn?;
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        // Parts of the same size cost from one to ten times as much, as they fall on or off the
+        // screen or face away: slow down at once, speed up slowly.
+        if drawn >= MIN_PART && ms > 1.0 {
+            let rate = drawn as f64 / ms;
+            self.rate = if rate < self.rate { rate } else { (0.9 * self.rate + 0.1 * rate).min(1.2 * self.rate) };
+        }
+        if build.progress.is_done() {
+            self.shown = self.build.take().map(|b| b.picture);
+        }
+        Ok(())
+    }
+
+    fn wait(&mut self) {
+        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        self.ctx_waited = true;
+    }
+
+    /// The finished full picture of this state, read back, once it is on screen (`None` until
+    /// then; saving waits for it rather than drawing it again on the UI thread).
+    pub fn read_full(
+        &self,
+        model: &Model,
+        scene: &Scene,
+        options: &RenderOptions,
+        size: [u32; 2],
+    ) -> Option<Result<image::RgbaImage, String>> {
+        let full = plan(model, scene, options, size, false);
+        let picture = self
+            .shown
+            .as_ref()
+            .filter(|s| s.drawn == full.drawn && full.drawn.options.wireframe == options.wireframe)?;
+        let slot = self.slots[picture.slot].as_ref()?;
+        Some(slot.target.read(&self.ctx).map_err(|e| e.to_string()))
     }
 }
 

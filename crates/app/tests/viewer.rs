@@ -26,6 +26,7 @@ fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'static, V
         VenaApp::new(cc, Startup::new(settings, file))
     });
     wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.is_some() && app.frames_drawn > 0);
+    settle(&mut h);
     h
 }
 
@@ -33,9 +34,17 @@ fn aneurysm() -> Harness<'static, VenaApp> {
     harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::none())
 }
 
-/// Lets the viewer finish reacting (a few frames; it repaints on its own while notices are shown).
+/// Lets the viewer finish reacting (a few frames; it repaints on its own while notices are shown),
+/// and the view finish the full picture it draws in parts.
 fn settle(h: &mut Harness<'_, VenaApp>) {
     h.run_steps(4);
+    let start = Instant::now();
+    // With a model, until its picture is on screen and finished (the first waits for the
+    // renderer, whose shaders compile in a worker).
+    while h.state().shown().is_some() && h.state().on_screen().is_none_or(|s| s.drawing) {
+        assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the full picture");
+        h.step();
+    }
 }
 
 fn wait_until(h: &mut Harness<'_, VenaApp>, done: impl Fn(&VenaApp) -> bool) {
@@ -300,9 +309,18 @@ fn save_image_writes_the_view_at_full_resolution() {
     let mut h = aneurysm();
     let out = dir.path().join("view.png");
     h.state_mut().save_image(Some(out.clone()));
-    let image = image::open(&out).unwrap();
+    // Written by a worker once the full picture is finished, with a notice.
+    wait_until(&mut h, |app| app.notices.iter().any(|(n, _)| n.starts_with("Saved")));
+    let saved = image::open(&out).unwrap().to_rgba8();
     let rect = view_rect(&h);
-    assert_eq!((image.width() as f32, image.height() as f32), (rect.width().round(), rect.height().round()));
+    assert_eq!((saved.width() as f32, saved.height() as f32), (rect.width().round(), rect.height().round()));
+    // The very picture on screen, where no HUD pad or notice covers it.
+    let window = h.render().unwrap();
+    let (x, y) = (rect.min.x as u32 + saved.width() / 5, rect.min.y as u32 + saved.height() / 8);
+    let (w, hh) = (saved.width() * 3 / 5, saved.height() * 5 / 8);
+    let shown = image::imageops::crop_imm(&window, x, y, w, hh).to_image();
+    let saved_part = image::imageops::crop_imm(&saved, x - rect.min.x as u32, y - rect.min.y as u32, w, hh).to_image();
+    assert!(shown == saved_part, "the saved picture is the one in the view");
 }
 
 #[test]
@@ -514,4 +532,70 @@ fn plus_twice_makes_two_levels() {
         assert_eq!(h.state().models.level, level);
     }
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), 7485 * 36);
+}
+
+#[test]
+fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_later() {
+    let mut h = harness(None, SettingsStore::none());
+    let on_screen = |h: &Harness<'_, VenaApp>| h.state().on_screen().expect("a picture");
+    settle(&mut h);
+    assert!(on_screen(&h).full && on_screen(&h).level == 0);
+    h.key_press(Key::Plus);
+    h.step();
+    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    // The sample's level 1 (775 k triangles) first as its stand-in, in the frame it arrives…
+    let first = on_screen(&h);
+    assert_eq!(first.level, 1, "the new level is on screen at once");
+    assert!(!first.full && first.drawing, "as its stand-in, while the full picture is drawn: {first:?}");
+    assert!(first.triangles < 100_000, "{first:?}");
+    let stand_in = h.render().unwrap();
+    // …then in full, drawn in parts over several frames, none of which shows a half-drawn picture.
+    let mut frames = 0;
+    while !on_screen(&h).full {
+        assert!(on_screen(&h).triangles == first.triangles);
+        h.step();
+        frames += 1;
+        assert!(frames < 500, "the full picture comes");
+    }
+    let full = on_screen(&h);
+    let triangles = h.state().shown().unwrap().mesh.triangle_count();
+    assert_eq!((full.level, full.triangles, full.drawing), (1, triangles, false));
+    assert!(frames >= 2, "775 k triangles on lavapipe take several parts ({frames} frames)");
+    assert_ne!(h.render().unwrap().as_raw(), stand_in.as_raw(), "the full picture replaces the stand-in");
+    // Back to the model as loaded (129 k triangles, no stand-in), drawn in a few parts…
+    h.key_press(Key::Minus);
+    settle(&mut h);
+    assert_eq!((on_screen(&h).level, on_screen(&h).full), (0, true));
+    // …and forward to the level made already: on screen in the next frame.
+    h.key_press(Key::Plus);
+    h.step();
+    assert_eq!(on_screen(&h).level, 1, "a cached level comes back in one frame");
+}
+
+#[test]
+fn past_the_gpu_budget_the_least_recently_shown_levels_let_their_buffers_go_and_come_back() {
+    let mut h = harness(None, SettingsStore::none());
+    // Room for level 2 of the sample (4.65 M triangles, about 120 MB) and little else.
+    h.state_mut().models.gpu_budget = vena_app::models::GpuBudget(130 << 20);
+    for level in 1..=2 {
+        h.key_press(Key::Plus);
+        h.step();
+        wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == level);
+    }
+    settle(&mut h);
+    let on_gpu = |h: &Harness<'_, VenaApp>| {
+        let m = &h.state().models;
+        let all: Vec<bool> = m.base.iter().chain(&m.levels).map(|m| m.gpu.is_some()).collect();
+        all
+    };
+    assert_eq!(on_gpu(&h), [false, false, true], "only the shown level keeps its buffers");
+    assert!(h.state().models.levels.iter().all(|l| l.proxy.is_some()), "the stand-ins stay");
+    // Back to level 1: its stand-in at once, its buffers uploaded in a worker, then in full.
+    h.key_press(Key::Minus);
+    h.step();
+    let first = h.state().on_screen().unwrap();
+    assert_eq!((first.level, first.full), (1, false), "{first:?}");
+    wait_until(&mut h, |app| app.on_screen().is_some_and(|s| s.level == 1 && s.full && !s.drawing));
+    settle(&mut h);
+    assert_eq!(on_gpu(&h), [false, true, false], "level 2, shown least recently, let its buffers go");
 }

@@ -64,6 +64,12 @@ impl GpuMesh {
         ]
     }
 
+    /// The bytes this mesh holds on the GPU, its wireframe's edges included.
+    pub fn gpu_bytes(&self) -> u64 {
+        let buffers = [&self.positions, &self.normals, &self.colors, &self.indices];
+        buffers.iter().map(|b| b.size()).sum::<u64>() + self.edges.as_ref().map_or(0, |e| e.buffer.size())
+    }
+
     /// Uploads straight from the mesh's arrays (no interleaving copy); refuses, before making
     /// anything, a mesh whose buffers the device cannot hold.
     pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> Result<GpuMesh, RenderError> {

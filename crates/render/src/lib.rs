@@ -16,9 +16,9 @@ mod stereo;
 pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext, device_limits};
 pub use gpu_mesh::{GpuMesh, Wireframe};
-pub use offscreen::OffscreenTarget;
+pub use offscreen::{OffscreenTarget, Part};
 pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode};
-pub use renderer::{FrameCamera, Renderer};
+pub use renderer::{DrawProgress, FrameCamera, Renderer};
 
 /// What can go wrong while rendering.
 #[derive(Debug, thiserror::Error)]

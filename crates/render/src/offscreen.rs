@@ -7,6 +7,20 @@ use crate::{GpuContext, RenderError};
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// Where a pass stands in a picture drawn over several passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Part {
+    /// The first pass: clears.
+    pub first: bool,
+    /// The last pass: finishes (resolves MSAA, lets depth go).
+    pub last: bool,
+}
+
+impl Part {
+    /// A picture drawn in one pass.
+    pub const WHOLE: Part = Part { first: true, last: true };
+}
+
 pub struct OffscreenTarget {
     pub size: [u32; 2],
     pub samples: u32,
@@ -74,27 +88,45 @@ impl OffscreenTarget {
     /// The colour attachment to draw into: the multisampled texture resolving into `resolved`,
     /// or `resolved` itself.
     pub fn color_attachment(&self, clear: wgpu::Color) -> wgpu::RenderPassColorAttachment<'_> {
-        let ops = wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store };
+        self.color_attachment_part(clear, Part::WHOLE)
+    }
+
+    /// The colour attachment of one pass of a picture drawn in several: the first clears, the
+    /// ones after keep what was drawn, and the last resolves the samples into `resolved`.
+    pub fn color_attachment_part(&self, clear: wgpu::Color, part: Part) -> wgpu::RenderPassColorAttachment<'_> {
+        let load = if part.first { wgpu::LoadOp::Clear(clear) } else { wgpu::LoadOp::Load };
         match &self.multisampled {
             Some(ms) => wgpu::RenderPassColorAttachment {
                 view: ms,
                 depth_slice: None,
-                resolve_target: Some(&self.resolved_view),
-                ops: wgpu::Operations { store: wgpu::StoreOp::Discard, ..ops },
+                resolve_target: part.last.then_some(&self.resolved_view),
+                ops: wgpu::Operations {
+                    load,
+                    store: if part.last { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                },
             },
             None => wgpu::RenderPassColorAttachment {
                 view: &self.resolved_view,
                 depth_slice: None,
                 resolve_target: None,
-                ops,
+                ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
             },
         }
     }
 
     pub fn depth_attachment(&self) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+        self.depth_attachment_part(Part::WHOLE)
+    }
+
+    /// The depth attachment of one pass of a picture drawn in several (see
+    /// [`Self::color_attachment_part`]).
+    pub fn depth_attachment_part(&self, part: Part) -> wgpu::RenderPassDepthStencilAttachment<'_> {
         wgpu::RenderPassDepthStencilAttachment {
             view: &self.depth_view,
-            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+            depth_ops: Some(wgpu::Operations {
+                load: if part.first { wgpu::LoadOp::Clear(1.0) } else { wgpu::LoadOp::Load },
+                store: if part.last { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+            }),
             stencil_ops: None,
         }
     }

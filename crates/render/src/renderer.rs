@@ -2,11 +2,12 @@
 //! only write a uniform block, bind and draw.
 
 use std::collections::HashMap;
+use std::ops::Range;
 
 use glam::{Mat3, Mat4, Vec3};
 
 use crate::gpu_types::Uniforms;
-use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
+use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, Part};
 use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb, StereoMode};
 use crate::stereo::{Compositor, EyeTargets};
 use crate::{GpuContext, GpuMesh, RenderError};
@@ -87,6 +88,32 @@ impl Renderer {
         self.pipelines(ctx, samples);
     }
 
+    /// Makes the pipelines for `samples` and draws a picture of `size` with each, so that a
+    /// rasteriser that compiles its shaders at the first draw and sets up its first targets of a
+    /// size slowly (llvmpipe does both) has done so: call it in a worker, with the size the view
+    /// will most likely have, and the first frames that show a model do not wait for that.
+    pub fn warm_up(&mut self, ctx: &GpuContext, samples: u32, size: [u32; 2]) -> Result<(), RenderError> {
+        let sphere = vena_mesh::samples::icosphere(0);
+        let mut mesh = GpuMesh::upload(ctx, &sphere)?;
+        mesh.prepare_wireframe(ctx, &sphere)?;
+        let target = OffscreenTarget::new(ctx, size, samples)?;
+        let camera = FrameCamera {
+            view: Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0)),
+            projection: vena_camera::Projection::Perspective { fov_y: 1.0 }.matrix(1.0, 0.1, 10.0),
+            orthographic: false,
+        };
+        for closed in [false, true] {
+            mesh.closed = closed;
+            for shading in [ShadingMode::Gouraud, ShadingMode::BlinnPhong] {
+                let options =
+                    RenderOptions { size: target.size, msaa: samples, shading, wireframe: true, ..Default::default() };
+                self.draw(ctx, &target, &mesh, Mat4::IDENTITY, &camera, &options)?;
+            }
+        }
+        ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Device(e.to_string()))?;
+        Ok(())
+    }
+
     fn pipelines(&mut self, ctx: &GpuContext, samples: u32) -> &Pipelines {
         let (mesh_shader, background_shader, layout) = (&self.mesh_shader, &self.background_shader, &self.layout);
         self.pipelines
@@ -105,11 +132,25 @@ impl Renderer {
         camera: &FrameCamera,
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
-        let edges = match (options.wireframe, mesh.edges()) {
-            (false, _) => None,
-            (true, Some(edges)) => Some(edges),
-            (true, None) => return Err(RenderError::WireframeNotPrepared),
-        };
+        let edges = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n / 2);
+        self.draw_range(ctx, target, mesh, model, camera, options, 0..mesh.index_count / 3, 0..edges, Part::WHOLE);
+        Ok(())
+    }
+
+    /// Draws triangles `triangles` and wireframe lines `lines` of `mesh` in one pass and submits it.
+    #[allow(clippy::too_many_arguments)]
+    fn draw_range(
+        &mut self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        mesh: &GpuMesh,
+        model: Mat4,
+        camera: &FrameCamera,
+        options: &RenderOptions,
+        triangles: Range<u32>,
+        lines: Range<u32>,
+        part: Part,
+    ) {
         let uniforms = uniforms(mesh, model, camera, options);
         ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
@@ -119,35 +160,39 @@ impl Renderer {
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("mesh pass"),
-                color_attachments: &[Some(target.color_attachment(wgpu::Color::BLACK))],
-                depth_stencil_attachment: Some(target.depth_attachment()),
+                color_attachments: &[Some(target.color_attachment_part(wgpu::Color::BLACK, part))],
+                depth_stencil_attachment: Some(target.depth_attachment_part(part)),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &bind_group, &[]);
-            pass.set_pipeline(&pipelines.background);
-            pass.draw(0..3, 0..1);
-            let pipeline = match (per_vertex, mesh.closed) {
-                (true, false) => &pipelines.vertex_lit,
-                (false, false) => &pipelines.fragment_lit,
-                (true, true) => &pipelines.vertex_lit_culled,
-                (false, true) => &pipelines.fragment_lit_culled,
-            };
-            pass.set_pipeline(pipeline);
-            pass.set_vertex_buffer(0, mesh.positions.slice(..));
-            pass.set_vertex_buffer(1, mesh.normals.slice(..));
-            pass.set_vertex_buffer(2, mesh.colors.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-            if let Some((edges, count)) = edges {
+            if part.first {
+                pass.set_pipeline(&pipelines.background);
+                pass.draw(0..3, 0..1);
+            }
+            if !triangles.is_empty() {
+                let pipeline = match (per_vertex, mesh.closed) {
+                    (true, false) => &pipelines.vertex_lit,
+                    (false, false) => &pipelines.fragment_lit,
+                    (true, true) => &pipelines.vertex_lit_culled,
+                    (false, true) => &pipelines.fragment_lit_culled,
+                };
+                pass.set_pipeline(pipeline);
+                pass.set_vertex_buffer(0, mesh.positions.slice(..));
+                pass.set_vertex_buffer(1, mesh.normals.slice(..));
+                pass.set_vertex_buffer(2, mesh.colors.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(triangles.start * 3..triangles.end * 3, 0, 0..1);
+            }
+            if let (false, Some((edges, _))) = (lines.is_empty(), mesh.edges()) {
                 pass.set_pipeline(&pipelines.lines);
+                pass.set_vertex_buffer(0, mesh.positions.slice(..));
                 pass.set_index_buffer(edges.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..count, 0, 0..1);
+                pass.draw_indexed(lines.start * 2..lines.end * 2, 0, 0..1);
             }
         }
         ctx.queue.submit([encoder.finish()]);
-        Ok(())
     }
 
     /// Draws the picture of `options.stereo.mode` into `target`: `eyes` are the left and right
@@ -162,28 +207,99 @@ impl Renderer {
         eyes: &[FrameCamera; 2],
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
+        let mut progress = DrawProgress::default();
+        self.draw_stereo_part(ctx, target, mesh, model, eyes, options, &mut progress, u64::MAX)?;
+        Ok(())
+    }
+
+    /// Draws about `budget` more triangles (wireframe lines count as triangles) of the picture
+    /// that [`Self::draw_stereo`] draws at once, going on from `progress`, and submits them; the
+    /// picture is finished when [`DrawProgress::is_done`]. Each part waits for no earlier one, so
+    /// that a large model can be drawn over several frames without any one of them waiting long
+    /// on a software rasteriser. The same target, mesh, cameras and options must come with each
+    /// part (start a new `DrawProgress` when they change). Returns the triangles drawn.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_stereo_part(
+        &mut self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        mesh: &GpuMesh,
+        model: Mat4,
+        eyes: &[FrameCamera; 2],
+        options: &RenderOptions,
+        progress: &mut DrawProgress,
+        budget: u64,
+    ) -> Result<u64, RenderError> {
+        let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n / 2);
+        let triangles = mesh.index_count / 3;
         let stereo = options.stereo;
         let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
-        match stereo.mode {
-            StereoMode::Mono | StereoMode::Left => return self.draw(ctx, target, mesh, model, first, options),
-            StereoMode::Right => return self.draw(ctx, target, mesh, model, second, options),
-            _ => {}
-        }
-        let size = stereo.eye_size(target.size);
-        let samples = options.sample_count();
-        let eye_targets = match self.eyes.iter().position(|e| e.fits(size, samples)) {
-            Some(i) => self.eyes.swap_remove(i),
-            None => EyeTargets::new(ctx, size, samples)?,
+        let cameras: &[&FrameCamera] = match stereo.mode {
+            StereoMode::Mono | StereoMode::Left => &[first],
+            StereoMode::Right => &[second],
+            _ => &[first, second],
         };
-        self.draw(ctx, &eye_targets.left, mesh, model, first, options)?;
-        self.draw(ctx, &eye_targets.right, mesh, model, second, options)?;
-        let compositor = self.compositor.get_or_insert_with(|| Compositor::new(ctx));
-        compositor.compose(ctx, &eye_targets.left, &eye_targets.right, target, &stereo);
-        if self.eyes.len() >= 2 {
-            self.eyes.remove(0);
+        let composed = cameras.len() == 2;
+        if composed && progress.eye_targets.is_none() {
+            let size = stereo.eye_size(target.size);
+            let samples = options.sample_count();
+            progress.eye_targets = Some(match self.eyes.iter().position(|e| e.fits(size, samples)) {
+                Some(i) => self.eyes.swap_remove(i),
+                None => EyeTargets::new(ctx, size, samples)?,
+            });
         }
-        self.eyes.push(eye_targets);
-        Ok(())
+        let mut left = budget.max(1);
+        let mut drawn = 0;
+        while progress.eye < cameras.len() && left > 0 {
+            let camera = cameras[progress.eye];
+            let eye_target = match &progress.eye_targets {
+                Some(t) if progress.eye == 0 => &t.left,
+                Some(t) => &t.right,
+                None => target,
+            };
+            let first_pass = progress.triangles == 0 && progress.lines == 0;
+            let t = (u64::from(triangles - progress.triangles).min(left)) as u32;
+            left -= u64::from(t);
+            let l = if progress.triangles + t == triangles {
+                (u64::from(lines - progress.lines).min(left)) as u32
+            } else {
+                0
+            };
+            left -= u64::from(l);
+            let (tr, lr) = (progress.triangles..progress.triangles + t, progress.lines..progress.lines + l);
+            let mut last = tr.end == triangles && lr.end == lines;
+            // Resolving MSAA costs as much as a part: in parts, it is a part of its own.
+            let parts = budget != u64::MAX && eye_target.samples > 1;
+            if parts && last && t + l > 0 {
+                last = false;
+                left = 0;
+            }
+            self.draw_range(ctx, eye_target, mesh, model, camera, options, tr, lr, Part { first: first_pass, last });
+            drawn += u64::from(t + l);
+            progress.triangles += t;
+            progress.lines += l;
+            if last {
+                progress.eye += 1;
+                progress.triangles = 0;
+                progress.lines = 0;
+                if parts && t + l == 0 {
+                    left = 0;
+                }
+            }
+        }
+        if progress.eye == cameras.len()
+            && !progress.done
+            && let Some(eye_targets) = progress.eye_targets.take()
+        {
+            let compositor = self.compositor.get_or_insert_with(|| Compositor::new(ctx));
+            compositor.compose(ctx, &eye_targets.left, &eye_targets.right, target, &stereo);
+            if self.eyes.len() >= 2 {
+                self.eyes.remove(0);
+            }
+            self.eyes.push(eye_targets);
+        }
+        progress.done = progress.eye == cameras.len();
+        Ok(drawn)
     }
 
     /// Renders the stereo picture of `options.stereo` into a new target and reads it back.
@@ -214,6 +330,36 @@ impl Renderer {
         let target = OffscreenTarget::new(ctx, options.size, options.sample_count())?;
         self.draw(ctx, &target, mesh, model, camera, options)?;
         target.read(ctx)
+    }
+}
+
+/// How far a picture drawn in parts has got (see [`Renderer::draw_stereo_part`]).
+#[derive(Default)]
+pub struct DrawProgress {
+    /// The eye being drawn (0, then 1 for the compositing stereo modes).
+    eye: usize,
+    triangles: u32,
+    lines: u32,
+    /// The eyes' own targets, held while a composed picture is drawn.
+    eye_targets: Option<EyeTargets>,
+    done: bool,
+}
+
+impl DrawProgress {
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+}
+
+/// The wireframe's edges when `options` asks for them; an error when they were not prepared.
+fn wireframe_edges<'a>(
+    mesh: &'a GpuMesh,
+    options: &RenderOptions,
+) -> Result<Option<(&'a wgpu::Buffer, u32)>, RenderError> {
+    match (options.wireframe, mesh.edges()) {
+        (false, _) => Ok(None),
+        (true, Some(edges)) => Ok(Some(edges)),
+        (true, None) => Err(RenderError::WireframeNotPrepared),
     }
 }
 

@@ -1,0 +1,47 @@
+//! A picture drawn in parts over several submissions (as the viewer does for large models, one
+//! part a frame) is the picture drawn at once, pixel for pixel.
+
+mod common;
+
+use vena_render::{DrawProgress, GpuMesh, OffscreenTarget, RenderOptions, Renderer, StereoMode};
+
+fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
+    let ctx = common::ctx();
+    let mesh = common::aneurism();
+    let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
+    gpu.prepare_wireframe(ctx, &mesh).unwrap();
+    let (model, eyes) = common::eyes(&mesh, options, options.stereo.mode.eye_aspect(options.size));
+    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+    let target = OffscreenTarget::new(ctx, options.size, samples).unwrap();
+    let mut renderer = Renderer::new(ctx);
+    let mut progress = DrawProgress::default();
+    let mut parts = 0;
+    while !progress.is_done() {
+        let drawn =
+            renderer.draw_stereo_part(ctx, &target, &gpu, model, &eyes, options, &mut progress, budget).unwrap();
+        assert!(drawn <= budget, "a part draws at most its budget");
+        parts += 1;
+        assert!(parts < 10_000, "the parts end");
+    }
+    (target.read(ctx).unwrap(), parts)
+}
+
+#[test]
+fn a_picture_drawn_in_parts_is_the_picture_drawn_at_once() {
+    let mono = RenderOptions { size: [160, 120], msaa: 4, wireframe: true, ..RenderOptions::default() };
+    let mut anaglyph = RenderOptions { msaa: 4, ..mono.clone() };
+    anaglyph.stereo.mode = StereoMode::AnaglyphDubois;
+    anaglyph.stereo.rig.eye_separation = Some(2.0);
+    for options in [mono, anaglyph] {
+        let (whole, one) = in_parts(u64::MAX, &options);
+        assert_eq!(one, 1, "an unlimited budget draws the picture in one part");
+        // Parts that end within the triangles, between the triangles and the lines, and between
+        // the eyes.
+        let triangles = common::aneurism().triangle_count() as u64;
+        for budget in [997, triangles / 2 + 1, triangles] {
+            let (parts, n) = in_parts(budget, &options);
+            assert!(n > 2, "{budget}: {n} parts");
+            assert!(parts == whole, "{:?}, {budget} triangles a part: the picture differs", options.stereo.mode);
+        }
+    }
+}
