@@ -78,6 +78,9 @@ pub struct View3d {
     /// rasteriser), which sends it here.
     renderer: Option<Renderer>,
     making_renderer: Option<std::sync::mpsc::Receiver<Renderer>>,
+    /// That worker, joined when the view goes: a process that exits while a thread is inside the
+    /// graphics driver can crash in the driver's teardown.
+    renderer_worker: Option<std::thread::JoinHandle<()>>,
     blit: Arc<Blit>,
     /// Whether the window's format encodes sRGB (then the blit reads the sRGB view).
     srgb_window: bool,
@@ -148,7 +151,7 @@ impl View3d {
         let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter);
         let (send, making_renderer) = std::sync::mpsc::channel();
         let worker_ctx = ctx.clone();
-        let _ = std::thread::Builder::new().name("vena pipelines".to_owned()).spawn(move || {
+        let renderer_worker = std::thread::Builder::new().name("vena pipelines".to_owned()).spawn(move || {
             let mut renderer = Renderer::new(&worker_ctx);
             // The moving pictures' single sample, and every MSAA count the settings may ask for.
             for &samples in &worker_ctx.sample_counts {
@@ -163,6 +166,7 @@ impl View3d {
             ctx,
             renderer: None,
             making_renderer: Some(making_renderer),
+            renderer_worker: renderer_worker.ok(),
             blit,
             srgb_window: state.target_format.is_srgb(),
             slots: [None, None, None],
@@ -378,6 +382,14 @@ impl View3d {
             .filter(|s| s.drawn == full.drawn && full.drawn.options.wireframe == options.wireframe)?;
         let slot = self.slots[picture.slot].as_ref()?;
         Some(slot.target.read(&self.ctx).map_err(|e| e.to_string()))
+    }
+}
+
+impl Drop for View3d {
+    fn drop(&mut self) {
+        if let Some(worker) = self.renderer_worker.take() {
+            let _ = worker.join();
+        }
     }
 }
 

@@ -2,8 +2,6 @@
 //! Every buffer's size is checked against the device before it is made, and uploads run inside
 //! an error scope, so a model that does not fit is an error to show, never a panic.
 
-use wgpu::util::DeviceExt;
-
 use crate::{GpuContext, RenderError};
 use vena_mesh::Mesh;
 
@@ -44,12 +42,32 @@ fn scoped<T>(ctx: &GpuContext, doing: &'static str, make: impl FnOnce() -> T) ->
     }
 }
 
+/// How much one submission copies to the GPU: the queue is shared with the UI thread's frames,
+/// which must never wait long behind an upload (a software rasteriser copies on the CPU).
+const UPLOAD_CHUNK: usize = 8 << 20;
+
+/// A buffer holding `bytes`, copied in chunks of [`UPLOAD_CHUNK`], each submitted and waited for
+/// (`create_buffer_init` would leave one copy of everything to whichever thread submits next).
 fn buffer(ctx: &GpuContext, label: &'static str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
-    ctx.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+    let align = wgpu::COPY_BUFFER_ALIGNMENT as usize;
+    let empty: &[u8] = &[0; 12];
+    let mut bytes = std::borrow::Cow::Borrowed(if bytes.is_empty() { empty } else { bytes });
+    if bytes.len() % align != 0 {
+        let padded = bytes.len().next_multiple_of(align);
+        bytes.to_mut().resize(padded, 0);
+    }
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
-        contents: if bytes.is_empty() { &[0; 12] } else { bytes },
-        usage,
-    })
+        size: bytes.len() as u64,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    for (i, chunk) in bytes.chunks(UPLOAD_CHUNK).enumerate() {
+        ctx.queue.write_buffer(&buffer, (i * UPLOAD_CHUNK) as u64, chunk);
+        ctx.queue.submit([]);
+        let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+    buffer
 }
 
 impl GpuMesh {
