@@ -172,11 +172,7 @@ impl Models {
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not subdivide.\n\n{e}"))),
             }
         }
-        if let Some((generation, job)) = &self.wireframe
-            && let Some(result) = job.poll()
-        {
-            let generation = *generation;
-            self.wireframe = None;
+        if let Some((generation, result)) = finished(&mut self.wireframe) {
             match result {
                 Ok(edges) => {
                     if let Some(gpu) = self.find_mut(generation).and_then(|m| m.gpu.as_mut()) {
@@ -187,11 +183,7 @@ impl Models {
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not show the wireframe.\n\n{e}"))),
             }
         }
-        if let Some((generation, job)) = &self.upload
-            && let Some(result) = job.poll()
-        {
-            let generation = *generation;
-            self.upload = None;
+        if let Some((generation, result)) = finished(&mut self.upload) {
             match result {
                 Ok(uploaded) => {
                     if let Some(model) = self.find_mut(generation) {
@@ -321,4 +313,10 @@ impl Models {
         }
         self.level = 0;
     }
+}
+
+/// The result of a job made for one model (by generation), once it finished; the job is gone then.
+fn finished<T: Send + 'static>(job: &mut Option<(u64, Job<T>)>) -> Option<(u64, Result<T, JobError>)> {
+    let result = job.as_ref()?.1.poll()?;
+    job.take().map(|(generation, _)| (generation, result))
 }
