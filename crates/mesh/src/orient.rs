@@ -50,7 +50,8 @@ pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topolo
                 sets.union((h / 3) as u32, o / 3);
             }
         });
-        let (labels, count) = sets.labels();
+        // One patch (the usual case) needs no labelling pass: zeroed memory is free until written.
+        let (labels, count) = if sets.count() == 1 { (vec![0; n], 1) } else { sets.labels() };
         report.patches = count;
         (labels, vec![false; n])
     } else {

@@ -2,7 +2,7 @@
 //! triangle lies across each edge, and the connected components. Orientation, statistics and
 //! subdivision all read it. Everything is built in parallel.
 
-use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, Ordering};
 
 use rayon::prelude::*;
 
@@ -211,110 +211,78 @@ fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>
     (opposite.into_iter().map(AtomicU32::into_inner).collect(), inconsistent)
 }
 
+/// Memory the adjacency keeps per triangle: the opposite of each of its three half-edges.
+pub const BYTES_PER_TRIANGLE: usize = 12;
+
+/// Memory building the adjacency needs per triangle at its peak, beyond the mesh itself: the
+/// result, the buckets (4 bytes per half-edge), their offsets and each counting part's counters
+/// (4 bytes per vertex each; a closed surface has about half as many vertices as triangles).
+pub const BUILD_BYTES_PER_TRIANGLE: usize = BYTES_PER_TRIANGLE + 12 + 2 + 2 * MAX_PARTS;
+
 /// The opposite of every half-edge, by bucketing each half-edge under the smaller vertex of its
-/// edge (a CSR table built in parallel, as for the fans) and matching within each small bucket.
-/// Each entry carries what matching needs — the half-edge, the edge's other vertex, its direction —
-/// so no triangle is read at random.
+/// edge (a CSR table filled in parallel, as for the fans) and matching within each small bucket.
+/// One pass over the triangles to count, one to fill, one over the buckets: time and memory
+/// linear in the triangles ([`BUILD_BYTES_PER_TRIANGLE`]). (Bounding memory instead by cutting the
+/// vertices into ranges, each reading every triangle, made the time grow with the square of the size.)
 fn opposites_by_edge(vertex_count: usize, triangles: &[[u32; 3]], want_edges: bool) -> (Vec<u32>, u64, Option<Edges>) {
-    let halves = triangles.len() * 3;
-    let mut opposite = vec![BOUNDARY; halves];
-    // Buckets for a range of smaller vertices at a time: each pass's table stays under ~48 MB,
-    // so the whole structure never needs much more memory than the result.
-    let passes = (halves * 8).div_ceil(48 << 20).clamp(1, 16);
-    let range = vertex_count.div_ceil(passes).max(1);
-    let mut inconsistent = 0;
-    let mut later_non_manifold = Vec::new();
-    for first in (0..vertex_count).step_by(range) {
-        let last = (first + range).min(vertex_count);
-        let (found, later) = bucket_pass(triangles, first as u32..last as u32, atomic_u32(&mut opposite));
-        inconsistent += found;
-        later_non_manifold.extend(later);
-    }
+    // Zeroed memory comes from the system untouched; every half-edge is written exactly once below.
+    let mut opposite = vec![0u32; triangles.len() * 3];
+    let (inconsistent, later_non_manifold) = match_half_edges(vertex_count, triangles, atomic_u32(&mut opposite));
     let edges = want_edges.then(|| number_edges(triangles, &opposite, later_non_manifold));
     (opposite, inconsistent, edges)
 }
 
-/// One pass of [`opposites_by_edge`]: the half-edges whose edge's smaller vertex is in `vertices`.
-/// Returns the inconsistent half-edges, and each half-edge of a non-manifold edge that is not the
-/// edge's smallest, with that smallest one.
-fn bucket_pass(
-    triangles: &[[u32; 3]],
-    vertices: std::ops::Range<u32>,
-    opposite: &[AtomicU32],
-) -> (u64, Vec<(u32, u32)>) {
-    let (base, len) = (vertices.start, (vertices.end - vertices.start) as usize);
-    let key = |t: &[u32; 3], i: usize| {
-        let k = t[i].min(t[(i + 1) % 3]);
-        vertices.contains(&k).then(|| (k - base) as usize)
-    };
-    let (part_len, offsets, mut starts, running) = counted_slots(triangles, len, |t, c| {
+/// Buckets of consecutive smaller vertices matched by one task.
+const BUCKETS_PER_TASK: usize = 8192;
+
+/// Fills `opposite` for every half-edge. Returns the inconsistent half-edges, and each half-edge
+/// of a non-manifold edge that is not the edge's smallest, with that smallest one.
+fn match_half_edges(vertex_count: usize, triangles: &[[u32; 3]], opposite: &[AtomicU32]) -> (u64, Vec<(u32, u32)>) {
+    let smaller = |t: &[u32; 3], i: usize| t[i].min(t[(i + 1) % 3]) as usize;
+    let (part_len, offsets, mut starts, total) = counted_slots(triangles, vertex_count, |t, c| {
         for i in 0..3 {
-            if let Some(k) = key(t, i) {
-                c[k] += 1;
-            }
+            c[smaller(t, i)] += 1;
         }
     });
-    // Entry: half-edge index (low 32 bits), the edge's larger vertex (bits 32..62), and whether
-    // the half-edge runs from the smaller vertex to the larger (bit 63).
-    let mut entry_storage = vec![0u64; running as usize];
-    let entries = atomic_u64(&mut entry_storage);
+    // Each bucket lists its half-edges (4 bytes each, in triangle order); matching reads their ends
+    // from the triangles, which lie near each other (they share the bucket's vertex). Carrying
+    // the ends in 8-byte entries instead was no faster and took 12 more bytes per triangle.
+    let mut entries = vec![0u32; total as usize];
+    let shared = atomic_u32(&mut entries);
     triangles.par_chunks(part_len).zip(starts.par_iter_mut()).enumerate().for_each(|(p, (part, cursor))| {
         for (k, t) in part.iter().enumerate() {
             let tri = p * part_len + k;
             for i in 0..3 {
-                let Some(bucket) = key(t, i) else { continue };
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                let (hi, up) = if a < b { (b, 1u64) } else { (a, 0u64) };
-                let slot = &mut cursor[bucket];
-                let value = (3 * tri + i) as u64 | (u64::from(hi) << 32) | (up << 63);
-                entries[*slot as usize].store(value, Ordering::Relaxed);
+                let slot = &mut cursor[smaller(t, i)];
+                shared[*slot as usize].store((3 * tri + i) as u32, Ordering::Relaxed);
                 *slot += 1;
             }
         }
     });
     drop(starts);
-    // Sorted by larger vertex, then half-edge, each edge's half-edges form one run.
-    (0..len)
+    let entries = &entries;
+    (0..vertex_count.div_ceil(BUCKETS_PER_TASK))
         .into_par_iter()
-        .with_min_len(4096)
-        .fold(
-            || (0u64, Vec::new(), Vec::new()),
-            |(mut inconsistent, mut later, mut run), v| {
-                run.clear();
+        .map(|task| {
+            let vertices = task * BUCKETS_PER_TASK..((task + 1) * BUCKETS_PER_TASK).min(vertex_count);
+            let mut inconsistent = 0u64;
+            let mut later = Vec::new();
+            let mut run = Vec::new();
+            for v in vertices {
                 let bucket = &entries[offsets[v] as usize..offsets[v + 1] as usize];
-                run.extend(bucket.iter().map(|e| e.load(Ordering::Relaxed)));
-                run.sort_unstable_by_key(|e| e & !(1 << 63));
-                let other = |e: u64| (e >> 32) & 0x7FFF_FFFF;
-                let mut i = 0;
-                while i < run.len() {
-                    let mut j = i + 1;
-                    while j < run.len() && other(run[j]) == other(run[i]) {
-                        j += 1;
-                    }
-                    let h = |e: u64| e as u32 as usize;
-                    match j - i {
-                        1 => opposite[h(run[i])].store(BOUNDARY, Ordering::Relaxed),
-                        2 => {
-                            let (e, f) = (run[i], run[i + 1]);
-                            opposite[h(e)].store(f as u32, Ordering::Relaxed);
-                            opposite[h(f)].store(e as u32, Ordering::Relaxed);
-                            if (e >> 63) == (f >> 63) {
-                                inconsistent += 2;
-                            }
-                        }
-                        _ => {
-                            for &e in &run[i..j] {
-                                opposite[h(e)].store(NON_MANIFOLD, Ordering::Relaxed);
-                            }
-                            later.extend(run[i + 1..j].iter().map(|&e| (e as u32, run[i] as u32)));
-                        }
-                    }
-                    i = j;
-                }
-                (inconsistent, later, run)
-            },
-        )
-        .map(|(inconsistent, later, _)| (inconsistent, later))
+                // Entry: half-edge (low 32 bits), the edge's larger vertex (bits 32..62), and whether
+                // the half-edge runs from the smaller vertex to the larger (bit 63).
+                run.clear();
+                run.extend(bucket.iter().map(|&h| {
+                    let t = &triangles[h as usize / 3];
+                    let (a, b) = (t[h as usize % 3], t[(h as usize + 1) % 3]);
+                    let (hi, up) = if a < b { (b, 1u64) } else { (a, 0u64) };
+                    u64::from(h) | (u64::from(hi) << 32) | (up << 63)
+                }));
+                inconsistent += match_bucket(&mut run, opposite, &mut later);
+            }
+            (inconsistent, later)
+        })
         .reduce(
             || (0, Vec::new()),
             |(a, mut x), (b, y)| {
@@ -322,6 +290,42 @@ fn bucket_pass(
                 (a + b, x)
             },
         )
+}
+
+/// Matches the half-edges of one bucket (all with the same smaller vertex): sorted by larger vertex,
+/// then half-edge, each edge's half-edges form one run. Returns the inconsistent half-edges.
+#[inline]
+fn match_bucket(run: &mut [u64], opposite: &[AtomicU32], later: &mut Vec<(u32, u32)>) -> u64 {
+    run.sort_unstable_by_key(|e| e & !(1 << 63));
+    let other = |e: u64| (e >> 32) & 0x7FFF_FFFF;
+    let h = |e: u64| e as u32 as usize;
+    let mut inconsistent = 0;
+    let mut i = 0;
+    while i < run.len() {
+        let mut j = i + 1;
+        while j < run.len() && other(run[j]) == other(run[i]) {
+            j += 1;
+        }
+        match j - i {
+            1 => opposite[h(run[i])].store(BOUNDARY, Ordering::Relaxed),
+            2 => {
+                let (e, f) = (run[i], run[i + 1]);
+                opposite[h(e)].store(f as u32, Ordering::Relaxed);
+                opposite[h(f)].store(e as u32, Ordering::Relaxed);
+                if (e >> 63) == (f >> 63) {
+                    inconsistent += 2;
+                }
+            }
+            _ => {
+                for &e in &run[i..j] {
+                    opposite[h(e)].store(NON_MANIFOLD, Ordering::Relaxed);
+                }
+                later.extend(run[i + 1..j].iter().map(|&e| (e as u32, run[i] as u32)));
+            }
+        }
+        i = j;
+    }
+    inconsistent
 }
 
 /// Numbers the undirected edges in the order of their smallest half-edge, so that edges come in
@@ -394,29 +398,22 @@ fn atomic_u32(v: &mut [u32]) -> &[AtomicU32] {
     }
 }
 
-/// As [`atomic_u32`], for 64-bit entries.
-fn atomic_u64(v: &mut [u64]) -> &[AtomicU64] {
-    assert_eq!(align_of::<u64>(), align_of::<AtomicU64>(), "64-bit atomics need 8-byte alignment here");
-    // SAFETY: same size, and (checked above) the same alignment; the exclusive borrow guarantees no
-    // other access for the returned lifetime, and all access through the returned slice is atomic.
-    #[allow(unsafe_code)]
-    unsafe {
-        std::slice::from_raw_parts(v.as_mut_ptr().cast::<AtomicU64>(), v.len())
-    }
-}
+/// At most this many parts count and fill a CSR table: each part keeps a counter per bucket.
+const MAX_PARTS: usize = 4;
 
 /// The counting pass of a parallel CSR fill: triangles are cut into parts, each part counts the
-/// entries `count` adds to each of `len` buckets (a generic closure, inlined: a hot loop), and each part gets its own running slot in every
-/// bucket, after the earlier parts' (so entries keep triangle order). Returns the part length,
-/// the buckets' offsets (`len + 1`), each part's first slot per bucket, and the total.
+/// entries `count` adds to each of `len` buckets (a generic closure, inlined: a hot loop), and each
+/// part gets its own running slot in every bucket, after the earlier parts' (so entries keep
+/// triangle order). Returns the part length, the buckets' offsets (`len + 1`), each part's first
+/// slot per bucket (the counts, turned into slots in place), and the total.
 fn counted_slots(
     triangles: &[[u32; 3]],
     len: usize,
     count: impl Fn(&[u32; 3], &mut [u32]) + Sync,
 ) -> (usize, Vec<u32>, Vec<Vec<u32>>, u32) {
-    let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 65536 + 1);
+    let parts = rayon::current_num_threads().clamp(1, MAX_PARTS).min(triangles.len() / 65536 + 1);
     let part_len = triangles.len().div_ceil(parts.max(1)).max(1);
-    let counts: Vec<Vec<u32>> = triangles
+    let mut slots: Vec<Vec<u32>> = triangles
         .par_chunks(part_len)
         .map(|part| {
             let mut c = vec![0u32; len];
@@ -427,17 +424,17 @@ fn counted_slots(
         })
         .collect();
     let mut offsets = vec![0u32; len + 1];
-    let mut starts: Vec<Vec<u32>> = counts.iter().map(|_| vec![0u32; len]).collect();
     let mut running = 0u32;
     for v in 0..len {
         offsets[v] = running;
-        for (p, c) in counts.iter().enumerate() {
-            starts[p][v] = running;
-            running += c[v];
+        for c in &mut slots {
+            let n = c[v];
+            c[v] = running;
+            running += n;
         }
     }
     offsets[len] = running;
-    (part_len, offsets, starts, running)
+    (part_len, offsets, slots, running)
 }
 
 /// The vertex → triangle fans as a CSR table, filled in parallel so that each fan is in triangle order.
@@ -521,6 +518,16 @@ impl DisjointSets {
                 return;
             }
         }
+    }
+
+    /// How many sets there are.
+    pub fn count(&self) -> usize {
+        self.parent
+            .par_iter()
+            .enumerate()
+            .with_min_len(1 << 16)
+            .filter(|(x, p)| p.load(Ordering::Relaxed) == *x as u32)
+            .count()
     }
 
     /// The smallest member of each element's set.

@@ -173,6 +173,47 @@ proptest! {
     }
 }
 
+/// Big enough for several counting parts and matching tasks, with vertices numbered out of
+/// triangle order: a torus grid with triangles wound against their neighbours, holes and fins.
+#[test]
+fn both_ways_of_building_the_topology_agree_on_a_large_mesh() {
+    let (n, m) = (400u32, 300u32);
+    let grid = n * m;
+    // 7919 is prime and does not divide the vertex count, so this renumbers every vertex.
+    let vertex = |i: u32, j: u32| (((i % n) * m + (j % m)) as u64 * 7919 % u64::from(grid)) as u32;
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (a, b, c, d) = (vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1), vertex(i, j + 1));
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    let mut next = grid;
+    let mut fins = Vec::new();
+    for (k, t) in triangles.iter_mut().enumerate() {
+        if k % 97 == 0 {
+            t.swap(1, 2);
+        }
+        if k % 503 == 0 {
+            fins.push([t[0], t[1], next]);
+            next += 1;
+        }
+    }
+    let mut triangles: Vec<[u32; 3]> =
+        triangles.into_iter().enumerate().filter(|(k, _)| k % 1009 != 5).map(|(_, t)| t).collect();
+    triangles.extend(fins);
+    let vertices = next as usize;
+    let by_edges = Topology::build(vertices, &triangles);
+    let by_fans = Topology::from_fans(&vena_mesh::VertexFans::build(vertices, &triangles), &triangles);
+    assert!(by_edges == by_fans, "the bucketed and the fan-based adjacency differ");
+    let counts = by_edges.edge_counts(&triangles);
+    assert!(counts.boundary > 0 && counts.non_manifold > 0 && by_edges.inconsistent_edges > 0, "{counts:?}");
+    let (with_edges, edges) = Topology::build_with_edges(vertices, &triangles);
+    assert!(with_edges == by_edges);
+    assert_eq!(edges.count() as u64, counts.total());
+}
+
 proptest! {
     #[test]
     fn edges_are_numbered_once_each(

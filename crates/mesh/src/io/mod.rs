@@ -264,6 +264,11 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
     let ctx = Ctx::new(options, source.len() as u64);
     ctx.mark("open");
     let (raw, locate) = parse(format, &source, path, &ctx)?;
+    if matches!(locate, Locate::Bytes) {
+        // A binary file's bytes are not needed after parsing: a 1.5 GB file no longer stays
+        // resident while the topology is built.
+        source.release(0..source.len());
+    }
     let (mesh, orientation, topology) =
         build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
     ctx.stage(Stage::Normals, 1.0);
