@@ -25,12 +25,6 @@ fn main() {
     let m = loaded.mesh;
     let (ms, topo) = best(n, || vena_mesh::Topology::build(m.positions.len(), &m.triangles));
     println!("topology: {ms:.1} ms");
-    let (ms, by_fans) = best(n, || {
-        let fans = vena_mesh::VertexFans::build(m.positions.len(), &m.triangles);
-        vena_mesh::Topology::from_fans(&fans, &m.triangles)
-    });
-    println!("topology through vertex fans: {ms:.1} ms");
-    assert!(by_fans == topo, "the two ways of building the topology disagree");
     let (ms, _) = best(n, || {
         let mut t = m.triangles.clone();
         let mut topo = topo.clone();

@@ -55,11 +55,6 @@ impl Topology {
         (Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }, edges)
     }
 
-    pub fn from_fans(fans: &VertexFans, triangles: &[[u32; 3]]) -> Topology {
-        let (opposite, inconsistent_half_edges) = opposites(triangles, &fans.offsets, &fans.triangles);
-        Topology { opposite, inconsistent_edges: inconsistent_half_edges / 2 }
-    }
-
     /// Updates the structure after the triangles marked in `flipped` had corners 1 and 2 swapped
     /// (the fans stay; half-edge `i` of a flipped triangle becomes `2 - i`).
     pub fn apply_flips(&mut self, triangles: &[[u32; 3]], flipped: &[bool]) {
@@ -155,60 +150,6 @@ fn count_inconsistent(triangles: &[[u32; 3]], opposite: &[u32]) -> u64 {
         .with_min_len(1 << 14)
         .filter(|&(h, &o)| o < NON_MANIFOLD && same_direction(triangles, h, o))
         .count() as u64
-}
-
-/// The opposite of every half-edge, found at its start vertex: each vertex's fan is read once, and
-/// the half-edges leaving it are matched against the fan's other triangles, which hold the edge
-/// either way round (consistent: `b → a`; wound against: `a → b`). Also counts the half-edges whose
-/// single neighbour runs the edge the same way.
-fn opposites(triangles: &[[u32; 3]], offsets: &[u32], fans: &[u32]) -> (Vec<u32>, u64) {
-    let opposite: Vec<AtomicU32> = (0..triangles.len() * 3).map(|_| AtomicU32::new(BOUNDARY)).collect();
-    let vertices = offsets.len().saturating_sub(1);
-    let inconsistent = (0..vertices)
-        .into_par_iter()
-        .with_min_len(4096)
-        .map_init(Vec::new, |around: &mut Vec<(u32, u32, u32, u32)>, a| {
-            let fan = &fans[offsets[a] as usize..offsets[a + 1] as usize];
-            // Per triangle: the half-edge leaving a and its end, the half-edge entering a and its start.
-            around.clear();
-            for &t in fan {
-                let tri = triangles[t as usize];
-                let j = if tri[0] == a as u32 {
-                    0
-                } else if tri[1] == a as u32 {
-                    1
-                } else {
-                    2
-                };
-                around.push((3 * t + j as u32, tri[(j + 1) % 3], 3 * t + ((j + 2) % 3) as u32, tri[(j + 2) % 3]));
-            }
-            let mut inconsistent = 0u64;
-            for (k, &(out, b, _, _)) in around.iter().enumerate() {
-                let mut found = BOUNDARY;
-                let mut same = false;
-                for (m, &(other_out, other_b, other_in, other_prev)) in around.iter().enumerate() {
-                    if m == k {
-                        continue;
-                    }
-                    let hit = if other_prev == b {
-                        other_in
-                    } else if other_b == b {
-                        same = true;
-                        other_out
-                    } else {
-                        continue;
-                    };
-                    found = if found == BOUNDARY { hit } else { NON_MANIFOLD };
-                }
-                if found < NON_MANIFOLD && same {
-                    inconsistent += 1;
-                }
-                opposite[out as usize].store(found, Ordering::Relaxed);
-            }
-            inconsistent
-        })
-        .sum();
-    (opposite.into_iter().map(AtomicU32::into_inner).collect(), inconsistent)
 }
 
 /// Memory the adjacency keeps per triangle: the opposite of each of its three half-edges.

@@ -162,21 +162,19 @@ proptest! {
 
 proptest! {
     #[test]
-    fn both_ways_of_building_the_topology_agree(
+    fn the_topology_matches_its_definition(
         (n, triangles) in (3usize..30).prop_flat_map(|n| (Just(n), prop::collection::vec([0..n as u32, 0..n as u32, 0..n as u32], 0..60)))
     ) {
         // Random soups: shared, boundary, non-manifold and wound-against edges all occur.
         let triangles: Vec<[u32; 3]> = triangles.into_iter().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
-        let by_edges = Topology::build(n, &triangles);
-        let by_fans = Topology::from_fans(&vena_mesh::VertexFans::build(n, &triangles), &triangles);
-        prop_assert_eq!(by_edges, by_fans);
+        prop_assert_eq!(Topology::build(n, &triangles), common::naive_topology(&triangles));
     }
 }
 
 /// Big enough for several counting parts and matching tasks, with vertices numbered out of
 /// triangle order: a torus grid with triangles wound against their neighbours, holes and fins.
 #[test]
-fn both_ways_of_building_the_topology_agree_on_a_large_mesh() {
+fn the_topology_matches_its_definition_on_a_large_mesh() {
     let (n, m) = (400u32, 300u32);
     let grid = n * m;
     // 7919 is prime and does not divide the vertex count, so this renumbers every vertex.
@@ -205,8 +203,7 @@ fn both_ways_of_building_the_topology_agree_on_a_large_mesh() {
     triangles.extend(fins);
     let vertices = next as usize;
     let by_edges = Topology::build(vertices, &triangles);
-    let by_fans = Topology::from_fans(&vena_mesh::VertexFans::build(vertices, &triangles), &triangles);
-    assert!(by_edges == by_fans, "the bucketed and the fan-based adjacency differ");
+    assert!(by_edges == common::naive_topology(&triangles), "the bucketed adjacency differs from the definition");
     let counts = by_edges.edge_counts(&triangles);
     assert!(counts.boundary > 0 && counts.non_manifold > 0 && by_edges.inconsistent_edges > 0, "{counts:?}");
     let (with_edges, edges) = Topology::build_with_edges(vertices, &triangles);

@@ -3,7 +3,35 @@
 
 use std::path::{Path, PathBuf};
 
-use vena_mesh::{LoadOptions, Mesh, Orientation};
+use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
+use vena_mesh::{LoadOptions, Mesh, Orientation, Topology};
+
+/// The adjacency as its definition says, through a map from each edge to its half-edges: the
+/// oracle for the library's bucketed build.
+pub fn naive_topology(triangles: &[[u32; 3]]) -> Topology {
+    let mut by_edge: std::collections::HashMap<(u32, u32), Vec<usize>> = std::collections::HashMap::new();
+    for (t, tri) in triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (tri[i], tri[(i + 1) % 3]);
+            by_edge.entry((a.min(b), a.max(b))).or_default().push(3 * t + i);
+        }
+    }
+    let start = |h: usize| triangles[h / 3][h % 3];
+    let mut opposite = vec![BOUNDARY; 3 * triangles.len()];
+    let mut inconsistent_edges = 0;
+    for halves in by_edge.values() {
+        match halves[..] {
+            [_] => {}
+            [h, k] => {
+                opposite[h] = k as u32;
+                opposite[k] = h as u32;
+                inconsistent_edges += u64::from(start(h) == start(k));
+            }
+            _ => halves.iter().for_each(|&h| opposite[h] = NON_MANIFOLD),
+        }
+    }
+    Topology { opposite, inconsistent_edges }
+}
 
 /// `../shared/data` beside the repository (CI checks it out there).
 pub fn shared() -> PathBuf {
