@@ -332,3 +332,48 @@ fn non_finite_vertex_colours_become_white_with_a_warning_in_every_reader() {
     bad.colors.as_mut().unwrap()[2][0] = f32::NAN;
     assert!(bad.validate().unwrap_err().contains("colour"), "validate() checks colours");
 }
+
+/// A binary PLY of a unit square's 4 corners and the given faces (`uchar` counts, `int` indices).
+fn binary_ply(faces: &[&[i32]]) -> Vec<u8> {
+    let mut b = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        faces.len()
+    )
+    .into_bytes();
+    for p in [[0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]] {
+        p.iter().for_each(|c| b.extend_from_slice(&c.to_le_bytes()));
+    }
+    for f in faces {
+        b.push(f.len() as u8);
+        f.iter().for_each(|i| b.extend_from_slice(&i.to_le_bytes()));
+    }
+    b
+}
+
+#[test]
+fn binary_ply_faces_read_in_parallel_or_one_by_one_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    // All triangles: the parallel reader.
+    let m = vena_mesh::load(write(dir.path(), "tris.ply", binary_ply(&[&[0, 1, 2], &[0, 2, 3]]))).unwrap();
+    let keep = |p: &Path| common::load_keep(p).triangles;
+    assert_eq!(keep(&dir.path().join("tris.ply")), vec![[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(m.triangle_count(), 2);
+    // A quad among them: the face-by-face reader, the same square.
+    let mixed = write(dir.path(), "mixed.ply", binary_ply(&[&[0, 1, 2, 3]]));
+    assert_eq!(keep(&mixed).len(), 2);
+    // Errors name the face's byte whichever reader saw them first. The faces start after the
+    // header and the 48 bytes of vertices; each triangle takes 13 bytes.
+    let header = binary_ply(&[]).len() - 48 + "element face 0".len() - "element face 2".len();
+    let start = (header + 48) as u64;
+    let e = error(&write(dir.path(), "far.ply", binary_ply(&[&[0, 1, 2], &[0, 2, 7]])));
+    assert!(matches!(e.kind, ErrorKind::IndexOutOfRange { index: 7, count: 4, .. }), "{e}");
+    assert_eq!(e.location, Location::Byte(start + 13));
+    let e = error(&write(dir.path(), "negative.ply", binary_ply(&[&[0, 1, 2], &[0, -2, 3]])));
+    assert!(matches!(e.kind, ErrorKind::IndexOutOfRange { index: -2, .. }), "{e}");
+    let mut cut = binary_ply(&[&[0, 1, 2], &[0, 2, 3]]);
+    cut.truncate(cut.len() - 5);
+    let e = error(&write(dir.path(), "cut.ply", cut));
+    assert!(matches!(e.kind, ErrorKind::ImpossibleCount { claimed: 3, room: 1, .. }), "{e:?}");
+    assert_eq!(e.location, Location::Byte(start + 13));
+}

@@ -307,18 +307,18 @@ fn read_body(
                             Some((*ty, at))
                         })
                         .collect();
-                    let rows: Vec<Vec<f64>> = block
-                        .par_chunks(size * 65536)
-                        .map(|b| {
-                            b.chunks_exact(size)
-                                .flat_map(|r| props.iter().map(|&(ty, at)| ty.read_f64(&r[at..], *endian)))
-                                .collect()
-                        })
-                        .collect();
-                    for chunk in rows {
-                        for vals in chunk.chunks_exact(props.len()) {
-                            read_vertex(vals, &mut positions, &mut ns, &mut cs);
-                        }
+                    // Straight into the arrays, in parallel (no row of every property as f64 first).
+                    let get = |r: &[u8], i: usize| {
+                        let (ty, at) = props[i];
+                        ty.read_f64(&r[at..], *endian)
+                    };
+                    let rows = block.par_chunks_exact(size).with_min_len(1 << 14);
+                    positions = rows.clone().map(|r| layout.xyz.map(|i| get(r, i) as f32)).collect();
+                    if let (Some(ix), true) = (layout.normal, keep_normals) {
+                        ns = rows.clone().map(|r| ix.map(|i| get(r, i) as f32)).collect();
+                    }
+                    if let Some((ix, scale)) = layout.color {
+                        cs = rows.map(|r| ix.map(|i| get(r, i) as f32 * scale)).collect();
                     }
                     pos += n * size;
                 }
@@ -343,16 +343,27 @@ fn read_body(
                 .ok_or_else(|| {
                     ParseError::at(element.at, ErrorKind::syntax("the face element has no vertex_indices list"))
                 })?;
-            faces.triangles.reserve(n.min(remaining / 4));
-            for _ in 0..n {
-                let at = if *encoding == Encoding::Ascii { tokens.skip_space() } else { pos };
-                read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, Some((list, &mut face)))?;
-                for &v in face.iter() {
-                    if i64::from(v) > max_index.0 {
-                        max_index = (i64::from(v), at);
-                    }
+            let fast = match encoding {
+                Encoding::Binary(e) if faces.triangles.is_empty() => {
+                    binary_triangles(data, pos, *e, element, n, positions.len())
                 }
-                faces.push(&face).map_err(|k| ParseError::at(at, k))?;
+                _ => None,
+            };
+            if let Some((triangles, bytes)) = fast {
+                faces.triangles = triangles;
+                pos += bytes;
+            } else {
+                faces.triangles.reserve(n.min(remaining / 4));
+                for _ in 0..n {
+                    let at = if *encoding == Encoding::Ascii { tokens.skip_space() } else { pos };
+                    read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, Some((list, &mut face)))?;
+                    for &v in face.iter() {
+                        if i64::from(v) > max_index.0 {
+                            max_index = (i64::from(v), at);
+                        }
+                    }
+                    faces.push(&face).map_err(|k| ParseError::at(at, k))?;
+                }
             }
         } else {
             if !element.properties.is_empty() && element.count > 0 {
@@ -374,6 +385,45 @@ fn read_body(
     }
     let triangles = faces.into_triangles(&positions);
     Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings })
+}
+
+/// Faces that are all triangles with nothing but the index list (what most writers, Vena
+/// included, write), checked and read in parallel: the triangles and the bytes they took. `None`
+/// leaves anything else, and any face that needs an error, to the general reader, which names
+/// the place.
+fn binary_triangles(
+    data: &[u8],
+    pos: usize,
+    endian: Endian,
+    element: &Element,
+    n: usize,
+    vertices: usize,
+) -> Option<(Vec<[u32; 3]>, usize)> {
+    let [Property::List { count, item, .. }] = element.properties.as_slice() else {
+        return None;
+    };
+    if count.is_float() || item.is_float() {
+        return None;
+    }
+    let (cs, is) = (count.size(), item.size());
+    let stride = cs + 3 * is;
+    let bytes = n.checked_mul(stride)?;
+    let block = data.get(pos..pos.checked_add(bytes)?)?;
+    let limit = vertices as i64;
+    let read = |r: &[u8]| -> Option<[u32; 3]> {
+        if count.read_i64(r, endian)? != 3 {
+            return None;
+        }
+        let v = |k: usize| item.read_i64(&r[cs + k * is..], endian).filter(|v| (0..limit).contains(v));
+        Some([v(0)? as u32, v(1)? as u32, v(2)? as u32])
+    };
+    let mut triangles = vec![[0u32; 3]; n];
+    let all = triangles
+        .par_iter_mut()
+        .zip(block.par_chunks_exact(stride))
+        .with_min_len(1 << 14)
+        .all(|(t, r)| read(r).map(|v| *t = v).is_some());
+    all.then_some((triangles, bytes))
 }
 
 /// Reads one element: its scalars into `values` (by property), and the chosen list into `list.1`.
