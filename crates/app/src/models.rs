@@ -281,18 +281,6 @@ impl Models {
                 vena_mesh::stats::thousands(vena_mesh::Mesh::MAX_TRIANGLES as u64)
             ));
         }
-        if let Some(gpu) = gpu {
-            let max = gpu.device.limits().max_buffer_size;
-            if est.triangles * 12 > max {
-                return Err(format!(
-                    "Level {next} would have {} triangles, whose indices need {} MB in one buffer; this graphics \
-                     device allows at most {} MB.",
-                    vena_mesh::stats::thousands(est.triangles),
-                    (est.triangles * 12) >> 20,
-                    max >> 20
-                ));
-            }
-        }
         self.subdivide = Some(loader::subdivide(base, next, options, gpu.cloned(), ctx.clone()));
         Ok(())
     }

@@ -1,16 +1,18 @@
 //! A mesh on the GPU: uploaded once (vertices, colours, triangle indices), then only bound and drawn.
-//! Every buffer's size is checked against the device before it is made, and uploads run inside
-//! an error scope, so a model that does not fit is an error to show, never a panic.
+//! A model larger than the device allows in one buffer goes in chunks of triangles, each with its
+//! own vertices, drawn one after the other. Every buffer's size is checked against the device
+//! before it is made, and uploads run inside an error scope, so a model that does not fit is an
+//! error to show, never a panic.
+
+use std::ops::Range;
 
 use crate::{GpuContext, RenderError};
 use vena_mesh::Mesh;
 
 pub struct GpuMesh {
-    /// `VertexIn` location 0 (12-byte positions), 1 (normals) and 2 (RGBA8 colours) in mesh.wgsl.
-    pub positions: wgpu::Buffer,
-    pub normals: wgpu::Buffer,
-    pub colors: wgpu::Buffer,
-    pub indices: wgpu::Buffer,
+    /// The triangles in runs whose buffers each fit the device: one run unless the model is
+    /// larger than the device allows in one buffer.
+    chunks: Vec<Chunk>,
     pub index_count: u32,
     pub has_colors: bool,
     /// Closed and outward facing, so back faces can be culled (set by the caller, who knows the
@@ -20,11 +22,77 @@ pub struct GpuMesh {
     edges: Option<Wireframe>,
 }
 
-/// The triangle edges (each shared edge once) as a line-list index buffer: made apart from the
+/// A run of the mesh's triangles with buffers of its own: `VertexIn` location 0 (12-byte
+/// positions), 1 (normals) and 2 (RGBA8 colours) in mesh.wgsl, and the triangles' indices into them.
+pub(crate) struct Chunk {
+    pub positions: wgpu::Buffer,
+    pub normals: wgpu::Buffer,
+    pub colors: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    /// Which of the mesh's triangles these are.
+    pub triangles: Range<u32>,
+}
+
+/// The triangle edges (each shared edge once) as line-list index buffers: made apart from the
 /// mesh, so that a worker thread can make it while the mesh is drawn.
 pub struct Wireframe {
-    buffer: wgpu::Buffer,
+    pieces: Vec<Piece>,
     count: u32,
+}
+
+/// Lines into one chunk's vertices.
+pub(crate) struct Piece {
+    pub chunk: usize,
+    pub buffer: wgpu::Buffer,
+    /// Which of the wireframe's lines these are.
+    pub lines: Range<u32>,
+}
+
+/// How `triangles` triangles are cut into chunks whose buffers fit `max` bytes each, given the
+/// whole mesh's buffer sizes: `None` when every buffer fits whole (no copies, no renumbering).
+fn chunk_ranges(sizes: &[(&'static str, u64)], triangles: usize, max: u64) -> Option<Vec<Range<usize>>> {
+    if sizes.iter().all(|&(_, bytes)| bytes <= max) {
+        return None;
+    }
+    // A triangle brings at most three vertices (12 bytes each of positions and of normals) and
+    // 12 bytes of indices; its edges take at most 24.
+    let per = (max / 36).max(1) as usize;
+    Some((0..triangles).step_by(per).map(|s| s..(s + per).min(triangles)).collect())
+}
+
+/// A chunk's own vertices, in order of first use, and its triangles numbered by them. `slot` is
+/// `u32::MAX` for every vertex of the mesh, and is left so.
+fn localise(triangles: &[[u32; 3]], slot: &mut [u32]) -> (Vec<u32>, Vec<[u32; 3]>) {
+    let mut vertices = Vec::new();
+    let local = triangles
+        .iter()
+        .map(|t| {
+            t.map(|v| {
+                let s = &mut slot[v as usize];
+                if *s == u32::MAX {
+                    *s = vertices.len() as u32;
+                    vertices.push(v);
+                }
+                *s
+            })
+        })
+        .collect();
+    for &v in &vertices {
+        slot[v as usize] = u32::MAX;
+    }
+    (vertices, local)
+}
+
+/// Each shared edge once, from `triangles`.
+fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let mut edges: Vec<[u32; 2]> = triangles
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+        .map(|[a, b]| if a < b { [a, b] } else { [b, a] })
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
 }
 
 /// Runs `make` in an out-of-memory and validation error scope, so a failed allocation comes back
@@ -84,21 +152,38 @@ impl GpuMesh {
 
     /// The bytes this mesh holds on the GPU, its wireframe's edges included.
     pub fn gpu_bytes(&self) -> u64 {
-        let buffers = [&self.positions, &self.normals, &self.colors, &self.indices];
-        buffers.iter().map(|b| b.size()).sum::<u64>() + self.edges.as_ref().map_or(0, |e| e.buffer.size())
+        let chunks = self.chunks.iter().flat_map(|c| [&c.positions, &c.normals, &c.colors, &c.indices]);
+        let edges = self.edges.iter().flat_map(|e| e.pieces.iter().map(|p| &p.buffer));
+        chunks.chain(edges).map(wgpu::Buffer::size).sum()
     }
 
-    /// Uploads straight from the mesh's arrays (no interleaving copy); refuses, before making
-    /// anything, a mesh whose buffers the device cannot hold.
+    /// How many runs of triangles, each with buffers of its own, the mesh is drawn in.
+    pub fn chunk_count(&self) -> usize {
+        self.chunks.len()
+    }
+
+    pub(crate) fn chunks(&self) -> &[Chunk] {
+        &self.chunks
+    }
+
+    /// Uploads straight from the mesh's arrays (no interleaving copy) when each fits one buffer;
+    /// a larger model goes in chunks of triangles with their own vertices, drawn one after the
+    /// other. Refuses, before making anything, only what no chunking can fit.
     pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> Result<GpuMesh, RenderError> {
-        for (what, bytes) in Self::byte_sizes(mesh) {
-            ctx.check_buffer(what, bytes)?;
-        }
         let index_count = u32::try_from(mesh.triangles.len() * 3).map_err(|_| RenderError::TooLarge {
             what: "triangle indices",
             bytes: mesh.triangles.len() as u64 * 12,
             max: u64::from(u32::MAX),
         })?;
+        let max = ctx.device.limits().max_buffer_size;
+        let ranges = chunk_ranges(&Self::byte_sizes(mesh), mesh.triangles.len(), max);
+        if let Some(first) = ranges.as_ref().and_then(|r| r.first()) {
+            // The worst case of a chunk: every triangle with vertices of its own.
+            let n = first.len() as u64;
+            for (what, bytes) in [("positions", 36 * n), ("triangle indices", 12 * n)] {
+                ctx.check_buffer(what, bytes)?;
+            }
+        }
         let computed;
         let normals = match &mesh.normals {
             Some(n) => n,
@@ -113,16 +198,40 @@ impl GpuMesh {
             }
             None => vec![[255; 4]; mesh.positions.len().max(1)],
         };
-        scoped(ctx, "uploading the model", || GpuMesh {
-            positions: buffer(ctx, "mesh positions", bytemuck::cast_slice(&mesh.positions), wgpu::BufferUsages::VERTEX),
-            normals: buffer(ctx, "mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
-            colors: buffer(ctx, "mesh colours", bytemuck::cast_slice(&colors), wgpu::BufferUsages::VERTEX),
-            indices: buffer(ctx, "mesh indices", bytemuck::cast_slice(&mesh.triangles), wgpu::BufferUsages::INDEX),
-            index_count,
-            has_colors: mesh.colors.is_some(),
-            closed: false,
-            edges: None,
-        })
+        let chunk = |positions: &[[f32; 3]],
+                     normals: &[[f32; 3]],
+                     colors: &[[u8; 4]],
+                     triangles: &[[u32; 3]],
+                     range: Range<usize>| {
+            Chunk {
+                positions: buffer(ctx, "mesh positions", bytemuck::cast_slice(positions), wgpu::BufferUsages::VERTEX),
+                normals: buffer(ctx, "mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
+                colors: buffer(ctx, "mesh colours", bytemuck::cast_slice(colors), wgpu::BufferUsages::VERTEX),
+                indices: buffer(ctx, "mesh indices", bytemuck::cast_slice(triangles), wgpu::BufferUsages::INDEX),
+                triangles: range.start as u32..range.end as u32,
+            }
+        };
+        let chunks = scoped(ctx, "uploading the model", || match &ranges {
+            None => vec![chunk(&mesh.positions, normals, &colors, &mesh.triangles[..], 0..mesh.triangles.len())],
+            Some(ranges) => {
+                let mut slot = vec![u32::MAX; mesh.positions.len()];
+                let has_colors = mesh.colors.is_some();
+                ranges
+                    .iter()
+                    .map(|r| {
+                        let (vertices, local) = localise(&mesh.triangles[r.clone()], &mut slot);
+                        let pick = |a: &[[f32; 3]]| vertices.iter().map(|&v| a[v as usize]).collect::<Vec<_>>();
+                        let c: Vec<[u8; 4]> = if has_colors {
+                            vertices.iter().map(|&v| colors[v as usize]).collect()
+                        } else {
+                            vec![[255; 4]; vertices.len()]
+                        };
+                        chunk(&pick(&mesh.positions), &pick(normals), &c, &local[..], r.clone())
+                    })
+                    .collect()
+            }
+        })?;
+        Ok(GpuMesh { chunks, index_count, has_colors: mesh.colors.is_some(), closed: false, edges: None })
     }
 
     /// Makes and attaches the wireframe's edges on this thread (the command line and tests; the
@@ -142,32 +251,56 @@ impl GpuMesh {
         self.edges.is_some()
     }
 
-    /// The wireframe's index buffer and index count, once prepared.
-    pub fn edges(&self) -> Option<(&wgpu::Buffer, u32)> {
-        self.edges.as_ref().map(|w| (&w.buffer, w.count))
+    /// The wireframe's pieces and line count, once prepared.
+    pub(crate) fn edges(&self) -> Option<(&[Piece], u32)> {
+        self.edges.as_ref().map(|w| (&w.pieces[..], w.count / 2))
     }
 }
 
 impl Wireframe {
-    /// The edges of `mesh` (the mesh a [`GpuMesh`] was uploaded from), on the GPU.
+    /// The edges of `mesh` (the mesh a [`GpuMesh`] was uploaded from, on the same device: the
+    /// chunks are cut the same way), on the GPU.
     pub fn make(ctx: &GpuContext, mesh: &Mesh) -> Result<Wireframe, RenderError> {
-        let mut edges: Vec<[u32; 2]> = mesh
-            .triangles
-            .iter()
-            .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-            .map(|[a, b]| if a < b { [a, b] } else { [b, a] })
-            .collect();
-        edges.sort_unstable();
-        edges.dedup();
-        ctx.check_buffer("wireframe edges", edges.len() as u64 * 8)?;
-        let count = u32::try_from(edges.len() * 2).map_err(|_| RenderError::TooLarge {
+        let max = ctx.device.limits().max_buffer_size;
+        // Each piece's chunk and its edges (numbered by that chunk's vertices).
+        let lists: Vec<(usize, Vec<[u32; 2]>)> =
+            match chunk_ranges(&GpuMesh::byte_sizes(mesh), mesh.triangles.len(), max) {
+                None => {
+                    let edges = unique_edges(&mesh.triangles);
+                    let per = (max / 8).max(1) as usize;
+                    if edges.len() <= per {
+                        vec![(0, edges)]
+                    } else {
+                        edges.chunks(per).map(|e| (0, e.to_vec())).collect()
+                    }
+                }
+                Some(ranges) => {
+                    let mut slot = vec![u32::MAX; mesh.positions.len()];
+                    let local = |r: &Range<usize>| localise(&mesh.triangles[r.clone()], &mut slot).1;
+                    ranges.iter().map(local).map(|t| unique_edges(&t)).enumerate().collect()
+                }
+            };
+        let total: usize = lists.iter().map(|(_, e)| e.len()).sum();
+        let count = u32::try_from(total * 2).map_err(|_| RenderError::TooLarge {
             what: "wireframe edges",
-            bytes: edges.len() as u64 * 8,
+            bytes: total as u64 * 8,
             max: u64::from(u32::MAX),
         })?;
-        let bytes: &[u8] = if edges.is_empty() { &[0; 8] } else { bytemuck::cast_slice(&edges) };
-        let buffer =
-            scoped(ctx, "making the wireframe", || buffer(ctx, "mesh edges", bytes, wgpu::BufferUsages::INDEX))?;
-        Ok(Wireframe { buffer, count })
+        for (_, edges) in &lists {
+            ctx.check_buffer("wireframe edges", edges.len() as u64 * 8)?;
+        }
+        let pieces = scoped(ctx, "making the wireframe", || {
+            let mut first = 0u32;
+            lists
+                .iter()
+                .map(|(chunk, edges)| {
+                    let bytes: &[u8] = if edges.is_empty() { &[0; 8] } else { bytemuck::cast_slice(edges) };
+                    let lines = first..first + edges.len() as u32;
+                    first = lines.end;
+                    Piece { chunk: *chunk, buffer: buffer(ctx, "mesh edges", bytes, wgpu::BufferUsages::INDEX), lines }
+                })
+                .collect()
+        })?;
+        Ok(Wireframe { pieces, count })
     }
 }

@@ -132,7 +132,7 @@ impl Renderer {
         camera: &FrameCamera,
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
-        let edges = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n / 2);
+        let edges = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
         self.draw_range(ctx, target, mesh, model, camera, options, 0..mesh.index_count / 3, 0..edges, Part::WHOLE);
         Ok(())
     }
@@ -179,17 +179,23 @@ impl Renderer {
                     (false, true) => &pipelines.fragment_lit_culled,
                 };
                 pass.set_pipeline(pipeline);
-                pass.set_vertex_buffer(0, mesh.positions.slice(..));
-                pass.set_vertex_buffer(1, mesh.normals.slice(..));
-                pass.set_vertex_buffer(2, mesh.colors.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(triangles.start * 3..triangles.end * 3, 0, 0..1);
+                for chunk in mesh.chunks() {
+                    let Some(r) = overlap(&triangles, &chunk.triangles) else { continue };
+                    pass.set_vertex_buffer(0, chunk.positions.slice(..));
+                    pass.set_vertex_buffer(1, chunk.normals.slice(..));
+                    pass.set_vertex_buffer(2, chunk.colors.slice(..));
+                    pass.set_index_buffer(chunk.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
+                }
             }
-            if let (false, Some((edges, _))) = (lines.is_empty(), mesh.edges()) {
+            if let (false, Some((pieces, _))) = (lines.is_empty(), mesh.edges()) {
                 pass.set_pipeline(&pipelines.lines);
-                pass.set_vertex_buffer(0, mesh.positions.slice(..));
-                pass.set_index_buffer(edges.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(lines.start * 2..lines.end * 2, 0, 0..1);
+                for piece in pieces {
+                    let Some(r) = overlap(&lines, &piece.lines) else { continue };
+                    pass.set_vertex_buffer(0, mesh.chunks()[piece.chunk].positions.slice(..));
+                    pass.set_index_buffer(piece.buffer.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(r.start * 2..r.end * 2, 0, 0..1);
+                }
             }
         }
         ctx.queue.submit([encoder.finish()]);
@@ -230,7 +236,7 @@ impl Renderer {
         progress: &mut DrawProgress,
         budget: u64,
     ) -> Result<u64, RenderError> {
-        let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n / 2);
+        let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
         let triangles = mesh.index_count / 3;
         let stereo = options.stereo;
         let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
@@ -351,11 +357,19 @@ impl DrawProgress {
     }
 }
 
-/// The wireframe's edges when `options` asks for them; an error when they were not prepared.
+/// The part of `wanted` (of the whole mesh's triangles or lines) that lies in `held` (a chunk's
+/// or piece's), counted from the start of `held`.
+fn overlap(wanted: &Range<u32>, held: &Range<u32>) -> Option<Range<u32>> {
+    let (start, end) = (wanted.start.max(held.start), wanted.end.min(held.end));
+    (start < end).then(|| start - held.start..end - held.start)
+}
+
+/// The wireframe's pieces and line count when `options` asks for them; an error when they were
+/// not prepared.
 fn wireframe_edges<'a>(
     mesh: &'a GpuMesh,
     options: &RenderOptions,
-) -> Result<Option<(&'a wgpu::Buffer, u32)>, RenderError> {
+) -> Result<Option<(&'a [crate::gpu_mesh::Piece], u32)>, RenderError> {
     match (options.wireframe, mesh.edges()) {
         (false, _) => Ok(None),
         (true, Some(edges)) => Ok(Some(edges)),

@@ -1,10 +1,13 @@
-//! What the renderer refuses instead of panicking or drawing less than asked: buffers the device
-//! cannot hold, sample counts the adapter does not support, and a wireframe never prepared.
+//! What the renderer does at the device's limits instead of panicking or drawing less than asked:
+//! models larger than one buffer go in chunks, and it refuses buffers no chunking can fit, sample
+//! counts the adapter does not support, and a wireframe never prepared.
 
 mod common;
 
 use glam::Mat4;
-use vena_render::{FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer};
+use vena_render::{
+    DrawProgress, FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer,
+};
 
 /// A device on the test adapter that allows buffers of at most `max_buffer_size` bytes.
 fn small_device(max_buffer_size: u64) -> GpuContext {
@@ -24,25 +27,49 @@ fn small_device(max_buffer_size: u64) -> GpuContext {
     GpuContext::from_device(device, queue, &adapter)
 }
 
-#[test]
-fn a_model_too_large_for_one_buffer_is_refused_before_anything_is_made() {
-    let mesh = common::aneurism();
-    // 7,485 triangles: 89,820 bytes of indices; 3,862 vertices: 46,344 bytes of positions.
-    let ctx = small_device(64 * 1024);
-    match GpuMesh::upload(&ctx, &mesh) {
-        Err(RenderError::TooLarge { what, bytes, max }) => {
-            assert_eq!((what, bytes, max), ("triangle indices", 89_820, 65_536));
-        }
-        Err(e) => panic!("wrong error: {e}"),
-        Ok(_) => panic!("a 90 kB index buffer was made on a device that allows 64 kB"),
+/// The picture of `mesh` (with its wireframe) on `ctx`, drawn at once and drawn in parts of
+/// `budget` triangles, and the number of chunks the mesh was uploaded in.
+fn draw_on(ctx: &GpuContext, mesh: &vena_mesh::Mesh, budget: u64) -> (image::RgbaImage, image::RgbaImage, usize) {
+    // Small enough for the read-back buffer to fit the small device too.
+    let options = RenderOptions { size: [120, 100], msaa: 4, wireframe: true, ..RenderOptions::default() };
+    let mut gpu = GpuMesh::upload(ctx, mesh).unwrap();
+    gpu.prepare_wireframe(ctx, mesh).unwrap();
+    let (model, eyes) = common::eyes(mesh, &options, options.aspect());
+    let mut renderer = Renderer::new(ctx);
+    let whole = renderer.render_image(ctx, &gpu, model, &eyes[0], &options).unwrap();
+    let target = OffscreenTarget::new(ctx, options.size, 4).unwrap();
+    let mut progress = DrawProgress::default();
+    while !progress.is_done() {
+        renderer.draw_stereo_part(ctx, &target, &gpu, model, &eyes, &options, &mut progress, budget).unwrap();
     }
-    let message = GpuMesh::upload(&ctx, &mesh).err().unwrap().to_string();
-    assert!(message.contains("too large for this graphics device"), "{message}");
-    // The same device takes a model that fits.
-    let small = vena_mesh::samples::icosphere(2);
-    assert!(GpuMesh::upload(&ctx, &small).is_ok());
+    (whole, target.read(ctx).unwrap(), gpu.chunk_count())
+}
+
+#[test]
+fn a_model_larger_than_one_buffer_is_drawn_in_chunks_as_in_one() {
+    let mesh = common::aneurism();
+    // 7,485 triangles: 89,820 bytes of indices, more than this device allows in one buffer.
+    let small = small_device(64 * 1024);
+    let (one, one_in_parts, chunks) = draw_on(common::ctx(), &mesh, 1000);
+    assert_eq!(chunks, 1);
+    let (chunked, chunked_in_parts, chunks) = draw_on(&small, &mesh, 1000);
+    assert!(chunks >= 5, "{chunks} chunks of at most 1,820 triangles");
+    assert!(one == chunked, "the chunked model draws another picture");
+    assert!(one == one_in_parts && chunked == chunked_in_parts, "parts across chunks draw another picture");
     // The real limits of the adapter are far above wgpu's 256 MiB default.
     assert!(common::ctx().device.limits().max_buffer_size > 256 << 20);
+}
+
+#[test]
+fn only_a_device_that_cannot_hold_one_triangle_per_buffer_refuses_a_model() {
+    let ctx = small_device(32);
+    match GpuMesh::upload(&ctx, &vena_mesh::samples::icosphere(2)) {
+        Err(RenderError::TooLarge { what, bytes, max }) => assert_eq!((what, bytes, max), ("positions", 36, 32)),
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a 36-byte chunk was made on a device that allows 32 bytes"),
+    }
+    let message = GpuMesh::upload(&ctx, &vena_mesh::samples::icosphere(2)).err().unwrap().to_string();
+    assert!(message.contains("too large for this graphics device"), "{message}");
 }
 
 #[test]
