@@ -5,7 +5,9 @@ start_xvfb() {
     local fifo number=""
     fifo=$(mktemp -u)
     mkfifo "$fifo"
-    Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" >/dev/null 2>&1 &
+    # -noreset: the server would otherwise reset whenever its last client leaves (between two runs
+    # of the viewer), and a client connecting during the reset is refused.
+    Xvfb -displayfd 3 -noreset -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" >/dev/null 2>&1 &
     xvfb=$!
     read -r -t 30 number < "$fifo" || true
     rm -f "$fifo"
