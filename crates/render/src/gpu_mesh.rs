@@ -83,16 +83,10 @@ fn localise(triangles: &[[u32; 3]], slot: &mut [u32]) -> (Vec<u32>, Vec<[u32; 3]
     (vertices, local)
 }
 
-/// Each shared edge once, from `triangles`.
-fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
-    let mut edges: Vec<[u32; 2]> = triangles
-        .iter()
-        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-        .map(|[a, b]| if a < b { [a, b] } else { [b, a] })
-        .collect();
-    edges.sort_unstable();
-    edges.dedup();
-    edges
+/// Each shared edge once, from `triangles` over `vertices` vertices: the mesh crate's edge
+/// numbering, the one subdivision uses.
+fn unique_edges(vertices: usize, triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    vena_mesh::Topology::build_with_edges(vertices, triangles).1.ends
 }
 
 /// Runs `make` in an out-of-memory and validation error scope, so a failed allocation comes back
@@ -215,17 +209,12 @@ impl GpuMesh {
             None => vec![chunk(&mesh.positions, normals, &colors, &mesh.triangles[..], 0..mesh.triangles.len())],
             Some(ranges) => {
                 let mut slot = vec![u32::MAX; mesh.positions.len()];
-                let has_colors = mesh.colors.is_some();
                 ranges
                     .iter()
                     .map(|r| {
                         let (vertices, local) = localise(&mesh.triangles[r.clone()], &mut slot);
+                        let c: Vec<[u8; 4]> = vertices.iter().map(|&v| colors[v as usize]).collect();
                         let pick = |a: &[[f32; 3]]| vertices.iter().map(|&v| a[v as usize]).collect::<Vec<_>>();
-                        let c: Vec<[u8; 4]> = if has_colors {
-                            vertices.iter().map(|&v| colors[v as usize]).collect()
-                        } else {
-                            vec![[255; 4]; vertices.len()]
-                        };
                         chunk(&pick(&mesh.positions), &pick(normals), &c, &local[..], r.clone())
                     })
                     .collect()
@@ -266,7 +255,7 @@ impl Wireframe {
         let lists: Vec<(usize, Vec<[u32; 2]>)> =
             match chunk_ranges(&GpuMesh::byte_sizes(mesh), mesh.triangles.len(), max) {
                 None => {
-                    let edges = unique_edges(&mesh.triangles);
+                    let edges = unique_edges(mesh.positions.len(), &mesh.triangles);
                     let per = (max / 8).max(1) as usize;
                     if edges.len() <= per {
                         vec![(0, edges)]
@@ -276,8 +265,8 @@ impl Wireframe {
                 }
                 Some(ranges) => {
                     let mut slot = vec![u32::MAX; mesh.positions.len()];
-                    let local = |r: &Range<usize>| localise(&mesh.triangles[r.clone()], &mut slot).1;
-                    ranges.iter().map(local).map(|t| unique_edges(&t)).enumerate().collect()
+                    let local = |r: &Range<usize>| localise(&mesh.triangles[r.clone()], &mut slot);
+                    ranges.iter().map(local).map(|(v, t)| unique_edges(v.len(), &t)).enumerate().collect()
                 }
             };
         let total: usize = lists.iter().map(|(_, e)| e.len()).sum();
