@@ -181,7 +181,7 @@ impl VenaApp {
                 Event::Opened => {
                     let Some(model) = self.models.base.as_ref() else { continue };
                     let fov = self.settings.fov_y_degrees.to_radians();
-                    self.scene = Some(Scene::new(&model.stats.bounds, fov, self.aspect(), self.settings.orthographic));
+                    self.scene = Some(Scene::new(&model.bounds, fov, self.aspect(), self.settings.orthographic));
                     if let Some(p) = model.path.clone() {
                         self.settings.remember(&p);
                     }

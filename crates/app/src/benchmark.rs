@@ -42,6 +42,21 @@ impl VenaApp {
         ctx.request_repaint();
         let Some(b) = &mut self.benchmark else { return };
         if b.started.is_none() {
+            // Frames are timed once the viewer is quiet: the orientation check and the wireframe
+            // would share the cores with drawing.
+            if self.models.busy() {
+                return;
+            }
+            if b.phase == 0 {
+                let ms = |d: Option<std::time::Duration>| d.map_or(f32::NAN, |d| d.as_secs_f32() * 1e3);
+                let times = self.models.times;
+                println!(
+                    "viewer load: file → first picture {:.0} ms, → whole model on the GPU {:.0} ms, → oriented outward {:.0} ms",
+                    ms(times.shown),
+                    ms(times.full),
+                    ms(times.oriented)
+                );
+            }
             b.started = Some(Instant::now());
             return;
         }

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-use vena_mesh::{ErrorKind, LoadOptions, Mesh, MeshStats, Topology};
+use vena_mesh::orient::Orientation;
+use vena_mesh::{Bounds, ErrorKind, LoadOptions, Mesh, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
 /// Models larger than this get a coarse stand-in for moving the view (software rendering on two
@@ -66,8 +67,11 @@ pub struct Model {
     /// Whether the surface is closed and outward, so back faces can be culled (kept for uploading
     /// it again).
     pub closed: bool,
-    pub stats: MeshStats,
-    pub load_time: Duration,
+    /// Whether its faces are known to be consistent and outward. A file is shown with its own
+    /// winding first (two-sided lighting draws it the same either way) and checked in a worker
+    /// afterwards ([`orient`]); until then nothing is culled.
+    pub oriented: bool,
+    pub bounds: Bounds,
     /// Subdivision level (0: as loaded).
     pub level: u32,
     /// Unique among every model made in this process.
@@ -193,25 +197,65 @@ impl<T> Job<T> {
     }
 }
 
-/// Starts loading `path` (the sample when `None`); `gpu` uploads it in the worker too.
+/// Starts loading `path` (the sample when `None`); `gpu` uploads it in the worker too. A file to
+/// be oriented outward is read with its own winding, to be shown at once, and oriented afterwards
+/// by [`orient`]: the edge check costs more than reading.
 pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>, repaint: egui::Context) -> LoadJob {
     let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
     Job::spawn(what, "Reading", repaint, move |cancel, progress| {
-        let started = Instant::now();
         let mut options = options;
+        let later = options.orientation == Orientation::Outward;
+        if later {
+            options.orientation = Orientation::KeepFile;
+        }
         options.cancel = Some(cancel);
         let report = progress.clone();
         options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
-        let (path, mesh, topology, closed) = match path {
-            None => (None, vena_mesh::samples::neck_veins(), None, true),
+        let (path, mesh, closed, oriented) = match path {
+            None => (None, vena_mesh::samples::neck_veins(), true, true),
             Some(p) => {
                 let loaded = vena_mesh::load_with(&p, &options)?;
                 let closed = loaded.closed_outward();
-                (Some(p), loaded.mesh, loaded.topology, closed)
+                (Some(p), loaded.mesh, closed, !later)
             }
         };
         progress.set("Preparing the picture", 0.97);
-        finish(path, mesh, gpu.as_ref(), closed, topology, started, 0)
+        let mut model = finish(path, mesh, gpu.as_ref(), closed, 0)?;
+        model.oriented = oriented;
+        Ok(model)
+    })
+}
+
+/// What checking a model's orientation found.
+pub enum Oriented {
+    /// Every patch was consistent and outward already; whether it is closed (can be culled).
+    Already { closed: bool },
+    /// Some triangles flipped: the model to show instead, uploaded.
+    Changed(Box<Model>),
+}
+
+/// Orients `model` (shown with its file's winding) outward, in a worker: builds its edge topology
+/// and flips what must flip, exactly as loading with orientation would have.
+pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) -> Job<Oriented> {
+    let mesh = model.mesh.clone();
+    let path = model.path.clone();
+    Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
+        let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
+        if cancel.load(Ordering::Relaxed) {
+            return Err(JobError::Cancelled);
+        }
+        progress.set("Orienting", 0.6);
+        let (report, oriented) = vena_mesh::orient::orient_loaded(&mesh, &mut topology);
+        let closed = vena_mesh::orient::closed_outward(&report, &topology);
+        drop(topology);
+        let Some(oriented) = oriented else { return Ok(Oriented::Already { closed }) };
+        if cancel.load(Ordering::Relaxed) {
+            return Err(JobError::Cancelled);
+        }
+        progress.set("Preparing the picture", 0.8);
+        let mut model = finish(path, oriented, gpu.as_ref(), closed, 0)?;
+        model.oriented = true;
+        Ok(Oriented::Changed(Box::new(model)))
     })
 }
 
@@ -226,7 +270,6 @@ pub fn subdivide(
     let mesh = base.mesh.clone();
     let (path, closed) = (base.path.clone(), base.closed);
     Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
-        let started = Instant::now();
         let report = progress.clone();
         let options = vena_mesh::subdivide::SubdivideOptions {
             levels: 1,
@@ -236,7 +279,7 @@ pub fn subdivide(
         };
         let next = vena_mesh::subdivide::subdivide(&mesh, &options)?;
         progress.set("Preparing the picture", 0.9);
-        finish(path, next, gpu.as_ref(), closed, None, started, level)
+        finish(path, next, gpu.as_ref(), closed, level)
     })
 }
 
@@ -255,19 +298,16 @@ pub fn upload(mesh: Arc<Mesh>, closed: bool, gpu: GpuContext, repaint: egui::Con
     })
 }
 
-/// Statistics, the GPU upload and, for large models, the moving stand-in.
+/// The GPU upload and, for large models, the moving stand-in. A large model is ready to show
+/// with only its stand-in on the GPU: the first picture comes sooner, and the models' upload job
+/// ([`upload`]) brings the full model while the stand-in is drawn.
 fn finish(
     path: Option<PathBuf>,
     mesh: Mesh,
     gpu: Option<&GpuContext>,
     closed: bool,
-    topology: Option<Topology>,
-    started: Instant,
     level: u32,
 ) -> Result<Model, JobError> {
-    let topology = topology.unwrap_or_else(|| Topology::build(mesh.positions.len(), &mesh.triangles));
-    let stats = MeshStats::compute(&mesh, &topology);
-    drop(topology);
     let upload = |m: &Mesh| -> Result<Option<GpuMesh>, JobError> {
         gpu.map(|ctx| {
             let mut g = GpuMesh::upload(ctx, m)?;
@@ -276,18 +316,22 @@ fn finish(
         })
         .transpose()
     };
-    let full = upload(&mesh)?;
-    let (proxy, proxy_triangles) = if mesh.triangle_count() > PROXY_ABOVE {
+    let (full, proxy, proxy_triangles) = if mesh.triangle_count() > PROXY_ABOVE {
         let coarse = vena_mesh::simplify::cluster(&mesh, PROXY_TRIANGLES);
-        (upload(&coarse)?, coarse.triangle_count())
+        // Refused before the first picture, not after it, when the full model cannot fit.
+        if let Some(ctx) = gpu {
+            GpuMesh::check_fits(ctx, &mesh)?;
+        }
+        (None, upload(&coarse)?, coarse.triangle_count())
     } else {
-        (None, 0)
+        (upload(&mesh)?, None, 0)
     };
     // Wait here, in the worker, until the uploads are on the device, so the first frame that
     // shows the model does not wait for them.
     if let Some(ctx) = gpu {
         let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
     }
+    let bounds = mesh.bounds();
     Ok(Model {
         path,
         mesh: Arc::new(mesh),
@@ -295,8 +339,8 @@ fn finish(
         proxy,
         proxy_triangles,
         closed,
-        stats,
-        load_time: started.elapsed(),
+        oriented: true,
+        bounds,
         level,
         generation: GENERATION.fetch_add(1, Ordering::Relaxed),
     })

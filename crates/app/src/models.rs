@@ -38,6 +38,17 @@ impl Default for GpuBudget {
     }
 }
 
+/// How long opening the last model took, from the start of reading.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LoadTimes {
+    /// Ready to show, with the file's own winding (a large model as its stand-in).
+    pub shown: Option<std::time::Duration>,
+    /// The whole model on the GPU.
+    pub full: Option<std::time::Duration>,
+    /// Oriented outward (and shown again, if anything flipped).
+    pub oriented: Option<std::time::Duration>,
+}
+
 #[derive(Default)]
 pub struct Models {
     /// The model as loaded (subdivision level 0).
@@ -56,7 +67,15 @@ pub struct Models {
     wireframe: Option<(u64, Job<vena_render::Wireframe>)>,
     /// The shown model's buffers being uploaded again, and for which model.
     upload: Option<(u64, Job<vena_render::GpuMesh>)>,
+    /// The model as loaded being oriented outward, and which one (by generation).
+    orient: Option<(u64, Job<loader::Oriented>)>,
+    /// A level was asked for while the model was being oriented: made once it is.
+    subdivide_when_oriented: bool,
+    /// How long the last model took: file → shown, and file → oriented.
+    pub times: LoadTimes,
     pub gpu_budget: GpuBudget,
+    /// When the model as loaded started loading.
+    load_started: Option<std::time::Instant>,
     /// When each model (by generation) was last shown, in frames of `poll`.
     last_shown: std::collections::HashMap<u64, u64>,
     polls: u64,
@@ -91,11 +110,16 @@ impl Models {
     pub fn jobs(&self) -> impl Iterator<Item = (&str, (String, f32))> {
         let models = [&self.load, &self.subdivide].into_iter().flatten().map(|j| (j.label(), j.progress()));
         let upload = self.upload.as_ref().map(|(_, j)| (j.label(), j.progress()));
-        models.chain(upload).chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
+        let orient = self.orient.as_ref().map(|(_, j)| (j.label(), j.progress()));
+        models.chain(orient).chain(upload).chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
     }
 
     pub fn busy(&self) -> bool {
-        self.load.is_some() || self.subdivide.is_some() || self.wireframe.is_some() || self.upload.is_some()
+        self.load.is_some()
+            || self.subdivide.is_some()
+            || self.wireframe.is_some()
+            || self.upload.is_some()
+            || self.orient.is_some()
     }
 
     /// A short word for what is going on (the frame log's `state`).
@@ -104,6 +128,8 @@ impl Models {
             "loading"
         } else if self.subdivide.is_some() {
             "subdividing"
+        } else if self.orient.is_some() {
+            "orienting"
         } else if self.upload.is_some() {
             "uploading"
         } else if self.wireframe.is_some() {
@@ -113,7 +139,8 @@ impl Models {
         }
     }
 
-    /// Cancels whatever runs: the load and the subdivision (a wireframe is quick, and wanted).
+    /// Cancels whatever runs: the load and the subdivision (a wireframe is quick, and wanted; the
+    /// orientation is part of the model).
     pub fn cancel(&mut self) {
         if let Some(job) = &self.load {
             job.cancel();
@@ -121,6 +148,7 @@ impl Models {
         if let Some(job) = self.subdivide.take() {
             job.cancel();
         }
+        self.subdivide_when_oriented = false;
     }
 
     /// Forgets the subdivided levels (a new model, or other subdivision settings).
@@ -128,6 +156,7 @@ impl Models {
         if let Some(job) = self.subdivide.take() {
             job.cancel();
         }
+        self.subdivide_when_oriented = false;
         self.levels.clear();
         self.level = 0;
     }
@@ -144,13 +173,23 @@ impl Models {
     pub fn poll(&mut self, wireframe: bool, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
         let mut events = Vec::new();
         if let Some(result) = self.load.as_ref().and_then(Job::poll) {
-            self.load = None;
+            let started = self.load.take().map(|j| j.started);
             match result {
                 Ok(model) => {
                     self.drop_levels();
                     for w in model.mesh.warnings.iter().take(3) {
                         events.push(Event::Notice(format!("{}: {w}", model.name())));
                     }
+                    if let Some((_, job)) = self.orient.take() {
+                        job.cancel();
+                    }
+                    let shown = started.map(|s| s.elapsed());
+                    self.times = LoadTimes {
+                        shown,
+                        full: shown.filter(|_| model.gpu.is_some()),
+                        oriented: shown.filter(|_| model.oriented),
+                    };
+                    self.load_started = started;
                     self.base = Some(model);
                     events.push(Event::Opened);
                 }
@@ -172,6 +211,7 @@ impl Models {
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not subdivide.\n\n{e}"))),
             }
         }
+        self.orient_base(&mut events, gpu, ctx);
         if let Some((generation, result)) = finished(&mut self.wireframe) {
             match result {
                 Ok(edges) => {
@@ -186,6 +226,9 @@ impl Models {
         if let Some((generation, result)) = finished(&mut self.upload) {
             match result {
                 Ok(uploaded) => {
+                    if self.base.as_ref().is_some_and(|b| b.generation == generation) && self.times.full.is_none() {
+                        self.times.full = self.load_started.map(|s| s.elapsed());
+                    }
                     if let Some(model) = self.find_mut(generation) {
                         model.gpu = Some(uploaded);
                     }
@@ -199,6 +242,46 @@ impl Models {
             self.prepare_wireframe(gpu, ctx);
         }
         events
+    }
+
+    /// Orients the model as loaded in a worker if it is not yet, and takes the result: the same
+    /// model, now known closed or not, or the oriented one in its place. A level asked for
+    /// meanwhile is made from the oriented model.
+    fn orient_base(&mut self, events: &mut Vec<Event>, gpu: Option<&GpuContext>, ctx: &egui::Context) {
+        if let Some((generation, result)) = finished(&mut self.orient)
+            && let Some(base) = self.base.as_mut().filter(|b| b.generation == generation)
+        {
+            match result {
+                Ok(loader::Oriented::Already { closed }) => {
+                    base.oriented = true;
+                    base.closed = closed;
+                    base.gpu.iter_mut().chain(&mut base.proxy).for_each(|g| g.closed = closed);
+                }
+                Ok(loader::Oriented::Changed(model)) => {
+                    let known = base.mesh.warnings.len();
+                    for w in model.mesh.warnings.iter().skip(known) {
+                        events.push(Event::Notice(format!("{}: {w}", model.name())));
+                    }
+                    self.base = Some(*model);
+                }
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => {
+                    events.push(Event::Error(format!("Could not orient the faces outward.\n\n{e}")));
+                    base.oriented = true;
+                }
+            }
+            self.times.oriented = self.load_started.map(|s| s.elapsed());
+            if std::mem::take(&mut self.subdivide_when_oriented)
+                && let Err(e) = self.subdivide_more(gpu, ctx)
+            {
+                events.push(Event::Error(e));
+            }
+        }
+        if self.orient.is_none()
+            && let Some(base) = self.base.as_ref().filter(|b| !b.oriented)
+        {
+            self.orient = Some((base.generation, loader::orient(base, gpu.cloned(), ctx.clone())));
+        }
     }
 
     /// Lets the least recently shown models' buffers go while they are over the budget, and
@@ -261,6 +344,11 @@ impl Models {
             return Ok(());
         }
         let Some(base) = self.shown() else { return Ok(()) };
+        if !base.oriented {
+            // Subdividing the file's winding would make levels of what is about to change.
+            self.subdivide_when_oriented = true;
+            return Ok(());
+        }
         let options = self.made_with.options();
         let next = self.level as u32 + 1;
         let est = vena_mesh::subdivide::estimate(&base.mesh, options.scheme, 1);
@@ -287,9 +375,10 @@ impl Models {
 
     /// One level back, or stops the level being made.
     pub fn subdivide_less(&mut self) {
+        let waiting = std::mem::take(&mut self.subdivide_when_oriented);
         if let Some(job) = self.subdivide.take() {
             job.cancel();
-        } else if self.level > 0 {
+        } else if self.level > 0 && !waiting {
             self.level -= 1;
         }
     }
@@ -299,6 +388,7 @@ impl Models {
         if let Some(job) = self.subdivide.take() {
             job.cancel();
         }
+        self.subdivide_when_oriented = false;
         self.level = 0;
     }
 }

@@ -88,6 +88,8 @@ pub struct View3d {
     /// The picture on screen.
     shown: Option<Picture>,
     build: Option<Build>,
+    /// The model's full buffers are still on their way (its stand-in shows meanwhile).
+    waiting: bool,
     /// Triangles drawn per millisecond, as measured: how large the next part may be.
     rate: f64,
     /// Whether this frame waited for the GPU.
@@ -105,7 +107,7 @@ pub struct OnScreen {
     pub level: u32,
     /// The full picture (not the stand-in or a quick one).
     pub full: bool,
-    /// A full picture is being drawn in parts.
+    /// A full picture is being drawn in parts, or waits for the model's buffers.
     pub drawing: bool,
 }
 
@@ -172,6 +174,7 @@ impl View3d {
             slots: [None, None, None],
             shown: None,
             build: None,
+            waiting: false,
             rate: 3_000.0,
             ctx_waited: false,
             draw_ms: 0.0,
@@ -196,7 +199,7 @@ impl View3d {
             triangles: p.triangles,
             level: p.level,
             full: !p.drawn.preview,
-            drawing: self.build.is_some(),
+            drawing: self.build.is_some() || self.waiting,
         })
     }
 
@@ -263,6 +266,7 @@ impl View3d {
         size: [u32; 2],
         moving: bool,
     ) -> Result<(), String> {
+        self.waiting = model.gpu.is_none();
         if model.gpu.is_none() && model.proxy.is_none() {
             return Ok(());
         }

@@ -10,7 +10,10 @@ use glam::DVec3;
 
 use rayon::prelude::*;
 
+use crate::mesh::Mesh;
+use crate::normals::compute_normals;
 use crate::topology::{BOUNDARY, DisjointSets, NON_MANIFOLD, Topology};
+use crate::warning::{Location, Warning};
 
 /// Whether to fix the file's face order or keep it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -37,10 +40,73 @@ pub struct OrientReport {
 
 /// Orients `triangles` in place; `topology` must describe them and is updated if anything flips.
 pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topology: &mut Topology) -> OrientReport {
+    let (report, flip) = plan(positions, triangles, topology);
+    if let Some(flip) = flip {
+        apply(triangles, &flip);
+        topology.apply_flips(triangles, &flip);
+    }
+    report
+}
+
+/// Orients a mesh that was loaded with its file's winding ([`Orientation::KeepFile`]) as loading
+/// it with [`Orientation::Outward`] would have: the same triangles, normals computed again and the
+/// same warnings. `None` when nothing had to flip (the usual case), so a viewer can show the file at
+/// once and check it afterwards without copying it. `topology` must describe `mesh` and describes
+/// the result afterwards.
+pub fn orient_loaded(mesh: &Mesh, topology: &mut Topology) -> (OrientReport, Option<Mesh>) {
+    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology);
+    let Some(flip) = flip else { return (report, None) };
+    let mut triangles = mesh.triangles.clone();
+    apply(&mut triangles, &flip);
+    topology.apply_flips(&triangles, &flip);
+    let mut warnings = mesh.warnings.clone();
+    for (kind, count, message) in warnings_of(&report) {
+        warnings.push(Warning { kind, location: Location::None, message, count });
+    }
+    let oriented = Mesh {
+        normals: Some(compute_normals(&mesh.positions, &triangles)),
+        positions: mesh.positions.clone(),
+        triangles,
+        colors: mesh.colors.clone(),
+        groups: mesh.groups.clone(),
+        warnings,
+    };
+    (report, Some(oriented))
+}
+
+/// Whether an oriented surface is closed and outward, so its back faces can be culled: only when
+/// every patch could be oriented and no edge is open or shared by more than two triangles.
+pub fn closed_outward(report: &OrientReport, topology: &Topology) -> bool {
+    report.non_orientable == 0 && topology.is_closed_and_consistent()
+}
+
+/// What orientation changed, as load warnings: (kind, count, message).
+pub(crate) fn warnings_of(report: &OrientReport) -> Vec<(&'static str, u64, String)> {
+    let mut out = Vec::new();
+    if report.made_consistent > 0 {
+        let message = "triangle wound against its neighbours was flipped to match them".to_owned();
+        out.push(("made-consistent", report.made_consistent, message));
+    }
+    if report.flipped_patches > 0 {
+        let (p, t) = (report.flipped_patches, report.flipped_triangles);
+        let message =
+            format!("{p} of {} surface patches faced inward and were turned outward ({t} triangles)", report.patches);
+        out.push(("flipped-inward", 1, message));
+    }
+    if report.non_orientable > 0 {
+        let n = report.non_orientable;
+        let message = format!("{n} surface patches cannot be oriented consistently (a Möbius-like surface)");
+        out.push(("non-orientable", 1, message));
+    }
+    out
+}
+
+/// Which triangles must flip to make every patch consistent and outward (`None`: none).
+fn plan(positions: &[[f32; 3]], triangles: &[[u32; 3]], topology: &Topology) -> (OrientReport, Option<Vec<bool>>) {
     let n = triangles.len();
     let mut report = OrientReport::default();
     if n == 0 {
-        return report;
+        return (report, None);
     }
     let (patch, mut flip) = if topology.inconsistent_edges == 0 {
         // Already consistent (the usual case): patches are just triangles joined across manifold edges.
@@ -68,17 +134,19 @@ pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topolo
     let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
     report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
     if report.flipped_patches == 0 && report.made_consistent == 0 {
-        return report;
+        return (report, None);
     }
-    flip.par_iter_mut().zip(triangles.par_iter_mut()).zip(patch.par_iter()).for_each(|((f, t), &p)| {
-        *f ^= flip_patch[p as usize];
-        if *f {
+    flip.par_iter_mut().zip(patch.par_iter()).for_each(|(f, &p)| *f ^= flip_patch[p as usize]);
+    report.flipped_triangles = patch.par_iter().filter(|&&p| flip_patch[p as usize]).count() as u64;
+    (report, Some(flip))
+}
+
+fn apply(triangles: &mut [[u32; 3]], flip: &[bool]) {
+    triangles.par_iter_mut().zip(flip.par_iter()).for_each(|(t, &f)| {
+        if f {
             t.swap(1, 2);
         }
     });
-    report.flipped_triangles = patch.par_iter().filter(|&&p| flip_patch[p as usize]).count() as u64;
-    topology.apply_flips(triangles, &flip);
-    report
 }
 
 /// Breadth-first search over manifold edges: patch labels, the flips that make each patch

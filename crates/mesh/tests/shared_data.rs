@@ -190,3 +190,49 @@ fn materials_colour_their_groups() {
     let sizes: Vec<usize> = cube.groups.iter().map(|g| g.len()).collect();
     assert_eq!(sizes, [2, 6, 4], "usemtl mtl comes back later in the file: its faces are gathered");
 }
+
+/// The viewer shows a file with its own winding first and orients it afterwards: that must end
+/// exactly where orienting while loading does, on every file and on a vessel turned inside out.
+#[test]
+fn orienting_after_loading_ends_where_loading_oriented() {
+    use vena_mesh::orient::{Orientation, closed_outward, orient_loaded};
+    use vena_mesh::{LoadOptions, load_with};
+    let dir = std::env::temp_dir().join(format!("vena-orient-later-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut inside_out = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let turned = dir.join("aneurysm_inside_out.stl");
+    common::write_binary_stl(&inside_out, &turned);
+
+    let mut paths: Vec<_> = table()
+        .into_iter()
+        .filter(|(_, e)| matches!(e, Opens { .. }))
+        .map(|(name, _)| common::shared_file(name))
+        .collect();
+    paths.push(turned);
+    let (mut failures, mut changed) = (Vec::new(), 0);
+    for path in &paths {
+        let name = path.display();
+        let outward = load_with(path, &LoadOptions::default()).unwrap();
+        let keep = LoadOptions { orientation: Orientation::KeepFile, ..LoadOptions::default() };
+        let kept = load_with(path, &keep).unwrap();
+        assert!(kept.topology.is_none(), "{name}: keeping the winding builds no topology");
+        let mut topology = Topology::build(kept.mesh.positions.len(), &kept.mesh.triangles);
+        let (report, oriented) = orient_loaded(&kept.mesh, &mut topology);
+        changed += usize::from(oriented.is_some());
+        let mesh = oriented.as_ref().unwrap_or(&kept.mesh);
+        let expected = outward.topology.as_ref().unwrap();
+        let same = report == outward.orientation
+            && mesh.triangles == outward.mesh.triangles
+            && mesh.normals == outward.mesh.normals
+            && mesh.warnings == outward.mesh.warnings
+            && topology.opposite == expected.opposite
+            && closed_outward(&report, &topology) == outward.closed_outward();
+        if !same {
+            failures.push(format!("{name}: oriented afterwards {report:?}, while loading {:?}", outward.orientation));
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(changed >= 2, "only {changed} files needed flips: the inside-out vessel and the corpus's own must");
+}

@@ -160,24 +160,34 @@ impl GpuMesh {
         &self.chunks
     }
 
-    /// Uploads straight from the mesh's arrays (no interleaving copy) when each fits one buffer;
-    /// a larger model goes in chunks of triangles with their own vertices, drawn one after the
-    /// other. Refuses, before making anything, only what no chunking can fit.
-    pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> Result<GpuMesh, RenderError> {
+    /// Refuses, before any work, a mesh that no chunking can put on this device; its index count
+    /// otherwise.
+    pub fn check_fits(ctx: &GpuContext, mesh: &Mesh) -> Result<u32, RenderError> {
         let index_count = u32::try_from(mesh.triangles.len() * 3).map_err(|_| RenderError::TooLarge {
             what: "triangle indices",
             bytes: mesh.triangles.len() as u64 * 12,
             max: u64::from(u32::MAX),
         })?;
         let max = ctx.device.limits().max_buffer_size;
-        let ranges = chunk_ranges(&Self::byte_sizes(mesh), mesh.triangles.len(), max);
-        if let Some(first) = ranges.as_ref().and_then(|r| r.first()) {
+        if let Some(first) =
+            chunk_ranges(&Self::byte_sizes(mesh), mesh.triangles.len(), max).and_then(|r| r.first().cloned())
+        {
             // The worst case of a chunk: every triangle with vertices of its own.
             let n = first.len() as u64;
             for (what, bytes) in [("positions", 36 * n), ("triangle indices", 12 * n)] {
                 ctx.check_buffer(what, bytes)?;
             }
         }
+        Ok(index_count)
+    }
+
+    /// Uploads straight from the mesh's arrays (no interleaving copy) when each fits one buffer;
+    /// a larger model goes in chunks of triangles with their own vertices, drawn one after the
+    /// other. Refuses, before making anything, only what no chunking can fit.
+    pub fn upload(ctx: &GpuContext, mesh: &Mesh) -> Result<GpuMesh, RenderError> {
+        let index_count = Self::check_fits(ctx, mesh)?;
+        let max = ctx.device.limits().max_buffer_size;
+        let ranges = chunk_ranges(&Self::byte_sizes(mesh), mesh.triangles.len(), max);
         let computed;
         let normals = match &mesh.normals {
             Some(n) => n,

@@ -80,25 +80,8 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         report = orient_outward(&raw.positions, &mut raw.triangles, &mut topology);
         ctx.mark("orient");
         kept_topology = Some(topology);
-        if report.made_consistent > 0 {
-            raw.warnings.add_many("made-consistent", None, report.made_consistent, || {
-                "triangle wound against its neighbours was flipped to match them".to_owned()
-            });
-        }
-        if report.flipped_patches > 0 {
-            let (p, t) = (report.flipped_patches, report.flipped_triangles);
-            raw.warnings.add("flipped-inward", None, || {
-                format!(
-                    "{p} of {} surface patches faced inward and were turned outward ({t} triangles)",
-                    report.patches
-                )
-            });
-        }
-        if report.non_orientable > 0 {
-            let n = report.non_orientable;
-            raw.warnings.add("non-orientable", None, || {
-                format!("{n} surface patches cannot be oriented consistently (a Möbius-like surface)")
-            });
+        for (kind, count, message) in crate::orient::warnings_of(&report) {
+            raw.warnings.add_many(kind, None, count, || message);
         }
     }
 

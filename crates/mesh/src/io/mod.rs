@@ -157,7 +157,7 @@ impl Loaded {
     /// Whether the mesh is known to be closed and outward facing (its back faces can be culled):
     /// only when orientation ran and every surface patch could be oriented.
     pub fn closed_outward(&self) -> bool {
-        self.orientation.non_orientable == 0 && self.topology.as_ref().is_some_and(|t| t.is_closed_and_consistent())
+        self.topology.as_ref().is_some_and(|t| crate::orient::closed_outward(&self.orientation, t))
     }
 }
 
