@@ -144,10 +144,13 @@ pub struct RenderArgs {
     /// Orthographic instead of perspective projection.
     #[arg(long)]
     pub ortho: bool,
-    /// Samples per pixel for anti-aliasing: 1 (off) or 4, or another count the adapter supports
-    /// (a count it does not is refused with the list it does).
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
-    pub msaa: u32,
+    /// Anti-aliasing: auto (4× MSAA on a GPU, FXAA on a software renderer), msaa4, fxaa or off.
+    #[arg(long, value_enum, default_value_t = Aa::Auto)]
+    pub aa: Aa,
+    /// MSAA at this many samples per pixel (1: off), instead of --aa: another count the adapter
+    /// supports, or it is refused with the list it does.
+    #[arg(long, conflicts_with = "aa", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub msaa: Option<u32>,
     /// Model colour, #rrggbb (sRGB).
     #[arg(long, value_parser = parse_color)]
     pub color: Option<vena_render::Srgb>,
@@ -247,5 +250,29 @@ fn parse_background(s: &str) -> Result<vena_render::Background, String> {
             Ok(vena_render::Background::Gradient { top: parse_color(top)?, bottom: parse_color(bottom)? })
         }
         None => Ok(vena_render::Background::Solid(parse_color(s)?)),
+    }
+}
+
+/// `--aa`'s choices, as the command line spells them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Aa {
+    Auto,
+    Msaa4,
+    Fxaa,
+    Off,
+}
+
+impl Aa {
+    /// The renderer's anti-aliasing and sample count that `--aa` (or `--msaa`, when given) asks for.
+    pub fn options(self, msaa: Option<u32>) -> (vena_render::AntiAliasing, u32) {
+        use vena_render::AntiAliasing as A;
+        match (msaa, self) {
+            (Some(1), _) => (A::Off, 1),
+            (Some(n), _) => (A::Msaa, n),
+            (None, Aa::Auto) => (A::Auto, 4),
+            (None, Aa::Msaa4) => (A::Msaa, 4),
+            (None, Aa::Fxaa) => (A::Fxaa, 4),
+            (None, Aa::Off) => (A::Off, 4),
+        }
     }
 }

@@ -13,10 +13,12 @@ use crate::load::{SAMPLE, load};
 
 /// The options a `vena render` command line asks for.
 pub fn options(args: &RenderArgs) -> RenderOptions {
+    let (aa, msaa) = args.aa.options(args.msaa);
     let mut o = RenderOptions {
         size: args.size,
         shading: args.shading,
-        msaa: args.msaa,
+        aa,
+        msaa,
         wireframe: args.wireframe,
         stereo: vena_render::Stereo {
             mode: args.stereo,
@@ -56,9 +58,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let options = options(args);
     // Opening the adapter and compiling the pipelines overlaps with reading the model.
     let request = AdapterRequest { name: args.adapter.clone(), prefer_cpu: false };
-    let samples = options.sample_count();
+    let for_adapter = options.clone();
     let gpu = std::thread::spawn(move || {
         GpuContext::new(&request).and_then(|ctx| {
+            let samples = for_adapter.sample_count(ctx.is_software());
             ctx.check_samples(samples)?;
             let mut renderer = Renderer::new(&ctx);
             renderer.prepare(&ctx, samples);
@@ -89,7 +92,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let aspect = options.stereo.mode.eye_aspect(options.size);
     let (model, camera, radius) = framed_camera(&mesh.bounds(), aspect, orientation, args.ortho);
     let eyes = options.stereo.eye_frames(&camera, radius, aspect);
-    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
     let image = target.read(&ctx)?;
@@ -104,21 +107,23 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| anyhow::anyhow!("{e}"))?;
         }
         let ms = t.elapsed().as_secs_f64() * 1e3 / f64::from(args.frames);
+        let aa = options.anti_aliasing(ctx.is_software()).label(options.msaa);
         let what = if options.stereo.mode.is_stereo() {
-            format!(" ({} stereo)", options.stereo.mode.name())
+            format!(" ({} stereo, {aa})", options.stereo.mode.name())
         } else {
-            String::new()
+            format!(" ({aa})")
         };
         println!("frame time{what}: {ms:.1} ms ({:.1} frames/s) over {} frames", 1e3 / ms, args.frames);
     }
     eprintln!(
-        "wrote {} ({}×{}, {} triangles, {} on {}, {:.2} s)",
+        "wrote {} ({}×{}, {} triangles, {} on {}, anti-aliasing {}, {:.2} s)",
         args.output.display(),
         options.size[0],
         options.size[1],
         mesh.triangle_count(),
         options.shading.name(),
         ctx.info.name,
+        options.anti_aliasing(ctx.is_software()).label(options.msaa),
         start.elapsed().as_secs_f64()
     );
     Ok(())

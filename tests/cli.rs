@@ -144,6 +144,33 @@ fn msaa_takes_the_sample_counts_the_adapter_supports_and_names_them_otherwise() 
 }
 
 #[test]
+fn aa_chooses_the_anti_aliasing_and_auto_is_fxaa_on_a_software_renderer() {
+    let dir = tempfile::tempdir().unwrap();
+    let render = |aa: &[&str]| {
+        let out = dir.path().join(format!("aa{}.png", aa.join("_")));
+        let mut args = vec!["render", "-o", s(&out), "--size", "96x96"];
+        args.extend_from_slice(aa);
+        let run = vena(&args);
+        let err = String::from_utf8_lossy(&run.stderr).into_owned();
+        assert!(run.status.success(), "{aa:?}: {err}");
+        (image::open(&out).unwrap().to_rgba8(), err)
+    };
+    let (auto, said) = render(&[]);
+    assert!(said.contains("anti-aliasing FXAA"), "the default, on lavapipe: {said}");
+    let (fxaa, _) = render(&["--aa", "fxaa"]);
+    assert!(auto == fxaa, "auto is FXAA on a software renderer");
+    let (off, said) = render(&["--aa", "off"]);
+    assert!(said.contains("anti-aliasing Off"), "{said}");
+    let (msaa, said) = render(&["--aa", "msaa4"]);
+    assert!(said.contains("anti-aliasing 4× MSAA"), "{said}");
+    assert!(off != fxaa && off != msaa && fxaa != msaa, "three different pictures");
+    assert!(render(&["--msaa", "1"]).0 == off, "--msaa 1 is --aa off");
+    assert!(render(&["--msaa", "4"]).0 == msaa, "--msaa 4 is --aa msaa4");
+    let run = vena(&["render", "-o", s(&dir.path().join("x.png")), "--aa", "fxaa", "--msaa", "4"]);
+    assert_eq!(run.status.code(), Some(2), "--aa and --msaa together are refused");
+}
+
+#[test]
 fn render_refuses_bad_requests_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.png");

@@ -79,7 +79,11 @@ impl VenaApp {
         let what = match (b.phase, model.proxy.is_some()) {
             (0, true) => format!("moving (stand-in of {} triangles, 1 sample)", model.proxy_triangles),
             (0, false) => "moving".to_owned(),
-            _ => format!("full detail ({}× MSAA)", self.settings.render.sample_count()),
+            _ => {
+                let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
+                let render = &self.settings.render;
+                format!("full detail ({})", render.anti_aliasing(software).label(render.msaa))
+            }
         };
         let frames = if b.moving() {
             String::new()

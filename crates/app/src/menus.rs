@@ -34,9 +34,6 @@ pub const MENU_PATHS: &[&str] = &[
     "Help",
 ];
 
-/// The MSAA choices the menu offers: what every adapter supports.
-const MSAA_CHOICES: [(u32, &str); 2] = [(1, "Off"), (4, "4× MSAA")];
-
 impl VenaApp {
     pub(crate) fn menu_bar(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
@@ -115,12 +112,16 @@ impl VenaApp {
             }
         }
         ui.menu_button(ANTI_ALIASING, |ui| {
-            for (n, label) in MSAA_CHOICES {
-                if ui.radio(self.settings.render.msaa == n, label).clicked() {
-                    self.settings.render.msaa = n;
+            for aa in vena_render::AntiAliasing::ALL {
+                if ui.radio(self.settings.render.aa == aa, aa.label(self.settings.render.msaa)).clicked() {
+                    self.settings.render.aa = aa;
                     ui.close();
                 }
             }
+            // What automatic means on this adapter.
+            let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
+            let now = self.settings.render.anti_aliasing(software).label(self.settings.render.msaa);
+            ui.weak(format!("In use: {now}"));
         });
         ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.settings.render));
         ui.horizontal(|ui| {

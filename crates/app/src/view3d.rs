@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use eframe::egui_wgpu;
 use egui::{Pos2, Rect};
-use vena_render::{Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer};
+use vena_render::{AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer};
 
 use crate::loader::Model;
 use crate::scene::Scene;
@@ -124,9 +124,11 @@ pub fn pixel_rect(rect: Rect, pixels_per_point: f32) -> (Rect, [u32; 2]) {
 }
 
 /// The picture of `model` to draw: quick (`preview`) or in full.
-fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], preview: bool) -> Plan {
+/// `software`: whether the adapter is a software rasteriser (what automatic anti-aliasing means).
+fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], preview: bool, software: bool) -> Plan {
     let stand_in = model.proxy.is_some() && (preview || model.gpu.is_none());
-    let samples = if preview { 1 } else { options.sample_count() };
+    // The quick picture is not smoothed: it is replaced as soon as the view rests.
+    let aa = if preview { AntiAliasing::Off } else { options.anti_aliasing(software) };
     // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
     // whose rows and columns must reach the screen exactly (they draw a cheaper preview).
     let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
@@ -135,7 +137,8 @@ fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], p
     // The wireframe is drawn once its edges are made (a worker makes them; the status bar shows
     // it), and never over the stand-in.
     let wireframe = options.wireframe && !stand_in && model.gpu.as_ref().is_some_and(GpuMesh::has_wireframe);
-    let mut options = RenderOptions { size: drawn_size, msaa: samples, wireframe, ..options.clone() };
+    let mut options = RenderOptions { size: drawn_size, aa, wireframe, ..options.clone() };
+    let samples = options.sample_count(software);
     // In stereo, the quick picture draws each interlaced eye at half resolution across its rows.
     options.stereo.preview = preview && big;
     let samples = if options.stereo.mode.composites() { 1 } else { samples };
@@ -273,13 +276,13 @@ impl View3d {
         let shows = |p: &Plan| self.shown.as_ref().is_some_and(|s| s.drawn == p.drawn);
         if moving || model.gpu.is_none() {
             self.build = None;
-            let quick = plan(model, scene, options, size, true);
+            let quick = plan(model, scene, options, size, true, self.ctx.is_software());
             if !shows(&quick) {
                 self.draw_quick(model, quick)?;
             }
             return Ok(());
         }
-        let full = plan(model, scene, options, size, false);
+        let full = plan(model, scene, options, size, false, self.ctx.is_software());
         if shows(&full) {
             self.build = None;
             return Ok(());
@@ -293,7 +296,7 @@ impl View3d {
         let triangles = model.mesh.triangle_count() as f64;
         let quick_pays =
             model.proxy.is_some() || (triangles > self.rate * PART_MS && triangles <= 2.0 * self.rate * PART_MS);
-        let quick = plan(model, scene, options, size, true);
+        let quick = plan(model, scene, options, size, true, self.ctx.is_software());
         if stale && quick_pays && !shows(&quick) {
             return self.draw_quick(model, quick);
         }
@@ -379,7 +382,7 @@ impl View3d {
         options: &RenderOptions,
         size: [u32; 2],
     ) -> Option<Result<image::RgbaImage, String>> {
-        let full = plan(model, scene, options, size, false);
+        let full = plan(model, scene, options, size, false, self.ctx.is_software());
         let picture = self
             .shown
             .as_ref()

@@ -648,3 +648,28 @@ fn a_file_turned_inside_out_is_shown_at_once_and_turned_outward_afterwards() {
     assert!(times.shown.unwrap() <= times.oriented.unwrap(), "{times:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// View ▸ Anti-aliasing chooses how edges are smoothed; automatic is FXAA on lavapipe.
+#[test]
+fn the_anti_aliasing_menu_chooses_fxaa_msaa_or_none() {
+    use vena_render::AntiAliasing;
+    let mut h = aneurysm();
+    assert_eq!(h.state().settings.render.aa, AntiAliasing::Auto, "the default");
+    let auto = view_pixels(&mut h).0;
+    let mut pictures = Vec::new();
+    for (label, aa) in [("FXAA", AntiAliasing::Fxaa), ("4× MSAA", AntiAliasing::Msaa), ("Off", AntiAliasing::Off)] {
+        h.get_by_label("View").click();
+        settle(&mut h);
+        h.get_by_label("Anti-aliasing").hover();
+        settle(&mut h);
+        h.get_by_label(label).click();
+        settle(&mut h);
+        assert_eq!(h.state().settings.render.aa, aa, "{label}");
+        h.key_press(Key::Escape);
+        // The pointer away, as for the first picture (kittest draws it).
+        h.event(egui::Event::PointerGone);
+        pictures.push(view_pixels(&mut h).0);
+    }
+    assert!(pictures[0] == auto, "automatic is FXAA on a software renderer");
+    assert!(pictures[0] != pictures[1] && pictures[1] != pictures[2] && pictures[0] != pictures[2]);
+}

@@ -125,6 +125,12 @@ impl GpuContext {
         if bytes > max { Err(RenderError::TooLarge { what, bytes, max }) } else { Ok(()) }
     }
 
+    /// Whether the adapter rasterises on the CPU (lavapipe, llvmpipe, WARP), where every sample
+    /// and every triangle costs CPU time.
+    pub fn is_software(&self) -> bool {
+        self.info.device_type == wgpu::DeviceType::Cpu
+    }
+
     pub fn describe(&self) -> String {
         describe(&self.info)
     }

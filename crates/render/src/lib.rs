@@ -1,10 +1,11 @@
 //! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
-//! mode, offscreen targets with depth and MSAA, the stereo compositor, readback to images, and the
+//! mode, offscreen targets with depth and MSAA, post-process anti-aliasing (FXAA), the stereo compositor, readback to images, and the
 //! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera maths (vena-camera makes the matrices it takes) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 
 mod blit;
 mod context;
+mod fxaa;
 mod gpu_mesh;
 pub mod gpu_types;
 pub mod offscreen;
@@ -17,7 +18,9 @@ pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext, device_limits};
 pub use gpu_mesh::{GpuMesh, Wireframe};
 pub use offscreen::{OffscreenTarget, Part};
-pub use options::{Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode};
+pub use options::{
+    AntiAliasing, Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode,
+};
 pub use renderer::{DrawProgress, FrameCamera, Renderer};
 
 /// What can go wrong while rendering.

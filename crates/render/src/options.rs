@@ -337,7 +337,9 @@ pub struct RenderOptions {
     pub material: Material,
     pub light: Light,
     pub background: Background,
-    /// Samples per pixel: 1 (off) or 4.
+    /// How edges are smoothed.
+    pub aa: AntiAliasing,
+    /// Samples per pixel when `aa` is MSAA: 4, or another count the adapter supports.
     pub msaa: u32,
     /// Draw the triangle edges over the surface.
     pub wireframe: bool,
@@ -353,6 +355,7 @@ impl Default for RenderOptions {
             material: Material::default(),
             light: Light::default(),
             background: Background::default(),
+            aa: AntiAliasing::Auto,
             msaa: 4,
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
@@ -366,8 +369,64 @@ impl RenderOptions {
         self.size[0].max(1) as f32 / self.size[1].max(1) as f32
     }
 
+    /// What `aa` means on an adapter that is (or is not) a software rasteriser: never `Auto`.
+    pub fn anti_aliasing(&self, software: bool) -> AntiAliasing {
+        match self.aa {
+            AntiAliasing::Auto if software => AntiAliasing::Fxaa,
+            AntiAliasing::Auto => AntiAliasing::Msaa,
+            AntiAliasing::Msaa if self.msaa <= 1 => AntiAliasing::Off,
+            aa => aa,
+        }
+    }
+
     /// Samples per pixel; the target refuses a count the adapter does not support.
-    pub fn sample_count(&self) -> u32 {
-        self.msaa.max(1)
+    pub fn sample_count(&self, software: bool) -> u32 {
+        match self.anti_aliasing(software) {
+            AntiAliasing::Msaa => self.msaa.max(1),
+            _ => 1,
+        }
+    }
+
+    /// Whether the finished picture goes through the FXAA pass.
+    pub fn fxaa(&self, software: bool) -> bool {
+        self.anti_aliasing(software) == AntiAliasing::Fxaa
+    }
+}
+
+/// How edges are smoothed (SPEC §3.3): multisampling costs a software rasteriser about as much as
+/// drawing four pictures, a post-process a fraction of one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum AntiAliasing {
+    /// MSAA on a GPU, FXAA on a software rasteriser.
+    #[default]
+    Auto,
+    /// Multisampling at [`RenderOptions::msaa`] samples per pixel.
+    Msaa,
+    /// A post-process on the finished picture.
+    Fxaa,
+    Off,
+}
+
+impl AntiAliasing {
+    pub const ALL: [AntiAliasing; 4] = [AntiAliasing::Auto, AntiAliasing::Msaa, AntiAliasing::Fxaa, AntiAliasing::Off];
+
+    /// The name on the command line and in file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            AntiAliasing::Auto => "auto",
+            AntiAliasing::Msaa => "msaa4",
+            AntiAliasing::Fxaa => "fxaa",
+            AntiAliasing::Off => "off",
+        }
+    }
+
+    /// How the menu and messages say it, for `msaa` samples.
+    pub fn label(self, msaa: u32) -> String {
+        match self {
+            AntiAliasing::Auto => "Automatic (MSAA on a GPU, FXAA on a software renderer)".to_owned(),
+            AntiAliasing::Msaa => format!("{msaa}× MSAA"),
+            AntiAliasing::Fxaa => "FXAA".to_owned(),
+            AntiAliasing::Off => "Off".to_owned(),
+        }
     }
 }

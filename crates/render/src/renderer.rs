@@ -6,9 +6,10 @@ use std::ops::Range;
 
 use glam::{Mat3, Mat4, Vec3};
 
+use crate::fxaa::Fxaa;
 use crate::gpu_types::Uniforms;
 use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget, Part};
-use crate::options::{Background, LightKind, RenderOptions, ShadingMode, Srgb, StereoMode};
+use crate::options::{AntiAliasing, Background, LightKind, RenderOptions, ShadingMode, Srgb, StereoMode};
 use crate::stereo::{Compositor, EyeTargets};
 use crate::{GpuContext, GpuMesh, RenderError};
 
@@ -34,6 +35,9 @@ pub struct Renderer {
     compositor: Option<Compositor>,
     /// The eyes' targets of the last sizes drawn (the viewer alternates two: moving and at rest).
     eyes: Vec<EyeTargets>,
+    fxaa: Option<Fxaa>,
+    /// Pictures drawn before FXAA, of the last sizes drawn.
+    scratch: Vec<OffscreenTarget>,
 }
 
 impl Renderer {
@@ -79,6 +83,8 @@ impl Renderer {
             pipelines: HashMap::new(),
             compositor: None,
             eyes: Vec::new(),
+            fxaa: None,
+            scratch: Vec::new(),
         }
     }
 
@@ -88,15 +94,17 @@ impl Renderer {
         self.pipelines(ctx, samples);
     }
 
-    /// Makes the pipelines for `samples` and draws a picture of `size` with each, so that a
-    /// rasteriser that compiles its shaders at the first draw and sets up its first targets of a
-    /// size slowly (llvmpipe does both) has done so: call it in a worker, with the size the view
-    /// will most likely have, and the first frames that show a model do not wait for that.
+    /// Makes the pipelines for `samples` (with FXAA after them when `samples` is 1) and draws a
+    /// picture of `size` with each, so that a rasteriser that compiles its shaders at the first
+    /// draw and sets up its first targets of a size slowly (llvmpipe does both) has done so: call
+    /// it in a worker, with the size the view will most likely have, and the first frames that
+    /// show a model do not wait for that.
     pub fn warm_up(&mut self, ctx: &GpuContext, samples: u32, size: [u32; 2]) -> Result<(), RenderError> {
         let sphere = vena_mesh::samples::icosphere(0);
         let mut mesh = GpuMesh::upload(ctx, &sphere)?;
         mesh.prepare_wireframe(ctx, &sphere)?;
         let target = OffscreenTarget::new(ctx, size, samples)?;
+        let aa = if samples > 1 { AntiAliasing::Msaa } else { AntiAliasing::Fxaa };
         let camera = FrameCamera {
             view: Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0)),
             projection: vena_camera::Projection::Perspective { fov_y: 1.0 }.matrix(1.0, 0.1, 10.0),
@@ -105,8 +113,14 @@ impl Renderer {
         for closed in [false, true] {
             mesh.closed = closed;
             for shading in [ShadingMode::Gouraud, ShadingMode::BlinnPhong] {
-                let options =
-                    RenderOptions { size: target.size, msaa: samples, shading, wireframe: true, ..Default::default() };
+                let options = RenderOptions {
+                    size: target.size,
+                    aa,
+                    msaa: samples,
+                    shading,
+                    wireframe: true,
+                    ..Default::default()
+                };
                 self.draw(ctx, &target, &mesh, Mat4::IDENTITY, &camera, &options)?;
             }
         }
@@ -132,9 +146,18 @@ impl Renderer {
         camera: &FrameCamera,
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
-        let edges = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
-        self.draw_range(ctx, target, mesh, model, camera, options, 0..mesh.index_count / 3, 0..edges, Part::WHOLE);
-        Ok(())
+        let mut mono = options.clone();
+        mono.stereo.mode = StereoMode::Mono;
+        mono.stereo.swap_eyes = false;
+        self.draw_stereo(ctx, target, mesh, model, &[*camera, *camera], &mono)
+    }
+
+    /// A single-sample target of `size` to draw a picture into before FXAA.
+    fn take_scratch(&mut self, ctx: &GpuContext, size: [u32; 2]) -> Result<OffscreenTarget, RenderError> {
+        match self.scratch.iter().position(|t| t.size == size) {
+            Some(i) => Ok(self.scratch.swap_remove(i)),
+            None => OffscreenTarget::new(ctx, size, 1),
+        }
     }
 
     /// Draws triangles `triangles` and wireframe lines `lines` of `mesh` in one pass and submits it.
@@ -246,9 +269,15 @@ impl Renderer {
             _ => &[first, second],
         };
         let composed = cameras.len() == 2;
+        let software = ctx.is_software();
+        let fxaa = options.fxaa(software);
+        let eye_size = if composed { stereo.eye_size(target.size) } else { target.size };
+        if fxaa && progress.scratch.is_none() {
+            progress.scratch = Some(self.take_scratch(ctx, eye_size)?);
+        }
         if composed && progress.eye_targets.is_none() {
-            let size = stereo.eye_size(target.size);
-            let samples = options.sample_count();
+            let size = eye_size;
+            let samples = options.sample_count(software);
             progress.eye_targets = Some(match self.eyes.iter().position(|e| e.fits(size, samples)) {
                 Some(i) => self.eyes.swap_remove(i),
                 None => EyeTargets::new(ctx, size, samples)?,
@@ -274,13 +303,17 @@ impl Renderer {
             left -= u64::from(l);
             let (tr, lr) = (progress.triangles..progress.triangles + t, progress.lines..progress.lines + l);
             let mut last = tr.end == triangles && lr.end == lines;
-            // Resolving MSAA costs as much as a part: in parts, it is a part of its own.
-            let parts = budget != u64::MAX && eye_target.samples > 1;
+            // Resolving MSAA, and FXAA, cost as much as a part: in parts, each is a part of its own.
+            let parts = budget != u64::MAX && (eye_target.samples > 1 || fxaa);
             if parts && last && t + l > 0 {
                 last = false;
                 left = 0;
             }
-            self.draw_range(ctx, eye_target, mesh, model, camera, options, tr, lr, Part { first: first_pass, last });
+            let drawn_into = progress.scratch.as_ref().unwrap_or(eye_target);
+            self.draw_range(ctx, drawn_into, mesh, model, camera, options, tr, lr, Part { first: first_pass, last });
+            if last && let Some(scratch) = &progress.scratch {
+                self.fxaa.get_or_insert_with(|| Fxaa::new(ctx)).apply(ctx, scratch, eye_target);
+            }
             drawn += u64::from(t + l);
             progress.triangles += t;
             progress.lines += l;
@@ -305,6 +338,14 @@ impl Renderer {
             self.eyes.push(eye_targets);
         }
         progress.done = progress.eye == cameras.len();
+        if progress.done
+            && let Some(scratch) = progress.scratch.take()
+        {
+            if self.scratch.len() >= 2 {
+                self.scratch.remove(0);
+            }
+            self.scratch.push(scratch);
+        }
         Ok(drawn)
     }
 
@@ -318,7 +359,7 @@ impl Renderer {
         options: &RenderOptions,
     ) -> Result<image::RgbaImage, RenderError> {
         // A composed picture is only ever written single-sampled.
-        let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+        let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
         let target = OffscreenTarget::new(ctx, options.size, samples)?;
         self.draw_stereo(ctx, &target, mesh, model, eyes, options)?;
         target.read(ctx)
@@ -333,7 +374,7 @@ impl Renderer {
         camera: &FrameCamera,
         options: &RenderOptions,
     ) -> Result<image::RgbaImage, RenderError> {
-        let target = OffscreenTarget::new(ctx, options.size, options.sample_count())?;
+        let target = OffscreenTarget::new(ctx, options.size, options.sample_count(ctx.is_software()))?;
         self.draw(ctx, &target, mesh, model, camera, options)?;
         target.read(ctx)
     }
@@ -348,6 +389,8 @@ pub struct DrawProgress {
     lines: u32,
     /// The eyes' own targets, held while a composed picture is drawn.
     eye_targets: Option<EyeTargets>,
+    /// Where each eye is drawn before FXAA writes it into its own target.
+    scratch: Option<OffscreenTarget>,
     done: bool,
 }
 

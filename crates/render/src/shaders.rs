@@ -31,6 +31,10 @@ pub fn blit() -> &'static str {
     include_str!("shaders/blit.wgsl")
 }
 
+pub fn fxaa() -> &'static str {
+    include_str!("shaders/fxaa.wgsl")
+}
+
 /// Every shader as compiled, with its file name (for validation tests).
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
@@ -38,5 +42,6 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("background.wgsl", background()),
         ("compositor.wgsl", compositor().to_owned()),
         ("blit.wgsl", blit().to_owned()),
+        ("fxaa.wgsl", fxaa().to_owned()),
     ]
 }

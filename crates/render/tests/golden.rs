@@ -3,14 +3,15 @@
 
 mod common;
 
-use vena_render::{RenderOptions, ShadingMode};
+use vena_render::{AntiAliasing, RenderOptions, ShadingMode};
 
 #[test]
 fn aneurysm_in_every_shading_mode() {
     let mesh = common::aneurism();
     for mode in ShadingMode::ALL {
         // The default background (a gradient) is part of these pictures.
-        let options = RenderOptions { size: [256, 256], shading: mode, ..RenderOptions::default() };
+        let options =
+            RenderOptions { size: [256, 256], shading: mode, aa: AntiAliasing::Msaa, ..RenderOptions::default() };
         common::check_golden(&format!("aneurysm_{}", mode.name()), &common::render(&mesh, &options));
     }
 }
@@ -26,7 +27,8 @@ fn sphere_in_every_shading_mode() {
 #[test]
 fn wireframe_over_the_clipped_artery() {
     let mesh = vena_mesh::load(common::shared_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl")).unwrap();
-    let options = RenderOptions { size: [256, 256], wireframe: true, ..RenderOptions::default() };
+    let options =
+        RenderOptions { size: [256, 256], wireframe: true, aa: AntiAliasing::Msaa, ..RenderOptions::default() };
     let image = common::render_oriented(&mesh, &options, vena_camera::StandardView::Iso.orientation(), true);
     common::check_golden("clip_wireframe_iso_ortho", &image);
 }

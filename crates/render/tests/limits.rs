@@ -6,7 +6,7 @@ mod common;
 
 use glam::Mat4;
 use vena_render::{
-    DrawProgress, FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer,
+    AntiAliasing, DrawProgress, FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer,
 };
 
 /// A device on the test adapter that allows buffers of at most `max_buffer_size` bytes.
@@ -31,7 +31,13 @@ fn small_device(max_buffer_size: u64) -> GpuContext {
 /// `budget` triangles, and the number of chunks the mesh was uploaded in.
 fn draw_on(ctx: &GpuContext, mesh: &vena_mesh::Mesh, budget: u64) -> (image::RgbaImage, image::RgbaImage, usize) {
     // Small enough for the read-back buffer to fit the small device too.
-    let options = RenderOptions { size: [120, 100], msaa: 4, wireframe: true, ..RenderOptions::default() };
+    let options = RenderOptions {
+        size: [120, 100],
+        aa: AntiAliasing::Msaa,
+        msaa: 4,
+        wireframe: true,
+        ..RenderOptions::default()
+    };
     let mut gpu = GpuMesh::upload(ctx, mesh).unwrap();
     gpu.prepare_wireframe(ctx, mesh).unwrap();
     let (model, eyes) = common::eyes(mesh, &options, options.aspect());
@@ -94,7 +100,7 @@ fn a_wireframe_asked_for_but_not_prepared_is_an_error_not_a_bare_surface() {
     let ctx = common::ctx();
     let mesh = vena_mesh::samples::icosphere(2);
     let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
-    let options = RenderOptions { size: [32, 32], msaa: 1, wireframe: true, ..RenderOptions::default() };
+    let options = RenderOptions { size: [32, 32], aa: AntiAliasing::Off, wireframe: true, ..RenderOptions::default() };
     let fov = vena_camera::DEFAULT_FOV_Y_DEGREES.to_radians();
     let b = mesh.bounds();
     let framing = vena_camera::Framing::for_box(b.min, b.max, fov, 1.0);

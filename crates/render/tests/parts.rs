@@ -3,7 +3,7 @@
 
 mod common;
 
-use vena_render::{DrawProgress, GpuMesh, OffscreenTarget, RenderOptions, Renderer, StereoMode};
+use vena_render::{AntiAliasing, DrawProgress, GpuMesh, OffscreenTarget, RenderOptions, Renderer, StereoMode};
 
 fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
     let ctx = common::ctx();
@@ -11,7 +11,7 @@ fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
     let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
     gpu.prepare_wireframe(ctx, &mesh).unwrap();
     let (model, eyes) = common::eyes(&mesh, options, options.stereo.mode.eye_aspect(options.size));
-    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count() };
+    let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
     let target = OffscreenTarget::new(ctx, options.size, samples).unwrap();
     let mut renderer = Renderer::new(ctx);
     let mut progress = DrawProgress::default();
@@ -28,11 +28,17 @@ fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
 
 #[test]
 fn a_picture_drawn_in_parts_is_the_picture_drawn_at_once() {
-    let mono = RenderOptions { size: [160, 120], msaa: 4, wireframe: true, ..RenderOptions::default() };
-    let mut anaglyph = RenderOptions { msaa: 4, ..mono.clone() };
-    anaglyph.stereo.mode = StereoMode::AnaglyphDubois;
-    anaglyph.stereo.rig.eye_separation = Some(2.0);
-    for options in [mono, anaglyph] {
+    // With MSAA (resolved in a part of its own) and with FXAA (the post-process a part of its own,
+    // per eye before composing).
+    let mut all = Vec::new();
+    for aa in [AntiAliasing::Msaa, AntiAliasing::Fxaa] {
+        let mono = RenderOptions { size: [160, 120], aa, msaa: 4, wireframe: true, ..RenderOptions::default() };
+        let mut anaglyph = mono.clone();
+        anaglyph.stereo.mode = StereoMode::AnaglyphDubois;
+        anaglyph.stereo.rig.eye_separation = Some(2.0);
+        all.extend([mono, anaglyph]);
+    }
+    for options in all {
         let (whole, one) = in_parts(u64::MAX, &options);
         assert_eq!(one, 1, "an unlimited budget draws the picture in one part");
         // Parts that end within the triangles, between the triangles and the lines, and between
@@ -41,7 +47,12 @@ fn a_picture_drawn_in_parts_is_the_picture_drawn_at_once() {
         for budget in [997, triangles / 2 + 1, triangles] {
             let (parts, n) = in_parts(budget, &options);
             assert!(n > 2, "{budget}: {n} parts");
-            assert!(parts == whole, "{:?}, {budget} triangles a part: the picture differs", options.stereo.mode);
+            assert!(
+                parts == whole,
+                "{:?}, {:?}, {budget} triangles a part: the picture differs",
+                options.stereo.mode,
+                options.aa
+            );
         }
     }
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use image::RgbaImage;
-use vena_render::{RenderOptions, Stereo, StereoMode};
+use vena_render::{AntiAliasing, RenderOptions, Stereo, StereoMode};
 
 fn options(size: [u32; 2], mode: StereoMode, separation: Option<f32>) -> RenderOptions {
     RenderOptions {
@@ -14,6 +14,7 @@ fn options(size: [u32; 2], mode: StereoMode, separation: Option<f32>) -> RenderO
             rig: vena_camera::RigParams { eye_separation: separation, convergence: None },
             ..Stereo::default()
         },
+        aa: AntiAliasing::Msaa,
         ..RenderOptions::default()
     }
 }

@@ -8,7 +8,8 @@ use glam::{Mat4, Quat};
 use vena_camera::{DEFAULT_FOV_Y_DEGREES as FOV_Y_DEGREES, Framing, StandardView};
 use vena_mesh::Mesh;
 use vena_render::{
-    AdapterRequest, Background, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer, ShadingMode, Srgb,
+    AdapterRequest, AntiAliasing, Background, FrameCamera, GpuContext, GpuMesh, RenderOptions, Renderer, ShadingMode,
+    Srgb,
 };
 
 /// The adapter every rendering test uses. A machine without one fails the tests, loudly: they must
@@ -37,7 +38,8 @@ pub fn aneurism() -> Mesh {
 pub const BLACK: Background = Background::Solid(Srgb([0, 0, 0]));
 
 pub fn options(size: u32, shading: ShadingMode) -> RenderOptions {
-    RenderOptions { size: [size, size], shading, background: BLACK, ..RenderOptions::default() }
+    // The goldens are of 4× MSAA (each anti-aliasing mode has its own, in golden.rs).
+    RenderOptions { size: [size, size], shading, background: BLACK, aa: AntiAliasing::Msaa, ..RenderOptions::default() }
 }
 
 /// Renders `mesh` framed per SPEC §1.5 from `orientation`.
