@@ -157,6 +157,11 @@ pub struct RenderArgs {
     /// Background: #rrggbb, or #top,#bottom for a vertical gradient.
     #[arg(long, value_parser = parse_background)]
     pub background: Option<vena_render::Background>,
+    /// Levels of detail: on draws the simplest level whose error is under half a pixel (built
+    /// first, which costs more than it saves for one picture), off the model itself, auto (the
+    /// default) on when --frames re-renders.
+    #[arg(long, value_enum, default_value_t = Lod::Auto)]
+    pub lod: Lod,
     /// Draw the triangle edges over the surface.
     #[arg(long)]
     pub wireframe: bool,
@@ -275,4 +280,12 @@ impl Aa {
             (None, Aa::Off) => (A::Off, 4),
         }
     }
+}
+
+/// `--lod`'s choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Lod {
+    Auto,
+    On,
+    Off,
 }

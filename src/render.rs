@@ -14,11 +14,17 @@ use crate::load::{SAMPLE, load};
 /// The options a `vena render` command line asks for.
 pub fn options(args: &RenderArgs) -> RenderOptions {
     let (aa, msaa) = args.aa.options(args.msaa);
+    let lod = match args.lod {
+        crate::cli::Lod::On => true,
+        crate::cli::Lod::Off => false,
+        crate::cli::Lod::Auto => args.frames > 0,
+    };
     let mut o = RenderOptions {
         size: args.size,
         shading: args.shading,
         aa,
         msaa,
+        lod,
         wireframe: args.wireframe,
         stereo: vena_render::Stereo {
             mode: args.stereo,
@@ -87,6 +93,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         gpu_mesh.prepare_wireframe(&ctx, mesh)?;
     }
     steps.mark("upload");
+    if options.lod {
+        let levels = vena_mesh::lod::chain(mesh, None, &|_| {}).unwrap_or_default();
+        gpu_mesh.set_levels(vena_render::Levels::make(&ctx, mesh, &levels)?);
+        steps.mark("levels of detail");
+    }
     let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
     // Each eye's camera frames the model for the eye's own picture (half of it, side by side).
     let aspect = options.stereo.mode.eye_aspect(options.size);
@@ -96,6 +107,21 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
     let image = target.read(&ctx)?;
+    let level = if options.lod && !options.wireframe {
+        let height =
+            if options.stereo.mode.composites() { options.stereo.eye_size(options.size)[1] } else { options.size[1] };
+        eyes.iter().map(|e| gpu_mesh.level_for(model, e, height, vena_render::LOD_PIXELS)).min().unwrap_or(0)
+    } else {
+        0
+    };
+    let drawn_level = match level {
+        0 => String::new(),
+        l => format!(
+            " drawn as level of detail {l} of {} ({} triangles)",
+            gpu_mesh.level_count(),
+            gpu_mesh.triangles_at(l)
+        ),
+    };
     steps.mark("draw + readback");
     save_png(&image, &args.output)?;
     steps.mark("png");
@@ -116,11 +142,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         println!("frame time{what}: {ms:.1} ms ({:.1} frames/s) over {} frames", 1e3 / ms, args.frames);
     }
     eprintln!(
-        "wrote {} ({}×{}, {} triangles, {} on {}, anti-aliasing {}, {:.2} s)",
+        "wrote {} ({}×{}, {} triangles{}, {} on {}, anti-aliasing {}, {:.2} s)",
         args.output.display(),
         options.size[0],
         options.size[1],
         mesh.triangle_count(),
+        drawn_level,
         options.shading.name(),
         ctx.info.name,
         options.anti_aliasing(ctx.is_software()).label(options.msaa),

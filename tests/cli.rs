@@ -171,6 +171,29 @@ fn aa_chooses_the_anti_aliasing_and_auto_is_fxaa_on_a_software_renderer() {
 }
 
 #[test]
+fn lod_on_draws_a_level_of_detail_that_looks_as_the_model() {
+    // The sample's neck veins subdivided once (775,080 triangles), at 1280×720.
+    let dir = tempfile::tempdir().unwrap();
+    let render = |lod: &str| {
+        let out = dir.path().join(format!("lod_{lod}.png"));
+        let args = ["render", "sample", "--subdivide", "1", "-o", s(&out), "--size", "1280x720", "--lod", lod];
+        let run = vena(&args);
+        let err = String::from_utf8_lossy(&run.stderr).into_owned();
+        assert!(run.status.success(), "--lod {lod}: {err}");
+        (image::open(&out).unwrap().to_rgba8(), err)
+    };
+    let (full, said) = render("off");
+    assert!(!said.contains("level of detail"), "{said}");
+    let (simpler, said) = render("on");
+    assert!(said.contains("drawn as level of detail"), "{said}");
+    let off = full.pixels().zip(simpler.pixels()).filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 32)).count();
+    let share = off as f64 / f64::from(full.width() * full.height());
+    assert!(share <= 0.005, "{:.3} % of pixels differ by more than 32", share * 100.0);
+    let (_, said) = render("auto");
+    assert!(!said.contains("level of detail"), "auto builds no levels for one picture: {said}");
+}
+
+#[test]
 fn render_refuses_bad_requests_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.png");

@@ -176,7 +176,8 @@ impl VenaApp {
     /// Acts on what the models' jobs finished.
     fn poll_models(&mut self, ctx: &egui::Context) {
         self.models.follow_settings(self.settings.subdivision);
-        for event in self.models.poll(self.settings.render.wireframe, self.gpu.as_ref(), ctx) {
+        let (wireframe, lod) = (self.settings.render.wireframe, self.settings.render.lod);
+        for event in self.models.poll(wireframe, lod, self.gpu.as_ref(), ctx) {
             match event {
                 Event::Opened => {
                     let Some(model) = self.models.base.as_ref() else { continue };

@@ -72,6 +72,9 @@ pub struct Model {
     /// afterwards ([`orient`]); until then nothing is culled.
     pub oriented: bool,
     pub bounds: Bounds,
+    /// Its levels of detail once made (none for a small model), kept to attach again to buffers
+    /// uploaded again.
+    pub levels: Option<Arc<Vec<vena_mesh::lod::Level>>>,
     /// Subdivision level (0: as loaded).
     pub level: u32,
     /// Unique among every model made in this process.
@@ -288,11 +291,35 @@ pub fn wireframe(mesh: Arc<Mesh>, gpu: GpuContext, repaint: egui::Context) -> Jo
     Job::spawn("the wireframe", "Making", repaint, move |_, _| Ok(vena_render::Wireframe::make(&gpu, &mesh)?))
 }
 
-/// Puts `mesh` on the GPU again (after it was let go to stay within the memory budget), in a worker.
-pub fn upload(mesh: Arc<Mesh>, closed: bool, gpu: GpuContext, repaint: egui::Context) -> Job<GpuMesh> {
+/// A model's levels of detail: kept on the CPU (to upload again) and on the GPU.
+pub type MadeLevels = (Arc<Vec<vena_mesh::lod::Level>>, vena_render::Levels);
+
+/// Makes the levels of detail of `mesh` and puts them on the GPU, in a worker.
+pub fn levels(mesh: Arc<Mesh>, gpu: GpuContext, repaint: egui::Context) -> Job<MadeLevels> {
+    Job::spawn("levels of detail", "Simplifying", repaint, move |cancel, progress| {
+        let levels = vena_mesh::lod::chain(&mesh, Some(&cancel), &|f| progress.set("Simplifying", f * 0.95))
+            .ok_or(JobError::Cancelled)?;
+        let buffers = vena_render::Levels::make(&gpu, &mesh, &levels)?;
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        Ok((Arc::new(levels), buffers))
+    })
+}
+
+/// Puts `mesh` (and its levels of detail, if made) on the GPU again (after it was let go to stay
+/// within the memory budget), in a worker.
+pub fn upload(
+    mesh: Arc<Mesh>,
+    levels: Option<Arc<Vec<vena_mesh::lod::Level>>>,
+    closed: bool,
+    gpu: GpuContext,
+    repaint: egui::Context,
+) -> Job<GpuMesh> {
     Job::spawn("the model", "Uploading", repaint, move |_, _| {
         let mut g = GpuMesh::upload(&gpu, &mesh)?;
         g.closed = closed;
+        if let Some(levels) = levels {
+            g.set_levels(vena_render::Levels::make(&gpu, &mesh, &levels)?);
+        }
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         Ok(g)
     })
@@ -341,6 +368,7 @@ fn finish(
         closed,
         oriented: true,
         bounds,
+        levels: None,
         level,
         generation: GENERATION.fetch_add(1, Ordering::Relaxed),
     })

@@ -123,6 +123,7 @@ impl VenaApp {
             let now = self.settings.render.anti_aliasing(software).label(self.settings.render.msaa);
             ui.weak(format!("In use: {now}"));
         });
+        ui.checkbox(&mut self.settings.render.lod, "Levels of detail (fewer triangles where no pixel shows them)");
         ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.settings.render));
         ui.horizontal(|ui| {
             ui.label("Camera speed");

@@ -67,6 +67,8 @@ pub struct Models {
     wireframe: Option<(u64, Job<vena_render::Wireframe>)>,
     /// The shown model's buffers being uploaded again, and for which model.
     upload: Option<(u64, Job<vena_render::GpuMesh>)>,
+    /// The shown model's levels of detail being made, and for which model.
+    detail: Option<(u64, Job<loader::MadeLevels>)>,
     /// The model as loaded being oriented outward, and which one (by generation).
     orient: Option<(u64, Job<loader::Oriented>)>,
     /// A level was asked for while the model was being oriented: made once it is.
@@ -111,7 +113,9 @@ impl Models {
         let models = [&self.load, &self.subdivide].into_iter().flatten().map(|j| (j.label(), j.progress()));
         let upload = self.upload.as_ref().map(|(_, j)| (j.label(), j.progress()));
         let orient = self.orient.as_ref().map(|(_, j)| (j.label(), j.progress()));
-        models.chain(orient).chain(upload).chain(self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress())))
+        let levels = self.detail.as_ref().map(|(_, j)| (j.label(), j.progress()));
+        let wireframe = self.wireframe.as_ref().map(|(_, j)| (j.label(), j.progress()));
+        models.chain(orient).chain(upload).chain(wireframe).chain(levels)
     }
 
     pub fn busy(&self) -> bool {
@@ -120,6 +124,7 @@ impl Models {
             || self.wireframe.is_some()
             || self.upload.is_some()
             || self.orient.is_some()
+            || self.detail.is_some()
     }
 
     /// A short word for what is going on (the frame log's `state`).
@@ -134,6 +139,8 @@ impl Models {
             "uploading"
         } else if self.wireframe.is_some() {
             "wireframe"
+        } else if self.detail.is_some() {
+            "simplifying"
         } else {
             "idle"
         }
@@ -169,8 +176,9 @@ impl Models {
         }
     }
 
-    /// Collects what finished; keeps the wireframe ready on the shown model when it is wanted.
-    pub fn poll(&mut self, wireframe: bool, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
+    /// Collects what finished; keeps the wireframe ready on the shown model when it is wanted, and
+    /// its levels of detail when `lod` is.
+    pub fn poll(&mut self, wireframe: bool, lod: bool, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
         let mut events = Vec::new();
         if let Some(result) = self.load.as_ref().and_then(Job::poll) {
             let started = self.load.take().map(|j| j.started);
@@ -181,6 +189,9 @@ impl Models {
                         events.push(Event::Notice(format!("{}: {w}", model.name())));
                     }
                     if let Some((_, job)) = self.orient.take() {
+                        job.cancel();
+                    }
+                    if let Some((_, job)) = self.detail.take() {
                         job.cancel();
                     }
                     let shown = started.map(|s| s.elapsed());
@@ -237,9 +248,26 @@ impl Models {
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not show the level.\n\n{e}"))),
             }
         }
+        if let Some((generation, result)) = finished(&mut self.detail) {
+            match result {
+                Ok((levels, buffers)) => {
+                    if let Some(model) = self.find_mut(generation) {
+                        model.levels = Some(levels);
+                        if let Some(g) = model.gpu.as_mut() {
+                            g.set_levels(buffers);
+                        }
+                    }
+                }
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => events.push(Event::Notice(format!("No levels of detail: {e}"))),
+            }
+        }
         self.keep_within_budget(gpu, ctx);
         if wireframe {
             self.prepare_wireframe(gpu, ctx);
+        }
+        if lod {
+            self.prepare_levels(gpu, ctx);
         }
         events
     }
@@ -313,7 +341,7 @@ impl Models {
             && let Some(model) = self.shown()
             && model.gpu.is_none()
         {
-            let job = loader::upload(model.mesh.clone(), model.closed, gpu.clone(), ctx.clone());
+            let job = loader::upload(model.mesh.clone(), model.levels.clone(), model.closed, gpu.clone(), ctx.clone());
             self.upload = Some((model.generation, job));
         }
     }
@@ -331,6 +359,24 @@ impl Models {
         }
         let job = loader::wireframe(model.mesh.clone(), gpu.clone(), ctx.clone());
         self.wireframe = Some((model.generation, job));
+    }
+
+    /// Starts making the shown model's levels of detail in a worker once it is oriented and on the
+    /// GPU, unless it has them, is too small for any, or they are coming.
+    fn prepare_levels(&mut self, gpu: Option<&GpuContext>, ctx: &egui::Context) {
+        let (Some(gpu), None) = (gpu, &self.detail) else { return };
+        let Some(model) = self.shown() else { return };
+        if model.levels.is_some() || !model.oriented || model.gpu.is_none() {
+            return;
+        }
+        if model.mesh.triangle_count() < 2 * vena_mesh::lod::SMALLEST {
+            if let Some(m) = self.shown_mut() {
+                m.levels = Some(std::sync::Arc::new(Vec::new()));
+            }
+            return;
+        }
+        let job = loader::levels(model.mesh.clone(), gpu.clone(), ctx.clone());
+        self.detail = Some((model.generation, job));
     }
 
     /// One level more: a level already made comes back at once, the next is made in a worker.

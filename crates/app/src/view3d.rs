@@ -293,9 +293,21 @@ impl View3d {
         let stale = self.shown.as_ref().is_none_or(|s| {
             s.drawn.model != full.drawn.model || s.drawn.scene != full.drawn.scene || s.drawn.view_size != size
         });
-        let triangles = model.mesh.triangle_count() as f64;
-        let quick_pays =
-            model.proxy.is_some() || (triangles > self.rate * PART_MS && triangles <= 2.0 * self.rate * PART_MS);
+        // What the full picture draws: the model, or its level of detail at this camera.
+        let triangles = f64::from(model.gpu.as_ref().map_or(model.mesh.triangle_count() as u32, |g| {
+            let d = &full.drawn;
+            if !d.options.lod || d.options.wireframe || g.level_count() == 0 {
+                return g.triangles_at(0);
+            }
+            let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+            let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+            let height = d.options.size[1];
+            let level =
+                eyes.iter().map(|e| g.level_for(d.scene.model_matrix(), e, height, vena_render::LOD_PIXELS)).min();
+            g.triangles_at(level.unwrap_or(0))
+        }));
+        let one_part = triangles <= self.rate * PART_MS;
+        let quick_pays = !one_part && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
         let quick = plan(model, scene, options, size, true, self.ctx.is_software());
         if stale && quick_pays && !shows(&quick) {
             return self.draw_quick(model, quick);

@@ -20,6 +20,49 @@ pub struct GpuMesh {
     pub closed: bool,
     /// Edges for the wireframe overlay, once made by [`Wireframe::make`] and attached.
     edges: Option<Wireframe>,
+    /// Simplified levels over the same vertices, finest first, once attached by
+    /// [`GpuMesh::set_levels`] (a model in one chunk only).
+    levels: Vec<LevelBuffer>,
+    /// The model's bounding sphere in model space: centre and radius.
+    sphere: (glam::Vec3, f32),
+}
+
+/// A mesh's levels of detail on the GPU, made (in a worker, say) to be attached to it.
+pub struct Levels(Vec<LevelBuffer>);
+
+impl Levels {
+    /// The index buffers of `levels` (see `vena_mesh::lod`) of `mesh`; none for a mesh that is
+    /// uploaded in several chunks, which is drawn in full.
+    pub fn make(ctx: &GpuContext, mesh: &Mesh, levels: &[vena_mesh::lod::Level]) -> Result<Levels, RenderError> {
+        let max = ctx.device.limits().max_buffer_size;
+        if chunk_ranges(&GpuMesh::byte_sizes(mesh), mesh.triangles.len(), max).is_some() {
+            return Ok(Levels(Vec::new()));
+        }
+        let buffers = scoped(ctx, "uploading the levels of detail", || {
+            levels
+                .iter()
+                .map(|l| LevelBuffer {
+                    indices: buffer(
+                        ctx,
+                        "level indices",
+                        bytemuck::cast_slice(&l.triangles),
+                        wgpu::BufferUsages::INDEX,
+                    ),
+                    triangles: l.triangles.len() as u32,
+                    error: l.error,
+                })
+                .collect()
+        })?;
+        Ok(Levels(buffers))
+    }
+}
+
+/// A level of detail on the GPU: its own triangle indices into the mesh's one chunk.
+pub(crate) struct LevelBuffer {
+    pub indices: wgpu::Buffer,
+    pub triangles: u32,
+    /// How far it may depart from the model, in model units.
+    pub error: f32,
 }
 
 /// A run of the mesh's triangles with buffers of its own: `VertexIn` location 0 (12-byte
@@ -230,7 +273,17 @@ impl GpuMesh {
                     .collect()
             }
         })?;
-        Ok(GpuMesh { chunks, index_count, has_colors: mesh.colors.is_some(), closed: false, edges: None })
+        let bounds = mesh.bounds();
+        let sphere = (bounds.center(), bounds.size().length() * 0.5);
+        Ok(GpuMesh {
+            chunks,
+            index_count,
+            has_colors: mesh.colors.is_some(),
+            closed: false,
+            edges: None,
+            levels: Vec::new(),
+            sphere,
+        })
     }
 
     /// Makes and attaches the wireframe's edges on this thread (the command line and tests; the
@@ -240,6 +293,63 @@ impl GpuMesh {
             self.edges = Some(Wireframe::make(ctx, mesh)?);
         }
         Ok(())
+    }
+
+    /// Attaches levels of detail made by [`Levels::make`] for the mesh this was uploaded from. A
+    /// model uploaded in several chunks keeps drawing in full.
+    pub fn set_levels(&mut self, levels: Levels) {
+        if self.chunks.len() == 1 {
+            self.levels = levels.0;
+        }
+    }
+
+    pub fn level_count(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// The triangles drawn at `level` (0: the model itself, `k`: its `k`th level of detail).
+    pub fn triangles_at(&self, level: usize) -> u32 {
+        match level {
+            0 => self.index_count / 3,
+            k => self.levels[k - 1].triangles,
+        }
+    }
+
+    pub(crate) fn level(&self, level: usize) -> Option<&LevelBuffer> {
+        level.checked_sub(1).and_then(|k| self.levels.get(k))
+    }
+
+    /// The coarsest level (0: the model itself) whose error, seen by `camera` through a picture
+    /// `height` pixels high with the model placed by `model`, is at most `max_pixels` pixels
+    /// anywhere on the model: measured at the model's nearest point, where a model unit looks largest.
+    pub fn level_for(
+        &self,
+        model: glam::Mat4,
+        camera: &vena_camera::FrameCamera,
+        height: u32,
+        max_pixels: f32,
+    ) -> usize {
+        let scale = model
+            .x_axis
+            .truncate()
+            .length()
+            .max(model.y_axis.truncate().length())
+            .max(model.z_axis.truncate().length());
+        let centre = camera.view.transform_point3(model.transform_point3(self.sphere.0));
+        let radius = self.sphere.1 * scale;
+        let focal = camera.projection.y_axis.y * height as f32 * 0.5;
+        // Model units per pixel at the nearest point (perspective) or anywhere (orthographic).
+        let per_pixel = if camera.orthographic {
+            1.0 / focal
+        } else {
+            let nearest = -centre.z - radius;
+            if nearest <= 0.0 {
+                return 0;
+            }
+            nearest / focal
+        };
+        let allowed = max_pixels * per_pixel / scale.max(f32::MIN_POSITIVE);
+        self.levels.iter().rposition(|l| l.error <= allowed).map_or(0, |k| k + 1)
     }
 
     pub fn set_wireframe(&mut self, wireframe: Wireframe) {

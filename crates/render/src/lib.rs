@@ -16,12 +16,12 @@ mod stereo;
 
 pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext, device_limits};
-pub use gpu_mesh::{GpuMesh, Wireframe};
+pub use gpu_mesh::{GpuMesh, Levels, Wireframe};
 pub use offscreen::{OffscreenTarget, Part};
 pub use options::{
     AntiAliasing, Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode,
 };
-pub use renderer::{DrawProgress, FrameCamera, Renderer};
+pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer};
 
 /// What can go wrong while rendering.
 #[derive(Debug, thiserror::Error)]

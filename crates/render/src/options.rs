@@ -341,6 +341,9 @@ pub struct RenderOptions {
     pub aa: AntiAliasing,
     /// Samples per pixel when `aa` is MSAA: 4, or another count the adapter supports.
     pub msaa: u32,
+    /// Draw a model's level of detail whose error is under half a pixel, when it has levels
+    /// (never under the wireframe, which shows the model's own triangles).
+    pub lod: bool,
     /// Draw the triangle edges over the surface.
     pub wireframe: bool,
     pub wireframe_color: Srgb,
@@ -357,6 +360,7 @@ impl Default for RenderOptions {
             background: Background::default(),
             aa: AntiAliasing::Auto,
             msaa: 4,
+            lod: true,
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
             stereo: Stereo::default(),

@@ -15,6 +15,9 @@ use crate::{GpuContext, GpuMesh, RenderError};
 
 pub use vena_camera::FrameCamera;
 
+/// The largest error a level of detail may show, in pixels: below what the eye can tell apart.
+pub const LOD_PIXELS: f32 = 0.5;
+
 struct Pipelines {
     fragment_lit: wgpu::RenderPipeline,
     vertex_lit: wgpu::RenderPipeline,
@@ -167,6 +170,7 @@ impl Renderer {
         ctx: &GpuContext,
         target: &OffscreenTarget,
         mesh: &GpuMesh,
+        level: usize,
         model: Mat4,
         camera: &FrameCamera,
         options: &RenderOptions,
@@ -202,7 +206,16 @@ impl Renderer {
                     (false, true) => &pipelines.fragment_lit_culled,
                 };
                 pass.set_pipeline(pipeline);
-                for chunk in mesh.chunks() {
+                if let Some(simpler) = mesh.level(level) {
+                    // A level of detail: the one chunk's vertices, the level's own triangles.
+                    let chunk = &mesh.chunks()[0];
+                    pass.set_vertex_buffer(0, chunk.positions.slice(..));
+                    pass.set_vertex_buffer(1, chunk.normals.slice(..));
+                    pass.set_vertex_buffer(2, chunk.colors.slice(..));
+                    pass.set_index_buffer(simpler.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(triangles.start * 3..triangles.end * 3, 0, 0..1);
+                }
+                for chunk in mesh.chunks().iter().filter(|_| level == 0) {
                     let Some(r) = overlap(&triangles, &chunk.triangles) else { continue };
                     pass.set_vertex_buffer(0, chunk.positions.slice(..));
                     pass.set_vertex_buffer(1, chunk.normals.slice(..));
@@ -260,7 +273,6 @@ impl Renderer {
         budget: u64,
     ) -> Result<u64, RenderError> {
         let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
-        let triangles = mesh.index_count / 3;
         let stereo = options.stereo;
         let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
         let cameras: &[&FrameCamera] = match stereo.mode {
@@ -270,6 +282,15 @@ impl Renderer {
         };
         let composed = cameras.len() == 2;
         let software = ctx.is_software();
+        // One level for the whole picture (every part and both eyes): the finest either eye needs.
+        let level = *progress.level.get_or_insert_with(|| {
+            if !options.lod || lines > 0 {
+                return 0;
+            }
+            let height = if composed { stereo.eye_size(target.size)[1] } else { target.size[1] };
+            cameras.iter().map(|c| mesh.level_for(model, c, height, LOD_PIXELS)).min().unwrap_or(0)
+        });
+        let triangles = mesh.triangles_at(level);
         let fxaa = options.fxaa(software);
         let eye_size = if composed { stereo.eye_size(target.size) } else { target.size };
         if fxaa && progress.scratch.is_none() {
@@ -303,14 +324,16 @@ impl Renderer {
             left -= u64::from(l);
             let (tr, lr) = (progress.triangles..progress.triangles + t, progress.lines..progress.lines + l);
             let mut last = tr.end == triangles && lr.end == lines;
-            // Resolving MSAA, and FXAA, cost as much as a part: in parts, each is a part of its own.
+            // Resolving MSAA, and FXAA, cost as much as a part: in parts, each is a part of its own,
+            // unless this part drew less than half its budget.
             let parts = budget != u64::MAX && (eye_target.samples > 1 || fxaa);
-            if parts && last && t + l > 0 {
+            if parts && last && t + l > 0 && 2 * u64::from(t + l) > budget {
                 last = false;
                 left = 0;
             }
             let drawn_into = progress.scratch.as_ref().unwrap_or(eye_target);
-            self.draw_range(ctx, drawn_into, mesh, model, camera, options, tr, lr, Part { first: first_pass, last });
+            let part = Part { first: first_pass, last };
+            self.draw_range(ctx, drawn_into, mesh, level, model, camera, options, tr, lr, part);
             if last && let Some(scratch) = &progress.scratch {
                 self.fxaa.get_or_insert_with(|| Fxaa::new(ctx)).apply(ctx, scratch, eye_target);
             }
@@ -391,12 +414,19 @@ pub struct DrawProgress {
     eye_targets: Option<EyeTargets>,
     /// Where each eye is drawn before FXAA writes it into its own target.
     scratch: Option<OffscreenTarget>,
+    /// The level of detail the picture is drawn at, chosen at its first part (0: in full).
+    level: Option<usize>,
     done: bool,
 }
 
 impl DrawProgress {
     pub fn is_done(&self) -> bool {
         self.done
+    }
+
+    /// The level of detail the picture is drawn at (0: the model itself), once its first part is.
+    pub fn level(&self) -> Option<usize> {
+        self.level
     }
 }
 
