@@ -306,13 +306,17 @@ impl View3d {
                 eyes.iter().map(|e| g.level_for(d.scene.model_matrix(), e, height, vena_render::LOD_PIXELS)).min();
             g.triangles_at(level.unwrap_or(0))
         }));
-        let one_part = triangles <= self.rate * PART_MS;
-        let quick_pays = !one_part && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
+        // A picture of up to 2.5 parts' triangles (a level of detail, often) is drawn whole in
+        // this frame, its anti-aliasing too: a quick picture first would only add frames. (The
+        // rate is measured on parts, each of which also pays for every pixel once, so few
+        // triangles cost less than it says.)
+        let whole = triangles <= 2.5 * self.rate * PART_MS;
+        let quick_pays = !whole && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
         let quick = plan(model, scene, options, size, true, self.ctx.is_software());
         if stale && quick_pays && !shows(&quick) {
             return self.draw_quick(model, quick);
         }
-        self.draw_part(model, full)
+        self.draw_part(model, full, whole)
     }
 
     fn draw_quick(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
@@ -333,8 +337,8 @@ impl View3d {
         Ok(())
     }
 
-    /// Draws the next part of the full picture; shows it once it is finished.
-    fn draw_part(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
+    /// Draws the next part of the full picture (all of it when `whole`); shows it once it is finished.
+    fn draw_part(&mut self, model: &Model, plan: Plan, whole: bool) -> Result<(), String> {
         let Some(gpu) = model.gpu.as_ref() else { return Ok(()) };
         if self.build.as_ref().is_none_or(|b| b.picture.drawn != plan.drawn) {
             // Into the full slot that is not on screen.
@@ -349,7 +353,7 @@ impl View3d {
         let d = &build.picture.drawn;
         let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
         let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-        let budget = ((self.rate * PART_MS) as u64).max(MIN_PART);
+        let budget = if whole { u64::MAX } else { ((self.rate * PART_MS) as u64).max(MIN_PART) };
         let start = std::time::Instant::now();
         let Some(renderer) = &mut self.renderer else { return Ok(()) };
         let drawn = renderer
