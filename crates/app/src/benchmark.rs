@@ -76,13 +76,18 @@ impl VenaApp {
         let elapsed = b.started.map_or(0.0, |s| s.elapsed().as_secs_f32() * 1e3);
         let per = elapsed / b.done as f32;
         let [w, h] = self.view_size;
+        let levels = model.gpu.as_ref().map_or(0, vena_render::GpuMesh::level_count);
         let what = match (b.phase, model.proxy.is_some()) {
+            (0, _) if levels > 0 && self.settings.render.lod => {
+                format!("moving (its levels of detail, up to 2 px of error, 1 sample, of {levels})")
+            }
             (0, true) => format!("moving (stand-in of {} triangles, 1 sample)", model.proxy_triangles),
             (0, false) => "moving".to_owned(),
             _ => {
                 let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
                 let render = &self.settings.render;
-                format!("full detail ({})", render.anti_aliasing(software).label(render.msaa))
+                let lod = if levels > 0 && render.lod { ", levels of detail under half a pixel" } else { "" };
+                format!("full detail ({}{lod})", render.anti_aliasing(software).label(render.msaa))
             }
         };
         let frames = if b.moving() {

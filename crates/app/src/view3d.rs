@@ -123,10 +123,31 @@ pub fn pixel_rect(rect: Rect, pixels_per_point: f32) -> (Rect, [u32; 2]) {
     (snapped, size)
 }
 
+/// The error, in pixels of the view, that a moving model's level of detail may show.
+const MOVING_PIXELS: f32 = 2.0;
+
+/// The triangles a picture of `gpu` draws: the model's, or its level of detail's at that camera
+/// (the renderer's own choice).
+fn drawn_triangles(gpu: &GpuMesh, d: &Drawn) -> u32 {
+    let o = &d.options;
+    if !o.lod || o.wireframe || gpu.level_count() == 0 {
+        return gpu.triangles_at(0);
+    }
+    let aspect = o.stereo.mode.eye_aspect(d.view_size);
+    let eyes = o.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+    let height = if o.stereo.mode.composites() { o.stereo.eye_size(o.size)[1] } else { o.size[1] };
+    let level = eyes.iter().map(|e| gpu.level_for(d.scene.model_matrix(), e, height, o.lod_pixels)).min();
+    gpu.triangles_at(level.unwrap_or(0))
+}
+
 /// The picture of `model` to draw: quick (`preview`) or in full.
 /// `software`: whether the adapter is a software rasteriser (what automatic anti-aliasing means).
 fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], preview: bool, software: bool) -> Plan {
-    let stand_in = model.proxy.is_some() && (preview || model.gpu.is_none());
+    // Once a model has levels of detail, it moves as its own coarser levels (up to MOVING_PIXELS
+    // of error), so moving never turns it into a different-looking model; until then, and
+    // under the wireframe, as its clustered stand-in.
+    let by_levels = options.lod && !options.wireframe && model.gpu.as_ref().is_some_and(|g| g.level_count() > 0);
+    let stand_in = model.proxy.is_some() && ((preview && !by_levels) || model.gpu.is_none());
     // The quick picture is not smoothed: it is replaced as soon as the view rests.
     let aa = if preview { AntiAliasing::Off } else { options.anti_aliasing(software) };
     // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
@@ -138,6 +159,9 @@ fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], p
     // it), and never over the stand-in.
     let wireframe = options.wireframe && !stand_in && model.gpu.as_ref().is_some_and(GpuMesh::has_wireframe);
     let mut options = RenderOptions { size: drawn_size, aa, wireframe, ..options.clone() };
+    if preview {
+        options.lod_pixels = MOVING_PIXELS / scale as f32;
+    }
     let samples = options.sample_count(software);
     // In stereo, the quick picture draws each interlaced eye at half resolution across its rows.
     options.stereo.preview = preview && big;
@@ -294,18 +318,9 @@ impl View3d {
             s.drawn.model != full.drawn.model || s.drawn.scene != full.drawn.scene || s.drawn.view_size != size
         });
         // What the full picture draws: the model, or its level of detail at this camera.
-        let triangles = f64::from(model.gpu.as_ref().map_or(model.mesh.triangle_count() as u32, |g| {
-            let d = &full.drawn;
-            if !d.options.lod || d.options.wireframe || g.level_count() == 0 {
-                return g.triangles_at(0);
-            }
-            let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
-            let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-            let height = d.options.size[1];
-            let level =
-                eyes.iter().map(|e| g.level_for(d.scene.model_matrix(), e, height, vena_render::LOD_PIXELS)).min();
-            g.triangles_at(level.unwrap_or(0))
-        }));
+        let triangles = f64::from(
+            model.gpu.as_ref().map_or(model.mesh.triangle_count() as u32, |g| drawn_triangles(g, &full.drawn)),
+        );
         // A picture of up to 2.5 parts' triangles (a level of detail, often) is drawn whole in
         // this frame, its anti-aliasing too: a quick picture first would only add frames. (The
         // rate is measured on parts, each of which also pays for every pixel once, so few
@@ -332,7 +347,7 @@ impl View3d {
             .draw_stereo(&self.ctx, &slot.target, gpu, d.scene.model_matrix(), &eyes, &d.options)
             .map_err(|e| e.to_string())?;
         self.wait();
-        let triangles = if plan.stand_in { model.proxy_triangles } else { model.mesh.triangle_count() };
+        let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
         self.shown = Some(Picture { slot: QUICK, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level });
         Ok(())
     }
@@ -344,7 +359,7 @@ impl View3d {
             // Into the full slot that is not on screen.
             let slot = if self.shown.as_ref().is_some_and(|s| s.slot == 1) { 2 } else { 1 };
             self.slot(slot, plan.drawn.options.size, plan.samples)?;
-            let triangles = model.mesh.triangle_count();
+            let triangles = drawn_triangles(gpu, &plan.drawn) as usize;
             let picture = Picture { slot, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level };
             self.build = Some(Build { picture, progress: DrawProgress::default() });
         }

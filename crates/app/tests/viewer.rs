@@ -559,7 +559,8 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
     }
     let full = on_screen(&h);
     let triangles = h.state().shown().unwrap().mesh.triangle_count();
-    assert_eq!((full.level, full.triangles, full.drawing), (1, triangles, false));
+    // In full, or at a level of detail if those were made meanwhile.
+    assert!(full.level == 1 && full.triangles <= triangles && !full.drawing, "{full:?}");
     assert!(frames >= 2, "775 k triangles on lavapipe take several parts ({frames} frames)");
     assert_ne!(h.render().unwrap().as_raw(), stand_in.as_raw(), "the full picture replaces the stand-in");
     // Back to the model as loaded (129 k triangles, no stand-in), drawn in a few parts…
@@ -672,4 +673,41 @@ fn the_anti_aliasing_menu_chooses_fxaa_msaa_or_none() {
     }
     assert!(pictures[0] == auto, "automatic is FXAA on a software renderer");
     assert!(pictures[0] != pictures[1] && pictures[1] != pictures[2] && pictures[0] != pictures[2]);
+}
+
+/// A large model gets levels of detail in a worker; then it moves as its own coarser levels (not
+/// the clustered stand-in) and rests at a level whose error is under half a pixel.
+#[test]
+fn a_large_model_moves_and_rests_at_its_levels_of_detail() {
+    let mut h = harness(None, SettingsStore::none());
+    h.key_press(Key::Plus);
+    h.step();
+    // The sample's level 1: 775,080 triangles.
+    wait_until(&mut h, |app| app.models.level == 1 && !app.models.busy());
+    settle(&mut h);
+    let model = h.state().shown().unwrap();
+    let gpu = model.gpu.as_ref().expect("on the GPU");
+    assert!(gpu.level_count() >= 3, "{} levels", gpu.level_count());
+    let levels: Vec<usize> = (1..=gpu.level_count()).map(|k| gpu.triangles_at(k) as usize).collect();
+    let (all, proxy) = (model.mesh.triangle_count(), model.proxy_triangles);
+    // While the pointer drags, the picture is one of the model's levels.
+    let c = view_centre(&h);
+    let button = egui::PointerButton::Primary;
+    pointer(&mut h, egui::Event::PointerMoved(c));
+    pointer(&mut h, egui::Event::PointerButton { pos: c, button, pressed: true, modifiers: egui::Modifiers::NONE });
+    for i in 1..4 {
+        pointer(&mut h, egui::Event::PointerMoved(c + Vec2::new(10.0 * i as f32, 0.0)));
+        let moving = h.state().on_screen().unwrap();
+        assert!(!moving.full, "{moving:?}");
+        assert!(
+            levels.contains(&moving.triangles),
+            "moving as a level ({levels:?}), not {moving:?} (stand-in {proxy})"
+        );
+    }
+    let last = c + Vec2::new(30.0, 0.0);
+    pointer(&mut h, egui::Event::PointerButton { pos: last, button, pressed: false, modifiers: egui::Modifiers::NONE });
+    // A moment after the motion stops, the full picture.
+    wait_until(&mut h, |app| app.on_screen().is_some_and(|s| s.full && !s.drawing));
+    let rest = h.state().on_screen().unwrap();
+    assert!(rest.full && levels.contains(&rest.triangles), "at rest, a level of the {all} triangles: {rest:?}");
 }

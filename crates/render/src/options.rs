@@ -344,6 +344,8 @@ pub struct RenderOptions {
     /// Draw a model's level of detail whose error is under half a pixel, when it has levels
     /// (never under the wireframe, which shows the model's own triangles).
     pub lod: bool,
+    /// The largest error a level of detail may show, in pixels of this picture.
+    pub lod_pixels: f32,
     /// Draw the triangle edges over the surface.
     pub wireframe: bool,
     pub wireframe_color: Srgb,
@@ -361,6 +363,7 @@ impl Default for RenderOptions {
             aa: AntiAliasing::Auto,
             msaa: 4,
             lod: true,
+            lod_pixels: crate::LOD_PIXELS,
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
             stereo: Stereo::default(),

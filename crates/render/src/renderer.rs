@@ -15,7 +15,8 @@ use crate::{GpuContext, GpuMesh, RenderError};
 
 pub use vena_camera::FrameCamera;
 
-/// The largest error a level of detail may show, in pixels: below what the eye can tell apart.
+/// The largest error a level of detail may show at rest, in pixels: below what the eye can tell
+/// apart (the default of [`RenderOptions::lod_pixels`]).
 pub const LOD_PIXELS: f32 = 0.5;
 
 struct Pipelines {
@@ -288,7 +289,7 @@ impl Renderer {
                 return 0;
             }
             let height = if composed { stereo.eye_size(target.size)[1] } else { target.size[1] };
-            cameras.iter().map(|c| mesh.level_for(model, c, height, LOD_PIXELS)).min().unwrap_or(0)
+            cameras.iter().map(|c| mesh.level_for(model, c, height, options.lod_pixels)).min().unwrap_or(0)
         });
         let triangles = mesh.triangles_at(level);
         let fxaa = options.fxaa(software);
