@@ -60,6 +60,8 @@ struct Picture {
 struct Build {
     picture: Picture,
     progress: DrawProgress,
+    /// Milliseconds spent drawing it so far.
+    spent: f64,
 }
 
 /// An offscreen picture and the blit's binding of it.
@@ -92,6 +94,9 @@ pub struct View3d {
     waiting: bool,
     /// Triangles drawn per millisecond, as measured: how large the next part may be.
     rate: f64,
+    /// The last full picture finished: which model, how many triangles, and the milliseconds its
+    /// parts took in all (pixels and anti-aliasing included, which the rate leaves out).
+    last_full: Option<(u64, usize, f64)>,
     /// Whether this frame waited for the GPU.
     ctx_waited: bool,
     /// Milliseconds the last drawing took (a part or a quick picture), waiting for the GPU.
@@ -203,6 +208,7 @@ impl View3d {
             build: None,
             waiting: false,
             rate: 3_000.0,
+            last_full: None,
             ctx_waited: false,
             draw_ms: 0.0,
             error: None,
@@ -321,11 +327,13 @@ impl View3d {
         let triangles = f64::from(
             model.gpu.as_ref().map_or(model.mesh.triangle_count() as u32, |g| drawn_triangles(g, &full.drawn)),
         );
-        // A picture of up to 2.5 parts' triangles (a level of detail, often) is drawn whole in
-        // this frame, its anti-aliasing too: a quick picture first would only add frames. (The
-        // rate is measured on parts, each of which also pays for every pixel once, so few
-        // triangles cost less than it says.)
-        let whole = triangles <= 2.5 * self.rate * PART_MS;
+        // A picture whose like (same model, same triangles: a level of detail, often) took at
+        // most 2.5 parts' time in all is drawn whole in this frame, its anti-aliasing too: a
+        // quick picture first would only add frames. Measured, not estimated from the rate: a
+        // picture of few triangles costs mostly its pixels, and a busy machine makes it cost more.
+        let whole = self.last_full.is_some_and(|(generation, n, ms)| {
+            generation == model.generation && n == triangles as usize && ms <= 2.5 * PART_MS
+        });
         let quick_pays = !whole && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
         let quick = plan(model, scene, options, size, true, self.ctx.is_software());
         if stale && quick_pays && !shows(&quick) {
@@ -361,7 +369,7 @@ impl View3d {
             self.slot(slot, plan.drawn.options.size, plan.samples)?;
             let triangles = drawn_triangles(gpu, &plan.drawn) as usize;
             let picture = Picture { slot, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level };
-            self.build = Some(Build { picture, progress: DrawProgress::default() });
+            self.build = Some(Build { picture, progress: DrawProgress::default(), spent: 0.0 });
         }
         let Some(build) = &mut self.build else { return Ok(()) };
         let Some(slot) = &self.slots[build.picture.slot] else { return Ok(()) };
@@ -387,6 +395,7 @@ impl View3d {
         self.ctx_waited = true;
         let drawn = drawn?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
+        build.spent += ms;
         // Parts of the same size cost from one to ten times as much, as they fall on or off the
         // screen or face away: slow down at once, speed up slowly.
         if drawn >= MIN_PART && ms > 1.0 {
@@ -394,6 +403,7 @@ impl View3d {
             self.rate = if rate < self.rate { rate } else { (0.9 * self.rate + 0.1 * rate).min(1.2 * self.rate) };
         }
         if build.progress.is_done() {
+            self.last_full = Some((model.generation, build.picture.triangles, build.spent));
             self.shown = self.build.take().map(|b| b.picture);
         }
         Ok(())

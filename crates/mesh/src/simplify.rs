@@ -17,35 +17,25 @@ pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
         return mesh.clone();
     }
     let bounds = mesh.bounds();
-    let area = mesh.area();
+    // The cell size needs the area roughly: a million evenly spread triangles give it to well
+    // under a percent, at a fraction of a pass over every triangle.
+    let stride = (mesh.triangles.len() / (1 << 20)).max(1);
+    let sampled: f64 =
+        mesh.triangles.par_iter().step_by(stride).map(|t| f64::from(mesh.triangle_cross(t).length())).sum();
+    let area = 0.5 * sampled * stride as f64;
     // A surface of area A cut into cells of side s keeps about 2.5 A / s² triangles (measured on
     // scanned and segmented models; a flat grid would give 2).
     let cell = (2.5 * area / target as f64).sqrt().max(f64::from(bounds.size().max_element()) / 2_000_000.0) as f32;
     let cell = if cell > 0.0 && cell.is_finite() { cell } else { return mesh.clone() };
     let origin = bounds.min;
-    let key = |p: [f32; 3]| -> u64 {
-        let q = ((Vec3::from(p) - origin) / cell).floor().max(Vec3::ZERO).min(Vec3::splat(2_097_151.0));
-        (q.x as u64) | ((q.y as u64) << 21) | ((q.z as u64) << 42)
+    let max_cell = Vec3::splat(2_097_151.0);
+    let cell_of = |p: [f32; 3]| ((Vec3::from(p) - origin) / cell).floor().max(Vec3::ZERO).min(max_cell);
+    let cells = (bounds.size() / cell).floor() + Vec3::ONE;
+    let (remap, positions) = if f64::from(cells.x) * f64::from(cells.y) * f64::from(cells.z) <= f64::from(1u32 << 24) {
+        dense_cells(mesh, cells, cell_of)
+    } else {
+        sorted_cells(mesh, cell_of)
     };
-    let mut order: Vec<(u64, u32)> = mesh.positions.par_iter().enumerate().map(|(i, p)| (key(*p), i as u32)).collect();
-    order.par_sort_unstable();
-    // Each run of equal keys is one cell: one new vertex at the mean of its members.
-    let mut remap = vec![0u32; mesh.positions.len()];
-    let mut positions: Vec<[f32; 3]> = Vec::new();
-    let mut start = 0;
-    while start < order.len() {
-        let mut end = start + 1;
-        while end < order.len() && order[end].0 == order[start].0 {
-            end += 1;
-        }
-        let sum: Vec3 = order[start..end].iter().map(|(_, i)| Vec3::from(mesh.positions[*i as usize])).sum();
-        let id = positions.len() as u32;
-        positions.push((sum / (end - start) as f32).to_array());
-        for (_, i) in &order[start..end] {
-            remap[*i as usize] = id;
-        }
-        start = end;
-    }
     // Triangles and groups, in order.
     let mut triangles = Vec::with_capacity(target + target / 2);
     let mut groups = Vec::with_capacity(mesh.groups.len());
@@ -87,6 +77,84 @@ pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
     });
     let normals = compute_normals(&positions, &triangles);
     Mesh { positions, triangles, normals: Some(normals), colors, groups, warnings: Vec::new() }
+}
+
+/// Each vertex's cell in a grid of `cells` (at most 2²⁴ of them): a dense table from cell to new
+/// vertex, numbered in order of first use, and the mean of each cell's vertices.
+fn dense_cells(mesh: &Mesh, cells: Vec3, cell_of: impl Fn([f32; 3]) -> Vec3 + Sync) -> (Vec<u32>, Vec<[f32; 3]>) {
+    let (nx, ny) = (cells.x as u32, cells.y as u32);
+    let mut remap: Vec<u32> = mesh
+        .positions
+        .par_iter()
+        .map(|p| {
+            let q = cell_of(*p).min(cells - Vec3::ONE);
+            q.x as u32 + nx * (q.y as u32 + ny * q.z as u32)
+        })
+        .collect();
+    let mut id = vec![u32::MAX; (cells.x * cells.y * cells.z) as usize];
+    let mut count = 0u32;
+    for c in &mut remap {
+        let slot = &mut id[*c as usize];
+        if *slot == u32::MAX {
+            *slot = count;
+            count += 1;
+        }
+        *c = *slot;
+    }
+    drop(id);
+    let sums = mesh
+        .positions
+        .par_iter()
+        .zip(remap.par_iter())
+        .with_min_len(1 << 16)
+        .fold(
+            || vec![(Vec3::ZERO, 0u32); count as usize],
+            |mut acc, (p, &k)| {
+                let e = &mut acc[k as usize];
+                e.0 += Vec3::from(*p);
+                e.1 += 1;
+                acc
+            },
+        )
+        .reduce(
+            || vec![(Vec3::ZERO, 0u32); count as usize],
+            |mut a, b| {
+                a.iter_mut().zip(b).for_each(|(x, y)| {
+                    x.0 += y.0;
+                    x.1 += y.1;
+                });
+                a
+            },
+        );
+    let positions = sums.into_iter().map(|(s, n)| (s / n.max(1) as f32).to_array()).collect();
+    (remap, positions)
+}
+
+/// The same for grids too large for a table: vertices sorted by cell, each run one new vertex.
+fn sorted_cells(mesh: &Mesh, cell_of: impl Fn([f32; 3]) -> Vec3 + Sync) -> (Vec<u32>, Vec<[f32; 3]>) {
+    let key = |p: [f32; 3]| -> u64 {
+        let q = cell_of(p);
+        (q.x as u64) | ((q.y as u64) << 21) | ((q.z as u64) << 42)
+    };
+    let mut order: Vec<(u64, u32)> = mesh.positions.par_iter().enumerate().map(|(i, p)| (key(*p), i as u32)).collect();
+    order.par_sort_unstable();
+    let mut remap = vec![0u32; mesh.positions.len()];
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && order[end].0 == order[start].0 {
+            end += 1;
+        }
+        let sum: Vec3 = order[start..end].iter().map(|(_, i)| Vec3::from(mesh.positions[*i as usize])).sum();
+        let id = positions.len() as u32;
+        positions.push((sum / (end - start) as f32).to_array());
+        for (_, i) in &order[start..end] {
+            remap[*i as usize] = id;
+        }
+        start = end;
+    }
+    (remap, positions)
 }
 
 #[cfg(test)]
