@@ -107,13 +107,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
     let image = target.read(&ctx)?;
-    let level = if options.lod && !options.wireframe {
-        let height =
-            if options.stereo.mode.composites() { options.stereo.eye_size(options.size)[1] } else { options.size[1] };
-        eyes.iter().map(|e| gpu_mesh.level_for(model, e, height, vena_render::LOD_PIXELS)).min().unwrap_or(0)
-    } else {
-        0
-    };
+    let level = vena_render::picture_level(&gpu_mesh, model, &eyes, &options, options.size);
     let drawn_level = match level {
         0 => String::new(),
         l => format!(

@@ -134,15 +134,9 @@ const MOVING_PIXELS: f32 = 2.0;
 /// The triangles a picture of `gpu` draws: the model's, or its level of detail's at that camera
 /// (the renderer's own choice).
 fn drawn_triangles(gpu: &GpuMesh, d: &Drawn) -> u32 {
-    let o = &d.options;
-    if !o.lod || o.wireframe || gpu.level_count() == 0 {
-        return gpu.triangles_at(0);
-    }
-    let aspect = o.stereo.mode.eye_aspect(d.view_size);
-    let eyes = o.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-    let height = if o.stereo.mode.composites() { o.stereo.eye_size(o.size)[1] } else { o.size[1] };
-    let level = eyes.iter().map(|e| gpu.level_for(d.scene.model_matrix(), e, height, o.lod_pixels)).min();
-    gpu.triangles_at(level.unwrap_or(0))
+    let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+    let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+    gpu.triangles_at(vena_render::picture_level(gpu, d.scene.model_matrix(), &eyes, &d.options, d.options.size))
 }
 
 /// The picture of `model` to draw: quick (`preview`) or in full.

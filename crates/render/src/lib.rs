@@ -21,7 +21,7 @@ pub use offscreen::{OffscreenTarget, Part};
 pub use options::{
     AntiAliasing, Background, Light, LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode,
 };
-pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer};
+pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
 
 /// What can go wrong while rendering.
 #[derive(Debug, thiserror::Error)]

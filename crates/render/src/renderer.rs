@@ -207,21 +207,20 @@ impl Renderer {
                     (false, true) => &pipelines.fragment_lit_culled,
                 };
                 pass.set_pipeline(pipeline);
-                if let Some(simpler) = mesh.level(level) {
-                    // A level of detail: the one chunk's vertices, the level's own triangles.
-                    let chunk = &mesh.chunks()[0];
+                // Each chunk's own triangles, or a level of detail's over the one chunk's vertices.
+                let draws: Vec<(&crate::gpu_mesh::Chunk, &wgpu::Buffer, Range<u32>)> = match mesh.level(level) {
+                    Some(simpler) => vec![(&mesh.chunks()[0], &simpler.indices, triangles.clone())],
+                    None => mesh
+                        .chunks()
+                        .iter()
+                        .filter_map(|c| overlap(&triangles, &c.triangles).map(|r| (c, &c.indices, r)))
+                        .collect(),
+                };
+                for (chunk, indices, r) in draws {
                     pass.set_vertex_buffer(0, chunk.positions.slice(..));
                     pass.set_vertex_buffer(1, chunk.normals.slice(..));
                     pass.set_vertex_buffer(2, chunk.colors.slice(..));
-                    pass.set_index_buffer(simpler.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(triangles.start * 3..triangles.end * 3, 0, 0..1);
-                }
-                for chunk in mesh.chunks().iter().filter(|_| level == 0) {
-                    let Some(r) = overlap(&triangles, &chunk.triangles) else { continue };
-                    pass.set_vertex_buffer(0, chunk.positions.slice(..));
-                    pass.set_vertex_buffer(1, chunk.normals.slice(..));
-                    pass.set_vertex_buffer(2, chunk.colors.slice(..));
-                    pass.set_index_buffer(chunk.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
                 }
             }
@@ -275,22 +274,12 @@ impl Renderer {
     ) -> Result<u64, RenderError> {
         let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
         let stereo = options.stereo;
-        let (first, second) = if stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
-        let cameras: &[&FrameCamera] = match stereo.mode {
-            StereoMode::Mono | StereoMode::Left => &[first],
-            StereoMode::Right => &[second],
-            _ => &[first, second],
-        };
+        let (drawn_eyes, count) = drawn_eyes(options, eyes);
+        let cameras = &drawn_eyes[..count];
         let composed = cameras.len() == 2;
         let software = ctx.is_software();
-        // One level for the whole picture (every part and both eyes): the finest either eye needs.
-        let level = *progress.level.get_or_insert_with(|| {
-            if !options.lod || lines > 0 {
-                return 0;
-            }
-            let height = if composed { stereo.eye_size(target.size)[1] } else { target.size[1] };
-            cameras.iter().map(|c| mesh.level_for(model, c, height, options.lod_pixels)).min().unwrap_or(0)
-        });
+        // One level for the whole picture (every part and both eyes).
+        let level = *progress.level.get_or_insert_with(|| picture_level(mesh, model, eyes, options, target.size));
         let triangles = mesh.triangles_at(level);
         let fxaa = options.fxaa(software);
         let eye_size = if composed { stereo.eye_size(target.size) } else { target.size };
@@ -402,6 +391,35 @@ impl Renderer {
         self.draw(ctx, &target, mesh, model, camera, options)?;
         target.read(ctx)
     }
+}
+
+/// The eyes a picture of `options` draws, in order, and how many (one unless it composes two).
+fn drawn_eyes<'a>(options: &RenderOptions, eyes: &'a [FrameCamera; 2]) -> ([&'a FrameCamera; 2], usize) {
+    let (first, second) = if options.stereo.swap_eyes { (&eyes[1], &eyes[0]) } else { (&eyes[0], &eyes[1]) };
+    match options.stereo.mode {
+        StereoMode::Mono | StereoMode::Left => ([first, first], 1),
+        StereoMode::Right => ([second, second], 1),
+        _ => ([first, second], 2),
+    }
+}
+
+/// The level of detail (0: the model itself) a picture of `mesh` with `options` into a target of
+/// `size` is drawn at: the finest any of its eyes needs for at most `options.lod_pixels` of error,
+/// and the model itself under the wireframe. The renderer's one choice, for callers that plan or
+/// report by it.
+pub fn picture_level(
+    mesh: &GpuMesh,
+    model: Mat4,
+    eyes: &[FrameCamera; 2],
+    options: &RenderOptions,
+    size: [u32; 2],
+) -> usize {
+    if !options.lod || options.wireframe {
+        return 0;
+    }
+    let (cameras, count) = drawn_eyes(options, eyes);
+    let height = if count == 2 { options.stereo.eye_size(size)[1] } else { size[1] };
+    cameras[..count].iter().map(|c| mesh.level_for(model, c, height, options.lod_pixels)).min().unwrap_or(0)
 }
 
 /// How far a picture drawn in parts has got (see [`Renderer::draw_stereo_part`]).
