@@ -31,6 +31,70 @@ pub enum Command {
     Render(RenderArgs),
     /// Smooth a model by subdivision (the original 6× scheme or Loop) and write it out.
     Subdivide(SubdivideArgs),
+    /// Compute the vessel centrelines (both radii, branches, bifurcations) and write them as VTP.
+    Centerline(CenterlineArgs),
+    /// Split the surface into one group per vessel branch and write it (.vtp with BranchId, or .obj).
+    Branches(BranchesArgs),
+}
+
+/// Which ends to join; shared by `vena centerline` and `vena branches`.
+#[derive(Debug, Args, Clone)]
+pub struct EndsArgs {
+    /// The ends to join, as x,y,z;x,y,z;… in model units (default: every open end, else the caps
+    /// or the tips of the vessel tree). Each snaps to the open end it lies in, or to the surface.
+    #[arg(long, value_parser = parse_points)]
+    pub ends: Option<Points>,
+    /// A point at the inlet, x,y,z: the source is the end nearest it (default: the largest end).
+    #[arg(long, value_parser = parse_point)]
+    pub source: Option<[f32; 3]>,
+}
+
+#[derive(Debug, Args)]
+pub struct CenterlineArgs {
+    pub input: PathBuf,
+    /// The centrelines as VTK XML PolyData (.vtp): one polyline per branch, point data
+    /// MaximumInscribedSphereRadius, EquivalentRadius, Abscissas, BranchId; cell data BranchId.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub ends: EndsArgs,
+    /// Print the ends, branches and bifurcations with their metrics as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct BranchesArgs {
+    pub input: PathBuf,
+    /// Output file: .vtp (cell data BranchId) or .obj (one `g` per branch).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub ends: EndsArgs,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+/// Points given on the command line.
+#[derive(Debug, Clone)]
+pub struct Points(pub Vec<[f32; 3]>);
+
+fn parse_point(s: &str) -> Result<[f32; 3], String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|c| c.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("'{s}' is not x,y,z"))?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        _ => Err(format!("'{s}' is not x,y,z (three finite numbers)")),
+    }
+}
+
+fn parse_points(s: &str) -> Result<Points, String> {
+    s.split(';').filter(|p| !p.trim().is_empty()).map(parse_point).collect::<Result<Vec<_>, _>>().map(Points)
 }
 
 /// How to subdivide; shared by `vena subdivide` and `vena render --subdivide`.

@@ -46,7 +46,7 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
 
 /// A progress bar on stderr that appears only once the work has taken over a second, and the
 /// function that moves it (with a new stage name, or `None` to keep the message).
-fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + Sync + 'static) {
+pub fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + Sync + 'static) {
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")

@@ -1,6 +1,7 @@
-//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert …` work
+//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centerline …` work
 //! headless. Errors print their whole chain on one line and exit with status 2.
 
+mod anatomy;
 mod cli;
 mod info;
 mod load;
@@ -19,6 +20,8 @@ fn main() -> ExitCode {
         Some(Command::Convert(args)) => load::convert(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Subdivide(args)) => load::subdivide(&args),
+        Some(Command::Centerline(args)) => anatomy::centerline(&args),
+        Some(Command::Branches(args)) => anatomy::branches(&args),
         None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };
     match result {

@@ -329,3 +329,55 @@ fn render_stereo_interlaces_rows_from_the_screen_row() {
         assert!(!run.stderr.is_empty());
     }
 }
+
+#[test]
+fn centerline_writes_vtp_and_json() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("cl.vtp");
+    let out = vena(&["centerline", s(&vtp), "-o", s(&out_path), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["ends"].as_array().unwrap().len(), 3);
+    assert_eq!(json["branches"].as_array().unwrap().len(), 3);
+    let bif = &json["bifurcations"][0];
+    assert_eq!(bif["daughters"].as_array().unwrap().len(), 2);
+    assert!(bif["between_daughters"][0]["degrees"].as_f64().unwrap() > 10.0);
+    for b in json["branches"].as_array().unwrap() {
+        assert!(b["length"].as_f64().unwrap() > 1.0);
+        assert!(b["inscribed_radius"]["mean"].as_f64().unwrap() > 0.5);
+        assert!(
+            b["equivalent_radius"]["mean"].as_f64().unwrap() >= b["inscribed_radius"]["mean"].as_f64().unwrap() * 0.9
+        );
+    }
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    assert!(text.contains(r#"Name="MaximumInscribedSphereRadius""#) && text.contains(r#"Name="EquivalentRadius""#));
+    // Text output, and given ends in the wrong form.
+    let out = vena(&["centerline", s(&vtp)]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("3 ends (source: end 0), 3 branches, 1 bifurcations"));
+    let out = vena(&["centerline", s(&vtp), "--ends", "1,2;3,4,5"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is not x,y,z"));
+}
+
+#[test]
+fn branches_split_the_surface_into_groups() {
+    let obj = shared("vascular/aneurisk_C0015_ica_vampy.obj");
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("split.obj");
+    let out = vena(&["branches", s(&obj), "-o", s(&out_path)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mesh = vena_mesh_groups(&out_path);
+    assert_eq!(mesh, ["branch 0", "branch 1", "branch 2"]);
+    let vtp_path = dir.path().join("split.vtp");
+    let out = vena(&["branches", s(&obj), "-o", s(&vtp_path)]);
+    assert!(out.status.success());
+    let out = vena(&["info", "--json", s(&vtp_path)]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json[0]["triangles"], 7485);
+}
+
+/// The group names of an OBJ file, read the way a user's tool would: its `g` lines.
+fn vena_mesh_groups(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path).unwrap().lines().filter_map(|l| l.strip_prefix("g ")).map(str::to_owned).collect()
+}

@@ -11,6 +11,14 @@ use crate::loader::{Job, JobError};
 
 impl VenaApp {
     /// Runs an action from a key or a menu.
+    /// Starts computing the centrelines of the model on screen.
+    pub(crate) fn compute_centerlines(&mut self, ctx: &egui::Context) {
+        match self.models.shown() {
+            Some(model) => self.anatomy.compute(model, self.gpu.clone(), ctx),
+            None => self.errors.push("Open a model first: there is nothing to find centrelines in.".to_owned()),
+        }
+    }
+
     pub fn act(&mut self, action: Action, ctx: &egui::Context) {
         let aspect = self.aspect();
         match action {
@@ -60,7 +68,35 @@ impl VenaApp {
                 self.settings.window.fullscreen = !self.settings.window.fullscreen;
                 ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
             }
-            Action::CancelLoad => self.models.cancel(),
+            Action::CancelLoad => {
+                if !self.anatomy.cancel() {
+                    self.models.cancel();
+                }
+            }
+            Action::Centerlines => match &self.anatomy.result {
+                Some(r) if self.models.shown().is_some_and(|m| m.generation == r.generation) => {
+                    self.anatomy.show = !self.anatomy.show;
+                }
+                _ => self.compute_centerlines(ctx),
+            },
+            Action::BranchColours => {
+                if self.anatomy.result.is_none() {
+                    self.compute_centerlines(ctx);
+                }
+                self.anatomy.colour_by_branch = !self.anatomy.colour_by_branch;
+            }
+            Action::CenterlineMarks => {
+                if self.anatomy.result.is_none() {
+                    self.compute_centerlines(ctx);
+                }
+                self.anatomy.marks = !self.anatomy.marks;
+            }
+            Action::BranchList => {
+                if self.anatomy.result.is_none() {
+                    self.compute_centerlines(ctx);
+                }
+                self.anatomy.list_open = !self.anatomy.list_open;
+            }
             Action::SubdivideMore => {
                 self.models.follow_settings(self.settings.subdivision);
                 if let Err(e) = self.models.subdivide_more(self.gpu.as_ref(), ctx) {

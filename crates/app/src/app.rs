@@ -48,6 +48,8 @@ pub struct VenaApp {
     store: SettingsStore,
     pub scene: Option<Scene>,
     pub models: Models,
+    /// The centrelines of the model on screen, and how they are shown.
+    pub anatomy: crate::anatomy::Anatomy,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
@@ -107,6 +109,7 @@ impl VenaApp {
             store: startup.store,
             scene: None,
             models: Models::default(),
+            anatomy: crate::anatomy::Anatomy::default(),
             view,
             gpu,
             control: ViewControl::default(),
@@ -180,6 +183,7 @@ impl VenaApp {
         for event in self.models.poll(wireframe, lod, self.gpu.as_ref(), ctx) {
             match event {
                 Event::Opened => {
+                    self.anatomy.clear();
                     let Some(model) = self.models.base.as_ref() else { continue };
                     let fov = self.settings.fov_y_degrees.to_radians();
                     self.scene = Some(Scene::new(&model.bounds, fov, self.aspect(), self.settings.orthographic));
@@ -195,6 +199,13 @@ impl VenaApp {
                     self.errors.push(e);
                 }
                 Event::Notice(n) => self.notify(n),
+            }
+        }
+        for event in self.anatomy.poll() {
+            match event {
+                Event::Error(e) => self.errors.push(e),
+                Event::Notice(n) => self.notify(n),
+                Event::Opened => {}
             }
         }
     }
@@ -254,7 +265,7 @@ impl eframe::App for VenaApp {
             self.open(Some(p), &ctx);
         }
         self.keyboard(&ctx);
-        if self.models.busy() {
+        if self.models.busy() || self.anatomy.job().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         self.keep_window_size(&ctx);

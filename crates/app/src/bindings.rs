@@ -26,6 +26,10 @@ pub enum Action {
     ShowBase,
     ToggleStereo,
     SwapEyes,
+    Centerlines,
+    BranchColours,
+    CenterlineMarks,
+    BranchList,
 }
 
 impl Action {
@@ -49,6 +53,10 @@ impl Action {
             Action::ShowBase => "Back to the model as loaded".to_owned(),
             Action::ToggleStereo => "Stereo 3D on or off (the mode is in the Stereo menu)".to_owned(),
             Action::SwapEyes => "Swap the eyes (when the wrong eye sees each row)".to_owned(),
+            Action::Centerlines => "Centrelines: compute them, then show or hide them".to_owned(),
+            Action::BranchColours => "Colour the surface by vessel branch".to_owned(),
+            Action::CenterlineMarks => "Mark the vessel ends and bifurcations".to_owned(),
+            Action::BranchList => "List the branches and bifurcations with their measurements".to_owned(),
         }
     }
 }
@@ -101,6 +109,10 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::Num0, modifiers: CTRL, action: Action::ShowBase },
     Binding { key: Key::F3, modifiers: NONE, action: Action::ToggleStereo },
     Binding { key: Key::F4, modifiers: NONE, action: Action::SwapEyes },
+    Binding { key: Key::C, modifiers: NONE, action: Action::Centerlines },
+    Binding { key: Key::B, modifiers: NONE, action: Action::BranchColours },
+    Binding { key: Key::M, modifiers: NONE, action: Action::CenterlineMarks },
+    Binding { key: Key::N, modifiers: NONE, action: Action::BranchList },
 ];
 
 /// The key that runs `action`, for menus.

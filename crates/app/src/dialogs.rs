@@ -16,6 +16,7 @@ impl VenaApp {
         crate::help::help_window(ctx, &mut self.help_open);
         crate::help::licences_window(ctx, &mut self.licences_open);
         self.open_path_window(ctx);
+        self.anatomy.list_window(ctx);
         if !self.errors.is_empty() {
             let mut dismiss = false;
             egui::Window::new("Problem").collapsible(false).resizable(false).show(ctx, |ui| {

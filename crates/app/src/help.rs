@@ -20,6 +20,11 @@ pub const NOTES: &[&str] = &[
      the separation negative.",
     "Subdivide (+ and −, the Subdivide menu): each level is made in the background and kept, so going back and \
      forth between levels made is instant; other scheme settings drop the levels made the old way.",
+    "Centrelines (C, the Anatomy menu): found in the background from the open ends (or, on a closed model, the \
+     tips of the vessel tree), with the inscribed-sphere and cross-section radii at every point: hover a line to \
+     read them. B colours the surface by branch, M marks the ends (the source in green) and bifurcations, N lists \
+     the branches with their lengths, tortuosity and radii and the bifurcations' angles. The lines are drawn over \
+     the surface, in mono views.",
 ];
 
 /// Every line of the help, as (keys, what they do): what the window shows and the tests check.

@@ -1,9 +1,10 @@
 //! `vena-app` owns the interactive viewer: the eframe window, menus and status bar, the 3D view
 //! (drawn by vena-render at the view's physical pixel size), the arcball, free camera and HUD pads,
-//! background loading, settings, help and licences. Only the `vena` binary depends on it, so the
+//! background loading, the vessel centrelines' display, settings, help and licences. Only the `vena` binary depends on it, so the
 //! headless paths never link egui or winit.
 
 mod actions;
+pub mod anatomy;
 pub mod app;
 mod benchmark;
 pub mod bindings;

@@ -55,6 +55,11 @@ impl From<vena_render::RenderError> for JobError {
 /// (an address can be reused once a model is dropped).
 static GENERATION: AtomicU64 = AtomicU64::new(1);
 
+/// A number no other model has.
+pub fn next_generation() -> u64 {
+    GENERATION.fetch_add(1, Ordering::Relaxed)
+}
+
 /// A model ready to show.
 pub struct Model {
     /// `None` for the built-in sample.
@@ -370,7 +375,7 @@ fn finish(
         bounds,
         levels: None,
         level,
-        generation: GENERATION.fetch_add(1, Ordering::Relaxed),
+        generation: next_generation(),
     })
 }
 

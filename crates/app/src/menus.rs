@@ -17,6 +17,7 @@ pub const COLOURS: &str = "Colours";
 pub const DISPLAY_ITEM: &str = "Display and window size…";
 pub const SUBDIVIDE: &str = "Subdivide";
 pub const STEREO: &str = "Stereo";
+pub const ANATOMY: &str = "Anatomy";
 pub const HELP: &str = "Help";
 
 /// Every menu, submenu and window-opening item as the help writes it ("View > Shading").
@@ -31,6 +32,7 @@ pub const MENU_PATHS: &[&str] = &[
     "View > Display and window size…",
     "Subdivide",
     "Stereo",
+    "Anatomy",
     "Help",
 ];
 
@@ -42,6 +44,7 @@ impl VenaApp {
             ui.menu_button(VIEW, |ui| self.view_menu(ui, &ctx));
             ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui, &ctx));
             ui.menu_button(STEREO, |ui| self.stereo_menu(ui, &ctx));
+            ui.menu_button(ANATOMY, |ui| self.anatomy_menu(ui, &ctx));
             ui.menu_button(HELP, |ui| {
                 self.menu_item(ui, Action::ToggleHelp, &ctx);
                 if ui.button("Licences").clicked() {
@@ -171,6 +174,37 @@ impl VenaApp {
         }
     }
 
+    fn anatomy_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        let current = match (&self.anatomy.result, self.models.shown()) {
+            (Some(r), Some(m)) => r.generation == m.generation,
+            _ => false,
+        };
+        if ui.button("Compute the centrelines").clicked() {
+            self.compute_centerlines(ctx);
+            ui.close();
+        }
+        if !current && self.anatomy.result.is_some() {
+            ui.label("(computed for another level of this model)");
+        }
+        ui.separator();
+        let shortcut_of = |a: Action| shortcut_text(a);
+        ui.add_enabled_ui(self.anatomy.result.is_some(), |ui| {
+            let hint = |a: Action| format!("{}  ({})", a.label(), shortcut_of(a));
+            ui.checkbox(&mut self.anatomy.show, "Show the centrelines").on_hover_text(hint(Action::Centerlines));
+            ui.checkbox(&mut self.anatomy.marks, "Mark the ends and bifurcations")
+                .on_hover_text(hint(Action::CenterlineMarks));
+            ui.checkbox(&mut self.anatomy.colour_by_branch, "Colour the surface by branch")
+                .on_hover_text(hint(Action::BranchColours));
+            if ui.button(format!("Branches and bifurcations…    {}", shortcut_of(Action::BranchList))).clicked() {
+                self.anatomy.list_open = true;
+                ui.close();
+            }
+        });
+        if self.settings.stereo.on {
+            ui.label("(the centrelines are drawn in mono views only)");
+        }
+    }
+
     fn subdivide_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         ui.label(format!("Level {} of {} made", self.models.level, self.models.levels.len()));
         self.menu_item(ui, Action::SubdivideMore, ctx);
@@ -239,6 +273,14 @@ impl VenaApp {
                 ui.label(format!("{stage} {label}…"));
                 ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
                 cancel |= ui.button("Cancel").clicked();
+            }
+            if let Some((label, (stage, fraction))) = self.anatomy.job() {
+                ui.separator();
+                ui.label(format!("{stage}: {label}…"));
+                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
+                if ui.button("Cancel").clicked() {
+                    self.anatomy.cancel();
+                }
             }
             if cancel {
                 self.models.cancel();

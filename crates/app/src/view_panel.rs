@@ -59,7 +59,12 @@ impl VenaApp {
                     ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
                 }
                 let options = view_options(&self.settings, scene, self.view_corner);
+                let model = self.anatomy.instead_of(model);
                 draw_ms = view.paint(&painter, rect, size, model, scene, &options, moving);
+                // The lines follow the centre camera: not drawn over a stereo pair.
+                if !self.settings.stereo.on {
+                    self.anatomy.paint(&painter, rect, scene, input.hover);
+                }
                 if let Some(e) = view.error.take()
                     && !self.errors.contains(&e)
                 {

@@ -711,3 +711,42 @@ fn a_large_model_moves_and_rests_at_its_levels_of_detail() {
     let rest = h.state().on_screen().unwrap();
     assert!(rest.full && levels.contains(&rest.triangles), "at rest, a level of the {all} triangles: {rest:?}");
 }
+
+#[test]
+fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
+    let mut h = aneurysm();
+    h.key_press(Key::H); // The pads would cover part of the view.
+    let (plain, _) = view_pixels(&mut h);
+    h.key_press(Key::C);
+    wait_until(&mut h, |app| app.anatomy.result.is_some());
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    assert!(h.state().notices.iter().any(|(n, _)| n.starts_with("Centrelines: 3 ends, 3 branches, 1 bifurcations")));
+    let (lines, _) = view_pixels(&mut h);
+    assert_ne!(plain, lines, "the centrelines are drawn over the view");
+    // Coloured by branch, the red surface turns partly blue and green (Okabe–Ito colours).
+    h.key_press(Key::B);
+    h.step();
+    assert!(h.state().anatomy.colour_by_branch);
+    let (coloured, _) = view_pixels(&mut h);
+    let bluish =
+        |img: &image::RgbaImage| img.pixels().filter(|p| u16::from(p[2]) > u16::from(p[0]) + 40 && p[2] > 90).count();
+    assert!(bluish(&coloured) > 20 * bluish(&lines).max(50), "{} bluish pixels", bluish(&coloured));
+    // The list of branches, and the marks.
+    h.key_press(Key::N);
+    h.run_steps(2);
+    assert!(h.state().anatomy.list_open);
+    let _ =
+        h.get_by_label("3 ends (source: end 0), 3 branches, 1 bifurcations. Lengths and radii in the model's units.");
+    h.key_press(Key::N);
+    h.key_press(Key::M);
+    let (marked, _) = view_pixels(&mut h);
+    assert_ne!(marked, coloured);
+    // C again hides the lines; another model forgets them.
+    h.key_press(Key::C);
+    h.step();
+    assert!(!h.state().anatomy.show);
+    let ctx = h.ctx.clone();
+    h.state_mut().open(None, &ctx);
+    wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.as_ref().is_some_and(|m| m.path.is_none()));
+    assert!(h.state().anatomy.result.is_none() && !h.state().anatomy.colour_by_branch);
+}

@@ -3,6 +3,7 @@
 //! of detail (meshoptimizer's simplifier) and the built-in sample model. It depends on no other Vena crate and on nothing that draws: no GPU,
 //! no window, no UI, so the command line and tests can use it alone.
 
+pub mod contour;
 pub mod error;
 pub mod io;
 pub mod lod;

@@ -3,8 +3,7 @@
 //! voxel grid. It is closed, one component and outward facing, and each vessel is a group.
 //!
 //! Coordinates are millimetres in a patient frame: +x is the patient's left, +y superior, +z anterior.
-//! The surface is extracted with marching tetrahedra (six per cube, Kuhn's split), which, unlike
-//! marching-cubes tables, cannot produce holes or non-manifold edges in ambiguous cells.
+//! The surface is extracted with [`crate::contour`]'s marching tetrahedra.
 
 use std::collections::HashMap;
 
@@ -140,7 +139,8 @@ pub fn neck_veins_with_voxel(voxel: f32) -> Mesh {
     let voxel = voxel.clamp(0.5, 10.0);
     let (names, segments) = centre_lines();
     let field = Field::new(&segments, voxel);
-    let (positions, triangles) = field.contour();
+    let (positions, triangles) =
+        crate::contour::marching_tetrahedra(&field.values, field.dims, field.origin, field.voxel);
     // Each triangle belongs to the vessel nearest its centre; group them.
     let mut owned: Vec<(u16, [u32; 3])> = triangles
         .iter()
@@ -338,87 +338,6 @@ impl<'a> Field<'a> {
             .map(|&i| &self.segments[i as usize])
             .min_by(|a, b| a.distance(p).total_cmp(&b.distance(p)))
             .map_or(0, |s| s.vessel)
-    }
-
-    fn index(&self, x: usize, y: usize, z: usize) -> usize {
-        x + self.dims[0] * (y + self.dims[1] * z)
-    }
-
-    /// Marching tetrahedra: vertices on grid edges (shared through a map), triangles facing outward.
-    fn contour(&self) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-        const CORNERS: [[usize; 3]; 8] =
-            [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
-        // Kuhn's six tetrahedra: paths 000 → 111 stepping one axis at a time.
-        const TETS: [[usize; 4]; 6] =
-            [[0, 1, 2, 6], [0, 1, 5, 6], [0, 4, 5, 6], [0, 4, 7, 6], [0, 3, 7, 6], [0, 3, 2, 6]];
-        let mut positions: Vec<[f32; 3]> = Vec::new();
-        let mut triangles: Vec<[u32; 3]> = Vec::new();
-        let mut edges: HashMap<(usize, usize), u32> = HashMap::new();
-        let [nx, ny, nz] = self.dims;
-        for z in 0..nz - 1 {
-            for y in 0..ny - 1 {
-                for x in 0..nx - 1 {
-                    let ids = CORNERS.map(|c| self.index(x + c[0], y + c[1], z + c[2]));
-                    let inside = ids.map(|i| self.values[i] < 0.0);
-                    if inside.iter().all(|&b| b) || inside.iter().all(|&b| !b) {
-                        continue;
-                    }
-                    for tet in TETS {
-                        let v = tet.map(|k| ids[k]);
-                        let ins: Vec<usize> = v.iter().copied().filter(|&i| self.values[i] < 0.0).collect();
-                        let outs: Vec<usize> = v.iter().copied().filter(|&i| self.values[i] >= 0.0).collect();
-                        let mut vertex = |a: usize, b: usize| self.edge_vertex(a, b, &mut edges, &mut positions);
-                        let polygon: Vec<u32> = match (ins.len(), outs.len()) {
-                            (1, 3) => outs.iter().map(|&o| vertex(ins[0], o)).collect(),
-                            (3, 1) => ins.iter().map(|&i| vertex(i, outs[0])).collect(),
-                            (2, 2) => vec![
-                                vertex(ins[0], outs[0]),
-                                vertex(ins[0], outs[1]),
-                                vertex(ins[1], outs[1]),
-                                vertex(ins[1], outs[0]),
-                            ],
-                            _ => continue,
-                        };
-                        let centre = |s: &[usize]| s.iter().map(|&i| self.grid_point(i)).sum::<Vec3>() / s.len() as f32;
-                        let outward = centre(&outs) - centre(&ins);
-                        for k in 1..polygon.len() - 1 {
-                            let mut t = [polygon[0], polygon[k], polygon[k + 1]];
-                            let p = t.map(|i| Vec3::from(positions[i as usize]));
-                            if (p[1] - p[0]).cross(p[2] - p[0]).dot(outward) < 0.0 {
-                                t.swap(1, 2);
-                            }
-                            triangles.push(t);
-                        }
-                    }
-                }
-            }
-        }
-        (positions, triangles)
-    }
-
-    fn grid_point(&self, i: usize) -> Vec3 {
-        let x = i % self.dims[0];
-        let y = (i / self.dims[0]) % self.dims[1];
-        let z = i / (self.dims[0] * self.dims[1]);
-        self.point(x, y, z)
-    }
-
-    fn edge_vertex(
-        &self,
-        inside: usize,
-        outside: usize,
-        edges: &mut HashMap<(usize, usize), u32>,
-        positions: &mut Vec<[f32; 3]>,
-    ) -> u32 {
-        let key = (inside.min(outside), inside.max(outside));
-        *edges.entry(key).or_insert_with(|| {
-            let (a, b) = (self.values[inside], self.values[outside]);
-            // Clamped away from the corners so that no triangle degenerates to a sliver.
-            let t = (a / (a - b)).clamp(0.05, 0.95);
-            let p = self.grid_point(inside).lerp(self.grid_point(outside), t);
-            positions.push(p.to_array());
-            positions.len() as u32 - 1
-        })
     }
 }
 

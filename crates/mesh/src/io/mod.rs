@@ -12,6 +12,7 @@ mod stl;
 mod values;
 mod vtk;
 mod vtp;
+pub mod vtp_write;
 mod weld;
 pub mod write;
 

@@ -1,0 +1,162 @@
+//! Vessel ends: the open boundary loops of the surface (each an inlet or outlet), the flat caps of
+//! a closed model when its groups say which they are, or points the user gives.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use serde::Serialize;
+use vena_mesh::Mesh;
+use vena_mesh::topology::{BOUNDARY, Topology};
+
+/// How an end was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndKind {
+    /// An open boundary loop of the surface.
+    Open,
+    /// A flat group of a closed surface (a cap).
+    Cap,
+    /// A tip of the vessel tree of a closed surface without caps.
+    Tip,
+    /// A point the user gave, on no open end.
+    Given,
+}
+
+/// A vessel end: where a centreline starts or stops.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct End {
+    /// The barycentre of the opening (or the tip, or the given point).
+    pub position: [f32; 3],
+    /// Out of the vessel.
+    pub normal: [f32; 3],
+    /// The radius of the circle of the opening's area.
+    pub radius: f32,
+    pub kind: EndKind,
+}
+
+/// A boundary loop as vertex indices, in order.
+pub(crate) type Loop = Vec<u32>;
+
+/// The closed boundary loops of `triangles`, whose adjacency `topology` is.
+pub(crate) fn boundary_loops(topology: &Topology, triangles: &[[u32; 3]]) -> Vec<Loop> {
+    let mut starting: HashMap<u32, Vec<u32>> = HashMap::new();
+    for (h, &o) in topology.opposite.iter().enumerate() {
+        if o == BOUNDARY {
+            starting.entry(triangles[h / 3][h % 3]).or_default().push(h as u32);
+        }
+    }
+    let end_of = |h: u32| triangles[h as usize / 3][(h as usize % 3 + 1) % 3];
+    let mut used: HashMap<u32, bool> = HashMap::new();
+    let mut firsts: Vec<u32> = starting.values().flatten().copied().collect();
+    firsts.sort_unstable();
+    let mut loops = Vec::new();
+    for first in firsts {
+        if used.contains_key(&first) {
+            continue;
+        }
+        let start = triangles[first as usize / 3][first as usize % 3];
+        let mut vertices = vec![start];
+        let mut h = first;
+        let closed = loop {
+            used.insert(h, true);
+            let next_vertex = end_of(h);
+            if next_vertex == start {
+                break true;
+            }
+            vertices.push(next_vertex);
+            if vertices.len() > triangles.len() * 3 {
+                break false;
+            }
+            match starting.get(&next_vertex).and_then(|hs| hs.iter().find(|h| !used.contains_key(h))) {
+                Some(&next) => h = next,
+                None => break false,
+            }
+        };
+        if closed && vertices.len() >= 3 {
+            loops.push(vertices);
+        }
+    }
+    loops
+}
+
+/// The end a boundary loop makes: its barycentre, its normal pointing away from the wall beside it,
+/// and the radius of its area.
+pub(crate) fn end_of_loop(positions: &[Vec3], lp: &Loop, wall_side: Vec3) -> End {
+    let n = lp.len();
+    let mut newell = Vec3::ZERO;
+    let mut centre = Vec3::ZERO;
+    let mut length = 0.0;
+    for k in 0..n {
+        let (a, b) = (positions[lp[k] as usize], positions[lp[(k + 1) % n] as usize]);
+        newell += a.cross(b);
+        let l = (b - a).length();
+        centre += (a + b) * 0.5 * l;
+        length += l;
+    }
+    let centre = if length > 0.0 { centre / length } else { positions[lp[0] as usize] };
+    let area = newell.length() * 0.5;
+    let mut normal = newell.normalize_or_zero();
+    if normal.dot(centre - wall_side) < 0.0 {
+        normal = -normal;
+    }
+    End {
+        position: centre.to_array(),
+        normal: normal.to_array(),
+        radius: (area / std::f32::consts::PI).sqrt(),
+        kind: EndKind::Open,
+    }
+}
+
+/// The mean of the centroids of the triangles along a loop: a point on the wall just inside it.
+pub(crate) fn wall_beside(positions: &[Vec3], triangles: &[[u32; 3]], lp: &Loop) -> Vec3 {
+    let on_loop: std::collections::HashSet<u32> = lp.iter().copied().collect();
+    let mut sum = Vec3::ZERO;
+    let mut count = 0.0;
+    for t in triangles {
+        if t.iter().filter(|v| on_loop.contains(v)).count() >= 2 {
+            sum += (positions[t[0] as usize] + positions[t[1] as usize] + positions[t[2] as usize]) / 3.0;
+            count += 1.0;
+        }
+    }
+    if count > 0.0 { sum / count } else { positions[lp[0] as usize] }
+}
+
+/// Flat groups of a closed, outward-facing model: each a cap where a vessel was cut.
+pub(crate) fn planar_groups(mesh: &Mesh) -> Vec<End> {
+    if mesh.groups.len() < 2 {
+        return Vec::new();
+    }
+    let total = mesh.area() as f32;
+    let mut ends = Vec::new();
+    for g in &mesh.groups {
+        let tris = &mesh.triangles[g.triangles.start as usize..g.triangles.end as usize];
+        let mut normal_sum = Vec3::ZERO;
+        let mut centre = Vec3::ZERO;
+        let mut area = 0.0;
+        for t in tris {
+            let cross = mesh.triangle_cross(t);
+            let a = cross.length() * 0.5;
+            normal_sum += cross * 0.5;
+            centre += a * t.iter().map(|&i| Vec3::from(mesh.positions[i as usize])).sum::<Vec3>() / 3.0;
+            area += a;
+        }
+        if area <= 0.0 || area > 0.5 * total || normal_sum.length() < 0.999 * area {
+            continue;
+        }
+        let centre = centre / area;
+        let normal = normal_sum.normalize();
+        let flat = tris
+            .iter()
+            .flatten()
+            .all(|&i| (Vec3::from(mesh.positions[i as usize]) - centre).dot(normal).abs() <= 0.01 * area.sqrt());
+        if flat {
+            ends.push(End {
+                position: centre.to_array(),
+                normal: normal.to_array(),
+                radius: (area / std::f32::consts::PI).sqrt(),
+                kind: EndKind::Cap,
+            });
+        }
+    }
+    ends
+}

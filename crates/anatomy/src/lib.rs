@@ -1,0 +1,463 @@
+//! `vena-anatomy` owns what Vena understands of the vessel tree: its ends, its centrelines with
+//! both radii users ask for (the maximal inscribed sphere, as VMTK gives, and the circle-equivalent
+//! radius of the cross-section), its branches and bifurcations with their metrics, and which branch
+//! each surface triangle belongs to. It depends on `vena-mesh` only.
+//!
+//! **Method, and why.** VMTK's Voronoi diagram of the surface points is exact at its best but
+//! fragile (poor triangles, meshes in metres, noise all make spurious Voronoi sheets) and slow on
+//! fine meshes (its cost grows with the number of surface points; SlicerVMTK decimates to 5,000
+//! first). Here the surface, its open ends capped, is voxelised by ray parity on a grid sized from
+//! the model's own ends and bounds (never an absolute tolerance, so millimetres and metres give the
+//! same answer), an exact distance transform gives each inside voxel its distance R to the wall,
+//! and one Dijkstra search from the source with step cost 1/R² gives a minimal path to every other
+//! end; being one search, the paths form a tree, and where they part is a bifurcation. The cost
+//! grows with the grid (set by the vessel's size, not the triangle count), so a finer mesh of the
+//! same vessel costs little more. Each path is then smoothed and moved, in the plane across it, up
+//! the surface's exact distance (parry3d's bounding volume hierarchy) to the centre of the largest
+//! inscribed circle, and resampled at a fifth of the local radius. The radii are measured on the
+//! surface itself: the exact distance to it, and the area of the plane section.
+
+mod ends;
+mod error;
+mod grid;
+mod output;
+mod paths;
+mod refine;
+mod surface;
+mod tree;
+
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::Serialize;
+use vena_mesh::Mesh;
+
+pub use ends::{End, EndKind};
+pub use error::AnatomyError;
+pub use output::{branch_groups, centerline_polydata, surface_polydata};
+pub use tree::{Bifurcation, Branch, DaughterAngle, Node, ParentAngle, Range};
+
+use grid::Grid;
+use paths::Joint;
+use surface::Surface;
+
+/// Progress as (stage, fraction of the whole job).
+pub type ProgressFn = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
+
+/// What to compute centrelines from.
+#[derive(Clone, Default)]
+pub struct Options {
+    /// The ends to join, instead of those found: each snaps to the open end it lies in, or else to
+    /// the nearest surface point.
+    pub ends: Option<Vec<[f32; 3]>>,
+    /// A point at or near the inlet; the source is the end nearest it. Default: the largest end.
+    pub source: Option<[f32; 3]>,
+    /// The most voxels the grid may have (memory: about 14 bytes each). 0: the default.
+    pub max_voxels: usize,
+    pub progress: Option<ProgressFn>,
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// The default limit of the grid: 12 M voxels, about 170 MB.
+pub const MAX_VOXELS: usize = 12_000_000;
+
+/// Stops work that was cancelled.
+pub(crate) struct Cancel(Option<Arc<AtomicBool>>);
+
+impl Cancel {
+    pub fn check(&self) -> Result<(), AnatomyError> {
+        match &self.0 {
+            Some(c) if c.load(Ordering::Relaxed) => Err(AnatomyError::Cancelled),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The vessel tree of a surface.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Centerlines {
+    pub ends: Vec<End>,
+    /// The index of the inlet in `ends`.
+    pub source: usize,
+    pub branches: Vec<Branch>,
+    pub bifurcations: Vec<Bifurcation>,
+    /// The grid's voxel size (model units): what the paths were found on before refinement.
+    pub voxel: f32,
+    /// Ends that could not be joined, small holes that were capped, and the like.
+    pub warnings: Vec<String>,
+}
+
+/// Below this fraction of the largest opening's radius a boundary loop is a hole in the wall (it is
+/// capped for the inside test) rather than a vessel end.
+const HOLE_FRACTION: f32 = 0.1;
+
+/// Computes the centrelines of `mesh` (an outward-facing surface; open ends are found and capped).
+pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyError> {
+    let cancel = Cancel(options.cancel.clone());
+    let progress = |stage: &'static str, f: f32| {
+        if let Some(p) = &options.progress {
+            p(stage, f);
+        }
+    };
+    progress("finding ends", 0.0);
+    let triangles: Vec<[u32; 3]> =
+        mesh.triangles.iter().copied().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
+    if triangles.is_empty() {
+        return Err(AnatomyError::Empty);
+    }
+    let positions: Vec<Vec3> = mesh.positions.iter().map(|p| Vec3::from(*p)).collect();
+    let mut warnings = Vec::new();
+
+    // Open ends, and caps over every boundary loop for the inside test.
+    let topology = vena_mesh::Topology::build(positions.len(), &triangles);
+    let loops = ends::boundary_loops(&topology, &triangles);
+    let loop_ends: Vec<End> =
+        loops.iter().map(|l| ends::end_of_loop(&positions, l, ends::wall_beside(&positions, &triangles, l))).collect();
+    let largest = loop_ends.iter().map(|e| e.radius).fold(0.0f32, f32::max);
+    let mut capped_positions = positions.clone();
+    let mut capped = triangles.clone();
+    let mut found: Vec<End> = Vec::new();
+    let mut holes = 0;
+    for (l, e) in loops.iter().zip(&loop_ends) {
+        let centre = capped_positions.len() as u32;
+        capped_positions.push(Vec3::from(e.position));
+        for k in 0..l.len() {
+            // Wound against the wall's boundary half-edge, so the capped surface is consistent.
+            capped.push([l[(k + 1) % l.len()], l[k], centre]);
+        }
+        if e.radius >= HOLE_FRACTION * largest && e.radius > 0.0 {
+            found.push(e.clone());
+        } else {
+            holes += 1;
+        }
+    }
+    if holes > 0 {
+        warnings.push(format!("{holes} small hole(s) in the wall were closed for the inside test; they are not ends"));
+    }
+    if found.is_empty() {
+        found = ends::planar_groups(mesh);
+    }
+    cancel.check()?;
+    progress("capping", 0.05);
+    let surface = Surface::new(&mesh.positions, &triangles, topology)?;
+
+    // Given ends: snapped to the open end they lie in, or else to the surface.
+    let mut all_ends = match &options.ends {
+        Some(given) => given
+            .iter()
+            .map(|&g| {
+                let g = Vec3::from(g);
+                let near =
+                    found.iter().filter(|e| (Vec3::from(e.position) - g).length() <= 1.5 * e.radius).min_by(|a, b| {
+                        (Vec3::from(a.position) - g).length().total_cmp(&(Vec3::from(b.position) - g).length())
+                    });
+                match near {
+                    Some(e) => e.clone(),
+                    None => {
+                        let (_, q) = surface.closest(g);
+                        End { position: q.to_array(), normal: [0.0; 3], radius: f32::NAN, kind: EndKind::Given }
+                    }
+                }
+            })
+            .collect(),
+        None => found,
+    };
+
+    // The grid: fine enough for the smallest end, coarse enough for memory.
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for t in &capped {
+        for &v in t {
+            lo = lo.min(capped_positions[v as usize]);
+            hi = hi.max(capped_positions[v as usize]);
+        }
+    }
+    let size = (hi - lo).max(Vec3::splat((hi - lo).max_element() * 1e-3));
+    let volume = size.x * size.y * size.z;
+    let max_voxels = if options.max_voxels == 0 { MAX_VOXELS } else { options.max_voxels };
+    let smallest =
+        all_ends.iter().map(|e| e.radius).filter(|r| r.is_finite() && *r > 0.0).fold(f32::INFINITY, f32::min);
+    // Without ends, the mean vessel radius 2V/A (exact for a tube) stands in for the smallest.
+    let enclosed = capped
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| capped_positions[v as usize].as_dvec3());
+            a.dot(b.cross(c))
+        })
+        .sum::<f64>()
+        .abs()
+        / 6.0;
+    let typical = (2.0 * enclosed / mesh.area().max(f64::MIN_POSITIVE)) as f32;
+    let target = if smallest.is_finite() { smallest / 5.0 } else { typical / 5.0 };
+    let mut voxel = target.min((volume / 1.0e5).cbrt()).max((volume / max_voxels as f32).cbrt());
+    let mut dims = Grid::dims_for(lo, hi, voxel);
+    while dims.iter().product::<usize>() > max_voxels {
+        voxel *= 1.05;
+        dims = Grid::dims_for(lo, hi, voxel);
+    }
+    progress("voxelising", 0.1);
+    let grid = Grid::build(&capped_positions, &capped, lo, voxel, dims, &cancel)?;
+    if grid.inside_count() == 0 {
+        return Err(AnatomyError::NoInterior { voxel });
+    }
+    progress("finding paths", 0.3);
+
+    // Tips of the skeleton when the surface has no ends of its own.
+    let mut end_voxels: Vec<Option<usize>> = Vec::new();
+    if all_ends.is_empty() {
+        let seed = (0..grid.radius.len()).max_by(|&a, &b| grid.radius[a].total_cmp(&grid.radius[b])).unwrap_or(0);
+        let from_seed = paths::search(&grid, seed, &[], &cancel)?;
+        for tip in paths::tips(&grid, &from_seed) {
+            let (radius, normal) = paths::tip_radius(&grid, &from_seed, tip);
+            all_ends.push(End {
+                position: grid.centre(tip).to_array(),
+                normal: normal.to_array(),
+                radius,
+                kind: EndKind::Tip,
+            });
+            end_voxels.push(Some(tip));
+        }
+    } else {
+        for e in &all_ends {
+            let reach = if e.radius.is_finite() { (2.0 * e.radius).max(4.0 * voxel) } else { 6.0 * voxel };
+            let inward = Vec3::from(e.position) - Vec3::from(e.normal) * voxel;
+            end_voxels.push(grid.nearest_inside(inward, reach));
+        }
+    }
+    for (e, v) in all_ends.iter_mut().zip(&end_voxels) {
+        if let (Some(v), false) = (v, e.radius.is_finite()) {
+            e.radius = grid.radius[*v];
+        }
+    }
+    if all_ends.len() < 2 {
+        return Err(AnatomyError::TooFewEnds { found: all_ends.len() });
+    }
+    let source = match options.source {
+        Some(s) => {
+            let s = Vec3::from(s);
+            (0..all_ends.len())
+                .min_by(|&a, &b| {
+                    (Vec3::from(all_ends[a].position) - s)
+                        .length()
+                        .total_cmp(&(Vec3::from(all_ends[b].position) - s).length())
+                })
+                .unwrap_or(0)
+        }
+        None => (0..all_ends.len())
+            .filter(|&i| end_voxels[i].is_some())
+            .max_by(|&a, &b| all_ends[a].radius.total_cmp(&all_ends[b].radius))
+            .unwrap_or(0),
+    };
+    let Some(source_voxel) = end_voxels[source] else {
+        return Err(AnatomyError::Unreachable);
+    };
+    let targets: Vec<usize> =
+        end_voxels.iter().enumerate().filter(|(i, _)| *i != source).filter_map(|(_, v)| *v).collect();
+    let search = paths::search(&grid, source_voxel, &targets, &cancel)?;
+    let mut voxel_paths = Vec::new();
+    for (i, v) in end_voxels.iter().enumerate() {
+        if i == source {
+            continue;
+        }
+        match v.and_then(|v| search.path_to(v)) {
+            Some(path) if path.len() >= 2 => voxel_paths.push((i, path)),
+            _ => warnings.push(format!(
+                "end {i} at ({:.4}, {:.4}, {:.4}) cannot be reached from the source inside the surface",
+                all_ends[i].position[0], all_ends[i].position[1], all_ends[i].position[2]
+            )),
+        }
+    }
+    if voxel_paths.is_empty() {
+        return Err(AnatomyError::Unreachable);
+    }
+    let voxel_branches = paths::voxel_tree(&voxel_paths, source);
+    cancel.check()?;
+    progress("centring", 0.5);
+
+    // Joints: ends where they are, forks at the centre of the largest sphere there.
+    let forks: Vec<usize> = {
+        let mut f: Vec<usize> = voxel_branches
+            .iter()
+            .flat_map(|b| [b.start, b.stop])
+            .filter_map(|j| match j {
+                Joint::Fork(v) => Some(v),
+                Joint::End(_) => None,
+            })
+            .collect();
+        f.sort_unstable();
+        f.dedup();
+        f
+    };
+    let fork_index: HashMap<usize, usize> = forks.iter().enumerate().map(|(i, &v)| (v, i)).collect();
+    let fork_positions: Vec<Vec3> =
+        forks.par_iter().map(|&v| refine::centre(&surface, grid.centre(v), Vec3::ZERO, grid.radius[v])).collect();
+    let joint_position = |j: Joint| match j {
+        Joint::Fork(v) => fork_positions[fork_index[&v]],
+        Joint::End(e) => match all_ends[e].kind {
+            EndKind::Open | EndKind::Cap => Vec3::from(all_ends[e].position),
+            EndKind::Tip | EndKind::Given => end_voxels[e].map_or(Vec3::from(all_ends[e].position), |v| grid.centre(v)),
+        },
+    };
+    let node = |j: Joint| match j {
+        Joint::Fork(v) => Node::Bifurcation(fork_index[&v]),
+        Joint::End(e) => Node::End(e),
+    };
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = voxel_branches.len().max(1);
+    let mut branches: Vec<Branch> = voxel_branches
+        .par_iter()
+        .map(|vb| {
+            let mut points: Vec<Vec3> = vb.voxels.iter().map(|&v| grid.centre(v)).collect();
+            let n = points.len();
+            points[0] = joint_position(vb.start);
+            points[n - 1] = joint_position(vb.stop);
+            let mut points = refine::resample(&points, |_| voxel);
+            refine::smooth(&mut points, 12, 0.5);
+            let t = refine::tangents(&points);
+            let m = points.len();
+            let centred: Vec<Vec3> = (0..m)
+                .into_par_iter()
+                .map(|i| {
+                    if i == 0 || i == m - 1 {
+                        return points[i];
+                    }
+                    let d = surface.distance(points[i]);
+                    refine::centre(&surface, points[i], t[i], (0.5 * d).max(2.0 * voxel))
+                })
+                .collect();
+            let mut points = centred;
+            refine::smooth(&mut points, 2, 0.5);
+            // A tip of a closed model is a voxel near its dome, often off the axis: the line
+            // goes on along the vessel's axis to the wall instead.
+            let is_tip = |j: Joint| matches!(j, Joint::End(e) if all_ends[e].kind == EndKind::Tip);
+            if is_tip(vb.stop) {
+                points = refine::reach_wall(&surface, &points);
+            }
+            if is_tip(vb.start) {
+                points.reverse();
+                points = refine::reach_wall(&surface, &points);
+                points.reverse();
+            }
+            let points = refine::resample(&points, |p| (0.2 * surface.distance(p)).max(0.25 * voxel));
+            let t = refine::tangents(&points);
+            let inscribed: Vec<f32> = points.par_iter().map(|&p| surface.distance(p)).collect();
+            let equivalent: Vec<f32> = (0..points.len())
+                .into_par_iter()
+                .map(|i| refine::section_radius(&surface, points[i], t[i]).unwrap_or(f32::NAN))
+                .collect();
+            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress("centring", 0.5 + 0.45 * k as f32 / total as f32);
+            let mut b = Branch {
+                start: node(vb.start),
+                stop: node(vb.stop),
+                parent: vb.parent,
+                points: points.iter().map(|p| p.to_array()).collect(),
+                inscribed,
+                equivalent,
+                from_source: Vec::new(),
+                length: 0.0,
+                tortuosity: f32::NAN,
+                inscribed_radius: Range::of(&[]),
+                equivalent_radius: Range::of(&[]),
+            };
+            tree::measure(&mut b);
+            b
+        })
+        .collect();
+    cancel.check()?;
+    // Tips moved to where their lines reach the wall.
+    for b in &branches {
+        for (node, point) in [(b.start, b.points.first()), (b.stop, b.points.last())] {
+            if let (Node::End(e), Some(p)) = (node, point)
+                && all_ends[e].kind == EndKind::Tip
+            {
+                all_ends[e].position = *p;
+            }
+        }
+    }
+    // Distance from the source: parents come before their children.
+    for i in 0..branches.len() {
+        let offset = branches[i].parent.map_or(0.0, |p| branches[p].from_source.last().copied().unwrap_or(0.0));
+        let mut s = offset;
+        let pts = &branches[i].points;
+        let mut along = Vec::with_capacity(pts.len());
+        for k in 0..pts.len() {
+            if k > 0 {
+                s += (Vec3::from(pts[k]) - Vec3::from(pts[k - 1])).length();
+            }
+            along.push(s);
+        }
+        branches[i].from_source = along;
+    }
+
+    let bifurcations = forks
+        .iter()
+        .enumerate()
+        .map(|(f, _)| {
+            let position = fork_positions[f];
+            let radius = surface.distance(position);
+            let parent = branches.iter().position(|b| b.stop == Node::Bifurcation(f));
+            let daughters: Vec<usize> =
+                (0..branches.len()).filter(|&b| branches[b].start == Node::Bifurcation(f)).collect();
+            let out: Vec<Vec3> =
+                daughters.iter().map(|&d| tree::direction(&branches[d].points, radius, 3.0 * radius, false)).collect();
+            let mut between_daughters = Vec::new();
+            for i in 0..daughters.len() {
+                for j in i + 1..daughters.len() {
+                    between_daughters.push(DaughterAngle {
+                        a: daughters[i],
+                        b: daughters[j],
+                        degrees: tree::degrees(out[i], out[j]),
+                    });
+                }
+            }
+            let from_parent = match parent {
+                Some(p) => {
+                    let incoming = -tree::direction(&branches[p].points, radius, 3.0 * radius, true);
+                    daughters
+                        .iter()
+                        .zip(&out)
+                        .map(|(&d, &o)| ParentAngle { branch: d, degrees: tree::degrees(incoming, o) })
+                        .collect()
+                }
+                None => Vec::new(),
+            };
+            Bifurcation { position: position.to_array(), radius, parent, daughters, between_daughters, from_parent }
+        })
+        .collect();
+    progress("done", 1.0);
+    Ok(Centerlines { ends: all_ends, source, branches, bifurcations, voxel, warnings })
+}
+
+impl Centerlines {
+    /// The branch nearest each triangle of `mesh` (by its centroid): the surface split by branch.
+    pub fn triangle_branches(&self, mesh: &Mesh) -> Vec<u32> {
+        use parry3d::query::PointQueryWithLocation;
+        let mut vertices = Vec::new();
+        let mut segments = Vec::new();
+        let mut owner = Vec::new();
+        for (b, branch) in self.branches.iter().enumerate() {
+            let first = vertices.len() as u32;
+            vertices.extend(branch.points.iter().map(|p| surface::to_parry(Vec3::from(*p))));
+            for k in 1..branch.points.len() as u32 {
+                segments.push([first + k - 1, first + k]);
+                owner.push(b as u32);
+            }
+        }
+        if segments.is_empty() {
+            return vec![0; mesh.triangles.len()];
+        }
+        let line = parry3d::shape::Polyline::new(vertices, Some(segments));
+        mesh.triangles
+            .par_iter()
+            .map(|t| {
+                let c = t.iter().map(|&i| Vec3::from(mesh.positions[i as usize])).sum::<Vec3>() / 3.0;
+                let (_, (segment, _)) = line.project_local_point_and_get_location(surface::to_parry(c), false);
+                owner.get(segment as usize).copied().unwrap_or(0)
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,63 @@
+//! What the tree is written as: VTK PolyData polylines with VMTK's array names (so ParaView, VMTK
+//! and 3D Slicer read them as their own), and the surface split by branch.
+
+use vena_mesh::io::vtp_write::{DataArray, PolyData};
+use vena_mesh::{Group, Mesh};
+
+use crate::Centerlines;
+
+/// One polyline per branch, with point data `MaximumInscribedSphereRadius`, `EquivalentRadius`
+/// (NaN where the section is not closed), `Abscissas` (distance from the source) and `BranchId`,
+/// and cell data `BranchId`.
+pub fn centerline_polydata(c: &Centerlines) -> PolyData {
+    let mut data = PolyData::default();
+    let (mut inscribed, mut equivalent, mut along, mut point_branch) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (b, branch) in c.branches.iter().enumerate() {
+        let first = data.points.len() as u32;
+        data.points.extend_from_slice(&branch.points);
+        data.lines.push((first..first + branch.points.len() as u32).collect());
+        inscribed.extend_from_slice(&branch.inscribed);
+        equivalent.extend_from_slice(&branch.equivalent);
+        along.extend_from_slice(&branch.from_source);
+        point_branch.extend(std::iter::repeat_n(b as i32, branch.points.len()));
+    }
+    data.point_data = vec![
+        DataArray::f32("MaximumInscribedSphereRadius", 1, inscribed),
+        DataArray::f32("EquivalentRadius", 1, equivalent),
+        DataArray::f32("Abscissas", 1, along),
+        DataArray::i32("BranchId", point_branch),
+    ];
+    data.cell_data = vec![DataArray::i32("BranchId", (0..c.branches.len() as i32).collect())];
+    data
+}
+
+/// The surface with cell data `BranchId` (the branch of each triangle).
+pub fn surface_polydata(mesh: &Mesh, branch_of_triangle: &[u32]) -> PolyData {
+    let mut data = PolyData {
+        points: mesh.positions.clone(),
+        triangles: mesh.triangles.clone(),
+        cell_data: vec![DataArray::i32("BranchId", branch_of_triangle.iter().map(|&b| b as i32).collect())],
+        ..PolyData::default()
+    };
+    if let Some(normals) = &mesh.normals {
+        data.point_data.push(DataArray::f32("Normals", 3, normals.iter().flatten().copied().collect()));
+    }
+    data
+}
+
+/// The surface with its triangles regrouped, one group per branch ("branch 0", "branch 1", …).
+pub fn branch_groups(mesh: &Mesh, branch_of_triangle: &[u32]) -> Mesh {
+    let mut order: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
+    order.sort_by_key(|&t| branch_of_triangle.get(t as usize).copied().unwrap_or(0));
+    let triangles: Vec<[u32; 3]> = order.iter().map(|&t| mesh.triangles[t as usize]).collect();
+    let mut groups: Vec<Group> = Vec::new();
+    for (i, &t) in order.iter().enumerate() {
+        let b = branch_of_triangle.get(t as usize).copied().unwrap_or(0);
+        let name = format!("branch {b}");
+        match groups.last_mut() {
+            Some(g) if g.name == name => g.triangles.end = i as u32 + 1,
+            _ => groups.push(Group::new(name, i as u32..i as u32 + 1)),
+        }
+    }
+    Mesh { triangles, groups, warnings: Vec::new(), ..mesh.clone() }
+}

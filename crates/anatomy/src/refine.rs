@@ -1,0 +1,215 @@
+//! From voxel staircases to centrelines: smoothing, centring on the surface's exact distance
+//! ridge in the plane across the vessel, and resampling at a step of a fraction of the radius.
+
+use glam::Vec3;
+
+use crate::surface::Surface;
+
+/// Points at equal arc-length steps of about `step(point)` along `points`, keeping both ends.
+pub(crate) fn resample(points: &[Vec3], step: impl Fn(Vec3) -> f32) -> Vec<Vec3> {
+    if points.len() < 2 {
+        return points.to_vec();
+    }
+    let mut cumulative = vec![0.0f32];
+    for w in points.windows(2) {
+        cumulative.push(cumulative.last().copied().unwrap_or(0.0) + (w[1] - w[0]).length());
+    }
+    let total = *cumulative.last().unwrap_or(&0.0);
+    if total <= 0.0 {
+        return vec![points[0], points[points.len() - 1]];
+    }
+    let at = |s: f32| {
+        let k = cumulative.partition_point(|&c| c <= s).clamp(1, points.len() - 1);
+        let (s0, s1) = (cumulative[k - 1], cumulative[k]);
+        let t = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+        points[k - 1].lerp(points[k], t.clamp(0.0, 1.0))
+    };
+    let mut stations = vec![0.0f32];
+    let mut s = 0.0;
+    loop {
+        let h = step(at(s)).max(total * 1e-4);
+        s += h;
+        if s >= total - 0.5 * h {
+            break;
+        }
+        stations.push(s);
+        if stations.len() > 1_000_000 {
+            break;
+        }
+    }
+    // Spread the last shortfall over all steps, so the spacing has no odd last gap.
+    let last = *stations.last().unwrap_or(&0.0);
+    let n = stations.len();
+    let scale = if n > 1 && last > 0.0 { total * (n as f32 - 1.0) / n as f32 / last } else { 1.0 };
+    let mut out: Vec<Vec3> = stations.iter().map(|&s| at((s * scale).min(total))).collect();
+    out.push(points[points.len() - 1]);
+    out
+}
+
+/// The line with its last stretch (within 1.5 radii of its end, where the wall closes in) replaced
+/// by a straight run along its direction before that stretch, to where that meets the wall.
+pub(crate) fn reach_wall(surface: &Surface, points: &[Vec3]) -> Vec<Vec3> {
+    let n = points.len();
+    if n < 3 {
+        return points.to_vec();
+    }
+    let mut along = 0.0;
+    let mut k = n - 1;
+    while k > 1 {
+        along += (points[k] - points[k - 1]).length();
+        k -= 1;
+        if along >= 1.5 * surface.distance(points[k]) {
+            break;
+        }
+    }
+    let back = k.saturating_sub(3);
+    let dir = (points[k] - points[back]).normalize_or_zero();
+    match surface.ray(points[k], dir) {
+        Some(t) if dir != Vec3::ZERO => {
+            let mut out = points[..=k].to_vec();
+            out.push(points[k] + dir * t);
+            out
+        }
+        _ => points.to_vec(),
+    }
+}
+
+/// Laplacian smoothing with both ends fixed.
+pub(crate) fn smooth(points: &mut [Vec3], iterations: usize, weight: f32) {
+    let n = points.len();
+    if n < 3 {
+        return;
+    }
+    let mut next = points.to_vec();
+    for _ in 0..iterations {
+        for i in 1..n - 1 {
+            next[i] = points[i].lerp((points[i - 1] + points[i + 1]) * 0.5, weight);
+        }
+        points[1..n - 1].copy_from_slice(&next[1..n - 1]);
+    }
+}
+
+/// The unit tangent at each point (central differences).
+pub(crate) fn tangents(points: &[Vec3]) -> Vec<Vec3> {
+    let n = points.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (points[i.saturating_sub(1)], points[(i + 1).min(n - 1)]);
+            (b - a).normalize_or_zero()
+        })
+        .collect()
+}
+
+/// Moves `p` within the plane across `tangent` (or freely, when the tangent is zero) up the
+/// distance to the wall, to where it is largest nearby: the centre of the largest inscribed circle
+/// (or sphere). It moves at most `reach`, so that it does not leave its vessel for a wider one.
+pub(crate) fn centre(surface: &Surface, p: Vec3, tangent: Vec3, reach: f32) -> Vec3 {
+    let start = p;
+    let (mut d, mut q) = surface.closest(p);
+    let mut best = p;
+    let mut step = 0.5 * d;
+    for _ in 0..40 {
+        let mut g = best - q;
+        g -= tangent * g.dot(tangent);
+        let len = g.length();
+        if len <= 1e-12 * d.max(f32::MIN_POSITIVE) || step <= 1e-3 * d {
+            break;
+        }
+        let mut candidate = best + g / len * step;
+        let offset = candidate - start;
+        if offset.length() > reach {
+            candidate = start + offset * (reach / offset.length());
+        }
+        let (dc, qc) = surface.closest(candidate);
+        if dc > d {
+            best = candidate;
+            d = dc;
+            q = qc;
+        } else {
+            step *= 0.5;
+        }
+    }
+    best
+}
+
+/// The circle-equivalent radius √(A/π) of the section of the surface by the plane through `p`
+/// across `normal`: the closed loop of the section around `p`, found where a ray from `p` in the
+/// plane meets the wall and followed from triangle to triangle across the edges the plane cuts, so
+/// the cost is the loop's length, not the mesh's size. `None` when that loop runs into an open
+/// boundary or a non-manifold edge, or does not go around `p`.
+pub(crate) fn section_radius(surface: &Surface, p: Vec3, normal: Vec3) -> Option<f32> {
+    let normal = normal.normalize_or_zero();
+    if normal == Vec3::ZERO {
+        return None;
+    }
+    let u = normal.any_orthonormal_vector();
+    let w = normal.cross(u);
+    for dir in [u, -u, w, -w] {
+        let Some(start) = surface.hit(p, dir) else { continue };
+        if let Some(ring) = walk_section(surface, p, normal, start) {
+            let flat: Vec<[f64; 2]> = ring
+                .iter()
+                .map(|&q| {
+                    let d = q - p;
+                    [f64::from(d.dot(u)), f64::from(d.dot(w))]
+                })
+                .collect();
+            let mut area = 0.0;
+            let mut inside = false;
+            for k in 0..flat.len() {
+                let (a, b) = (flat[k], flat[(k + 1) % flat.len()]);
+                area += a[0] * b[1] - b[0] * a[1];
+                if (a[1] > 0.0) != (b[1] > 0.0) && 0.0 < a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1]) {
+                    inside = !inside;
+                }
+            }
+            if inside {
+                return Some(((area.abs() * 0.5) as f32 / std::f32::consts::PI).sqrt());
+            }
+        }
+    }
+    None
+}
+
+/// The points where the plane cuts the edges of the loop of triangles through `start`.
+fn walk_section(surface: &Surface, p: Vec3, normal: Vec3, start: u32) -> Option<Vec<Vec3>> {
+    use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
+    let side = |v: u32| (surface.positions[v as usize] - p).dot(normal) >= 0.0;
+    let point = |a: u32, b: u32| {
+        let (a, b) = (a.min(b), a.max(b));
+        let (pa, pb) = (surface.positions[a as usize], surface.positions[b as usize]);
+        let (sa, sb) = ((pa - p).dot(normal), (pb - p).dot(normal));
+        pa.lerp(pb, if sa != sb { sa / (sa - sb) } else { 0.5 })
+    };
+    let crossing = |t: u32| -> Vec<u32> {
+        let tri = surface.triangles[t as usize];
+        (0..3).filter(|&k| side(tri[k]) != side(tri[(k + 1) % 3])).map(|k| 3 * t + k as u32).collect()
+    };
+    let edge_ends = |h: u32| {
+        let tri = surface.triangles[h as usize / 3];
+        (tri[h as usize % 3], tri[(h as usize % 3 + 1) % 3])
+    };
+    let first = crossing(start);
+    let [h0, mut out] = first[..] else { return None };
+    let (a, b) = edge_ends(h0);
+    let mut ring = vec![point(a, b)];
+    for _ in 0..surface.triangles.len() {
+        let (a, b) = edge_ends(out);
+        ring.push(point(a, b));
+        let across = surface.topology.opposite[out as usize];
+        if across == BOUNDARY || across == NON_MANIFOLD {
+            return None;
+        }
+        if across == h0 {
+            ring.pop(); // back at the first edge
+            return (ring.len() >= 3).then_some(ring);
+        }
+        let next = crossing(across / 3);
+        out = match next[..] {
+            [x, y] if x == across => y,
+            [x, y] if y == across => x,
+            _ => return None,
+        };
+    }
+    None
+}

@@ -1,0 +1,130 @@
+//! Centrelines of vessels of known shape: where the axis is, how wide the vessel is, where it
+//! divides and at what angles, in any unit.
+
+mod shapes;
+
+use glam::Vec3;
+use vena_anatomy::{Centerlines, EndKind, Node, Options, centerlines};
+
+fn compute(mesh: &vena_mesh::Mesh) -> Centerlines {
+    centerlines(mesh, &Options::default()).unwrap()
+}
+
+/// Every centreline point with its two radii, for points at least `margin` from every end.
+fn points_away_from_ends(c: &Centerlines, margin: f32) -> Vec<(Vec3, f32, f32)> {
+    let ends: Vec<Vec3> = c.ends.iter().map(|e| Vec3::from(e.position)).collect();
+    c.branches
+        .iter()
+        .flat_map(|b| b.points.iter().zip(&b.inscribed).zip(&b.equivalent).map(|((p, r), q)| (Vec3::from(*p), *r, *q)))
+        .filter(|(p, _, _)| ends.iter().all(|e| (*p - *e).length() >= margin))
+        .collect()
+}
+
+fn check_straight_tube(scale: f32) {
+    let (r, length) = (1.0 * scale, 12.0 * scale);
+    let c = compute(&shapes::straight_tube(r, length));
+    assert_eq!(c.ends.len(), 2, "ends: {:?}", c.ends);
+    assert!(c.ends.iter().all(|e| e.kind == EndKind::Open));
+    assert!(c.ends.iter().all(|e| (e.radius - r).abs() < 0.01 * r), "end radii {:?}", c.ends);
+    assert_eq!(c.branches.len(), 1);
+    assert!(c.bifurcations.is_empty());
+    let pts = points_away_from_ends(&c, 1.5 * r);
+    assert!(pts.len() > 20, "{} points", pts.len());
+    for (p, inscribed, equivalent) in pts {
+        let off_axis = Vec3::new(p.x, p.y, 0.0).length();
+        assert!(off_axis < 0.02 * r, "point {p} is {off_axis} off the axis (r = {r})");
+        assert!((inscribed - r).abs() < 0.02 * r, "inscribed radius {inscribed} at {p}, r = {r}");
+        assert!((equivalent - r).abs() < 0.02 * r, "equivalent radius {equivalent} at {p}, r = {r}");
+    }
+    let b = &c.branches[0];
+    assert!((b.length - length).abs() < 0.02 * length, "length {} of {length}", b.length);
+    assert!((b.tortuosity - 1.0).abs() < 0.01, "tortuosity {}", b.tortuosity);
+    // Resampled at a fraction of the radius.
+    let spacing = b.length / (b.points.len() - 1) as f32;
+    assert!(spacing < 0.5 * r && spacing > 0.05 * r, "spacing {spacing} for r = {r}");
+}
+
+#[test]
+fn straight_tube_axis_and_radii() {
+    check_straight_tube(1.0);
+}
+
+#[test]
+fn straight_tube_in_metres_and_micrometres() {
+    check_straight_tube(1000.0);
+    check_straight_tube(0.001);
+}
+
+#[test]
+fn torus_arc_follows_its_circle() {
+    let (big, r) = (10.0, 1.0);
+    let c = compute(&shapes::torus_arc(big, r));
+    assert_eq!(c.ends.len(), 2);
+    assert_eq!(c.branches.len(), 1);
+    let pts = points_away_from_ends(&c, 1.5 * r);
+    assert!(pts.len() > 50);
+    for (p, inscribed, _) in pts {
+        let off = (Vec3::new(p.x, p.y, 0.0).length() - big).hypot(p.z);
+        assert!(off < 0.02 * r, "point {p} is {off} from the circle");
+        assert!((inscribed - r).abs() < 0.02 * r, "inscribed radius {inscribed} at {p}");
+    }
+    let b = &c.branches[0];
+    let arc = big * 120f32.to_radians();
+    assert!((b.length - arc).abs() < 0.02 * arc, "length {} of {arc}", b.length);
+    let chord = 2.0 * big * 60f32.to_radians().sin();
+    assert!((b.tortuosity - arc / chord).abs() < 0.02, "tortuosity {}", b.tortuosity);
+}
+
+fn check_y(scale: f32) {
+    let y = shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.15);
+    let mesh = shapes::scaled(&y.mesh, scale);
+    let c = compute(&mesh);
+    assert_eq!(c.ends.len(), 3, "ends {:?}", c.ends);
+    // The trunk is the largest end, so it is the source.
+    let source = Vec3::from(c.ends[c.source].position);
+    assert!((source - y.ends[0] * scale).length() < 0.1 * scale, "source at {source}");
+    assert_eq!(c.branches.len(), 3, "branches {:?}", c.branches.iter().map(|b| (b.start, b.stop)).collect::<Vec<_>>());
+    assert_eq!(c.bifurcations.len(), 1);
+    let bif = &c.bifurcations[0];
+    eprintln!("scale {scale}: voxel {}, bifurcation {:?}", c.voxel, bif);
+    assert!(Vec3::from(bif.position).length() < 1.0 * scale, "bifurcation at {:?}", bif.position);
+    assert_eq!(bif.daughters.len(), 2);
+    assert!(bif.parent.is_some());
+    let between = bif.between_daughters[0].degrees;
+    assert!((between - 60.0).abs() < 3.0, "angle between daughters {between}");
+    for a in &bif.from_parent {
+        assert!((a.degrees - 30.0).abs() < 3.0, "angle from parent {}", a.degrees);
+    }
+    // Each branch's radius, away from its ends and the junction.
+    for b in &c.branches {
+        let Node::End(e) = (if matches!(b.stop, Node::End(_)) { b.stop } else { b.start }) else { unreachable!() };
+        let end = Vec3::from(c.ends[e].position) / scale;
+        let k = y.ends.iter().position(|&q| (q - end).length() < 0.5).unwrap();
+        let expected = y.radii[k] * scale;
+        let mut radii: Vec<f32> = b
+            .points
+            .iter()
+            .zip(&b.inscribed)
+            .filter(|(p, _)| {
+                let p = Vec3::from(**p) / scale;
+                p.length() > 4.0 && (p - y.ends[k]).length() > 2.0
+            })
+            .map(|(_, r)| *r)
+            .collect();
+        radii.sort_by(f32::total_cmp);
+        assert!(!radii.is_empty());
+        let median = radii[radii.len() / 2];
+        assert!((median - expected).abs() < 0.03 * expected, "branch to end {k}: radius {median}, expected {expected}");
+    }
+}
+
+#[test]
+fn y_bifurcation_branches_and_angles() {
+    check_y(1.0);
+}
+
+#[test]
+fn y_bifurcation_at_other_scales() {
+    check_y(1000.0);
+    check_y(0.001);
+}

@@ -1,0 +1,337 @@
+//! The Anatomy menu's state: the vessel centrelines of the model on screen, computed in a worker
+//! (with progress and cancel), drawn over the 3D view as lines with the ends and bifurcations
+//! marked and a readout of the centreline point under the cursor, the surface coloured by branch,
+//! and the list of branches and bifurcations with their measurements.
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use glam::Vec3;
+use vena_anatomy::{Centerlines, EndKind, Node};
+use vena_render::{GpuContext, GpuMesh};
+
+use crate::loader::{Job, JobError, Model};
+use crate::models::Event;
+use crate::scene::Scene;
+
+/// Colour-blind-safe categorical colours (Okabe and Ito) for branches, in sRGB.
+pub const BRANCH_COLOURS: [[u8; 3]; 8] = [
+    [230, 159, 0],
+    [86, 180, 233],
+    [0, 158, 115],
+    [240, 228, 66],
+    [0, 114, 178],
+    [213, 94, 0],
+    [204, 121, 167],
+    [160, 160, 160],
+];
+
+pub fn branch_colour(branch: usize) -> egui::Color32 {
+    let [r, g, b] = BRANCH_COLOURS[branch % BRANCH_COLOURS.len()];
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// Centrelines and what was made from them, for one model.
+pub struct Computed {
+    /// The model they were computed for.
+    pub generation: u64,
+    pub centerlines: Arc<Centerlines>,
+    /// The model again with a colour per branch, on the GPU.
+    pub coloured: Option<Model>,
+    pub seconds: f32,
+}
+
+#[derive(Default)]
+pub struct Anatomy {
+    job: Option<Job<Computed>>,
+    pub result: Option<Computed>,
+    /// Draw the centrelines over the view.
+    pub show: bool,
+    /// Mark the ends and bifurcations.
+    pub marks: bool,
+    /// Show the surface coloured by branch.
+    pub colour_by_branch: bool,
+    pub list_open: bool,
+}
+
+impl Anatomy {
+    /// Starts computing the centrelines of `model` (a running computation is cancelled).
+    pub fn compute(&mut self, model: &Model, gpu: Option<GpuContext>, ctx: &egui::Context) {
+        self.cancel();
+        let mesh = model.mesh.clone();
+        let (generation, path, closed, bounds, level) =
+            (model.generation, model.path.clone(), model.closed, model.bounds, model.level);
+        self.show = true;
+        self.job = Some(Job::spawn("the centrelines", "Finding ends", ctx.clone(), move |cancel, progress| {
+            let started = std::time::Instant::now();
+            let report = progress.clone();
+            let options = vena_anatomy::Options {
+                cancel: Some(cancel.clone()),
+                progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(&capitalised(stage), f * 0.9))),
+                ..vena_anatomy::Options::default()
+            };
+            let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
+                vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
+                e => JobError::Failed(format!("No centrelines: {e}.")),
+            })?;
+            let seconds = started.elapsed().as_secs_f32();
+            progress.set("Colouring the branches", 0.92);
+            let labels = centerlines.triangle_branches(&mesh);
+            let mut colours = vec![[0.8f32; 3]; mesh.positions.len()];
+            for (t, &b) in mesh.triangles.iter().zip(&labels) {
+                let linear = vena_render::Srgb(BRANCH_COLOURS[b as usize % BRANCH_COLOURS.len()]).to_linear();
+                for &v in t {
+                    colours[v as usize] = linear;
+                }
+            }
+            if cancel.load(Ordering::Relaxed) {
+                return Err(JobError::Cancelled);
+            }
+            let coloured_mesh = vena_mesh::Mesh { colors: Some(colours), ..(*mesh).clone() };
+            let coloured = match &gpu {
+                Some(ctx) => {
+                    let mut g = GpuMesh::upload(ctx, &coloured_mesh).map_err(|e| JobError::Failed(e.to_string()))?;
+                    g.closed = closed;
+                    let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
+                    Some(Model {
+                        path,
+                        mesh: Arc::new(coloured_mesh),
+                        gpu: Some(g),
+                        proxy: None,
+                        proxy_triangles: 0,
+                        closed,
+                        oriented: true,
+                        bounds,
+                        levels: None,
+                        level,
+                        generation: crate::loader::next_generation(),
+                    })
+                }
+                None => None,
+            };
+            Ok(Computed { generation, centerlines: Arc::new(centerlines), coloured, seconds })
+        }));
+    }
+
+    /// Cancels a computation; whether there was one.
+    pub fn cancel(&mut self) -> bool {
+        match self.job.take() {
+            Some(job) => {
+                job.cancel();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Forgets the centrelines (another model was opened).
+    pub fn clear(&mut self) {
+        self.cancel();
+        self.result = None;
+        self.colour_by_branch = false;
+    }
+
+    pub fn job(&self) -> Option<(&str, (String, f32))> {
+        self.job.as_ref().map(|j| (j.label(), j.progress()))
+    }
+
+    /// What finished since the last poll.
+    pub fn poll(&mut self) -> Vec<Event> {
+        let Some(outcome) = self.job.as_ref().and_then(Job::poll) else { return Vec::new() };
+        self.job = None;
+        match outcome {
+            Ok(computed) => {
+                let c = &computed.centerlines;
+                let mut events = vec![Event::Notice(format!(
+                    "Centrelines: {} ends, {} branches, {} bifurcations ({:.2} s)",
+                    c.ends.len(),
+                    c.branches.len(),
+                    c.bifurcations.len(),
+                    computed.seconds
+                ))];
+                events.extend(c.warnings.iter().map(|w| Event::Notice(format!("Centrelines: {w}"))));
+                self.result = Some(computed);
+                events
+            }
+            Err(JobError::Cancelled) => Vec::new(),
+            Err(JobError::Failed(e)) => vec![Event::Error(e)],
+        }
+    }
+
+    /// The model to draw instead of `shown` (the same one coloured by branch), when asked for.
+    pub fn instead_of<'a>(&'a self, shown: &'a Model) -> &'a Model {
+        match &self.result {
+            Some(r) if self.colour_by_branch && r.generation == shown.generation => {
+                r.coloured.as_ref().unwrap_or(shown)
+            }
+            _ => shown,
+        }
+    }
+
+    /// Draws the centrelines over the view (over the surface, as in an X-ray), and the readout of
+    /// the centreline point nearest `hover`.
+    pub fn paint(&self, painter: &egui::Painter, rect: egui::Rect, scene: &Scene, hover: Option<egui::Pos2>) {
+        let Some(result) = &self.result else { return };
+        if !self.show && !self.marks {
+            return;
+        }
+        let c = &result.centerlines;
+        let aspect = rect.width().max(1.0) / rect.height().max(1.0);
+        let to_screen = |p: [f32; 3]| {
+            let ndc = scene.project(Vec3::from(p), aspect);
+            (ndc.z > 0.0 && ndc.z < 1.0 && ndc.x.is_finite()).then(|| {
+                egui::pos2(
+                    rect.min.x + (ndc.x + 1.0) * 0.5 * rect.width(),
+                    rect.min.y + (1.0 - ndc.y) * 0.5 * rect.height(),
+                )
+            })
+        };
+        let mut nearest: Option<(f32, usize, usize, egui::Pos2)> = None;
+        for (b, branch) in c.branches.iter().enumerate() {
+            let colour = if self.colour_by_branch { egui::Color32::WHITE } else { branch_colour(b) };
+            let screen: Vec<Option<egui::Pos2>> = branch.points.iter().map(|&p| to_screen(p)).collect();
+            if self.show {
+                for w in screen.windows(2) {
+                    if let [Some(a), Some(b)] = w {
+                        painter.line_segment([*a, *b], egui::Stroke::new(3.0, egui::Color32::from_black_alpha(160)));
+                        painter.line_segment([*a, *b], egui::Stroke::new(1.6, colour));
+                    }
+                }
+            }
+            if let Some(h) = hover {
+                for (k, s) in screen.iter().enumerate() {
+                    if let Some(s) = s {
+                        let d = s.distance(h);
+                        if d < 10.0 && nearest.is_none_or(|(best, ..)| d < best) {
+                            nearest = Some((d, b, k, *s));
+                        }
+                    }
+                }
+            }
+        }
+        if self.marks {
+            let font = egui::FontId::proportional(12.0);
+            for (i, e) in c.ends.iter().enumerate() {
+                if let Some(s) = to_screen(e.position) {
+                    let (fill, r) = if i == c.source {
+                        (egui::Color32::from_rgb(0, 200, 90), 6.0)
+                    } else {
+                        (egui::Color32::from_rgb(60, 140, 255), 4.5)
+                    };
+                    painter.circle(s, r, fill, egui::Stroke::new(1.0, egui::Color32::BLACK));
+                    let kind = match e.kind {
+                        EndKind::Open => "open end",
+                        EndKind::Cap => "cap",
+                        EndKind::Tip => "tip",
+                        EndKind::Given => "given end",
+                    };
+                    let what = if i == c.source { format!("E{i} (source, {kind})") } else { format!("E{i}") };
+                    painter.text(
+                        s + egui::vec2(7.0, -7.0),
+                        egui::Align2::LEFT_BOTTOM,
+                        what,
+                        font.clone(),
+                        egui::Color32::WHITE,
+                    );
+                }
+            }
+            for (i, f) in c.bifurcations.iter().enumerate() {
+                if let Some(s) = to_screen(f.position) {
+                    let r = egui::Rect::from_center_size(s, egui::vec2(8.0, 8.0));
+                    painter.rect_filled(r, 1.0, egui::Color32::from_rgb(255, 120, 40));
+                    painter.text(
+                        s + egui::vec2(7.0, 7.0),
+                        egui::Align2::LEFT_TOP,
+                        format!("B{i}"),
+                        font.clone(),
+                        egui::Color32::WHITE,
+                    );
+                }
+            }
+        }
+        if let Some((_, b, k, s)) = nearest {
+            let branch = &c.branches[b];
+            let text = format!(
+                "branch {b}\ninscribed radius {:.3}\nequivalent radius {}\n{:.2} from the source",
+                branch.inscribed[k],
+                if branch.equivalent[k].is_finite() {
+                    format!("{:.3}", branch.equivalent[k])
+                } else {
+                    "(section not closed)".to_owned()
+                },
+                branch.from_source[k]
+            );
+            painter.circle_stroke(s, 5.0, egui::Stroke::new(2.0, egui::Color32::WHITE));
+            let galley = painter.layout_no_wrap(text, egui::FontId::proportional(13.0), egui::Color32::WHITE);
+            let at = s + egui::vec2(12.0, 12.0);
+            let frame = egui::Rect::from_min_size(at, galley.size()).expand(4.0);
+            painter.rect_filled(frame, 3.0, egui::Color32::from_black_alpha(200));
+            painter.galley(at, galley, egui::Color32::WHITE);
+        }
+    }
+
+    /// The branches and bifurcations with their measurements.
+    pub fn list_window(&mut self, ctx: &egui::Context) {
+        let Some(result) = &self.result else { return };
+        let c = result.centerlines.clone();
+        egui::Window::new("Branches").open(&mut self.list_open).default_width(640.0).show(ctx, |ui| {
+            ui.label(format!(
+                "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in the model's units.",
+                c.ends.len(),
+                c.source,
+                c.branches.len(),
+                c.bifurcations.len()
+            ));
+            egui::ScrollArea::vertical().max_height(420.0).show(ui, |ui| {
+                egui::Grid::new("branches").striped(true).show(ui, |ui| {
+                    for h in [
+                        "",
+                        "branch",
+                        "from, to",
+                        "length",
+                        "tortuosity",
+                        "inscribed r (mean, min–max)",
+                        "equivalent r (mean)",
+                    ] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    let node = |n: Node| match n {
+                        Node::End(e) => format!("E{e}"),
+                        Node::Bifurcation(b) => format!("B{b}"),
+                    };
+                    for (i, b) in c.branches.iter().enumerate() {
+                        let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+                        ui.painter().rect_filled(rect, 2.0, branch_colour(i));
+                        ui.label(format!("{i}"));
+                        ui.label(format!("{}, {}", node(b.start), node(b.stop)));
+                        ui.label(format!("{:.2}", b.length));
+                        ui.label(format!("{:.3}", b.tortuosity));
+                        let r = b.inscribed_radius;
+                        ui.label(format!("{:.3} ({:.3}–{:.3})", r.mean, r.min, r.max));
+                        ui.label(format!("{:.3}", b.equivalent_radius.mean));
+                        ui.end_row();
+                    }
+                });
+                ui.separator();
+                for (i, f) in c.bifurcations.iter().enumerate() {
+                    let angles: Vec<String> =
+                        f.between_daughters.iter().map(|a| format!("{} and {}: {:.1}°", a.a, a.b, a.degrees)).collect();
+                    let turns: Vec<String> =
+                        f.from_parent.iter().map(|a| format!("{}: {:.1}°", a.branch, a.degrees)).collect();
+                    ui.label(format!(
+                        "B{i}: radius {:.3}; between daughters {}; turn from the parent {}",
+                        f.radius,
+                        angles.join(", "),
+                        if turns.is_empty() { "–".to_owned() } else { turns.join(", ") }
+                    ));
+                }
+            });
+        });
+    }
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+}

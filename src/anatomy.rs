@@ -1,0 +1,138 @@
+//! `vena centerline` and `vena branches`: the vessel tree of a model, written for VMTK, ParaView
+//! and 3D Slicer, and printed for people or scripts.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use vena_anatomy::{Centerlines, Node, Options};
+use vena_mesh::{Mesh, WriteFormat};
+
+use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs};
+use crate::load::{late_progress_bar, load};
+
+fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
+    let (bar, report) = late_progress_bar();
+    let options = Options {
+        ends: ends.ends.as_ref().map(|p| p.0.clone()),
+        source: ends.source,
+        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
+        ..Options::default()
+    };
+    let result = vena_anatomy::centerlines(mesh, &options);
+    bar.finish_and_clear();
+    let c = result.with_context(|| format!("{}: cannot compute centrelines", input.display()))?;
+    for w in &c.warnings {
+        eprintln!("vena: warning: {}: {w}", input.display());
+    }
+    Ok(c)
+}
+
+fn write_vtp(path: &Path, data: &vena_mesh::io::vtp_write::PolyData) -> Result<()> {
+    let mut w = BufWriter::new(File::create(path).with_context(|| format!("{}: cannot write", path.display()))?);
+    vena_mesh::io::vtp_write::write_polydata(data, &mut w)
+        .and_then(|()| w.flush())
+        .with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn is_vtp(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("vtp"))
+}
+
+pub fn centerline(args: &CenterlineArgs) -> Result<()> {
+    if let Some(out) = &args.output
+        && !is_vtp(out)
+    {
+        bail!("{}: centrelines are written as .vtp", out.display());
+    }
+    let loaded = load(&args.input, &args.load)?;
+    let start = Instant::now();
+    let c = compute(&args.input, &loaded.mesh, &args.ends)?;
+    let took = start.elapsed();
+    if let Some(out) = &args.output {
+        write_vtp(out, &vena_anatomy::centerline_polydata(&c))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&c)?);
+    } else {
+        print_summary(&c);
+    }
+    eprintln!(
+        "centrelines of {} in {:.3} s ({} triangles, {:.4} voxel){}",
+        args.input.display(),
+        took.as_secs_f64(),
+        loaded.mesh.triangle_count(),
+        c.voxel,
+        args.output.as_ref().map(|o| format!("; wrote {}", o.display())).unwrap_or_default()
+    );
+    Ok(())
+}
+
+fn node(n: Node) -> String {
+    match n {
+        Node::End(e) => format!("end {e}"),
+        Node::Bifurcation(b) => format!("bifurcation {b}"),
+    }
+}
+
+fn print_summary(c: &Centerlines) {
+    println!(
+        "{} ends (source: end {}), {} branches, {} bifurcations",
+        c.ends.len(),
+        c.source,
+        c.branches.len(),
+        c.bifurcations.len()
+    );
+    for (i, e) in c.ends.iter().enumerate() {
+        let [x, y, z] = e.position;
+        println!("  end {i}: {:?} at ({x:.3}, {y:.3}, {z:.3}), radius {:.3}", e.kind, e.radius);
+    }
+    for (i, b) in c.branches.iter().enumerate() {
+        println!(
+            "  branch {i}: {} -> {}, length {:.3}, tortuosity {:.3}, inscribed radius {:.3} ({:.3}-{:.3}), equivalent radius {:.3} ({:.3}-{:.3})",
+            node(b.start),
+            node(b.stop),
+            b.length,
+            b.tortuosity,
+            b.inscribed_radius.mean,
+            b.inscribed_radius.min,
+            b.inscribed_radius.max,
+            b.equivalent_radius.mean,
+            b.equivalent_radius.min,
+            b.equivalent_radius.max
+        );
+    }
+    for (i, f) in c.bifurcations.iter().enumerate() {
+        let [x, y, z] = f.position;
+        let angles: Vec<String> =
+            f.between_daughters.iter().map(|a| format!("{}-{} {:.1}°", a.a, a.b, a.degrees)).collect();
+        println!(
+            "  bifurcation {i}: at ({x:.3}, {y:.3}, {z:.3}), radius {:.3}, daughters {:?}, angles {}",
+            f.radius,
+            f.daughters,
+            angles.join(", ")
+        );
+    }
+}
+
+pub fn branches(args: &BranchesArgs) -> Result<()> {
+    let obj = matches!(WriteFormat::from_path(&args.output, false), Some(WriteFormat::Obj));
+    if !obj && !is_vtp(&args.output) {
+        bail!("{}: the split surface is written as .vtp or .obj", args.output.display());
+    }
+    let loaded = load(&args.input, &args.load)?;
+    let c = compute(&args.input, &loaded.mesh, &args.ends)?;
+    let labels = c.triangle_branches(&loaded.mesh);
+    if obj {
+        let grouped = vena_anatomy::branch_groups(&loaded.mesh, &labels);
+        vena_mesh::save(&grouped, &args.output, WriteFormat::Obj)
+            .with_context(|| format!("{}: cannot write", args.output.display()))?;
+    } else {
+        write_vtp(&args.output, &vena_anatomy::surface_polydata(&loaded.mesh, &labels))?;
+    }
+    eprintln!("wrote {} ({} triangles in {} branches)", args.output.display(), labels.len(), c.branches.len());
+    Ok(())
+}
