@@ -1,12 +1,12 @@
 //! Vessel ends: the open boundary loops of the surface (each an inlet or outlet), the flat caps of
-//! a closed model when its groups say which they are, or points the user gives.
+//! a closed model (its flat groups, or flat regions with a sharp rim), or points the user gives.
 
 use std::collections::HashMap;
 
 use glam::Vec3;
 use serde::Serialize;
 use vena_mesh::Mesh;
-use vena_mesh::topology::{BOUNDARY, Topology};
+use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD, Topology};
 
 /// How an end was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -157,6 +157,121 @@ pub(crate) fn planar_groups(mesh: &Mesh) -> Vec<End> {
                 kind: EndKind::Cap,
             });
         }
+    }
+    ends
+}
+
+/// How far from parallel (degrees) the triangles of a flat cap may be.
+const FLAT_DEGREES: f32 = 5.0;
+/// How sharp (degrees between the normals) the rim around a cap must be, for most of its edges.
+const RIM_DEGREES: f32 = 15.0;
+/// How far out of the seed's plane a cap's corners may lie, in edge lengths of the seed triangle.
+const FLAT_OFFSET: f32 = 0.1;
+/// The fewest triangles a cap has.
+const MIN_CAP_TRIANGLES: usize = 16;
+
+/// Flat regions of a closed surface bounded by a sharp rim, each a cap where a vessel was cut:
+/// grown across edges between triangles in one plane, kept when at least three in four of their rim
+/// edges meet the wall at more than 15°, when they are round and span at least four typical edges,
+/// and when they are not most of the surface.
+pub(crate) fn flat_caps(positions: &[Vec3], triangles: &[[u32; 3]], topology: &Topology) -> Vec<End> {
+    let cross: Vec<Vec3> = triangles
+        .iter()
+        .map(|t| {
+            (positions[t[1] as usize] - positions[t[0] as usize])
+                .cross(positions[t[2] as usize] - positions[t[0] as usize])
+        })
+        .collect();
+    let normal: Vec<Vec3> = cross.iter().map(|c| c.normalize_or_zero()).collect();
+    let total: f32 = cross.iter().map(|c| c.length() * 0.5).sum();
+    let (flat, rim) = (FLAT_DEGREES.to_radians().cos(), RIM_DEGREES.to_radians().cos());
+    let typical_edge = (total / triangles.len().max(1) as f32 * 2.0).sqrt();
+    let mut region_of = vec![u32::MAX; triangles.len()];
+    let mut ends = Vec::new();
+    for seed in 0..triangles.len() {
+        if region_of[seed] != u32::MAX || normal[seed] == Vec3::ZERO {
+            continue;
+        }
+        let id = seed as u32;
+        let n = normal[seed];
+        let origin = positions[triangles[seed][0] as usize];
+        let scale = cross[seed].length().sqrt();
+        let mut stack = vec![seed];
+        region_of[seed] = id;
+        let mut members = Vec::new();
+        while let Some(t) = stack.pop() {
+            members.push(t);
+            for k in 0..3 {
+                let o = topology.opposite[3 * t + k];
+                if o == BOUNDARY || o == NON_MANIFOLD {
+                    continue;
+                }
+                let u = o as usize / 3;
+                if region_of[u] != u32::MAX || normal[u].dot(n) < flat {
+                    continue;
+                }
+                let far =
+                    triangles[u].iter().map(|&v| (positions[v as usize] - origin).dot(n).abs()).fold(0.0, f32::max);
+                if far > FLAT_OFFSET * scale {
+                    continue;
+                }
+                region_of[u] = id;
+                stack.push(u);
+            }
+        }
+        if members.len() < MIN_CAP_TRIANGLES {
+            continue;
+        }
+        let area: f32 = members.iter().map(|&t| cross[t].length() * 0.5).sum();
+        // A cap spans many triangles' widths; a contoured wall has small flat patches of its own.
+        if area > 0.25 * total || area.sqrt() < 4.0 * typical_edge {
+            continue;
+        }
+        let (mut sharp, mut edges) = (0, 0);
+        for &t in &members {
+            for k in 0..3 {
+                let o = topology.opposite[3 * t + k];
+                if o == BOUNDARY || o == NON_MANIFOLD {
+                    edges += 1;
+                    continue;
+                }
+                // A neighbour as flat as the cap but a little out of its plane (a contoured cap
+                // comes in terraces) says nothing about the rim.
+                let across = normal[o as usize / 3].dot(n);
+                if region_of[o as usize / 3] != id && across < flat {
+                    edges += 1;
+                    if across < rim {
+                        sharp += 1;
+                    }
+                }
+            }
+        }
+        if edges == 0 || sharp * 4 < edges * 3 {
+            continue;
+        }
+        let centre = members
+            .iter()
+            .map(|&t| {
+                let c = triangles[t].iter().map(|&v| positions[v as usize]).sum::<Vec3>() / 3.0;
+                c * cross[t].length() * 0.5
+            })
+            .sum::<Vec3>()
+            / area;
+        // Round, as a vessel's section is: a flat strip along a faceted wall is not a cap.
+        let reach = members
+            .iter()
+            .flat_map(|&t| triangles[t])
+            .map(|v| (positions[v as usize] - centre).length())
+            .fold(0.0, f32::max);
+        if reach > 1.5 * (area / std::f32::consts::PI).sqrt() {
+            continue;
+        }
+        ends.push(End {
+            position: centre.to_array(),
+            normal: n.to_array(),
+            radius: (area / std::f32::consts::PI).sqrt(),
+            kind: EndKind::Cap,
+        });
     }
     ends
 }

@@ -140,6 +140,9 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
     if found.is_empty() {
         found = ends::planar_groups(mesh);
     }
+    if found.is_empty() {
+        found = ends::flat_caps(&positions, &triangles, &topology);
+    }
     cancel.check()?;
     progress("capping", 0.05);
     let surface = Surface::new(&mesh.positions, &triangles, topology)?;

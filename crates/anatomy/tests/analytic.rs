@@ -128,3 +128,38 @@ fn y_bifurcation_at_other_scales() {
     check_y(1000.0);
     check_y(0.001);
 }
+
+#[test]
+fn capped_tube_ends_at_its_flat_caps() {
+    // The tube closed with a fan over each end: no boundary, no groups, two flat caps.
+    let (r, length) = (1.0, 12.0);
+    let open = shapes::straight_tube(r, length);
+    let mut positions = open.positions.clone();
+    let mut triangles = open.triangles.clone();
+    let around = 64u32;
+    let rings = positions.len() as u32 / around;
+    for (ring, z, flip) in [(0, 0.0, true), (rings - 1, length, false)] {
+        let centre = positions.len() as u32;
+        positions.push([0.0, 0.0, z]);
+        for i in 0..around {
+            let (a, b) = (ring * around + i, ring * around + (i + 1) % around);
+            triangles.push(if flip { [b, a, centre] } else { [a, b, centre] });
+        }
+    }
+    let mesh = shapes::mesh(positions, triangles);
+    let c = compute(&mesh);
+    assert_eq!(c.ends.len(), 2, "{:?}", c.ends);
+    assert!(c.ends.iter().all(|e| e.kind == EndKind::Cap));
+    for e in &c.ends {
+        assert!((e.radius - r).abs() < 0.01 * r, "cap radius {}", e.radius);
+        let n = Vec3::from(e.normal);
+        assert!(n.z.abs() > 0.999, "cap normal {n}");
+        // Outward: the cap at z = 0 faces -z.
+        assert!(n.z.signum() == (e.position[2] - length / 2.0).signum());
+    }
+    assert_eq!(c.branches.len(), 1);
+    for (p, inscribed, _) in points_away_from_ends(&c, 1.5 * r) {
+        assert!(Vec3::new(p.x, p.y, 0.0).length() < 0.02 * r, "point {p} off the axis");
+        assert!((inscribed - r).abs() < 0.02 * r);
+    }
+}
