@@ -11,7 +11,7 @@ use anyhow::{Context, Result, bail};
 use vena_anatomy::{Centerlines, Node, Options};
 use vena_mesh::{Mesh, WriteFormat};
 
-use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs};
+use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs, FieldName};
 use crate::load::{late_progress_bar, load};
 
 fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
@@ -135,4 +135,32 @@ pub fn branches(args: &BranchesArgs) -> Result<()> {
     }
     eprintln!("wrote {} ({} triangles in {} branches)", args.output.display(), labels.len(), c.branches.len());
     Ok(())
+}
+
+/// The point-data arrays `vena convert --fields` writes, with the names ParaView's own filters use.
+pub fn fields(input: &Path, mesh: &Mesh, names: &[FieldName]) -> Result<Vec<vena_mesh::io::vtp_write::DataArray>> {
+    use vena_mesh::io::vtp_write::DataArray;
+    let curvature = names
+        .iter()
+        .any(|n| matches!(n, FieldName::CurvatureMean | FieldName::CurvatureGaussian))
+        .then(|| vena_mesh::fields::curvatures(mesh));
+    let vessel = if names.iter().any(|n| matches!(n, FieldName::Radius | FieldName::Branch)) {
+        let c = compute(input, mesh, &EndsArgs { ends: None, source: None })?;
+        Some(c.vertex_fields(mesh))
+    } else {
+        None
+    };
+    let mut out = Vec::new();
+    for name in names {
+        out.push(match (name, &curvature, &vessel) {
+            (FieldName::CurvatureMean, Some((mean, _)), _) => DataArray::f32("Mean_Curvature", 1, mean.clone()),
+            (FieldName::CurvatureGaussian, Some((_, gauss)), _) => DataArray::f32("Gauss_Curvature", 1, gauss.clone()),
+            (FieldName::Radius, _, Some((radius, _))) => DataArray::f32("Radius", 1, radius.clone()),
+            (FieldName::Branch, _, Some((_, branch))) => {
+                DataArray::i32("BranchId", branch.iter().map(|&b| b as i32).collect())
+            }
+            _ => continue,
+        });
+    }
+    Ok(out)
 }

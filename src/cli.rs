@@ -77,6 +77,15 @@ pub struct BranchesArgs {
     pub load: LoadArgs,
 }
 
+/// A field `vena convert --fields` computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FieldName {
+    CurvatureMean,
+    CurvatureGaussian,
+    Radius,
+    Branch,
+}
+
 /// Points given on the command line.
 #[derive(Debug, Clone)]
 pub struct Points(pub Vec<[f32; 3]>);
@@ -115,7 +124,7 @@ pub struct SubdivisionArgs {
 #[derive(Debug, Args)]
 pub struct SubdivideArgs {
     pub input: PathBuf,
-    /// Output file: .obj, .stl or .ply.
+    /// Output file: .obj, .stl, .ply or .vtp.
     #[arg(short, long)]
     pub output: PathBuf,
     /// How many times to subdivide.
@@ -171,8 +180,13 @@ pub struct InfoArgs {
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
     pub input: PathBuf,
-    /// Output file: .obj, .stl or .ply.
+    /// Output file: .obj, .stl, .ply or .vtp.
     pub output: PathBuf,
+    /// Fields to compute and write as point data (.vtp only), comma-separated: curvature-mean
+    /// (Mean_Curvature), curvature-gaussian (Gauss_Curvature), radius (the distance to the vessel's
+    /// centreline, Radius) and branch (BranchId), the last two from the centrelines.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub fields: Vec<FieldName>,
     /// Write the text variant of STL or PLY (default: binary).
     #[arg(long)]
     pub ascii: bool,

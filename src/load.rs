@@ -70,14 +70,27 @@ pub fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + 
 
 pub fn convert(args: &ConvertArgs) -> Result<()> {
     let Some(format) = WriteFormat::from_path(&args.output, args.ascii) else {
-        bail!("{}: cannot tell the output format: use a .obj, .stl or .ply extension", args.output.display());
+        bail!("{}: cannot tell the output format: use a .obj, .stl, .ply or .vtp extension", args.output.display());
     };
     let loaded = load(&args.input, &args.load)?;
     for w in &loaded.mesh.warnings {
         eprintln!("vena: warning: {}: {w}", args.input.display());
     }
-    vena_mesh::save(&loaded.mesh, &args.output, format)
-        .with_context(|| format!("{}: cannot write", args.output.display()))?;
+    if args.fields.is_empty() {
+        vena_mesh::save(&loaded.mesh, &args.output, format)
+            .with_context(|| format!("{}: cannot write", args.output.display()))?;
+    } else {
+        if format != WriteFormat::Vtp {
+            bail!("{}: fields are written as point data of a .vtp file", args.output.display());
+        }
+        let fields = crate::anatomy::fields(&args.input, &loaded.mesh, &args.fields)?;
+        let write = || -> std::io::Result<()> {
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&args.output)?);
+            vena_mesh::io::write::write_vtp(&loaded.mesh, &fields, &mut w)?;
+            std::io::Write::flush(&mut w)
+        };
+        write().with_context(|| format!("{}: cannot write", args.output.display()))?;
+    }
     eprintln!(
         "wrote {} ({} vertices, {} triangles)",
         args.output.display(),
@@ -109,7 +122,7 @@ pub fn subdivide_mesh(mesh: &vena_mesh::Mesh, levels: u32, how: &SubdivisionArgs
 
 pub fn subdivide(args: &SubdivideArgs) -> Result<()> {
     let Some(format) = WriteFormat::from_path(&args.output, args.ascii) else {
-        bail!("{}: cannot tell the output format: use a .obj, .stl or .ply extension", args.output.display());
+        bail!("{}: cannot tell the output format: use a .obj, .stl, .ply or .vtp extension", args.output.display());
     };
     let loaded = load(&args.input, &args.load)?;
     let start = Instant::now();

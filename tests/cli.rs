@@ -381,3 +381,24 @@ fn branches_split_the_surface_into_groups() {
 fn vena_mesh_groups(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path).unwrap().lines().filter_map(|l| l.strip_prefix("g ")).map(str::to_owned).collect()
 }
+
+#[test]
+fn convert_writes_computed_fields_as_point_data() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("fields.vtp");
+    let out = vena(&["convert", s(&vtp), s(&out_path), "--fields", "curvature-mean,curvature-gaussian,radius,branch"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    for name in ["Normals", "Mean_Curvature", "Gauss_Curvature", "Radius", "BranchId"] {
+        assert!(text.contains(&format!(r#"Name="{name}""#)), "{name} missing");
+    }
+    // Our own reader reads the file back.
+    let out = vena(&["info", "--json", s(&out_path)]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json[0]["triangles"], 7485);
+    // Fields only go to .vtp.
+    let out = vena(&["convert", s(&vtp), s(&dir.path().join("f.ply")), "--fields", "radius"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("point data of a .vtp file"));
+}

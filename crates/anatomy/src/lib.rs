@@ -436,9 +436,8 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
 }
 
 impl Centerlines {
-    /// The branch nearest each triangle of `mesh` (by its centroid): the surface split by branch.
-    pub fn triangle_branches(&self, mesh: &Mesh) -> Vec<u32> {
-        use parry3d::query::PointQueryWithLocation;
+    /// All branches as one polyline shape (parry3d, with its hierarchy) and the branch of each segment.
+    fn polyline(&self) -> Option<(parry3d::shape::Polyline, Vec<u32>)> {
         let mut vertices = Vec::new();
         let mut segments = Vec::new();
         let mut owner = Vec::new();
@@ -450,17 +449,34 @@ impl Centerlines {
                 owner.push(b as u32);
             }
         }
-        if segments.is_empty() {
-            return vec![0; mesh.triangles.len()];
-        }
-        let line = parry3d::shape::Polyline::new(vertices, Some(segments));
-        mesh.triangles
-            .par_iter()
-            .map(|t| {
-                let c = t.iter().map(|&i| Vec3::from(mesh.positions[i as usize])).sum::<Vec3>() / 3.0;
-                let (_, (segment, _)) = line.project_local_point_and_get_location(surface::to_parry(c), false);
-                owner.get(segment as usize).copied().unwrap_or(0)
+        (!segments.is_empty()).then(|| (parry3d::shape::Polyline::new(vertices, Some(segments)), owner))
+    }
+
+    /// The nearest centreline to each point: its distance and its branch.
+    fn nearest(&self, points: impl IndexedParallelIterator<Item = Vec3>) -> Vec<(f32, u32)> {
+        use parry3d::query::PointQueryWithLocation;
+        let Some((line, owner)) = self.polyline() else { return vec![(f32::NAN, 0); points.len()] };
+        points
+            .map(|p| {
+                let (projection, (segment, _)) = line.project_local_point_and_get_location(surface::to_parry(p), false);
+                let d = (surface::from_parry(projection.point) - p).length();
+                (d, owner.get(segment as usize).copied().unwrap_or(0))
             })
             .collect()
+    }
+
+    /// The branch nearest each triangle of `mesh` (by its centroid): the surface split by branch.
+    pub fn triangle_branches(&self, mesh: &Mesh) -> Vec<u32> {
+        let centroids = mesh
+            .triangles
+            .par_iter()
+            .map(|t| t.iter().map(|&i| Vec3::from(mesh.positions[i as usize])).sum::<Vec3>() / 3.0);
+        self.nearest(centroids).into_iter().map(|(_, b)| b).collect()
+    }
+
+    /// Per vertex of `mesh`: the distance to the nearest centreline (the local radius of the
+    /// vessel the vertex is on) and that centreline's branch.
+    pub fn vertex_fields(&self, mesh: &Mesh) -> (Vec<f32>, Vec<u32>) {
+        self.nearest(mesh.positions.par_iter().map(|p| Vec3::from(*p))).into_iter().unzip()
     }
 }

@@ -163,3 +163,21 @@ fn capped_tube_ends_at_its_flat_caps() {
         assert!((inscribed - r).abs() < 0.02 * r);
     }
 }
+
+#[test]
+fn radius_field_is_the_distance_to_the_centreline() {
+    let (r, length) = (1.5, 12.0);
+    let mesh = shapes::straight_tube(r, length);
+    let c = compute(&mesh);
+    let (radius, branch) = c.vertex_fields(&mesh);
+    assert_eq!(radius.len(), mesh.vertex_count());
+    let mut checked = 0;
+    for (p, (d, b)) in mesh.positions.iter().zip(radius.iter().zip(&branch)) {
+        assert_eq!(*b, 0);
+        if p[2] > 1.5 * r && p[2] < length - 1.5 * r {
+            assert!((d - r).abs() < 0.02 * r, "radius field {d} at {p:?}, r = {r}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+}

@@ -1,10 +1,11 @@
 //! `vena-mesh` owns Vena's CPU geometry: the [`Mesh`] type, the readers (OBJ, STL, PLY, VTK legacy,
-//! VTP) and writers, vertex normals, edge topology and connected components, face orientation, levels
+//! VTP) and writers, vertex normals, curvature, edge topology and connected components, face orientation, levels
 //! of detail (meshoptimizer's simplifier) and the built-in sample model. It depends on no other Vena crate and on nothing that draws: no GPU,
 //! no window, no UI, so the command line and tests can use it alone.
 
 pub mod contour;
 pub mod error;
+pub mod fields;
 pub mod io;
 pub mod lod;
 pub mod mesh;

@@ -15,6 +15,8 @@ pub enum WriteFormat {
     StlAscii,
     PlyBinary,
     PlyAscii,
+    /// VTK XML PolyData: normals as point data, groups as cell data `GroupIds`.
+    Vtp,
 }
 
 impl WriteFormat {
@@ -27,6 +29,7 @@ impl WriteFormat {
             ("stl", true) => WriteFormat::StlAscii,
             ("ply", false) => WriteFormat::PlyBinary,
             ("ply", true) => WriteFormat::PlyAscii,
+            ("vtp", _) => WriteFormat::Vtp,
             _ => return None,
         })
     }
@@ -46,7 +49,27 @@ pub fn write(mesh: &Mesh, w: &mut impl Write, format: WriteFormat) -> io::Result
         WriteFormat::StlAscii => write_stl_ascii(mesh, w),
         WriteFormat::PlyBinary => write_ply(mesh, w, false),
         WriteFormat::PlyAscii => write_ply(mesh, w, true),
+        WriteFormat::Vtp => write_vtp(mesh, &[], w),
     }
+}
+
+/// Writes `mesh` as VTK XML PolyData with `fields` (one value per vertex each) as point data too.
+pub fn write_vtp(mesh: &Mesh, fields: &[super::vtp_write::DataArray], w: &mut impl Write) -> io::Result<()> {
+    use super::vtp_write::{DataArray, PolyData, write_polydata};
+    let mut data =
+        PolyData { points: mesh.positions.clone(), triangles: mesh.triangles.clone(), ..PolyData::default() };
+    if let Some(normals) = &mesh.normals {
+        data.point_data.push(DataArray::f32("Normals", 3, normals.iter().flatten().copied().collect()));
+    }
+    data.point_data.extend_from_slice(fields);
+    if mesh.groups.len() > 1 {
+        let mut ids = vec![0i32; mesh.triangles.len()];
+        for (g, group) in mesh.groups.iter().enumerate() {
+            ids[group.triangles.start as usize..group.triangles.end as usize].fill(g as i32);
+        }
+        data.cell_data.push(DataArray::i32("GroupIds", ids));
+    }
+    write_polydata(&data, w)
 }
 
 fn write_obj(mesh: &Mesh, w: &mut impl Write) -> io::Result<()> {
