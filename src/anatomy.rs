@@ -11,7 +11,9 @@ use anyhow::{Context, Result, bail};
 use vena_anatomy::{Centerlines, Node, Options};
 use vena_mesh::{Mesh, WriteFormat};
 
-use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs, FieldName};
+use vena_anatomy::field::SurfaceField;
+
+use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs};
 use crate::load::{late_progress_bar, load};
 
 fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
@@ -137,30 +139,90 @@ pub fn branches(args: &BranchesArgs) -> Result<()> {
     Ok(())
 }
 
-/// The point-data arrays `vena convert --fields` writes, with the names ParaView's own filters use.
-pub fn fields(input: &Path, mesh: &Mesh, names: &[FieldName]) -> Result<Vec<vena_mesh::io::vtp_write::DataArray>> {
+/// The point-data arrays `vena convert --fields` writes, with the names ParaView's own filters use
+/// (the centrelines, when two fields need them, are computed once).
+pub fn fields(input: &Path, mesh: &Mesh, names: &[SurfaceField]) -> Result<Vec<vena_mesh::io::vtp_write::DataArray>> {
     use vena_mesh::io::vtp_write::DataArray;
     let curvature = names
         .iter()
-        .any(|n| matches!(n, FieldName::CurvatureMean | FieldName::CurvatureGaussian))
+        .any(|n| matches!(n, SurfaceField::MeanCurvature | SurfaceField::GaussianCurvature))
         .then(|| vena_mesh::fields::curvatures(mesh));
-    let vessel = if names.iter().any(|n| matches!(n, FieldName::Radius | FieldName::Branch)) {
+    let vessel = if names.iter().any(|n| n.needs_centerlines()) {
         let c = compute(input, mesh, &EndsArgs { ends: None, source: None })?;
         Some(c.vertex_fields(mesh))
     } else {
         None
     };
     let mut out = Vec::new();
-    for name in names {
-        out.push(match (name, &curvature, &vessel) {
-            (FieldName::CurvatureMean, Some((mean, _)), _) => DataArray::f32("Mean_Curvature", 1, mean.clone()),
-            (FieldName::CurvatureGaussian, Some((_, gauss)), _) => DataArray::f32("Gauss_Curvature", 1, gauss.clone()),
-            (FieldName::Radius, _, Some((radius, _))) => DataArray::f32("Radius", 1, radius.clone()),
-            (FieldName::Branch, _, Some((_, branch))) => {
-                DataArray::i32("BranchId", branch.iter().map(|&b| b as i32).collect())
+    for &name in names {
+        let values = match (name, &curvature, &vessel) {
+            (SurfaceField::MeanCurvature, Some((mean, _)), _) => mean.clone(),
+            (SurfaceField::GaussianCurvature, Some((_, gauss)), _) => gauss.clone(),
+            (SurfaceField::Radius, _, Some((radius, _))) => radius.clone(),
+            (SurfaceField::Branch, _, Some((_, branch))) => {
+                out.push(DataArray::i32(name.array_name(), branch.iter().map(|&b| b as i32).collect()));
+                continue;
             }
             _ => continue,
-        });
+        };
+        out.push(DataArray::f32(name.array_name(), 1, values));
     }
     Ok(out)
+}
+
+/// The values a picture is coloured by, and what a legend would say about them.
+pub struct Colouring {
+    pub values: Vec<f32>,
+    pub text: String,
+}
+
+/// Computes `field` on `mesh` and chooses the map and range (robust percentiles unless given; a
+/// signed range centred on zero for the diverging map; the label index for branches).
+pub fn colour_by(
+    input: &Path,
+    mesh: &Mesh,
+    field: SurfaceField,
+    map: Option<vena_render::ColorMap>,
+    range: Option<[f32; 2]>,
+) -> Result<(vena_render::ColorBy, Colouring)> {
+    use vena_render::ColorMap;
+    let (bar, report) = late_progress_bar();
+    let options = Options {
+        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
+        ..Options::default()
+    };
+    let values = vena_anatomy::field::compute(mesh, field, &options);
+    bar.finish_and_clear();
+    let values = values.with_context(|| format!("{}: cannot colour by {}", input.display(), field.name()))?;
+    let Some((robust, full)) = vena_anatomy::field::ranges(&values) else {
+        bail!("{}: {} has no value anywhere on this model", input.display(), field.label());
+    };
+    let signed = robust[0] < 0.0 && robust[1] > 0.0;
+    let map = map.unwrap_or(if field.is_categorical() {
+        ColorMap::Categorical
+    } else if signed {
+        ColorMap::CoolWarm
+    } else {
+        ColorMap::Viridis
+    });
+    let range = match (range, map) {
+        (Some(r), _) => r,
+        // Each integer its own entry of the palette.
+        (None, ColorMap::Categorical) => [-0.5, vena_render::COLORMAP_TEXELS as f32 - 0.5],
+        (None, ColorMap::CoolWarm) if signed => {
+            let m = robust[0].abs().max(robust[1].abs());
+            [-m, m]
+        }
+        (None, _) => robust,
+    };
+    let text = format!(
+        "coloured by {} ({}, {:.4} to {:.4}; values {:.4} to {:.4})",
+        field.label(),
+        map.name(),
+        range[0],
+        range[1],
+        full[0],
+        full[1]
+    );
+    Ok((vena_render::ColorBy { map, range }, Colouring { values, text }))
 }

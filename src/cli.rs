@@ -77,18 +77,32 @@ pub struct BranchesArgs {
     pub load: LoadArgs,
 }
 
-/// A field `vena convert --fields` computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum FieldName {
-    CurvatureMean,
-    CurvatureGaussian,
-    Radius,
-    Branch,
-}
-
 /// Points given on the command line.
 #[derive(Debug, Clone)]
 pub struct Points(pub Vec<[f32; 3]>);
+
+fn parse_field(s: &str) -> Result<vena_anatomy::field::SurfaceField, String> {
+    use vena_anatomy::field::SurfaceField;
+    SurfaceField::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = SurfaceField::ALL.iter().map(|f| f.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+fn parse_colormap(s: &str) -> Result<vena_render::ColorMap, String> {
+    use vena_render::ColorMap;
+    ColorMap::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = ColorMap::ALL.iter().map(|m| m.name()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
+}
+
+fn parse_range(s: &str) -> Result<[f32; 2], String> {
+    match s.split_once(',').map(|(a, b)| (a.trim().parse::<f32>(), b.trim().parse::<f32>())) {
+        Some((Ok(a), Ok(b))) if a.is_finite() && b.is_finite() && a != b => Ok([a, b]),
+        _ => Err(format!("'{s}' is not MIN,MAX (two different numbers)")),
+    }
+}
 
 fn parse_point(s: &str) -> Result<[f32; 3], String> {
     let v: Vec<f32> = s
@@ -185,8 +199,8 @@ pub struct ConvertArgs {
     /// Fields to compute and write as point data (.vtp only), comma-separated: curvature-mean
     /// (Mean_Curvature), curvature-gaussian (Gauss_Curvature), radius (the distance to the vessel's
     /// centreline, Radius) and branch (BranchId), the last two from the centrelines.
-    #[arg(long, value_enum, value_delimiter = ',')]
-    pub fields: Vec<FieldName>,
+    #[arg(long, value_parser = parse_field, value_delimiter = ',')]
+    pub fields: Vec<vena_anatomy::field::SurfaceField>,
     /// Write the text variant of STL or PLY (default: binary).
     #[arg(long)]
     pub ascii: bool,
@@ -240,6 +254,17 @@ pub struct RenderArgs {
     /// default) on when --frames re-renders.
     #[arg(long, value_enum, default_value_t = Lod::Auto)]
     pub lod: Lod,
+    /// Colour the surface by a value per vertex: curvature-mean, curvature-gaussian, radius (the
+    /// distance to the vessel's centreline) or branch.
+    #[arg(long, value_parser = parse_field)]
+    pub color_by: Option<vena_anatomy::field::SurfaceField>,
+    /// The colour map: viridis, cividis, magma, inferno, plasma, turbo, coolwarm, greys or
+    /// categorical (default: coolwarm for signed values, categorical for branches, else viridis).
+    #[arg(long, value_parser = parse_colormap)]
+    pub colormap: Option<vena_render::ColorMap>,
+    /// The values at the colour map's ends, MIN,MAX (default: the 2nd and 98th percentiles).
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
+    pub range: Option<[f32; 2]>,
     /// Draw the triangle edges over the surface.
     #[arg(long)]
     pub wireframe: bool,

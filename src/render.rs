@@ -93,6 +93,14 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         gpu_mesh.prepare_wireframe(&ctx, mesh)?;
     }
     steps.mark("upload");
+    let mut options = options;
+    if let Some(field) = args.color_by {
+        let (color_by, summary) = crate::anatomy::colour_by(&path, mesh, field, args.colormap, args.range)?;
+        gpu_mesh.set_scalars(&ctx, &summary.values)?;
+        options.color_by = Some(color_by);
+        println!("{}", summary.text);
+        steps.mark("colour by value");
+    }
     if options.lod {
         let levels = vena_mesh::lod::chain(mesh, None, &|_| {}).unwrap_or_default();
         gpu_mesh.set_levels(vena_render::Levels::make(&ctx, mesh, &levels)?);

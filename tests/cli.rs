@@ -402,3 +402,27 @@ fn convert_writes_computed_fields_as_point_data() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("point data of a .vtp file"));
 }
+
+#[test]
+fn render_colours_by_the_vessel_radius() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("radius.png");
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--size", "400x300", "--color-by", "radius"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("coloured by radius (distance to the centreline) (viridis"), "{said}");
+    let plain = dir.path().join("plain.png");
+    assert!(vena(&["render", s(&vtp), "-o", s(&plain), "--size", "400x300"]).status.success());
+    let (a, b) = (image::open(&png).unwrap().to_rgb8(), image::open(&plain).unwrap().to_rgb8());
+    // The red vessel turns viridis: some pixels green or purple, where it was red.
+    let greenish_of = |img: &image::RgbImage| img.pixels().filter(|p| u16::from(p[1]) > u16::from(p[0]) + 30).count();
+    let greenish = greenish_of(&a);
+    assert!(greenish > 1000 && greenish_of(&b) < 50, "{greenish}");
+    // Unknown names list the known ones.
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "pressure"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("curvature-mean, curvature-gaussian, radius, branch"));
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "radius", "--colormap", "rainbow"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("viridis, cividis"));
+}

@@ -19,6 +19,7 @@
 
 mod ends;
 mod error;
+pub mod field;
 mod grid;
 mod output;
 mod paths;

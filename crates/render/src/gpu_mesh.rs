@@ -15,6 +15,8 @@ pub struct GpuMesh {
     chunks: Vec<Chunk>,
     pub index_count: u32,
     pub has_colors: bool,
+    /// Whether [`GpuMesh::set_scalars`] gave it values to colour by.
+    pub has_scalars: bool,
     /// Closed and outward facing, so back faces can be culled (set by the caller, who knows the
     /// topology; false shows both sides, which is always correct).
     pub closed: bool,
@@ -72,6 +74,8 @@ pub(crate) struct Chunk {
     pub normals: wgpu::Buffer,
     pub colors: wgpu::Buffer,
     pub indices: wgpu::Buffer,
+    /// The value per vertex to colour by, once set.
+    pub scalars: Option<wgpu::Buffer>,
     /// Which of the mesh's triangles these are.
     pub triangles: Range<u32>,
 }
@@ -255,6 +259,7 @@ impl GpuMesh {
                 normals: buffer(ctx, "mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
                 colors: buffer(ctx, "mesh colours", bytemuck::cast_slice(colors), wgpu::BufferUsages::VERTEX),
                 indices: buffer(ctx, "mesh indices", bytemuck::cast_slice(triangles), wgpu::BufferUsages::INDEX),
+                scalars: None,
                 triangles: range.start as u32..range.end as u32,
             }
         };
@@ -279,11 +284,27 @@ impl GpuMesh {
             chunks,
             index_count,
             has_colors: mesh.colors.is_some(),
+            has_scalars: false,
             closed: false,
             edges: None,
             levels: Vec::new(),
             sphere,
         })
+    }
+
+    /// Sets the value per vertex that [`crate::ColorBy`] colours the surface by (NaN: no value).
+    /// Only a model in one chunk can be coloured; a larger one is refused with the reason.
+    pub fn set_scalars(&mut self, ctx: &GpuContext, values: &[f32]) -> Result<(), RenderError> {
+        let [chunk] = &mut self.chunks[..] else {
+            return Err(RenderError::TooLarge { what: "colours by value", bytes: values.len() as u64 * 4, max: 0 });
+        };
+        let vertices = chunk.positions.size() / 12;
+        if values.len() as u64 != vertices {
+            return Err(RenderError::Device(format!("{} values for {vertices} vertices", values.len())));
+        }
+        chunk.scalars = Some(buffer(ctx, "mesh scalars", bytemuck::cast_slice(values), wgpu::BufferUsages::VERTEX));
+        self.has_scalars = true;
+        Ok(())
     }
 
     /// Makes and attaches the wireframe's edges on this thread (the command line and tests; the

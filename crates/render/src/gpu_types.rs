@@ -23,4 +23,7 @@ pub struct Uniforms {
     pub background_bottom: [f32; 4],
     /// x shading mode, y use vertex colours, z orthographic projection, w unused.
     pub mode: [u32; 4],
+    /// Colour by the per-vertex scalar: x the value at the colour map's start, y at its end, z 1
+    /// when on, w unused.
+    pub scalar: [f32; 4],
 }

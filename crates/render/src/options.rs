@@ -327,6 +327,113 @@ impl Stereo {
     }
 }
 
+/// A colour map for data on the surface: perceptual and colour-blind-safe sequential maps (from
+/// the `colorous` crate), a diverging blue–red for signed data, greys, and a categorical palette
+/// for labels (the Okabe–Ito colours, integer values each their own colour).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ColorMap {
+    #[default]
+    Viridis,
+    Cividis,
+    Magma,
+    Inferno,
+    Plasma,
+    Turbo,
+    CoolWarm,
+    Greys,
+    Categorical,
+}
+
+/// The Okabe–Ito colours, safe for the common colour-vision deficiencies.
+pub const CATEGORICAL: [[u8; 3]; 8] = [
+    [230, 159, 0],
+    [86, 180, 233],
+    [0, 158, 115],
+    [240, 228, 66],
+    [0, 114, 178],
+    [213, 94, 0],
+    [204, 121, 167],
+    [160, 160, 160],
+];
+
+impl ColorMap {
+    pub const ALL: [ColorMap; 9] = [
+        ColorMap::Viridis,
+        ColorMap::Cividis,
+        ColorMap::Magma,
+        ColorMap::Inferno,
+        ColorMap::Plasma,
+        ColorMap::Turbo,
+        ColorMap::CoolWarm,
+        ColorMap::Greys,
+        ColorMap::Categorical,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorMap::Viridis => "viridis",
+            ColorMap::Cividis => "cividis",
+            ColorMap::Magma => "magma",
+            ColorMap::Inferno => "inferno",
+            ColorMap::Plasma => "plasma",
+            ColorMap::Turbo => "turbo",
+            ColorMap::CoolWarm => "coolwarm",
+            ColorMap::Greys => "greys",
+            ColorMap::Categorical => "categorical",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<ColorMap> {
+        ColorMap::ALL.into_iter().find(|m| m.name().eq_ignore_ascii_case(s))
+    }
+
+    /// The map as 256 sRGB colours, start to end; for the categorical map, entry `k` is the
+    /// colour of the integer `k` (over the range -0.5 to 255.5, each integer mid-entry).
+    pub fn table(self) -> [[u8; 4]; COLORMAP_TEXELS] {
+        let gradient = match self {
+            ColorMap::Viridis => colorous::VIRIDIS,
+            ColorMap::Cividis => colorous::CIVIDIS,
+            ColorMap::Magma => colorous::MAGMA,
+            ColorMap::Inferno => colorous::INFERNO,
+            ColorMap::Plasma => colorous::PLASMA,
+            ColorMap::Turbo => colorous::TURBO,
+            ColorMap::CoolWarm => colorous::RED_BLUE,
+            ColorMap::Greys => colorous::GREYS,
+            ColorMap::Categorical => colorous::VIRIDIS,
+        };
+        std::array::from_fn(|k| {
+            if self == ColorMap::Categorical {
+                let [r, g, b] = CATEGORICAL[k % CATEGORICAL.len()];
+                return [r, g, b, 255];
+            }
+            let t = k as f64 / (COLORMAP_TEXELS - 1) as f64;
+            // colorous's red–blue runs red to blue; negative values are blue here.
+            let t = if self == ColorMap::CoolWarm { 1.0 - t } else { t };
+            let c = gradient.eval_continuous(t);
+            [c.r, c.g, c.b, 255]
+        })
+    }
+
+    /// The colour at `t` from 0 to 1 (for legends drawn outside the renderer).
+    pub fn at(self, t: f32) -> [u8; 3] {
+        let k = (t.clamp(0.0, 1.0) * (COLORMAP_TEXELS - 1) as f32).round() as usize;
+        let [r, g, b, _] = self.table()[k];
+        [r, g, b]
+    }
+}
+
+/// Entries of a colour map's table (the texture the shader looks values up in).
+pub const COLORMAP_TEXELS: usize = 256;
+
+/// Colour the surface by its per-vertex scalar (set on the GPU mesh with `GpuMesh::set_scalars`):
+/// the map and the values at its two ends. Values are interpolated across each triangle before
+/// the lookup (in data space), so thin bands stay sharp; NaN ("no value") is drawn grey.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ColorBy {
+    pub map: ColorMap,
+    pub range: [f32; 2],
+}
+
 /// Everything about how a picture looks (not where the camera is).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -350,6 +457,8 @@ pub struct RenderOptions {
     pub wireframe: bool,
     pub wireframe_color: Srgb,
     pub stereo: Stereo,
+    /// Colour by the mesh's scalar instead of the material colour, when it has one.
+    pub color_by: Option<ColorBy>,
 }
 
 impl Default for RenderOptions {
@@ -367,6 +476,7 @@ impl Default for RenderOptions {
             wireframe: false,
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
             stereo: Stereo::default(),
+            color_by: None,
         }
     }
 }

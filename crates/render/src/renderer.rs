@@ -36,6 +36,9 @@ pub struct Renderer {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipelines: HashMap<u32, Pipelines>,
+    colormap: wgpu::Texture,
+    /// Which map the colour-map texture holds.
+    colormap_loaded: Option<crate::ColorMap>,
     compositor: Option<Compositor>,
     /// The eyes' targets of the last sizes drawn (the viewer alternates two: moving and at rest).
     eyes: Vec<EyeTargets>,
@@ -51,16 +54,28 @@ impl Renderer {
         let background_shader = crate::shaders::module(device, "background.wgsl", crate::shaders::background());
         let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("uniforms layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
+                    },
+                    count: None,
                 },
-                count: None,
-            }],
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("mesh pipeline layout"),
@@ -73,10 +88,25 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // The colour map, looked up texel by texel (the values are interpolated, not the colours).
+        let colormap = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("colour map"),
+            size: wgpu::Extent3d { width: crate::COLORMAP_TEXELS as u32, height: 1, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let colormap_view = colormap.create_view(&wgpu::TextureViewDescriptor::default());
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("uniforms"),
             layout: &bind_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&colormap_view) },
+            ],
         });
         Renderer {
             mesh_shader,
@@ -85,6 +115,8 @@ impl Renderer {
             uniforms,
             bind_group,
             pipelines: HashMap::new(),
+            colormap,
+            colormap_loaded: None,
             compositor: None,
             eyes: Vec::new(),
             fxaa: None,
@@ -181,6 +213,22 @@ impl Renderer {
     ) {
         let uniforms = uniforms(mesh, model, camera, options);
         ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        if let Some(c) = options.color_by
+            && self.colormap_loaded != Some(c.map)
+        {
+            let table = c.map.table();
+            ctx.queue.write_texture(
+                self.colormap.as_image_copy(),
+                bytemuck::cast_slice(&table),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(4 * table.len() as u32),
+                    rows_per_image: None,
+                },
+                wgpu::Extent3d { width: table.len() as u32, height: 1, depth_or_array_layers: 1 },
+            );
+            self.colormap_loaded = Some(c.map);
+        }
         let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
         let bind_group = self.bind_group.clone();
         let pipelines = self.pipelines(ctx, target.samples);
@@ -220,6 +268,8 @@ impl Renderer {
                     pass.set_vertex_buffer(0, chunk.positions.slice(..));
                     pass.set_vertex_buffer(1, chunk.normals.slice(..));
                     pass.set_vertex_buffer(2, chunk.colors.slice(..));
+                    // Without values the colours stand in (same stride); the shader ignores them.
+                    pass.set_vertex_buffer(3, chunk.scalars.as_ref().unwrap_or(&chunk.colors).slice(..));
                     pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
                 }
@@ -505,6 +555,10 @@ fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, options: &RenderO
             u32::from(camera.orthographic),
             0,
         ],
+        scalar: match options.color_by {
+            Some(c) if mesh.has_scalars => [c.range[0], c.range[1], 1.0, 0.0],
+            _ => [0.0, 1.0, 0.0, 0.0],
+        },
     }
 }
 
@@ -531,6 +585,11 @@ fn make_pipelines(
             array_stride: 4,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![2 => Unorm8x4],
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: 4,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![3 => Float32],
         }),
     ];
     let multisample = wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false };

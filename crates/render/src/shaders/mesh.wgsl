@@ -23,7 +23,24 @@ struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
+    // The value to colour by (u.scalar.z = 1), interpolated before the colour-map lookup.
+    @location(3) scalar: f32,
 };
+
+// The colour map's 256 entries, start to end (sRGB, read as linear).
+@group(0) @binding(1) var colormap: texture_2d<f32>;
+
+// The colour of `s` in the colour map over u.scalar.x..u.scalar.y; grey where there is no value.
+fn mapped(s: f32) -> vec3<f32> {
+    // NaN by its bits: compilers may assume `s != s` is false.
+    if (bitcast<u32>(s) & 0x7fffffffu) > 0x7f800000u {
+        return vec3<f32>(0.25, 0.25, 0.25);
+    }
+    let t = clamp((s - u.scalar.x) / (u.scalar.y - u.scalar.x), 0.0, 1.0);
+    let texels = i32(textureDimensions(colormap).x);
+    let i = clamp(i32(floor(t * f32(texels))), 0, texels - 1);
+    return textureLoad(colormap, vec2<i32>(i, 0), 0).rgb;
+}
 
 // Modes 2-5 and flat light each fragment; they interpolate its position, normal and colour.
 struct FragmentLitOut {
@@ -31,6 +48,7 @@ struct FragmentLitOut {
     @location(0) view_position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) albedo: vec3<f32>,
+    @location(3) scalar: f32,
 };
 
 // Modes 0 and 1 light each vertex and interpolate the results, for the front and the back.
@@ -76,6 +94,9 @@ fn shade(n: vec3<f32>, p: vec3<f32>, albedo: vec3<f32>, ambient: bool, specular:
 }
 
 fn albedo_of(v: VertexIn) -> vec3<f32> {
+    if u.scalar.z > 0.5 {
+        return mapped(v.scalar);
+    }
     if u.mode.y == 1u {
         return v.color.rgb;
     }
@@ -100,6 +121,7 @@ fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
     out.view_position = p.xyz;
     out.normal = view_normal(v);
     out.albedo = albedo_of(v);
+    out.scalar = v.scalar;
     return out;
 }
 
@@ -119,19 +141,23 @@ fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @l
             n = -n;
         }
     }
+    var albedo = in.albedo;
+    if u.scalar.z > 0.5 {
+        albedo = mapped(in.scalar);
+    }
     var c: vec3<f32>;
     switch mode {
         case MODE_DIFFUSE: {
-            c = shade(n, in.view_position, in.albedo, false, SPECULAR_NONE);
+            c = shade(n, in.view_position, albedo, false, SPECULAR_NONE);
         }
         case MODE_AMBIENT: {
-            c = shade(n, in.view_position, in.albedo, true, SPECULAR_NONE);
+            c = shade(n, in.view_position, albedo, true, SPECULAR_NONE);
         }
         case MODE_BLINN_PHONG: {
-            c = shade(n, in.view_position, in.albedo, true, SPECULAR_BLINN);
+            c = shade(n, in.view_position, albedo, true, SPECULAR_BLINN);
         }
         default: {
-            c = shade(n, in.view_position, in.albedo, true, SPECULAR_PHONG);
+            c = shade(n, in.view_position, albedo, true, SPECULAR_PHONG);
         }
     }
     return vec4<f32>(c, 1.0);

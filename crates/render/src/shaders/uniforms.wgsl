@@ -12,6 +12,7 @@ struct Uniforms {
     background_top: vec4<f32>,
     background_bottom: vec4<f32>,
     mode: vec4<u32>,
+    scalar: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
