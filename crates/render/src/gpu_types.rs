@@ -24,6 +24,6 @@ pub struct Uniforms {
     /// x shading mode, y use vertex colours, z orthographic projection, w unused.
     pub mode: [u32; 4],
     /// Colour by the per-vertex scalar: x the value at the colour map's start, y at its end, z 1
-    /// when on, w unused.
+    /// when on, w 1 for labels (each triangle its first vertex's, not interpolated).
     pub scalar: [f32; 4],
 }

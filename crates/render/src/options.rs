@@ -427,7 +427,8 @@ pub const COLORMAP_TEXELS: usize = 256;
 
 /// Colour the surface by its per-vertex scalar (set on the GPU mesh with `GpuMesh::set_scalars`):
 /// the map and the values at its two ends. Values are interpolated across each triangle before
-/// the lookup (in data space), so thin bands stay sharp; NaN ("no value") is drawn grey.
+/// the lookup (in data space), so thin bands stay sharp; labels (the categorical map) are not
+/// interpolated: each triangle takes its first vertex's. NaN ("no value") is drawn grey.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ColorBy {
     pub map: ColorMap,

@@ -556,7 +556,9 @@ fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, options: &RenderO
             0,
         ],
         scalar: match options.color_by {
-            Some(c) if mesh.has_scalars => [c.range[0], c.range[1], 1.0, 0.0],
+            Some(c) if mesh.has_scalars => {
+                [c.range[0], c.range[1], 1.0, f32::from(u8::from(c.map == crate::ColorMap::Categorical))]
+            }
             _ => [0.0, 1.0, 0.0, 0.0],
         },
     }

@@ -49,6 +49,8 @@ struct FragmentLitOut {
     @location(1) normal: vec3<f32>,
     @location(2) albedo: vec3<f32>,
     @location(3) scalar: f32,
+    // Labels are not interpolated: each triangle takes its first vertex's.
+    @location(4) @interpolate(flat) label: f32,
 };
 
 // Modes 0 and 1 light each vertex and interpolate the results, for the front and the back.
@@ -122,6 +124,7 @@ fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
     out.normal = view_normal(v);
     out.albedo = albedo_of(v);
     out.scalar = v.scalar;
+    out.label = v.scalar;
     return out;
 }
 
@@ -143,7 +146,7 @@ fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @l
     }
     var albedo = in.albedo;
     if u.scalar.z > 0.5 {
-        albedo = mapped(in.scalar);
+        albedo = mapped(select(in.scalar, in.label, u.scalar.w > 0.5));
     }
     var c: vec3<f32>;
     switch mode {
