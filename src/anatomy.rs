@@ -176,48 +176,31 @@ pub struct Colouring {
     pub text: String,
 }
 
-/// Computes `field` on `mesh` and chooses the map and range (robust percentiles unless given; a
-/// signed range centred on zero for the diverging map; the label index for branches).
+/// Computes `field` on `mesh` and chooses the map and range ([`vena_render::ColorBy::automatic`]
+/// unless given).
 pub fn colour_by(
     input: &Path,
     mesh: &Mesh,
-    field: SurfaceField,
+    source: &vena_anatomy::field::ColourSource,
     map: Option<vena_render::ColorMap>,
     range: Option<[f32; 2]>,
 ) -> Result<(vena_render::ColorBy, Colouring)> {
-    use vena_render::ColorMap;
     let (bar, report) = late_progress_bar();
     let options = Options {
         progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
         ..Options::default()
     };
-    let values = vena_anatomy::field::compute(mesh, field, &options);
+    let values = source.values(mesh, &options);
     bar.finish_and_clear();
-    let values = values.with_context(|| format!("{}: cannot colour by {}", input.display(), field.name()))?;
-    let Some((robust, full)) = vena_anatomy::field::ranges(&values) else {
-        bail!("{}: {} has no value anywhere on this model", input.display(), field.label());
+    let (values, labels) =
+        values.with_context(|| format!("{}: cannot colour by {}", input.display(), source.label()))?;
+    let Some((automatic, full)) = vena_render::ColorBy::automatic(&values, labels, map) else {
+        bail!("{}: {} has no value anywhere on this model", input.display(), source.label());
     };
-    let signed = robust[0] < 0.0 && robust[1] > 0.0;
-    let map = map.unwrap_or(if field.is_categorical() {
-        ColorMap::Categorical
-    } else if signed {
-        ColorMap::CoolWarm
-    } else {
-        ColorMap::Viridis
-    });
-    let range = match (range, map) {
-        (Some(r), _) => r,
-        // Each integer its own entry of the palette.
-        (None, ColorMap::Categorical) => [-0.5, vena_render::COLORMAP_TEXELS as f32 - 0.5],
-        (None, ColorMap::CoolWarm) if signed => {
-            let m = robust[0].abs().max(robust[1].abs());
-            [-m, m]
-        }
-        (None, _) => robust,
-    };
+    let (map, range) = (automatic.map, range.unwrap_or(automatic.range));
     let text = format!(
         "coloured by {} ({}, {:.4} to {:.4}; values {:.4} to {:.4})",
-        field.label(),
+        source.label(),
         map.name(),
         range[0],
         range[1],

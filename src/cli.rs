@@ -254,10 +254,11 @@ pub struct RenderArgs {
     /// default) on when --frames re-renders.
     #[arg(long, value_enum, default_value_t = Lod::Auto)]
     pub lod: Lod,
-    /// Colour the surface by a value per vertex: curvature-mean, curvature-gaussian, radius (the
-    /// distance to the vessel's centreline) or branch.
-    #[arg(long, value_parser = parse_field)]
-    pub color_by: Option<vena_anatomy::field::SurfaceField>,
+    /// Colour the surface by a value per vertex: an array of the file's, NAME[:COMPONENT|:magnitude]
+    /// (`vena info` lists them), or a computed field: curvature-mean, curvature-gaussian, radius
+    /// (the distance to the vessel's centreline) or branch.
+    #[arg(long)]
+    pub color_by: Option<String>,
     /// The colour map: viridis, cividis, magma, inferno, plasma, turbo, coolwarm, greys or
     /// categorical (default: coolwarm for signed values, categorical for branches, else viridis).
     #[arg(long, value_parser = parse_colormap)]

@@ -20,6 +20,8 @@ pub struct Report {
     pub vertices: usize,
     pub triangles: usize,
     pub groups: Vec<GroupReport>,
+    /// The file's values per vertex.
+    pub point_data: Vec<ArrayReport>,
     pub components: u32,
     pub closed_components: u32,
     pub boundary_edges: u64,
@@ -43,6 +45,16 @@ pub struct Report {
     pub analysis_ms: f64,
     /// Each step of loading and its milliseconds.
     pub timings: Vec<(String, f64)>,
+}
+
+/// A data array: its name, where it lives, its components and the range of its values.
+#[derive(Debug, Serialize)]
+pub struct ArrayReport {
+    pub name: String,
+    pub association: &'static str,
+    pub components: usize,
+    /// Least and greatest finite value of any component (null when none is finite).
+    pub range: Option<[f32; 2]>,
 }
 
 #[derive(Debug, Serialize)]
@@ -72,6 +84,16 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         vertices: stats.vertices,
         triangles: stats.triangles,
         groups: mesh.groups.iter().map(|g| GroupReport { name: g.name.clone(), triangles: g.len() }).collect(),
+        point_data: mesh
+            .point_data
+            .iter()
+            .map(|a| ArrayReport {
+                name: a.name.clone(),
+                association: "point",
+                components: a.components,
+                range: a.range(),
+            })
+            .collect(),
         components: stats.components,
         closed_components: stats.closed_components,
         boundary_edges: stats.edges.boundary,
@@ -140,6 +162,18 @@ fn print_text(r: &Report) {
     }
     if r.groups.len() > 40 {
         println!("               … and {} more", r.groups.len() - 40);
+    }
+    if !r.point_data.is_empty() {
+        println!("  point data   {}", r.point_data.len());
+        for a in &r.point_data {
+            let range = a.range.map_or_else(|| "no finite value".to_owned(), |[lo, hi]| format!("{lo} to {hi}"));
+            println!(
+                "               {} ({} component{}, {range})",
+                a.name,
+                a.components,
+                if a.components == 1 { "" } else { "s" }
+            );
+        }
     }
     println!("  components   {} ({} closed)", r.components, r.closed_components);
     println!(

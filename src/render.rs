@@ -94,8 +94,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     steps.mark("upload");
     let mut options = options;
-    if let Some(field) = args.color_by {
-        let (color_by, summary) = crate::anatomy::colour_by(&path, mesh, field, args.colormap, args.range)?;
+    if let Some(spec) = &args.color_by {
+        let source = vena_anatomy::field::ColourSource::parse(spec, mesh)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        let (color_by, summary) = crate::anatomy::colour_by(&path, mesh, &source, args.colormap, args.range)?;
         gpu_mesh.set_scalars(&ctx, &summary.values)?;
         options.color_by = Some(color_by);
         println!("{}", summary.text);

@@ -426,3 +426,28 @@ fn render_colours_by_the_vessel_radius() {
     let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "radius", "--colormap", "rainbow"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("viridis, cividis"));
 }
+
+#[test]
+fn info_lists_and_render_colours_by_the_files_arrays() {
+    let vtp = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/mesh/tests/fixtures/sphere_arrays_binary.vtp");
+    let out = vena(&["info", "--json", s(&vtp)]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let arrays = json[0]["point_data"].as_array().unwrap();
+    let names: Vec<&str> = arrays.iter().map(|a| a["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["Pressure", "Velocity", "Label"]);
+    assert_eq!(arrays[1]["components"], 3);
+    assert_eq!(arrays[0]["range"], serde_json::json!([-20.0, 20.0]));
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("v.png");
+    // Velocity's y component is -y: blue (negative) at the top, red at the bottom.
+    let out =
+        vena(&["render", s(&vtp), "-o", s(&png), "--size", "200x200", "--color-by", "Velocity:y", "--shading", "3"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("coloured by Velocity [1] (coolwarm"));
+    let img = image::open(&png).unwrap().to_rgb8();
+    let (top, bottom) = (img.get_pixel(100, 60), img.get_pixel(100, 140));
+    assert!(top[2] > top[0] + 40, "top {top:?} is not blue");
+    assert!(bottom[0] > bottom[2] + 40, "bottom {bottom:?} is not red");
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "Speed"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("use one of Pressure, Velocity, Label, curvature-mean"));
+}

@@ -1,5 +1,5 @@
 //! Values per vertex to colour a vessel by: the surface's curvature (from vena-mesh) and, from
-//! the centrelines, the local radius and the branch; with the range a colour map should span.
+//! the centrelines, the local radius and the branch.
 
 use vena_mesh::Mesh;
 
@@ -77,16 +77,91 @@ pub fn compute(mesh: &Mesh, field: SurfaceField, options: &Options) -> Result<Ve
     })
 }
 
-/// The range of finite values: robust (the 2nd to the 98th percentile, so a few outliers do not
-/// wash out the map) and true (least and greatest). `None` when no value is finite.
-pub fn ranges(values: &[f32]) -> Option<([f32; 2], [f32; 2])> {
-    let mut finite: Vec<f32> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    if finite.is_empty() {
-        return None;
+/// What to colour a model by: a field computed from it, or an array of its file's (one component,
+/// or the length of its vectors).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ColourSource {
+    Computed(SurfaceField),
+    File { name: String, component: Option<usize> },
+}
+
+impl ColourSource {
+    /// `NAME`, `NAME:COMPONENT` (0, 1, 2 or x, y, z) or `NAME:magnitude`: the file's array of that
+    /// name first, then the computed fields. The error lists what there is.
+    pub fn parse(spec: &str, mesh: &Mesh) -> Result<ColourSource, String> {
+        let (name, part) = match spec.rsplit_once(':') {
+            Some((n, p)) if mesh.point_data.iter().any(|a| a.name == n) => (n, Some(p)),
+            _ => (spec, None),
+        };
+        if let Some(a) = mesh.point_data.iter().find(|a| a.name == name) {
+            let component = match part.map(str::to_ascii_lowercase).as_deref() {
+                None | Some("magnitude") => None,
+                Some("x") => Some(0),
+                Some("y") => Some(1),
+                Some("z") => Some(2),
+                Some(p) => Some(p.parse::<usize>().map_err(|_| {
+                    format!("'{p}' is not a component: use 0 to {}, x, y, z or magnitude", a.components - 1)
+                })?),
+            };
+            if let Some(c) = component
+                && c >= a.components
+            {
+                return Err(format!("'{name}' has {} component(s): {c} is not one of them", a.components));
+            }
+            return Ok(ColourSource::File { name: name.to_owned(), component });
+        }
+        if let Some(f) = SurfaceField::parse(spec) {
+            return Ok(ColourSource::Computed(f));
+        }
+        let mut known: Vec<String> = mesh.point_data.iter().map(|a| a.name.clone()).collect();
+        known.extend(SurfaceField::ALL.iter().map(|f| f.name().to_owned()));
+        Err(format!("nothing to colour by is called '{spec}': use one of {}", known.join(", ")))
     }
-    finite.sort_unstable_by(f32::total_cmp);
-    let at = |q: f64| finite[((finite.len() - 1) as f64 * q).round() as usize];
-    let (lo, hi) = (at(0.02), at(0.98));
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (finite[0], finite[finite.len() - 1]) };
-    Some(([lo, hi], [finite[0], finite[finite.len() - 1]]))
+
+    /// Every source a model offers: the computed fields, then the file's arrays (vectors by length).
+    pub fn all(mesh: &Mesh) -> Vec<ColourSource> {
+        let mut out: Vec<ColourSource> = SurfaceField::ALL.iter().map(|&f| ColourSource::Computed(f)).collect();
+        out.extend(mesh.point_data.iter().map(|a| ColourSource::File { name: a.name.clone(), component: None }));
+        out
+    }
+
+    /// What a legend or menu calls it.
+    pub fn label(&self) -> String {
+        match self {
+            ColourSource::Computed(f) => f.label().to_owned(),
+            ColourSource::File { name, component: None } => name.clone(),
+            ColourSource::File { name, component: Some(c) } => format!("{name} [{c}]"),
+        }
+    }
+
+    pub fn needs_centerlines(&self) -> bool {
+        matches!(self, ColourSource::Computed(f) if f.needs_centerlines())
+    }
+
+    /// The values at each vertex, and whether they are labels: branches, and integer arrays of
+    /// at most 16 distinct values.
+    pub fn values(&self, mesh: &Mesh, options: &Options) -> Result<(Vec<f32>, bool), AnatomyError> {
+        match self {
+            ColourSource::Computed(f) => Ok((compute(mesh, *f, options)?, f.is_categorical())),
+            ColourSource::File { name, component } => {
+                let Some(a) = mesh.point_data.iter().find(|a| &a.name == name) else { return Ok((Vec::new(), false)) };
+                let values = match component {
+                    Some(c) => a.component(*c),
+                    None if a.components == 1 => a.values.clone(),
+                    None => a.magnitude(),
+                };
+                let mut distinct: Vec<f32> = Vec::new();
+                let labels = values.iter().filter(|v| v.is_finite()).all(|&v| {
+                    if v.fract() != 0.0 {
+                        return false;
+                    }
+                    if !distinct.contains(&v) {
+                        distinct.push(v);
+                    }
+                    distinct.len() <= 16
+                }) && !distinct.is_empty();
+                Ok((values, labels))
+            }
+        }
+    }
 }

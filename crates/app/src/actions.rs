@@ -69,7 +69,7 @@ impl VenaApp {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
             }
             Action::CancelLoad => {
-                if !self.anatomy.cancel() {
+                if !self.anatomy.cancel() && !self.colouring.cancel() {
                     self.models.cancel();
                 }
             }
@@ -90,6 +90,15 @@ impl VenaApp {
                     self.compute_centerlines(ctx);
                 }
                 self.anatomy.marks = !self.anatomy.marks;
+            }
+            Action::CycleColourBy => {
+                let all =
+                    self.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
+                let next = match &self.colouring.field {
+                    None => all.first().cloned(),
+                    Some(f) => all.iter().position(|g| g == f).and_then(|i| all.get(i + 1).cloned()),
+                };
+                self.colouring.choose(next);
             }
             Action::BranchList => {
                 if self.anatomy.result.is_none() {

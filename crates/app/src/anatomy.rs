@@ -67,7 +67,9 @@ impl Anatomy {
             let report = progress.clone();
             let options = vena_anatomy::Options {
                 cancel: Some(cancel.clone()),
-                progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(&capitalised(stage), f * 0.9))),
+                progress: Some(Arc::new(move |stage: &'static str, f: f32| {
+                    report.set(&crate::bindings::capitalised(stage), f * 0.9)
+                })),
                 ..vena_anatomy::Options::default()
             };
             let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
@@ -329,9 +331,4 @@ impl Anatomy {
             });
         });
     }
-}
-
-fn capitalised(s: &str) -> String {
-    let mut c = s.chars();
-    c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
 }

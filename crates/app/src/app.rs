@@ -50,6 +50,8 @@ pub struct VenaApp {
     pub models: Models,
     /// The centrelines of the model on screen, and how they are shown.
     pub anatomy: crate::anatomy::Anatomy,
+    /// Colour by value (View > Colour by).
+    pub colouring: crate::colour::Colouring,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
@@ -110,6 +112,7 @@ impl VenaApp {
             scene: None,
             models: Models::default(),
             anatomy: crate::anatomy::Anatomy::default(),
+            colouring: crate::colour::Colouring::default(),
             view,
             gpu,
             control: ViewControl::default(),
@@ -201,7 +204,8 @@ impl VenaApp {
                 Event::Notice(n) => self.notify(n),
             }
         }
-        for event in self.anatomy.poll() {
+        let coloured = self.colouring.update(self.models.shown_mut(), self.gpu.as_ref(), ctx);
+        for event in self.anatomy.poll().into_iter().chain(coloured) {
             match event {
                 Event::Error(e) => self.errors.push(e),
                 Event::Notice(n) => self.notify(n),
@@ -265,7 +269,7 @@ impl eframe::App for VenaApp {
             self.open(Some(p), &ctx);
         }
         self.keyboard(&ctx);
-        if self.models.busy() || self.anatomy.job().is_some() {
+        if self.models.busy() || self.anatomy.job().is_some() || self.colouring.job().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         self.keep_window_size(&ctx);

@@ -30,6 +30,7 @@ pub enum Action {
     BranchColours,
     CenterlineMarks,
     BranchList,
+    CycleColourBy,
 }
 
 impl Action {
@@ -57,11 +58,15 @@ impl Action {
             Action::BranchColours => "Colour the surface by vessel branch".to_owned(),
             Action::CenterlineMarks => "Mark the vessel ends and bifurcations".to_owned(),
             Action::BranchList => "List the branches and bifurcations with their measurements".to_owned(),
+            Action::CycleColourBy => {
+                "Colour by the next value: mean and Gaussian curvature, radius, branch, the file's arrays, none"
+                    .to_owned()
+            }
         }
     }
 }
 
-fn capitalised(s: &str) -> String {
+pub(crate) fn capitalised(s: &str) -> String {
     let mut c = s.chars();
     c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
 }
@@ -113,6 +118,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::B, modifiers: NONE, action: Action::BranchColours },
     Binding { key: Key::M, modifiers: NONE, action: Action::CenterlineMarks },
     Binding { key: Key::N, modifiers: NONE, action: Action::BranchList },
+    Binding { key: Key::V, modifiers: NONE, action: Action::CycleColourBy },
 ];
 
 /// The key that runs `action`, for menus.

@@ -25,6 +25,10 @@ pub const NOTES: &[&str] = &[
      read them. B colours the surface by branch, M marks the ends (the source in green) and bifurcations, N lists \
      the branches with their lengths, tortuosity and radii and the bifurcations' angles. The lines are drawn over \
      the surface, in mono views.",
+    "Colour by value (V, View > Colour by, View > Colour map): mean or Gaussian curvature, the radius (the \
+     distance to the centreline) or the branch, computed in the background for the model or level on screen, \
+     with a legend of the map's range and the values' true range. Values are interpolated across each triangle \
+     and looked up per pixel; labels are not blended; grey means no value (an open edge, for curvature).",
 ];
 
 /// Every line of the help, as (keys, what they do): what the window shows and the tests check.

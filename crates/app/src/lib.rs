@@ -8,6 +8,7 @@ pub mod anatomy;
 pub mod app;
 mod benchmark;
 pub mod bindings;
+pub mod colour;
 mod dialogs;
 pub mod display;
 mod frame_log;

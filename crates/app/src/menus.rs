@@ -14,6 +14,8 @@ pub const SHADING: &str = "Shading";
 pub const STANDARD_VIEWS: &str = "Standard views";
 pub const ANTI_ALIASING: &str = "Anti-aliasing";
 pub const COLOURS: &str = "Colours";
+pub const COLOUR_BY: &str = "Colour by";
+pub const COLOUR_MAP: &str = "Colour map";
 pub const DISPLAY_ITEM: &str = "Display and window size…";
 pub const SUBDIVIDE: &str = "Subdivide";
 pub const STEREO: &str = "Stereo";
@@ -29,6 +31,8 @@ pub const MENU_PATHS: &[&str] = &[
     "View > Standard views",
     "View > Anti-aliasing",
     "View > Colours",
+    "View > Colour by",
+    "View > Colour map",
     "View > Display and window size…",
     "Subdivide",
     "Stereo",
@@ -93,6 +97,41 @@ impl VenaApp {
                 let text = format!("{}    {}", crate::labels::shading(m), shortcut_text(Action::Shading(m)));
                 if ui.radio(self.settings.render.shading == m, text).clicked() {
                     self.act(Action::Shading(m), ctx);
+                    ui.close();
+                }
+            }
+        });
+        ui.menu_button(COLOUR_BY, |ui| {
+            if ui
+                .radio(
+                    self.colouring.field.is_none(),
+                    format!("Nothing (the material colour)    {}", shortcut_text(Action::CycleColourBy)),
+                )
+                .clicked()
+            {
+                self.colouring.choose(None);
+                ui.close();
+            }
+            let all = self.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
+            for f in all {
+                let chosen = self.colouring.field.as_ref() == Some(&f);
+                if ui.radio(chosen, crate::bindings::capitalised(&f.label())).clicked() {
+                    self.colouring.choose(Some(f));
+                    ui.close();
+                }
+            }
+        });
+        ui.menu_button(COLOUR_MAP, |ui| {
+            if ui
+                .radio(self.colouring.map.is_none(), "Automatic (diverging for signed values, categorical for labels)")
+                .clicked()
+            {
+                self.colouring.set_map(None);
+                ui.close();
+            }
+            for m in vena_render::ColorMap::ALL {
+                if ui.radio(self.colouring.map == Some(m), m.name()).clicked() {
+                    self.colouring.set_map(Some(m));
                     ui.close();
                 }
             }
@@ -273,6 +312,14 @@ impl VenaApp {
                 ui.label(format!("{stage} {label}…"));
                 ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
                 cancel |= ui.button("Cancel").clicked();
+            }
+            if let Some((label, (stage, fraction))) = self.colouring.job() {
+                ui.separator();
+                ui.label(format!("{stage} {label}…"));
+                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
+                if ui.button("Cancel").clicked() {
+                    self.colouring.cancel();
+                }
             }
             if let Some((label, (stage, fraction))) = self.anatomy.job() {
                 ui.separator();

@@ -101,7 +101,7 @@ impl Models {
         }
     }
 
-    fn shown_mut(&mut self) -> Option<&mut Model> {
+    pub fn shown_mut(&mut self) -> Option<&mut Model> {
         match self.level {
             0 => self.base.as_mut(),
             l => self.levels.get_mut(l - 1),

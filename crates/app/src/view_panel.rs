@@ -58,13 +58,15 @@ impl VenaApp {
                     // the rows follow the window (the picture is redrawn only if they must).
                     ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
                 }
-                let options = view_options(&self.settings, scene, self.view_corner);
+                let mut options = view_options(&self.settings, scene, self.view_corner);
                 let model = self.anatomy.instead_of(model);
+                options.color_by = self.colouring.color_by(model.generation);
                 draw_ms = view.paint(&painter, rect, size, model, scene, &options, moving);
                 // The lines follow the centre camera: not drawn over a stereo pair.
                 if !self.settings.stereo.on {
                     self.anatomy.paint(&painter, rect, scene, input.hover);
                 }
+                self.colouring.legend(&painter, rect, model.generation);
                 if let Some(e) = view.error.take()
                     && !self.errors.contains(&e)
                 {

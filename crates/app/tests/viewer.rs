@@ -750,3 +750,34 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.as_ref().is_some_and(|m| m.path.is_none()));
     assert!(h.state().anatomy.result.is_none() && !h.state().anatomy.colour_by_branch);
 }
+
+#[test]
+fn colour_by_key_colours_the_surface_and_follows_the_level() {
+    use vena_anatomy::field::{ColourSource, SurfaceField};
+    let mut h = aneurysm();
+    h.key_press(Key::H);
+    let (plain, _) = view_pixels(&mut h);
+    // V: mean curvature first, then Gaussian curvature, then the radius.
+    for _ in 0..3 {
+        h.key_press(Key::V);
+        h.step();
+    }
+    assert_eq!(h.state().colouring.field, Some(ColourSource::Computed(SurfaceField::Radius)));
+    let generation = h.state().shown().unwrap().generation;
+    wait_until(&mut h, |app| app.colouring.color_by(generation).is_some());
+    let (coloured, _) = view_pixels(&mut h);
+    assert_ne!(plain, coloured);
+    let greenish = coloured.pixels().filter(|p| u16::from(p[1]) > u16::from(p[0]) + 30).count();
+    assert!(greenish > 1000, "viridis shows: {greenish} greenish pixels");
+    // A subdivided level gets its own values.
+    h.key_press(Key::Plus);
+    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    let level = h.state().shown().unwrap().generation;
+    wait_until(&mut h, |app| app.colouring.color_by(level).is_some());
+    // V past the last field turns colouring off.
+    h.key_press(Key::V);
+    h.key_press(Key::V);
+    h.step();
+    assert_eq!(h.state().colouring.field, None);
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+}

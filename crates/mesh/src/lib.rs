@@ -22,7 +22,7 @@ pub mod warning;
 pub use error::{ErrorKind, LoadError};
 pub use io::write::{WriteFormat, save};
 pub use io::{Format, LoadOptions, Loaded, NormalsSource, Stage, load, load_bytes, load_with};
-pub use mesh::{Bounds, Group, Mesh};
+pub use mesh::{Bounds, Group, Mesh, PointArray};
 pub use normals::compute_normals;
 pub use orient::{OrientReport, Orientation};
 pub use stats::MeshStats;

@@ -21,8 +21,37 @@ pub struct Mesh {
     /// Per-vertex linear RGB in 0..=1, when the file carries vertex colours.
     pub colors: Option<Vec<[f32; 3]>>,
     pub groups: Vec<Group>,
+    /// The file's values per vertex (simulation results, wall thickness, labels), in file order.
+    pub point_data: Vec<PointArray>,
     /// What the reader fixed, skipped or could not use; shown to the user, never fatal.
     pub warnings: Vec<Warning>,
+}
+
+/// A named array of values per vertex, `components` each (1 for a scalar, 3 for a vector).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointArray {
+    pub name: String,
+    pub components: usize,
+    /// `components` values per vertex, vertex after vertex.
+    pub values: Vec<f32>,
+}
+
+impl PointArray {
+    /// One component per vertex.
+    pub fn component(&self, c: usize) -> Vec<f32> {
+        self.values.chunks_exact(self.components.max(1)).map(|v| v.get(c).copied().unwrap_or(f32::NAN)).collect()
+    }
+
+    /// The length of each vertex's vector (the value itself for a scalar).
+    pub fn magnitude(&self) -> Vec<f32> {
+        self.values.chunks_exact(self.components.max(1)).map(|v| v.iter().map(|x| x * x).sum::<f32>().sqrt()).collect()
+    }
+
+    /// The least and greatest finite value of any component, if any is finite.
+    pub fn range(&self) -> Option<[f32; 2]> {
+        let finite = self.values.iter().copied().filter(|v| v.is_finite());
+        finite.fold(None, |r: Option<[f32; 2]>, v| Some(r.map_or([v, v], |[lo, hi]| [lo.min(v), hi.max(v)])))
+    }
 }
 
 /// A named run of triangles: an OBJ `g`/`o`/`usemtl` section, a PLY/VTK part, a vessel of the sample.
@@ -161,6 +190,16 @@ impl Mesh {
             self.colors.as_ref().and_then(|c| c.iter().position(|c| !c.iter().all(|x| (0.0..=1.0).contains(x))))
         {
             return Err(format!("vertex {bad} has a colour component that is not a number from 0 to 1"));
+        }
+        for a in &self.point_data {
+            if a.components == 0 || a.values.len() != a.components * n {
+                return Err(format!(
+                    "point data '{}' has {} values for {n} vertices of {} components",
+                    a.name,
+                    a.values.len(),
+                    a.components
+                ));
+            }
         }
         for (what, attr) in [("normals", &self.normals), ("colors", &self.colors)] {
             if let Some(a) = attr

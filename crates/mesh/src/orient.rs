@@ -69,6 +69,7 @@ pub fn orient_loaded(mesh: &Mesh, topology: &mut Topology) -> (OrientReport, Opt
         triangles,
         colors: mesh.colors.clone(),
         groups: mesh.groups.clone(),
+        point_data: mesh.point_data.clone(),
         warnings,
     };
     (report, Some(oriented))

@@ -159,7 +159,7 @@ pub fn neck_veins_with_voxel(voxel: f32) -> Mesh {
     }
     let triangles: Vec<[u32; 3]> = owned.into_iter().map(|(_, t)| t).collect();
     let normals = compute_normals(&positions, &triangles);
-    Mesh { positions, triangles, normals: Some(normals), colors: None, groups, warnings: Vec::new() }
+    Mesh { positions, triangles, normals: Some(normals), groups, ..Mesh::default() }
 }
 
 /// Vessel names and their centre lines as short tapered segments along Catmull–Rom splines.
@@ -402,12 +402,5 @@ pub fn icosphere(level: u32) -> Mesh {
     let positions: Vec<[f32; 3]> = positions.into_iter().map(|p| p.to_array()).collect();
     let normals = compute_normals(&positions, &triangles);
     let n = triangles.len() as u32;
-    Mesh {
-        positions,
-        triangles,
-        normals: Some(normals),
-        colors: None,
-        groups: vec![Group::new("sphere", 0..n)],
-        warnings: Vec::new(),
-    }
+    Mesh { positions, triangles, normals: Some(normals), groups: vec![Group::new("sphere", 0..n)], ..Mesh::default() }
 }

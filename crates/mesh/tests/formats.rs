@@ -151,3 +151,25 @@ fn format_detection_by_content() {
     std::fs::copy(common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj"), &obj).unwrap();
     assert_eq!(vena_mesh::load_with(&obj, &LoadOptions::default()).unwrap().format, Format::Obj);
 }
+
+#[test]
+fn vtp_point_data_arrays_are_kept_in_every_layout() {
+    for layout in ["ascii", "binary", "appended", "zlib"] {
+        let name = format!("sphere_arrays_{layout}.vtp");
+        let m = common::load_keep(&common::fixture(&name));
+        let names: Vec<(&str, usize)> = m.point_data.iter().map(|a| (a.name.as_str(), a.components)).collect();
+        // The Normals array is the normals, not data.
+        assert_eq!(names, [("Pressure", 1), ("Velocity", 3), ("Label", 1)], "{name}");
+        for (v, p) in m.positions.iter().enumerate() {
+            let pressure = m.point_data[0].values[v];
+            assert!((pressure - 10.0 * p[2]).abs() < 1e-4, "{name}: Pressure at vertex {v} is {pressure}");
+            let velocity = &m.point_data[1].values[3 * v..3 * v + 3];
+            assert!((velocity[0] - p[0]).abs() < 1e-5 && (velocity[1] + p[1]).abs() < 1e-5 && velocity[2] == 0.5);
+            assert_eq!(m.point_data[2].values[v], if p[2] < 0.0 { 0.0 } else { 1.0 });
+        }
+        assert_eq!(m.point_data[0].range(), Some([-20.0, 20.0]), "{name}");
+        let speed = m.point_data[1].magnitude();
+        assert!((speed[0] - (m.positions[0][0].hypot(m.positions[0][1]).hypot(0.5))).abs() < 1e-5);
+        assert_eq!(m.validate(), Ok(()));
+    }
+}

@@ -435,6 +435,41 @@ pub struct ColorBy {
     pub range: [f32; 2],
 }
 
+impl ColorBy {
+    /// How `values` are shown by default, and their true range (least, greatest): the
+    /// categorical map for labels (each integer its entry), a diverging map centred on zero for
+    /// signed values, else viridis; over the 2nd to 98th percentile, so a few outliers do not wash
+    /// out the map. `map` overrides the map. `None` when no value is finite.
+    pub fn automatic(values: &[f32], labels: bool, map: Option<ColorMap>) -> Option<(ColorBy, [f32; 2])> {
+        let mut finite: Vec<f32> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        if finite.is_empty() {
+            return None;
+        }
+        finite.sort_unstable_by(f32::total_cmp);
+        let full = [finite[0], finite[finite.len() - 1]];
+        let at = |q: f64| finite[((finite.len() - 1) as f64 * q).round() as usize];
+        let robust = if at(0.98) > at(0.02) { [at(0.02), at(0.98)] } else { full };
+        let signed = robust[0] < 0.0 && robust[1] > 0.0;
+        let map = map.unwrap_or(if labels {
+            ColorMap::Categorical
+        } else if signed {
+            ColorMap::CoolWarm
+        } else {
+            ColorMap::Viridis
+        });
+        let range = match map {
+            ColorMap::Categorical => [-0.5, COLORMAP_TEXELS as f32 - 0.5],
+            ColorMap::CoolWarm if signed => {
+                let m = robust[0].abs().max(robust[1].abs());
+                [-m, m]
+            }
+            _ if full[0] == full[1] => [full[0] - 0.5, full[0] + 0.5],
+            _ => robust,
+        };
+        Some((ColorBy { map, range }, full))
+    }
+}
+
 /// Everything about how a picture looks (not where the camera is).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]

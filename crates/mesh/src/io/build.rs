@@ -21,6 +21,8 @@ pub(crate) struct RawMesh {
     pub colors: Option<Vec<[f32; 3]>>,
     /// The file's per-vertex normals, when asked for and present.
     pub normals: Option<Vec<[f32; 3]>>,
+    /// The file's other values per vertex.
+    pub point_data: Vec<crate::mesh::PointArray>,
     /// Group runs in triangle order; a run lasts until the next one starts.
     pub runs: Vec<Run>,
     pub warnings: Warnings,
@@ -104,6 +106,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         normals: Some(normals),
         colors: raw.colors,
         groups,
+        point_data: raw.point_data,
         warnings: raw.warnings.finish(|o| locate.locate(o)),
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
@@ -204,6 +207,14 @@ fn drop_unusable(raw: &mut RawMesh) {
         }
         if let Some(n) = raw.normals.as_mut() {
             keep(n);
+        }
+        for a in raw.point_data.iter_mut() {
+            let c = a.components;
+            let mut i = 0;
+            a.values.retain(|_| {
+                i += 1;
+                !bad[(i - 1) / c]
+            });
         }
         for t in raw.triangles.iter_mut() {
             for v in t.iter_mut() {

@@ -384,7 +384,7 @@ fn read_body(
         return Err(ParseError::at(max_index.1, kind));
     }
     let triangles = faces.into_triangles(&positions);
-    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings })
+    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data: Vec::new() })
 }
 
 /// Faces that are all triangles with nothing but the index list (what most writers, Vena

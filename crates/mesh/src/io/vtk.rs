@@ -232,7 +232,15 @@ impl<'a, 'c> Reader<'a, 'c> {
         if normals.as_ref().is_some_and(|n: &Vec<[f32; 3]>| n.len() != positions.len()) {
             normals = None;
         }
-        Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings: self.warnings })
+        Ok(RawMesh {
+            positions,
+            triangles,
+            colors,
+            normals,
+            runs: Vec::new(),
+            warnings: self.warnings,
+            point_data: Vec::new(),
+        })
     }
 
     fn count(&mut self, what: &str) -> ParseResult<usize> {

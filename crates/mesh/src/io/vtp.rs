@@ -237,7 +237,9 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     let mut faces = Faces::default();
     let mut warnings = Warnings::default();
     let mut normals_ok = keep_normals;
-    for piece in &pieces {
+    // Arrays every piece has (same name and components), concatenated piece after piece.
+    let mut point_data: Vec<crate::mesh::PointArray> = Vec::new();
+    for (k, piece) in pieces.iter().enumerate() {
         ctx.check()?;
         let base = positions.len() as u64;
         let find = |s: Section, name: Option<&str>| {
@@ -254,6 +256,37 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
         positions.extend(values.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]));
         if positions.len() > u32::MAX as usize {
             return Err(ErrorKind::TooLarge("more than 4 billion points".to_owned()).into());
+        }
+        let mut here = Vec::new();
+        for a in piece.arrays.iter().filter(|a| a.section == Section::PointData) {
+            if Some(a.name.as_str()) == piece.normals_name.as_deref() || a.components == 0 {
+                continue;
+            }
+            let v = decode(a, bytes, appended, layout)?;
+            if v.len() != piece.points * a.components {
+                warnings.add("skipped-array", None, || {
+                    format!("point data '{}' has {} values, not {} per point: skipped", a.name, v.len(), a.components)
+                });
+                continue;
+            }
+            here.push(crate::mesh::PointArray {
+                name: a.name.clone(),
+                components: a.components,
+                values: v.iter().map(|&x| x as f32).collect(),
+            });
+        }
+        if k == 0 {
+            point_data = here;
+        } else {
+            point_data.retain_mut(|p| {
+                match here.iter().position(|h| h.name == p.name && h.components == p.components) {
+                    Some(i) => {
+                        p.values.extend_from_slice(&here[i].values);
+                        true
+                    }
+                    None => false,
+                }
+            });
         }
         if normals_ok {
             let name = piece.normals_name.as_deref();
@@ -309,7 +342,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     }
     let triangles = faces.into_triangles(&positions);
     let normals = (normals_ok && normals.len() == positions.len()).then_some(normals);
-    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings })
+    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings, point_data })
 }
 
 fn push_array(pieces: &mut [Piece], array: Array, at: usize) -> ParseResult<()> {

@@ -210,7 +210,16 @@ fn level_once(mesh: &Mesh, options: &SubdivideOptions, report: &dyn Fn(f32)) -> 
         .collect();
     let colors = mesh.colors.as_ref().map(|c| child_colors(c, mesh, &edges, options.scheme));
     let normals = compute_normals(&positions, &triangles);
-    Mesh { positions, triangles, normals: Some(normals), colors, groups, warnings: mesh.warnings.clone() }
+    // The file's values per vertex are not interpolated yet: a subdivided level has none.
+    Mesh {
+        positions,
+        triangles,
+        normals: Some(normals),
+        colors,
+        groups,
+        point_data: Vec::new(),
+        warnings: mesh.warnings.clone(),
+    }
 }
 
 /// Colours of the new vertices: kept at old vertices, averaged at edge and face points.

@@ -1,0 +1,209 @@
+//! Colour by value in the viewer (View > Colour by): the field chosen is computed in a worker for
+//! the model on screen (again for each level or model shown), its values go to the model's GPU
+//! buffers, and a legend (colour bar, the field's name, the map's range and the values' true
+//! range) is drawn over the view.
+
+use std::sync::Arc;
+
+use vena_anatomy::field::ColourSource;
+use vena_render::{ColorBy, ColorMap, GpuContext};
+
+use crate::loader::{Job, JobError, Model};
+use crate::models::Event;
+
+/// The values of a field on one model, and how they are mapped.
+pub struct Applied {
+    pub generation: u64,
+    pub field: ColourSource,
+    pub values: Arc<Vec<f32>>,
+    /// Whether the values are labels.
+    pub labels: bool,
+    pub color_by: ColorBy,
+    /// The least and greatest value.
+    pub full: [f32; 2],
+}
+
+/// The values of a source (and whether they are labels), being computed.
+type ValuesJob = Job<(Vec<f32>, bool)>;
+
+#[derive(Default)]
+pub struct Colouring {
+    /// The field chosen (None: the material colour).
+    pub field: Option<ColourSource>,
+    /// The map chosen (None: the field's default).
+    pub map: Option<ColorMap>,
+    job: Option<(u64, ColourSource, ValuesJob)>,
+    pub applied: Option<Applied>,
+    /// A field that failed on a model is not tried again on it.
+    failed: Option<(u64, ColourSource)>,
+    /// Which model's values of which field its GPU buffers hold.
+    on_gpu: Option<(u64, ColourSource)>,
+}
+
+impl Colouring {
+    pub fn choose(&mut self, field: Option<ColourSource>) {
+        let off = field.is_none();
+        self.field = field;
+        if off {
+            self.applied = None;
+            if let Some((_, _, job)) = self.job.take() {
+                job.cancel();
+            }
+        }
+    }
+
+    pub fn set_map(&mut self, map: Option<ColorMap>) {
+        self.map = map;
+        if let Some(a) = &mut self.applied
+            && let Some((color_by, _)) = ColorBy::automatic(&a.values, a.labels, map)
+        {
+            a.color_by = color_by;
+        }
+    }
+
+    pub fn job(&self) -> Option<(&str, (String, f32))> {
+        self.job.as_ref().map(|(_, _, j)| (j.label(), j.progress()))
+    }
+
+    pub fn cancel(&mut self) -> bool {
+        match self.job.take() {
+            Some((_, _, job)) => {
+                job.cancel();
+                self.field = None;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Once a frame: starts the field's computation for the model on screen when it has not got
+    /// it, attaches finished values to the model's GPU buffers (again, if they were uploaded anew).
+    pub fn update(&mut self, shown: Option<&mut Model>, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
+        let mut events = Vec::new();
+        let (Some(field), Some(model)) = (self.field.clone(), shown) else { return events };
+        if let Some((generation, f, job)) = &self.job
+            && let Some(result) = job.poll()
+        {
+            let (generation, f) = (*generation, f.clone());
+            self.job = None;
+            match result {
+                Ok((values, labels)) => match ColorBy::automatic(&values, labels, self.map) {
+                    Some((color_by, full)) => {
+                        self.applied =
+                            Some(Applied { generation, field: f, values: Arc::new(values), labels, color_by, full })
+                    }
+                    None => {
+                        events.push(Event::Error(format!("The model has no value of {} anywhere.", f.label())));
+                        self.failed = Some((generation, f));
+                    }
+                },
+                Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => {
+                    events.push(Event::Error(format!("Cannot colour by {}: {e}", f.label())));
+                    self.failed = Some((generation, f));
+                }
+            }
+        }
+        let current = self.applied.as_ref().is_some_and(|a| a.generation == model.generation && a.field == field);
+        let running = self.job.as_ref().is_some_and(|(g, f, _)| *g == model.generation && *f == field);
+        if !current && !running && self.failed != Some((model.generation, field.clone())) {
+            let mesh = model.mesh.clone();
+            let source = field.clone();
+            let job = Job::spawn(field.label(), "Computing", ctx.clone(), move |cancel, progress| {
+                let report = progress.clone();
+                let options = vena_anatomy::Options {
+                    cancel: Some(cancel),
+                    progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(stage, f))),
+                    ..vena_anatomy::Options::default()
+                };
+                source.values(&mesh, &options).map_err(|e| match e {
+                    vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
+                    e => JobError::Failed(e.to_string()),
+                })
+            });
+            if let Some((_, _, old)) = self.job.replace((model.generation, field, job)) {
+                old.cancel();
+            }
+        }
+        if let (Some(a), Some(gpu_mesh), Some(ctx)) = (&self.applied, model.gpu.as_mut(), gpu)
+            && a.generation == model.generation
+            && (!gpu_mesh.has_scalars || self.on_gpu.as_ref() != Some(&(a.generation, a.field.clone())))
+        {
+            match gpu_mesh.set_scalars(ctx, &a.values) {
+                Ok(()) => self.on_gpu = Some((a.generation, a.field.clone())),
+                Err(e) => {
+                    self.failed = Some((model.generation, a.field.clone()));
+                    self.applied = None;
+                    events.push(Event::Error(format!("Cannot colour this model by value: {e}")));
+                }
+            }
+        }
+        events
+    }
+
+    /// How the model with `generation` is coloured now, if it is.
+    pub fn color_by(&self, generation: u64) -> Option<ColorBy> {
+        self.applied
+            .as_ref()
+            .filter(|a| a.generation == generation && Some(&a.field) == self.field.as_ref())
+            .map(|a| a.color_by)
+    }
+
+    /// The legend, at the top left of `rect` (clear of the pads and the notices).
+    pub fn legend(&self, painter: &egui::Painter, rect: egui::Rect, generation: u64) {
+        let Some(a) =
+            self.applied.as_ref().filter(|a| a.generation == generation && Some(&a.field) == self.field.as_ref())
+        else {
+            return;
+        };
+        let font = egui::FontId::proportional(12.0);
+        let white = egui::Color32::WHITE;
+        let (w, h) = (220.0, 14.0);
+        let origin = rect.left_top() + egui::vec2(20.0, 34.0);
+        let frame = egui::Rect::from_min_size(origin - egui::vec2(8.0, 22.0), egui::vec2(w + 16.0, 72.0));
+        painter.rect_filled(frame, 4.0, egui::Color32::from_black_alpha(170));
+        painter.text(origin - egui::vec2(0.0, 4.0), egui::Align2::LEFT_BOTTOM, a.field.label(), font.clone(), white);
+        let colour = |t: f32| {
+            let [r, g, b] = a.color_by.map.at(t);
+            egui::Color32::from_rgb(r, g, b)
+        };
+        if a.color_by.map == ColorMap::Categorical {
+            // A key: the first labels' colours, numbered.
+            let n = (a.full[1].max(0.0) as usize + 1).min(12);
+            let step = w / n as f32;
+            for k in 0..n {
+                let r = egui::Rect::from_min_size(origin + egui::vec2(k as f32 * step, 0.0), egui::vec2(step - 2.0, h));
+                let [cr, cg, cb] = vena_render::CATEGORICAL[k % vena_render::CATEGORICAL.len()];
+                painter.rect_filled(r, 1.0, egui::Color32::from_rgb(cr, cg, cb));
+                painter.text(
+                    r.center_bottom() + egui::vec2(0.0, 3.0),
+                    egui::Align2::CENTER_TOP,
+                    k.to_string(),
+                    font.clone(),
+                    white,
+                );
+            }
+        } else {
+            let steps = 64;
+            for k in 0..steps {
+                let x0 = origin.x + w * k as f32 / steps as f32;
+                let r = egui::Rect::from_min_max(
+                    egui::pos2(x0, origin.y),
+                    egui::pos2(x0 + w / steps as f32 + 0.5, origin.y + h),
+                );
+                painter.rect_filled(r, 0.0, colour((k as f32 + 0.5) / steps as f32));
+            }
+            let [lo, hi] = a.color_by.range;
+            let below = origin + egui::vec2(0.0, h + 3.0);
+            painter.text(below, egui::Align2::LEFT_TOP, format!("{lo:.3}"), font.clone(), white);
+            painter.text(below + egui::vec2(w, 0.0), egui::Align2::RIGHT_TOP, format!("{hi:.3}"), font.clone(), white);
+            painter.text(
+                below + egui::vec2(w / 2.0, 15.0),
+                egui::Align2::CENTER_TOP,
+                format!("values {:.3} to {:.3}", a.full[0], a.full[1]),
+                font,
+                egui::Color32::LIGHT_GRAY,
+            );
+        }
+    }
+}
