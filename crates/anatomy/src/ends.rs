@@ -34,8 +34,11 @@ pub struct End {
     pub kind: EndKind,
 }
 
-/// A boundary loop as vertex indices, in order.
-pub(crate) type Loop = Vec<u32>;
+/// A boundary loop: its vertices in order, and the triangle along each of its edges.
+pub(crate) struct Loop {
+    pub vertices: Vec<u32>,
+    pub triangles: Vec<u32>,
+}
 
 /// The closed boundary loops of `triangles`, whose adjacency `topology` is.
 pub(crate) fn boundary_loops(topology: &Topology, triangles: &[[u32; 3]]) -> Vec<Loop> {
@@ -56,9 +59,11 @@ pub(crate) fn boundary_loops(topology: &Topology, triangles: &[[u32; 3]]) -> Vec
         }
         let start = triangles[first as usize / 3][first as usize % 3];
         let mut vertices = vec![start];
+        let mut along = Vec::new();
         let mut h = first;
         let closed = loop {
             used.insert(h, true);
+            along.push(h / 3);
             let next_vertex = end_of(h);
             if next_vertex == start {
                 break true;
@@ -73,7 +78,7 @@ pub(crate) fn boundary_loops(topology: &Topology, triangles: &[[u32; 3]]) -> Vec
             }
         };
         if closed && vertices.len() >= 3 {
-            loops.push(vertices);
+            loops.push(Loop { vertices, triangles: along });
         }
     }
     loops
@@ -81,7 +86,9 @@ pub(crate) fn boundary_loops(topology: &Topology, triangles: &[[u32; 3]]) -> Vec
 
 /// The end a boundary loop makes: its barycentre, its normal pointing away from the wall beside it,
 /// and the radius of its area.
-pub(crate) fn end_of_loop(positions: &[Vec3], lp: &Loop, wall_side: Vec3) -> End {
+pub(crate) fn end_of_loop(positions: &[Vec3], triangles: &[[u32; 3]], lp: &Loop) -> End {
+    let wall_side = wall_beside(positions, triangles, lp);
+    let lp = &lp.vertices;
     let n = lp.len();
     let mut newell = Vec3::ZERO;
     let mut centre = Vec3::ZERO;
@@ -108,17 +115,13 @@ pub(crate) fn end_of_loop(positions: &[Vec3], lp: &Loop, wall_side: Vec3) -> End
 }
 
 /// The mean of the centroids of the triangles along a loop: a point on the wall just inside it.
-pub(crate) fn wall_beside(positions: &[Vec3], triangles: &[[u32; 3]], lp: &Loop) -> Vec3 {
-    let on_loop: std::collections::HashSet<u32> = lp.iter().copied().collect();
-    let mut sum = Vec3::ZERO;
-    let mut count = 0.0;
-    for t in triangles {
-        if t.iter().filter(|v| on_loop.contains(v)).count() >= 2 {
-            sum += (positions[t[0] as usize] + positions[t[1] as usize] + positions[t[2] as usize]) / 3.0;
-            count += 1.0;
-        }
-    }
-    if count > 0.0 { sum / count } else { positions[lp[0] as usize] }
+fn wall_beside(positions: &[Vec3], triangles: &[[u32; 3]], lp: &Loop) -> Vec3 {
+    let sum: Vec3 = lp
+        .triangles
+        .iter()
+        .map(|&t| triangles[t as usize].iter().map(|&v| positions[v as usize]).sum::<Vec3>() / 3.0)
+        .sum();
+    if lp.triangles.is_empty() { positions[lp.vertices[0] as usize] } else { sum / lp.triangles.len() as f32 }
 }
 
 /// Flat groups of a closed, outward-facing model: each a cap where a vessel was cut.

@@ -115,14 +115,13 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
     // Open ends, and caps over every boundary loop for the inside test.
     let topology = vena_mesh::Topology::build(positions.len(), &triangles);
     let loops = ends::boundary_loops(&topology, &triangles);
-    let loop_ends: Vec<End> =
-        loops.iter().map(|l| ends::end_of_loop(&positions, l, ends::wall_beside(&positions, &triangles, l))).collect();
+    let loop_ends: Vec<End> = loops.iter().map(|l| ends::end_of_loop(&positions, &triangles, l)).collect();
     let largest = loop_ends.iter().map(|e| e.radius).fold(0.0f32, f32::max);
     let mut capped_positions = positions.clone();
     let mut capped = triangles.clone();
     let mut found: Vec<End> = Vec::new();
     let mut holes = 0;
-    for (l, e) in loops.iter().zip(&loop_ends) {
+    for (l, e) in loops.iter().map(|l| &l.vertices).zip(&loop_ends) {
         let centre = capped_positions.len() as u32;
         capped_positions.push(Vec3::from(e.position));
         for k in 0..l.len() {

@@ -181,3 +181,25 @@ fn radius_field_is_the_distance_to_the_centreline() {
     }
     assert!(checked > 100);
 }
+
+#[test]
+fn holes_in_the_wall_are_capped_not_ends() {
+    // A tube with 300 single triangles missing: 300 small boundary loops besides its two ends.
+    let (r, length) = (1.0, 12.0);
+    let mut mesh = shapes::straight_tube(r, length);
+    let n = mesh.triangles.len();
+    let mut k = 0;
+    mesh.triangles.retain(|_| {
+        k += 1;
+        !(k % 37 == 0 && k > 64 * 2 * 4 && k < n - 64 * 2 * 4)
+    });
+    mesh.groups = vec![vena_mesh::Group::new("vessel", 0..mesh.triangles.len() as u32)];
+    let c = compute(&mesh);
+    assert_eq!(c.ends.len(), 2, "{:?}", c.ends.len());
+    assert!(c.warnings.iter().any(|w| w.contains("small hole")), "{:?}", c.warnings);
+    assert_eq!(c.branches.len(), 1);
+    for (p, inscribed, _) in points_away_from_ends(&c, 1.5 * r) {
+        assert!(Vec3::new(p.x, p.y, 0.0).length() < 0.03 * r, "point {p} off the axis");
+        assert!((inscribed - r).abs() < 0.03 * r);
+    }
+}
