@@ -190,7 +190,7 @@ pub fn colour_by(
         progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
         ..Options::default()
     };
-    let values = source.values(mesh, &options);
+    let values = source.values(mesh, &options, None);
     bar.finish_and_clear();
     let (values, labels) =
         values.with_context(|| format!("{}: cannot colour by {}", input.display(), source.label()))?;

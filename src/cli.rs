@@ -256,9 +256,20 @@ pub struct RenderArgs {
     pub lod: Lod,
     /// Colour the surface by a value per vertex: an array of the file's, NAME[:COMPONENT|:magnitude]
     /// (`vena info` lists them), or a computed field: curvature-mean, curvature-gaussian, radius
-    /// (the distance to the vessel's centreline) or branch.
+    /// (the distance to the vessel's centreline) or branch; or `group`: each of the file's groups
+    /// in its own colour.
     #[arg(long)]
     pub color_by: Option<String>,
+    /// Do not draw the group of this name (again for more; `vena info` lists the groups).
+    #[arg(long, value_name = "NAME")]
+    pub hide_group: Vec<String>,
+    /// Draw the group of this name in this colour, NAME=#rrggbb (again for more).
+    #[arg(long, value_name = "NAME=#RRGGBB", value_parser = parse_group_color)]
+    pub group_color: Vec<(String, vena_render::Srgb)>,
+    /// Cut the model along the plane through x,y,z with normal nx,ny,nz (model coordinates),
+    /// keeping the side the normal points to; a closed model's cut is drawn filled.
+    #[arg(long, value_name = "X,Y,Z,NX,NY,NZ", allow_hyphen_values = true, value_parser = parse_clip)]
+    pub clip: Option<vena_render::ClipPlane>,
     /// The colour map: viridis, cividis, magma, inferno, plasma, turbo, coolwarm, greys or
     /// categorical (default: coolwarm for signed values, categorical for branches, else viridis).
     #[arg(long, value_parser = parse_colormap)]
@@ -351,6 +362,15 @@ fn parse_view(s: &str) -> Result<vena_camera::StandardView, String> {
 
 fn parse_color(s: &str) -> Result<vena_render::Srgb, String> {
     vena_render::Srgb::parse(s).ok_or_else(|| format!("'{s}' is not a colour: expected #rrggbb"))
+}
+
+fn parse_group_color(s: &str) -> Result<(String, vena_render::Srgb), String> {
+    let (name, colour) = s.rsplit_once('=').ok_or_else(|| format!("'{s}' is not NAME=#rrggbb"))?;
+    Ok((name.to_owned(), parse_color(colour)?))
+}
+
+fn parse_clip(s: &str) -> Result<vena_render::ClipPlane, String> {
+    vena_render::ClipPlane::parse(s)
 }
 
 fn parse_background(s: &str) -> Result<vena_render::Background, String> {

@@ -44,6 +44,50 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
     o
 }
 
+/// `--color-by group`, unless the file has an array of that name.
+fn is_group_colouring(spec: &str, mesh: &vena_mesh::Mesh) -> bool {
+    spec.eq_ignore_ascii_case("group") && !mesh.point_data.iter().any(|a| a.name == spec)
+}
+
+/// How each group is drawn, from `--color-by group`, `--hide-group` and `--group-color`.
+fn group_styles(path: &Path, mesh: &vena_mesh::Mesh, args: &RenderArgs) -> Result<Vec<vena_render::GroupStyle>> {
+    let by_group = args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh));
+    if !by_group && args.hide_group.is_empty() && args.group_color.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut styles: Vec<vena_render::GroupStyle> = (0..mesh.groups.len())
+        .map(|k| vena_render::GroupStyle { visible: true, color: by_group.then(|| vena_render::group_color(k)) })
+        .collect();
+    let find = |name: &str| -> Result<Vec<usize>> {
+        let found: Vec<usize> =
+            mesh.groups.iter().enumerate().filter(|(_, g)| g.name == name).map(|(k, _)| k).collect();
+        if found.is_empty() {
+            let names: Vec<&str> = mesh.groups.iter().map(|g| g.name.as_str()).collect();
+            anyhow::bail!(
+                "{}: no group is called '{name}': {}",
+                path.display(),
+                if names.is_empty() {
+                    "the model has no groups".to_owned()
+                } else {
+                    format!("use one of {}", names.join(", "))
+                }
+            );
+        }
+        Ok(found)
+    };
+    for name in &args.hide_group {
+        for k in find(name)? {
+            styles[k].visible = false;
+        }
+    }
+    for (name, colour) in &args.group_color {
+        for k in find(name)? {
+            styles[k].color = Some(*colour);
+        }
+    }
+    Ok(styles)
+}
+
 /// The camera of SPEC §1.5 for a model with these bounds, for a view of `aspect`: centred, at
 /// d = r / tan(θ/2). Returns the model matrix, the camera and the model's radius.
 pub fn framed_camera(
@@ -94,9 +138,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     steps.mark("upload");
     let mut options = options;
-    if let Some(spec) = &args.color_by {
+    options.clip = args.clip;
+    options.groups = group_styles(&path, mesh, args)?;
+    if let Some(spec) = args.color_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
         let source = vena_anatomy::field::ColourSource::parse(spec, mesh)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            .map_err(|e| anyhow::anyhow!("{}: {e}, or group (each group in its own colour)", path.display()))?;
         let (color_by, summary) = crate::anatomy::colour_by(&path, mesh, &source, args.colormap, args.range)?;
         gpu_mesh.set_scalars(&ctx, &summary.values)?;
         options.color_by = Some(color_by);

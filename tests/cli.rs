@@ -451,3 +451,35 @@ fn info_lists_and_render_colours_by_the_files_arrays() {
     let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "Speed"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("use one of Pressure, Velocity, Label, curvature-mean"));
 }
+
+#[test]
+fn render_colours_hides_and_cuts_groups() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = |name: &str| dir.path().join(name);
+    let render = |out: &Path, extra: &[&str]| {
+        let mut args = vec!["render", "sample", "-o", s(out), "--size", "320x240"];
+        args.extend_from_slice(extra);
+        let o = vena(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(out).unwrap().to_rgb8()
+    };
+    let plain = render(&png("plain.png"), &[]);
+    let grouped = render(&png("grouped.png"), &["--color-by", "group"]);
+    // Red vessels turn many colours: count the pixels whose blue or green beats red.
+    let not_red = |img: &image::RgbImage| img.pixels().filter(|p| p[1].max(p[2]) > p[0].saturating_add(30)).count();
+    assert!(not_red(&grouped) > 1500 && not_red(&plain) < 100, "{} of the vessel pixels", not_red(&grouped));
+    let hidden = render(&png("hidden.png"), &["--hide-group", "superior vena cava"]);
+    let changed = plain.pixels().zip(hidden.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "hiding the superior vena cava changed {changed} pixels");
+    let blue = render(&png("blue.png"), &["--group-color", "superior vena cava=#0050ff"]);
+    assert!(not_red(&blue) > 300 && not_red(&blue) < not_red(&grouped));
+    let cut = render(&png("cut.png"), &["--clip", "0,0,0,0,0,-1"]);
+    assert!(cut != plain, "the cut changes the picture");
+    // Unknown groups list the known ones; a bad plane says what a plane is.
+    let out = vena(&["render", "sample", "-o", s(&png("x.png")), "--hide-group", "aorta"]);
+    assert!(!out.status.success());
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("no group is called 'aorta'") && said.contains("superior vena cava"), "{said}");
+    let out = vena(&["render", "sample", "-o", s(&png("x.png")), "--clip", "0,0,1"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("six numbers"));
+}

@@ -3,7 +3,7 @@
 
 use vena_mesh::Mesh;
 
-use crate::{AnatomyError, Options, centerlines};
+use crate::{AnatomyError, Centerlines, Options, centerlines};
 
 /// A value per vertex computed from the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,16 +64,25 @@ impl SurfaceField {
     }
 }
 
-/// The values of `field` at each vertex of `mesh` (NaN where it has none). The centrelines the
-/// vessel fields need are computed with `options`.
-pub fn compute(mesh: &Mesh, field: SurfaceField, options: &Options) -> Result<Vec<f32>, AnatomyError> {
+/// The values of `field` at each vertex of `mesh` (NaN where it has none). The vessel fields use
+/// `known` centrelines of this mesh when given, else compute them with `options`.
+pub fn compute(
+    mesh: &Mesh,
+    field: SurfaceField,
+    options: &Options,
+    known: Option<&Centerlines>,
+) -> Result<Vec<f32>, AnatomyError> {
+    let vessel = |mesh: &Mesh| -> Result<(Vec<f32>, Vec<u32>), AnatomyError> {
+        Ok(match known {
+            Some(c) => c.vertex_fields(mesh),
+            None => centerlines(mesh, options)?.vertex_fields(mesh),
+        })
+    };
     Ok(match field {
         SurfaceField::MeanCurvature => vena_mesh::fields::curvatures(mesh).0,
         SurfaceField::GaussianCurvature => vena_mesh::fields::curvatures(mesh).1,
-        SurfaceField::Radius => centerlines(mesh, options)?.vertex_fields(mesh).0,
-        SurfaceField::Branch => {
-            centerlines(mesh, options)?.vertex_fields(mesh).1.into_iter().map(|b| b as f32).collect()
-        }
+        SurfaceField::Radius => vessel(mesh)?.0,
+        SurfaceField::Branch => vessel(mesh)?.1.into_iter().map(|b| b as f32).collect(),
     })
 }
 
@@ -140,9 +149,15 @@ impl ColourSource {
 
     /// The values at each vertex, and whether they are labels: branches, and integer arrays of
     /// at most 16 distinct values.
-    pub fn values(&self, mesh: &Mesh, options: &Options) -> Result<(Vec<f32>, bool), AnatomyError> {
+    /// `known`: centrelines of this mesh already computed.
+    pub fn values(
+        &self,
+        mesh: &Mesh,
+        options: &Options,
+        known: Option<&Centerlines>,
+    ) -> Result<(Vec<f32>, bool), AnatomyError> {
         match self {
-            ColourSource::Computed(f) => Ok((compute(mesh, *f, options)?, f.is_categorical())),
+            ColourSource::Computed(f) => Ok((compute(mesh, *f, options, known)?, f.is_categorical())),
             ColourSource::File { name, component } => {
                 let Some(a) = mesh.point_data.iter().find(|a| &a.name == name) else { return Ok((Vec::new(), false)) };
                 let values = match component {

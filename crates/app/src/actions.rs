@@ -8,17 +8,34 @@ use vena_camera::FlyInput;
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
 use crate::loader::{Job, JobError};
+use vena_anatomy::field::{ColourSource, SurfaceField};
 
 impl VenaApp {
-    /// Runs an action from a key or a menu.
+    pub(crate) fn coloured_by_branch(&self) -> bool {
+        self.colouring.field == Some(ColourSource::Computed(SurfaceField::Branch))
+    }
+
+    /// Colours the surface by branch (computing the centrelines first, shown, when there are none)
+    /// or not.
+    pub(crate) fn colour_by_branch(&mut self, on: bool, ctx: &egui::Context) {
+        if on
+            && let Some(model) = self.models.shown()
+            && matches!(self.anatomy.of(model.generation), crate::anatomy::Known::No)
+        {
+            self.compute_centerlines(ctx);
+        }
+        self.colouring.choose(on.then_some(ColourSource::Computed(SurfaceField::Branch)));
+    }
+
     /// Starts computing the centrelines of the model on screen.
     pub(crate) fn compute_centerlines(&mut self, ctx: &egui::Context) {
         match self.models.shown() {
-            Some(model) => self.anatomy.compute(model, self.gpu.clone(), ctx),
+            Some(model) => self.anatomy.compute(model, ctx),
             None => self.errors.push("Open a model first: there is nothing to find centrelines in.".to_owned()),
         }
     }
 
+    /// Runs an action from a key or a menu.
     pub fn act(&mut self, action: Action, ctx: &egui::Context) {
         let aspect = self.aspect();
         match action {
@@ -79,11 +96,13 @@ impl VenaApp {
                 }
                 _ => self.compute_centerlines(ctx),
             },
-            Action::BranchColours => {
-                if self.anatomy.result.is_none() {
-                    self.compute_centerlines(ctx);
+            Action::BranchColours => self.colour_by_branch(!self.coloured_by_branch(), ctx),
+            Action::GroupsPanel => self.groups.open = !self.groups.open,
+            Action::ToggleClipping => {
+                self.clipping.on = !self.clipping.on;
+                if self.clipping.on {
+                    self.clipping.open = true;
                 }
-                self.anatomy.colour_by_branch = !self.anatomy.colour_by_branch;
             }
             Action::CenterlineMarks => {
                 if self.anatomy.result.is_none() {
@@ -92,8 +111,7 @@ impl VenaApp {
                 self.anatomy.marks = !self.anatomy.marks;
             }
             Action::CycleColourBy => {
-                let all =
-                    self.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
+                let all = self.models.shown().map(|m| ColourSource::all(&m.mesh)).unwrap_or_default();
                 let next = match &self.colouring.field {
                     None => all.first().cloned(),
                     Some(f) => all.iter().position(|g| g == f).and_then(|i| all.get(i + 1).cloned()),
@@ -145,7 +163,7 @@ impl VenaApp {
             self.save_pending = None;
             return;
         };
-        let options = crate::view_panel::view_options(&self.settings, scene, self.view_corner);
+        let options = self.frame_options(scene, model);
         let Some(picture) = view.read_full(model, scene, &options, self.view_size) else {
             // Not finished yet: the view is drawing it (or the view moves, or edges are coming).
             ctx.request_repaint_after(std::time::Duration::from_millis(50));

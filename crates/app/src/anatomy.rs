@@ -4,121 +4,81 @@
 //! and the list of branches and bifurcations with their measurements.
 
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
 
 use glam::Vec3;
 use vena_anatomy::{Centerlines, EndKind, Node};
-use vena_render::{GpuContext, GpuMesh};
 
 use crate::loader::{Job, JobError, Model};
 use crate::models::Event;
 use crate::scene::Scene;
 
-/// Colour-blind-safe categorical colours (Okabe and Ito) for branches, in sRGB.
-pub const BRANCH_COLOURS: [[u8; 3]; 8] = [
-    [230, 159, 0],
-    [86, 180, 233],
-    [0, 158, 115],
-    [240, 228, 66],
-    [0, 114, 178],
-    [213, 94, 0],
-    [204, 121, 167],
-    [160, 160, 160],
-];
-
+/// A branch's colour: the categorical colours the surface is coloured by branch with.
 pub fn branch_colour(branch: usize) -> egui::Color32 {
-    let [r, g, b] = BRANCH_COLOURS[branch % BRANCH_COLOURS.len()];
+    let [r, g, b] = vena_render::CATEGORICAL[branch % vena_render::CATEGORICAL.len()];
     egui::Color32::from_rgb(r, g, b)
 }
 
-/// Centrelines and what was made from them, for one model.
+/// Centrelines of one model.
 pub struct Computed {
     /// The model they were computed for.
     pub generation: u64,
     pub centerlines: Arc<Centerlines>,
-    /// The model again with a colour per branch, on the GPU.
-    pub coloured: Option<Model>,
     pub seconds: f32,
+}
+
+/// What is known of one model's centrelines.
+pub enum Known {
+    Done(Arc<Centerlines>),
+    /// Being computed.
+    Coming,
+    No,
 }
 
 #[derive(Default)]
 pub struct Anatomy {
-    job: Option<Job<Computed>>,
+    /// The computation running, and the model it is for.
+    job: Option<(u64, Job<Computed>)>,
     pub result: Option<Computed>,
     /// Draw the centrelines over the view.
     pub show: bool,
     /// Mark the ends and bifurcations.
     pub marks: bool,
-    /// Show the surface coloured by branch.
-    pub colour_by_branch: bool,
     pub list_open: bool,
 }
 
 impl Anatomy {
     /// Starts computing the centrelines of `model` (a running computation is cancelled).
-    pub fn compute(&mut self, model: &Model, gpu: Option<GpuContext>, ctx: &egui::Context) {
+    pub fn compute(&mut self, model: &Model, ctx: &egui::Context) {
         self.cancel();
         let mesh = model.mesh.clone();
-        let (generation, path, closed, bounds, level) =
-            (model.generation, model.path.clone(), model.closed, model.bounds, model.level);
+        let generation = model.generation;
         self.show = true;
-        self.job = Some(Job::spawn("the centrelines", "Finding ends", ctx.clone(), move |cancel, progress| {
-            let started = std::time::Instant::now();
-            let report = progress.clone();
-            let options = vena_anatomy::Options {
-                cancel: Some(cancel.clone()),
-                progress: Some(Arc::new(move |stage: &'static str, f: f32| {
-                    report.set(&crate::bindings::capitalised(stage), f * 0.9)
-                })),
-                ..vena_anatomy::Options::default()
-            };
-            let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
-                vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
-                e => JobError::Failed(format!("No centrelines: {e}.")),
-            })?;
-            let seconds = started.elapsed().as_secs_f32();
-            progress.set("Colouring the branches", 0.92);
-            let labels = centerlines.triangle_branches(&mesh);
-            let mut colours = vec![[0.8f32; 3]; mesh.positions.len()];
-            for (t, &b) in mesh.triangles.iter().zip(&labels) {
-                let linear = vena_render::Srgb(BRANCH_COLOURS[b as usize % BRANCH_COLOURS.len()]).to_linear();
-                for &v in t {
-                    colours[v as usize] = linear;
-                }
-            }
-            if cancel.load(Ordering::Relaxed) {
-                return Err(JobError::Cancelled);
-            }
-            let coloured_mesh = vena_mesh::Mesh { colors: Some(colours), ..(*mesh).clone() };
-            let coloured = match &gpu {
-                Some(ctx) => {
-                    let mut g = GpuMesh::upload(ctx, &coloured_mesh).map_err(|e| JobError::Failed(e.to_string()))?;
-                    g.closed = closed;
-                    let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
-                    Some(Model {
-                        path,
-                        mesh: Arc::new(coloured_mesh),
-                        gpu: Some(g),
-                        proxy: None,
-                        proxy_triangles: 0,
-                        closed,
-                        oriented: true,
-                        bounds,
-                        levels: None,
-                        level,
-                        generation: crate::loader::next_generation(),
-                    })
-                }
-                None => None,
-            };
-            Ok(Computed { generation, centerlines: Arc::new(centerlines), coloured, seconds })
-        }));
+        self.job = Some((
+            generation,
+            Job::spawn("the centrelines", "Finding ends", ctx.clone(), move |cancel, progress| {
+                let started = std::time::Instant::now();
+                let report = progress.clone();
+                let options = vena_anatomy::Options {
+                    cancel: Some(cancel),
+                    progress: Some(Arc::new(move |stage: &'static str, f: f32| {
+                        report.set(&crate::bindings::capitalised(stage), f)
+                    })),
+                    ..vena_anatomy::Options::default()
+                };
+                let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
+                    vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
+                    e => JobError::Failed(format!("No centrelines: {e}.")),
+                })?;
+                let seconds = started.elapsed().as_secs_f32();
+                Ok(Computed { generation, centerlines: Arc::new(centerlines), seconds })
+            }),
+        ));
     }
 
     /// Cancels a computation; whether there was one.
     pub fn cancel(&mut self) -> bool {
         match self.job.take() {
-            Some(job) => {
+            Some((_, job)) => {
                 job.cancel();
                 true
             }
@@ -130,16 +90,24 @@ impl Anatomy {
     pub fn clear(&mut self) {
         self.cancel();
         self.result = None;
-        self.colour_by_branch = false;
     }
 
     pub fn job(&self) -> Option<(&str, (String, f32))> {
-        self.job.as_ref().map(|j| (j.label(), j.progress()))
+        self.job.as_ref().map(|(_, j)| (j.label(), j.progress()))
+    }
+
+    /// The centrelines of the model with `generation`, as far as they are known.
+    pub fn of(&self, generation: u64) -> Known {
+        match (&self.result, &self.job) {
+            (Some(r), _) if r.generation == generation => Known::Done(r.centerlines.clone()),
+            (_, Some((g, _))) if *g == generation => Known::Coming,
+            _ => Known::No,
+        }
     }
 
     /// What finished since the last poll.
     pub fn poll(&mut self) -> Vec<Event> {
-        let Some(outcome) = self.job.as_ref().and_then(Job::poll) else { return Vec::new() };
+        let Some(outcome) = self.job.as_ref().and_then(|(_, j)| j.poll()) else { return Vec::new() };
         self.job = None;
         match outcome {
             Ok(computed) => {
@@ -160,19 +128,17 @@ impl Anatomy {
         }
     }
 
-    /// The model to draw instead of `shown` (the same one coloured by branch), when asked for.
-    pub fn instead_of<'a>(&'a self, shown: &'a Model) -> &'a Model {
-        match &self.result {
-            Some(r) if self.colour_by_branch && r.generation == shown.generation => {
-                r.coloured.as_ref().unwrap_or(shown)
-            }
-            _ => shown,
-        }
-    }
-
     /// Draws the centrelines over the view (over the surface, as in an X-ray), and the readout of
     /// the centreline point nearest `hover`.
-    pub fn paint(&self, painter: &egui::Painter, rect: egui::Rect, scene: &Scene, hover: Option<egui::Pos2>) {
+    /// `by_branch`: the surface shows the branch colours, so the lines are white.
+    pub fn paint(
+        &self,
+        painter: &egui::Painter,
+        rect: egui::Rect,
+        scene: &Scene,
+        hover: Option<egui::Pos2>,
+        by_branch: bool,
+    ) {
         let Some(result) = &self.result else { return };
         if !self.show && !self.marks {
             return;
@@ -190,7 +156,7 @@ impl Anatomy {
         };
         let mut nearest: Option<(f32, usize, usize, egui::Pos2)> = None;
         for (b, branch) in c.branches.iter().enumerate() {
-            let colour = if self.colour_by_branch { egui::Color32::WHITE } else { branch_colour(b) };
+            let colour = if by_branch { egui::Color32::WHITE } else { branch_colour(b) };
             let screen: Vec<Option<egui::Pos2>> = branch.points.iter().map(|&p| to_screen(p)).collect();
             if self.show {
                 for w in screen.windows(2) {

@@ -52,6 +52,10 @@ pub struct VenaApp {
     pub anatomy: crate::anatomy::Anatomy,
     /// Colour by value (View > Colour by).
     pub colouring: crate::colour::Colouring,
+    /// How each group is shown (View > Groups…).
+    pub groups: crate::groups::Groups,
+    /// The clipping plane (View > Clipping plane…).
+    pub clipping: crate::clipping::Clipping,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
@@ -113,6 +117,8 @@ impl VenaApp {
             models: Models::default(),
             anatomy: crate::anatomy::Anatomy::default(),
             colouring: crate::colour::Colouring::default(),
+            groups: crate::groups::Groups::default(),
+            clipping: crate::clipping::Clipping::default(),
             view,
             gpu,
             control: ViewControl::default(),
@@ -204,8 +210,11 @@ impl VenaApp {
                 Event::Notice(n) => self.notify(n),
             }
         }
-        let coloured = self.colouring.update(self.models.shown_mut(), self.gpu.as_ref(), ctx);
-        for event in self.anatomy.poll().into_iter().chain(coloured) {
+        self.groups.follow(self.models.shown());
+        let found = self.anatomy.poll();
+        let anatomy = &self.anatomy;
+        let coloured = self.colouring.update(self.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);
+        for event in found.into_iter().chain(coloured) {
             match event {
                 Event::Error(e) => self.errors.push(e),
                 Event::Notice(n) => self.notify(n),

@@ -31,6 +31,8 @@ pub enum Action {
     CenterlineMarks,
     BranchList,
     CycleColourBy,
+    GroupsPanel,
+    ToggleClipping,
 }
 
 impl Action {
@@ -58,6 +60,8 @@ impl Action {
             Action::BranchColours => "Colour the surface by vessel branch".to_owned(),
             Action::CenterlineMarks => "Mark the vessel ends and bifurcations".to_owned(),
             Action::BranchList => "List the branches and bifurcations with their measurements".to_owned(),
+            Action::GroupsPanel => "The groups (vessels): show, hide, colour, isolate".to_owned(),
+            Action::ToggleClipping => "Clipping plane on or off (Ctrl+drag in the view moves it)".to_owned(),
             Action::CycleColourBy => {
                 "Colour by the next value: mean and Gaussian curvature, radius, branch, the file's arrays, none"
                     .to_owned()
@@ -119,6 +123,8 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::M, modifiers: NONE, action: Action::CenterlineMarks },
     Binding { key: Key::N, modifiers: NONE, action: Action::BranchList },
     Binding { key: Key::V, modifiers: NONE, action: Action::CycleColourBy },
+    Binding { key: Key::G, modifiers: NONE, action: Action::GroupsPanel },
+    Binding { key: Key::X, modifiers: NONE, action: Action::ToggleClipping },
 ];
 
 /// The key that runs `action`, for menus.
@@ -186,6 +192,7 @@ pub const MOUSE: &[(&str, &str)] = &[
     ("Left drag", "rotate the model: the point you grab follows the cursor (arcball)"),
     ("Right drag", "turn the camera (yaw and pitch)"),
     ("Middle drag", "pan"),
+    ("Ctrl+drag", "move the clipping plane along its normal (when clipping is on)"),
     ("Wheel", "move towards or away from the point under the cursor"),
     ("Shift (held)", "free camera four times faster"),
     ("Drop a file", "open it"),

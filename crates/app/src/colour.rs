@@ -8,6 +8,7 @@ use std::sync::Arc;
 use vena_anatomy::field::ColourSource;
 use vena_render::{ColorBy, ColorMap, GpuContext};
 
+use crate::anatomy::Known;
 use crate::loader::{Job, JobError, Model};
 use crate::models::Event;
 
@@ -78,7 +79,15 @@ impl Colouring {
 
     /// Once a frame: starts the field's computation for the model on screen when it has not got
     /// it, attaches finished values to the model's GPU buffers (again, if they were uploaded anew).
-    pub fn update(&mut self, shown: Option<&mut Model>, gpu: Option<&GpuContext>, ctx: &egui::Context) -> Vec<Event> {
+    /// `centerlines`: what the Anatomy menu knows of the shown model's centrelines, so that the
+    /// vessel fields do not compute them twice.
+    pub fn update(
+        &mut self,
+        shown: Option<&mut Model>,
+        gpu: Option<&GpuContext>,
+        centerlines: impl FnOnce(u64) -> Known,
+        ctx: &egui::Context,
+    ) -> Vec<Event> {
         let mut events = Vec::new();
         let (Some(field), Some(model)) = (self.field.clone(), shown) else { return events };
         if let Some((generation, f, job)) = &self.job
@@ -106,7 +115,13 @@ impl Colouring {
         }
         let current = self.applied.as_ref().is_some_and(|a| a.generation == model.generation && a.field == field);
         let running = self.job.as_ref().is_some_and(|(g, f, _)| *g == model.generation && *f == field);
-        if !current && !running && self.failed != Some((model.generation, field.clone())) {
+        let known = if field.needs_centerlines() { centerlines(model.generation) } else { Known::No };
+        let waiting = matches!(known, Known::Coming);
+        if !current && !running && !waiting && self.failed != Some((model.generation, field.clone())) {
+            let known = match known {
+                Known::Done(c) => Some(c),
+                _ => None,
+            };
             let mesh = model.mesh.clone();
             let source = field.clone();
             let job = Job::spawn(field.label(), "Computing", ctx.clone(), move |cancel, progress| {
@@ -116,7 +131,7 @@ impl Colouring {
                     progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(stage, f))),
                     ..vena_anatomy::Options::default()
                 };
-                source.values(&mesh, &options).map_err(|e| match e {
+                source.values(&mesh, &options, known.as_deref()).map_err(|e| match e {
                     vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
                     e => JobError::Failed(e.to_string()),
                 })

@@ -29,6 +29,12 @@ pub const NOTES: &[&str] = &[
      distance to the centreline) or the branch, computed in the background for the model or level on screen, \
      with a legend of the map's range and the values' true range. Values are interpolated across each triangle \
      and looked up per pixel; labels are not blended; grey means no value (an open edge, for curvature).",
+    "Groups (G, View > Groups…): the model's groups (the sample's vessels, a file's groups) listed by name, each \
+     shown or hidden, given a colour of its own or isolated (Isolate again shows all); \"Each group in its own \
+     colour\" uses colour-blind-safe colours first and keys them at the top left of the view.",
+    "Clipping (X, View > Clipping plane…): cuts the model across x, y or z or facing the view, keeping the side \
+     the plane faces away from; the slider or Ctrl+drag in the view moves it, Flip keeps the other side. The cut \
+     of a closed model is drawn filled, so the lumen's cross-section shows; an open model shows its wall.",
 ];
 
 /// Every line of the help, as (keys, what they do): what the window shows and the tests check.

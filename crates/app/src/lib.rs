@@ -1,6 +1,6 @@
 //! `vena-app` owns the interactive viewer: the eframe window, menus and status bar, the 3D view
 //! (drawn by vena-render at the view's physical pixel size), the arcball, free camera and HUD pads,
-//! background loading, the vessel centrelines' display, settings, help and licences. Only the `vena` binary depends on it, so the
+//! background loading, the vessel centrelines' display, colour by value, per-group display, the clipping plane, settings, help and licences. Only the `vena` binary depends on it, so the
 //! headless paths never link egui or winit.
 
 mod actions;
@@ -8,10 +8,12 @@ pub mod anatomy;
 pub mod app;
 mod benchmark;
 pub mod bindings;
+pub mod clipping;
 pub mod colour;
 mod dialogs;
 pub mod display;
 mod frame_log;
+pub mod groups;
 pub mod help;
 pub mod hud;
 pub mod labels;

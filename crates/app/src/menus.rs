@@ -17,6 +17,8 @@ pub const COLOURS: &str = "Colours";
 pub const COLOUR_BY: &str = "Colour by";
 pub const COLOUR_MAP: &str = "Colour map";
 pub const DISPLAY_ITEM: &str = "Display and window size…";
+pub const GROUPS_ITEM: &str = "Groups…";
+pub const CLIPPING_ITEM: &str = "Clipping plane…";
 pub const SUBDIVIDE: &str = "Subdivide";
 pub const STEREO: &str = "Stereo";
 pub const ANATOMY: &str = "Anatomy";
@@ -34,6 +36,8 @@ pub const MENU_PATHS: &[&str] = &[
     "View > Colour by",
     "View > Colour map",
     "View > Display and window size…",
+    "View > Groups…",
+    "View > Clipping plane…",
     "Subdivide",
     "Stereo",
     "Anatomy",
@@ -136,6 +140,14 @@ impl VenaApp {
                 }
             }
         });
+        if ui.button(format!("{GROUPS_ITEM}    {}", shortcut_text(Action::GroupsPanel))).clicked() {
+            self.groups.open = true;
+            ui.close();
+        }
+        if ui.button(format!("{CLIPPING_ITEM}    {}", shortcut_text(Action::ToggleClipping))).clicked() {
+            self.clipping.open = true;
+            ui.close();
+        }
         ui.menu_button(STANDARD_VIEWS, |ui| {
             for v in vena_camera::StandardView::ALL {
                 self.menu_item(ui, Action::View(v), ctx);
@@ -232,8 +244,14 @@ impl VenaApp {
             ui.checkbox(&mut self.anatomy.show, "Show the centrelines").on_hover_text(hint(Action::Centerlines));
             ui.checkbox(&mut self.anatomy.marks, "Mark the ends and bifurcations")
                 .on_hover_text(hint(Action::CenterlineMarks));
-            ui.checkbox(&mut self.anatomy.colour_by_branch, "Colour the surface by branch")
-                .on_hover_text(hint(Action::BranchColours));
+            let mut by_branch = self.coloured_by_branch();
+            if ui
+                .checkbox(&mut by_branch, "Colour the surface by branch")
+                .on_hover_text(hint(Action::BranchColours))
+                .changed()
+            {
+                self.colour_by_branch(by_branch, ui.ctx());
+            }
             if ui.button(format!("Branches and bifurcations…    {}", shortcut_of(Action::BranchList))).clicked() {
                 self.anatomy.list_open = true;
                 ui.close();

@@ -26,6 +26,16 @@ pub fn view_options(settings: &Settings, scene: &Scene, corner: [i32; 2]) -> Ren
 }
 
 impl VenaApp {
+    /// Everything the view draws `model` with now: the settings, stereo, and this model's colour by
+    /// value, group styles and clipping plane (the saved picture uses the same).
+    pub(crate) fn frame_options(&self, scene: &Scene, model: &crate::loader::Model) -> RenderOptions {
+        let mut options = view_options(&self.settings, scene, self.view_corner);
+        options.color_by = self.colouring.color_by(model.generation);
+        options.groups = self.groups.styles();
+        options.clip = self.clipping.plane(&model.bounds);
+        options
+    }
+
     /// Lays out, steers and paints the view; returns how long the 3D draw took (0 when the
     /// picture was unchanged and not drawn again).
     pub(crate) fn view_panel(&mut self, ui: &mut egui::Ui) -> f32 {
@@ -34,7 +44,14 @@ impl VenaApp {
         self.view_size = size;
         self.view_rect = rect;
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
-        let input = gather(ui, &response, rect);
+        let mut input = gather(ui, &response, rect);
+        // Ctrl+drag moves the clipping plane instead of turning the model.
+        if self.clipping.on && ui.input(|i| i.modifiers.command) {
+            if response.dragged() {
+                self.clipping.drag(response.drag_delta().y, rect.height());
+            }
+            input.drag_started = None;
+        }
         if let Some(scene) = &mut self.scene {
             let outcome = self.control.apply(scene, rect, &input, self.settings.hud, self.settings.camera_speed);
             if outcome.animate {
@@ -46,27 +63,33 @@ impl VenaApp {
         }
         let painter = ui.painter_at(rect);
         let mut draw_ms = 0.0;
-        match (&mut self.view, self.models.shown(), &self.scene) {
-            (Some(view), Some(model), Some(scene)) => {
+        // Interlaced rows and columns count from the monitor's corner: where the view is on it.
+        let window = ui.ctx().input(|i| i.viewport().inner_rect).map_or(egui::Pos2::ZERO, |r| r.min);
+        let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
+        self.view_corner = [corner.x as i32, corner.y as i32];
+        let options = match (self.models.shown(), &self.scene) {
+            (Some(model), Some(scene)) => Some(self.frame_options(scene, model)),
+            _ => None,
+        };
+        match (&mut self.view, self.models.shown(), &self.scene, options) {
+            (Some(view), Some(model), Some(scene), Some(options)) => {
                 let moving = self.moving_until.is_some_and(|t| Instant::now() < t);
-                // Interlaced rows and columns count from the monitor's corner: where the view is on it.
-                let window = ui.ctx().input(|i| i.viewport().inner_rect).map_or(egui::Pos2::ZERO, |r| r.min);
-                let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
-                self.view_corner = [corner.x as i32, corner.y as i32];
                 if self.settings.stereo.on && self.settings.stereo.mode.uses_screen_parity() {
                     // Moving the window sends no event that repaints: look again shortly, so that
                     // the rows follow the window (the picture is redrawn only if they must).
                     ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
                 }
-                let mut options = view_options(&self.settings, scene, self.view_corner);
-                let model = self.anatomy.instead_of(model);
-                options.color_by = self.colouring.color_by(model.generation);
                 draw_ms = view.paint(&painter, rect, size, model, scene, &options, moving);
                 // The lines follow the centre camera: not drawn over a stereo pair.
                 if !self.settings.stereo.on {
-                    self.anatomy.paint(&painter, rect, scene, input.hover);
+                    let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
+                    self.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
                 }
-                self.colouring.legend(&painter, rect, model.generation);
+                if options.color_by.is_some() {
+                    self.colouring.legend(&painter, rect, model.generation);
+                } else {
+                    self.groups.key(&painter, rect);
+                }
                 if let Some(e) = view.error.take()
                     && !self.errors.contains(&e)
                 {

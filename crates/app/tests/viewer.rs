@@ -726,7 +726,8 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     // Coloured by branch, the red surface turns partly blue and green (Okabe–Ito colours).
     h.key_press(Key::B);
     h.step();
-    assert!(h.state().anatomy.colour_by_branch);
+    let generation = h.state().shown().unwrap().generation;
+    wait_until(&mut h, |app| app.colouring.color_by(generation).is_some());
     let (coloured, _) = view_pixels(&mut h);
     let bluish =
         |img: &image::RgbaImage| img.pixels().filter(|p| u16::from(p[2]) > u16::from(p[0]) + 40 && p[2] > 90).count();
@@ -748,7 +749,7 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     let ctx = h.ctx.clone();
     h.state_mut().open(None, &ctx);
     wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.as_ref().is_some_and(|m| m.path.is_none()));
-    assert!(h.state().anatomy.result.is_none() && !h.state().anatomy.colour_by_branch);
+    assert!(h.state().anatomy.result.is_none());
 }
 
 #[test]
@@ -780,4 +781,53 @@ fn colour_by_key_colours_the_surface_and_follows_the_level() {
     h.step();
     assert_eq!(h.state().colouring.field, None);
     assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+}
+
+#[test]
+fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() {
+    let mut h = harness(None, SettingsStore::none());
+    h.key_press(Key::H);
+    assert_eq!(h.state().groups.count(), 13, "the sample's 13 vessels");
+    assert!(h.state().groups.by_group, "each vessel in its own colour");
+    let styles = h.state().groups.styles();
+    let mut colours: Vec<_> = styles.iter().map(|s| s.color.unwrap().0).collect();
+    colours.sort();
+    colours.dedup();
+    assert_eq!(colours.len(), 13, "13 distinct colours");
+    let (coloured, _) = view_pixels(&mut h);
+    // Several hues on screen: count the coarse hues of the lit pixels.
+    let mut hues = std::collections::BTreeSet::new();
+    for p in coloured.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80) {
+        hues.insert((p[0] / 64, p[1] / 64, p[2] / 64));
+    }
+    assert!(hues.len() >= 6, "{} coarse colours", hues.len());
+    // G opens the list of the vessels by name; hiding one changes the picture, isolating shows it alone.
+    h.key_press(Key::G);
+    h.run_steps(2);
+    assert!(h.state().groups.open);
+    let _ = h.get_by_label("superior vena cava");
+    h.key_press(Key::G);
+    h.state_mut().groups.choices[0].visible = false;
+    let (hidden, _) = view_pixels(&mut h);
+    assert!(hidden != coloured, "hiding a vessel changes the picture");
+    h.state_mut().groups.isolate(0);
+    let (alone, _) = view_pixels(&mut h);
+    // Vessel pixels are coloured; the background and the key's text are grey.
+    let lit = |img: &image::RgbaImage| {
+        img.pixels().filter(|p| i32::from(p[0].max(p[1]).max(p[2])) - i32::from(p[0].min(p[1]).min(p[2])) > 60).count()
+    };
+    assert!(lit(&alone) < lit(&coloured) / 2, "one vessel alone: {} of {} pixels", lit(&alone), lit(&coloured));
+    h.state_mut().groups.isolate(0);
+    assert!(h.state().groups.choices.iter().all(|c| c.visible), "isolate again shows all");
+    // X cuts the model; the picture changes, and again X puts it back.
+    let (whole, _) = view_pixels(&mut h);
+    h.key_press(Key::X);
+    h.step();
+    assert!(h.state().clipping.on && h.state().clipping.open);
+    let (cut, _) = view_pixels(&mut h);
+    assert!(cut != whole, "the cut shows");
+    h.key_press(Key::X);
+    h.state_mut().clipping.open = false;
+    let (back, _) = view_pixels(&mut h);
+    assert!(back == whole, "without the cut, the whole model again");
 }

@@ -153,6 +153,26 @@ fn format_detection_by_content() {
 }
 
 #[test]
+fn vtk_legacy_point_data_arrays_are_kept_as_scalars_vectors_and_fields() {
+    // Written by VTK 9's vtkPolyDataWriter (make_fixtures.py): SCALARS, VECTORS and a FIELD in
+    // ASCII; a FIELD of all three in binary. The NORMALS are the normals, not data.
+    for name in ["sphere_arrays_ascii.vtk", "sphere_arrays_binary.vtk"] {
+        let m = common::load_keep(&common::fixture(name));
+        let get = |n: &str| m.point_data.iter().find(|a| a.name == n).unwrap_or_else(|| panic!("{name}: no {n}"));
+        assert_eq!(m.point_data.len(), 3, "{name}: {:?}", m.point_data.iter().map(|a| &a.name).collect::<Vec<_>>());
+        let (pressure, velocity, label) = (get("Pressure"), get("Velocity"), get("Label"));
+        assert_eq!((pressure.components, velocity.components, label.components), (1, 3, 1), "{name}");
+        for (v, p) in m.positions.iter().enumerate() {
+            assert!((pressure.values[v] - 10.0 * p[2]).abs() < 1e-4, "{name}: Pressure at vertex {v}");
+            let vel = &velocity.values[3 * v..3 * v + 3];
+            assert!((vel[0] - p[0]).abs() < 1e-5 && (vel[1] + p[1]).abs() < 1e-5 && vel[2] == 0.5, "{name}");
+            assert_eq!(label.values[v], if p[2] < 0.0 { 0.0 } else { 1.0 }, "{name}");
+        }
+        assert_eq!(m.validate(), Ok(()));
+    }
+}
+
+#[test]
 fn vtp_point_data_arrays_are_kept_in_every_layout() {
     for layout in ["ascii", "binary", "appended", "zlib"] {
         let name = format!("sphere_arrays_{layout}.vtp");

@@ -27,6 +27,9 @@ pub struct GpuMesh {
     levels: Vec<LevelBuffer>,
     /// The model's bounding sphere in model space: centre and radius.
     sphere: (glam::Vec3, f32),
+    /// Each group's run of the model's triangles, in the model's order of groups (empty without
+    /// groups), so that [`crate::GroupStyle`]s can hide or colour them.
+    groups: Vec<Range<u32>>,
 }
 
 /// A mesh's levels of detail on the GPU, made (in a worker, say) to be attached to it.
@@ -52,6 +55,7 @@ impl Levels {
                     ),
                     triangles: l.triangles.len() as u32,
                     error: l.error,
+                    groups: l.groups.clone(),
                 })
                 .collect()
         })?;
@@ -65,6 +69,8 @@ pub(crate) struct LevelBuffer {
     pub triangles: u32,
     /// How far it may depart from the model, in model units.
     pub error: f32,
+    /// Each group's run of its triangles.
+    pub groups: Vec<Range<u32>>,
 }
 
 /// A run of the mesh's triangles with buffers of its own: `VertexIn` location 0 (12-byte
@@ -289,6 +295,7 @@ impl GpuMesh {
             edges: None,
             levels: Vec::new(),
             sphere,
+            groups: mesh.groups.iter().map(|g| g.triangles.clone()).collect(),
         })
     }
 
@@ -333,6 +340,14 @@ impl GpuMesh {
         match level {
             0 => self.index_count / 3,
             k => self.levels[k - 1].triangles,
+        }
+    }
+
+    /// Each group's run of the triangles drawn at `level`.
+    pub fn group_runs(&self, level: usize) -> &[Range<u32>] {
+        match self.level(level) {
+            Some(l) => &l.groups,
+            None => &self.groups,
         }
     }
 

@@ -21,9 +21,12 @@ pub struct Uniforms {
     /// Background: top and bottom colours, linear RGB.
     pub background_top: [f32; 4],
     pub background_bottom: [f32; 4],
-    /// x shading mode, y use vertex colours, z orthographic projection, w unused.
+    /// x shading mode, y use vertex colours, z orthographic projection, w flags: 1 cut along
+    /// `clip`, 2 fill the cut (back faces of a closed model show the cut face).
     pub mode: [u32; 4],
     /// Colour by the per-vertex scalar: x the value at the colour map's start, y at its end, z 1
     /// when on, w 1 for labels (each triangle its first vertex's, not interpolated).
     pub scalar: [f32; 4],
+    /// The clipping plane in model space, (n, d): fragments with n·p + d < 0 are cut away.
+    pub clip: [f32; 4],
 }

@@ -19,8 +19,8 @@ pub use context::{AdapterRequest, GpuContext, device_limits};
 pub use gpu_mesh::{GpuMesh, Levels, Wireframe};
 pub use offscreen::{OffscreenTarget, Part};
 pub use options::{
-    AntiAliasing, Background, CATEGORICAL, COLORMAP_TEXELS, ColorBy, ColorMap, Light, LightKind, Material,
-    RenderOptions, ShadingMode, Srgb, Stereo, StereoMode,
+    AntiAliasing, Background, CATEGORICAL, COLORMAP_TEXELS, ClipPlane, ColorBy, ColorMap, GroupStyle, Light, LightKind,
+    Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_color,
 };
 pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
 

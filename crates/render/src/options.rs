@@ -470,6 +470,74 @@ impl ColorBy {
     }
 }
 
+/// How one group of a model is drawn (a vessel of the sample, an OBJ group, a branch).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroupStyle {
+    pub visible: bool,
+    /// Its own colour instead of the material's.
+    pub color: Option<Srgb>,
+}
+
+impl Default for GroupStyle {
+    fn default() -> Self {
+        GroupStyle { visible: true, color: None }
+    }
+}
+
+/// The `k`th colour for groups: the Okabe–Ito colours (without their grey), then ColorBrewer's
+/// Set2 (its yellow, too near Okabe–Ito's, swapped for Dark2's brown), so that up to 15 groups
+/// (the sample's 13 vessels) each get their own.
+pub fn group_color(k: usize) -> Srgb {
+    const SET2: [[u8; 3]; 8] = [
+        [102, 194, 165],
+        [252, 141, 98],
+        [141, 160, 203],
+        [231, 138, 195],
+        [166, 216, 84],
+        [166, 118, 29],
+        [229, 196, 148],
+        [179, 179, 179],
+    ];
+    let k = k % 15;
+    Srgb(if k < 7 { CATEGORICAL[k] } else { SET2[k - 7] })
+}
+
+/// A plane that cuts the model away on one side, in model coordinates: what lies on the side the
+/// normal points to is kept (as VTK's clip filters keep it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClipPlane {
+    pub point: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+impl ClipPlane {
+    /// `x,y,z,nx,ny,nz`.
+    pub fn parse(s: &str) -> Result<ClipPlane, String> {
+        let v: Vec<f32> = s
+            .split(',')
+            .map(|x| x.trim().parse::<f32>().map_err(|_| format!("'{}' is not a number", x.trim())))
+            .collect::<Result<_, _>>()?;
+        let [x, y, z, nx, ny, nz] = v[..] else {
+            return Err(format!("a clipping plane is x,y,z,nx,ny,nz: six numbers, not {}", v.len()));
+        };
+        let plane = ClipPlane { point: [x, y, z], normal: [nx, ny, nz] };
+        if !v.iter().all(|x| x.is_finite()) || plane.unit_normal().is_none() {
+            return Err("a clipping plane needs finite numbers and a normal that is not zero".to_owned());
+        }
+        Ok(plane)
+    }
+
+    pub fn unit_normal(&self) -> Option<glam::Vec3> {
+        glam::Vec3::from(self.normal).try_normalize()
+    }
+
+    /// (n, −n·p) with n of unit length: positive on the kept side.
+    pub fn equation(&self) -> [f32; 4] {
+        let n = self.unit_normal().unwrap_or(glam::Vec3::Z);
+        [n.x, n.y, n.z, -n.dot(glam::Vec3::from(self.point))]
+    }
+}
+
 /// Everything about how a picture looks (not where the camera is).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -495,6 +563,13 @@ pub struct RenderOptions {
     pub stereo: Stereo,
     /// Colour by the mesh's scalar instead of the material colour, when it has one.
     pub color_by: Option<ColorBy>,
+    /// How each of the model's groups is drawn, by index (a group without one is drawn as usual).
+    /// Belongs to one model, so the viewer's saved settings leave it out.
+    #[serde(skip)]
+    pub groups: Vec<GroupStyle>,
+    /// Cut the model along a plane, filling the cut of a closed model (its inside).
+    #[serde(skip)]
+    pub clip: Option<ClipPlane>,
 }
 
 impl Default for RenderOptions {
@@ -513,6 +588,8 @@ impl Default for RenderOptions {
             wireframe_color: Srgb([0x10, 0x10, 0x10]),
             stereo: Stereo::default(),
             color_by: None,
+            groups: Vec::new(),
+            clip: None,
         }
     }
 }

@@ -33,7 +33,12 @@ pub struct Renderer {
     mesh_shader: wgpu::ShaderModule,
     background_shader: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
+    bind_layout: wgpu::BindGroupLayout,
+    colormap_view: wgpu::TextureView,
+    /// `slots` uniform blocks, `stride` bytes apart: one per draw of a pass.
     uniforms: wgpu::Buffer,
+    stride: u64,
+    slots: u64,
     bind_group: wgpu::BindGroup,
     pipelines: HashMap<u32, Pipelines>,
     colormap: wgpu::Texture,
@@ -60,7 +65,8 @@ impl Renderer {
                     visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
+                        // One block per draw of a pass: each group may have its own colour.
+                        has_dynamic_offset: true,
                         min_binding_size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
                     },
                     count: None,
@@ -82,12 +88,10 @@ impl Renderer {
             bind_group_layouts: &[Some(&bind_layout)],
             immediate_size: 0,
         });
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("uniforms"),
-            size: size_of::<Uniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let stride = (size_of::<Uniforms>() as u64)
+            .next_multiple_of(u64::from(device.limits().min_uniform_buffer_offset_alignment.max(1)));
+        let slots = 1;
+        let uniforms = uniform_buffer(device, stride * slots);
         // The colour map, looked up texel by texel (the values are interpolated, not the colours).
         let colormap = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("colour map"),
@@ -100,19 +104,16 @@ impl Renderer {
             view_formats: &[],
         });
         let colormap_view = colormap.create_view(&wgpu::TextureViewDescriptor::default());
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("uniforms"),
-            layout: &bind_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&colormap_view) },
-            ],
-        });
+        let bind_group = uniforms_bind_group(device, &bind_layout, &uniforms, &colormap_view);
         Renderer {
             mesh_shader,
             background_shader,
             layout,
+            bind_layout,
+            colormap_view,
             uniforms,
+            stride,
+            slots,
             bind_group,
             pipelines: HashMap::new(),
             colormap,
@@ -188,6 +189,22 @@ impl Renderer {
         self.draw_stereo(ctx, target, mesh, model, &[*camera, *camera], &mono)
     }
 
+    /// Writes `blocks` into the uniform slots, growing the buffer when they do not fit.
+    fn write_uniforms(&mut self, ctx: &GpuContext, blocks: &[Uniforms]) {
+        let n = blocks.len() as u64;
+        if n > self.slots {
+            self.slots = n.next_power_of_two();
+            self.uniforms = uniform_buffer(&ctx.device, self.stride * self.slots);
+            self.bind_group = uniforms_bind_group(&ctx.device, &self.bind_layout, &self.uniforms, &self.colormap_view);
+        }
+        let mut bytes = vec![0u8; (self.stride * n) as usize];
+        for (k, b) in blocks.iter().enumerate() {
+            let at = k * self.stride as usize;
+            bytes[at..at + size_of::<Uniforms>()].copy_from_slice(bytemuck::bytes_of(b));
+        }
+        ctx.queue.write_buffer(&self.uniforms, 0, &bytes);
+    }
+
     /// A single-sample target of `size` to draw a picture into before FXAA.
     fn take_scratch(&mut self, ctx: &GpuContext, size: [u32; 2]) -> Result<OffscreenTarget, RenderError> {
         match self.scratch.iter().position(|t| t.size == size) {
@@ -211,8 +228,34 @@ impl Renderer {
         lines: Range<u32>,
         part: Part,
     ) {
-        let uniforms = uniforms(mesh, model, camera, options);
-        ctx.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let base = uniforms(mesh, model, camera, options);
+        // What is drawn, with which uniform block: the whole range with the first, or each shown
+        // group's part of it with a block of its own colour.
+        let runs = mesh.group_runs(level);
+        let styled = !options.groups.is_empty() && !runs.is_empty();
+        let mut blocks = vec![base];
+        let mut parts: Vec<(Range<u32>, u32)> = Vec::new();
+        if styled {
+            for (k, run) in runs.iter().enumerate() {
+                let style = options.groups.get(k).copied().unwrap_or_default();
+                let (start, end) = (triangles.start.max(run.start), triangles.end.min(run.end));
+                if start >= end || !style.visible {
+                    continue;
+                }
+                let r = start..end;
+                let slot = match style.color {
+                    Some(c) => {
+                        blocks.push(Uniforms { color: linear4(c), ..base });
+                        blocks.len() as u32 - 1
+                    }
+                    None => 0,
+                };
+                parts.push((r, slot));
+            }
+        } else if !triangles.is_empty() {
+            parts.push((triangles.clone(), 0));
+        }
+        self.write_uniforms(ctx, &blocks);
         if let Some(c) = options.color_by
             && self.colormap_loaded != Some(c.map)
         {
@@ -231,6 +274,7 @@ impl Renderer {
         }
         let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
         let bind_group = self.bind_group.clone();
+        let stride = self.stride as u32;
         let pipelines = self.pipelines(ctx, target.samples);
         let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
@@ -242,13 +286,14 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_bind_group(0, &bind_group, &[]);
+            pass.set_bind_group(0, &bind_group, &[0]);
             if part.first {
                 pass.set_pipeline(&pipelines.background);
                 pass.draw(0..3, 0..1);
             }
-            if !triangles.is_empty() {
-                let pipeline = match (per_vertex, mesh.closed) {
+            if !parts.is_empty() {
+                // A cut model shows its inside: nothing is culled.
+                let pipeline = match (per_vertex, mesh.closed && options.clip.is_none()) {
                     (true, false) => &pipelines.vertex_lit,
                     (false, false) => &pipelines.fragment_lit,
                     (true, true) => &pipelines.vertex_lit_culled,
@@ -256,15 +301,23 @@ impl Renderer {
                 };
                 pass.set_pipeline(pipeline);
                 // Each chunk's own triangles, or a level of detail's over the one chunk's vertices.
-                let draws: Vec<(&crate::gpu_mesh::Chunk, &wgpu::Buffer, Range<u32>)> = match mesh.level(level) {
-                    Some(simpler) => vec![(&mesh.chunks()[0], &simpler.indices, triangles.clone())],
-                    None => mesh
-                        .chunks()
-                        .iter()
-                        .filter_map(|c| overlap(&triangles, &c.triangles).map(|r| (c, &c.indices, r)))
-                        .collect(),
-                };
-                for (chunk, indices, r) in draws {
+                let mut draws: Vec<(&crate::gpu_mesh::Chunk, &wgpu::Buffer, Range<u32>, u32)> = Vec::new();
+                for (range, slot) in &parts {
+                    match mesh.level(level) {
+                        Some(simpler) => draws.push((&mesh.chunks()[0], &simpler.indices, range.clone(), *slot)),
+                        None => draws.extend(
+                            mesh.chunks()
+                                .iter()
+                                .filter_map(|c| overlap(range, &c.triangles).map(|r| (c, &c.indices, r, *slot))),
+                        ),
+                    }
+                }
+                let mut bound = 0;
+                for (chunk, indices, r, slot) in draws {
+                    if slot != bound {
+                        pass.set_bind_group(0, &bind_group, &[slot * stride]);
+                        bound = slot;
+                    }
                     pass.set_vertex_buffer(0, chunk.positions.slice(..));
                     pass.set_vertex_buffer(1, chunk.normals.slice(..));
                     pass.set_vertex_buffer(2, chunk.colors.slice(..));
@@ -275,6 +328,7 @@ impl Renderer {
                 }
             }
             if let (false, Some((pieces, _))) = (lines.is_empty(), mesh.edges()) {
+                pass.set_bind_group(0, &bind_group, &[0]);
                 pass.set_pipeline(&pipelines.lines);
                 for piece in pieces {
                     let Some(r) = overlap(&lines, &piece.lines) else { continue };
@@ -519,6 +573,38 @@ fn wireframe_edges<'a>(
     }
 }
 
+fn uniform_buffer(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("uniforms"),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+fn uniforms_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniforms: &wgpu::Buffer,
+    colormap: &wgpu::TextureView,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("uniforms"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: uniforms,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
+                }),
+            },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(colormap) },
+        ],
+    })
+}
+
 fn linear4(c: Srgb) -> [f32; 4] {
     let [r, g, b] = c.to_linear();
     [r, g, b, 1.0]
@@ -553,7 +639,10 @@ fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, options: &RenderO
             options.shading.index(),
             u32::from(mesh.has_colors && m.vertex_colors),
             u32::from(camera.orthographic),
-            0,
+            match options.clip {
+                Some(_) => 1 | if mesh.closed { 2 } else { 0 },
+                None => 0,
+            },
         ],
         scalar: match options.color_by {
             Some(c) if mesh.has_scalars => {
@@ -561,6 +650,7 @@ fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, options: &RenderO
             }
             _ => [0.0, 1.0, 0.0, 0.0],
         },
+        clip: options.clip.map_or([0.0; 4], |c| c.equation()),
     }
 }
 

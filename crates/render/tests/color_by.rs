@@ -4,28 +4,11 @@
 
 mod common;
 
-use glam::Mat4;
-use vena_camera::{DEFAULT_FOV_Y_DEGREES, FrameCamera, Framing, StandardView};
 use vena_mesh::Mesh;
-use vena_render::{ColorBy, ColorMap, DrawProgress, GpuMesh, OffscreenTarget, RenderOptions, Renderer, ShadingMode};
+use vena_render::{ColorBy, ColorMap, GpuMesh, RenderOptions, ShadingMode};
 
 fn picture(mesh: &Mesh, gpu: &GpuMesh, options: &RenderOptions) -> image::RgbaImage {
-    let ctx = common::ctx();
-    let b = mesh.bounds();
-    let fov = DEFAULT_FOV_Y_DEGREES.to_radians();
-    let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
-    let camera = framing.camera(StandardView::Front.orientation(), false, fov, options.aspect());
-    let frame = FrameCamera {
-        view: camera.view_matrix(),
-        projection: camera.projection_matrix(options.aspect(), framing.radius),
-        orthographic: false,
-    };
-    let target = OffscreenTarget::new(ctx, options.size, options.sample_count(ctx.is_software())).unwrap();
-    let mut renderer = Renderer::new(ctx);
-    let mut progress = DrawProgress::default();
-    let model = Mat4::from_translation(framing.model_offset);
-    renderer.draw_stereo_part(ctx, &target, gpu, model, &[frame, frame], options, &mut progress, u64::MAX).unwrap();
-    target.read(ctx).unwrap()
+    common::render_uploaded(mesh, gpu, options)
 }
 
 /// Hue in degrees of an sRGB pixel.

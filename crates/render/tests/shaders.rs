@@ -46,6 +46,7 @@ fn the_uniform_block_has_the_same_layout_in_rust_and_wgsl() {
         ("background_bottom", offset_of!(Uniforms, background_bottom)),
         ("mode", offset_of!(Uniforms, mode)),
         ("scalar", offset_of!(Uniforms, scalar)),
+        ("clip", offset_of!(Uniforms, clip)),
     ];
     assert_eq!(members.len(), rust.len(), "every member is on both sides");
     for (m, (name, offset)) in members.iter().zip(rust) {

@@ -79,6 +79,8 @@ impl<'a, 'c> Reader<'a, 'c> {
         let mut colors = None;
         let mut max_index = (-1i64, 0usize);
         let mut point_data = false;
+        // The point data's SCALARS, VECTORS and FIELD arrays, kept as the mesh's arrays.
+        let mut arrays: Vec<crate::mesh::PointArray> = Vec::new();
         // Attribute arrays have one tuple per point (POINT_DATA n) or per cell (CELL_DATA n).
         let mut data_count = 0usize;
         while let Some((kw, at)) = self.t.next_token() {
@@ -168,7 +170,7 @@ impl<'a, 'c> Reader<'a, 'c> {
                     }
                 }
                 b"SCALARS" => {
-                    let _name = self.t.expect("a name")?;
+                    let name = String::from_utf8_lossy(self.t.expect("a name")?.0).into_owned();
                     let ty = self.scalar_type()?;
                     // Optional component count, then LOOKUP_TABLE.
                     let save = self.t.pos;
@@ -186,10 +188,13 @@ impl<'a, 'c> Reader<'a, 'c> {
                     }
                     self.t.expect("a table name")?;
                     let n = data_count;
-                    self.values(n * comps, ty, at)?;
+                    let v = self.values(n * comps, ty, at)?;
+                    if point_data {
+                        arrays.push(array(name, comps, &v));
+                    }
                 }
                 b"VECTORS" | b"TENSORS" | b"TEXTURE_COORDINATES" => {
-                    let _name = self.t.expect("a name")?;
+                    let name = String::from_utf8_lossy(self.t.expect("a name")?.0).into_owned();
                     let per = match upper.as_slice() {
                         b"VECTORS" => 3,
                         b"TENSORS" => 9,
@@ -197,7 +202,10 @@ impl<'a, 'c> Reader<'a, 'c> {
                     };
                     let ty = self.scalar_type()?;
                     let n = data_count;
-                    self.values(n * per, ty, at)?;
+                    let v = self.values(n * per, ty, at)?;
+                    if point_data && upper.as_slice() == b"VECTORS" {
+                        arrays.push(array(name, per, &v));
+                    }
                 }
                 b"LOOKUP_TABLE" => {
                     self.t.expect("a table name")?;
@@ -207,14 +215,18 @@ impl<'a, 'c> Reader<'a, 'c> {
                 }
                 b"FIELD" => {
                     self.t.expect("a field name")?;
-                    let arrays = self.count("an array count")?;
-                    for _ in 0..arrays {
-                        let (_, aat) = self.t.expect("an array name")?;
+                    let count = self.count("an array count")?;
+                    for _ in 0..count {
+                        let (name, aat) = self.t.expect("an array name")?;
+                        let name = String::from_utf8_lossy(name).into_owned();
                         let comps = self.count("a component count")?;
                         let tuples = self.count("a tuple count")?;
                         let ty = self.scalar_type()?;
                         let total = comps.checked_mul(tuples).ok_or_else(|| self.err(aat, "absurd field size"))?;
-                        self.values(total, ty, aat)?;
+                        let v = self.values(total, ty, aat)?;
+                        if point_data && tuples == data_count && comps >= 1 {
+                            arrays.push(array(name, comps, &v));
+                        }
                     }
                 }
                 b"METADATA" => self.skip_metadata(),
@@ -229,6 +241,7 @@ impl<'a, 'c> Reader<'a, 'c> {
             return Err(ParseError::at(max_index.1, kind));
         }
         let triangles = faces.into_triangles(&positions);
+        let positions_len = positions.len();
         if normals.as_ref().is_some_and(|n: &Vec<[f32; 3]>| n.len() != positions.len()) {
             normals = None;
         }
@@ -239,7 +252,8 @@ impl<'a, 'c> Reader<'a, 'c> {
             normals,
             runs: Vec::new(),
             warnings: self.warnings,
-            point_data: Vec::new(),
+            // Arrays of another length than the points' belong to no point.
+            point_data: arrays.into_iter().filter(|a| a.values.len() == positions_len * a.components).collect(),
         })
     }
 
@@ -353,4 +367,9 @@ impl<'a, 'c> Reader<'a, 'c> {
             }
         }
     }
+}
+
+/// A point-data array of the file, its values as f32 (VTK's `-nan`/`inf` included).
+fn array(name: String, components: usize, values: &[f64]) -> crate::mesh::PointArray {
+    crate::mesh::PointArray { name, components, values: values.iter().map(|&v| v as f32).collect() }
 }

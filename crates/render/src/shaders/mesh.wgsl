@@ -51,6 +51,8 @@ struct FragmentLitOut {
     @location(3) scalar: f32,
     // Labels are not interpolated: each triangle takes its first vertex's.
     @location(4) @interpolate(flat) label: f32,
+    // Which side of the clipping plane (u.clip) the fragment is on.
+    @location(5) side: f32,
 };
 
 // Modes 0 and 1 light each vertex and interpolate the results, for the front and the back.
@@ -58,7 +60,26 @@ struct VertexLitOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) front: vec3<f32>,
     @location(1) back: vec3<f32>,
+    @location(2) side: f32,
+    @location(3) view_position: vec3<f32>,
 };
+
+const CLIP_ON: u32 = 1u;
+const CLIP_FILL: u32 = 2u;
+
+fn side_of(position: vec3<f32>) -> f32 {
+    return dot(u.clip.xyz, position) + u.clip.w;
+}
+
+// The cut face of a closed model: where its back faces show through the cut, the section lies in
+// front of them, so they are lit as the plane (facing the viewer) in the draw's colour.
+fn cut_face(view_position: vec3<f32>) -> vec3<f32> {
+    var n = normalize((u.normal_matrix * vec4<f32>(u.clip.xyz, 0.0)).xyz);
+    if dot(n, to_viewer(view_position)) < 0.0 {
+        n = -n;
+    }
+    return shade(n, view_position, u.color.rgb * 0.8, true, SPECULAR_NONE);
+}
 
 fn to_light(p: vec3<f32>) -> vec3<f32> {
     if u.light.w > 0.5 {
@@ -125,11 +146,20 @@ fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
     out.albedo = albedo_of(v);
     out.scalar = v.scalar;
     out.label = v.scalar;
+    out.side = side_of(v.position);
     return out;
 }
 
 @fragment
 fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    if (u.mode.w & CLIP_ON) != 0u {
+        if in.side < 0.0 {
+            discard;
+        }
+        if !front && (u.mode.w & CLIP_FILL) != 0u {
+            return vec4<f32>(cut_face(in.view_position), 1.0);
+        }
+    }
     let mode = u.mode.x;
     var n: vec3<f32>;
     if mode == MODE_FLAT {
@@ -180,21 +210,33 @@ fn vs_vertex_lit(v: VertexIn) -> VertexLitOut {
         out.front = shade(n, p.xyz, albedo, false, SPECULAR_NONE);
         out.back = shade(-n, p.xyz, albedo, false, SPECULAR_NONE);
     }
+    out.side = side_of(v.position);
+    out.view_position = p.xyz;
     return out;
 }
 
 @fragment
 fn fs_vertex_lit(in: VertexLitOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    if (u.mode.w & CLIP_ON) != 0u {
+        if in.side < 0.0 {
+            discard;
+        }
+        if !front && (u.mode.w & CLIP_FILL) != 0u {
+            return vec4<f32>(cut_face(in.view_position), 1.0);
+        }
+    }
     return vec4<f32>(select(in.back, in.front, front), 1.0);
 }
 
 struct LineOut {
     @builtin(position) clip: vec4<f32>,
+    @location(0) side: f32,
 };
 
 @vertex
 fn vs_lines(@location(0) position: vec3<f32>) -> LineOut {
     var out: LineOut;
+    out.side = side_of(position);
     let clip = u.projection * u.model_view * vec4<f32>(position, 1.0);
     // Pulled a little towards the viewer so the edges win the depth test against their own faces.
     out.clip = vec4<f32>(clip.xy, clip.z - 2.0e-4 * clip.w, clip.w);
@@ -202,6 +244,9 @@ fn vs_lines(@location(0) position: vec3<f32>) -> LineOut {
 }
 
 @fragment
-fn fs_lines() -> @location(0) vec4<f32> {
+fn fs_lines(in: LineOut) -> @location(0) vec4<f32> {
+    if (u.mode.w & CLIP_ON) != 0u && in.side < 0.0 {
+        discard;
+    }
     return vec4<f32>(u.wire_color.rgb, 1.0);
 }

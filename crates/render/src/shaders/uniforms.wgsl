@@ -13,6 +13,7 @@ struct Uniforms {
     background_bottom: vec4<f32>,
     mode: vec4<u32>,
     scalar: vec4<f32>,
+    clip: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;

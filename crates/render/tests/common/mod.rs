@@ -62,6 +62,26 @@ pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, 
     renderer.render_image(ctx, &gpu, Mat4::from_translation(framing.model_offset), &frame, options).unwrap()
 }
 
+/// Renders `mesh`, already uploaded as `gpu`, framed from the front (SPEC §1.5).
+pub fn render_uploaded(mesh: &Mesh, gpu: &GpuMesh, options: &RenderOptions) -> image::RgbaImage {
+    let ctx = ctx();
+    let b = mesh.bounds();
+    let fov = FOV_Y_DEGREES.to_radians();
+    let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
+    let camera = framing.camera(StandardView::Front.orientation(), false, fov, options.aspect());
+    let frame = FrameCamera {
+        view: camera.view_matrix(),
+        projection: camera.projection_matrix(options.aspect(), framing.radius),
+        orthographic: false,
+    };
+    let target = vena_render::OffscreenTarget::new(ctx, options.size, options.sample_count(ctx.is_software())).unwrap();
+    let mut renderer = Renderer::new(ctx);
+    let mut progress = vena_render::DrawProgress::default();
+    let model = Mat4::from_translation(framing.model_offset);
+    renderer.draw_stereo_part(ctx, &target, gpu, model, &[frame, frame], options, &mut progress, u64::MAX).unwrap();
+    target.read(ctx).unwrap()
+}
+
 /// The model matrix and the two eyes' cameras for `options.stereo`, framed for a view of
 /// `aspect` from the front.
 pub fn eyes(mesh: &Mesh, options: &RenderOptions, aspect: f32) -> (Mat4, [FrameCamera; 2]) {

@@ -1,0 +1,80 @@
+//! The clipping plane (View > Clipping plane…, X): cuts the model on screen so that the inside of
+//! a vessel or aneurysm shows, the cut of a closed model filled. The plane is across an axis of the
+//! model or facing the view, moved along its normal by a slider or by Ctrl+drag in the view.
+
+use glam::Vec3;
+use vena_mesh::Bounds;
+use vena_render::ClipPlane;
+
+use crate::scene::Scene;
+
+pub struct Clipping {
+    pub on: bool,
+    pub open: bool,
+    /// Unit normal in model coordinates, towards the part that is kept.
+    pub normal: Vec3,
+    /// Where the plane is along the normal, from the model's centre: −1 and 1 are the model's
+    /// extremes that way.
+    pub offset: f32,
+}
+
+impl Default for Clipping {
+    fn default() -> Self {
+        // Cut the front half away: looking from the front, the inside shows.
+        Clipping { on: false, open: false, normal: Vec3::NEG_Z, offset: 0.0 }
+    }
+}
+
+impl Clipping {
+    /// The plane for a model with `bounds`.
+    pub fn plane(&self, bounds: &Bounds) -> Option<ClipPlane> {
+        if !self.on || bounds.is_empty() {
+            return None;
+        }
+        let n = self.normal.try_normalize().unwrap_or(Vec3::NEG_Z);
+        let half = 0.5 * (bounds.max - bounds.min);
+        let reach = half.x * n.x.abs() + half.y * n.y.abs() + half.z * n.z.abs();
+        let point = bounds.center() + n * (self.offset * reach);
+        Some(ClipPlane { point: point.to_array(), normal: n.to_array() })
+    }
+
+    /// Facing the viewer: the half nearer the camera is cut away.
+    pub fn face_view(&mut self, scene: &Scene) {
+        self.normal = (scene.model_rotation.inverse() * scene.camera.forward()).normalize_or(Vec3::NEG_Z);
+        self.offset = 0.0;
+    }
+
+    /// Moves the plane by a drag of `dy` points over a view `height` points high.
+    pub fn drag(&mut self, dy: f32, height: f32) {
+        self.offset = (self.offset - 2.0 * dy / height.max(1.0)).clamp(-1.0, 1.0);
+    }
+
+    pub fn window(&mut self, ctx: &egui::Context, scene: Option<&Scene>) {
+        let mut open = self.open;
+        egui::Window::new("Clipping plane").open(&mut open).default_width(320.0).show(ctx, |ui| {
+            ui.checkbox(&mut self.on, "Cut the model (X)");
+            ui.horizontal(|ui| {
+                ui.label("Across");
+                for (label, n) in [("x", Vec3::X), ("y", Vec3::Y), ("z", Vec3::Z)] {
+                    if ui.selectable_label(self.normal == n || self.normal == -n, label).clicked() {
+                        self.normal = n;
+                        self.on = true;
+                    }
+                }
+                if let Some(scene) = scene
+                    && ui.button("Facing the view").clicked()
+                {
+                    self.face_view(scene);
+                    self.on = true;
+                }
+                if ui.button("Flip").on_hover_text("Keep the other side").clicked() {
+                    self.normal = -self.normal;
+                    self.offset = -self.offset;
+                }
+            });
+            ui.add(egui::Slider::new(&mut self.offset, -1.0..=1.0).text("position"));
+            ui.weak("Ctrl+drag up or down in the view moves the plane. A closed model's cut is filled.");
+        });
+        self.open = open;
+    }
+}

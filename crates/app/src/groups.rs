@@ -1,0 +1,177 @@
+//! Per-group display (View > Groups…, G): each group of the model on screen (the file's groups,
+//! the sample's vessels) shown or hidden, coloured or isolated, and "each group in its own colour"
+//! with a key of their names. The choices belong to a model's groups: they are kept while the
+//! groups stay the same (through subdivision levels) and start afresh with another model.
+
+use vena_render::{GroupStyle, Srgb, group_color};
+
+use crate::loader::Model;
+
+/// One group's choices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Choice {
+    pub visible: bool,
+    /// A colour the user picked for it.
+    pub color: Option<Srgb>,
+}
+
+#[derive(Default)]
+pub struct Groups {
+    pub open: bool,
+    /// The names of the groups the choices are for, and their triangle counts.
+    names: Vec<(String, usize)>,
+    pub choices: Vec<Choice>,
+    /// Each group in its own colour (where none was picked for it).
+    pub by_group: bool,
+    /// The model last followed.
+    seen: u64,
+}
+
+impl Groups {
+    /// Takes up the groups of the model on screen: the same groups keep their choices; another
+    /// model's start with every group shown, each in its own colour for the built-in sample.
+    pub fn follow(&mut self, model: Option<&Model>) {
+        let Some(model) = model.filter(|m| m.generation != self.seen) else { return };
+        self.seen = model.generation;
+        let same = self.names.len() == model.mesh.groups.len()
+            && self.names.iter().zip(&model.mesh.groups).all(|((n, _), g)| *n == g.name);
+        if same {
+            // A subdivided level has the same groups with more triangles.
+            for ((_, n), g) in self.names.iter_mut().zip(&model.mesh.groups) {
+                *n = g.len();
+            }
+            return;
+        }
+        self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
+        self.choices = vec![Choice { visible: true, color: None }; self.names.len()];
+        self.by_group = model.path.is_none() && self.names.len() > 1;
+    }
+
+    /// What the renderer draws each group with (empty: every group as usual).
+    pub fn styles(&self) -> Vec<GroupStyle> {
+        let plain = self.choices.iter().all(|c| c.visible && c.color.is_none());
+        if plain && !self.by_group {
+            return Vec::new();
+        }
+        self.choices
+            .iter()
+            .enumerate()
+            .map(|(k, c)| GroupStyle { visible: c.visible, color: c.color.or(self.by_group.then(|| group_color(k))) })
+            .collect()
+    }
+
+    /// How many groups the model on screen has.
+    pub fn count(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Shows only group `k`, or every group again when `k` is the only one shown.
+    pub fn isolate(&mut self, k: usize) {
+        let alone = self.choices.iter().enumerate().all(|(j, c)| c.visible == (j == k));
+        for (j, c) in self.choices.iter_mut().enumerate() {
+            c.visible = alone || j == k;
+        }
+    }
+
+    pub fn show_all(&mut self, visible: bool) {
+        for c in &mut self.choices {
+            c.visible = visible;
+        }
+    }
+
+    fn colour_of(&self, k: usize) -> Option<Srgb> {
+        self.choices[k].color.or(self.by_group.then(|| group_color(k)))
+    }
+
+    pub fn window(&mut self, ctx: &egui::Context) {
+        let mut open = self.open;
+        egui::Window::new("Groups").open(&mut open).default_width(360.0).show(ctx, |ui| {
+            if self.names.is_empty() {
+                ui.label("The model on screen has no groups.");
+                return;
+            }
+            ui.checkbox(&mut self.by_group, "Each group in its own colour");
+            ui.horizontal(|ui| {
+                if ui.button("Show all").clicked() {
+                    self.show_all(true);
+                }
+                if ui.button("Hide all").clicked() {
+                    self.show_all(false);
+                }
+                ui.weak(format!("{} groups", self.names.len()));
+            });
+            ui.separator();
+            let row = ui.spacing().interact_size.y + 2.0;
+            egui::ScrollArea::vertical().max_height(420.0).show_rows(ui, row, self.names.len(), |ui, rows| {
+                for k in rows {
+                    ui.horizontal(|ui| {
+                        let (name, triangles) = self.names[k].clone();
+                        ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
+                        let [r, g, b] = self.colour_of(k).map_or([200; 3], |c| c.0);
+                        let mut rgb = [r, g, b];
+                        if ui.color_edit_button_srgb(&mut rgb).changed() {
+                            self.choices[k].color = Some(Srgb(rgb));
+                        }
+                        if self.choices[k].color.is_some()
+                            && ui.small_button("×").on_hover_text("Back to the automatic colour").clicked()
+                        {
+                            self.choices[k].color = None;
+                        }
+                        if ui.small_button("Isolate").on_hover_text("Show only this group (again: show all)").clicked()
+                        {
+                            self.isolate(k);
+                        }
+                        ui.label(name).on_hover_text(format!("{triangles} triangles"));
+                    });
+                }
+            });
+        });
+        self.open = open;
+    }
+
+    /// The key of group colours at the top left of the view, when each group has its own.
+    pub fn key(&self, painter: &egui::Painter, rect: egui::Rect) {
+        if !self.by_group || self.names.len() < 2 {
+            return;
+        }
+        const MAX: usize = 16;
+        let font = egui::FontId::proportional(12.0);
+        let shown: Vec<usize> = (0..self.names.len()).filter(|&k| self.choices[k].visible).collect();
+        let rows = shown.len().min(MAX) + usize::from(shown.len() > MAX);
+        let line = 16.0;
+        let origin = rect.left_top() + egui::vec2(12.0, 12.0);
+        let width = shown
+            .iter()
+            .take(MAX)
+            .map(|&k| painter.layout_no_wrap(self.names[k].0.clone(), font.clone(), egui::Color32::WHITE).size().x)
+            .fold(0.0f32, f32::max)
+            + 30.0;
+        let frame = egui::Rect::from_min_size(
+            origin - egui::vec2(6.0, 6.0),
+            egui::vec2(width + 12.0, rows as f32 * line + 10.0),
+        );
+        painter.rect_filled(frame, 4.0, egui::Color32::from_black_alpha(170));
+        for (i, &k) in shown.iter().take(MAX).enumerate() {
+            let y = origin.y + i as f32 * line;
+            let [r, g, b] = self.colour_of(k).map_or([200; 3], |c| c.0);
+            let swatch = egui::Rect::from_min_size(egui::pos2(origin.x, y + 2.0), egui::vec2(18.0, 11.0));
+            painter.rect_filled(swatch, 2.0, egui::Color32::from_rgb(r, g, b));
+            painter.text(
+                egui::pos2(origin.x + 26.0, y),
+                egui::Align2::LEFT_TOP,
+                &self.names[k].0,
+                font.clone(),
+                egui::Color32::WHITE,
+            );
+        }
+        if shown.len() > MAX {
+            painter.text(
+                egui::pos2(origin.x, origin.y + MAX as f32 * line),
+                egui::Align2::LEFT_TOP,
+                format!("… and {} more (View > Groups…)", shown.len() - MAX),
+                font,
+                egui::Color32::LIGHT_GRAY,
+            );
+        }
+    }
+}
