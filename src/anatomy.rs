@@ -174,6 +174,9 @@ pub fn fields(input: &Path, mesh: &Mesh, names: &[SurfaceField]) -> Result<Vec<v
 pub struct Colouring {
     pub values: Vec<f32>,
     pub text: String,
+    /// What the legend calls the field, and the values' least and greatest.
+    pub title: String,
+    pub full: [f32; 2],
 }
 
 /// Computes `field` on `mesh` and chooses the map and range ([`vena_render::ColorBy::automatic`]
@@ -207,5 +210,5 @@ pub fn colour_by(
         full[0],
         full[1]
     );
-    Ok((vena_render::ColorBy { map, range }, Colouring { values, text }))
+    Ok((vena_render::ColorBy { map, range }, Colouring { values, text, title: source.label(), full }))
 }

@@ -260,6 +260,9 @@ pub struct RenderArgs {
     /// in its own colour.
     #[arg(long)]
     pub color_by: Option<String>,
+    /// Leave the legend (colour bar, name and range of `--color-by`) out of the picture.
+    #[arg(long)]
+    pub no_legend: bool,
     /// Do not draw the group of this name (again for more; `vena info` lists the groups).
     #[arg(long, value_name = "NAME")]
     pub hide_group: Vec<String>,

@@ -4,6 +4,7 @@
 mod anatomy;
 mod cli;
 mod info;
+mod legend;
 mod load;
 mod render;
 

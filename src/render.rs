@@ -138,6 +138,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     steps.mark("upload");
     let mut options = options;
+    let mut legend = None;
     options.clip = args.clip;
     options.groups = group_styles(&path, mesh, args)?;
     if let Some(spec) = args.color_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
@@ -147,6 +148,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         gpu_mesh.set_scalars(&ctx, &summary.values)?;
         options.color_by = Some(color_by);
         println!("{}", summary.text);
+        legend = Some((summary.title, summary.full));
         steps.mark("colour by value");
     }
     if options.lod {
@@ -162,7 +164,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
-    let image = target.read(&ctx)?;
+    let mut image = target.read(&ctx)?;
+    if let (Some((title, full)), Some(color_by), false) = (&legend, options.color_by, args.no_legend) {
+        crate::legend::draw(&mut image, &crate::legend::Legend { title, color_by, full: *full });
+    }
     let level = vena_render::picture_level(&gpu_mesh, model, &eyes, &options, options.size);
     let drawn_level = match level {
         0 => String::new(),

@@ -483,3 +483,28 @@ fn render_colours_hides_and_cuts_groups() {
     let out = vena(&["render", "sample", "-o", s(&png("x.png")), "--clip", "0,0,1"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("six numbers"));
 }
+
+#[test]
+fn render_draws_a_legend_unless_told_not_to() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let (with, without) = (dir.path().join("with.png"), dir.path().join("without.png"));
+    for (png, extra) in [(&with, None), (&without, Some("--no-legend"))] {
+        let mut args = vec!["render", s(&vtp), "-o", s(png), "--size", "640x480", "--color-by", "curvature-mean"];
+        args.extend(extra);
+        let out = vena(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let (a, b) = (image::open(&with).unwrap().to_rgb8(), image::open(&without).unwrap().to_rgb8());
+    // The legend's corner: the colour bar's ends (blue and red of coolwarm, for signed curvature)
+    // and white text, none of which the background there has.
+    let corner = |img: &image::RgbImage, f: &dyn Fn(&image::Rgb<u8>) -> bool| {
+        (0..60).flat_map(|y| (0..200).map(move |x| (x, y))).filter(|&(x, y)| f(img.get_pixel(x, y))).count()
+    };
+    let blue = |p: &image::Rgb<u8>| p[2] > p[0].saturating_add(60);
+    let white = |p: &image::Rgb<u8>| p[0] > 200 && p[1] > 200 && p[2] > 200;
+    assert!(corner(&a, &blue) > 100 && corner(&b, &blue) == 0, "colour bar: {} blue pixels", corner(&a, &blue));
+    assert!(corner(&a, &white) > 20 && corner(&b, &white) == 0, "text: {} white pixels", corner(&a, &white));
+    let changed = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(changed < 640 * 480 / 10, "only the legend's corner differs: {changed} pixels");
+}

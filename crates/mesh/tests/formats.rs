@@ -193,3 +193,58 @@ fn vtp_point_data_arrays_are_kept_in_every_layout() {
         assert_eq!(m.validate(), Ok(()));
     }
 }
+
+#[test]
+fn ply_extra_vertex_properties_are_kept_as_point_data() {
+    // A tetrahedron with colours (alpha too), a float `quality` and a uchar `label` per vertex, in
+    // ASCII and in little-endian binary.
+    let header = |format: &str| {
+        format!(
+            "ply\nformat {format} 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+             property float quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+             property uchar alpha\nproperty uchar label\nelement face 4\nproperty list uchar int vertex_indices\n\
+             end_header\n"
+        )
+    };
+    let vertices = [
+        ([0.0f32, 0.0, 0.0], 0.5f32, 3u8),
+        ([1.0, 0.0, 0.0], 1.5, 7),
+        ([0.0, 1.0, 0.0], -2.0, 3),
+        ([0.0, 0.0, 1.0], 4.25, 9),
+    ];
+    let faces = [[0u32, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+    let mut ascii = header("ascii");
+    for (p, q, l) in &vertices {
+        ascii += &format!("{} {} {} {q} 200 10 10 255 {l}\n", p[0], p[1], p[2]);
+    }
+    for f in &faces {
+        ascii += &format!("3 {} {} {}\n", f[0], f[1], f[2]);
+    }
+    let mut binary = header("binary_little_endian").into_bytes();
+    for (p, q, l) in &vertices {
+        for x in p.iter().chain([q]) {
+            binary.extend_from_slice(&x.to_le_bytes());
+        }
+        binary.extend_from_slice(&[200, 10, 10, 255, *l]);
+    }
+    for f in &faces {
+        binary.push(3);
+        for v in f {
+            binary.extend_from_slice(&(*v as i32).to_le_bytes());
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bytes) in [("ascii.ply", ascii.into_bytes()), ("binary.ply", binary)] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let m = common::load_keep(&path);
+        let names: Vec<&str> = m.point_data.iter().map(|a| a.name.as_str()).collect();
+        assert_eq!(names, ["quality", "label"], "{name}: colours and alpha are not data");
+        assert!(m.colors.is_some(), "{name}");
+        for (v, p) in m.positions.iter().enumerate() {
+            let k = vertices.iter().position(|(q, _, _)| q == p).unwrap();
+            assert_eq!(m.point_data[0].values[v], vertices[k].1, "{name}: quality of vertex {v}");
+            assert_eq!(m.point_data[1].values[v], f32::from(vertices[k].2), "{name}: label of vertex {v}");
+        }
+    }
+}

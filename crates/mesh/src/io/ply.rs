@@ -188,6 +188,9 @@ struct VertexLayout {
     xyz: [usize; 3],
     normal: Option<[usize; 3]>,
     color: Option<([usize; 3], f32)>,
+    /// Every other scalar property (quality, radius, a label, a simulation result): one point-data
+    /// array each, named as the property.
+    extra: Vec<usize>,
 }
 
 fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
@@ -222,11 +225,20 @@ fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
     let scalar = |o: &Option<[usize; 3]>| {
         o.is_none_or(|ix| ix.iter().all(|&i| matches!(e.properties[i], Property::Scalar { .. })))
     };
-    Ok(VertexLayout {
-        xyz: [x, y, z],
-        normal: normal.filter(|_| scalar(&normal)),
-        color: color.filter(|c| scalar(&Some(c.0))),
-    })
+    let normal = normal.filter(|_| scalar(&normal));
+    let color = color.filter(|c| scalar(&Some(c.0)));
+    let used: Vec<usize> =
+        [x, y, z].into_iter().chain(normal.into_iter().flatten()).chain(color.iter().flat_map(|c| c.0)).collect();
+    let extra = (0..e.properties.len())
+        .filter(|i| !used.contains(i))
+        .filter(|&i| matches!(&e.properties[i], Property::Scalar { name, .. } if !is_alpha(name)))
+        .collect();
+    Ok(VertexLayout { xyz: [x, y, z], normal, color, extra })
+}
+
+/// The colour's opacity goes with the colour, not into an array of its own.
+fn is_alpha(name: &[u8]) -> bool {
+    matches!(name, b"alpha" | b"diffuse_alpha" | b"a")
 }
 
 fn read_body(
@@ -247,6 +259,7 @@ fn read_body(
     let mut tokens = Tokens::new(data, start);
     let mut values: Vec<f64> = Vec::new();
     let mut face: Vec<u32> = Vec::new();
+    let mut point_data = Vec::new();
     for element in elements {
         let remaining = data.len().saturating_sub(if *encoding == Encoding::Ascii { tokens.pos } else { pos });
         let room = (remaining / element.min_size(*encoding)) as u64;
@@ -276,11 +289,16 @@ fn read_body(
             if n > u32::MAX as usize {
                 return Err(ErrorKind::TooLarge(format!("{n} vertices is more than Vena can index")).into());
             }
+            let mut extra: Vec<Vec<f32>> = vec![Vec::new(); layout.extra.len()];
             let read_vertex = |vals: &[f64],
                                positions: &mut Vec<[f32; 3]>,
                                normals: &mut Vec<[f32; 3]>,
-                               colors: &mut Vec<[f32; 3]>| {
+                               colors: &mut Vec<[f32; 3]>,
+                               extra: &mut [Vec<f32>]| {
                 positions.push(layout.xyz.map(|i| vals[i] as f32));
+                for (values, &i) in extra.iter_mut().zip(&layout.extra) {
+                    values.push(vals[i] as f32);
+                }
                 if let Some(ix) = layout.normal {
                     normals.push(ix.map(|i| vals[i] as f32));
                 }
@@ -318,14 +336,17 @@ fn read_body(
                         ns = rows.clone().map(|r| ix.map(|i| get(r, i) as f32)).collect();
                     }
                     if let Some((ix, scale)) = layout.color {
-                        cs = rows.map(|r| ix.map(|i| get(r, i) as f32 * scale)).collect();
+                        cs = rows.clone().map(|r| ix.map(|i| get(r, i) as f32 * scale)).collect();
+                    }
+                    for (values, &i) in extra.iter_mut().zip(&layout.extra) {
+                        *values = rows.clone().map(|r| get(r, i) as f32).collect();
                     }
                     pos += n * size;
                 }
                 _ => {
                     for _ in 0..n {
                         read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, None)?;
-                        read_vertex(&values, &mut positions, &mut ns, &mut cs);
+                        read_vertex(&values, &mut positions, &mut ns, &mut cs, &mut extra);
                     }
                 }
             }
@@ -334,6 +355,10 @@ fn read_body(
             }
             if layout.color.is_some() {
                 colors = Some(cs);
+            }
+            for (values, &i) in extra.into_iter().zip(&layout.extra) {
+                let name = String::from_utf8_lossy(element.properties[i].name()).into_owned();
+                point_data.push(crate::mesh::PointArray { name, components: 1, values });
             }
         } else if is_face {
             let list = element
@@ -384,7 +409,7 @@ fn read_body(
         return Err(ParseError::at(max_index.1, kind));
     }
     let triangles = faces.into_triangles(&positions);
-    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data: Vec::new() })
+    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data })
 }
 
 /// Faces that are all triangles with nothing but the index list (what most writers, Vena

@@ -1,0 +1,120 @@
+//! The legend of `vena render --color-by`, drawn onto the picture after it is read back: a colour
+//! bar with the field's name, the map's range and the values' true range (for labels, a key of
+//! their colours), at the top left as the viewer draws it. Text is set in the viewer's own font
+//! (Ubuntu Light, from epaint_default_fonts) and rasterised with ab_glyph.
+
+use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
+use image::{Rgba, RgbaImage};
+use vena_render::{ColorBy, ColorMap};
+
+pub struct Legend<'a> {
+    pub title: &'a str,
+    pub color_by: ColorBy,
+    /// The values' least and greatest.
+    pub full: [f32; 2],
+}
+
+/// Draws `legend` over `img`, sized to the picture.
+pub fn draw(img: &mut RgbaImage, legend: &Legend<'_>) {
+    let Ok(font) = FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT) else { return };
+    let (w, h) = img.dimensions();
+    let text_px = (h as f32 / 40.0).clamp(11.0, 28.0);
+    let bar_w = (w as f32 * 0.25).clamp(120.0, 480.0).min(w as f32 - 2.0 * text_px);
+    let bar_h = text_px;
+    let (x0, y0) = (text_px * 1.5, text_px * 1.2 + text_px);
+    let frame = (
+        (x0 - text_px * 0.6) as i64,
+        (y0 - text_px * 1.6) as i64,
+        (bar_w + text_px * 1.2) as i64,
+        (bar_h + text_px * 4.2) as i64,
+    );
+    shade(img, frame, [0, 0, 0], 0.66);
+    let white = [255, 255, 255];
+    text(img, &font, text_px, x0, y0 - text_px * 1.35, legend.title, white, Align::Left);
+    let below = y0 + bar_h + text_px * 0.2;
+    if legend.color_by.map == ColorMap::Categorical {
+        let n = (legend.full[1].max(0.0) as usize + 1).min(12);
+        let step = bar_w / n as f32;
+        for k in 0..n {
+            let [r, g, b] = vena_render::CATEGORICAL[k % vena_render::CATEGORICAL.len()];
+            let x = x0 + k as f32 * step;
+            fill(img, (x as i64, y0 as i64, (step - 2.0).max(1.0) as i64, bar_h as i64), [r, g, b]);
+            text(img, &font, text_px, x + step / 2.0, below, &k.to_string(), white, Align::Centre);
+        }
+        return;
+    }
+    for i in 0..bar_w as i64 {
+        let [r, g, b] = legend.color_by.map.at((i as f32 + 0.5) / bar_w);
+        fill(img, ((x0 as i64) + i, y0 as i64, 1, bar_h as i64), [r, g, b]);
+    }
+    let [lo, hi] = legend.color_by.range;
+    text(img, &font, text_px, x0, below, &number(lo), white, Align::Left);
+    text(img, &font, text_px, x0 + bar_w, below, &number(hi), white, Align::Right);
+    let range = format!("values {} to {}", number(legend.full[0]), number(legend.full[1]));
+    text(img, &font, text_px * 0.9, x0 + bar_w / 2.0, below + text_px * 1.2, &range, [200, 200, 200], Align::Centre);
+}
+
+/// Four significant figures, without a trail of zeros.
+fn number(v: f32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    format!("{v:.digits$}")
+}
+
+#[derive(Clone, Copy)]
+enum Align {
+    Left,
+    Centre,
+    Right,
+}
+
+/// Sets `s` with its top at `y`, its left, centre or right at `x`.
+#[allow(clippy::too_many_arguments)]
+fn text(img: &mut RgbaImage, font: &FontRef<'_>, px: f32, x: f32, y: f32, s: &str, colour: [u8; 3], align: Align) {
+    let scaled = font.as_scaled(PxScale::from(px));
+    let width: f32 = s.chars().map(|c| scaled.h_advance(font.glyph_id(c))).sum();
+    let mut pen = match align {
+        Align::Left => x,
+        Align::Centre => x - width / 2.0,
+        Align::Right => x - width,
+    };
+    let baseline = y + scaled.ascent();
+    for c in s.chars() {
+        let id = font.glyph_id(c);
+        let glyph = id.with_scale_and_position(px, ab_glyph::point(pen, baseline));
+        pen += scaled.h_advance(id);
+        let Some(outline) = font.outline_glyph(glyph) else { continue };
+        let b = outline.px_bounds();
+        outline.draw(|gx, gy, coverage| {
+            let (px, py) = (b.min.x as i64 + i64::from(gx), b.min.y as i64 + i64::from(gy));
+            blend(img, px, py, colour, coverage);
+        });
+    }
+}
+
+fn fill(img: &mut RgbaImage, (x, y, w, h): (i64, i64, i64, i64), colour: [u8; 3]) {
+    shade(img, (x, y, w, h), colour, 1.0);
+}
+
+fn shade(img: &mut RgbaImage, (x, y, w, h): (i64, i64, i64, i64), colour: [u8; 3], alpha: f32) {
+    for py in y..y + h {
+        for px in x..x + w {
+            blend(img, px, py, colour, alpha);
+        }
+    }
+}
+
+fn blend(img: &mut RgbaImage, x: i64, y: i64, colour: [u8; 3], alpha: f32) {
+    let (w, h) = img.dimensions();
+    if x < 0 || y < 0 || x >= i64::from(w) || y >= i64::from(h) {
+        return;
+    }
+    let p = img.get_pixel_mut(x as u32, y as u32);
+    let a = alpha.clamp(0.0, 1.0);
+    for k in 0..3 {
+        p[k] = (f32::from(p[k]) * (1.0 - a) + f32::from(colour[k]) * a).round() as u8;
+    }
+    *p = Rgba([p[0], p[1], p[2], 255]);
+}
