@@ -269,6 +269,10 @@ pub struct RenderArgs {
     /// Draw the group of this name in this colour, NAME=#rrggbb (again for more).
     #[arg(long, value_name = "NAME=#RRGGBB", value_parser = parse_group_color)]
     pub group_color: Vec<(String, vena_render::Srgb)>,
+    /// The model's opacity, A (0 to 1), or one group's, NAME=A (again for more): transparent
+    /// surfaces are blended whatever their order.
+    #[arg(long, value_name = "[NAME=]A")]
+    pub opacity: Vec<String>,
     /// Cut the model along the plane through x,y,z with normal nx,ny,nz (model coordinates),
     /// keeping the side the normal points to; a closed model's cut is drawn filled.
     #[arg(long, value_name = "X,Y,Z,NX,NY,NZ", allow_hyphen_values = true, value_parser = parse_clip)]

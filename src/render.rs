@@ -52,11 +52,17 @@ fn is_group_colouring(spec: &str, mesh: &vena_mesh::Mesh) -> bool {
 /// How each group is drawn, from `--color-by group`, `--hide-group` and `--group-color`.
 fn group_styles(path: &Path, mesh: &vena_mesh::Mesh, args: &RenderArgs) -> Result<Vec<vena_render::GroupStyle>> {
     let by_group = args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh));
-    if !by_group && args.hide_group.is_empty() && args.group_color.is_empty() {
+    let per_group: Vec<(&str, f32)> = args
+        .opacity
+        .iter()
+        .filter_map(|o| o.rsplit_once('='))
+        .map(|(name, a)| Ok((name, opacity(a)?)))
+        .collect::<Result<_>>()?;
+    if !by_group && args.hide_group.is_empty() && args.group_color.is_empty() && per_group.is_empty() {
         return Ok(Vec::new());
     }
     let mut styles: Vec<vena_render::GroupStyle> = (0..mesh.groups.len())
-        .map(|k| vena_render::GroupStyle { visible: true, color: by_group.then(|| vena_render::group_color(k)) })
+        .map(|k| vena_render::GroupStyle { color: by_group.then(|| vena_render::group_color(k)), ..Default::default() })
         .collect();
     let find = |name: &str| -> Result<Vec<usize>> {
         let found: Vec<usize> =
@@ -85,7 +91,28 @@ fn group_styles(path: &Path, mesh: &vena_mesh::Mesh, args: &RenderArgs) -> Resul
             styles[k].color = Some(*colour);
         }
     }
+    for (name, a) in per_group {
+        for k in find(name)? {
+            styles[k].opacity = a;
+        }
+    }
     Ok(styles)
+}
+
+/// An opacity from 0 (invisible) to 1 (opaque).
+fn opacity(s: &str) -> Result<f32> {
+    match s.trim().parse::<f32>() {
+        Ok(a) if (0.0..=1.0).contains(&a) => Ok(a),
+        _ => anyhow::bail!("'{s}' is not an opacity: give a number from 0 (invisible) to 1 (opaque)"),
+    }
+}
+
+/// `--opacity A` without a group's name: the whole model's.
+fn model_opacity(args: &RenderArgs) -> Result<f32> {
+    match args.opacity.iter().rev().find(|o| !o.contains('=')) {
+        Some(a) => opacity(a),
+        None => Ok(1.0),
+    }
 }
 
 /// The camera of SPEC §1.5 for a model with these bounds, for a view of `aspect`: centred, at
@@ -140,6 +167,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let mut options = options;
     let mut legend = None;
     options.clip = args.clip;
+    options.opacity = model_opacity(args)?;
     options.groups = group_styles(&path, mesh, args)?;
     if let Some(spec) = args.color_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
         let source = vena_anatomy::field::ColourSource::parse(spec, mesh)

@@ -475,6 +475,12 @@ fn render_colours_hides_and_cuts_groups() {
     assert!(not_red(&blue) > 300 && not_red(&blue) < not_red(&grouped));
     let cut = render(&png("cut.png"), &["--clip", "0,0,0,0,0,-1"]);
     assert!(cut != plain, "the cut changes the picture");
+    // Transparent, all or one vessel; bad opacities say what an opacity is.
+    let glass = render(&png("glass.png"), &["--opacity", "0.4"]);
+    let one = render(&png("one.png"), &["--opacity", "superior vena cava=0.2"]);
+    assert!(glass != plain && one != plain && one != glass);
+    let out = vena(&["render", "sample", "-o", s(&png("x.png")), "--opacity", "2"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("from 0 (invisible) to 1 (opaque)"));
     // Unknown groups list the known ones; a bad plane says what a plane is.
     let out = vena(&["render", "sample", "-o", s(&png("x.png")), "--hide-group", "aorta"]);
     assert!(!out.status.success());

@@ -13,6 +13,7 @@ pub struct Choice {
     pub visible: bool,
     /// A colour the user picked for it.
     pub color: Option<Srgb>,
+    pub opacity: f32,
 }
 
 #[derive(Default)]
@@ -43,20 +44,24 @@ impl Groups {
             return;
         }
         self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
-        self.choices = vec![Choice { visible: true, color: None }; self.names.len()];
+        self.choices = vec![Choice { visible: true, color: None, opacity: 1.0 }; self.names.len()];
         self.by_group = model.path.is_none() && self.names.len() > 1;
     }
 
     /// What the renderer draws each group with (empty: every group as usual).
     pub fn styles(&self) -> Vec<GroupStyle> {
-        let plain = self.choices.iter().all(|c| c.visible && c.color.is_none());
+        let plain = self.choices.iter().all(|c| c.visible && c.color.is_none() && c.opacity >= 1.0);
         if plain && !self.by_group {
             return Vec::new();
         }
         self.choices
             .iter()
             .enumerate()
-            .map(|(k, c)| GroupStyle { visible: c.visible, color: c.color.or(self.by_group.then(|| group_color(k))) })
+            .map(|(k, c)| GroupStyle {
+                visible: c.visible,
+                color: c.color.or(self.by_group.then(|| group_color(k))),
+                opacity: c.opacity,
+            })
             .collect()
     }
 
@@ -117,6 +122,8 @@ impl Groups {
                         {
                             self.choices[k].color = None;
                         }
+                        ui.add(egui::DragValue::new(&mut self.choices[k].opacity).range(0.0..=1.0).speed(0.01))
+                            .on_hover_text("Opacity: 1 opaque, less to see through it");
                         if ui.small_button("Isolate").on_hover_text("Show only this group (again: show all)").clicked()
                         {
                             self.isolate(k);

@@ -178,6 +178,11 @@ impl VenaApp {
             ui.weak(format!("In use: {now}"));
         });
         ui.checkbox(&mut self.settings.render.lod, "Levels of detail (fewer triangles where no pixel shows them)");
+        ui.horizontal(|ui| {
+            ui.label("Surface opacity");
+            ui.add(egui::Slider::new(&mut self.settings.render.opacity, 0.05..=1.0))
+                .on_hover_text("Less than 1 shows what is behind the surface: the centrelines, the far wall");
+        });
         ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.settings.render));
         ui.horizontal(|ui| {
             ui.label("Camera speed");

@@ -830,4 +830,13 @@ fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() 
     h.state_mut().clipping.open = false;
     let (back, _) = view_pixels(&mut h);
     assert!(back == whole, "without the cut, the whole model again");
+    // Half transparent (View > Surface opacity), then one vessel alone (its opacity in the list).
+    h.state_mut().settings.render.opacity = 0.5;
+    let (glass, _) = view_pixels(&mut h);
+    assert!(glass != whole, "a transparent surface looks different");
+    h.state_mut().settings.render.opacity = 1.0;
+    h.state_mut().groups.choices[12].opacity = 0.3;
+    let (one, _) = view_pixels(&mut h);
+    assert!(one != whole && one != glass, "one transparent vessel");
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
 }

@@ -476,11 +476,13 @@ pub struct GroupStyle {
     pub visible: bool,
     /// Its own colour instead of the material's.
     pub color: Option<Srgb>,
+    /// 1 opaque, less to see through it (times [`RenderOptions::opacity`]).
+    pub opacity: f32,
 }
 
 impl Default for GroupStyle {
     fn default() -> Self {
-        GroupStyle { visible: true, color: None }
+        GroupStyle { visible: true, color: None, opacity: 1.0 }
     }
 }
 
@@ -570,6 +572,10 @@ pub struct RenderOptions {
     /// Cut the model along a plane, filling the cut of a closed model (its inside).
     #[serde(skip)]
     pub clip: Option<ClipPlane>,
+    /// The whole model's opacity: 1 opaque; less draws it transparent (order-independent, so
+    /// overlapping vessels look the same whatever their order in the file).
+    #[serde(skip)]
+    pub opacity: f32,
 }
 
 impl Default for RenderOptions {
@@ -590,6 +596,7 @@ impl Default for RenderOptions {
             color_by: None,
             groups: Vec::new(),
             clip: None,
+            opacity: 1.0,
         }
     }
 }

@@ -19,7 +19,16 @@ pub use vena_camera::FrameCamera;
 /// apart (the default of [`RenderOptions::lod_pixels`]).
 pub const LOD_PIXELS: f32 = 0.5;
 
+/// The transparent surfaces' sums (weighted colour and coverage) and their product (the light
+/// they let through): see mesh.wgsl's `fs_transparent`.
+const ACCUM_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+const REVEAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+
 struct Pipelines {
+    /// Transparent surfaces into the two transparency targets, and their composition.
+    transparent: wgpu::RenderPipeline,
+    compose: wgpu::RenderPipeline,
+    compose_layout: wgpu::BindGroupLayout,
     fragment_lit: wgpu::RenderPipeline,
     vertex_lit: wgpu::RenderPipeline,
     /// The same with back faces culled, for closed outward surfaces whose inside cannot be seen.
@@ -50,6 +59,39 @@ pub struct Renderer {
     fxaa: Option<Fxaa>,
     /// Pictures drawn before FXAA, of the last sizes drawn.
     scratch: Vec<OffscreenTarget>,
+    /// Transparency targets of the last sizes drawn.
+    oit: Vec<OitTargets>,
+}
+
+#[derive(Clone)]
+struct OitTargets {
+    size: [u32; 2],
+    samples: u32,
+    accum: wgpu::TextureView,
+    reveal: wgpu::TextureView,
+    bind_group: wgpu::BindGroup,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Kind {
+    Opaque,
+    Transparent,
+    Hidden,
+}
+
+/// A run of the triangles drawn with one uniform block (`slot`).
+#[derive(Debug, Clone)]
+struct Run {
+    triangles: Range<u32>,
+    slot: u32,
+    kind: Kind,
+}
+
+/// Part of a run that one part of a picture draws.
+struct Piece {
+    triangles: Range<u32>,
+    slot: u32,
+    transparent: bool,
 }
 
 impl Renderer {
@@ -122,6 +164,7 @@ impl Renderer {
             eyes: Vec::new(),
             fxaa: None,
             scratch: Vec::new(),
+            oit: Vec::new(),
         }
     }
 
@@ -229,32 +272,10 @@ impl Renderer {
         part: Part,
     ) {
         let base = uniforms(mesh, model, camera, options);
-        // What is drawn, with which uniform block: the whole range with the first, or each shown
-        // group's part of it with a block of its own colour.
-        let runs = mesh.group_runs(level);
-        let styled = !options.groups.is_empty() && !runs.is_empty();
-        let mut blocks = vec![base];
-        let mut parts: Vec<(Range<u32>, u32)> = Vec::new();
-        if styled {
-            for (k, run) in runs.iter().enumerate() {
-                let style = options.groups.get(k).copied().unwrap_or_default();
-                let (start, end) = (triangles.start.max(run.start), triangles.end.min(run.end));
-                if start >= end || !style.visible {
-                    continue;
-                }
-                let r = start..end;
-                let slot = match style.color {
-                    Some(c) => {
-                        blocks.push(Uniforms { color: linear4(c), ..base });
-                        blocks.len() as u32 - 1
-                    }
-                    None => 0,
-                };
-                parts.push((r, slot));
-            }
-        } else if !triangles.is_empty() {
-            parts.push((triangles.clone(), 0));
-        }
+        let (blocks, order) = draw_order(base, mesh.group_runs(level), mesh.triangles_at(level), options);
+        // Fixed for the whole picture, so that every part sets its targets up alike.
+        let transparent = order.iter().any(|r| r.kind == Kind::Transparent);
+        let pieces = pieces_of(&order, &triangles);
         self.write_uniforms(ctx, &blocks);
         if let Some(c) = options.color_by
             && self.colormap_loaded != Some(c.map)
@@ -275,13 +296,16 @@ impl Renderer {
         let per_vertex = matches!(options.shading, ShadingMode::Gouraud | ShadingMode::DiffuseVertex);
         let bind_group = self.bind_group.clone();
         let stride = self.stride as u32;
+        let oit = if transparent { Some(self.oit_targets(ctx, target.size, target.samples)) } else { None };
         let pipelines = self.pipelines(ctx, target.samples);
+        // With transparent surfaces to come, the opaque pass keeps its samples and depth for them.
+        let opaque_part = if transparent { Part { first: part.first, last: false } } else { part };
         let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("mesh pass"),
-                color_attachments: &[Some(target.color_attachment_part(wgpu::Color::BLACK, part))],
-                depth_stencil_attachment: Some(target.depth_attachment_part(part)),
+                color_attachments: &[Some(target.color_attachment_part(wgpu::Color::BLACK, opaque_part))],
+                depth_stencil_attachment: Some(target.depth_attachment_part(opaque_part)),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
@@ -291,46 +315,19 @@ impl Renderer {
                 pass.set_pipeline(&pipelines.background);
                 pass.draw(0..3, 0..1);
             }
-            if !parts.is_empty() {
-                // A cut model shows its inside: nothing is culled.
-                let pipeline = match (per_vertex, mesh.closed && options.clip.is_none()) {
-                    (true, false) => &pipelines.vertex_lit,
-                    (false, false) => &pipelines.fragment_lit,
-                    (true, true) => &pipelines.vertex_lit_culled,
-                    (false, true) => &pipelines.fragment_lit_culled,
-                };
-                pass.set_pipeline(pipeline);
-                // Each chunk's own triangles, or a level of detail's over the one chunk's vertices.
-                let mut draws: Vec<(&crate::gpu_mesh::Chunk, &wgpu::Buffer, Range<u32>, u32)> = Vec::new();
-                for (range, slot) in &parts {
-                    match mesh.level(level) {
-                        Some(simpler) => draws.push((&mesh.chunks()[0], &simpler.indices, range.clone(), *slot)),
-                        None => draws.extend(
-                            mesh.chunks()
-                                .iter()
-                                .filter_map(|c| overlap(range, &c.triangles).map(|r| (c, &c.indices, r, *slot))),
-                        ),
-                    }
-                }
-                let mut bound = 0;
-                for (chunk, indices, r, slot) in draws {
-                    if slot != bound {
-                        pass.set_bind_group(0, &bind_group, &[slot * stride]);
-                        bound = slot;
-                    }
-                    pass.set_vertex_buffer(0, chunk.positions.slice(..));
-                    pass.set_vertex_buffer(1, chunk.normals.slice(..));
-                    pass.set_vertex_buffer(2, chunk.colors.slice(..));
-                    // Without values the colours stand in (same stride); the shader ignores them.
-                    pass.set_vertex_buffer(3, chunk.scalars.as_ref().unwrap_or(&chunk.colors).slice(..));
-                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
-                }
-            }
-            if let (false, Some((pieces, _))) = (lines.is_empty(), mesh.edges()) {
+            // A cut model shows its inside: nothing is culled.
+            let pipeline = match (per_vertex, mesh.closed && options.clip.is_none()) {
+                (true, false) => &pipelines.vertex_lit,
+                (false, false) => &pipelines.fragment_lit,
+                (true, true) => &pipelines.vertex_lit_culled,
+                (false, true) => &pipelines.fragment_lit_culled,
+            };
+            pass.set_pipeline(pipeline);
+            draw_pieces(&mut pass, mesh, level, pieces.iter().filter(|p| !p.transparent), &bind_group, stride);
+            if let (false, Some((edges, _))) = (lines.is_empty(), mesh.edges()) {
                 pass.set_bind_group(0, &bind_group, &[0]);
                 pass.set_pipeline(&pipelines.lines);
-                for piece in pieces {
+                for piece in edges {
                     let Some(r) = overlap(&lines, &piece.lines) else { continue };
                     pass.set_vertex_buffer(0, mesh.chunks()[piece.chunk].positions.slice(..));
                     pass.set_index_buffer(piece.buffer.slice(..), wgpu::IndexFormat::Uint32);
@@ -338,7 +335,93 @@ impl Renderer {
                 }
             }
         }
+        if let Some(oit) = &oit {
+            let load = |clear: f64| {
+                if part.first {
+                    wgpu::LoadOp::Clear(wgpu::Color { r: clear, g: clear, b: clear, a: clear })
+                } else {
+                    wgpu::LoadOp::Load
+                }
+            };
+            let attachment = |view, clear| wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: load(clear), store: wgpu::StoreOp::Store },
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("transparent pass"),
+                color_attachments: &[Some(attachment(&oit.accum, 0.0)), Some(attachment(&oit.reveal, 1.0))],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: if part.last { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &bind_group, &[0]);
+            pass.set_pipeline(&pipelines.transparent);
+            draw_pieces(&mut pass, mesh, level, pieces.iter().filter(|p| p.transparent), &bind_group, stride);
+        }
+        if let (Some(oit), true) = (&oit, part.last) {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("transparency compositor"),
+                color_attachments: &[Some(
+                    target.color_attachment_part(wgpu::Color::BLACK, Part { first: false, last: true }),
+                )],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &oit.bind_group, &[]);
+            pass.set_pipeline(&pipelines.compose);
+            pass.draw(0..3, 0..1);
+        }
         ctx.queue.submit([encoder.finish()]);
+    }
+
+    /// The transparency targets for pictures of `size` and `samples` (the last two kept).
+    fn oit_targets(&mut self, ctx: &GpuContext, size: [u32; 2], samples: u32) -> OitTargets {
+        if let Some(t) = self.oit.iter().find(|t| t.size == size && t.samples == samples) {
+            return t.clone();
+        }
+        let layout = self.pipelines(ctx, samples).compose_layout.clone();
+        let texture = |label, format| {
+            ctx.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let accum = texture("transparency: weighted colours", ACCUM_FORMAT);
+        let reveal = texture("transparency: light let through", REVEAL_FORMAT);
+        let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("transparency compositor"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&accum) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&reveal) },
+            ],
+        });
+        let t = OitTargets { size, samples, accum, reveal, bind_group };
+        if self.oit.len() >= 2 {
+            self.oit.remove(0);
+        }
+        self.oit.push(t.clone());
+        t
     }
 
     /// Draws the picture of `options.stereo.mode` into `target`: `eyes` are the left and right
@@ -573,6 +656,98 @@ fn wireframe_edges<'a>(
     }
 }
 
+/// The uniform blocks and the runs of triangles of a picture, in the order its parts draw them:
+/// the opaque groups, then the transparent ones (which must come after every opaque surface that
+/// may hide them), then the hidden ones, which are never drawn. Without group styles, the whole
+/// model is one run.
+fn draw_order(base: Uniforms, runs: &[Range<u32>], total: u32, options: &RenderOptions) -> (Vec<Uniforms>, Vec<Run>) {
+    let mut blocks = vec![base];
+    let styled = !options.groups.is_empty() && !runs.is_empty();
+    let whole = 0..total;
+    let runs = if styled { runs } else { std::slice::from_ref(&whole) };
+    let mut order: Vec<Run> = runs
+        .iter()
+        .enumerate()
+        .map(|(k, run)| {
+            let style = if styled { options.groups.get(k).copied().unwrap_or_default() } else { Default::default() };
+            let opacity = (style.opacity * options.opacity).clamp(0.0, 1.0);
+            let kind = if !style.visible || opacity <= 0.0 {
+                Kind::Hidden
+            } else if opacity < 1.0 {
+                Kind::Transparent
+            } else {
+                Kind::Opaque
+            };
+            let slot = if style.color.is_some() || kind == Kind::Transparent {
+                let [r, g, b, _] = style.color.map_or(base.color, linear4);
+                blocks.push(Uniforms { color: [r, g, b, opacity], ..base });
+                blocks.len() as u32 - 1
+            } else {
+                0
+            };
+            Run { triangles: run.clone(), slot, kind }
+        })
+        .collect();
+    order.sort_by_key(|r| r.kind);
+    (blocks, order)
+}
+
+/// What of `order` the `range`th triangles of the picture (counted in that order) are.
+fn pieces_of(order: &[Run], range: &Range<u32>) -> Vec<Piece> {
+    let mut at = 0u32;
+    let mut out = Vec::new();
+    for run in order {
+        let len = run.triangles.end - run.triangles.start;
+        let (start, end) = (range.start.max(at), range.end.min(at + len));
+        if start < end && run.kind != Kind::Hidden {
+            let s = run.triangles.start + (start - at);
+            let triangles = s..s + (end - start);
+            out.push(Piece { triangles, slot: run.slot, transparent: run.kind == Kind::Transparent });
+        }
+        at += len;
+    }
+    out
+}
+
+/// Draws `pieces` of `mesh` at `level` with the pipeline set: each chunk's own triangles, or a
+/// level of detail's over the one chunk's vertices.
+fn draw_pieces<'a>(
+    pass: &mut wgpu::RenderPass<'_>,
+    mesh: &GpuMesh,
+    level: usize,
+    pieces: impl Iterator<Item = &'a Piece>,
+    bind_group: &wgpu::BindGroup,
+    stride: u32,
+) {
+    let mut bound = 0;
+    for piece in pieces {
+        let draws: Vec<(&crate::gpu_mesh::Chunk, &wgpu::Buffer, Range<u32>)> = match mesh.level(level) {
+            Some(simpler) => vec![(&mesh.chunks()[0], &simpler.indices, piece.triangles.clone())],
+            None => mesh
+                .chunks()
+                .iter()
+                .filter_map(|c| overlap(&piece.triangles, &c.triangles).map(|r| (c, &c.indices, r)))
+                .collect(),
+        };
+        if piece.slot != bound {
+            pass.set_bind_group(0, bind_group, &[piece.slot * stride]);
+            bound = piece.slot;
+        }
+        for (chunk, indices, r) in draws {
+            pass.set_vertex_buffer(0, chunk.positions.slice(..));
+            pass.set_vertex_buffer(1, chunk.normals.slice(..));
+            pass.set_vertex_buffer(2, chunk.colors.slice(..));
+            // Without values the colours stand in (same stride); the shader ignores them.
+            pass.set_vertex_buffer(3, chunk.scalars.as_ref().unwrap_or(&chunk.colors).slice(..));
+            pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
+        }
+    }
+    if bound != 0 {
+        pass.set_bind_group(0, bind_group, &[0]);
+    }
+}
+
 fn uniform_buffer(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("uniforms"),
@@ -736,7 +911,99 @@ fn make_pipelines(
         let depth = depth(true, wgpu::CompareFunction::Less);
         pipeline(label, mesh_shader, vs, fs, &buffers, wgpu::PrimitiveTopology::TriangleList, depth, cull)
     };
+    // Transparent surfaces: both sides, tested against the opaque depth but not writing it, their
+    // weighted colours added up and the light they let through multiplied.
+    let add = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    };
+    let let_through = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::Zero,
+        dst_factor: wgpu::BlendFactor::OneMinusSrc,
+        operation: wgpu::BlendOperation::Add,
+    };
+    let transparent = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("transparent surfaces"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: mesh_shader,
+            entry_point: Some("vs_fragment_lit"),
+            compilation_options: Default::default(),
+            buffers: &buffers,
+        },
+        primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, ..Default::default() },
+        depth_stencil: depth(false, wgpu::CompareFunction::Less),
+        multisample,
+        fragment: Some(wgpu::FragmentState {
+            module: mesh_shader,
+            entry_point: Some("fs_transparent"),
+            compilation_options: Default::default(),
+            targets: &[
+                Some(wgpu::ColorTargetState {
+                    format: ACCUM_FORMAT,
+                    blend: Some(wgpu::BlendState { color: add, alpha: add }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                }),
+                Some(wgpu::ColorTargetState {
+                    format: REVEAL_FORMAT,
+                    blend: Some(wgpu::BlendState { color: let_through, alpha: let_through }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                }),
+            ],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: samples > 1,
+        },
+        count: None,
+    };
+    let compose_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("transparency compositor"),
+        entries: &[texture_entry(0), texture_entry(1)],
+    });
+    let compose_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("transparency compositor"),
+        bind_group_layouts: &[Some(&compose_layout)],
+        immediate_size: 0,
+    });
+    let oit_shader = crate::shaders::module(device, "oit.wgsl", crate::shaders::oit(samples));
+    let compose = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("transparency compositor"),
+        layout: Some(&compose_pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &oit_shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample,
+        fragment: Some(wgpu::FragmentState {
+            module: &oit_shader,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
     Pipelines {
+        transparent,
+        compose,
+        compose_layout,
         fragment_lit: mesh("mesh, lit per fragment", "vs_fragment_lit", "fs_fragment_lit", false),
         vertex_lit: mesh("mesh, lit per vertex", "vs_vertex_lit", "fs_vertex_lit", false),
         fragment_lit_culled: mesh("closed mesh, lit per fragment", "vs_fragment_lit", "fs_fragment_lit", true),

@@ -35,6 +35,19 @@ pub fn fxaa() -> &'static str {
     include_str!("shaders/fxaa.wgsl")
 }
 
+/// The transparency compositor for targets of `samples` samples per pixel.
+pub fn oit(samples: u32) -> String {
+    let source = include_str!("shaders/oit.wgsl");
+    if samples > 1 {
+        source
+            .replace("TEXTURE", "texture_multisampled_2d<f32>")
+            .replace("/*SAMPLE_INPUT*/", ", @builtin(sample_index) sample: u32")
+            .replace("SAMPLE)", "i32(sample))")
+    } else {
+        source.replace("TEXTURE", "texture_2d<f32>").replace("SAMPLE)", "0)")
+    }
+}
+
 /// Every shader as compiled, with its file name (for validation tests).
 pub fn all() -> Vec<(&'static str, String)> {
     vec![
@@ -43,5 +56,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("compositor.wgsl", compositor().to_owned()),
         ("blit.wgsl", blit().to_owned()),
         ("fxaa.wgsl", fxaa().to_owned()),
+        ("oit.wgsl, single-sampled", oit(1)),
+        ("oit.wgsl, multisampled", oit(4)),
     ]
 }

@@ -71,3 +71,28 @@ fn subdivided_aneurysm_looks_smoother() {
         eprintln!("{}: shading roughness {before:.3} → {after:.3}", scheme.name());
     }
 }
+
+#[test]
+fn aneurysm_coloured_cut_and_transparent() {
+    let mesh = common::aneurism();
+    let ctx = common::ctx();
+    let base = RenderOptions { size: [256, 256], aa: AntiAliasing::Msaa, ..RenderOptions::default() };
+    // Mean curvature in viridis, over the robust range.
+    let curvature = vena_mesh::fields::curvatures(&mesh).0;
+    let (color_by, _) =
+        vena_render::ColorBy::automatic(&curvature, false, Some(vena_render::ColorMap::Viridis)).unwrap();
+    let mut gpu = vena_render::GpuMesh::upload(ctx, &mesh).unwrap();
+    gpu.set_scalars(ctx, &curvature).unwrap();
+    let options = RenderOptions { color_by: Some(color_by), ..base.clone() };
+    common::check_golden("aneurysm_curvature_viridis", &common::render_uploaded(&mesh, &gpu, &options));
+    // Cut across z a little past its centre, the lower part kept: the sac opens and the inside of
+    // its wall shows.
+    let b = mesh.bounds();
+    let point = b.center() + glam::Vec3::Z * (0.15 * b.size().z);
+    let clip = vena_render::ClipPlane { point: point.to_array(), normal: [0.0, 0.0, -1.0] };
+    let clipped = common::render(&mesh, &RenderOptions { clip: Some(clip), ..base.clone() });
+    common::check_golden("aneurysm_clipped", &clipped);
+    // Half transparent: the far wall shows through the near one.
+    let glass = common::render(&mesh, &RenderOptions { opacity: 0.5, ..base });
+    common::check_golden("aneurysm_transparent", &glass);
+}

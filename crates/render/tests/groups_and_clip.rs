@@ -39,7 +39,7 @@ fn lit(p: &image::Rgba<u8>) -> bool {
 fn hiding_a_group_removes_exactly_its_pixels() {
     let mesh = two_spheres();
     let all = front(&mesh, &options());
-    let hidden = GroupStyle { visible: false, color: None };
+    let hidden = GroupStyle { visible: false, ..GroupStyle::default() };
     let shown = GroupStyle::default();
     let without_1 = front(&mesh, &RenderOptions { groups: vec![shown, hidden], ..options() });
     let only_1 = front(&mesh, &RenderOptions { groups: vec![hidden, shown], ..options() });
@@ -62,7 +62,7 @@ fn hiding_a_group_removes_exactly_its_pixels() {
 fn a_group_in_its_own_colour_changes_only_its_pixels() {
     let mesh = two_spheres();
     let plain = front(&mesh, &options());
-    let blue = GroupStyle { visible: true, color: Some(Srgb([0, 90, 255])) };
+    let blue = GroupStyle { color: Some(Srgb([0, 90, 255])), ..GroupStyle::default() };
     let styled = front(&mesh, &RenderOptions { groups: vec![GroupStyle::default(), blue], ..options() });
     let (w, h) = plain.dimensions();
     let left = styled.get_pixel(w / 4, h / 2);
@@ -120,4 +120,59 @@ fn clipping_planes_parse_with_clear_errors() {
     assert!(ClipPlane::parse("1,2,3").unwrap_err().contains("six numbers"));
     assert!(ClipPlane::parse("0,0,0,0,0,0").unwrap_err().contains("normal"));
     assert!(ClipPlane::parse("a,0,0,0,0,1").unwrap_err().contains("'a'"));
+}
+
+/// Two overlapping spheres, the first nearer the camera, one group each, in the order given.
+fn overlapping(order: [usize; 2]) -> Mesh {
+    let sphere = vena_mesh::samples::icosphere(3);
+    let centres = [[-0.5f32, 0.0, 1.0], [0.5, 0.0, -1.0]];
+    let mut mesh = Mesh::default();
+    for k in order {
+        let c = centres[k];
+        let base = mesh.positions.len() as u32;
+        let start = mesh.triangles.len() as u32;
+        mesh.positions.extend(sphere.positions.iter().map(|p| [p[0] + c[0], p[1] + c[1], p[2] + c[2]]));
+        mesh.triangles.extend(sphere.triangles.iter().map(|t| t.map(|v| v + base)));
+        mesh.groups.push(Group::new(format!("sphere {k}"), start..mesh.triangles.len() as u32));
+    }
+    mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
+    mesh
+}
+
+#[test]
+fn transparency_does_not_depend_on_the_draw_order() {
+    let glass = |k: usize| GroupStyle {
+        color: Some(if k == 0 { Srgb([220, 40, 40]) } else { Srgb([40, 80, 230]) }),
+        opacity: 0.5,
+        ..GroupStyle::default()
+    };
+    let styles = |order: [usize; 2]| order.map(glass).to_vec();
+    let a = front(&overlapping([0, 1]), &RenderOptions { groups: styles([0, 1]), ..options() });
+    let b = front(&overlapping([1, 0]), &RenderOptions { groups: styles([1, 0]), ..options() });
+    let worst = a.pixels().zip(b.pixels()).map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap()).max();
+    assert!(worst <= Some(1), "the pictures differ by up to {worst:?} in a channel");
+    // Where they overlap, both colours show: red over blue.
+    let (w, h) = a.dimensions();
+    let mid = a.get_pixel(w / 2, h / 2);
+    assert!(mid[0] > 40 && mid[2] > 40, "red and blue mix where the spheres overlap: {mid:?}");
+}
+
+#[test]
+fn a_transparent_surface_shows_what_is_behind_it() {
+    let mesh = overlapping([0, 1]);
+    let red = GroupStyle { color: Some(Srgb([220, 40, 40])), ..GroupStyle::default() };
+    let blue = GroupStyle { color: Some(Srgb([40, 80, 230])), ..GroupStyle::default() };
+    let opaque = front(&mesh, &RenderOptions { groups: vec![red, blue], ..options() });
+    let glass = GroupStyle { opacity: 0.4, ..red };
+    let seen_through = front(&mesh, &RenderOptions { groups: vec![glass, blue], ..options() });
+    let (w, h) = opaque.dimensions();
+    let (o, t) = (opaque.get_pixel(w / 2, h / 2), seen_through.get_pixel(w / 2, h / 2));
+    assert!(o[2] < 60, "the opaque red sphere hides the blue one: {o:?}");
+    assert!(t[2] > o[2] + 40, "through the glass the blue sphere shows: {t:?}");
+    // The whole model at once: the background shows through it.
+    let ghost = front(&mesh, &RenderOptions { opacity: 0.3, ..options() });
+    let plain = front(&mesh, &options());
+    // Where only the near sphere is: its two walls at 30 % let half the black through.
+    let (g, p) = (ghost.get_pixel(w * 3 / 10, h / 2), plain.get_pixel(w * 3 / 10, h / 2));
+    assert!(g[0] + 30 < p[0] && g[0] > 5, "a 30 % surface over black is darker: {g:?} vs {p:?}");
 }

@@ -9,8 +9,10 @@ fn every_shader_validates() {
         .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "wgsl"))
         .count();
     let shaders = vena_render::shaders::all();
-    // Every file is a shader or the shared block that each of them includes.
-    assert_eq!(shaders.len() + 1, files, "a .wgsl file in {} that no shader uses", dir.display());
+    // Every file is a shader (oit.wgsl in two variants, "oit.wgsl, …") or the shared block that
+    // each of them includes.
+    let used: std::collections::BTreeSet<&str> = shaders.iter().filter_map(|(n, _)| n.split(',').next()).collect();
+    assert_eq!(used.len() + 1, files, "a .wgsl file in {} that no shader uses", dir.display());
     for (name, source) in &shaders {
         let module =
             naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));

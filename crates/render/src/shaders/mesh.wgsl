@@ -160,6 +160,35 @@ fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @l
             return vec4<f32>(cut_face(in.view_position), 1.0);
         }
     }
+    return vec4<f32>(lit_fragment(in, front), 1.0);
+}
+
+// What transparent surfaces add up (weighted blended order-independent transparency, McGuire and
+// Bavoil 2013): their colour times coverage, weighted towards the viewer, summed in `accum`, and
+// the light they let through, multiplied in `reveal`; oit.wgsl composes them over the opaque picture.
+struct TransparentOut {
+    @location(0) accum: vec4<f32>,
+    @location(1) reveal: f32,
+};
+
+@fragment
+fn fs_transparent(in: FragmentLitOut, @builtin(front_facing) front: bool) -> TransparentOut {
+    if (u.mode.w & CLIP_ON) != 0u && in.side < 0.0 {
+        discard;
+    }
+    let c = lit_fragment(in, front);
+    let a = u.color.a;
+    let z = in.clip.z;
+    let w = clamp(pow(min(1.0, a * 10.0) + 0.01, 3.0) * 1.0e8 * pow(1.0 - z * 0.9, 3.0), 1.0e-2, 3.0e3);
+    var out: TransparentOut;
+    out.accum = vec4<f32>(c * a, a) * w;
+    out.reveal = a;
+    return out;
+}
+
+// The colour of a fragment lit per fragment (modes 2-5 and flat; the per-vertex modes, drawn
+// transparent, light per fragment as mode 5 does).
+fn lit_fragment(in: FragmentLitOut, front: bool) -> vec3<f32> {
     let mode = u.mode.x;
     var n: vec3<f32>;
     if mode == MODE_FLAT {
@@ -193,7 +222,7 @@ fn fs_fragment_lit(in: FragmentLitOut, @builtin(front_facing) front: bool) -> @l
             c = shade(n, in.view_position, albedo, true, SPECULAR_PHONG);
         }
     }
-    return vec4<f32>(c, 1.0);
+    return c;
 }
 
 @vertex
