@@ -248,3 +248,32 @@ fn ply_extra_vertex_properties_are_kept_as_point_data() {
         }
     }
 }
+
+#[test]
+fn vtp_writer_keeps_the_point_data_arrays() {
+    let m = common::load_keep(&common::fixture("sphere_arrays_binary.vtp"));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("again.vtp");
+    vena_mesh::save(&m, &out, WriteFormat::Vtp).unwrap();
+    let again = common::load_keep(&out);
+    let names = |m: &vena_mesh::Mesh| m.point_data.iter().map(|a| (a.name.clone(), a.components)).collect::<Vec<_>>();
+    assert_eq!(names(&again), names(&m), "the normals are the normals again, the arrays arrays");
+    assert!(again.point_data == m.point_data, "the values come back");
+}
+
+#[test]
+fn ply_writer_keeps_the_point_data_arrays() {
+    let m = common::load_keep(&common::fixture("sphere_arrays_binary.vtp"));
+    let dir = tempfile::tempdir().unwrap();
+    for (name, format) in [("a.ply", WriteFormat::PlyAscii), ("b.ply", WriteFormat::PlyBinary)] {
+        let out = dir.path().join(name);
+        vena_mesh::save(&m, &out, format).unwrap();
+        let again = common::load_keep(&out);
+        let names: Vec<&str> = again.point_data.iter().map(|a| a.name.as_str()).collect();
+        // PLY has no vectors: Velocity comes back as its three components.
+        assert_eq!(names, ["Pressure", "Velocity_0", "Velocity_1", "Velocity_2", "Label"], "{name}");
+        assert_eq!(again.point_data[0].values, m.point_data[0].values, "{name}");
+        assert_eq!(again.point_data[2].values, m.point_data[1].component(1), "{name}");
+        assert_eq!(again.point_data[4].values, m.point_data[2].values, "{name}");
+    }
+}

@@ -310,3 +310,39 @@ fn levels_that_cannot_be_indexed_are_refused() {
         assert!(matches!(e, SubdivideError::TooManyTriangles { .. }), "{levels}: {e}");
     }
 }
+
+#[test]
+fn point_data_is_interpolated_and_labels_stay_labels() {
+    // Pressure = x + 0.5 (a linear field; not whole numbers, which would count as labels) and a
+    // label: 1 on the vertices above the equator, else 0.
+    let mut m = octahedron();
+    let pressure: Vec<f32> = m.positions.iter().map(|p| p[0] + 0.5).collect();
+    let label: Vec<f32> = m.positions.iter().map(|p| f32::from(u8::from(p[2] > 0.0))).collect();
+    m.point_data = vec![
+        vena_mesh::PointArray { name: "Pressure".into(), components: 1, values: pressure.clone() },
+        vena_mesh::PointArray { name: "Label".into(), components: 1, values: label },
+    ];
+    for scheme in [Scheme::Original, Scheme::Loop] {
+        let s = subdivide(&m, &options(scheme, 2)).unwrap();
+        assert_eq!(s.validate(), Ok(()), "{scheme:?}");
+        let names: Vec<&str> = s.point_data.iter().map(|a| a.name.as_str()).collect();
+        assert_eq!(names, ["Pressure", "Label"], "{scheme:?}");
+        let (p, l) = (&s.point_data[0].values, &s.point_data[1].values);
+        assert_eq!((p.len(), l.len()), (s.positions.len(), s.positions.len()));
+        // The old vertices keep their values; new ones lie between their neighbours'.
+        assert_eq!(&p[..pressure.len()], &pressure[..], "{scheme:?}");
+        assert!(p.iter().all(|v| (-0.5..=1.5).contains(v)), "{scheme:?}");
+        assert!(l.iter().all(|v| *v == 0.0 || *v == 1.0), "{scheme:?}: labels are never blended");
+        // One level: each edge point has the mean of its edge's ends (x of −1, 0 or 1), each face
+        // point (original scheme) the mean of its triangle's: the data is interpolated, not
+        // smoothed with the surface.
+        let one = subdivide(&m, &options(scheme, 1)).unwrap();
+        let allowed = [-1.0f32, -0.5, -1.0 / 3.0, 0.0, 1.0 / 3.0, 0.5, 1.0];
+        let x: Vec<f32> = one.point_data[0].values.iter().map(|v| v - 0.5).collect();
+        for v in &x {
+            assert!(allowed.iter().any(|a| (a - v).abs() < 1e-6), "{scheme:?}: {v} is no mean of the corners'");
+        }
+        let halves = x.iter().filter(|v| v.abs() == 0.5).count();
+        assert_eq!(halves, 8, "{scheme:?}: the 8 edges from x = ±1 to x = 0 have ±0.5");
+    }
+}

@@ -90,7 +90,9 @@ pub fn write_polydata(data: &PolyData, w: &mut impl Write) -> io::Result<()> {
         data.triangles.len()
     )?;
     for (tag, arrays) in [("PointData", &data.point_data), ("CellData", &data.cell_data)] {
-        writeln!(w, "      <{tag}>")?;
+        // The normals are marked as the normals, so that readers (ours, VTK's) take them as such.
+        let normals = tag == "PointData" && arrays.iter().any(|a| a.name == "Normals" && a.components == 3);
+        writeln!(w, "      <{tag}{}>", if normals { r#" Normals="Normals""# } else { "" })?;
         for a in arrays.iter() {
             match &a.values {
                 Values::F32(v) => array(w, "Float32", &a.name, a.components, bytemuck::cast_slice(v))?,

@@ -53,7 +53,8 @@ pub fn write(mesh: &Mesh, w: &mut impl Write, format: WriteFormat) -> io::Result
     }
 }
 
-/// Writes `mesh` as VTK XML PolyData with `fields` (one value per vertex each) as point data too.
+/// Writes `mesh` as VTK XML PolyData: its normals and point-data arrays, and `fields` (one value
+/// per vertex each) as point data too.
 pub fn write_vtp(mesh: &Mesh, fields: &[super::vtp_write::DataArray], w: &mut impl Write) -> io::Result<()> {
     use super::vtp_write::{DataArray, PolyData, write_polydata};
     let mut data =
@@ -61,6 +62,9 @@ pub fn write_vtp(mesh: &Mesh, fields: &[super::vtp_write::DataArray], w: &mut im
     if let Some(normals) = &mesh.normals {
         data.point_data.push(DataArray::f32("Normals", 3, normals.iter().flatten().copied().collect()));
     }
+    // The file's own arrays, unless a computed field of the same name replaces one.
+    let kept = mesh.point_data.iter().filter(|a| a.name != "Normals" && !fields.iter().any(|f| f.name == a.name));
+    data.point_data.extend(kept.map(|a| DataArray::f32(&a.name, a.components, a.values.clone())));
     data.point_data.extend_from_slice(fields);
     if mesh.groups.len() > 1 {
         let mut ids = vec![0i32; mesh.triangles.len()];
@@ -156,6 +160,20 @@ fn write_ply(mesh: &Mesh, w: &mut impl Write, ascii: bool) -> io::Result<()> {
     if mesh.colors.is_some() {
         writeln!(w, "property uchar red\nproperty uchar green\nproperty uchar blue")?;
     }
+    // The file's arrays as float properties: a scalar by its name, a vector's components as
+    // NAME_0, NAME_1, … (PLY has no vectors; names with spaces get underscores).
+    let arrays: Vec<&crate::mesh::PointArray> =
+        mesh.point_data.iter().filter(|a| a.values.len() == mesh.positions.len() * a.components.max(1)).collect();
+    for a in &arrays {
+        let name: String = a.name.chars().map(|c| if c.is_whitespace() { '_' } else { c }).collect();
+        if a.components == 1 {
+            writeln!(w, "property float {name}")?;
+        } else {
+            for k in 0..a.components {
+                writeln!(w, "property float {name}_{k}")?;
+            }
+        }
+    }
     writeln!(w, "element face {}", mesh.triangles.len())?;
     writeln!(w, "property list uchar uint vertex_indices")?;
     writeln!(w, "end_header")?;
@@ -171,6 +189,11 @@ fn write_ply(mesh: &Mesh, w: &mut impl Write, ascii: bool) -> io::Result<()> {
             if let Some(c) = c {
                 write!(w, " {} {} {}", c[0], c[1], c[2])?;
             }
+            for a in &arrays {
+                for x in &a.values[i * a.components..(i + 1) * a.components] {
+                    write!(w, " {x}")?;
+                }
+            }
             writeln!(w)?;
         } else {
             for x in p.iter().chain(n.iter().flatten()) {
@@ -178,6 +201,11 @@ fn write_ply(mesh: &Mesh, w: &mut impl Write, ascii: bool) -> io::Result<()> {
             }
             if let Some(c) = c {
                 w.write_all(&c)?;
+            }
+            for a in &arrays {
+                for x in &a.values[i * a.components..(i + 1) * a.components] {
+                    w.write_all(&x.to_le_bytes())?;
+                }
             }
         }
     }

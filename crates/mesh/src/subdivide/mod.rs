@@ -209,17 +209,40 @@ fn level_once(mesh: &Mesh, options: &SubdivideOptions, report: &dyn Fn(f32)) -> 
         .map(|g| Group { triangles: g.triangles.start * factor..g.triangles.end * factor, ..g.clone() })
         .collect();
     let colors = mesh.colors.as_ref().map(|c| child_colors(c, mesh, &edges, options.scheme));
+    let point_data = mesh.point_data.iter().map(|a| child_point_data(a, mesh, &edges, options.scheme)).collect();
     let normals = compute_normals(&positions, &triangles);
-    // The file's values per vertex are not interpolated yet: a subdivided level has none.
-    Mesh {
-        positions,
-        triangles,
-        normals: Some(normals),
-        colors,
-        groups,
-        point_data: Vec::new(),
-        warnings: mesh.warnings.clone(),
+    Mesh { positions, triangles, normals: Some(normals), colors, groups, point_data, warnings: mesh.warnings.clone() }
+}
+
+/// The file's values at the new vertices, in the order the schemes make them (old vertices, edge
+/// points, then face points): kept at old vertices, and at edge and face points the mean of their
+/// edge's or triangle's values (linear interpolation: data is not smoothed like the surface).
+/// Whole-number arrays (labels, ids) take their first vertex's value instead, so a label never
+/// becomes a value between two labels.
+fn child_point_data(
+    array: &crate::mesh::PointArray,
+    mesh: &Mesh,
+    edges: &Edges,
+    scheme: Scheme,
+) -> crate::mesh::PointArray {
+    let c = array.components.max(1);
+    let labels = array.values.iter().all(|v| !v.is_finite() || v.fract() == 0.0);
+    let mut values = array.values.clone();
+    let mut push = |ids: &[u32]| {
+        for k in 0..c {
+            let of = |i: u32| array.values[i as usize * c + k];
+            values.push(if labels { of(ids[0]) } else { ids.iter().map(|&i| of(i)).sum::<f32>() / ids.len() as f32 });
+        }
+    };
+    for e in &edges.ends {
+        push(e);
     }
+    if scheme == Scheme::Original {
+        for t in &mesh.triangles {
+            push(t);
+        }
+    }
+    crate::mesh::PointArray { name: array.name.clone(), components: c, values }
 }
 
 /// Colours of the new vertices: kept at old vertices, averaged at edge and face points.
