@@ -143,7 +143,12 @@ fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
     out.clip = u.projection * p;
     out.view_position = p.xyz;
     out.normal = view_normal(v);
-    out.albedo = albedo_of(v);
+    // Coloured by value, the fragment looks its colour up: no lookup here too.
+    if u.scalar.z > 0.5 {
+        out.albedo = u.color.rgb;
+    } else {
+        out.albedo = albedo_of(v);
+    }
     out.scalar = v.scalar;
     out.label = v.scalar;
     out.side = side_of(v.position);
