@@ -354,7 +354,11 @@ fn finish(
         if let Some(ctx) = gpu {
             GpuMesh::check_fits(ctx, &mesh)?;
         }
-        (None, upload(&coarse)?, coarse.triangle_count())
+        let mut proxy = upload(&coarse)?;
+        if let Some(p) = &mut proxy {
+            p.set_group_runs(vena_mesh::simplify::group_runs(&coarse, &mesh));
+        }
+        (None, proxy, coarse.triangle_count())
     } else {
         (upload(&mesh)?, None, 0)
     };

@@ -157,6 +157,27 @@ fn sorted_cells(mesh: &Mesh, cell_of: impl Fn([f32; 3]) -> Vec3 + Sync) -> (Vec<
     (remap, positions)
 }
 
+/// The run of `stand_in`'s triangles of each of `model`'s groups, in the model's order: the
+/// simplifier drops a group that lost every triangle, and what colours or hides groups by their
+/// place among the model's must still find each (an empty run for a dropped one).
+pub fn group_runs(stand_in: &Mesh, model: &Mesh) -> Vec<std::ops::Range<u32>> {
+    let mut kept = stand_in.groups.iter().peekable();
+    let mut end = 0;
+    model
+        .groups
+        .iter()
+        .map(|g| match kept.peek() {
+            Some(k) if k.name == g.name => {
+                let run = k.triangles.clone();
+                end = run.end;
+                kept.next();
+                run
+            }
+            _ => end..end,
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,6 +191,16 @@ mod tests {
         // Still a unit sphere: every vertex close to radius 1.
         assert!(coarse.positions.iter().all(|p| (Vec3::from(*p).length() - 1.0).abs() < 0.05));
         assert_eq!(cluster(&sphere, 100_000).triangle_count(), sphere.triangle_count(), "small meshes are kept");
+    }
+
+    #[test]
+    fn a_group_that_vanishes_keeps_an_empty_run() {
+        let mut stand_in = crate::samples::icosphere(1);
+        let n = stand_in.triangle_count() as u32;
+        stand_in.groups = vec![Group::new("a", 0..10), Group::new("c", 10..n)];
+        let mut model = stand_in.clone();
+        model.groups = vec![Group::new("a", 0..10), Group::new("b", 10..12), Group::new("c", 12..n)];
+        assert_eq!(group_runs(&stand_in, &model), vec![0..10, 10..10, 10..n]);
     }
 
     #[test]

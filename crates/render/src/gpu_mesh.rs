@@ -343,6 +343,12 @@ impl GpuMesh {
         }
     }
 
+    /// Gives the groups' runs of triangles when this mesh stands in for another (a coarse copy
+    /// whose groups are not all there): one run per group of the model the styles are for.
+    pub fn set_group_runs(&mut self, runs: Vec<Range<u32>>) {
+        self.groups = runs;
+    }
+
     /// Each group's run of the triangles drawn at `level`.
     pub fn group_runs(&self, level: usize) -> &[Range<u32>] {
         match self.level(level) {
