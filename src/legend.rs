@@ -1,6 +1,6 @@
 //! The legend of `vena render --color-by`, drawn onto the picture after it is read back: a colour
 //! bar with the field's name, the map's range and the values' true range (for labels, a key of
-//! their colours), at the top left as the viewer draws it. Text is set in the viewer's own font
+//! their colours; for groups, their colours and names), at the top left as the viewer draws it. Text is set in the viewer's own font
 //! (Ubuntu Light, from epaint_default_fonts) and rasterised with ab_glyph.
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
@@ -52,6 +52,40 @@ pub fn draw(img: &mut RgbaImage, legend: &Legend<'_>) {
     text(img, &font, text_px, x0 + bar_w, below, &number(hi), white, Align::Right);
     let range = format!("values {} to {}", number(legend.full[0]), number(legend.full[1]));
     text(img, &font, text_px * 0.9, x0 + bar_w / 2.0, below + text_px * 1.2, &range, [200, 200, 200], Align::Centre);
+}
+
+/// The key of `--color-by group`: a swatch and the name of each group (the first 16), at the top
+/// left, as the viewer draws it.
+pub fn draw_key(img: &mut RgbaImage, entries: &[(String, vena_render::Srgb)]) {
+    const MAX: usize = 16;
+    let Ok(font) = FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT) else { return };
+    let (_, h) = img.dimensions();
+    let px = (h as f32 / 48.0).clamp(11.0, 24.0);
+    let line = px * 1.35;
+    let (x0, y0) = (px, px);
+    let scaled = font.as_scaled(PxScale::from(px));
+    let widest = entries
+        .iter()
+        .take(MAX)
+        .map(|(n, _)| n.chars().map(|c| scaled.h_advance(font.glyph_id(c))).sum::<f32>())
+        .fold(0.0f32, f32::max);
+    let rows = entries.len().min(MAX) + usize::from(entries.len() > MAX);
+    let frame = (
+        (x0 - px * 0.5) as i64,
+        (y0 - px * 0.5) as i64,
+        (widest + px * 3.0) as i64,
+        (rows as f32 * line + px * 0.8) as i64,
+    );
+    shade(img, frame, [0, 0, 0], 0.66);
+    for (i, (name, colour)) in entries.iter().take(MAX).enumerate() {
+        let y = y0 + i as f32 * line;
+        fill(img, (x0 as i64, (y + px * 0.2) as i64, (px * 1.3) as i64, (px * 0.8) as i64), colour.0);
+        text(img, &font, px, x0 + px * 1.8, y, name, [255, 255, 255], Align::Left);
+    }
+    if entries.len() > MAX {
+        let more = format!("… and {} more", entries.len() - MAX);
+        text(img, &font, px, x0, y0 + MAX as f32 * line, &more, [200, 200, 200], Align::Left);
+    }
 }
 
 /// Four significant figures, without a trail of zeros.

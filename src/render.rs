@@ -196,6 +196,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if let (Some((title, full)), Some(color_by), false) = (&legend, options.color_by, args.no_legend) {
         crate::legend::draw(&mut image, &crate::legend::Legend { title, color_by, full: *full });
     }
+    if args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh)) && !args.no_legend {
+        let shown: Vec<(String, vena_render::Srgb)> = mesh
+            .groups
+            .iter()
+            .zip(&options.groups)
+            .filter(|(_, s)| s.visible)
+            .filter_map(|(g, s)| s.color.map(|c| (g.name.clone(), c)))
+            .collect();
+        crate::legend::draw_key(&mut image, &shown);
+    }
     let level = vena_render::picture_level(&gpu_mesh, model, &eyes, &options, options.size);
     let drawn_level = match level {
         0 => String::new(),

@@ -467,7 +467,15 @@ fn render_colours_hides_and_cuts_groups() {
     let grouped = render(&png("grouped.png"), &["--color-by", "group"]);
     // Red vessels turn many colours: count the pixels whose blue or green beats red.
     let not_red = |img: &image::RgbImage| img.pixels().filter(|p| p[1].max(p[2]) > p[0].saturating_add(30)).count();
-    assert!(not_red(&grouped) > 1500 && not_red(&plain) < 100, "{} of the vessel pixels", not_red(&grouped));
+    // The key of names in the top left corner: white text there, none in the plain picture.
+    let white = |img: &image::RgbImage| {
+        (0..120).flat_map(|y| (0..120).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y)[1] > 200).count()
+    };
+    assert!(white(&grouped) > 30 && white(&plain) == 0, "{} white pixels of the key", white(&grouped));
+    let away = |img: &image::RgbImage| {
+        img.pixels().skip(240 * 320 / 2).filter(|p| p[1].max(p[2]) > p[0].saturating_add(30)).count()
+    };
+    assert!(away(&grouped) > 1000 && away(&plain) < 100, "{} of the vessel pixels", away(&grouped));
     let hidden = render(&png("hidden.png"), &["--hide-group", "superior vena cava"]);
     let changed = plain.pixels().zip(hidden.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 500, "hiding the superior vena cava changed {changed} pixels");
