@@ -35,6 +35,8 @@ pub const NOTES: &[&str] = &[
     "Clipping (X, View > Clipping plane…): cuts the model across x, y or z or facing the view, keeping the side \
      the plane faces away from; the slider or Ctrl+drag in the view moves it, Flip keeps the other side. The cut \
      of a closed model is drawn filled, so the lumen's cross-section shows; an open model shows its wall.",
+    "Transparency: the Surface opacity slider in the View menu, and each group's opacity in the Groups \
+     window, let the far wall or the centrelines show through; transparent surfaces are blended in any order.",
 ];
 
 /// Every line of the help, as (keys, what they do): what the window shows and the tests check.

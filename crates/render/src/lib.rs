@@ -1,5 +1,7 @@
 //! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
-//! mode, offscreen targets with depth and MSAA, post-process anti-aliasing (FXAA), the stereo compositor, readback to images, and the
+//! mode, colour by value through a colour-map texture, per-group styles (hidden, coloured,
+//! transparent), the clipping plane, order-independent transparency, offscreen targets with depth
+//! and MSAA, post-process anti-aliasing (FXAA), the stereo compositor, readback to images, and the
 //! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera maths (vena-camera makes the matrices it takes) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 

@@ -1,5 +1,6 @@
 //! The mesh renderer: long-lived pipelines (made once per sample count), and per-frame draws that
-//! only write a uniform block, bind and draw.
+//! only write uniform blocks (one per group style), bind and draw: an opaque pass, and with
+//! transparent groups a transparent pass into two more targets and their composition.
 
 use std::collections::HashMap;
 use std::ops::Range;
