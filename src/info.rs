@@ -22,6 +22,8 @@ pub struct Report {
     pub groups: Vec<GroupReport>,
     /// The file's values per vertex.
     pub point_data: Vec<ArrayReport>,
+    /// The file's values per cell (each triangle made from a cell has the cell's).
+    pub cell_data: Vec<ArrayReport>,
     pub components: u32,
     pub closed_components: u32,
     pub boundary_edges: u64,
@@ -90,6 +92,16 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
             .map(|a| ArrayReport {
                 name: a.name.clone(),
                 association: "point",
+                components: a.components,
+                range: a.range(),
+            })
+            .collect(),
+        cell_data: mesh
+            .cell_data
+            .iter()
+            .map(|a| ArrayReport {
+                name: a.name.clone(),
+                association: "cell",
                 components: a.components,
                 range: a.range(),
             })
@@ -163,9 +175,12 @@ fn print_text(r: &Report) {
     if r.groups.len() > 40 {
         println!("               … and {} more", r.groups.len() - 40);
     }
-    if !r.point_data.is_empty() {
-        println!("  point data   {}", r.point_data.len());
-        for a in &r.point_data {
+    for (what, arrays) in [("point data", &r.point_data), ("cell data ", &r.cell_data)] {
+        if arrays.is_empty() {
+            continue;
+        }
+        println!("  {what}   {}", arrays.len());
+        for a in arrays {
             let range = a.range.map_or_else(|| "no finite value".to_owned(), |[lo, hi]| format!("{lo} to {hi}"));
             println!(
                 "               {} ({} component{}, {range})",

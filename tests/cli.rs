@@ -522,3 +522,33 @@ fn render_draws_a_legend_unless_told_not_to() {
     let changed = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
     assert!(changed < 640 * 480 / 10, "only the legend's corner differs: {changed} pixels");
 }
+
+#[test]
+fn info_lists_and_render_colours_by_cell_data() {
+    let vtp = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/mesh/tests/fixtures/quads_cell_data_binary.vtp");
+    let out = vena(&["info", "--json", s(&vtp)]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cells = json[0]["cell_data"].as_array().unwrap();
+    let names: Vec<&str> = cells.iter().map(|a| a["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["QuadId", "CentreX"]);
+    assert_eq!(cells[0]["association"], "cell");
+    assert_eq!(cells[0]["range"], serde_json::json!([0.0, 5.0]));
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("q.png");
+    // Six quad ids are labels: the categorical map, six colours.
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--size", "240x240", "--color-by", "QuadId", "--no-legend"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("coloured by QuadId (cell data) (categorical"));
+    let img = image::open(&png).unwrap().to_rgb8();
+    let mut colours: Vec<[u8; 3]> =
+        img.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 90).map(|p| p.0.map(|c| c / 32)).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() >= 5, "{} coarse colours for six quads", colours.len());
+    let out = vena(&["render", s(&vtp), "-o", s(&png), "--color-by", "CentreX"]);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("coloured by CentreX (cell data) (coolwarm"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}

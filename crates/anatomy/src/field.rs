@@ -87,22 +87,24 @@ pub fn compute(
 }
 
 /// What to colour a model by: a field computed from it, or an array of its file's (one component,
-/// or the length of its vectors).
+/// or the length of its vectors), of values per vertex or, with `cell`, per triangle.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ColourSource {
     Computed(SurfaceField),
-    File { name: String, component: Option<usize> },
+    File { name: String, component: Option<usize>, cell: bool },
 }
 
 impl ColourSource {
     /// `NAME`, `NAME:COMPONENT` (0, 1, 2 or x, y, z) or `NAME:magnitude`: the file's array of that
     /// name first, then the computed fields. The error lists what there is.
+    /// Point data is found before cell data of the same name.
     pub fn parse(spec: &str, mesh: &Mesh) -> Result<ColourSource, String> {
+        let arrays = || mesh.point_data.iter().map(|a| (a, false)).chain(mesh.cell_data.iter().map(|a| (a, true)));
         let (name, part) = match spec.rsplit_once(':') {
-            Some((n, p)) if mesh.point_data.iter().any(|a| a.name == n) => (n, Some(p)),
+            Some((n, p)) if arrays().any(|(a, _)| a.name == n) => (n, Some(p)),
             _ => (spec, None),
         };
-        if let Some(a) = mesh.point_data.iter().find(|a| a.name == name) {
+        if let Some((a, cell)) = arrays().find(|(a, _)| a.name == name) {
             let component = match part.map(str::to_ascii_lowercase).as_deref() {
                 None | Some("magnitude") => None,
                 Some("x") => Some(0),
@@ -117,12 +119,12 @@ impl ColourSource {
             {
                 return Err(format!("'{name}' has {} component(s): {c} is not one of them", a.components));
             }
-            return Ok(ColourSource::File { name: name.to_owned(), component });
+            return Ok(ColourSource::File { name: name.to_owned(), component, cell });
         }
         if let Some(f) = SurfaceField::parse(spec) {
             return Ok(ColourSource::Computed(f));
         }
-        let mut known: Vec<String> = mesh.point_data.iter().map(|a| a.name.clone()).collect();
+        let mut known: Vec<String> = arrays().map(|(a, _)| a.name.clone()).collect();
         known.extend(SurfaceField::ALL.iter().map(|f| f.name().to_owned()));
         Err(format!("nothing to colour by is called '{spec}': use one of {}", known.join(", ")))
     }
@@ -130,7 +132,16 @@ impl ColourSource {
     /// Every source a model offers: the computed fields, then the file's arrays (vectors by length).
     pub fn all(mesh: &Mesh) -> Vec<ColourSource> {
         let mut out: Vec<ColourSource> = SurfaceField::ALL.iter().map(|&f| ColourSource::Computed(f)).collect();
-        out.extend(mesh.point_data.iter().map(|a| ColourSource::File { name: a.name.clone(), component: None }));
+        out.extend(mesh.point_data.iter().map(|a| ColourSource::File {
+            name: a.name.clone(),
+            component: None,
+            cell: false,
+        }));
+        out.extend(mesh.cell_data.iter().map(|a| ColourSource::File {
+            name: a.name.clone(),
+            component: None,
+            cell: true,
+        }));
         out
     }
 
@@ -138,8 +149,11 @@ impl ColourSource {
     pub fn label(&self) -> String {
         match self {
             ColourSource::Computed(f) => f.label().to_owned(),
-            ColourSource::File { name, component: None } => name.clone(),
-            ColourSource::File { name, component: Some(c) } => format!("{name} [{c}]"),
+            ColourSource::File { name, component, cell } => {
+                let part = component.map_or(String::new(), |c| format!(" [{c}]"));
+                let per = if *cell { " (cell data)" } else { "" };
+                format!("{name}{part}{per}")
+            }
         }
     }
 
@@ -158,8 +172,9 @@ impl ColourSource {
     ) -> Result<(Vec<f32>, bool), AnatomyError> {
         match self {
             ColourSource::Computed(f) => Ok((compute(mesh, *f, options, known)?, f.is_categorical())),
-            ColourSource::File { name, component } => {
-                let Some(a) = mesh.point_data.iter().find(|a| &a.name == name) else { return Ok((Vec::new(), false)) };
+            ColourSource::File { name, component, cell } => {
+                let arrays = if *cell { &mesh.cell_data } else { &mesh.point_data };
+                let Some(a) = arrays.iter().find(|a| &a.name == name) else { return Ok((Vec::new(), false)) };
                 let values = match component {
                     Some(c) => a.component(*c),
                     None if a.components == 1 => a.values.clone(),
@@ -175,8 +190,39 @@ impl ColourSource {
                     }
                     distinct.len() <= 16
                 }) && !distinct.is_empty();
-                Ok((values, labels))
+                Ok((if *cell { at_vertices(mesh, &values, labels) } else { values }, labels))
             }
         }
     }
+}
+
+/// Values per triangle as values per vertex, which is what the renderer interpolates: labels give
+/// each vertex the label of a triangle it is the first corner of (each triangle is drawn in its
+/// first corner's label), so only triangles along a border between labels can show a neighbour's;
+/// amounts give each vertex the mean of its triangles'. NaN where no triangle has a value.
+fn at_vertices(mesh: &Mesh, per_triangle: &[f32], labels: bool) -> Vec<f32> {
+    let n = mesh.positions.len();
+    if labels {
+        let mut out = vec![f32::NAN; n];
+        // Any triangle's label first, then a triangle whose first corner the vertex is.
+        for (t, v) in mesh.triangles.iter().zip(per_triangle) {
+            for &c in t {
+                if out[c as usize].is_nan() {
+                    out[c as usize] = *v;
+                }
+            }
+        }
+        for (t, v) in mesh.triangles.iter().zip(per_triangle) {
+            out[t[0] as usize] = *v;
+        }
+        return out;
+    }
+    let (mut sum, mut count) = (vec![0.0f64; n], vec![0u32; n]);
+    for (t, v) in mesh.triangles.iter().zip(per_triangle).filter(|(_, v)| v.is_finite()) {
+        for &c in t {
+            sum[c as usize] += f64::from(*v);
+            count[c as usize] += 1;
+        }
+    }
+    sum.iter().zip(&count).map(|(s, &k)| if k == 0 { f32::NAN } else { (s / f64::from(k)) as f32 }).collect()
 }

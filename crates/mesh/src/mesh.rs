@@ -23,11 +23,15 @@ pub struct Mesh {
     pub groups: Vec<Group>,
     /// The file's values per vertex (simulation results, wall thickness, labels), in file order.
     pub point_data: Vec<PointArray>,
+    /// The file's values per triangle (a polygon's go to each of its triangles): face ids,
+    /// SimVascular's `ModelFaceID`, results per cell.
+    pub cell_data: Vec<PointArray>,
     /// What the reader fixed, skipped or could not use; shown to the user, never fatal.
     pub warnings: Vec<Warning>,
 }
 
-/// A named array of values per vertex, `components` each (1 for a scalar, 3 for a vector).
+/// A named array of values per vertex (or, as cell data, per triangle), `components` each (1 for
+/// a scalar, 3 for a vector).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointArray {
     pub name: String,
@@ -190,6 +194,17 @@ impl Mesh {
             self.colors.as_ref().and_then(|c| c.iter().position(|c| !c.iter().all(|x| (0.0..=1.0).contains(x))))
         {
             return Err(format!("vertex {bad} has a colour component that is not a number from 0 to 1"));
+        }
+        for a in &self.cell_data {
+            if a.components == 0 || a.values.len() != a.components * self.triangles.len() {
+                return Err(format!(
+                    "cell data '{}' has {} values for {} triangles of {} components",
+                    a.name,
+                    a.values.len(),
+                    self.triangles.len(),
+                    a.components
+                ));
+            }
         }
         for a in &self.point_data {
             if a.components == 0 || a.values.len() != a.components * n {

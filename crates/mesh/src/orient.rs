@@ -70,6 +70,7 @@ pub fn orient_loaded(mesh: &Mesh, topology: &mut Topology) -> (OrientReport, Opt
         colors: mesh.colors.clone(),
         groups: mesh.groups.clone(),
         point_data: mesh.point_data.clone(),
+        cell_data: mesh.cell_data.clone(),
         warnings,
     };
     (report, Some(oriented))

@@ -76,7 +76,7 @@ pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
         out
     });
     let normals = compute_normals(&positions, &triangles);
-    Mesh { positions, triangles, normals: Some(normals), colors, groups, point_data: Vec::new(), warnings: Vec::new() }
+    Mesh { positions, triangles, normals: Some(normals), colors, groups, ..Mesh::default() }
 }
 
 /// Each vertex's cell in a grid of `cells` (at most 2²⁴ of them): a dense table from cell to new

@@ -277,3 +277,48 @@ fn ply_writer_keeps_the_point_data_arrays() {
         assert_eq!(again.point_data[4].values, m.point_data[2].values, "{name}");
     }
 }
+
+#[test]
+fn cell_data_goes_to_each_triangle_of_its_cell_in_vtp_and_vtk() {
+    // Written by VTK (make_fixtures.py): 6 quads after 2 vertex cells; QuadId and CentreX per cell.
+    // The same as VTK legacy files: QuadId as cell SCALARS (ascii), both in a FIELD (binary).
+    for name in [
+        "quads_cell_data_binary.vtp",
+        "quads_cell_data_zlib.vtp",
+        "quads_cell_data_ascii.vtk",
+        "quads_cell_data_binary.vtk",
+    ] {
+        let m = common::load_keep(&common::fixture(name));
+        assert_eq!(m.triangle_count(), 12, "{name}: two triangles a quad");
+        let mut names: Vec<&str> = m.cell_data.iter().map(|a| a.name.as_str()).collect();
+        names.sort();
+        assert_eq!(names, ["CentreX", "QuadId"], "{name}");
+        let get = |n: &str| &m.cell_data.iter().find(|a| a.name == n).unwrap().values;
+        let (id, x) = (get("QuadId"), get("CentreX"));
+        // Each triangle has its quad's values: its own centre is within the quad (a third of a
+        // cell width from the quad's centre at most), and the two triangles of a quad agree.
+        for (t, tri) in m.triangles.iter().enumerate() {
+            let cx = tri.iter().map(|&v| m.positions[v as usize][0]).sum::<f32>() / 3.0;
+            assert!((cx - x[t]).abs() < 0.2, "{name}: triangle {t} at x {cx} has its quad's centre {}", x[t]);
+            assert!((0.0..6.0).contains(&id[t]), "{name}: the vertex cells' values went nowhere, not {}", id[t]);
+        }
+        for q in 0..6 {
+            assert_eq!(id.iter().filter(|&&v| v == q as f32).count(), 2, "{name}: quad {q} has two triangles");
+        }
+        // Through subdivision (children inherit) and the VTP writer.
+        let s = vena_mesh::subdivide::subdivide(
+            &m,
+            &vena_mesh::subdivide::SubdivideOptions { levels: 1, ..Default::default() },
+        )
+        .unwrap();
+        assert_eq!(s.validate(), Ok(()));
+        assert!(s.cell_data.iter().all(|a| a.values.len() == 6 * m.triangle_count()));
+        let sub_id = &s.cell_data.iter().find(|a| a.name == "QuadId").unwrap().values;
+        assert_eq!(&sub_id[..6], &[id[0]; 6]);
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("again.vtp");
+        vena_mesh::save(&m, &out, WriteFormat::Vtp).unwrap();
+        let again = common::load_keep(&out);
+        assert!(again.cell_data == m.cell_data, "{name}: cell data comes back from our own VTP");
+    }
+}

@@ -23,6 +23,8 @@ pub(crate) struct RawMesh {
     pub normals: Option<Vec<[f32; 3]>>,
     /// The file's other values per vertex.
     pub point_data: Vec<crate::mesh::PointArray>,
+    /// The file's values per cell, one tuple per triangle of `triangles`.
+    pub cell_data: Vec<crate::mesh::PointArray>,
     /// Group runs in triangle order; a run lasts until the next one starts.
     pub runs: Vec<Run>,
     pub warnings: Warnings,
@@ -69,7 +71,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         };
         return Err(ErrorKind::NoTriangles(reason).into());
     }
-    let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs));
+    let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs), &mut raw.cell_data);
     ctx.mark("clean");
 
     ctx.stage(Stage::Orienting, 0.88);
@@ -107,6 +109,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         colors: raw.colors,
         groups,
         point_data: raw.point_data,
+        cell_data: raw.cell_data,
         warnings: raw.warnings.finish(|o| locate.locate(o)),
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
@@ -171,13 +174,20 @@ fn drop_unusable(raw: &mut RawMesh) {
         });
         let mut kept = Vec::with_capacity(raw.triangles.len() - bad_count);
         let mut runs = raw.runs.iter_mut().peekable();
+        let mut cells: Vec<Vec<f32>> = raw.cell_data.iter().map(|_| Vec::new()).collect();
         for (i, t) in raw.triangles.iter().enumerate() {
             while let Some(run) = runs.next_if(|r| r.start as usize <= i) {
                 run.start = kept.len() as u32;
             }
             if !is_bad(t) {
                 kept.push(*t);
+                for (out, a) in cells.iter_mut().zip(&raw.cell_data) {
+                    out.extend_from_slice(&a.values[i * a.components..(i + 1) * a.components]);
+                }
             }
+        }
+        for (a, values) in raw.cell_data.iter_mut().zip(cells) {
+            a.values = values;
         }
         for run in runs {
             run.start = kept.len() as u32;
@@ -226,7 +236,8 @@ fn drop_unusable(raw: &mut RawMesh) {
 
 /// Builds contiguous groups from runs, moving triangles so that each group is one range when the file
 /// comes back to a group it left (e.g. `g left`, `g right`, `g left`). Empty groups are dropped.
-fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>) -> Vec<Group> {
+/// `cell_data` (a tuple per triangle) moves with the triangles.
+fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>, cell_data: &mut [crate::mesh::PointArray]) -> Vec<Group> {
     let n = triangles.len() as u32;
     let mut runs: Vec<Run> = runs;
     if runs.first().is_none_or(|r| r.start > 0) {
@@ -261,6 +272,14 @@ fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>) -> Vec<Group> {
             moved.extend_from_slice(&triangles[s.1 as usize..s.2 as usize]);
         }
         *triangles = moved;
+        for a in cell_data.iter_mut() {
+            let c = a.components;
+            let mut values = Vec::with_capacity(a.values.len());
+            for s in &order {
+                values.extend_from_slice(&a.values[s.1 as usize * c..s.2 as usize * c]);
+            }
+            a.values = values;
+        }
     }
     let mut sizes = vec![0u32; keys.len()];
     for s in &spans {

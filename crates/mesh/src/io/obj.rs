@@ -225,7 +225,7 @@ pub(crate) fn read(
         }
         _ => None,
     };
-    Ok(RawMesh { positions, triangles, colors, normals, runs, warnings, point_data: Vec::new() })
+    Ok(RawMesh { positions, triangles, colors, normals, runs, warnings, point_data: Vec::new(), ..RawMesh::default() })
 }
 
 fn checked_add(a: u32, b: usize, what: &str) -> ParseResult<u32> {

@@ -409,7 +409,7 @@ fn read_body(
         return Err(ParseError::at(max_index.1, kind));
     }
     let triangles = faces.into_triangles(&positions);
-    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data })
+    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data, ..RawMesh::default() })
 }
 
 /// Faces that are all triangles with nothing but the index list (what most writers, Vena

@@ -79,8 +79,13 @@ impl<'a, 'c> Reader<'a, 'c> {
         let mut colors = None;
         let mut max_index = (-1i64, 0usize);
         let mut point_data = false;
-        // The point data's SCALARS, VECTORS and FIELD arrays, kept as the mesh's arrays.
+        // The point data's SCALARS, VECTORS and FIELD arrays, kept as the mesh's arrays; the cell
+        // data's, per cell, and for each triangle its section (0 verts, 1 lines, 2 polygons,
+        // 3 strips) and cell there: VTK numbers cells verts, lines, polygons, strips.
         let mut arrays: Vec<crate::mesh::PointArray> = Vec::new();
+        let mut cell_arrays: Vec<crate::mesh::PointArray> = Vec::new();
+        let mut source: Vec<(u8, u32)> = Vec::new();
+        let mut section_cells = [0usize; 4];
         // Attribute arrays have one tuple per point (POINT_DATA n) or per cell (CELL_DATA n).
         let mut data_count = 0usize;
         while let Some((kw, at)) = self.t.next_token() {
@@ -100,8 +105,16 @@ impl<'a, 'c> Reader<'a, 'c> {
                 b"POLYGONS" | b"TRIANGLE_STRIPS" | b"VERTICES" | b"LINES" => {
                     let cells = self.cells(at)?;
                     let what = upper.clone();
+                    let kind: u8 = match what.as_slice() {
+                        b"VERTICES" => 0,
+                        b"LINES" => 1,
+                        b"POLYGONS" => 2,
+                        _ => 3,
+                    };
+                    section_cells[kind as usize] = cells.offsets.len().saturating_sub(1);
                     let mut face = Vec::new();
                     for c in 0..cells.offsets.len().saturating_sub(1) {
+                        let before = faces.triangles.len();
                         let (s, e) = (cells.offsets[c], cells.offsets[c + 1]);
                         if s < 0 || e < s || e as usize > cells.connectivity.len() {
                             return Err(self.err(at, "cell offsets are not increasing or run past the connectivity"));
@@ -129,6 +142,7 @@ impl<'a, 'c> Reader<'a, 'c> {
                             b"TRIANGLE_STRIPS" => faces.push_strip(&face),
                             _ => {}
                         }
+                        source.resize(source.len() + faces.triangles.len() - before, (kind, c as u32));
                     }
                     if matches!(what.as_slice(), b"VERTICES" | b"LINES") && cells.offsets.len() > 1 {
                         let w = String::from_utf8_lossy(&what).to_lowercase();
@@ -191,6 +205,8 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let v = self.values(n * comps, ty, at)?;
                     if point_data {
                         arrays.push(array(name, comps, &v));
+                    } else {
+                        cell_arrays.push(array(name, comps, &v));
                     }
                 }
                 b"VECTORS" | b"TENSORS" | b"TEXTURE_COORDINATES" => {
@@ -203,8 +219,8 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let ty = self.scalar_type()?;
                     let n = data_count;
                     let v = self.values(n * per, ty, at)?;
-                    if point_data && upper.as_slice() == b"VECTORS" {
-                        arrays.push(array(name, per, &v));
+                    if upper.as_slice() == b"VECTORS" {
+                        if point_data { &mut arrays } else { &mut cell_arrays }.push(array(name, per, &v));
                     }
                 }
                 b"LOOKUP_TABLE" => {
@@ -224,8 +240,8 @@ impl<'a, 'c> Reader<'a, 'c> {
                         let ty = self.scalar_type()?;
                         let total = comps.checked_mul(tuples).ok_or_else(|| self.err(aat, "absurd field size"))?;
                         let v = self.values(total, ty, aat)?;
-                        if point_data && tuples == data_count && comps >= 1 {
-                            arrays.push(array(name, comps, &v));
+                        if tuples == data_count && comps >= 1 {
+                            if point_data { &mut arrays } else { &mut cell_arrays }.push(array(name, comps, &v));
                         }
                     }
                 }
@@ -254,6 +270,7 @@ impl<'a, 'c> Reader<'a, 'c> {
             warnings: self.warnings,
             // Arrays of another length than the points' belong to no point.
             point_data: arrays.into_iter().filter(|a| a.values.len() == positions_len * a.components).collect(),
+            cell_data: per_triangle(cell_arrays, &source, section_cells),
         })
     }
 
@@ -372,4 +389,30 @@ impl<'a, 'c> Reader<'a, 'c> {
 /// A point-data array of the file, its values as f32 (VTK's `-nan`/`inf` included).
 fn array(name: String, components: usize, values: &[f64]) -> crate::mesh::PointArray {
     crate::mesh::PointArray { name, components, values: values.iter().map(|&v| v as f32).collect() }
+}
+
+/// Cell arrays (a tuple per cell, cells numbered verts, lines, polygons, strips) as a tuple per
+/// triangle, each triangle taking its cell's; arrays of another length than the cells' are dropped.
+fn per_triangle(
+    arrays: Vec<crate::mesh::PointArray>,
+    source: &[(u8, u32)],
+    section_cells: [usize; 4],
+) -> Vec<crate::mesh::PointArray> {
+    let cells: usize = section_cells.iter().sum();
+    let first = |kind: u8| section_cells[..kind as usize].iter().sum::<usize>();
+    arrays
+        .into_iter()
+        .filter(|a| a.components > 0 && a.values.len() == cells * a.components)
+        .map(|a| {
+            let c = a.components;
+            let values = source
+                .iter()
+                .flat_map(|&(kind, cell)| {
+                    let i = first(kind) + cell as usize;
+                    a.values[i * c..(i + 1) * c].iter().copied()
+                })
+                .collect();
+            crate::mesh::PointArray { name: a.name, components: c, values }
+        })
+        .collect()
 }

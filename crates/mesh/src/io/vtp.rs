@@ -26,6 +26,7 @@ enum Section {
     Verts,
     Lines,
     PointData,
+    CellData,
     Other,
 }
 
@@ -165,7 +166,8 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                         p.normals_name = attr(&e, "Normals");
                     }
                 }
-                "CellData" | "FieldData" => section = Section::Other,
+                "CellData" => section = Section::CellData,
+                "FieldData" => section = Section::Other,
                 "DataArray" => {
                     let ty = attr(&e, "type").unwrap_or_default();
                     let ty = Scalar::from_vtk(ty.as_bytes())
@@ -239,7 +241,11 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     let mut normals_ok = keep_normals;
     // Arrays every piece has (same name and components), concatenated piece after piece.
     let mut point_data: Vec<crate::mesh::PointArray> = Vec::new();
+    // Cell data, a tuple per triangle made (a polygon's for each of its triangles), and the cell
+    // each triangle of this piece came from.
+    let mut cell_data: Vec<crate::mesh::PointArray> = Vec::new();
     for (k, piece) in pieces.iter().enumerate() {
+        let mut cell_of: Vec<u32> = Vec::new();
         ctx.check()?;
         let base = positions.len() as u64;
         let find = |s: Section, name: Option<&str>| {
@@ -275,19 +281,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 values: v.iter().map(|&x| x as f32).collect(),
             });
         }
-        if k == 0 {
-            point_data = here;
-        } else {
-            point_data.retain_mut(|p| {
-                match here.iter().position(|h| h.name == p.name && h.components == p.components) {
-                    Some(i) => {
-                        p.values.extend_from_slice(&here[i].values);
-                        true
-                    }
-                    None => false,
-                }
-            });
-        }
+        join_piece(&mut point_data, here, k == 0);
         if normals_ok {
             let name = piece.normals_name.as_deref();
             match name.and_then(|n| find(Section::PointData, Some(n))) {
@@ -302,6 +296,15 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 _ => normals_ok = false,
             }
         }
+        // VTK numbers a piece's cells verts, lines, polys, strips.
+        let cells_in = |s: Section| -> Result<usize, ParseError> {
+            Ok(match find(s, Some("offsets")) {
+                Some(o) => ints(o, bytes, appended, layout)?.len(),
+                None => 0,
+            })
+        };
+        let (verts, lines, polys) = (cells_in(Section::Verts)?, cells_in(Section::Lines)?, cells_in(Section::Polys)?);
+        let strips_count = cells_in(Section::Strips)?;
         for (s, strips) in
             [(Section::Polys, false), (Section::Strips, true), (Section::Verts, false), (Section::Lines, false)]
         {
@@ -319,7 +322,9 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
             }
             let mut start = 0usize;
             let mut face: Vec<u32> = Vec::new();
-            for &end in &offs {
+            let first_cell = (verts + lines + if strips { polys } else { 0 }) as u32;
+            for (cell, &end) in offs.iter().enumerate() {
+                let before = faces.triangles.len();
                 if end < start as i64 || end as usize > conn.len() {
                     return Err(syntax(piece.at, "cell offsets are not increasing or run past the connectivity"));
                 }
@@ -337,12 +342,34 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 } else {
                     faces.push(&face).map_err(|k| ParseError::at(piece.at, k))?;
                 }
+                cell_of.resize(cell_of.len() + faces.triangles.len() - before, first_cell + cell as u32);
             }
         }
+        let cells = verts + lines + polys + strips_count;
+        let mut here = Vec::new();
+        for a in piece.arrays.iter().filter(|a| a.section == Section::CellData) {
+            if a.components == 0 {
+                continue;
+            }
+            let v = decode(a, bytes, appended, layout)?;
+            if v.len() != cells * a.components {
+                warnings.add("skipped-array", None, || {
+                    format!("cell data '{}' has {} values, not {} per cell: skipped", a.name, v.len(), a.components)
+                });
+                continue;
+            }
+            let c = a.components;
+            let values = cell_of
+                .iter()
+                .flat_map(|&cell| v[cell as usize * c..(cell as usize + 1) * c].iter().map(|&x| x as f32))
+                .collect();
+            here.push(crate::mesh::PointArray { name: a.name.clone(), components: c, values });
+        }
+        join_piece(&mut cell_data, here, k == 0);
     }
     let triangles = faces.into_triangles(&positions);
     let normals = (normals_ok && normals.len() == positions.len()).then_some(normals);
-    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings, point_data })
+    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings, point_data, cell_data })
 }
 
 fn push_array(pieces: &mut [Piece], array: Array, at: usize) -> ParseResult<()> {
@@ -528,4 +555,20 @@ fn unpack_base64(text: &[u8], layout: Layout, at: usize) -> ParseResult<Vec<u8>>
     let mut joined = header.get(..header_len).ok_or_else(|| bad("header"))?.to_vec();
     joined.extend_from_slice(data.get(..compressed).ok_or_else(|| bad("data"))?);
     Ok(unpack(&joined, layout, at)?.0)
+}
+
+/// Adds a piece's arrays to the arrays of the pieces before it: only arrays that every piece has
+/// (same name and components) are kept, their values piece after piece.
+fn join_piece(all: &mut Vec<crate::mesh::PointArray>, here: Vec<crate::mesh::PointArray>, first: bool) {
+    if first {
+        *all = here;
+        return;
+    }
+    all.retain_mut(|p| match here.iter().find(|h| h.name == p.name && h.components == p.components) {
+        Some(h) => {
+            p.values.extend_from_slice(&h.values);
+            true
+        }
+        None => false,
+    });
 }

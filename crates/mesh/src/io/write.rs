@@ -66,7 +66,8 @@ pub fn write_vtp(mesh: &Mesh, fields: &[super::vtp_write::DataArray], w: &mut im
     let kept = mesh.point_data.iter().filter(|a| a.name != "Normals" && !fields.iter().any(|f| f.name == a.name));
     data.point_data.extend(kept.map(|a| DataArray::f32(&a.name, a.components, a.values.clone())));
     data.point_data.extend_from_slice(fields);
-    if mesh.groups.len() > 1 {
+    data.cell_data.extend(mesh.cell_data.iter().map(|a| DataArray::f32(&a.name, a.components, a.values.clone())));
+    if mesh.groups.len() > 1 && !mesh.cell_data.iter().any(|a| a.name == "GroupIds") {
         let mut ids = vec![0i32; mesh.triangles.len()];
         for (g, group) in mesh.groups.iter().enumerate() {
             ids[group.triangles.start as usize..group.triangles.end as usize].fill(g as i32);

@@ -210,8 +210,33 @@ fn level_once(mesh: &Mesh, options: &SubdivideOptions, report: &dyn Fn(f32)) -> 
         .collect();
     let colors = mesh.colors.as_ref().map(|c| child_colors(c, mesh, &edges, options.scheme));
     let point_data = mesh.point_data.iter().map(|a| child_point_data(a, mesh, &edges, options.scheme)).collect();
+    // Children are in their parent's order: each inherits its parent's values.
+    let cell_data = mesh
+        .cell_data
+        .iter()
+        .map(|a| {
+            let c = a.components.max(1);
+            let values = a
+                .values
+                .chunks_exact(c)
+                .flat_map(|t| std::iter::repeat_n(t, factor as usize))
+                .flatten()
+                .copied()
+                .collect();
+            crate::mesh::PointArray { name: a.name.clone(), components: c, values }
+        })
+        .collect();
     let normals = compute_normals(&positions, &triangles);
-    Mesh { positions, triangles, normals: Some(normals), colors, groups, point_data, warnings: mesh.warnings.clone() }
+    Mesh {
+        positions,
+        triangles,
+        normals: Some(normals),
+        colors,
+        groups,
+        point_data,
+        cell_data,
+        warnings: mesh.warnings.clone(),
+    }
 }
 
 /// The file's values at the new vertices, in the order the schemes make them (old vertices, edge
