@@ -322,3 +322,21 @@ fn cell_data_goes_to_each_triangle_of_its_cell_in_vtp_and_vtk() {
         assert!(again.cell_data == m.cell_data, "{name}: cell data comes back from our own VTP");
     }
 }
+
+#[test]
+fn ply_face_properties_are_kept_as_cell_data() {
+    // A square pyramid: a quad base (two triangles) and four triangles, each face with a region.
+    let ply = "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n\
+               element face 5\nproperty list uchar int vertex_indices\nproperty uchar region\nproperty float wall\n\
+               end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 1\n\
+               4 0 3 2 1 7 0.5\n3 0 1 4 1 1.5\n3 1 2 4 2 2.5\n3 2 3 4 3 3.5\n3 3 0 4 4 4.5\n";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pyramid.ply");
+    std::fs::write(&path, ply).unwrap();
+    let m = common::load_keep(&path);
+    assert_eq!(m.triangle_count(), 6);
+    let names: Vec<&str> = m.cell_data.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(names, ["region", "wall"]);
+    assert_eq!(m.cell_data[0].values, [7.0, 7.0, 1.0, 2.0, 3.0, 4.0], "the quad's two triangles share its region");
+    assert_eq!(m.cell_data[1].values, [0.5, 0.5, 1.5, 2.5, 3.5, 4.5]);
+}

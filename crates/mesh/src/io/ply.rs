@@ -260,6 +260,7 @@ fn read_body(
     let mut values: Vec<f64> = Vec::new();
     let mut face: Vec<u32> = Vec::new();
     let mut point_data = Vec::new();
+    let mut cell_data = Vec::new();
     for element in elements {
         let remaining = data.len().saturating_sub(if *encoding == Encoding::Ascii { tokens.pos } else { pos });
         let room = (remaining / element.min_size(*encoding)) as u64;
@@ -379,6 +380,12 @@ fn read_body(
                 pos += bytes;
             } else {
                 faces.triangles.reserve(n.min(remaining / 4));
+                // The face's other scalar properties (a face id, a region, a result): cell data,
+                // each triangle of a face taking the face's value.
+                let extra: Vec<usize> = (0..element.properties.len())
+                    .filter(|&i| i != list && matches!(element.properties[i], Property::Scalar { .. }))
+                    .collect();
+                let mut per_triangle: Vec<Vec<f32>> = vec![Vec::new(); extra.len()];
                 for _ in 0..n {
                     let at = if *encoding == Encoding::Ascii { tokens.skip_space() } else { pos };
                     read_element(data, encoding, element, &mut pos, &mut tokens, &mut values, Some((list, &mut face)))?;
@@ -387,7 +394,18 @@ fn read_body(
                             max_index = (i64::from(v), at);
                         }
                     }
+                    let before = faces.triangles.len();
                     faces.push(&face).map_err(|k| ParseError::at(at, k))?;
+                    let made = faces.triangles.len() - before;
+                    for (out, &i) in per_triangle.iter_mut().zip(&extra) {
+                        out.resize(out.len() + made, values[i] as f32);
+                    }
+                }
+                if faces.triangles.len() == per_triangle.first().map_or(0, Vec::len) {
+                    for (values, &i) in per_triangle.into_iter().zip(&extra) {
+                        let name = String::from_utf8_lossy(element.properties[i].name()).into_owned();
+                        cell_data.push(crate::mesh::PointArray { name, components: 1, values });
+                    }
                 }
             }
         } else {
@@ -409,7 +427,7 @@ fn read_body(
         return Err(ParseError::at(max_index.1, kind));
     }
     let triangles = faces.into_triangles(&positions);
-    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data, ..RawMesh::default() })
+    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data, cell_data })
 }
 
 /// Faces that are all triangles with nothing but the index list (what most writers, Vena
