@@ -331,32 +331,31 @@ impl VenaApp {
             }
             let mut cancel = false;
             for (label, (stage, fraction)) in self.models.jobs() {
-                ui.separator();
-                ui.label(format!("{stage} {label}…"));
-                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
-                cancel |= ui.button("Cancel").clicked();
+                cancel |= progress_row(ui, &format!("{stage} {label}…"), fraction);
             }
-            if let Some((label, (stage, fraction))) = self.colouring.job() {
-                ui.separator();
-                ui.label(format!("{stage} {label}…"));
-                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
-                if ui.button("Cancel").clicked() {
-                    self.colouring.cancel();
-                }
+            if let Some((label, (stage, fraction))) = self.colouring.job()
+                && progress_row(ui, &format!("{stage} {label}…"), fraction)
+            {
+                self.colouring.cancel();
             }
-            if let Some((label, (stage, fraction))) = self.anatomy.job() {
-                ui.separator();
-                ui.label(format!("{stage}: {label}…"));
-                ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
-                if ui.button("Cancel").clicked() {
-                    self.anatomy.cancel();
-                }
+            if let Some((label, (stage, fraction))) = self.anatomy.job()
+                && progress_row(ui, &format!("{stage}: {label}…"), fraction)
+            {
+                self.anatomy.cancel();
             }
             if cancel {
                 self.models.cancel();
             }
         });
     }
+}
+
+/// A background job in the status bar: what it does, how far it is, and Cancel (whether clicked).
+fn progress_row(ui: &mut egui::Ui, what: &str, fraction: f32) -> bool {
+    ui.separator();
+    ui.label(what);
+    ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
+    ui.button("Cancel").clicked()
 }
 
 fn shortcut_text(action: Action) -> String {

@@ -336,7 +336,9 @@ impl Renderer {
                 }
             }
         }
-        if let Some(oit) = &oit {
+        // The transparency targets are cleared by a picture's first part and added to by parts
+        // with transparent triangles; other parts leave them be.
+        if let Some(oit) = oit.as_ref().filter(|_| part.first || pieces.iter().any(|p| p.transparent)) {
             let load = |clear: f64| {
                 if part.first {
                     wgpu::LoadOp::Clear(wgpu::Color { r: clear, g: clear, b: clear, a: clear })

@@ -308,6 +308,30 @@ fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>, cell_data: &mut [c
     groups
 }
 
+/// A cell array (a tuple per cell of a VTK dataset, whose cells are numbered verts, lines,
+/// polygons, strips) as a tuple per triangle, each triangle taking its cell's. `source` is each
+/// triangle's section (0 verts, 1 lines, 2 polygons, 3 strips) and cell there; `per_section` the
+/// cells of each section. `None` when the array has another length than the cells'.
+pub(crate) fn cell_array_per_triangle(
+    a: &crate::mesh::PointArray,
+    source: &[(u8, u32)],
+    per_section: [usize; 4],
+) -> Option<crate::mesh::PointArray> {
+    let c = a.components;
+    if c == 0 || a.values.len() != per_section.iter().sum::<usize>() * c {
+        return None;
+    }
+    let first = |section: u8| per_section[..section as usize].iter().sum::<usize>();
+    let values = source
+        .iter()
+        .flat_map(|&(section, cell)| {
+            let i = first(section) + cell as usize;
+            a.values[i * c..(i + 1) * c].iter().copied()
+        })
+        .collect();
+    Some(crate::mesh::PointArray { name: a.name.clone(), components: c, values })
+}
+
 /// Faces as a reader meets them: triangles at once, larger polygons kept until all vertices are
 /// known (a file may list faces before vertices), then triangulated in place.
 #[derive(Debug, Default)]

@@ -270,7 +270,10 @@ impl<'a, 'c> Reader<'a, 'c> {
             warnings: self.warnings,
             // Arrays of another length than the points' belong to no point.
             point_data: arrays.into_iter().filter(|a| a.values.len() == positions_len * a.components).collect(),
-            cell_data: per_triangle(cell_arrays, &source, section_cells),
+            cell_data: cell_arrays
+                .iter()
+                .filter_map(|a| super::build::cell_array_per_triangle(a, &source, section_cells))
+                .collect(),
         })
     }
 
@@ -389,30 +392,4 @@ impl<'a, 'c> Reader<'a, 'c> {
 /// A point-data array of the file, its values as f32 (VTK's `-nan`/`inf` included).
 fn array(name: String, components: usize, values: &[f64]) -> crate::mesh::PointArray {
     crate::mesh::PointArray { name, components, values: values.iter().map(|&v| v as f32).collect() }
-}
-
-/// Cell arrays (a tuple per cell, cells numbered verts, lines, polygons, strips) as a tuple per
-/// triangle, each triangle taking its cell's; arrays of another length than the cells' are dropped.
-fn per_triangle(
-    arrays: Vec<crate::mesh::PointArray>,
-    source: &[(u8, u32)],
-    section_cells: [usize; 4],
-) -> Vec<crate::mesh::PointArray> {
-    let cells: usize = section_cells.iter().sum();
-    let first = |kind: u8| section_cells[..kind as usize].iter().sum::<usize>();
-    arrays
-        .into_iter()
-        .filter(|a| a.components > 0 && a.values.len() == cells * a.components)
-        .map(|a| {
-            let c = a.components;
-            let values = source
-                .iter()
-                .flat_map(|&(kind, cell)| {
-                    let i = first(kind) + cell as usize;
-                    a.values[i * c..(i + 1) * c].iter().copied()
-                })
-                .collect();
-            crate::mesh::PointArray { name: a.name, components: c, values }
-        })
-        .collect()
 }

@@ -245,7 +245,10 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     // each triangle of this piece came from.
     let mut cell_data: Vec<crate::mesh::PointArray> = Vec::new();
     for (k, piece) in pieces.iter().enumerate() {
-        let mut cell_of: Vec<u32> = Vec::new();
+        // Each triangle's cell (its section, 0 verts, 1 lines, 2 polygons, 3 strips, and its place
+        // there) and the cells of each section.
+        let mut cell_of: Vec<(u8, u32)> = Vec::new();
+        let mut per_section = [0usize; 4];
         ctx.check()?;
         let base = positions.len() as u64;
         let find = |s: Section, name: Option<&str>| {
@@ -296,15 +299,6 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 _ => normals_ok = false,
             }
         }
-        // VTK numbers a piece's cells verts, lines, polys, strips.
-        let cells_in = |s: Section| -> Result<usize, ParseError> {
-            Ok(match find(s, Some("offsets")) {
-                Some(o) => ints(o, bytes, appended, layout)?.len(),
-                None => 0,
-            })
-        };
-        let (verts, lines, polys) = (cells_in(Section::Verts)?, cells_in(Section::Lines)?, cells_in(Section::Polys)?);
-        let strips_count = cells_in(Section::Strips)?;
         for (s, strips) in
             [(Section::Polys, false), (Section::Strips, true), (Section::Verts, false), (Section::Lines, false)]
         {
@@ -313,6 +307,13 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
             };
             let conn = ints(conn, bytes, appended, layout)?;
             let offs = ints(offs, bytes, appended, layout)?;
+            let section: u8 = match s {
+                Section::Verts => 0,
+                Section::Lines => 1,
+                Section::Polys => 2,
+                _ => 3,
+            };
+            per_section[section as usize] = offs.len();
             if matches!(s, Section::Verts | Section::Lines) {
                 if !offs.is_empty() {
                     let what = if s == Section::Verts { "vertex" } else { "line" };
@@ -322,7 +323,6 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
             }
             let mut start = 0usize;
             let mut face: Vec<u32> = Vec::new();
-            let first_cell = (verts + lines + if strips { polys } else { 0 }) as u32;
             for (cell, &end) in offs.iter().enumerate() {
                 let before = faces.triangles.len();
                 if end < start as i64 || end as usize > conn.len() {
@@ -342,28 +342,26 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
                 } else {
                     faces.push(&face).map_err(|k| ParseError::at(piece.at, k))?;
                 }
-                cell_of.resize(cell_of.len() + faces.triangles.len() - before, first_cell + cell as u32);
+                cell_of.resize(cell_of.len() + faces.triangles.len() - before, (section, cell as u32));
             }
         }
-        let cells = verts + lines + polys + strips_count;
         let mut here = Vec::new();
         for a in piece.arrays.iter().filter(|a| a.section == Section::CellData) {
             if a.components == 0 {
                 continue;
             }
             let v = decode(a, bytes, appended, layout)?;
-            if v.len() != cells * a.components {
-                warnings.add("skipped-array", None, || {
+            let per_cell = crate::mesh::PointArray {
+                name: a.name.clone(),
+                components: a.components,
+                values: v.iter().map(|&x| x as f32).collect(),
+            };
+            match super::build::cell_array_per_triangle(&per_cell, &cell_of, per_section) {
+                Some(per_triangle) => here.push(per_triangle),
+                None => warnings.add("skipped-array", None, || {
                     format!("cell data '{}' has {} values, not {} per cell: skipped", a.name, v.len(), a.components)
-                });
-                continue;
+                }),
             }
-            let c = a.components;
-            let values = cell_of
-                .iter()
-                .flat_map(|&cell| v[cell as usize * c..(cell as usize + 1) * c].iter().map(|&x| x as f32))
-                .collect();
-            here.push(crate::mesh::PointArray { name: a.name.clone(), components: c, values });
         }
         join_piece(&mut cell_data, here, k == 0);
     }
