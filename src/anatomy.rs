@@ -16,7 +16,7 @@ use vena_anatomy::field::SurfaceField;
 use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs};
 use crate::load::{late_progress_bar, load};
 
-fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
+pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
     let (bar, report) = late_progress_bar();
     let options = Options {
         ends: ends.ends.as_ref().map(|p| p.0.clone()),
@@ -137,6 +137,21 @@ pub fn branches(args: &BranchesArgs) -> Result<()> {
     }
     eprintln!("wrote {} ({} triangles in {} branches)", args.output.display(), labels.len(), c.branches.len());
     Ok(())
+}
+
+/// `mesh` with its groups from `groups`: the connected parts or the branches (centrelines
+/// computed), or `None` for the file's own.
+pub fn regroup(input: &Path, mesh: &Mesh, groups: crate::cli::Groups) -> Result<Option<Mesh>> {
+    use vena_mesh::regroup::{Labels, apply};
+    let labels = match groups {
+        crate::cli::Groups::File => return Ok(None),
+        crate::cli::Groups::Parts => Labels::parts(mesh),
+        crate::cli::Groups::Branches => {
+            let c = compute(input, mesh, &EndsArgs { ends: None, source: None })?;
+            Labels::numbered(c.triangle_branches(mesh), "branch")
+        }
+    };
+    Ok(Some(apply(mesh, &labels).0))
 }
 
 /// The point-data arrays `vena convert --fields` writes, with the names ParaView's own filters use

@@ -263,6 +263,10 @@ pub struct RenderArgs {
     /// Leave the legend (colour bar, name and range of `--color-by`) out of the picture.
     #[arg(long)]
     pub no_legend: bool,
+    /// Where the groups that --color-by group, --hide-group, --group-color and --opacity name
+    /// come from.
+    #[arg(long, value_enum, default_value_t = Groups::File)]
+    pub groups: Groups,
     /// Do not draw the group of this name (again for more; `vena info` lists the groups).
     #[arg(long, value_name = "NAME")]
     pub hide_group: Vec<String>,
@@ -411,6 +415,17 @@ impl Aa {
             (None, Aa::Off) => (A::Off, 4),
         }
     }
+}
+
+/// `--groups`' choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Groups {
+    /// The file's own groups (OBJ groups, STL solids, the sample's vessels).
+    File,
+    /// The connected parts, largest first: "part 1", "part 2", ….
+    Parts,
+    /// The branches of the vessel's centrelines (computed first): "branch 0", "branch 1", ….
+    Branches,
 }
 
 /// `--lod`'s choices.

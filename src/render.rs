@@ -156,6 +156,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     } else {
         &loaded.mesh
     };
+    let regrouped = crate::anatomy::regroup(&path, mesh, args.groups)?;
+    if regrouped.is_some() {
+        steps.mark("groups");
+    }
+    let mesh = regrouped.as_ref().unwrap_or(mesh);
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
     let mut gpu_mesh = GpuMesh::upload(&ctx, mesh)?;

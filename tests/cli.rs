@@ -499,6 +499,40 @@ fn render_colours_hides_and_cuts_groups() {
 }
 
 #[test]
+fn render_takes_groups_from_the_branches_or_the_connected_parts() {
+    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let png = |name: &str| dir.path().join(name);
+    let render = |out: &Path, extra: &[&str]| {
+        let mut args = vec!["render", s(&vtp), "-o", s(out), "--size", "320x240", "--no-legend"];
+        args.extend_from_slice(extra);
+        let o = vena(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(out).unwrap().to_rgb8()
+    };
+    let hues = |img: &image::RgbImage| {
+        let lit = img.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80);
+        lit.map(|p| (p[0] / 64, p[1] / 64, p[2] / 64)).collect::<std::collections::BTreeSet<_>>().len()
+    };
+    let plain = render(&png("plain.png"), &["--color-by", "group"]);
+    let branches = render(&png("branches.png"), &["--groups", "branches", "--color-by", "group"]);
+    assert!(
+        hues(&branches) > hues(&plain) + 1,
+        "{} coarse colours by branch, {} by the file's one group",
+        hues(&branches),
+        hues(&plain)
+    );
+    let hidden = render(&png("hidden.png"), &["--groups", "branches", "--hide-group", "branch 1"]);
+    let changed = plain.pixels().zip(hidden.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "hiding branch 1 changed {changed} pixels");
+    let parts = render(&png("parts.png"), &["--groups", "parts", "--color-by", "group"]);
+    assert!(parts == plain, "the aneurysm is one connected part, as the file's one group");
+    let out = vena(&["render", s(&vtp), "-o", s(&png("x.png")), "--groups", "parts", "--hide-group", "branch 0"]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && said.contains("use one of part 1"), "{said}");
+}
+
+#[test]
 fn render_draws_a_legend_unless_told_not_to() {
     let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();

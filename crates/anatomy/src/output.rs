@@ -1,8 +1,8 @@
 //! What the tree is written as: VTK PolyData polylines with VMTK's array names (so ParaView, VMTK
 //! and 3D Slicer read them as their own), and the surface split by branch.
 
+use vena_mesh::Mesh;
 use vena_mesh::io::vtp_write::{DataArray, PolyData};
-use vena_mesh::{Group, Mesh};
 
 use crate::Centerlines;
 
@@ -47,17 +47,8 @@ pub fn surface_polydata(mesh: &Mesh, branch_of_triangle: &[u32]) -> PolyData {
 
 /// The surface with its triangles regrouped, one group per branch ("branch 0", "branch 1", …).
 pub fn branch_groups(mesh: &Mesh, branch_of_triangle: &[u32]) -> Mesh {
-    let mut order: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
-    order.sort_by_key(|&t| branch_of_triangle.get(t as usize).copied().unwrap_or(0));
-    let triangles: Vec<[u32; 3]> = order.iter().map(|&t| mesh.triangles[t as usize]).collect();
-    let mut groups: Vec<Group> = Vec::new();
-    for (i, &t) in order.iter().enumerate() {
-        let b = branch_of_triangle.get(t as usize).copied().unwrap_or(0);
-        let name = format!("branch {b}");
-        match groups.last_mut() {
-            Some(g) if g.name == name => g.triangles.end = i as u32 + 1,
-            _ => groups.push(Group::new(name, i as u32..i as u32 + 1)),
-        }
-    }
-    Mesh { triangles, groups, warnings: Vec::new(), ..mesh.clone() }
+    let labels = vena_mesh::regroup::Labels::numbered(branch_of_triangle.to_vec(), "branch");
+    let (mut grouped, _) = vena_mesh::regroup::apply(mesh, &labels);
+    grouped.warnings.clear();
+    grouped
 }

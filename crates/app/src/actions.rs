@@ -20,7 +20,7 @@ impl VenaApp {
     pub(crate) fn colour_by_branch(&mut self, on: bool, ctx: &egui::Context) {
         if on
             && let Some(model) = self.models.shown()
-            && matches!(self.anatomy.of(model.generation), crate::anatomy::Known::No)
+            && matches!(self.anatomy.of(model.shape), crate::anatomy::Known::No)
         {
             self.compute_centerlines(ctx);
         }
@@ -91,7 +91,7 @@ impl VenaApp {
                 }
             }
             Action::Centerlines => match &self.anatomy.result {
-                Some(r) if self.models.shown().is_some_and(|m| m.generation == r.generation) => {
+                Some(r) if self.models.shown().is_some_and(|m| m.shape == r.shape) => {
                     self.anatomy.show = !self.anatomy.show;
                 }
                 _ => self.compute_centerlines(ctx),

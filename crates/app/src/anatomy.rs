@@ -20,8 +20,8 @@ pub fn branch_colour(branch: usize) -> egui::Color32 {
 
 /// Centrelines of one model.
 pub struct Computed {
-    /// The model they were computed for.
-    pub generation: u64,
+    /// The shape of the model they were computed for (see [`Model::shape`]).
+    pub shape: u64,
     pub centerlines: Arc<Centerlines>,
     pub seconds: f32,
 }
@@ -51,10 +51,10 @@ impl Anatomy {
     pub fn compute(&mut self, model: &Model, ctx: &egui::Context) {
         self.cancel();
         let mesh = model.mesh.clone();
-        let generation = model.generation;
+        let shape = model.shape;
         self.show = true;
         self.job = Some((
-            generation,
+            shape,
             Job::spawn("the centrelines", "Finding ends", ctx.clone(), move |cancel, progress| {
                 let started = std::time::Instant::now();
                 let report = progress.clone();
@@ -70,7 +70,7 @@ impl Anatomy {
                     e => JobError::Failed(format!("No centrelines: {e}.")),
                 })?;
                 let seconds = started.elapsed().as_secs_f32();
-                Ok(Computed { generation, centerlines: Arc::new(centerlines), seconds })
+                Ok(Computed { shape, centerlines: Arc::new(centerlines), seconds })
             }),
         ));
     }
@@ -96,11 +96,11 @@ impl Anatomy {
         self.job.as_ref().map(|(_, j)| (j.label(), j.progress()))
     }
 
-    /// The centrelines of the model with `generation`, as far as they are known.
-    pub fn of(&self, generation: u64) -> Known {
+    /// The centrelines of the models of `shape`, as far as they are known.
+    pub fn of(&self, shape: u64) -> Known {
         match (&self.result, &self.job) {
-            (Some(r), _) if r.generation == generation => Known::Done(r.centerlines.clone()),
-            (_, Some((g, _))) if *g == generation => Known::Coming,
+            (Some(r), _) if r.shape == shape => Known::Done(r.centerlines.clone()),
+            (_, Some((g, _))) if *g == shape => Known::Coming,
             _ => Known::No,
         }
     }

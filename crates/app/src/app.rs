@@ -193,6 +193,7 @@ impl VenaApp {
             match event {
                 Event::Opened => {
                     self.anatomy.clear();
+                    self.groups.reset_grouping();
                     let Some(model) = self.models.base.as_ref() else { continue };
                     let fov = self.settings.fov_y_degrees.to_radians();
                     self.scene = Some(Scene::new(&model.bounds, fov, self.aspect(), self.settings.orthographic));
@@ -210,6 +211,7 @@ impl VenaApp {
                 Event::Notice(n) => self.notify(n),
             }
         }
+        self.follow_grouping(ctx);
         self.groups.follow(self.models.shown());
         let found = self.anatomy.poll();
         let anatomy = &self.anatomy;
@@ -221,6 +223,57 @@ impl VenaApp {
                 Event::Opened => {}
             }
         }
+    }
+
+    /// Gives the model as loaded the groups the Groups panel asks for, once it can: when it is
+    /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
+    /// or was cancelled goes back to what the model has.
+    fn follow_grouping(&mut self, ctx: &egui::Context) {
+        use crate::anatomy::Known;
+        use crate::groups::Grouping;
+        let Some(base) = self.models.base.as_ref() else { return };
+        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
+        if self.groups.asked == Some(wanted) {
+            if !self.models.regrouping() && now != wanted {
+                self.groups.wanted = now;
+                self.groups.asked = Some(now);
+            }
+            return;
+        }
+        if now == wanted {
+            self.groups.asked = Some(wanted);
+            return;
+        }
+        if !base.oriented {
+            return;
+        }
+        let centerlines = if wanted == Grouping::Branches {
+            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
+            let known = match self.anatomy.of(shown) {
+                Known::No => self.anatomy.of(base.shape),
+                k => k,
+            };
+            match known {
+                Known::Done(c) => Some(c),
+                Known::Coming => return,
+                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
+                    self.anatomy.compute(base, ctx);
+                    return;
+                }
+                Known::No => {
+                    // The centrelines failed or were cancelled.
+                    self.groups.computing = false;
+                    self.groups.wanted = now;
+                    self.groups.asked = Some(now);
+                    return;
+                }
+            }
+        } else {
+            None
+        };
+        self.groups.computing = false;
+        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
+        self.groups.asked = Some(wanted);
     }
 
     /// Where the reason the viewer stopped is kept (see [`Startup::failure`]).

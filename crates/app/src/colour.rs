@@ -115,7 +115,7 @@ impl Colouring {
         }
         let current = self.applied.as_ref().is_some_and(|a| a.generation == model.generation && a.field == field);
         let running = self.job.as_ref().is_some_and(|(g, f, _)| *g == model.generation && *f == field);
-        let known = if field.needs_centerlines() { centerlines(model.generation) } else { Known::No };
+        let known = if field.needs_centerlines() { centerlines(model.shape) } else { Known::No };
         let waiting = matches!(known, Known::Coming);
         if !current && !running && !waiting && self.failed != Some((model.generation, field.clone())) {
             let known = match known {

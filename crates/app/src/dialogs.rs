@@ -17,7 +17,7 @@ impl VenaApp {
         crate::help::licences_window(ctx, &mut self.licences_open);
         self.open_path_window(ctx);
         self.anatomy.list_window(ctx);
-        self.groups.window(ctx);
+        self.groups.window(ctx, self.settings.render.material.color);
         self.clipping.window(ctx, self.scene.as_ref());
         if !self.errors.is_empty() {
             let mut dismiss = false;

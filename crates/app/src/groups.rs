@@ -7,6 +7,30 @@ use vena_render::{GroupStyle, Srgb, group_color};
 
 use crate::loader::Model;
 
+/// Where the groups of the model on screen come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Grouping {
+    /// The file's groups (OBJ groups, STL solids, the sample's vessels).
+    #[default]
+    File,
+    /// The connected parts, largest first.
+    Parts,
+    /// The branches of the centrelines (each triangle in its nearest branch's group).
+    Branches,
+}
+
+impl Grouping {
+    pub const ALL: [Grouping; 3] = [Grouping::File, Grouping::Parts, Grouping::Branches];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Grouping::File => "The file's groups",
+            Grouping::Parts => "Connected parts",
+            Grouping::Branches => "Branches (centrelines)",
+        }
+    }
+}
+
 /// One group's choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Choice {
@@ -26,6 +50,12 @@ pub struct Groups {
     pub by_group: bool,
     /// The model last followed.
     seen: u64,
+    /// Where the groups should come from (the model follows: see `VenaApp::follow_grouping`).
+    pub wanted: Grouping,
+    /// The grouping last asked of the models, so that one that failed is not asked again.
+    pub asked: Option<Grouping>,
+    /// The centrelines were started for grouping by branch.
+    pub computing: bool,
 }
 
 impl Groups {
@@ -45,7 +75,14 @@ impl Groups {
         }
         self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
         self.choices = vec![Choice { visible: true, color: None, opacity: 1.0 }; self.names.len()];
-        self.by_group = model.path.is_none() && self.names.len() > 1;
+        self.by_group = (model.path.is_none() || model.grouping != Grouping::File) && self.names.len() > 1;
+    }
+
+    /// A new model starts with its file's groups.
+    pub fn reset_grouping(&mut self) {
+        self.wanted = Grouping::File;
+        self.asked = Some(Grouping::File);
+        self.computing = false;
     }
 
     /// What the renderer draws each group with (empty: every group as usual).
@@ -88,9 +125,18 @@ impl Groups {
         self.choices[k].color.or(self.by_group.then(|| group_color(k)))
     }
 
-    pub fn window(&mut self, ctx: &egui::Context) {
+    /// The panel; `model` is the colour of groups without one of their own.
+    pub fn window(&mut self, ctx: &egui::Context, model: Srgb) {
         let mut open = self.open;
         egui::Window::new("Groups").open(&mut open).default_width(360.0).show(ctx, |ui| {
+            ui.horizontal(|ui| {
+                ui.label("Groups from");
+                egui::ComboBox::from_id_salt("grouping").selected_text(self.wanted.label()).show_ui(ui, |ui| {
+                    for g in Grouping::ALL {
+                        ui.selectable_value(&mut self.wanted, g, g.label());
+                    }
+                });
+            });
             if self.names.is_empty() {
                 ui.label("The model on screen has no groups.");
                 return;
@@ -103,7 +149,8 @@ impl Groups {
                 if ui.button("Hide all").clicked() {
                     self.show_all(false);
                 }
-                ui.weak(format!("{} groups", self.names.len()));
+                let n = self.names.len();
+                ui.weak(if n == 1 { "1 group".to_owned() } else { format!("{n} groups") });
             });
             ui.separator();
             let row = ui.spacing().interact_size.y + 2.0;
@@ -112,8 +159,7 @@ impl Groups {
                     ui.horizontal(|ui| {
                         let (name, triangles) = self.names[k].clone();
                         ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
-                        let [r, g, b] = self.colour_of(k).map_or([200; 3], |c| c.0);
-                        let mut rgb = [r, g, b];
+                        let mut rgb = self.colour_of(k).unwrap_or(model).0;
                         if ui.color_edit_button_srgb(&mut rgb).changed() {
                             self.choices[k].color = Some(Srgb(rgb));
                         }

@@ -11,6 +11,8 @@ use vena_mesh::orient::Orientation;
 use vena_mesh::{Bounds, ErrorKind, LoadOptions, Mesh, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
+use crate::groups::Grouping;
+
 /// Models larger than this get a coarse stand-in for moving the view (software rendering on two
 /// cores draws about ten million triangles a second).
 pub const PROXY_ABOVE: usize = 300_000;
@@ -84,6 +86,14 @@ pub struct Model {
     pub level: u32,
     /// Unique among every model made in this process.
     pub generation: u64,
+    /// The generation of the model whose vertices these are: a model reoriented or regrouped
+    /// keeps its shape (and the centrelines found for it).
+    pub shape: u64,
+    /// Where its groups come from.
+    pub grouping: Grouping,
+    /// While not in the file's groups: each triangle's index in the file's order, and the file's
+    /// groups, to go back to them.
+    pub file_order: Option<Arc<(Vec<u32>, Vec<vena_mesh::Group>)>>,
 }
 
 impl Model {
@@ -246,7 +256,7 @@ pub enum Oriented {
 /// and flips what must flip, exactly as loading with orientation would have.
 pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) -> Job<Oriented> {
     let mesh = model.mesh.clone();
-    let path = model.path.clone();
+    let (path, shape) = (model.path.clone(), model.shape);
     Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
         let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
         if cancel.load(Ordering::Relaxed) {
@@ -263,6 +273,7 @@ pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) ->
         progress.set("Preparing the picture", 0.8);
         let mut model = finish(path, oriented, gpu.as_ref(), closed, 0)?;
         model.oriented = true;
+        model.shape = shape;
         Ok(Oriented::Changed(Box::new(model)))
     })
 }
@@ -276,7 +287,7 @@ pub fn subdivide(
     repaint: egui::Context,
 ) -> LoadJob {
     let mesh = base.mesh.clone();
-    let (path, closed) = (base.path.clone(), base.closed);
+    let (path, closed, grouping) = (base.path.clone(), base.closed, base.grouping);
     Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
         let report = progress.clone();
         let options = vena_mesh::subdivide::SubdivideOptions {
@@ -287,7 +298,65 @@ pub fn subdivide(
         };
         let next = vena_mesh::subdivide::subdivide(&mesh, &options)?;
         progress.set("Preparing the picture", 0.9);
-        finish(path, next, gpu.as_ref(), closed, level)
+        let mut model = finish(path, next, gpu.as_ref(), closed, level)?;
+        // Its triangles inherit their groups from the level they were made from.
+        model.grouping = grouping;
+        Ok(model)
+    })
+}
+
+/// `model` with its groups taken from `to`, in a worker: its triangles sorted into the new
+/// groups (or back into the file's order), uploaded again. Branches need the centrelines.
+pub fn regroup(
+    model: &Model,
+    to: Grouping,
+    centerlines: Option<Arc<vena_anatomy::Centerlines>>,
+    gpu: Option<GpuContext>,
+    repaint: egui::Context,
+) -> LoadJob {
+    let mesh = model.mesh.clone();
+    let (path, closed, oriented, level, shape) =
+        (model.path.clone(), model.closed, model.oriented, model.level, model.shape);
+    let file_order = model.file_order.clone();
+    Job::spawn("the groups", "Grouping", repaint, move |cancel, progress| {
+        use vena_mesh::regroup;
+        let (mesh, file_order) = match (to, file_order) {
+            (Grouping::File, None) => ((*mesh).clone(), None),
+            (Grouping::File, Some(f)) => (regroup::restore(&mesh, &f.0, f.1.clone()), None),
+            (to, before) => {
+                let labels = match to {
+                    Grouping::Branches => {
+                        let c = centerlines.ok_or_else(|| JobError::Failed("No centrelines to group by.".into()))?;
+                        progress.set("Finding each triangle's branch", 0.1);
+                        regroup::Labels::numbered(c.triangle_branches(&mesh), "branch")
+                    }
+                    _ => {
+                        progress.set("Finding the connected parts", 0.1);
+                        regroup::Labels::parts(&mesh)
+                    }
+                };
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(JobError::Cancelled);
+                }
+                progress.set("Sorting the triangles", 0.5);
+                let (regrouped, order) = regroup::apply(&mesh, &labels);
+                let original = match before {
+                    Some(f) => (order.iter().map(|&t| f.0[t as usize]).collect(), f.1.clone()),
+                    None => (order, mesh.groups.clone()),
+                };
+                (regrouped, Some(Arc::new(original)))
+            }
+        };
+        if cancel.load(Ordering::Relaxed) {
+            return Err(JobError::Cancelled);
+        }
+        progress.set("Preparing the picture", 0.8);
+        let mut model = finish(path, mesh, gpu.as_ref(), closed, level)?;
+        model.oriented = oriented;
+        model.shape = shape;
+        model.grouping = to;
+        model.file_order = file_order;
+        Ok(model)
     })
 }
 
@@ -368,6 +437,7 @@ fn finish(
         let _ = ctx.device.poll(wgpu::PollType::wait_indefinitely());
     }
     let bounds = mesh.bounds();
+    let generation = next_generation();
     Ok(Model {
         path,
         mesh: Arc::new(mesh),
@@ -379,7 +449,10 @@ fn finish(
         bounds,
         levels: None,
         level,
-        generation: next_generation(),
+        generation,
+        shape: generation,
+        grouping: Grouping::File,
+        file_order: None,
     })
 }
 

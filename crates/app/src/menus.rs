@@ -144,6 +144,14 @@ impl VenaApp {
             self.groups.open = true;
             ui.close();
         }
+        ui.menu_button("Groups from", |ui| {
+            for g in crate::groups::Grouping::ALL {
+                if ui.radio(self.groups.wanted == g, g.label()).clicked() {
+                    self.groups.wanted = g;
+                    ui.close();
+                }
+            }
+        });
         if ui.button(format!("{CLIPPING_ITEM}    {}", shortcut_text(Action::ToggleClipping))).clicked() {
             self.clipping.open = true;
             ui.close();
@@ -232,7 +240,7 @@ impl VenaApp {
 
     fn anatomy_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let current = match (&self.anatomy.result, self.models.shown()) {
-            (Some(r), Some(m)) => r.generation == m.generation,
+            (Some(r), Some(m)) => r.shape == m.shape,
             _ => false,
         };
         if ui.button("Compute the centrelines").clicked() {

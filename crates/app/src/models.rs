@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use vena_mesh::LoadOptions;
 use vena_render::GpuContext;
 
+use crate::groups::Grouping;
 use crate::loader::{self, Job, JobError, LoadJob, Model, display_name};
 use crate::settings::SubdivisionSettings;
 
@@ -73,6 +74,10 @@ pub struct Models {
     orient: Option<(u64, Job<loader::Oriented>)>,
     /// A level was asked for while the model was being oriented: made once it is.
     subdivide_when_oriented: bool,
+    /// The model as loaded being regrouped: its generation, the grouping asked for, the job.
+    regroup: Option<(u64, Grouping, LoadJob)>,
+    /// The level that was shown when the model was regrouped: its levels are made again up to it.
+    rebuild_to: usize,
     /// How long the last model took: file → shown, and file → oriented.
     pub times: LoadTimes,
     pub gpu_budget: GpuBudget,
@@ -110,7 +115,11 @@ impl Models {
 
     /// Jobs still running, for the status bar and for repainting while they run.
     pub fn jobs(&self) -> impl Iterator<Item = (&str, (String, f32))> {
-        let models = [&self.load, &self.subdivide].into_iter().flatten().map(|j| (j.label(), j.progress()));
+        let regroup = self.regroup.as_ref().map(|(_, _, j)| j);
+        let models = [self.load.as_ref(), self.subdivide.as_ref(), regroup]
+            .into_iter()
+            .flatten()
+            .map(|j| (j.label(), j.progress()));
         let upload = self.upload.as_ref().map(|(_, j)| (j.label(), j.progress()));
         let orient = self.orient.as_ref().map(|(_, j)| (j.label(), j.progress()));
         let levels = self.detail.as_ref().map(|(_, j)| (j.label(), j.progress()));
@@ -121,6 +130,7 @@ impl Models {
     pub fn busy(&self) -> bool {
         self.load.is_some()
             || self.subdivide.is_some()
+            || self.regroup.is_some()
             || self.wireframe.is_some()
             || self.upload.is_some()
             || self.orient.is_some()
@@ -133,6 +143,8 @@ impl Models {
             "loading"
         } else if self.subdivide.is_some() {
             "subdividing"
+        } else if self.regroup.is_some() {
+            "grouping"
         } else if self.orient.is_some() {
             "orienting"
         } else if self.upload.is_some() {
@@ -155,7 +167,11 @@ impl Models {
         if let Some(job) = self.subdivide.take() {
             job.cancel();
         }
+        if let Some((_, _, job)) = self.regroup.take() {
+            job.cancel();
+        }
         self.subdivide_when_oriented = false;
+        self.rebuild_to = 0;
     }
 
     /// Forgets the subdivided levels (a new model, or other subdivision settings).
@@ -164,8 +180,34 @@ impl Models {
             job.cancel();
         }
         self.subdivide_when_oriented = false;
+        self.rebuild_to = 0;
         self.levels.clear();
         self.level = 0;
+    }
+
+    /// Takes the groups of the model as loaded from `to` (branches need `centerlines`), in a
+    /// worker; its subdivided levels are made again from it, up to the one shown.
+    pub fn regroup(
+        &mut self,
+        to: Grouping,
+        centerlines: Option<std::sync::Arc<vena_anatomy::Centerlines>>,
+        gpu: Option<&GpuContext>,
+        ctx: &egui::Context,
+    ) {
+        let Some(base) = self.base.as_ref() else { return };
+        let job = loader::regroup(base, to, centerlines, gpu.cloned(), ctx.clone());
+        if let Some((_, _, old)) = self.regroup.replace((base.generation, to, job)) {
+            old.cancel();
+        }
+    }
+
+    pub fn regrouping(&self) -> bool {
+        self.regroup.is_some()
+    }
+
+    /// The grouping the model as loaded has, or is being given.
+    pub fn grouping(&self) -> Option<Grouping> {
+        self.regroup.as_ref().map(|r| r.1).or(self.base.as_ref().map(|b| b.grouping))
     }
 
     /// Levels made another way are no longer what the menu says: drop them when the settings change.
@@ -194,6 +236,9 @@ impl Models {
                     if let Some((_, job)) = self.detail.take() {
                         job.cancel();
                     }
+                    if let Some((_, _, job)) = self.regroup.take() {
+                        job.cancel();
+                    }
                     let shown = started.map(|s| s.elapsed());
                     self.times = LoadTimes {
                         shown,
@@ -218,10 +263,14 @@ impl Models {
                     self.levels.push(model);
                     self.level = self.levels.len();
                 }
-                Ok(_) | Err(JobError::Cancelled) => {}
-                Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not subdivide.\n\n{e}"))),
+                Ok(_) | Err(JobError::Cancelled) => self.rebuild_to = 0,
+                Err(JobError::Failed(e)) => {
+                    self.rebuild_to = 0;
+                    events.push(Event::Error(format!("Could not subdivide.\n\n{e}")));
+                }
             }
         }
+        self.take_regrouped(&mut events, gpu, ctx);
         self.orient_base(&mut events, gpu, ctx);
         if let Some((generation, result)) = finished(&mut self.wireframe) {
             match result {
@@ -270,6 +319,35 @@ impl Models {
             self.prepare_levels(gpu, ctx);
         }
         events
+    }
+
+    /// Takes the regrouped model as loaded in place of the old one, and makes its levels again
+    /// one by one up to the level that was shown.
+    fn take_regrouped(&mut self, events: &mut Vec<Event>, gpu: Option<&GpuContext>, ctx: &egui::Context) {
+        if let Some((generation, _, job)) = &self.regroup
+            && let Some(result) = job.poll()
+        {
+            let generation = *generation;
+            self.regroup = None;
+            match result {
+                Ok(model) if self.base.as_ref().is_some_and(|b| b.generation == generation) => {
+                    let level = self.level;
+                    self.drop_levels();
+                    self.rebuild_to = level;
+                    self.base = Some(model);
+                }
+                Ok(_) | Err(JobError::Cancelled) => {}
+                Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not regroup.\n\n{e}"))),
+            }
+        }
+        if self.rebuild_to > self.level
+            && self.subdivide.is_none()
+            && self.regroup.is_none()
+            && let Err(e) = self.subdivide_more(gpu, ctx)
+        {
+            self.rebuild_to = 0;
+            events.push(Event::Error(e));
+        }
     }
 
     /// Orients the model as loaded in a worker if it is not yet, and takes the result: the same
@@ -421,6 +499,7 @@ impl Models {
 
     /// One level back, or stops the level being made.
     pub fn subdivide_less(&mut self) {
+        self.rebuild_to = 0;
         let waiting = std::mem::take(&mut self.subdivide_when_oriented);
         if let Some(job) = self.subdivide.take() {
             job.cancel();
@@ -431,6 +510,7 @@ impl Models {
 
     /// Back to the model as loaded (the levels stay made).
     pub fn show_base(&mut self) {
+        self.rebuild_to = 0;
         if let Some(job) = self.subdivide.take() {
             job.cancel();
         }

@@ -840,3 +840,55 @@ fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() 
     assert!(one != whole && one != glass, "one transparent vessel");
     assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
 }
+
+#[test]
+fn groups_come_from_the_branches_or_the_connected_parts_and_go_back_to_the_files() {
+    use vena_app::groups::Grouping;
+    let mut h = aneurysm();
+    h.key_press(Key::H);
+    let file = h.state().models.base.as_ref().unwrap().mesh.clone();
+    let regrouped = |g: Grouping| {
+        move |app: &VenaApp| app.models.base.as_ref().is_some_and(|b| b.grouping == g) && !app.models.busy()
+    };
+    // By branch: the centrelines are computed first, then each branch is a group in its own colour.
+    h.state_mut().groups.wanted = Grouping::Branches;
+    wait_until(&mut h, regrouped(Grouping::Branches));
+    settle(&mut h);
+    assert!(h.state().anatomy.result.is_some());
+    assert_eq!(h.state().groups.count(), 3, "the aneurysm's three branches");
+    assert!(h.state().groups.by_group);
+    h.key_press(Key::G);
+    h.run_steps(2);
+    for name in ["branch 0", "branch 1", "branch 2"] {
+        let _ = h.get_by_label(name);
+    }
+    h.key_press(Key::G);
+    h.state_mut().anatomy.show = false;
+    let (branches, _) = view_pixels(&mut h);
+    let coloured = |img: &image::RgbaImage| {
+        img.pixels().filter(|p| i32::from(p[0].max(p[1]).max(p[2])) - i32::from(p[0].min(p[1]).min(p[2])) > 60).count()
+    };
+    let mut hues = std::collections::BTreeSet::new();
+    for p in branches.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80) {
+        hues.insert((p[0] / 64, p[1] / 64, p[2] / 64));
+    }
+    assert!(hues.len() >= 3, "{} coarse colours", hues.len());
+    h.state_mut().groups.choices[0].visible = false;
+    let (hidden, _) = view_pixels(&mut h);
+    assert!(coloured(&hidden) < coloured(&branches), "hiding a branch removes its pixels");
+    // A level made from it keeps its groups; regrouping by part makes the level again.
+    h.key_press(Key::Plus);
+    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    assert_eq!(h.state().shown().unwrap().grouping, Grouping::Branches);
+    h.state_mut().groups.wanted = Grouping::Parts;
+    wait_until(&mut h, |app| regrouped(Grouping::Parts)(app) && app.models.level == 1);
+    assert_eq!(h.state().shown().unwrap().grouping, Grouping::Parts);
+    let parts = vena_mesh::regroup::Labels::parts(&file).names;
+    assert_eq!(h.state().groups.count(), parts.len());
+    // The file's groups and order again, exactly.
+    h.state_mut().groups.wanted = Grouping::File;
+    wait_until(&mut h, |app| regrouped(Grouping::File)(app) && app.models.level == 1);
+    let back = h.state().models.base.as_ref().unwrap().mesh.clone();
+    assert!(back.triangles == file.triangles && back.groups == file.groups, "the file's order is back");
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+}

@@ -1,5 +1,5 @@
 //! `vena-mesh` owns Vena's CPU geometry: the [`Mesh`] type, the readers (OBJ, STL, PLY, VTK legacy,
-//! VTP) and writers, vertex normals, curvature, edge topology and connected components, face orientation, levels
+//! VTP) and writers, vertex normals, curvature, edge topology and connected components, regrouping by parts or labels, face orientation, levels
 //! of detail (meshoptimizer's simplifier) and the built-in sample model. It depends on no other Vena crate and on nothing that draws: no GPU,
 //! no window, no UI, so the command line and tests can use it alone.
 
@@ -11,6 +11,7 @@ pub mod lod;
 pub mod mesh;
 pub mod normals;
 pub mod orient;
+pub mod regroup;
 pub mod samples;
 pub mod simplify;
 pub mod stats;
