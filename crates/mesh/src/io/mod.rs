@@ -11,7 +11,7 @@ pub(crate) mod source;
 mod stl;
 mod values;
 mod vtk;
-mod vtp;
+pub mod vtp;
 pub mod vtp_write;
 mod weld;
 pub mod write;

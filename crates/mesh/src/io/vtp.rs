@@ -74,6 +74,61 @@ fn syntax(at: usize, msg: impl Into<String>) -> ParseError {
     ParseError::at(at, ErrorKind::syntax(msg))
 }
 
+/// One DataArray of a VTK XML file of another type (ImageData, for vena-volume): its attributes
+/// and inline text, decoded by [`decode_xml_array`] as this reader decodes its own.
+#[derive(Debug, Clone, Default)]
+pub struct XmlArray {
+    pub name: String,
+    /// VTK's type name: UInt8, Int16, Float32, ….
+    pub ty: String,
+    /// ascii, binary or appended.
+    pub format: String,
+    pub offset: usize,
+    pub text: String,
+}
+
+/// Where a VTK XML file's appended data starts (after the '_') and whether it is base64.
+pub fn appended_start(bytes: &[u8]) -> Option<(usize, bool)> {
+    let tag = memchr::memmem::find(bytes, b"<AppendedData")?;
+    let close = tag + memchr::memchr(b'>', &bytes[tag..])? + 1;
+    let base64 = String::from_utf8_lossy(&bytes[tag..close]).contains("\"base64\"");
+    Some((close + memchr::memchr(b'_', &bytes[close..])? + 1, base64))
+}
+
+/// The values of `array` of the VTK XML file `bytes` (the file's byte order, header type and
+/// zlib compression as its root element says).
+pub fn decode_xml_array(
+    bytes: &[u8],
+    array: &XmlArray,
+    big_endian: bool,
+    header_u64: bool,
+    compressed: bool,
+) -> Result<Vec<f64>, String> {
+    let ty = Scalar::from_vtk(array.ty.as_bytes()).ok_or_else(|| format!("unknown DataArray type '{}'", array.ty))?;
+    let format = match array.format.as_str() {
+        "ascii" => ArrayFormat::Ascii,
+        "binary" => ArrayFormat::Binary,
+        "appended" => ArrayFormat::Appended,
+        f => return Err(format!("unknown DataArray format '{f}'")),
+    };
+    let a = Array {
+        section: Section::Other,
+        name: array.name.clone(),
+        ty,
+        components: 1,
+        format,
+        offset: array.offset,
+        text: array.text.clone(),
+        at: 0,
+    };
+    let layout = Layout {
+        endian: if big_endian { Endian::Big } else { Endian::Little },
+        header: if header_u64 { Scalar::U64 } else { Scalar::U32 },
+        compressed,
+    };
+    decode(&a, bytes, appended_start(bytes), layout).map_err(|e| e.kind.to_string())
+}
+
 fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     // Raw appended data is binary, so the XML parser only sees what comes before it.
     let appended_tag = memchr::memmem::find(bytes, b"<AppendedData");

@@ -1,0 +1,186 @@
+//! `vena-volume` owns segmentation volumes: it reads label maps and grey-level images from NIfTI-1/2
+//! (`.nii`, `.nii.gz`), NRRD (`.nrrd`, `.nhdr`, Slicer's `.seg.nrrd` with its segment names and
+//! colours), MetaImage (`.mha`, `.mhd`) and VTK ImageData (`.vti`) into one [`Volume`] whose voxels
+//! are placed in physical LPS coordinates (as 3D Slicer and ITK place them), and turns it into a
+//! smooth surface per label ([`surface`]), a [`vena_mesh::Mesh`] with one group per label. Headers
+//! are checked before any large allocation. It depends on vena-mesh only.
+
+pub mod error;
+pub mod meta;
+pub mod nifti;
+pub mod nrrd;
+mod samples;
+pub mod surface;
+pub mod vti;
+
+use std::path::Path;
+
+use glam::{DMat4, DVec3};
+
+pub use error::{ErrorKind, VolumeError};
+pub use samples::ScalarType;
+pub use surface::{SurfaceOptions, surface};
+
+/// The most voxels a volume may have (4 GiB of values).
+pub const MAX_VOXELS: u64 = 1 << 30;
+
+/// A 3-D image: values on a grid, and where each voxel centre is in the patient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Volume {
+    /// Voxels along i, j, k; i varies fastest in `values`.
+    pub dims: [usize; 3],
+    /// Each voxel's value (after the file's scaling, e.g. NIfTI's scl_slope).
+    pub values: Vec<f32>,
+    /// Voxel index (i, j, k) to physical LPS millimetres (voxel centres at whole indices).
+    pub ijk_to_lps: DMat4,
+    /// The file's sample type.
+    pub scalar: ScalarType,
+    /// Named labels from the file (Slicer's segments), if it has any.
+    pub segments: Vec<Segment>,
+    /// Where the placement came from, for `vena info` (e.g. "NIfTI sform (scanner), RAS → LPS").
+    pub placement: String,
+    pub format: Format,
+}
+
+/// A named label of a segmentation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    pub value: u32,
+    pub name: String,
+    /// sRGB, 0–1.
+    pub color: Option<[f32; 3]>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Nifti,
+    Nrrd,
+    MetaImage,
+    Vti,
+}
+
+impl Format {
+    /// The format a file's name says, if it is a volume's.
+    pub fn from_path(path: &Path) -> Option<Format> {
+        let name = path.file_name()?.to_string_lossy().to_ascii_lowercase();
+        let ends = |s: &str| name.ends_with(s);
+        if ends(".nii") || ends(".nii.gz") {
+            Some(Format::Nifti)
+        } else if ends(".nrrd") || ends(".nhdr") {
+            Some(Format::Nrrd)
+        } else if ends(".mha") || ends(".mhd") {
+            Some(Format::MetaImage)
+        } else if ends(".vti") {
+            Some(Format::Vti)
+        } else {
+            None
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Nifti => "NIfTI",
+            Format::Nrrd => "NRRD",
+            Format::MetaImage => "MetaImage",
+            Format::Vti => "VTK ImageData (VTI)",
+        }
+    }
+}
+
+/// Whether `path` names a volume (by its extension).
+pub fn is_volume(path: &Path) -> bool {
+    Format::from_path(path).is_some()
+}
+
+/// Reads a volume file.
+pub fn read(path: &Path) -> Result<Volume, VolumeError> {
+    let format = Format::from_path(path).ok_or_else(|| {
+        ErrorKind::Unsupported("not a volume file (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd, .vti)".into()).at(path)
+    })?;
+    let result = match format {
+        Format::Nifti => nifti::read(path),
+        Format::Nrrd => nrrd::read(path),
+        Format::MetaImage => meta::read(path),
+        Format::Vti => vti::read(path),
+    };
+    result.map_err(|k| k.at(path))
+}
+
+impl Volume {
+    pub fn voxel_count(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// The volume of one voxel, in mm³.
+    pub fn voxel_volume(&self) -> f64 {
+        let m = self.ijk_to_lps;
+        m.x_axis.truncate().cross(m.y_axis.truncate()).dot(m.z_axis.truncate()).abs()
+    }
+
+    /// The spacing along i, j and k, in mm.
+    pub fn spacing(&self) -> [f64; 3] {
+        let m = self.ijk_to_lps;
+        [m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length()]
+    }
+
+    /// The physical LPS position of voxel coordinates (i, j, k), whole or not.
+    pub fn position(&self, ijk: DVec3) -> DVec3 {
+        self.ijk_to_lps.transform_point3(ijk)
+    }
+
+    /// Whether the values are labels: whole numbers of an integer type, few distinct ones.
+    pub fn is_label_map(&self) -> bool {
+        self.scalar.is_integer() && self.labels().len() <= 4096
+    }
+
+    /// Each non-zero value and its voxel count, in increasing order of value (for integer values).
+    pub fn labels(&self) -> Vec<(u32, u64)> {
+        let mut counts = std::collections::BTreeMap::new();
+        for &v in &self.values {
+            if v > 0.0 && v.fract() == 0.0 {
+                *counts.entry(v as u32).or_insert(0u64) += 1;
+                if counts.len() > 4096 {
+                    break;
+                }
+            }
+        }
+        counts.into_iter().collect()
+    }
+
+    /// The segment's name for a label, or "label N".
+    pub fn label_name(&self, value: u32) -> String {
+        self.segments.iter().find(|s| s.value == value).map_or_else(|| format!("label {value}"), |s| s.name.clone())
+    }
+
+    /// The least and greatest value.
+    pub fn range(&self) -> [f32; 2] {
+        self.values.iter().fold([f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+    }
+}
+
+/// Checks a header's grid before anything is allocated for it.
+pub(crate) fn check_dims(dims: &[i64]) -> Result<[usize; 3], ErrorKind> {
+    if dims.is_empty() || dims.len() > 3 {
+        return Err(error::header(format!("{} dimensions: Vena reads 3-D volumes (or 2-D, as one slice)", dims.len())));
+    }
+    let mut out = [1usize; 3];
+    for (k, &d) in dims.iter().enumerate() {
+        if d < 1 {
+            return Err(error::header(format!("size {d} along axis {}: sizes must be at least 1", k + 1)));
+        }
+        out[k] = usize::try_from(d).map_err(|_| error::header(format!("size {d} is too large")))?;
+    }
+    let voxels = out.iter().try_fold(1u64, |a, &d| a.checked_mul(d as u64));
+    match voxels {
+        Some(n) if n <= MAX_VOXELS => Ok(out),
+        _ => Err(error::header(format!(
+            "{} × {} × {} voxels: more than Vena opens ({MAX_VOXELS})",
+            out[0], out[1], out[2]
+        ))),
+    }
+}
+
+/// RAS (NIfTI's space) to LPS: x and y change sign.
+pub(crate) fn ras_to_lps(m: DMat4) -> DMat4 {
+    DMat4::from_scale(DVec3::new(-1.0, -1.0, 1.0)) * m
+}

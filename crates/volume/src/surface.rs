@@ -1,0 +1,416 @@
+//! A volume's surfaces: for a label map, one closed surface per label; for a grey-level image,
+//! the surface of the voxels at or above a level. The surface runs along the voxel faces between
+//! different labels (each face once, its corners shared), so labels that touch share their
+//! interface exactly and every surface is closed and outward by construction. It is then
+//! smoothed (Taubin's λ|μ filter, which keeps the volume and does not shrink thin vessels; lines
+//! where three or more faces meet, such as the rim of an interface, are smoothed only along
+//! themselves, as VTK's windowed-sinc filter treats them), split into one group per label (each
+//! with its own vertices, so normals do not cancel across an interface), optionally decimated
+//! with meshoptimizer (interface vertices kept), and placed in the volume's LPS coordinates.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use glam::DVec3;
+use rayon::prelude::*;
+use vena_mesh::{Group, Mesh, PointArray};
+
+use crate::Volume;
+use crate::error::ErrorKind;
+
+pub type Progress = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
+
+#[derive(Clone)]
+pub struct SurfaceOptions {
+    /// Only this label (others count as background).
+    pub label: Option<u32>,
+    /// Threshold a grey-level image here (default: halfway between its least and greatest value);
+    /// given for a label map, the label map is thresholded too.
+    pub level: Option<f32>,
+    /// Smoothing passes (each a λ and a μ step); 0 leaves the voxel faces.
+    pub smooth: u32,
+    /// Keep about this fraction of each label's triangles (meshoptimizer), 0–1.
+    pub decimate: Option<f32>,
+    pub progress: Option<Progress>,
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Default for SurfaceOptions {
+    fn default() -> Self {
+        SurfaceOptions {
+            label: None,
+            level: None,
+            smooth: DEFAULT_SMOOTHING,
+            decimate: None,
+            progress: None,
+            cancel: None,
+        }
+    }
+}
+
+/// Smoothing passes by default: enough to take the steps of the voxels off a vessel.
+pub const DEFAULT_SMOOTHING: u32 = 20;
+const LAMBDA: f64 = 0.5;
+const MU: f64 = -0.53;
+
+/// What the surface is of: each group's label value (0 for a threshold) and voxel count.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Made {
+    pub mesh: Mesh,
+    pub labels: Vec<(u32, u64)>,
+    /// The threshold used, for a grey-level image.
+    pub level: Option<f32>,
+}
+
+/// One voxel face: corners counter-clockwise seen from the `pos` side (the normal points from the
+/// voxel labelled `neg` to the voxel labelled `pos`), labels as indices into the label list.
+#[derive(Clone, Copy)]
+struct Face {
+    corners: [u32; 4],
+    neg: u16,
+    pos: u16,
+}
+
+pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorKind> {
+    let report = |stage: &'static str, f: f32| {
+        if let Some(p) = &options.progress {
+            p(stage, f);
+        }
+    };
+    let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+    report("Finding the labels", 0.0);
+    let threshold = options.level.is_some() || !volume.is_label_map();
+    let (grid, labels, level) = if threshold {
+        let [lo, hi] = volume.range();
+        let level = options.level.unwrap_or((lo + hi) / 2.0);
+        let grid: Vec<u16> = volume.values.par_iter().with_min_len(1 << 16).map(|&v| u16::from(v >= level)).collect();
+        let count = grid.iter().filter(|&&g| g == 1).count() as u64;
+        (grid, vec![(0u32, count)], Some(level))
+    } else {
+        let mut labels = volume.labels();
+        if let Some(only) = options.label {
+            if !labels.iter().any(|&(v, _)| v == only) {
+                let known: Vec<String> = labels.iter().map(|(v, _)| v.to_string()).collect();
+                return Err(ErrorKind::NoSurface(format!(
+                    "no voxel has label {only}: the labels are {}",
+                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                )));
+            }
+            labels.retain(|&(v, _)| v == only);
+        }
+        let max = labels.last().map_or(0, |&(v, _)| v as usize);
+        let mut index = vec![0u16; max + 1];
+        for (k, &(v, _)) in labels.iter().enumerate() {
+            index[v as usize] = k as u16 + 1;
+        }
+        let grid = volume
+            .values
+            .par_iter()
+            .with_min_len(1 << 16)
+            .map(|&v| if v > 0.0 && (v as usize) <= max && v.fract() == 0.0 { index[v as usize] } else { 0 })
+            .collect();
+        (grid, labels, None)
+    };
+    if labels.iter().all(|&(_, n)| n == 0) {
+        return Err(ErrorKind::NoSurface(match level {
+            Some(l) => format!("no voxel is at or above the level {l}"),
+            None => "the label map has no labelled voxel".to_owned(),
+        }));
+    }
+    report("Finding the surface", 0.1);
+    let (corners, faces) = voxel_faces(&grid, volume.dims);
+    drop(grid);
+    if cancelled() {
+        return Err(ErrorKind::Cancelled);
+    }
+    let mut positions: Vec<DVec3> = corners.par_iter().map(|&c| volume.position(c - DVec3::splat(0.5))).collect();
+    drop(corners);
+    if options.smooth > 0 {
+        report("Smoothing", 0.3);
+        smooth(&mut positions, &faces, options.smooth, &|f| report("Smoothing", 0.3 + 0.5 * f), &cancelled)?;
+    }
+    report("Making the surfaces", 0.8);
+    // A volume whose axes are left-handed in LPS turns the faces' winding inside out.
+    let flip = volume.ijk_to_lps.determinant() < 0.0;
+    let mut mesh = split(&positions, &faces, labels.len(), flip, volume.dims);
+    let kept: Vec<usize> = (0..labels.len()).filter(|&k| !mesh.groups[k].is_empty()).collect();
+    mesh.groups = kept
+        .iter()
+        .map(|&k| {
+            let value = labels[k].0;
+            let name = match level {
+                Some(l) => format!("level {l}"),
+                None => volume.label_name(value),
+            };
+            let mut g = Group::new(name, mesh.groups[k].triangles.clone());
+            g.color = volume.segments.iter().find(|s| s.value == value).and_then(|s| s.color);
+            g
+        })
+        .collect();
+    if let Some(r) = options.decimate.filter(|r| *r < 1.0) {
+        report("Decimating", 0.85);
+        decimate(&mut mesh, r.max(0.001));
+    }
+    let label_of: Vec<f32> = mesh
+        .groups
+        .iter()
+        .zip(&kept)
+        .flat_map(|(g, &k)| std::iter::repeat_n(if level.is_some() { 1.0 } else { labels[k].0 as f32 }, g.len()))
+        .collect();
+    mesh.cell_data.push(PointArray { name: "Label".into(), components: 1, values: label_of });
+    mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
+    report("Making the surfaces", 1.0);
+    Ok(Made { mesh, labels, level })
+}
+
+/// Every face between voxels of different labels (outside the grid counts as background), with
+/// the corners they use, in voxel-corner coordinates (corner c of an axis lies at c - 0.5).
+fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
+    let [nx, ny, nz] = dims;
+    let at = |i: usize, j: usize, k: usize| grid[i + nx * (j + ny * k)];
+    let row = nx + 1;
+    let plane = row * (ny + 1);
+    let mut low = vec![u32::MAX; plane];
+    let mut high = vec![u32::MAX; plane];
+    let mut corners: Vec<DVec3> = Vec::new();
+    let mut faces: Vec<Face> = Vec::new();
+    // Corner (x, y) of plane z, through the rolling maps of planes k (low) and k + 1 (high).
+    let id = |maps: &mut [Vec<u32>; 2], corners: &mut Vec<DVec3>, x: usize, y: usize, z: usize, upper: bool| {
+        let m = &mut maps[usize::from(upper)][x + row * y];
+        if *m == u32::MAX {
+            *m = corners.len() as u32;
+            corners.push(DVec3::new(x as f64, y as f64, z as f64));
+        }
+        *m
+    };
+    let mut maps = [std::mem::take(&mut low), std::mem::take(&mut high)];
+    for k in 0..=nz {
+        // Layer k - 1 below, layer k above: faces across z in plane k.
+        let below = |i: usize, j: usize| if k == 0 { 0 } else { at(i, j, k - 1) };
+        let above = |i: usize, j: usize| if k == nz { 0 } else { at(i, j, k) };
+        // Plane k is `high` of the layer below; now it becomes `low`.
+        maps.swap(0, 1);
+        maps[1].fill(u32::MAX);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (a, b) = (below(i, j), above(i, j));
+                if a != b {
+                    let c = [
+                        id(&mut maps, &mut corners, i, j, k, false),
+                        id(&mut maps, &mut corners, i + 1, j, k, false),
+                        id(&mut maps, &mut corners, i + 1, j + 1, k, false),
+                        id(&mut maps, &mut corners, i, j + 1, k, false),
+                    ];
+                    faces.push(Face { corners: c, neg: a, pos: b });
+                }
+            }
+        }
+        if k == nz {
+            break;
+        }
+        // Faces across x and y within layer k, between planes k (low) and k + 1 (high).
+        for j in 0..ny {
+            for i in 0..=nx {
+                let a = if i == 0 { 0 } else { at(i - 1, j, k) };
+                let b = if i == nx { 0 } else { at(i, j, k) };
+                if a != b {
+                    let c = [
+                        id(&mut maps, &mut corners, i, j, k, false),
+                        id(&mut maps, &mut corners, i, j + 1, k, false),
+                        id(&mut maps, &mut corners, i, j + 1, k + 1, true),
+                        id(&mut maps, &mut corners, i, j, k + 1, true),
+                    ];
+                    faces.push(Face { corners: c, neg: a, pos: b });
+                }
+            }
+        }
+        for j in 0..=ny {
+            for i in 0..nx {
+                let a = if j == 0 { 0 } else { at(i, j - 1, k) };
+                let b = if j == ny { 0 } else { at(i, j, k) };
+                if a != b {
+                    let c = [
+                        id(&mut maps, &mut corners, i, j, k, false),
+                        id(&mut maps, &mut corners, i, j, k + 1, true),
+                        id(&mut maps, &mut corners, i + 1, j, k + 1, true),
+                        id(&mut maps, &mut corners, i + 1, j, k, false),
+                    ];
+                    faces.push(Face { corners: c, neg: a, pos: b });
+                }
+            }
+        }
+    }
+    (corners, faces)
+}
+
+/// Taubin λ|μ smoothing over the faces' edges. A corner on an edge that does not join exactly two
+/// faces (the rim of an interface, where three faces meet; voxels touching along an edge only)
+/// moves along such edges alone, and only when it has two of them; others stay.
+fn smooth(
+    positions: &mut [DVec3],
+    faces: &[Face],
+    passes: u32,
+    report: &dyn Fn(f32),
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(), ErrorKind> {
+    let n = positions.len();
+    let mut edges: Vec<(u32, u32)> = faces
+        .par_iter()
+        .flat_map_iter(|f| {
+            (0..4).map(move |e| {
+                let (a, b) = (f.corners[e], f.corners[(e + 1) % 4]);
+                (a.min(b), a.max(b))
+            })
+        })
+        .collect();
+    edges.par_sort_unstable();
+    // Each distinct edge once, marked when it does not join exactly two faces.
+    let mut unique: Vec<(u32, u32, bool)> = Vec::with_capacity(edges.len() / 2);
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i + 1;
+        while j < edges.len() && edges[j] == edges[i] {
+            j += 1;
+        }
+        unique.push((edges[i].0, edges[i].1, j - i != 2));
+        i = j;
+    }
+    drop(edges);
+    let mut degree = vec![0u32; n + 1];
+    let mut feature = vec![0u8; n];
+    for &(a, b, f) in &unique {
+        degree[a as usize + 1] += 1;
+        degree[b as usize + 1] += 1;
+        if f {
+            feature[a as usize] = feature[a as usize].saturating_add(1);
+            feature[b as usize] = feature[b as usize].saturating_add(1);
+        }
+    }
+    for v in 0..n {
+        degree[v + 1] += degree[v];
+    }
+    let offsets = degree;
+    let mut next = offsets.clone();
+    let mut neighbours = vec![(0u32, false); offsets[n] as usize];
+    for &(a, b, f) in &unique {
+        neighbours[next[a as usize] as usize] = (b, f);
+        next[a as usize] += 1;
+        neighbours[next[b as usize] as usize] = (a, f);
+        next[b as usize] += 1;
+    }
+    drop(unique);
+    let mut other = positions.to_vec();
+    let step = |from: &[DVec3], to: &mut [DVec3], factor: f64| {
+        to.par_iter_mut().enumerate().with_min_len(4096).for_each(|(v, out)| {
+            let p = from[v];
+            let around = &neighbours[offsets[v] as usize..offsets[v + 1] as usize];
+            let (sum, count) = match feature[v] {
+                0 => around.iter().fold((DVec3::ZERO, 0), |(s, c), &(u, _)| (s + from[u as usize], c + 1)),
+                2 => around
+                    .iter()
+                    .filter(|(_, f)| *f)
+                    .fold((DVec3::ZERO, 0), |(s, c), &(u, _)| (s + from[u as usize], c + 1)),
+                _ => (p, 1),
+            };
+            *out = p + factor * (sum / f64::from(count.max(1)) - p);
+        });
+    };
+    for pass in 0..passes {
+        step(positions, &mut other, LAMBDA);
+        step(&other, positions, MU);
+        if cancelled() {
+            return Err(ErrorKind::Cancelled);
+        }
+        report((pass + 1) as f32 / passes as f32);
+    }
+    Ok(())
+}
+
+/// One group per label, each with its own vertices; the faces of a label outward.
+fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool, _dims: [usize; 3]) -> Mesh {
+    let mut out_positions: Vec<[f32; 3]> = Vec::new();
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    let mut groups = Vec::with_capacity(labels);
+    let mut local = vec![(0u16, 0u32); positions.len()];
+    for label in 1..=labels as u16 {
+        let first = triangles.len() as u32;
+        for f in faces {
+            let outward = if f.pos == label {
+                false
+            } else if f.neg == label {
+                true
+            } else {
+                continue;
+            };
+            let mut ids = [0u32; 4];
+            for (k, &c) in f.corners.iter().enumerate() {
+                let slot = &mut local[c as usize];
+                if slot.0 != label {
+                    *slot = (label, out_positions.len() as u32);
+                    out_positions.push(positions[c as usize].as_vec3().to_array());
+                }
+                ids[k] = slot.1;
+            }
+            // The same diagonal for both labels of an interface face: the shorter one.
+            let p = |k: usize| positions[f.corners[k] as usize];
+            let [a, b, c, d] = if p(0).distance_squared(p(2)) <= p(1).distance_squared(p(3)) {
+                ids
+            } else {
+                [ids[1], ids[2], ids[3], ids[0]]
+            };
+            // Corners run counter-clockwise seen from the `pos` side: outward for `neg`.
+            if outward != flip {
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            } else {
+                triangles.push([a, c, b]);
+                triangles.push([a, d, c]);
+            }
+        }
+        groups.push(Group::new(String::new(), first..triangles.len() as u32));
+    }
+    Mesh { positions: out_positions, triangles, groups, ..Mesh::default() }
+}
+
+/// Simplifies each group alone to about `ratio` of its triangles, keeping the vertices that lie
+/// where two groups meet (so they still meet exactly).
+fn decimate(mesh: &mut Mesh, ratio: f32) {
+    let mut shared = std::collections::HashMap::<[u32; 3], u32>::new();
+    for p in &mesh.positions {
+        *shared.entry(p.map(f32::to_bits)).or_insert(0) += 1;
+    }
+    let locks: Vec<bool> = mesh.positions.iter().map(|p| shared[&p.map(f32::to_bits)] > 1).collect();
+    let Ok(adapter) = meshopt::VertexDataAdapter::new(bytemuck::cast_slice(&mesh.positions), 12, 0) else { return };
+    let mut triangles = Vec::with_capacity(mesh.triangles.len());
+    for g in &mut mesh.groups {
+        let indices: Vec<u32> =
+            mesh.triangles[g.triangles.start as usize..g.triangles.end as usize].iter().flatten().copied().collect();
+        let target = ((indices.len() as f32 * ratio) as usize / 3 * 3).max(3);
+        let kept = meshopt::simplify_with_locks(
+            &indices,
+            &adapter,
+            &locks,
+            target,
+            1.0,
+            meshopt::SimplifyOptions::empty(),
+            None,
+        );
+        let start = triangles.len() as u32;
+        triangles.extend(kept.chunks_exact(3).map(|t| [t[0], t[1], t[2]]));
+        g.triangles = start..triangles.len() as u32;
+    }
+    mesh.triangles = triangles;
+    // Drop the vertices no triangle uses any more.
+    let mut used = vec![u32::MAX; mesh.positions.len()];
+    let mut positions = Vec::new();
+    for t in &mut mesh.triangles {
+        for v in t.iter_mut() {
+            if used[*v as usize] == u32::MAX {
+                used[*v as usize] = positions.len() as u32;
+                positions.push(mesh.positions[*v as usize]);
+            }
+            *v = used[*v as usize];
+        }
+    }
+    mesh.positions = positions;
+}

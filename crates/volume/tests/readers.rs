@@ -1,0 +1,105 @@
+//! Files written by the reference tools (nibabel, pynrrd, SimpleITK, VTK; see fixtures/expected.json
+//! for the placement each tool gives them, in LPS): the same labels, in the same place.
+
+use std::path::{Path, PathBuf};
+
+use vena_volume::{ErrorKind, read};
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
+}
+
+/// A number array from the tiny JSON file without a JSON dependency: `"name": [[…], …]`.
+fn expected(name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(fixture("expected.json")).unwrap();
+    let at = text.find(&format!("\"{name}\"")).unwrap_or_else(|| panic!("{name} in expected.json"));
+    let rest = &text[at + name.len() + 3..];
+    let end = rest.find("]\n  ]").or_else(|| rest.find("]\n ]")).unwrap() + 1;
+    rest[..end]
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e' || c == 'E'))
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn every_reference_file_reads_with_its_tools_placement() {
+    let names = [
+        "nibabel_sform.nii",
+        "nibabel_qform.nii.gz",
+        "nibabel_nifti2.nii.gz",
+        "pynrrd_ras.nrrd",
+        "simpleitk.mha",
+        "vtk_zlib.vti",
+        "vtk_ascii.vti",
+    ];
+    let mut first: Option<Vec<f32>> = None;
+    for name in names {
+        let v = read(&fixture(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(v.dims, [12, 10, 8], "{name}");
+        // expected.json holds the matrix row by row.
+        let rows = expected(name);
+        assert_eq!(rows.len(), 16, "{name}");
+        let m = v.ijk_to_lps.transpose().to_cols_array();
+        let err = m.iter().zip(&rows).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(err < 1e-5, "{name}: placement off by {err}: {m:?} vs {rows:?}");
+        let labels = v.labels();
+        assert_eq!(labels, vec![(1, 76), (2, 36)], "{name}");
+        match &first {
+            None => first = Some(v.values.clone()),
+            Some(f) => assert!(*f == v.values, "{name}: the same voxels"),
+        }
+    }
+}
+
+#[test]
+fn bad_headers_are_one_line_errors_before_any_large_allocation() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    };
+    let nifti = std::fs::read(fixture("nibabel_sform.nii")).unwrap();
+    // Absurd dimensions.
+    let mut huge = nifti.clone();
+    for k in 0..3 {
+        huge[42 + 2 * k..44 + 2 * k].copy_from_slice(&30000i16.to_le_bytes());
+    }
+    let e = read(&write("huge.nii", &huge)).unwrap_err();
+    assert!(e.to_string().contains("more than Vena opens"), "{e}");
+    // Data shorter than the header says.
+    let e = read(&write("short.nii", &nifti[..nifti.len() - 100])).unwrap_err();
+    assert!(matches!(e.kind, ErrorKind::Truncated { .. }), "{e}");
+    // An unsupported type (complex).
+    let mut complex = nifti.clone();
+    complex[70..72].copy_from_slice(&32i16.to_le_bytes());
+    let e = read(&write("complex.nii", &complex)).unwrap_err();
+    assert!(e.to_string().contains("complex"), "{e}");
+    // Not a NIfTI at all; an empty file.
+    let e = read(&write("text.nii", b"hello")).unwrap_err();
+    assert!(e.to_string().contains("too short"), "{e}");
+    // NRRD: a bad size, a missing field, a multi-layer segmentation.
+    let e = read(&write("bad.nrrd", b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 10 x 10\nencoding: raw\n\n"))
+        .unwrap_err();
+    assert!(e.to_string().contains("'x' is not a whole number"), "{e}");
+    let e = read(&write("notype.nrrd", b"NRRD0004\ndimension: 3\nsizes: 2 2 2\n\n")).unwrap_err();
+    assert!(e.to_string().contains("no 'type' field"), "{e}");
+    let layers = b"NRRD0004\ntype: uint8\ndimension: 4\nsizes: 3 2 2 2\nspace: left-posterior-superior\nspace directions: none (1,0,0) (0,1,0) (0,0,1)\nencoding: raw\n\n";
+    let e = read(&write("layers.seg.nrrd", layers)).unwrap_err();
+    assert!(e.to_string().contains("multi-layer"), "{e}");
+    let big = b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n";
+    let e = read(&write("big.nrrd", big)).unwrap_err();
+    assert!(e.to_string().contains("more than Vena opens"), "{e}");
+    // MetaImage: data short, a bad type.
+    let mha = b"ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nabc";
+    let e = read(&write("short.mha", mha)).unwrap_err();
+    assert!(e.to_string().contains("shorter than the header says: 3 of 64 bytes"), "{e}");
+    let e = read(&write("type.mha", b"NDims = 3\nDimSize = 1 1 1\nElementType = MET_FANCY\nElementDataFile = LOCAL\n"))
+        .unwrap_err();
+    assert!(e.to_string().contains("MET_FANCY"), "{e}");
+    // Every error names the file, on one line.
+    assert!(
+        e.to_string().starts_with(&dir.path().join("type.mha").display().to_string()) && !e.to_string().contains('\n')
+    );
+}
