@@ -174,6 +174,27 @@ pub struct LoadArgs {
     /// Use the file's normals where it has one per vertex (default: compute them).
     #[arg(long)]
     pub file_normals: bool,
+    /// A segmentation volume (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd, .vti): the surface of this
+    /// label only (default: one surface per label).
+    #[arg(long, value_name = "N")]
+    pub label: Option<u32>,
+    /// A volume: the surface of the voxels at or above this value (default for a grey-level
+    /// image: halfway between its least and greatest value).
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub level: Option<f32>,
+    /// A volume: smoothing passes over its surfaces (0: the voxels' faces).
+    #[arg(long, value_name = "ITERATIONS", default_value_t = vena_volume::surface::DEFAULT_SMOOTHING)]
+    pub smooth: u32,
+    /// A volume: keep about this fraction of each surface's triangles (0 to 1).
+    #[arg(long, value_name = "R", value_parser = parse_fraction)]
+    pub decimate: Option<f32>,
+}
+
+fn parse_fraction(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(r) if r > 0.0 && r <= 1.0 => Ok(r),
+        _ => Err(format!("'{s}' is not a fraction: give a number above 0 and at most 1")),
+    }
 }
 
 #[derive(Debug, Args)]

@@ -81,7 +81,11 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
     let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, fov, 1.0);
     Report {
         file: path.display().to_string(),
-        format: if path.as_os_str() == SAMPLE { "built-in sample".to_owned() } else { loaded.format.name().to_owned() },
+        format: match &loaded.made_from {
+            _ if path.as_os_str() == SAMPLE => "built-in sample".to_owned(),
+            Some((what, _)) => what.clone(),
+            None => loaded.format.name().to_owned(),
+        },
         file_size: loaded.file_size,
         vertices: stats.vertices,
         triangles: stats.triangles,

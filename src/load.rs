@@ -34,7 +34,11 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             orientation: Default::default(),
             timings: vec![("generate", start.elapsed())],
             topology: None,
+            made_from: None,
         });
+    }
+    if vena_volume::is_volume(path) {
+        return load_volume(path, args, start);
     }
     let (bar, report) = late_progress_bar();
     let mut opts = options(args);
@@ -42,6 +46,37 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
     let loaded = vena_mesh::load_with(path, &opts);
     bar.finish_and_clear();
     Ok(loaded?)
+}
+
+/// The surfaces of a segmentation volume, as `--label`, `--level`, `--smooth` and `--decimate` ask.
+fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
+    let (bar, report) = late_progress_bar();
+    report(Some("Reading"), 0.0);
+    let volume = vena_volume::read(path)?;
+    let read = start.elapsed();
+    let options = vena_volume::SurfaceOptions {
+        label: args.label,
+        level: args.level,
+        smooth: args.smooth,
+        decimate: args.decimate,
+        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
+        cancel: None,
+    };
+    let made = vena_volume::surface(&volume, &options);
+    bar.finish_and_clear();
+    let made = made.map_err(|k| k.at(path))?;
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    let description = vena_volume::describe(&volume, &made);
+    Ok(Loaded {
+        mesh: made.mesh,
+        format: vena_mesh::Format::Vtp,
+        file_size: size,
+        elapsed: start.elapsed(),
+        orientation: Default::default(),
+        timings: vec![("read the volume", read), ("surfaces", start.elapsed() - read)],
+        topology: None,
+        made_from: Some((description, true)),
+    })
 }
 
 /// A progress bar on stderr that appears only once the work has taken over a second, and the

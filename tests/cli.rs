@@ -586,3 +586,32 @@ fn info_lists_and_render_colours_by_cell_data() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+#[test]
+fn a_segmentation_volume_opens_as_one_surface_per_label_everywhere_a_mesh_goes() {
+    let nii = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/volume/tests/fixtures/nibabel_sform.nii");
+    let out = vena(&["info", s(&nii)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let said = String::from_utf8_lossy(&out.stdout);
+    for part in [
+        "NIfTI label map, 12 × 10 × 8 voxels of 0.8000 × 1.1000 × 1.7000 mm",
+        "LPS",
+        "label 1: 76 voxels",
+        "label 2: 36 voxels",
+        "closed",
+    ] {
+        assert!(said.contains(part), "'{part}' in {said}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("two.obj");
+    let out = vena(&["convert", s(&nii), s(&obj), "--label", "2", "--smooth", "10"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(vena_mesh_groups(&obj), vec!["label 2".to_owned()]);
+    let png = dir.path().join("labels.png");
+    let out =
+        vena(&["render", s(&nii), "-o", s(&png), "--size", "200x200", "--color-by", "group", "--decimate", "0.5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = vena(&["info", s(&nii), "--label", "9"]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && said.contains("no voxel has label 9: the labels are 1, 2"), "{said}");
+}

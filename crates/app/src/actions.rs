@@ -46,6 +46,10 @@ impl VenaApp {
                     self.file_dialog = Some(Job::spawn("the file dialog", "Waiting for", ctx.clone(), |_, _| {
                         Ok(rfd::FileDialog::new()
                             .add_filter("Surface models", &["obj", "stl", "ply", "vtk", "vtp"])
+                            .add_filter(
+                                "Segmentations (label volumes)",
+                                &["nii", "gz", "nrrd", "nhdr", "mha", "mhd", "vti"],
+                            )
                             .add_filter("All files", &["*"])
                             .pick_file())
                     }));

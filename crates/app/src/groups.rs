@@ -45,6 +45,8 @@ pub struct Groups {
     pub open: bool,
     /// The names of the groups the choices are for, and their triangle counts.
     names: Vec<(String, usize)>,
+    /// The colours the file gives its groups (a segmentation's segment colours).
+    file_colors: Vec<Option<Srgb>>,
     pub choices: Vec<Choice>,
     /// Each group in its own colour (where none was picked for it).
     pub by_group: bool,
@@ -74,8 +76,17 @@ impl Groups {
             return;
         }
         self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
+        self.file_colors = model
+            .mesh
+            .groups
+            .iter()
+            .map(|g| g.color.map(|c| Srgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))))
+            .collect();
         self.choices = vec![Choice { visible: true, color: None, opacity: 1.0 }; self.names.len()];
-        self.by_group = (model.path.is_none() || model.grouping != Grouping::File) && self.names.len() > 1;
+        // The sample's vessels, a segmentation's labels and groups made from parts or branches
+        // are told apart by colour from the start.
+        let labels = model.path.as_deref().is_some_and(vena_volume::is_volume);
+        self.by_group = (model.path.is_none() || labels || model.grouping != Grouping::File) && self.names.len() > 1;
     }
 
     /// A new model starts with its file's groups.
@@ -96,7 +107,7 @@ impl Groups {
             .enumerate()
             .map(|(k, c)| GroupStyle {
                 visible: c.visible,
-                color: c.color.or(self.by_group.then(|| group_color(k))),
+                color: c.color.or(self.by_group.then(|| self.automatic(k))),
                 opacity: c.opacity,
             })
             .collect()
@@ -122,7 +133,12 @@ impl Groups {
     }
 
     fn colour_of(&self, k: usize) -> Option<Srgb> {
-        self.choices[k].color.or(self.by_group.then(|| group_color(k)))
+        self.choices[k].color.or(self.by_group.then(|| self.automatic(k)))
+    }
+
+    /// A group's own colour: the file's, else the categorical palette's.
+    fn automatic(&self, k: usize) -> Srgb {
+        self.file_colors.get(k).copied().flatten().unwrap_or_else(|| group_color(k))
     }
 
     /// The panel; `model` is the colour of groups without one of their own.

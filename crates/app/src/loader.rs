@@ -47,6 +47,15 @@ impl From<vena_mesh::subdivide::SubdivideError> for JobError {
     }
 }
 
+impl From<vena_volume::VolumeError> for JobError {
+    fn from(e: vena_volume::VolumeError) -> Self {
+        match e.kind {
+            vena_volume::ErrorKind::Cancelled => JobError::Cancelled,
+            _ => JobError::Failed(e.to_string()),
+        }
+    }
+}
+
 impl From<vena_render::RenderError> for JobError {
     fn from(e: vena_render::RenderError) -> Self {
         JobError::Failed(e.to_string())
@@ -231,6 +240,10 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
         let (path, mesh, closed, oriented) = match path {
             None => (None, vena_mesh::samples::neck_veins(), true, true),
+            Some(p) if vena_volume::is_volume(&p) => {
+                let mesh = volume_surfaces(&p, options.cancel.clone(), &progress)?;
+                (Some(p), mesh, true, true)
+            }
             Some(p) => {
                 let loaded = vena_mesh::load_with(&p, &options)?;
                 let closed = loaded.closed_outward();
@@ -242,6 +255,21 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         model.oriented = oriented;
         Ok(model)
     })
+}
+
+/// The surfaces of a segmentation volume (one group per label, closed and outward), with the
+/// default smoothing.
+fn volume_surfaces(path: &Path, cancel: Option<Arc<AtomicBool>>, progress: &Progress) -> Result<Mesh, JobError> {
+    progress.set("Reading the volume", 0.0);
+    let volume = vena_volume::read(path)?;
+    let report = progress.clone();
+    let options = vena_volume::SurfaceOptions {
+        progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(stage, 0.1 + 0.85 * f))),
+        cancel,
+        ..Default::default()
+    };
+    let made = vena_volume::surface(&volume, &options).map_err(|k| k.at(path))?;
+    Ok(made.mesh)
 }
 
 /// What checking a model's orientation found.

@@ -892,3 +892,18 @@ fn groups_come_from_the_branches_or_the_connected_parts_and_go_back_to_the_files
     assert!(back.triangles == file.triangles && back.groups == file.groups, "the file's order is back");
     assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
 }
+
+#[test]
+fn a_segmentation_volume_opens_with_a_coloured_surface_per_label() {
+    let nii = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../volume/tests/fixtures/nibabel_qform.nii.gz");
+    let mut h = harness(Some(nii), SettingsStore::none());
+    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    let model = h.state().shown().unwrap();
+    let names: Vec<&str> = model.mesh.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(names, ["label 1", "label 2"]);
+    assert!(model.closed && model.oriented);
+    assert!(h.state().groups.by_group, "each label in its own colour");
+    let (picture, _) = view_pixels(&mut h);
+    let coloured = picture.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80).count();
+    assert!(coloured > 1000, "{coloured} lit pixels of the surfaces");
+}

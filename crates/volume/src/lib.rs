@@ -158,6 +158,38 @@ impl Volume {
     }
 }
 
+/// What a volume is and what its surfaces are of, for `vena info`: the grid, its placement, and
+/// each label's voxels and volume in mm³.
+pub fn describe(volume: &Volume, made: &surface::Made) -> String {
+    let [sx, sy, sz] = volume.spacing();
+    let [nx, ny, nz] = volume.dims;
+    let kind = if made.level.is_some() { "image" } else { "label map" };
+    let mut out = format!(
+        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}), placed by {}; surfaces in LPS mm",
+        volume.format.name(),
+        volume.scalar.name(),
+        volume.placement
+    );
+    let cubic = volume.voxel_volume();
+    for &(value, voxels) in &made.labels {
+        let what = match made.level {
+            Some(l) => format!("at or above {l}"),
+            None if volume.segments.iter().any(|s| s.value == value) => {
+                format!("{} (label {value})", volume.label_name(value))
+            }
+            None => volume.label_name(value),
+        };
+        out.push_str(&format!("; {what}: {voxels} voxels, {:.1} mm³", voxels as f64 * cubic));
+    }
+    if made.mended > 0 {
+        out.push_str(&format!(
+            "; {} voxels joined a label where two of its voxels touched along an edge only",
+            made.mended
+        ));
+    }
+    out
+}
+
 /// Checks a header's grid before anything is allocated for it.
 pub(crate) fn check_dims(dims: &[i64]) -> Result<[usize; 3], ErrorKind> {
     if dims.is_empty() || dims.len() > 3 {

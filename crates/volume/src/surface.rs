@@ -49,7 +49,7 @@ impl Default for SurfaceOptions {
 }
 
 /// Smoothing passes by default: enough to take the steps of the voxels off a vessel.
-pub const DEFAULT_SMOOTHING: u32 = 20;
+pub const DEFAULT_SMOOTHING: u32 = 50;
 const LAMBDA: f64 = 0.5;
 const MU: f64 = -0.53;
 
@@ -60,6 +60,8 @@ pub struct Made {
     pub labels: Vec<(u32, u64)>,
     /// The threshold used, for a grey-level image.
     pub level: Option<f32>,
+    /// Voxels given to a label where two of its voxels touched along an edge only.
+    pub mended: usize,
 }
 
 /// One voxel face: corners counter-clockwise seen from the `pos` side (the normal points from the
@@ -118,6 +120,8 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         }));
     }
     report("Finding the surface", 0.1);
+    let mut grid = grid;
+    let mended = mend_edge_contacts(&mut grid, volume.dims);
     let (corners, faces) = voxel_faces(&grid, volume.dims);
     drop(grid);
     if cancelled() {
@@ -160,7 +164,51 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     mesh.cell_data.push(PointArray { name: "Label".into(), components: 1, values: label_of });
     mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
     report("Making the surfaces", 1.0);
-    Ok(Made { mesh, labels, level })
+    Ok(Made { mesh, labels, level, mended })
+}
+
+/// Where two voxels of a label touch along an edge only (the other two voxels around the edge are
+/// not of it), its surface would meet itself along that edge. One of the other two voxels, a
+/// background one where there is one, joins the label instead, until no such edge is left.
+/// Returns how many voxels changed.
+fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
+    let [nx, ny, nz] = dims;
+    let index = |i: usize, j: usize, k: usize| i + nx * (j + ny * k);
+    // The two in-plane steps of each orientation of a 2 × 2 block.
+    let steps = [(1, nx), (1, nx * ny), (nx, nx * ny)];
+    let limits = |o: usize| match o {
+        0 => (nx.saturating_sub(1), ny.saturating_sub(1), nz),
+        1 => (nx.saturating_sub(1), ny, nz.saturating_sub(1)),
+        _ => (nx, ny.saturating_sub(1), nz.saturating_sub(1)),
+    };
+    let mut changed = 0;
+    for _ in 0..8 {
+        let mut this_pass = 0;
+        for (o, &(s, t)) in steps.iter().enumerate() {
+            let (li, lj, lk) = limits(o);
+            for k in 0..lk {
+                for j in 0..lj {
+                    for i in 0..li {
+                        let a = index(i, j, k);
+                        let (b, c, d) = (a + s, a + t, a + s + t);
+                        for (p, q, r, w) in [(a, d, b, c), (b, c, a, d)] {
+                            let l = grid[p];
+                            if l != 0 && grid[q] == l && grid[r] != l && grid[w] != l {
+                                let fill = if grid[r] == 0 || grid[w] != 0 { r } else { w };
+                                grid[fill] = l;
+                                this_pass += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        changed += this_pass;
+        if this_pass == 0 {
+            break;
+        }
+    }
+    changed
 }
 
 /// Every face between voxels of different labels (outside the grid counts as background), with

@@ -152,12 +152,18 @@ pub struct Loaded {
     pub timings: Vec<(&'static str, Duration)>,
     /// The adjacency of the final triangles, when orienting built it (saves building it again).
     pub topology: Option<crate::topology::Topology>,
+    /// What the mesh was made from when it was not read from a mesh file (a volume's surfaces),
+    /// in words, and whether it is closed and outward by construction.
+    pub made_from: Option<(String, bool)>,
 }
 
 impl Loaded {
     /// Whether the mesh is known to be closed and outward facing (its back faces can be culled):
     /// only when orientation ran and every surface patch could be oriented.
     pub fn closed_outward(&self) -> bool {
+        if let Some((_, closed)) = &self.made_from {
+            return *closed;
+        }
         self.topology.as_ref().is_some_and(|t| crate::orient::closed_outward(&self.orientation, t))
     }
 }
@@ -282,6 +288,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
         orientation,
         timings,
         topology,
+        made_from: None,
     })
 }
 
