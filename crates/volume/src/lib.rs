@@ -16,6 +16,7 @@ pub mod vti;
 use std::path::Path;
 
 use glam::{DMat4, DVec3};
+use rayon::prelude::*;
 
 pub use error::{ErrorKind, VolumeError};
 pub use samples::ScalarType;
@@ -133,18 +134,46 @@ impl Volume {
         self.scalar.is_integer() && self.labels().len() <= 4096
     }
 
-    /// Each non-zero value and its voxel count, in increasing order of value (for integer values).
+    /// Whether labels `labels` (from [`Volume::labels`]) make this a label map.
+    pub fn labels_make_a_map(&self, labels: &[(u32, u64)]) -> bool {
+        self.scalar.is_integer() && labels.len() <= 4096
+    }
+
+    /// Each non-zero value and its voxel count, in increasing order of value (for integer values;
+    /// counting stops past 4096 distinct values).
     pub fn labels(&self) -> Vec<(u32, u64)> {
-        let mut counts = std::collections::BTreeMap::new();
-        for &v in &self.values {
-            if v > 0.0 && v.fract() == 0.0 {
-                *counts.entry(v as u32).or_insert(0u64) += 1;
-                if counts.len() > 4096 {
-                    break;
+        const SMALL: usize = 1 << 16;
+        let (small, large) = self
+            .values
+            .par_chunks(1 << 18)
+            .map(|chunk| {
+                let mut small = vec![0u64; SMALL];
+                let mut large = std::collections::BTreeMap::new();
+                for &v in chunk {
+                    if v > 0.0 && v.fract() == 0.0 {
+                        if (v as usize) < SMALL {
+                            small[v as usize] += 1;
+                        } else if large.len() <= 4096 {
+                            *large.entry(v as u32).or_insert(0u64) += 1;
+                        }
+                    }
                 }
-            }
-        }
-        counts.into_iter().collect()
+                (small, large)
+            })
+            .reduce(
+                || (vec![0u64; SMALL], std::collections::BTreeMap::new()),
+                |(mut a, mut x), (b, y)| {
+                    a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
+                    for (k, v) in y {
+                        *x.entry(k).or_insert(0) += v;
+                    }
+                    (a, x)
+                },
+            );
+        let mut out: Vec<(u32, u64)> =
+            small.iter().enumerate().filter(|(_, n)| **n > 0).map(|(v, &n)| (v as u32, n)).collect();
+        out.extend(large);
+        out
     }
 
     /// The segment's name for a label, or "label N".

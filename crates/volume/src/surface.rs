@@ -51,7 +51,7 @@ impl Default for SurfaceOptions {
 /// Smoothing passes by default: enough to take the steps of the voxels off a vessel.
 pub const DEFAULT_SMOOTHING: u32 = 50;
 const LAMBDA: f64 = 0.5;
-const MU: f64 = -0.53;
+const MU: f64 = -0.52;
 
 /// What the surface is of: each group's label value (0 for a threshold) and voxel count.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,7 +81,8 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     };
     let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     report("Finding the labels", 0.0);
-    let threshold = options.level.is_some() || !volume.is_label_map();
+    let found = if options.level.is_some() || !volume.scalar.is_integer() { Vec::new() } else { volume.labels() };
+    let threshold = options.level.is_some() || !volume.labels_make_a_map(&found);
     let (grid, labels, level) = if threshold {
         let [lo, hi] = volume.range();
         let level = options.level.unwrap_or((lo + hi) / 2.0);
@@ -89,7 +90,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         let count = grid.iter().filter(|&&g| g == 1).count() as u64;
         (grid, vec![(0u32, count)], Some(level))
     } else {
-        let mut labels = volume.labels();
+        let mut labels = found;
         if let Some(only) = options.label {
             if !labels.iter().any(|&(v, _)| v == only) {
                 let known: Vec<String> = labels.iter().map(|(v, _)| v.to_string()).collect();
@@ -120,14 +121,16 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         }));
     }
     report("Finding the surface", 0.1);
-    let mut grid = grid;
-    let mended = mend_edge_contacts(&mut grid, volume.dims);
-    let (corners, faces) = voxel_faces(&grid, volume.dims);
+    // Outside the labelled voxels' box is background, as outside the grid is.
+    let (mut grid, dims, offset) = crop(grid, volume.dims);
+    let mended = mend_edge_contacts(&mut grid, dims);
+    let (corners, faces) = voxel_faces(&grid, dims);
     drop(grid);
     if cancelled() {
         return Err(ErrorKind::Cancelled);
     }
-    let mut positions: Vec<DVec3> = corners.par_iter().map(|&c| volume.position(c - DVec3::splat(0.5))).collect();
+    let shift = offset - DVec3::splat(0.5);
+    let mut positions: Vec<DVec3> = corners.par_iter().map(|&c| volume.position(c + shift)).collect();
     drop(corners);
     if options.smooth > 0 {
         report("Smoothing", 0.3);
@@ -165,6 +168,46 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
     report("Making the surfaces", 1.0);
     Ok(Made { mesh, labels, level, mended })
+}
+
+/// The smallest box of the grid holding every labelled voxel: its voxels, size and first index.
+fn crop(grid: Vec<u16>, dims: [usize; 3]) -> (Vec<u16>, [usize; 3], DVec3) {
+    let [nx, ny, _] = dims;
+    let slab = nx * ny;
+    let boxes: Vec<Option<[usize; 4]>> = grid
+        .par_chunks(slab)
+        .map(|s| {
+            let mut b: Option<[usize; 4]> = None;
+            for (j, row) in s.chunks(nx).enumerate() {
+                let Some(first) = row.iter().position(|&v| v != 0) else { continue };
+                let last = row.iter().rposition(|&v| v != 0).unwrap_or(first);
+                b = Some(match b {
+                    None => [first, last, j, j],
+                    Some([a, z, j0, _]) => [a.min(first), z.max(last), j0, j],
+                });
+            }
+            b
+        })
+        .collect();
+    let (Some(k0), Some(k1)) = (boxes.iter().position(Option::is_some), boxes.iter().rposition(Option::is_some)) else {
+        return (grid, dims, DVec3::ZERO);
+    };
+    let [mut i0, mut i1, mut j0, mut j1] = [usize::MAX, 0, usize::MAX, 0];
+    for b in boxes.iter().flatten() {
+        (i0, i1, j0, j1) = (i0.min(b[0]), i1.max(b[1]), j0.min(b[2]), j1.max(b[3]));
+    }
+    let size = [i1 - i0 + 1, j1 - j0 + 1, k1 - k0 + 1];
+    if size == dims {
+        return (grid, dims, DVec3::ZERO);
+    }
+    let mut out = vec![0u16; size[0] * size[1] * size[2]];
+    out.par_chunks_mut(size[0] * size[1]).enumerate().for_each(|(k, s)| {
+        for (j, row) in s.chunks_mut(size[0]).enumerate() {
+            let from = i0 + nx * (j0 + j + ny * (k0 + k));
+            row.copy_from_slice(&grid[from..from + size[0]]);
+        }
+    });
+    (out, size, DVec3::new(i0 as f64, j0 as f64, k0 as f64))
 }
 
 /// Where two voxels of a label touch along an edge only (the other two voxels around the edge are
