@@ -69,6 +69,7 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
     let description = vena_volume::describe(&volume, &made);
     Ok(Loaded {
         mesh: made.mesh,
+        // Not a mesh format: `made_from` says what it is, and `vena info` prints that instead.
         format: vena_mesh::Format::Vtp,
         file_size: size,
         elapsed: start.elapsed(),

@@ -62,7 +62,10 @@ fn group_styles(path: &Path, mesh: &vena_mesh::Mesh, args: &RenderArgs) -> Resul
         return Ok(Vec::new());
     }
     let mut styles: Vec<vena_render::GroupStyle> = (0..mesh.groups.len())
-        .map(|k| vena_render::GroupStyle { color: by_group.then(|| vena_render::group_color(k)), ..Default::default() })
+        .map(|k| vena_render::GroupStyle {
+            color: by_group.then(|| vena_render::own_group_color(mesh.groups[k].color, k)),
+            ..Default::default()
+        })
         .collect();
     let find = |name: &str| -> Result<Vec<usize>> {
         let found: Vec<usize> =

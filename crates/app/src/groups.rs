@@ -3,7 +3,7 @@
 //! with a key of their names. The choices belong to a model's groups: they are kept while the
 //! groups stay the same (through subdivision levels) and start afresh with another model.
 
-use vena_render::{GroupStyle, Srgb, group_color};
+use vena_render::{GroupStyle, Srgb, own_group_color};
 
 use crate::loader::Model;
 
@@ -46,7 +46,7 @@ pub struct Groups {
     /// The names of the groups the choices are for, and their triangle counts.
     names: Vec<(String, usize)>,
     /// The colours the file gives its groups (a segmentation's segment colours).
-    file_colors: Vec<Option<Srgb>>,
+    file_colors: Vec<Option<[f32; 3]>>,
     pub choices: Vec<Choice>,
     /// Each group in its own colour (where none was picked for it).
     pub by_group: bool,
@@ -76,12 +76,7 @@ impl Groups {
             return;
         }
         self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
-        self.file_colors = model
-            .mesh
-            .groups
-            .iter()
-            .map(|g| g.color.map(|c| Srgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))))
-            .collect();
+        self.file_colors = model.mesh.groups.iter().map(|g| g.color).collect();
         self.choices = vec![Choice { visible: true, color: None, opacity: 1.0 }; self.names.len()];
         // The sample's vessels, a segmentation's labels and groups made from parts or branches
         // are told apart by colour from the start.
@@ -138,7 +133,7 @@ impl Groups {
 
     /// A group's own colour: the file's, else the categorical palette's.
     fn automatic(&self, k: usize) -> Srgb {
-        self.file_colors.get(k).copied().flatten().unwrap_or_else(|| group_color(k))
+        own_group_color(self.file_colors.get(k).copied().flatten(), k)
     }
 
     /// The panel; `model` is the colour of groups without one of their own.

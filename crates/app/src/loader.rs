@@ -349,6 +349,7 @@ pub fn regroup(
     Job::spawn("the groups", "Grouping", repaint, move |cancel, progress| {
         use vena_mesh::regroup;
         let (mesh, file_order) = match (to, file_order) {
+            // In the file's order already ([`crate::models::Models::regroup`] does not ask).
             (Grouping::File, None) => ((*mesh).clone(), None),
             (Grouping::File, Some(f)) => (regroup::restore(&mesh, &f.0, f.1.clone()), None),
             (to, before) => {

@@ -195,6 +195,13 @@ impl Models {
         ctx: &egui::Context,
     ) {
         let Some(base) = self.base.as_ref() else { return };
+        if base.grouping == to {
+            // Back to what it has: only the job on its way elsewhere goes.
+            if let Some((_, _, old)) = self.regroup.take() {
+                old.cancel();
+            }
+            return;
+        }
         let job = loader::regroup(base, to, centerlines, gpu.cloned(), ctx.clone());
         if let Some((_, _, old)) = self.regroup.replace((base.generation, to, job)) {
             old.cancel();

@@ -22,7 +22,7 @@ pub use gpu_mesh::{GpuMesh, Levels, Wireframe};
 pub use offscreen::{OffscreenTarget, Part};
 pub use options::{
     AntiAliasing, Background, CATEGORICAL, COLORMAP_TEXELS, ClipPlane, ColorBy, ColorMap, GroupStyle, Light, LightKind,
-    Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_color,
+    Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_color, own_group_color,
 };
 pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
 

@@ -486,6 +486,12 @@ impl Default for GroupStyle {
     }
 }
 
+/// The colour "each group in its own colour" gives the `k`th group: the file's own for it (a
+/// segmentation's segment colour, an OBJ material's), else [`group_color`].
+pub fn own_group_color(file: Option<[f32; 3]>, k: usize) -> Srgb {
+    file.map_or_else(|| group_color(k), |c| Srgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)))
+}
+
 /// The `k`th colour for groups: the Okabe–Ito colours (without their grey), then ColorBrewer's
 /// Set2 (its yellow, too near Okabe–Ito's, swapped for Dark2's brown), so that up to 15 groups
 /// (the sample's 13 vessels) each get their own.

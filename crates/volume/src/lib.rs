@@ -129,13 +129,9 @@ impl Volume {
         self.ijk_to_lps.transform_point3(ijk)
     }
 
-    /// Whether the values are labels: whole numbers of an integer type, few distinct ones.
-    pub fn is_label_map(&self) -> bool {
-        self.scalar.is_integer() && self.labels().len() <= 4096
-    }
-
-    /// Whether labels `labels` (from [`Volume::labels`]) make this a label map.
-    pub fn labels_make_a_map(&self, labels: &[(u32, u64)]) -> bool {
+    /// Whether the values are labels: an integer type with few distinct values (`labels`, from
+    /// [`Volume::labels`]).
+    pub fn is_label_map(&self, labels: &[(u32, u64)]) -> bool {
         self.scalar.is_integer() && labels.len() <= 4096
     }
 

@@ -24,7 +24,10 @@ pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
     let mut first = true;
     loop {
         line.clear();
-        let n = (&mut reader).take(MAX_HEADER - read).read_line(&mut line)?;
+        let n = (&mut reader).take(MAX_HEADER - read).read_line(&mut line).map_err(|e| match e.kind() {
+            std::io::ErrorKind::InvalidData => header("binary data inside the header: it must end with a blank line"),
+            _ => ErrorKind::Io(e),
+        })?;
         read += n as u64;
         if n == 0 {
             if read >= MAX_HEADER {

@@ -82,7 +82,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     report("Finding the labels", 0.0);
     let found = if options.level.is_some() || !volume.scalar.is_integer() { Vec::new() } else { volume.labels() };
-    let threshold = options.level.is_some() || !volume.labels_make_a_map(&found);
+    let threshold = options.level.is_some() || !volume.is_label_map(&found);
     let (grid, labels, level) = if threshold {
         let [lo, hi] = volume.range();
         let level = options.level.unwrap_or((lo + hi) / 2.0);
@@ -139,7 +139,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     report("Making the surfaces", 0.8);
     // A volume whose axes are left-handed in LPS turns the faces' winding inside out.
     let flip = volume.ijk_to_lps.determinant() < 0.0;
-    let mut mesh = split(&positions, &faces, labels.len(), flip, volume.dims);
+    let (mut mesh, on_interface) = split(&positions, &faces, labels.len(), flip);
     let kept: Vec<usize> = (0..labels.len()).filter(|&k| !mesh.groups[k].is_empty()).collect();
     mesh.groups = kept
         .iter()
@@ -156,7 +156,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         .collect();
     if let Some(r) = options.decimate.filter(|r| *r < 1.0) {
         report("Decimating", 0.85);
-        decimate(&mut mesh, r.max(0.001));
+        decimate(&mut mesh, &on_interface, r.max(0.001));
     }
     let label_of: Vec<f32> = mesh
         .groups
@@ -261,8 +261,6 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
     let at = |i: usize, j: usize, k: usize| grid[i + nx * (j + ny * k)];
     let row = nx + 1;
     let plane = row * (ny + 1);
-    let mut low = vec![u32::MAX; plane];
-    let mut high = vec![u32::MAX; plane];
     let mut corners: Vec<DVec3> = Vec::new();
     let mut faces: Vec<Face> = Vec::new();
     // Corner (x, y) of plane z, through the rolling maps of planes k (low) and k + 1 (high).
@@ -274,7 +272,7 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
         }
         *m
     };
-    let mut maps = [std::mem::take(&mut low), std::mem::take(&mut high)];
+    let mut maps = [vec![u32::MAX; plane], vec![u32::MAX; plane]];
     for k in 0..=nz {
         // Layer k - 1 below, layer k above: faces across z in plane k.
         let below = |i: usize, j: usize| if k == 0 { 0 } else { at(i, j, k - 1) };
@@ -417,9 +415,15 @@ fn smooth(
     Ok(())
 }
 
-/// One group per label, each with its own vertices; the faces of a label outward.
-fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool, _dims: [usize; 3]) -> Mesh {
+/// One group per label, each with its own vertices; the faces of a label outward. Also says of
+/// each vertex whether it lies on an interface between two labels.
+fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool) -> (Mesh, Vec<bool>) {
+    let mut interface = vec![false; positions.len()];
+    for f in faces.iter().filter(|f| f.neg != 0 && f.pos != 0) {
+        f.corners.iter().for_each(|&c| interface[c as usize] = true);
+    }
     let mut out_positions: Vec<[f32; 3]> = Vec::new();
+    let mut on_interface = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut groups = Vec::with_capacity(labels);
     let mut local = vec![(0u16, 0u32); positions.len()];
@@ -439,6 +443,7 @@ fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool, _dims: 
                 if slot.0 != label {
                     *slot = (label, out_positions.len() as u32);
                     out_positions.push(positions[c as usize].as_vec3().to_array());
+                    on_interface.push(interface[c as usize]);
                 }
                 ids[k] = slot.1;
             }
@@ -460,17 +465,12 @@ fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool, _dims: 
         }
         groups.push(Group::new(String::new(), first..triangles.len() as u32));
     }
-    Mesh { positions: out_positions, triangles, groups, ..Mesh::default() }
+    (Mesh { positions: out_positions, triangles, groups, ..Mesh::default() }, on_interface)
 }
 
-/// Simplifies each group alone to about `ratio` of its triangles, keeping the vertices that lie
-/// where two groups meet (so they still meet exactly).
-fn decimate(mesh: &mut Mesh, ratio: f32) {
-    let mut shared = std::collections::HashMap::<[u32; 3], u32>::new();
-    for p in &mesh.positions {
-        *shared.entry(p.map(f32::to_bits)).or_insert(0) += 1;
-    }
-    let locks: Vec<bool> = mesh.positions.iter().map(|p| shared[&p.map(f32::to_bits)] > 1).collect();
+/// Simplifies each group alone to about `ratio` of its triangles, keeping the vertices marked in
+/// `locks` (where two labels meet, so they still meet exactly).
+fn decimate(mesh: &mut Mesh, locks: &[bool], ratio: f32) {
     let Ok(adapter) = meshopt::VertexDataAdapter::new(bytemuck::cast_slice(&mesh.positions), 12, 0) else { return };
     let mut triangles = Vec::with_capacity(mesh.triangles.len());
     for g in &mut mesh.groups {
@@ -480,7 +480,7 @@ fn decimate(mesh: &mut Mesh, ratio: f32) {
         let kept = meshopt::simplify_with_locks(
             &indices,
             &adapter,
-            &locks,
+            locks,
             target,
             1.0,
             meshopt::SimplifyOptions::empty(),

@@ -30,7 +30,7 @@ fn floats(s: &str, n: usize, what: &str) -> Result<Vec<f64>, ErrorKind> {
 
 pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
     let bytes = std::fs::read(path)?;
-    let xml_end = memchr_find(&bytes, b"<AppendedData").unwrap_or(bytes.len());
+    let xml_end = memchr::memmem::find(&bytes, b"<AppendedData").unwrap_or(bytes.len());
     let xml = std::str::from_utf8(&bytes[..xml_end]).map_err(|_| header("the XML part is not valid UTF-8"))?;
     let mut reader = quick_xml::Reader::from_str(xml);
     reader.config_mut().check_end_names = false;
@@ -169,10 +169,6 @@ pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
         ),
         format: Format::Vti,
     })
-}
-
-fn memchr_find(hay: &[u8], needle: &[u8]) -> Option<usize> {
-    hay.windows(needle.len()).position(|w| w == needle)
 }
 
 fn scalar_type(t: &str) -> Result<ScalarType, ErrorKind> {

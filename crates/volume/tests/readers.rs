@@ -88,6 +88,10 @@ fn bad_headers_are_one_line_errors_before_any_large_allocation() {
     let layers = b"NRRD0004\ntype: uint8\ndimension: 4\nsizes: 3 2 2 2\nspace: left-posterior-superior\nspace directions: none (1,0,0) (0,1,0) (0,0,1)\nencoding: raw\n\n";
     let e = read(&write("layers.seg.nrrd", layers)).unwrap_err();
     assert!(e.to_string().contains("multi-layer"), "{e}");
+    let mut unended = b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n".to_vec();
+    unended.extend_from_slice(&[0xff, 0xfe, 0, 1, 2, 3, 4, 5]);
+    let e = read(&write("unended.nrrd", &unended)).unwrap_err();
+    assert!(e.to_string().contains("it must end with a blank line"), "{e}");
     let big = b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n";
     let e = read(&write("big.nrrd", big)).unwrap_err();
     assert!(e.to_string().contains("more than Vena opens"), "{e}");

@@ -137,3 +137,106 @@ fn two_touching_labels_give_two_closed_surfaces_sharing_their_interface() {
     let truth = 4.0 / 3.0 * std::f64::consts::PI * 1000.0;
     assert!(((v1 + v2) / truth - 1.0).abs() < 0.03, "halves {v1} + {v2} vs {truth}");
 }
+
+fn volume_of_values(grid: &Grid, values: Vec<f32>, scalar: vena_volume::ScalarType) -> vena_volume::Volume {
+    vena_volume::Volume {
+        dims: grid.dims,
+        values,
+        ijk_to_lps: grid.ijk_to_lps,
+        scalar,
+        segments: Vec::new(),
+        placement: String::new(),
+        format: vena_volume::Format::Nifti,
+    }
+}
+
+#[test]
+fn voxels_touching_along_an_edge_only_are_joined_into_one_closed_surface() {
+    // Two voxels of label 1 meet along one edge; the surface would meet itself there.
+    let grid = Grid::oblique([4, 4, 3], [1.0, 1.0, 1.0]);
+    let mut values = vec![0.0f32; 4 * 4 * 3];
+    values[1 + 4 * (1 + 4)] = 1.0;
+    values[2 + 4 * (2 + 4)] = 1.0;
+    let made = surface(
+        &volume_of_values(&grid, values, vena_volume::ScalarType::U8),
+        &SurfaceOptions { smooth: 0, ..Default::default() },
+    )
+    .unwrap();
+    assert_eq!(made.mended, 1, "one voxel joins the label");
+    let topology = vena_mesh::Topology::build(made.mesh.positions.len(), &made.mesh.triangles);
+    assert!(topology.is_closed_and_consistent(), "a closed manifold surface");
+    // Three voxels of 1 mm: 14 faces, 28 triangles.
+    assert_eq!(made.mesh.triangles.len(), 28);
+}
+
+#[test]
+fn a_grey_level_image_gives_the_surface_at_its_level() {
+    // Intensity falls off from the centre: the level 100 lies on a sphere of RADIUS.
+    let grid = ball_grid();
+    let c = grid.centre();
+    let mut values = Vec::new();
+    let [nx, ny, nz] = grid.dims;
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = grid.ijk_to_lps.transform_point3(DVec3::new(i as f64, j as f64, k as f64));
+                values.push((100.0 + 20.0 * (RADIUS - p.distance(c))) as f32);
+            }
+        }
+    }
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::F32);
+    let made = surface(&volume, &SurfaceOptions { level: Some(100.0), ..Default::default() }).unwrap();
+    assert_eq!(made.level, Some(100.0));
+    assert_eq!(made.mesh.groups[0].name, "level 100");
+    check_ball(&made.mesh, &grid);
+    let e = surface(&volume, &SurfaceOptions { level: Some(1e6), ..Default::default() }).unwrap_err();
+    assert!(e.to_string().contains("no voxel is at or above the level"), "{e}");
+}
+
+#[test]
+fn decimation_keeps_each_label_closed_and_their_interface_shared() {
+    let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
+    let c = grid.centre();
+    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
+    let data: Vec<f32> = grid
+        .labels(|p| {
+            if p.distance(c) > 10.0 {
+                0
+            } else if (p - c).dot(axis) < 0.0 {
+                1
+            } else {
+                2
+            }
+        })
+        .into_iter()
+        .map(f32::from)
+        .collect();
+    let volume = volume_of_values(&grid, data, vena_volume::ScalarType::U8);
+    let full = surface(&volume, &SurfaceOptions::default()).unwrap();
+    let half = surface(&volume, &SurfaceOptions { decimate: Some(0.5), ..Default::default() }).unwrap();
+    let (n, m) = (full.mesh.triangles.len(), half.mesh.triangles.len());
+    assert!(m < n * 7 / 10, "{m} of {n} triangles kept");
+    for g in &half.mesh.groups {
+        let tris = half.mesh.triangles[g.triangles.start as usize..g.triangles.end as usize].to_vec();
+        let topology = vena_mesh::Topology::build(half.mesh.positions.len(), &tris);
+        assert!(topology.is_closed_and_consistent(), "{} stays closed", g.name);
+        let v = volume_of(&half.mesh, g.triangles.clone());
+        let before =
+            volume_of(&full.mesh, full.mesh.groups.iter().find(|f| f.name == g.name).unwrap().triangles.clone());
+        assert!((v / before - 1.0).abs() < 0.03, "{}: {v} vs {before}", g.name);
+    }
+}
+
+#[test]
+fn a_slicer_segmentation_names_and_colours_its_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    let grid = ball_grid();
+    let path = dir.path().join("ball.seg.nrrd");
+    let segments = "Segment0_Color:=0.9 0.1 0.2\nSegment0_ID:=Segment_1\nSegment0_LabelValue:=1\nSegment0_Layer:=0\nSegment0_Name:=internal carotid";
+    write_nrrd(&path, &grid, &ball(&grid), "left-posterior-superior", segments);
+    let volume = read(&path).unwrap();
+    let made = surface(&volume, &SurfaceOptions::default()).unwrap();
+    assert_eq!(made.mesh.groups[0].name, "internal carotid");
+    assert_eq!(made.mesh.groups[0].color, Some([0.9, 0.1, 0.2]));
+    assert!(vena_volume::describe(&volume, &made).contains("internal carotid (label 1)"));
+}

@@ -87,12 +87,17 @@ pub struct XmlArray {
     pub text: String,
 }
 
-/// Where a VTK XML file's appended data starts (after the '_') and whether it is base64.
-pub fn appended_start(bytes: &[u8]) -> Option<(usize, bool)> {
-    let tag = memchr::memmem::find(bytes, b"<AppendedData")?;
-    let close = tag + memchr::memchr(b'>', &bytes[tag..])? + 1;
+/// Where the appended data of the `<AppendedData` tag at `tag` starts (after its '_'), and
+/// whether it is base64.
+fn appended_start(bytes: &[u8], tag: usize) -> ParseResult<(usize, bool)> {
+    let close = memchr::memchr(b'>', &bytes[tag..])
+        .map(|p| tag + p + 1)
+        .ok_or_else(|| syntax(tag, "unterminated <AppendedData> tag"))?;
     let base64 = String::from_utf8_lossy(&bytes[tag..close]).contains("\"base64\"");
-    Some((close + memchr::memchr(b'_', &bytes[close..])? + 1, base64))
+    let underscore = memchr::memchr(b'_', &bytes[close..])
+        .map(|p| close + p + 1)
+        .ok_or_else(|| syntax(close, "appended data must start with '_'"))?;
+    Ok((underscore, base64))
 }
 
 /// The values of `array` of the VTK XML file `bytes` (the file's byte order, header type and
@@ -126,7 +131,8 @@ pub fn decode_xml_array(
         header: if header_u64 { Scalar::U64 } else { Scalar::U32 },
         compressed,
     };
-    decode(&a, bytes, appended_start(bytes), layout).map_err(|e| e.kind.to_string())
+    let appended = memchr::memmem::find(bytes, b"<AppendedData").map(|tag| appended_start(bytes, tag)).transpose();
+    appended.and_then(|appended| decode(&a, bytes, appended, layout)).map_err(|e| e.kind.to_string())
 }
 
 fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
@@ -135,20 +141,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     let xml_end = appended_tag.unwrap_or(bytes.len());
     let xml = std::str::from_utf8(&bytes[..xml_end])
         .map_err(|e| syntax(e.valid_up_to(), "the XML part of the file is not valid UTF-8"))?;
-    let appended = match appended_tag {
-        None => None,
-        Some(tag) => {
-            let close = memchr::memchr(b'>', &bytes[tag..])
-                .map(|p| tag + p + 1)
-                .ok_or_else(|| syntax(tag, "unterminated <AppendedData> tag"))?;
-            let head = String::from_utf8_lossy(&bytes[tag..close]);
-            let base64 = head.contains("\"base64\"");
-            let underscore = memchr::memchr(b'_', &bytes[close..])
-                .map(|p| close + p + 1)
-                .ok_or_else(|| syntax(close, "appended data must start with '_'"))?;
-            Some((underscore, base64))
-        }
-    };
+    let appended = appended_tag.map(|tag| appended_start(bytes, tag)).transpose()?;
 
     let mut layout = Layout { endian: Endian::Little, header: Scalar::U32, compressed: false };
     let mut pieces: Vec<Piece> = Vec::new();

@@ -102,8 +102,10 @@ pub fn write_nifti(path: &Path, grid: &Grid, data: &[u8], qform: bool) {
     }
 }
 
-/// NRRD in `space` ("left-posterior-superior" or "right-anterior-superior"), gzip data attached.
+/// NRRD in `space` ("left-posterior-superior" or "right-anterior-superior"), gzip data attached;
+/// `extra` adds header lines.
 pub fn write_nrrd(path: &Path, grid: &Grid, data: &[u8], space: &str, extra: &str) {
+    let extra = if extra.is_empty() { String::new() } else { format!("{extra}\n") };
     let m = if space.starts_with("right") {
         DMat4::from_scale(DVec3::new(-1.0, -1.0, 1.0)) * grid.ijk_to_lps
     } else {
