@@ -95,16 +95,75 @@ pub fn is_volume(path: &Path) -> bool {
 
 /// Reads a volume file.
 pub fn read(path: &Path) -> Result<Volume, VolumeError> {
+    read_input(&Input::File(path))
+}
+
+/// Reads a volume from bytes in memory; `name` gives its format (by extension) and stands for
+/// the file in messages (a detached data file is looked for beside it).
+pub fn read_bytes(bytes: &[u8], name: &Path) -> Result<Volume, VolumeError> {
+    read_input(&Input::Bytes(bytes, name))
+}
+
+fn read_input(input: &Input<'_>) -> Result<Volume, VolumeError> {
+    let path = input.path();
     let format = Format::from_path(path).ok_or_else(|| {
         ErrorKind::Unsupported("not a volume file (.nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd, .vti)".into()).at(path)
     })?;
     let result = match format {
-        Format::Nifti => nifti::read(path),
-        Format::Nrrd => nrrd::read(path),
-        Format::MetaImage => meta::read(path),
-        Format::Vti => vti::read(path),
+        Format::Nifti => nifti::read(input),
+        Format::Nrrd => nrrd::read(input),
+        Format::MetaImage => meta::read(input),
+        Format::Vti => vti::read(input),
     };
-    result.map_err(|k| k.at(path))
+    let volume = result.map_err(|k| k.at(path))?;
+    // Every corner of the grid must lie well within single precision, where surfaces are kept.
+    let m = volume.ijk_to_lps;
+    let reach = m.w_axis.truncate().abs()
+        + m.x_axis.truncate().abs() * (volume.dims[0] as f64 + 1.0)
+        + m.y_axis.truncate().abs() * (volume.dims[1] as f64 + 1.0)
+        + m.z_axis.truncate().abs() * (volume.dims[2] as f64 + 1.0);
+    let reach = reach.max_element();
+    if !m.is_finite() || m.determinant().abs() < 1e-12 || reach > 1e30 {
+        return Err(
+            error::header(format!("{}: the voxel placement is not a usable transform", volume.placement)).at(path)
+        );
+    }
+    Ok(volume)
+}
+
+/// Where a reader's bytes come from.
+pub(crate) enum Input<'a> {
+    File(&'a Path),
+    Bytes(&'a [u8], &'a Path),
+}
+
+impl<'a> Input<'a> {
+    pub fn path(&self) -> &'a Path {
+        match self {
+            Input::File(p) | Input::Bytes(_, p) => p,
+        }
+    }
+
+    pub fn open(&self) -> std::io::Result<Box<dyn std::io::BufRead + 'a>> {
+        Ok(match self {
+            Input::File(p) => Box::new(std::io::BufReader::new(std::fs::File::open(p)?)),
+            Input::Bytes(b, _) => Box::new(*b),
+        })
+    }
+
+    pub fn len(&self) -> std::io::Result<u64> {
+        match self {
+            Input::File(p) => Ok(std::fs::metadata(p)?.len()),
+            Input::Bytes(b, _) => Ok(b.len() as u64),
+        }
+    }
+
+    pub fn bytes(&self) -> std::io::Result<std::borrow::Cow<'a, [u8]>> {
+        match self {
+            Input::File(p) => Ok(std::fs::read(p)?.into()),
+            Input::Bytes(b, _) => Ok((*b).into()),
+        }
+    }
 }
 
 impl Volume {

@@ -11,12 +11,13 @@ use glam::{DMat4, DVec3};
 
 use crate::error::{ErrorKind, header};
 use crate::samples::{ScalarType, decode, read_exact_len};
-use crate::{Format, Volume, check_dims};
+use crate::{Format, Input, Volume, check_dims};
 
 const MAX_HEADER: u64 = 1 << 20;
 
-pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
-    let mut reader = BufReader::new(File::open(path)?);
+pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
+    let path = input.path();
+    let mut reader = input.open()?;
     let mut fields: Vec<(String, String)> = Vec::new();
     let mut line = String::new();
     let mut read = 0u64;

@@ -5,15 +5,13 @@
 //! Written here rather than taken from the `nifti` crate, so that the header is checked against
 //! the file's length before the data is allocated, and gzip is streamed.
 
-use std::fs::File;
-use std::io::{BufReader, Read};
-use std::path::Path;
+use std::io::Read;
 
 use glam::{DMat3, DMat4, DQuat, DVec3, DVec4};
 
 use crate::error::{ErrorKind, header};
 use crate::samples::{ScalarType, decode, read_exact_len};
-use crate::{Format, Volume, check_dims, ras_to_lps};
+use crate::{Format, Input, Volume, check_dims, ras_to_lps};
 
 /// The fields of either header version that matter here.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,15 +31,11 @@ pub struct Header {
     pub srow: [[f64; 4]; 3],
 }
 
-pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
-    let file = File::open(path)?;
-    let length = file.metadata()?.len();
-    let gz = path.to_string_lossy().to_ascii_lowercase().ends_with(".gz");
-    let mut reader: Box<dyn Read> = if gz {
-        Box::new(flate2::read::MultiGzDecoder::new(BufReader::new(file)))
-    } else {
-        Box::new(BufReader::new(file))
-    };
+pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
+    let length = input.len()?;
+    let gz = input.path().to_string_lossy().to_ascii_lowercase().ends_with(".gz");
+    let mut reader: Box<dyn Read> =
+        if gz { Box::new(flate2::read::MultiGzDecoder::new(input.open()?)) } else { input.open()? };
     let mut start = vec![0u8; 348];
     reader.read_exact(&mut start).map_err(|_| header("too short for a NIfTI header (348 bytes)"))?;
     let sizeof = |big: bool| {

@@ -10,13 +10,14 @@ use glam::{DMat4, DVec3, DVec4};
 
 use crate::error::{ErrorKind, header};
 use crate::samples::{ScalarType, decode, read_exact_len};
-use crate::{Format, Segment, Volume, check_dims};
+use crate::{Format, Input, Segment, Volume, check_dims};
 
 /// The most header text read before the blank line that ends it.
 const MAX_HEADER: u64 = 1 << 20;
 
-pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
-    let mut reader = BufReader::new(File::open(path)?);
+pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
+    let path = input.path();
+    let mut reader = input.open()?;
     let mut fields: Vec<(String, String)> = Vec::new();
     let mut pairs: Vec<(String, String)> = Vec::new();
     let mut line = String::new();

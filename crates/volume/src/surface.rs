@@ -51,7 +51,7 @@ impl Default for SurfaceOptions {
 /// Smoothing passes by default: enough to take the steps of the voxels off a vessel.
 pub const DEFAULT_SMOOTHING: u32 = 50;
 const LAMBDA: f64 = 0.5;
-const MU: f64 = -0.52;
+const MU: f64 = -0.51;
 
 /// What the surface is of: each group's label value (0 for a threshold) and voxel count.
 #[derive(Debug, Clone, PartialEq)]

@@ -3,15 +3,13 @@
 //! VTK XML arrays. Placed by `Origin`, `Spacing` and `Direction` (row-major, so column a is axis
 //! a's direction), as VTK 9 places it; VTK names no space, and Vena takes it as LPS, as Slicer does.
 
-use std::path::Path;
-
 use glam::{DMat4, DVec3};
 use quick_xml::events::{BytesStart, Event};
 use vena_mesh::io::vtp::{XmlArray, decode_xml_array};
 
 use crate::error::{ErrorKind, header};
 use crate::samples::ScalarType;
-use crate::{Format, MAX_VOXELS, Volume, check_dims};
+use crate::{Format, Input, MAX_VOXELS, Volume, check_dims};
 
 fn attr(e: &BytesStart<'_>, name: &str) -> Option<String> {
     e.attributes().flatten().find(|a| a.key.as_ref() == name).map(|a| a.value.into_owned())
@@ -28,8 +26,8 @@ fn floats(s: &str, n: usize, what: &str) -> Result<Vec<f64>, ErrorKind> {
     Ok(v)
 }
 
-pub fn read(path: &Path) -> Result<Volume, ErrorKind> {
-    let bytes = std::fs::read(path)?;
+pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
+    let bytes = input.bytes()?;
     let xml_end = memchr::memmem::find(&bytes, b"<AppendedData").unwrap_or(bytes.len());
     let xml = std::str::from_utf8(&bytes[..xml_end]).map_err(|_| header("the XML part is not valid UTF-8"))?;
     let mut reader = quick_xml::Reader::from_str(xml);

@@ -107,3 +107,36 @@ fn bad_headers_are_one_line_errors_before_any_large_allocation() {
         e.to_string().starts_with(&dir.path().join("type.mha").display().to_string()) && !e.to_string().contains('\n')
     );
 }
+
+#[test]
+fn cut_and_damaged_reference_files_never_panic() {
+    // Every reference file cut at many lengths and with bytes changed through its header: each
+    // reads or gives an error, and what reads has a value per voxel and surfaces that hold.
+    for entry in std::fs::read_dir(fixture("")).unwrap() {
+        let path = entry.unwrap().path();
+        if vena_volume::Format::from_path(&path).is_none() {
+            continue;
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        let mut tries: Vec<Vec<u8>> =
+            (0..bytes.len()).step_by(bytes.len() / 97 + 1).map(|n| bytes[..n].to_vec()).collect();
+        for at in (0..bytes.len().min(700)).step_by(7) {
+            for v in [0u8, 0xff, b'9', b'-'] {
+                let mut damaged = bytes.clone();
+                damaged[at] = v;
+                tries.push(damaged);
+            }
+        }
+        for t in &tries {
+            if let Ok(v) = vena_volume::read_bytes(t, &path) {
+                assert_eq!(v.values.len(), v.voxel_count(), "{}", path.display());
+                if v.voxel_count() <= 1 << 16
+                    && let Ok(made) =
+                        vena_volume::surface(&v, &vena_volume::SurfaceOptions { smooth: 2, ..Default::default() })
+                {
+                    made.mesh.validate().unwrap();
+                }
+            }
+        }
+    }
+}

@@ -240,3 +240,33 @@ fn a_slicer_segmentation_names_and_colours_its_labels() {
     assert_eq!(made.mesh.groups[0].color, Some([0.9, 0.1, 0.2]));
     assert!(vena_volume::describe(&volume, &made).contains("internal carotid (label 1)"));
 }
+
+#[test]
+fn a_tube_keeps_its_radius_and_does_not_shrink() {
+    // A vessel of radius 2.5 mm (a few voxels across) along an oblique line, in a NIfTI file.
+    let dir = tempfile::tempdir().unwrap();
+    let grid = Grid::oblique([48, 40, 36], [0.6, 0.7, 0.9]);
+    let (c, axis) = (grid.centre(), DVec3::new(0.6, 0.5, 0.62).normalize());
+    let radius = 2.5;
+    let along = |p: DVec3| (p - c).dot(axis);
+    let off = |p: DVec3| (p - c - axis * along(p)).length();
+    let data = grid.labels(|p| u8::from(off(p) <= radius && along(p).abs() <= 10.0));
+    let path = dir.path().join("tube.nii.gz");
+    write_nifti(&path, &grid, &data, false);
+    let made = surface(&read(&path).unwrap(), &SurfaceOptions::default()).unwrap();
+    let side: Vec<f64> = made
+        .mesh
+        .positions
+        .iter()
+        .map(|p| DVec3::from(p.map(f64::from)))
+        .filter(|&p| along(p).abs() < 6.0)
+        .map(off)
+        .collect();
+    assert!(side.len() > 200, "{} vertices along the side", side.len());
+    let mean = side.iter().sum::<f64>() / side.len() as f64;
+    assert!((mean - radius).abs() < 0.5 * 0.6, "mean radius {mean} of {radius}");
+    let truth = std::f64::consts::PI * radius * radius * 20.0;
+    let v = volume_of(&made.mesh, 0..made.mesh.triangles.len() as u32);
+    let voxels = made.labels[0].1 as f64 * read(&path).unwrap().voxel_volume();
+    assert!((v / voxels - 1.0).abs() < 0.02, "smoothing keeps the voxels' volume: {v} vs {voxels} (a tube of {truth})");
+}
