@@ -200,7 +200,7 @@ impl Volume {
         const SMALL: usize = 1 << 16;
         let (small, large) = self
             .values
-            .par_chunks(1 << 18)
+            .par_chunks((self.values.len() / (4 * rayon::current_num_threads())).max(1 << 18))
             .map(|chunk| {
                 let mut small = vec![0u64; SMALL];
                 let mut large = std::collections::BTreeMap::new();

@@ -81,38 +81,46 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     };
     let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     report("Finding the labels", 0.0);
-    let found = if options.level.is_some() || !volume.scalar.is_integer() { Vec::new() } else { volume.labels() };
-    let threshold = options.level.is_some() || !volume.is_label_map(&found);
-    let (grid, labels, level) = if threshold {
-        let [lo, hi] = volume.range();
-        let level = options.level.unwrap_or((lo + hi) / 2.0);
-        let grid: Vec<u16> = volume.values.par_iter().with_min_len(1 << 16).map(|&v| u16::from(v >= level)).collect();
-        let count = grid.iter().filter(|&&g| g == 1).count() as u64;
-        (grid, vec![(0u32, count)], Some(level))
+    let fused = if options.level.is_none() && volume.scalar.is_integer() {
+        label_grid(&volume.values, options.label)
     } else {
-        let mut labels = found;
-        if let Some(only) = options.label {
-            if !labels.iter().any(|&(v, _)| v == only) {
-                let known: Vec<String> = labels.iter().map(|(v, _)| v.to_string()).collect();
-                return Err(ErrorKind::NoSurface(format!(
-                    "no voxel has label {only}: the labels are {}",
-                    if known.is_empty() { "none".to_owned() } else { known.join(", ") }
-                )));
+        None
+    };
+    // The grid holds each voxel's label (its value in a fused pass, else its place in `labels`
+    // from 1), and `marks` says which grid value each entry of `labels` has.
+    let (grid, labels, marks, level) = match fused {
+        Some((grid, found)) if volume.is_label_map(&found) => {
+            let labels = chosen(found, options.label)?;
+            let marks = labels.iter().map(|&(v, _)| v as u16).collect();
+            (grid, labels, marks, None)
+        }
+        _ => {
+            let found =
+                if options.level.is_some() || !volume.scalar.is_integer() { Vec::new() } else { volume.labels() };
+            if options.level.is_none() && volume.is_label_map(&found) {
+                let labels = chosen(found, options.label)?;
+                let max = labels.last().map_or(0, |&(v, _)| v as usize);
+                let mut index = vec![0u16; max + 1];
+                for (k, &(v, _)) in labels.iter().enumerate() {
+                    index[v as usize] = k as u16 + 1;
+                }
+                let grid = volume
+                    .values
+                    .par_iter()
+                    .with_min_len(1 << 16)
+                    .map(|&v| if v > 0.0 && (v as usize) <= max && v.fract() == 0.0 { index[v as usize] } else { 0 })
+                    .collect();
+                let marks = (1..=labels.len() as u16).collect();
+                (grid, labels, marks, None)
+            } else {
+                let [lo, hi] = volume.range();
+                let level = options.level.unwrap_or((lo + hi) / 2.0);
+                let grid: Vec<u16> =
+                    volume.values.par_iter().with_min_len(1 << 16).map(|&v| u16::from(v >= level)).collect();
+                let count = grid.iter().filter(|&&g| g == 1).count() as u64;
+                (grid, vec![(0u32, count)], vec![1], Some(level))
             }
-            labels.retain(|&(v, _)| v == only);
         }
-        let max = labels.last().map_or(0, |&(v, _)| v as usize);
-        let mut index = vec![0u16; max + 1];
-        for (k, &(v, _)) in labels.iter().enumerate() {
-            index[v as usize] = k as u16 + 1;
-        }
-        let grid = volume
-            .values
-            .par_iter()
-            .with_min_len(1 << 16)
-            .map(|&v| if v > 0.0 && (v as usize) <= max && v.fract() == 0.0 { index[v as usize] } else { 0 })
-            .collect();
-        (grid, labels, None)
     };
     if labels.iter().all(|&(_, n)| n == 0) {
         return Err(ErrorKind::NoSurface(match level {
@@ -139,7 +147,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     report("Making the surfaces", 0.8);
     // A volume whose axes are left-handed in LPS turns the faces' winding inside out.
     let flip = volume.ijk_to_lps.determinant() < 0.0;
-    let (mut mesh, on_interface) = split(&positions, &faces, labels.len(), flip);
+    let (mut mesh, on_interface) = split(&positions, &faces, &marks, flip);
     let kept: Vec<usize> = (0..labels.len()).filter(|&k| !mesh.groups[k].is_empty()).collect();
     mesh.groups = kept
         .iter()
@@ -168,6 +176,58 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
     report("Making the surfaces", 1.0);
     Ok(Made { mesh, labels, level, mended })
+}
+
+/// One pass over a label map: the grid of labels (each voxel's value, 0 for background and for
+/// labels other than `only`) and every label's voxel count; `None` when a value is not a whole
+/// number from 0 to 65535.
+fn label_grid(values: &[f32], only: Option<u32>) -> Option<(Vec<u16>, Vec<(u32, u64)>)> {
+    const LABELS: usize = 1 << 16;
+    let chunk = (values.len() / (4 * rayon::current_num_threads())).max(1 << 18);
+    let mut grid = vec![0u16; values.len()];
+    let counts = grid
+        .par_chunks_mut(chunk)
+        .zip(values.par_chunks(chunk))
+        .map(|(out, values)| {
+            let mut counts = vec![0u64; LABELS];
+            for (o, &v) in out.iter_mut().zip(values) {
+                if v == 0.0 {
+                    continue;
+                }
+                if !(v > 0.0 && v < LABELS as f32 && v.fract() == 0.0) {
+                    return None;
+                }
+                counts[v as usize] += 1;
+                if only.is_none_or(|l| l == v as u32) {
+                    *o = v as u16;
+                }
+            }
+            Some(counts)
+        })
+        .try_reduce(
+            || vec![0u64; LABELS],
+            |mut a, b| {
+                a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
+                Some(a)
+            },
+        )?;
+    let found = counts.iter().enumerate().filter(|(_, n)| **n > 0).map(|(v, &n)| (v as u32, n)).collect();
+    Some((grid, found))
+}
+
+/// The labels a surface is made of: all, or `only` (which must have voxels).
+fn chosen(mut labels: Vec<(u32, u64)>, only: Option<u32>) -> Result<Vec<(u32, u64)>, ErrorKind> {
+    if let Some(only) = only {
+        if !labels.iter().any(|&(v, _)| v == only) {
+            let known: Vec<String> = labels.iter().map(|(v, _)| v.to_string()).collect();
+            return Err(ErrorKind::NoSurface(format!(
+                "no voxel has label {only}: the labels are {}",
+                if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+            )));
+        }
+        labels.retain(|&(v, _)| v == only);
+    }
+    Ok(labels)
 }
 
 /// The smallest box of the grid holding every labelled voxel: its voxels, size and first index.
@@ -210,12 +270,20 @@ fn crop(grid: Vec<u16>, dims: [usize; 3]) -> (Vec<u16>, [usize; 3], DVec3) {
     (out, size, DVec3::new(i0 as f64, j0 as f64, k0 as f64))
 }
 
+/// Whether each row of voxels (along i; index j + ny k) holds a labelled voxel: most rows of a
+/// vessel's box are background, and what looks for surfaces skips them.
+fn labelled_rows(grid: &[u16], dims: [usize; 3]) -> Vec<bool> {
+    grid.par_chunks(dims[0].max(1)).with_min_len(256).map(|row| row.iter().any(|&v| v != 0)).collect()
+}
+
 /// Where two voxels of a label touch along an edge only (the other two voxels around the edge are
 /// not of it), its surface would meet itself along that edge. One of the other two voxels, a
 /// background one where there is one, joins the label instead, until no such edge is left.
 /// Returns how many voxels changed.
 fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
     let [nx, ny, nz] = dims;
+    let mut rows = labelled_rows(grid, dims);
+    let row = |j: usize, k: usize| j + ny * k;
     let index = |i: usize, j: usize, k: usize| i + nx * (j + ny * k);
     // The two in-plane steps of each orientation of a 2 × 2 block.
     let steps = [(1, nx), (1, nx * ny), (nx, nx * ny)];
@@ -231,6 +299,15 @@ fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
             let (li, lj, lk) = limits(o);
             for k in 0..lk {
                 for j in 0..lj {
+                    // The block's two diagonals each join two of these rows: both must hold labels.
+                    let (r0, r1, r2, r3) = match o {
+                        0 => (row(j, k), row(j + 1, k), row(j + 1, k), row(j, k)),
+                        1 => (row(j, k), row(j, k + 1), row(j, k), row(j, k + 1)),
+                        _ => (row(j, k), row(j + 1, k + 1), row(j + 1, k), row(j, k + 1)),
+                    };
+                    if !(rows[r0] && rows[r1]) && !(rows[r2] && rows[r3]) {
+                        continue;
+                    }
                     for i in 0..li {
                         let a = index(i, j, k);
                         let (b, c, d) = (a + s, a + t, a + s + t);
@@ -239,6 +316,7 @@ fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
                             if l != 0 && grid[q] == l && grid[r] != l && grid[w] != l {
                                 let fill = if grid[r] == 0 || grid[w] != 0 { r } else { w };
                                 grid[fill] = l;
+                                rows[fill / nx] = true;
                                 this_pass += 1;
                             }
                         }
@@ -259,6 +337,8 @@ fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
 fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
     let [nx, ny, nz] = dims;
     let at = |i: usize, j: usize, k: usize| grid[i + nx * (j + ny * k)];
+    let rows = labelled_rows(grid, dims);
+    let labelled = |j: usize, k: usize| rows[j + ny * k];
     let row = nx + 1;
     let plane = row * (ny + 1);
     let mut corners: Vec<DVec3> = Vec::new();
@@ -281,6 +361,9 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
         maps.swap(0, 1);
         maps[1].fill(u32::MAX);
         for j in 0..ny {
+            if !(k > 0 && labelled(j, k - 1)) && !(k < nz && labelled(j, k)) {
+                continue;
+            }
             for i in 0..nx {
                 let (a, b) = (below(i, j), above(i, j));
                 if a != b {
@@ -299,6 +382,9 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
         }
         // Faces across x and y within layer k, between planes k (low) and k + 1 (high).
         for j in 0..ny {
+            if !labelled(j, k) {
+                continue;
+            }
             for i in 0..=nx {
                 let a = if i == 0 { 0 } else { at(i - 1, j, k) };
                 let b = if i == nx { 0 } else { at(i, j, k) };
@@ -314,6 +400,9 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
             }
         }
         for j in 0..=ny {
+            if !(j > 0 && labelled(j - 1, k)) && !(j < ny && labelled(j, k)) {
+                continue;
+            }
             for i in 0..nx {
                 let a = if j == 0 { 0 } else { at(i, j - 1, k) };
                 let b = if j == ny { 0 } else { at(i, j, k) };
@@ -417,7 +506,7 @@ fn smooth(
 
 /// One group per label, each with its own vertices; the faces of a label outward. Also says of
 /// each vertex whether it lies on an interface between two labels.
-fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool) -> (Mesh, Vec<bool>) {
+fn split(positions: &[DVec3], faces: &[Face], marks: &[u16], flip: bool) -> (Mesh, Vec<bool>) {
     let mut interface = vec![false; positions.len()];
     for f in faces.iter().filter(|f| f.neg != 0 && f.pos != 0) {
         f.corners.iter().for_each(|&c| interface[c as usize] = true);
@@ -425,9 +514,9 @@ fn split(positions: &[DVec3], faces: &[Face], labels: usize, flip: bool) -> (Mes
     let mut out_positions: Vec<[f32; 3]> = Vec::new();
     let mut on_interface = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut groups = Vec::with_capacity(labels);
+    let mut groups = Vec::with_capacity(marks.len());
     let mut local = vec![(0u16, 0u32); positions.len()];
-    for label in 1..=labels as u16 {
+    for &label in marks {
         let first = triangles.len() as u32;
         for f in faces {
             let outward = if f.pos == label {

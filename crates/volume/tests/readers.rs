@@ -53,6 +53,16 @@ fn every_reference_file_reads_with_its_tools_placement() {
 }
 
 #[test]
+fn nifti_scaling_applies_to_every_voxel() {
+    // scl_slope 2 and scl_inter 1 (bytes 112 and 116): background 1, labels 3 and 5.
+    let mut bytes = std::fs::read(fixture("nibabel_sform.nii")).unwrap();
+    bytes[112..116].copy_from_slice(&2f32.to_le_bytes());
+    bytes[116..120].copy_from_slice(&1f32.to_le_bytes());
+    let v = vena_volume::read_bytes(&bytes, Path::new("scaled.nii")).unwrap();
+    assert_eq!(v.labels(), vec![(1, 12 * 10 * 8 - 112), (3, 76), (5, 36)]);
+}
+
+#[test]
 fn bad_headers_are_one_line_errors_before_any_large_allocation() {
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, bytes: &[u8]| {

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{Grid, write_mha, write_nifti, write_nrrd};
+use common::{Grid, write_mha, write_nifti, write_nrrd, write_vti};
 use glam::DVec3;
 use vena_mesh::Mesh;
 use vena_volume::{SurfaceOptions, read, surface};
@@ -51,7 +51,8 @@ fn a_ball_in_an_oblique_anisotropic_grid_is_in_place_in_every_format() {
     let dir = tempfile::tempdir().unwrap();
     let grid = ball_grid();
     let data = ball(&grid);
-    let files = [("sform.nii", 0), ("qform.nii.gz", 1), ("lps.nrrd", 2), ("ras.nrrd", 3), ("ball.mha", 4)];
+    let files =
+        [("sform.nii", 0), ("qform.nii.gz", 1), ("lps.nrrd", 2), ("ras.nrrd", 3), ("ball.mha", 4), ("ball.vti", 5)];
     let mut surfaces = Vec::new();
     for (name, how) in files {
         let path = dir.path().join(name);
@@ -60,7 +61,8 @@ fn a_ball_in_an_oblique_anisotropic_grid_is_in_place_in_every_format() {
             1 => write_nifti(&path, &grid, &data, true),
             2 => write_nrrd(&path, &grid, &data, "left-posterior-superior", ""),
             3 => write_nrrd(&path, &grid, &data, "right-anterior-superior", ""),
-            _ => write_mha(&path, &grid, &data),
+            4 => write_mha(&path, &grid, &data),
+            _ => write_vti(&path, &grid, &data),
         }
         let volume = read(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(volume.dims, grid.dims, "{name}");
@@ -269,4 +271,33 @@ fn a_tube_keeps_its_radius_and_does_not_shrink() {
     let v = volume_of(&made.mesh, 0..made.mesh.triangles.len() as u32);
     let voxels = made.labels[0].1 as f64 * read(&path).unwrap().voxel_volume();
     assert!((v / voxels - 1.0).abs() < 0.02, "smoothing keeps the voxels' volume: {v} vs {voxels} (a tube of {truth})");
+}
+
+#[test]
+fn labels_past_65535_are_told_apart_too() {
+    // Two half-balls labelled 3 and 70000 (a 32-bit label map), and only the second asked for.
+    let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
+    let c = grid.centre();
+    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
+    let values: Vec<f32> = grid
+        .labels(|p| {
+            if p.distance(c) > 10.0 {
+                0
+            } else if (p - c).dot(axis) < 0.0 {
+                1
+            } else {
+                2
+            }
+        })
+        .into_iter()
+        .map(|v| [0.0, 3.0, 70000.0][v as usize])
+        .collect();
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::U32);
+    let all = surface(&volume, &SurfaceOptions::default()).unwrap();
+    let names: Vec<&str> = all.mesh.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(names, ["label 3", "label 70000"]);
+    let one = surface(&volume, &SurfaceOptions { label: Some(70000), ..Default::default() }).unwrap();
+    assert_eq!(one.mesh.groups.len(), 1);
+    assert_eq!(one.mesh.groups[0].triangles.len(), all.mesh.groups[1].triangles.len());
+    assert_eq!(one.mesh.cell_data[0].values[0], 70000.0);
 }

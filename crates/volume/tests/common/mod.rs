@@ -163,3 +163,32 @@ pub fn write_mha(path: &Path, grid: &Grid, data: &[u8]) {
     out.extend_from_slice(&packed);
     std::fs::write(path, out).unwrap();
 }
+
+/// VTK ImageData, ascii, with a Direction (VTK 9 writes the matrix row by row; column a is axis
+/// a's direction).
+pub fn write_vti(path: &Path, grid: &Grid, data: &[u8]) {
+    let m = grid.ijk_to_lps;
+    let s = [m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length()];
+    let d = [m.x_axis.truncate() / s[0], m.y_axis.truncate() / s[1], m.z_axis.truncate() / s[2]];
+    let direction: Vec<String> = (0..3).flat_map(|r| (0..3).map(move |c| d[c][r].to_string())).collect();
+    let values: Vec<String> = data.iter().map(u8::to_string).collect();
+    let [nx, ny, nz] = grid.dims;
+    let text = format!(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n  <ImageData WholeExtent=\"0 {} 0 {} 0 {}\" Origin=\"{} {} {}\" Spacing=\"{} {} {}\" Direction=\"{}\">\n  <Piece Extent=\"0 {} 0 {} 0 {}\">\n    <PointData Scalars=\"labels\">\n      <DataArray type=\"UInt8\" Name=\"labels\" format=\"ascii\">\n{}\n      </DataArray>\n    </PointData>\n  </Piece>\n  </ImageData>\n</VTKFile>\n",
+        nx - 1,
+        ny - 1,
+        nz - 1,
+        m.w_axis.x,
+        m.w_axis.y,
+        m.w_axis.z,
+        s[0],
+        s[1],
+        s[2],
+        direction.join(" "),
+        nx - 1,
+        ny - 1,
+        nz - 1,
+        values.join(" ")
+    );
+    std::fs::write(path, text).unwrap();
+}
