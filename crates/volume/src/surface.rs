@@ -178,10 +178,13 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     Ok(Made { mesh, labels, level, mended })
 }
 
+/// Each voxel's label, and each label's value and voxel count.
+type LabelGrid = (Vec<u16>, Vec<(u32, u64)>);
+
 /// One pass over a label map: the grid of labels (each voxel's value, 0 for background and for
 /// labels other than `only`) and every label's voxel count; `None` when a value is not a whole
 /// number from 0 to 65535.
-fn label_grid(values: &[f32], only: Option<u32>) -> Option<(Vec<u16>, Vec<(u32, u64)>)> {
+fn label_grid(values: &[f32], only: Option<u32>) -> Option<LabelGrid> {
     const LABELS: usize = 1 << 16;
     let chunk = (values.len() / (4 * rayon::current_num_threads())).max(1 << 18);
     let mut grid = vec![0u16; values.len()];
@@ -305,7 +308,7 @@ fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
                         1 => (row(j, k), row(j, k + 1), row(j, k), row(j, k + 1)),
                         _ => (row(j, k), row(j + 1, k + 1), row(j + 1, k), row(j, k + 1)),
                     };
-                    if !(rows[r0] && rows[r1]) && !(rows[r2] && rows[r3]) {
+                    if !((rows[r0] && rows[r1]) || (rows[r2] && rows[r3])) {
                         continue;
                     }
                     for i in 0..li {

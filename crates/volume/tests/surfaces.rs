@@ -88,18 +88,7 @@ fn a_ball_in_an_oblique_anisotropic_grid_is_in_place_in_every_format() {
 #[test]
 fn two_touching_labels_give_two_closed_surfaces_sharing_their_interface() {
     let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
-    let c = grid.centre();
-    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
-    // A ball cut in two halves: label 1 on one side, label 2 on the other.
-    let data = grid.labels(|p| {
-        if p.distance(c) > 10.0 {
-            0
-        } else if (p - c).dot(axis) < 0.0 {
-            1
-        } else {
-            2
-        }
-    });
+    let data = half_balls(&grid);
     let volume = vena_volume::Volume {
         dims: grid.dims,
         values: data.iter().map(|&v| f32::from(v)).collect(),
@@ -138,6 +127,21 @@ fn two_touching_labels_give_two_closed_surfaces_sharing_their_interface() {
     );
     let truth = 4.0 / 3.0 * std::f64::consts::PI * 1000.0;
     assert!(((v1 + v2) / truth - 1.0).abs() < 0.03, "halves {v1} + {v2} vs {truth}");
+}
+
+/// A ball of radius 10 mm in `grid` cut in two: label 1 on one side, label 2 on the other.
+fn half_balls(grid: &Grid) -> Vec<u8> {
+    let c = grid.centre();
+    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
+    grid.labels(|p| {
+        if p.distance(c) > 10.0 {
+            0
+        } else if (p - c).dot(axis) < 0.0 {
+            1
+        } else {
+            2
+        }
+    })
 }
 
 fn volume_of_values(grid: &Grid, values: Vec<f32>, scalar: vena_volume::ScalarType) -> vena_volume::Volume {
@@ -198,21 +202,7 @@ fn a_grey_level_image_gives_the_surface_at_its_level() {
 #[test]
 fn decimation_keeps_each_label_closed_and_their_interface_shared() {
     let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
-    let c = grid.centre();
-    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
-    let data: Vec<f32> = grid
-        .labels(|p| {
-            if p.distance(c) > 10.0 {
-                0
-            } else if (p - c).dot(axis) < 0.0 {
-                1
-            } else {
-                2
-            }
-        })
-        .into_iter()
-        .map(f32::from)
-        .collect();
+    let data: Vec<f32> = half_balls(&grid).into_iter().map(f32::from).collect();
     let volume = volume_of_values(&grid, data, vena_volume::ScalarType::U8);
     let full = surface(&volume, &SurfaceOptions::default()).unwrap();
     let half = surface(&volume, &SurfaceOptions { decimate: Some(0.5), ..Default::default() }).unwrap();
@@ -277,21 +267,7 @@ fn a_tube_keeps_its_radius_and_does_not_shrink() {
 fn labels_past_65535_are_told_apart_too() {
     // Two half-balls labelled 3 and 70000 (a 32-bit label map), and only the second asked for.
     let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
-    let c = grid.centre();
-    let axis = grid.ijk_to_lps.x_axis.truncate().normalize();
-    let values: Vec<f32> = grid
-        .labels(|p| {
-            if p.distance(c) > 10.0 {
-                0
-            } else if (p - c).dot(axis) < 0.0 {
-                1
-            } else {
-                2
-            }
-        })
-        .into_iter()
-        .map(|v| [0.0, 3.0, 70000.0][v as usize])
-        .collect();
+    let values: Vec<f32> = half_balls(&grid).into_iter().map(|v| [0.0, 3.0, 70000.0][v as usize]).collect();
     let volume = volume_of_values(&grid, values, vena_volume::ScalarType::U32);
     let all = surface(&volume, &SurfaceOptions::default()).unwrap();
     let names: Vec<&str> = all.mesh.groups.iter().map(|g| g.name.as_str()).collect();

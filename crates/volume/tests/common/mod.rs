@@ -22,6 +22,18 @@ impl Grid {
         Grid { dims, ijk_to_lps: DMat4::from_translation(DVec3::new(-80.0, 35.0, 120.0)) * m }
     }
 
+    /// The spacing along each axis.
+    pub fn spacing(&self) -> [f64; 3] {
+        let m = self.ijk_to_lps;
+        [m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length()]
+    }
+
+    /// Each axis' unit direction.
+    pub fn directions(&self) -> [DVec3; 3] {
+        let (m, s) = (self.ijk_to_lps, self.spacing());
+        [m.x_axis.truncate() / s[0], m.y_axis.truncate() / s[1], m.z_axis.truncate() / s[2]]
+    }
+
     pub fn centre(&self) -> DVec3 {
         let c = DVec3::new(self.dims[0] as f64 - 1.0, self.dims[1] as f64 - 1.0, self.dims[2] as f64 - 1.0) / 2.0;
         self.ijk_to_lps.transform_point3(c)
@@ -131,9 +143,7 @@ pub fn write_nrrd(path: &Path, grid: &Grid, data: &[u8], space: &str, extra: &st
 
 /// MetaImage (.mha), zlib data attached, as ITK writes it (LPS; TransformMatrix: first axis first).
 pub fn write_mha(path: &Path, grid: &Grid, data: &[u8]) {
-    let m = grid.ijk_to_lps;
-    let s = [m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length()];
-    let d = [m.x_axis.truncate() / s[0], m.y_axis.truncate() / s[1], m.z_axis.truncate() / s[2]];
+    let (m, s, d) = (grid.ijk_to_lps, grid.spacing(), grid.directions());
     let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
     z.write_all(data).unwrap();
     let packed = z.finish().unwrap();
@@ -167,9 +177,7 @@ pub fn write_mha(path: &Path, grid: &Grid, data: &[u8]) {
 /// VTK ImageData, ascii, with a Direction (VTK 9 writes the matrix row by row; column a is axis
 /// a's direction).
 pub fn write_vti(path: &Path, grid: &Grid, data: &[u8]) {
-    let m = grid.ijk_to_lps;
-    let s = [m.x_axis.truncate().length(), m.y_axis.truncate().length(), m.z_axis.truncate().length()];
-    let d = [m.x_axis.truncate() / s[0], m.y_axis.truncate() / s[1], m.z_axis.truncate() / s[2]];
+    let (m, s, d) = (grid.ijk_to_lps, grid.spacing(), grid.directions());
     let direction: Vec<String> = (0..3).flat_map(|r| (0..3).map(move |c| d[c][r].to_string())).collect();
     let values: Vec<String> = data.iter().map(u8::to_string).collect();
     let [nx, ny, nz] = grid.dims;
