@@ -364,7 +364,7 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
         maps.swap(0, 1);
         maps[1].fill(u32::MAX);
         for j in 0..ny {
-            if !(k > 0 && labelled(j, k - 1)) && !(k < nz && labelled(j, k)) {
+            if !((k > 0 && labelled(j, k - 1)) || (k < nz && labelled(j, k))) {
                 continue;
             }
             for i in 0..nx {
@@ -403,7 +403,7 @@ fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
             }
         }
         for j in 0..=ny {
-            if !(j > 0 && labelled(j - 1, k)) && !(j < ny && labelled(j, k)) {
+            if !((j > 0 && labelled(j - 1, k)) || (j < ny && labelled(j, k))) {
                 continue;
             }
             for i in 0..nx {
