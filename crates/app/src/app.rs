@@ -225,57 +225,6 @@ impl VenaApp {
         }
     }
 
-    /// Gives the model as loaded the groups the Groups panel asks for, once it can: when it is
-    /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
-    /// or was cancelled goes back to what the model has.
-    fn follow_grouping(&mut self, ctx: &egui::Context) {
-        use crate::anatomy::Known;
-        use crate::groups::Grouping;
-        let Some(base) = self.models.base.as_ref() else { return };
-        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
-        if self.groups.asked == Some(wanted) {
-            if !self.models.regrouping() && now != wanted {
-                self.groups.wanted = now;
-                self.groups.asked = Some(now);
-            }
-            return;
-        }
-        if now == wanted {
-            self.groups.asked = Some(wanted);
-            return;
-        }
-        if !base.oriented {
-            return;
-        }
-        let centerlines = if wanted == Grouping::Branches {
-            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
-            let known = match self.anatomy.of(shown) {
-                Known::No => self.anatomy.of(base.shape),
-                k => k,
-            };
-            match known {
-                Known::Done(c) => Some(c),
-                Known::Coming => return,
-                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
-                    self.anatomy.compute(base, ctx);
-                    return;
-                }
-                Known::No => {
-                    // The centrelines failed or were cancelled.
-                    self.groups.computing = false;
-                    self.groups.wanted = now;
-                    self.groups.asked = Some(now);
-                    return;
-                }
-            }
-        } else {
-            None
-        };
-        self.groups.computing = false;
-        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
-        self.groups.asked = Some(wanted);
-    }
-
     /// Where the reason the viewer stopped is kept (see [`Startup::failure`]).
     pub fn failure(&self) -> Arc<Mutex<Option<String>>> {
         self.failure.clone()

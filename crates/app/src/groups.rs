@@ -1,10 +1,14 @@
 //! Per-group display (View > Groups…, G): each group of the model on screen (the file's groups,
 //! the sample's vessels) shown or hidden, coloured or isolated, and "each group in its own colour"
 //! with a key of their names. The choices belong to a model's groups: they are kept while the
-//! groups stay the same (through subdivision levels) and start afresh with another model.
+//! groups stay the same (through subdivision levels) and start afresh with another model. Where
+//! the groups come from (the file, the connected parts, the branches) is chosen here too, and the
+//! app regroups the model to follow (`VenaApp::follow_grouping`, below).
 
 use vena_render::{GroupStyle, Srgb, own_group_color};
 
+use crate::anatomy::Known;
+use crate::app::VenaApp;
 use crate::loader::Model;
 
 /// Where the groups of the model on screen come from.
@@ -237,5 +241,56 @@ impl Groups {
                 egui::Color32::LIGHT_GRAY,
             );
         }
+    }
+}
+
+impl VenaApp {
+    /// Gives the model as loaded the groups the Groups panel asks for, once it can: when it is
+    /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
+    /// or was cancelled goes back to what the model has.
+    pub(crate) fn follow_grouping(&mut self, ctx: &egui::Context) {
+        let Some(base) = self.models.base.as_ref() else { return };
+        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
+        if self.groups.asked == Some(wanted) {
+            if !self.models.regrouping() && now != wanted {
+                self.groups.wanted = now;
+                self.groups.asked = Some(now);
+            }
+            return;
+        }
+        if now == wanted {
+            self.groups.asked = Some(wanted);
+            return;
+        }
+        if !base.oriented {
+            return;
+        }
+        let centerlines = if wanted == Grouping::Branches {
+            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
+            let known = match self.anatomy.of(shown) {
+                Known::No => self.anatomy.of(base.shape),
+                k => k,
+            };
+            match known {
+                Known::Done(c) => Some(c),
+                Known::Coming => return,
+                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
+                    self.anatomy.compute(base, ctx);
+                    return;
+                }
+                Known::No => {
+                    // The centrelines failed or were cancelled.
+                    self.groups.computing = false;
+                    self.groups.wanted = now;
+                    self.groups.asked = Some(now);
+                    return;
+                }
+            }
+        } else {
+            None
+        };
+        self.groups.computing = false;
+        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
+        self.groups.asked = Some(wanted);
     }
 }
