@@ -195,6 +195,16 @@ fn a_grey_level_image_gives_the_surface_at_its_level() {
     assert_eq!(made.level, Some(100.0));
     assert_eq!(made.mesh.groups[0].name, "level 100");
     check_ball(&made.mesh, &grid);
+    // Unsmoothed, the corners lie where the values cross the level: every vertex within a tenth
+    // of the smallest voxel side of the sphere (the voxels' own faces stray up to half a voxel).
+    let raw = surface(&volume, &SurfaceOptions { level: Some(100.0), smooth: 0, ..Default::default() }).unwrap();
+    let worst = raw
+        .mesh
+        .positions
+        .iter()
+        .map(|p| (DVec3::from(p.map(f64::from)).distance(c) - RADIUS).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.07, "a vertex {worst} mm off the level's sphere");
     let e = surface(&volume, &SurfaceOptions { level: Some(1e6), ..Default::default() }).unwrap_err();
     assert!(e.to_string().contains("no voxel is at or above the level"), "{e}");
 }
