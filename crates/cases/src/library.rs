@@ -1,0 +1,524 @@
+//! The SQLite case library: one database file (`cases.sqlite`) and the file store beside it.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use rusqlite::{Connection, OptionalExtension, Transaction, TransactionBehavior, params};
+
+use crate::schema::{SCHEMA_VERSION, migrate, version};
+use crate::space::Space;
+use crate::{
+    Annotations, Case, CaseError, CaseFile, CaseId, CaseStore, CaseSummary, CheckReport, Landmark, Measurement,
+    MeasurementKind, NewCase, Note, SavedView, Storage, files,
+};
+
+/// Where the library lives unless `--library DIR` or `VENA_LIBRARY` says otherwise: the
+/// platform's data directory.
+pub fn default_dir() -> Option<PathBuf> {
+    if let Some(dir) = std::env::var_os("VENA_LIBRARY").filter(|d| !d.is_empty()) {
+        return Some(PathBuf::from(dir));
+    }
+    directories::ProjectDirs::from("org", "Vena", "Vena").map(|d| d.data_dir().join("library"))
+}
+
+pub struct Library {
+    conn: Connection,
+    dir: PathBuf,
+}
+
+impl Library {
+    /// Opens (or makes) the library in `dir`, bringing an older database up to date.
+    pub fn open(dir: &Path) -> Result<Library, CaseError> {
+        std::fs::create_dir_all(dir).map_err(CaseError::io(dir))?;
+        let path = dir.join("cases.sqlite");
+        let db = |source| CaseError::Database { path: path.clone(), source };
+        let mut conn = Connection::open(&path).map_err(db)?;
+        // Another process may hold the write lock for a moment: wait rather than fail.
+        conn.busy_timeout(Duration::from_secs(30)).map_err(db)?;
+        conn.pragma_update(None, "journal_mode", "WAL").map_err(db)?;
+        conn.pragma_update(None, "synchronous", "FULL").map_err(db)?;
+        conn.pragma_update(None, "foreign_keys", true).map_err(db)?;
+        let found = version(&conn).map_err(db)?;
+        if found > SCHEMA_VERSION {
+            return Err(CaseError::Newer { path, found, known: SCHEMA_VERSION });
+        }
+        if found < SCHEMA_VERSION {
+            let tx = conn.transaction_with_behavior(TransactionBehavior::Immediate).map_err(db)?;
+            migrate(&tx, SCHEMA_VERSION).map_err(db)?;
+            tx.commit().map_err(db)?;
+        }
+        Ok(Library { conn, dir: dir.to_owned() })
+    }
+
+    /// Opens a library whose schema stops at `version` (for testing migrations).
+    #[doc(hidden)]
+    pub fn open_at_version(dir: &Path, target: i64) -> Result<Library, CaseError> {
+        std::fs::create_dir_all(dir).map_err(CaseError::io(dir))?;
+        let path = dir.join("cases.sqlite");
+        let db = |source| CaseError::Database { path: path.clone(), source };
+        let mut conn = Connection::open(&path).map_err(db)?;
+        conn.pragma_update(None, "foreign_keys", true).map_err(db)?;
+        let tx = conn.transaction().map_err(db)?;
+        migrate(&tx, target).map_err(db)?;
+        tx.commit().map_err(db)?;
+        Ok(Library { conn, dir: dir.to_owned() })
+    }
+
+    /// Runs raw SQL (for testing migrations with data of an older version).
+    #[doc(hidden)]
+    pub fn execute_batch(&self, sql: &str) -> Result<(), CaseError> {
+        self.conn.execute_batch(sql).map_err(|e| self.db(e))
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    fn db(&self, source: rusqlite::Error) -> CaseError {
+        CaseError::Database { path: self.dir.join("cases.sqlite"), source }
+    }
+
+    /// One change: an immediate transaction, committed only when `f` succeeds.
+    fn change<T>(&mut self, f: impl FnOnce(&Transaction, &Path) -> Result<T, CaseError>) -> Result<T, CaseError> {
+        let path = self.dir.join("cases.sqlite");
+        let db = |source| CaseError::Database { path: path.clone(), source };
+        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).map_err(db)?;
+        let out = f(&tx, &self.dir)?;
+        tx.commit().map_err(db)?;
+        Ok(out)
+    }
+
+    fn exists(&self, id: CaseId) -> Result<(), CaseError> {
+        let found: Option<i64> = self
+            .conn
+            .query_row("SELECT id FROM cases WHERE id = ?1", [id], |r| r.get(0))
+            .optional()
+            .map_err(|e| self.db(e))?;
+        found.map(|_| ()).ok_or(CaseError::NoCase(id))
+    }
+}
+
+fn sql(dir: &Path) -> impl Fn(rusqlite::Error) -> CaseError + '_ {
+    move |source| CaseError::Database { path: dir.join("cases.sqlite"), source }
+}
+
+fn check_exists(tx: &Transaction, dir: &Path, id: CaseId) -> Result<(), CaseError> {
+    let found: Option<i64> =
+        tx.query_row("SELECT id FROM cases WHERE id = ?1", [id], |r| r.get(0)).optional().map_err(sql(dir))?;
+    found.map(|_| ()).ok_or(CaseError::NoCase(id))
+}
+
+fn touch(tx: &Transaction, dir: &Path, id: CaseId) -> Result<(), CaseError> {
+    tx.execute("UPDATE cases SET modified = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?1", [id])
+        .map_err(sql(dir))?;
+    reindex(tx, id).map_err(sql(dir))
+}
+
+/// Puts a case's searchable text into the full-text index again.
+pub(crate) fn reindex(tx: &Transaction, id: CaseId) -> rusqlite::Result<()> {
+    let text: String = tx.query_row(
+        "SELECT concat_ws(' ',
+            (SELECT name FROM cases WHERE id = ?1),
+            (SELECT group_concat(key || ' ' || value, ' ') FROM fields WHERE case_id = ?1),
+            (SELECT group_concat(text, ' ') FROM notes WHERE case_id = ?1),
+            (SELECT group_concat(name, ' ') FROM files WHERE case_id = ?1),
+            (SELECT group_concat(label || ' ' || comment, ' ') FROM landmarks WHERE case_id = ?1),
+            (SELECT group_concat(label || ' ' || comment, ' ') FROM measurements WHERE case_id = ?1))",
+        [id],
+        |r| r.get(0),
+    )?;
+    tx.execute("DELETE FROM case_text WHERE rowid = ?1", [id])?;
+    tx.execute("INSERT INTO case_text (rowid, text) VALUES (?1, ?2)", params![id, text])?;
+    Ok(())
+}
+
+/// A user's words as an FTS5 query: each a quoted prefix, all of them required.
+fn fts_query(search: &str) -> Option<String> {
+    let words: Vec<String> = search
+        .split(|c: char| !c.is_alphanumeric() && c != '_' && c != '-' && c != '.')
+        .flat_map(|w| w.split(['-', '.']))
+        .filter(|w| !w.is_empty())
+        .map(|w| format!("\"{}\"*", w.replace('"', "\"\"")))
+        .collect();
+    (!words.is_empty()).then(|| words.join(" "))
+}
+
+/// Copies or links `path` as file `position` of case `id`.
+fn insert_file(
+    tx: &Transaction,
+    dir: &Path,
+    id: CaseId,
+    position: u32,
+    path: &Path,
+    link: bool,
+) -> Result<CaseFile, CaseError> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string());
+    let space = Space::of_file(path);
+    let (hash, size, storage) = if link {
+        let (hash, size) = files::hash_file(path)?;
+        let absolute = std::path::absolute(path).map_err(CaseError::io(path))?;
+        (hash, size, Storage::Linked(absolute))
+    } else {
+        let (hash, size, _) = files::store(dir, path)?;
+        (hash, size, Storage::Copied)
+    };
+    let linked = match &storage {
+        Storage::Linked(p) => Some(p.to_string_lossy().into_owned()),
+        Storage::Copied => None,
+    };
+    tx.execute(
+        "INSERT INTO files (case_id, position, name, hash, size, linked_path, space) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+        params![id, position, name, hash, size as i64, linked, space.name()],
+    )
+    .map_err(sql(dir))?;
+    Ok(CaseFile { name, hash, size, storage, space })
+}
+
+fn insert_landmark(tx: &Transaction, dir: &Path, id: CaseId, l: &Landmark) -> Result<(), CaseError> {
+    if !l.position.iter().all(|v| v.is_finite()) {
+        return Err(CaseError::Invalid(format!("landmark '{}': its position is not a finite point", l.label)));
+    }
+    tx.execute(
+        "INSERT INTO landmarks (case_id, file, label, comment, x, y, z) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+        params![id, l.file, l.label, l.comment, l.position[0], l.position[1], l.position[2]],
+    )
+    .map_err(sql(dir))?;
+    Ok(())
+}
+
+fn insert_annotations(tx: &Transaction, dir: &Path, id: CaseId, a: &Annotations) -> Result<(), CaseError> {
+    for l in &a.landmarks {
+        insert_landmark(tx, dir, id, l)?;
+    }
+    for m in &a.measurements {
+        let points = serde_json::to_string(&m.points).map_err(|e| CaseError::Invalid(e.to_string()))?;
+        tx.execute(
+            "INSERT INTO measurements (case_id, file, kind, label, comment, points, value, unit) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+            params![id, m.file, m.kind.name(), m.label, m.comment, points, m.value, m.unit],
+        )
+        .map_err(sql(dir))?;
+    }
+    for v in &a.views {
+        let state = serde_json::to_string(&v.state).map_err(|e| CaseError::Invalid(e.to_string()))?;
+        tx.execute(
+            "INSERT INTO views (case_id, name, state, thumbnail) VALUES (?1, ?2, ?3, ?4)",
+            params![id, v.name, state, v.thumbnail],
+        )
+        .map_err(sql(dir))?;
+    }
+    if a.thumbnail.is_some() {
+        tx.execute("UPDATE cases SET thumbnail = ?2 WHERE id = ?1", params![id, a.thumbnail]).map_err(sql(dir))?;
+    }
+    Ok(())
+}
+
+impl CaseStore for Library {
+    fn add_case(&mut self, new: &NewCase) -> Result<CaseId, CaseError> {
+        if new.name.trim().is_empty() {
+            return Err(CaseError::Invalid("a case needs a name".to_owned()));
+        }
+        for (path, _) in &new.files {
+            if !path.is_file() {
+                return Err(CaseError::Invalid(format!("{}: no such file", path.display())));
+            }
+        }
+        self.change(|tx, dir| {
+            tx.execute("INSERT INTO cases (name) VALUES (?1)", [&new.name]).map_err(sql(dir))?;
+            let id = tx.last_insert_rowid();
+            for (k, v) in &new.fields {
+                tx.execute("INSERT INTO fields (case_id, key, value) VALUES (?1, ?2, ?3)", params![id, k, v])
+                    .map_err(sql(dir))?;
+            }
+            for n in &new.notes {
+                tx.execute("INSERT INTO notes (case_id, text) VALUES (?1, ?2)", params![id, n]).map_err(sql(dir))?;
+            }
+            for (k, (path, link)) in new.files.iter().enumerate() {
+                insert_file(tx, dir, id, k as u32, path, *link)?;
+            }
+            insert_annotations(tx, dir, id, &new.annotations)?;
+            reindex(tx, id).map_err(sql(dir))?;
+            Ok(id)
+        })
+    }
+
+    fn list(&self, search: Option<&str>) -> Result<Vec<CaseSummary>, CaseError> {
+        let query = search.and_then(fts_query);
+        let base = "SELECT c.id, c.name, c.modified,
+                (SELECT json_group_object(key, value) FROM fields WHERE case_id = c.id),
+                (SELECT json_group_array(name) FROM (SELECT name FROM files WHERE case_id = c.id ORDER BY position)),
+                (SELECT count(*) FROM notes WHERE case_id = c.id),
+                (SELECT count(*) FROM landmarks WHERE case_id = c.id)
+             FROM cases c";
+        let sql_text = match query {
+            Some(_) => format!(
+                "{base} WHERE c.id IN (SELECT rowid FROM case_text WHERE case_text MATCH ?1) ORDER BY c.modified DESC, c.id DESC"
+            ),
+            None => format!("{base} ORDER BY c.modified DESC, c.id DESC"),
+        };
+        let mut stmt = self.conn.prepare(&sql_text).map_err(|e| self.db(e))?;
+        let row = |r: &rusqlite::Row| -> rusqlite::Result<CaseSummary> {
+            let fields: String = r.get(3)?;
+            let files: String = r.get(4)?;
+            Ok(CaseSummary {
+                id: r.get(0)?,
+                name: r.get(1)?,
+                modified: r.get(2)?,
+                fields: serde_json::from_str(&fields).unwrap_or_default(),
+                files: serde_json::from_str(&files).unwrap_or_default(),
+                notes: r.get(5)?,
+                landmarks: r.get(6)?,
+            })
+        };
+        let rows = match &query {
+            Some(q) => stmt.query_map([q], row),
+            None => stmt.query_map([], row),
+        }
+        .map_err(|e| self.db(e))?;
+        rows.collect::<Result<_, _>>().map_err(|e| self.db(e))
+    }
+
+    fn case(&self, id: CaseId) -> Result<Case, CaseError> {
+        let db = |e| self.db(e);
+        let (name, created, modified, thumbnail): (String, String, String, Option<Vec<u8>>) = self
+            .conn
+            .query_row("SELECT name, created, modified, thumbnail FROM cases WHERE id = ?1", [id], |r| {
+                Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?))
+            })
+            .optional()
+            .map_err(db)?
+            .ok_or(CaseError::NoCase(id))?;
+        let fields: BTreeMap<String, String> = self
+            .conn
+            .prepare("SELECT key, value FROM fields WHERE case_id = ?1 ORDER BY key")
+            .and_then(|mut s| s.query_map([id], |r| Ok((r.get(0)?, r.get(1)?)))?.collect())
+            .map_err(db)?;
+        let notes: Vec<Note> = self
+            .conn
+            .prepare("SELECT created, text FROM notes WHERE case_id = ?1 ORDER BY id")
+            .and_then(|mut s| s.query_map([id], |r| Ok(Note { created: r.get(0)?, text: r.get(1)? }))?.collect())
+            .map_err(db)?;
+        let files: Vec<CaseFile> = self
+            .conn
+            .prepare("SELECT name, hash, size, linked_path, space FROM files WHERE case_id = ?1 ORDER BY position")
+            .and_then(|mut s| {
+                s.query_map([id], |r| {
+                    let linked: Option<String> = r.get(3)?;
+                    let space: String = r.get(4)?;
+                    Ok(CaseFile {
+                        name: r.get(0)?,
+                        hash: r.get(1)?,
+                        size: r.get::<_, i64>(2)? as u64,
+                        storage: linked.map_or(Storage::Copied, |p| Storage::Linked(PathBuf::from(p))),
+                        space: Space::parse(&space).unwrap_or_default(),
+                    })
+                })?
+                .collect()
+            })
+            .map_err(db)?;
+        let landmarks: Vec<Landmark> = self
+            .conn
+            .prepare("SELECT label, comment, x, y, z, file FROM landmarks WHERE case_id = ?1 ORDER BY id")
+            .and_then(|mut s| {
+                s.query_map([id], |r| {
+                    Ok(Landmark {
+                        label: r.get(0)?,
+                        comment: r.get(1)?,
+                        position: [r.get(2)?, r.get(3)?, r.get(4)?],
+                        file: r.get(5)?,
+                    })
+                })?
+                .collect()
+            })
+            .map_err(db)?;
+        let measurements: Vec<Measurement> = self
+            .conn
+            .prepare("SELECT kind, label, comment, points, value, unit, file FROM measurements WHERE case_id = ?1 ORDER BY id")
+            .and_then(|mut s| {
+                s.query_map([id], |r| {
+                    let kind: String = r.get(0)?;
+                    let points: String = r.get(3)?;
+                    Ok(Measurement {
+                        kind: MeasurementKind::parse(&kind).unwrap_or(MeasurementKind::Distance),
+                        label: r.get(1)?,
+                        comment: r.get(2)?,
+                        points: serde_json::from_str(&points).unwrap_or_default(),
+                        value: r.get(4)?,
+                        unit: r.get(5)?,
+                        file: r.get(6)?,
+                    })
+                })?
+                .collect()
+            })
+            .map_err(db)?;
+        let views: Vec<SavedView> = self
+            .conn
+            .prepare("SELECT name, state, thumbnail FROM views WHERE case_id = ?1 ORDER BY id")
+            .and_then(|mut s| {
+                s.query_map([id], |r| {
+                    let state: String = r.get(1)?;
+                    Ok(SavedView {
+                        name: r.get(0)?,
+                        state: serde_json::from_str(&state).unwrap_or(serde_json::Value::Null),
+                        thumbnail: r.get(2)?,
+                    })
+                })?
+                .collect()
+            })
+            .map_err(db)?;
+        Ok(Case { id, name, created, modified, fields, notes, files, landmarks, measurements, views, thumbnail })
+    }
+
+    fn add_note(&mut self, id: CaseId, text: &str) -> Result<(), CaseError> {
+        if text.trim().is_empty() {
+            return Err(CaseError::Invalid("the note is empty".to_owned()));
+        }
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            tx.execute("INSERT INTO notes (case_id, text) VALUES (?1, ?2)", params![id, text]).map_err(sql(dir))?;
+            touch(tx, dir, id)
+        })
+    }
+
+    fn add_landmark(&mut self, id: CaseId, landmark: &Landmark) -> Result<(), CaseError> {
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            insert_landmark(tx, dir, id, landmark)?;
+            touch(tx, dir, id)
+        })
+    }
+
+    fn set_fields(
+        &mut self,
+        id: CaseId,
+        name: Option<&str>,
+        fields: &BTreeMap<String, String>,
+    ) -> Result<(), CaseError> {
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            if let Some(n) = name.filter(|n| !n.trim().is_empty()) {
+                tx.execute("UPDATE cases SET name = ?2 WHERE id = ?1", params![id, n]).map_err(sql(dir))?;
+            }
+            for (k, v) in fields {
+                if v.is_empty() {
+                    tx.execute("DELETE FROM fields WHERE case_id = ?1 AND key = ?2", params![id, k])
+                        .map_err(sql(dir))?;
+                } else {
+                    tx.execute(
+                        "INSERT OR REPLACE INTO fields (case_id, key, value) VALUES (?1, ?2, ?3)",
+                        params![id, k, v],
+                    )
+                    .map_err(sql(dir))?;
+                }
+            }
+            touch(tx, dir, id)
+        })
+    }
+
+    fn add_file(&mut self, id: CaseId, path: &Path, link: bool) -> Result<CaseFile, CaseError> {
+        self.exists(id)?;
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            let next: u32 = tx
+                .query_row("SELECT coalesce(max(position) + 1, 0) FROM files WHERE case_id = ?1", [id], |r| r.get(0))
+                .map_err(sql(dir))?;
+            let file = insert_file(tx, dir, id, next, path, link)?;
+            touch(tx, dir, id)?;
+            Ok(file)
+        })
+    }
+
+    fn save_annotations(&mut self, id: CaseId, a: &Annotations) -> Result<(), CaseError> {
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            for table in ["landmarks", "measurements", "views"] {
+                tx.execute(&format!("DELETE FROM {table} WHERE case_id = ?1"), [id]).map_err(sql(dir))?;
+            }
+            insert_annotations(tx, dir, id, a)?;
+            touch(tx, dir, id)
+        })
+    }
+
+    fn remove(&mut self, id: CaseId) -> Result<(), CaseError> {
+        let hashes: Vec<String> = self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            let hashes: Vec<String> = tx
+                .prepare("SELECT hash FROM files WHERE case_id = ?1 AND linked_path IS NULL")
+                .and_then(|mut s| s.query_map([id], |r| r.get(0))?.collect())
+                .map_err(sql(dir))?;
+            tx.execute("DELETE FROM cases WHERE id = ?1", [id]).map_err(sql(dir))?;
+            tx.execute("DELETE FROM case_text WHERE rowid = ?1", [id]).map_err(sql(dir))?;
+            Ok(hashes)
+        })?;
+        // A stored file no other case uses goes too (after the commit: a crash here leaves a
+        // file that `check` reports as unused, never a case without its file).
+        for h in hashes {
+            let used: i64 = self
+                .conn
+                .query_row("SELECT count(*) FROM files WHERE hash = ?1 AND linked_path IS NULL", [&h], |r| r.get(0))
+                .map_err(|e| self.db(e))?;
+            if used == 0 {
+                let _ = std::fs::remove_file(files::path_of(&self.dir, &h));
+            }
+        }
+        Ok(())
+    }
+
+    fn open_file(&self, file: &CaseFile) -> Result<PathBuf, CaseError> {
+        match &file.storage {
+            Storage::Copied => files::verify(&self.dir, &file.name, &file.hash),
+            Storage::Linked(p) if p.is_file() => Ok(p.clone()),
+            Storage::Linked(p) => Err(CaseError::Missing { name: file.name.clone(), path: p.clone() }),
+        }
+    }
+
+    fn check(&self) -> Result<CheckReport, CaseError> {
+        let db = |e| self.db(e);
+        let mut report = CheckReport::default();
+        let integrity: Vec<String> = self
+            .conn
+            .prepare("PRAGMA integrity_check")
+            .and_then(|mut s| s.query_map([], |r| r.get(0))?.collect())
+            .map_err(db)?;
+        if integrity != ["ok"] {
+            report.problems.extend(integrity.into_iter().map(|l| format!("database: {l}")));
+        }
+        let keys: Vec<String> = self
+            .conn
+            .prepare("PRAGMA foreign_key_check")
+            .and_then(|mut s| s.query_map([], |r| r.get(0))?.collect())
+            .map_err(db)?;
+        report.problems.extend(keys.into_iter().map(|t| format!("database: a row of {t} belongs to no case")));
+        report.cases =
+            self.conn.query_row("SELECT count(*) FROM cases", [], |r| r.get::<_, i64>(0)).map_err(db)? as u64;
+        let stored: Vec<(i64, String, String, Option<String>)> = self
+            .conn
+            .prepare("SELECT case_id, name, hash, linked_path FROM files ORDER BY case_id, position")
+            .and_then(|mut s| s.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))?.collect())
+            .map_err(db)?;
+        let mut seen = std::collections::HashSet::new();
+        for (case, name, hash, linked) in stored {
+            match linked {
+                None => {
+                    if seen.insert(hash.clone()) {
+                        report.files_checked += 1;
+                        if let Err(e) = files::verify(&self.dir, &name, &hash) {
+                            report.problems.push(format!("case {case}: {e}"));
+                        }
+                    }
+                }
+                Some(p) => {
+                    report.files_checked += 1;
+                    match files::hash_file(Path::new(&p)) {
+                        Ok((h, _)) if h == hash => {}
+                        Ok(_) => report
+                            .problems
+                            .push(format!("case {case}: the linked file {p} has changed since it was added")),
+                        Err(_) => report.problems.push(format!("case {case}: the linked file {p} is missing or moved")),
+                    }
+                }
+            }
+        }
+        Ok(report)
+    }
+}

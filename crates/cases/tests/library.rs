@@ -1,0 +1,286 @@
+//! The case library end to end: cases, search, files by hash, migrations, damage, exchange, and
+//! hostile imports.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use vena_cases::exchange::{export, import};
+use vena_cases::{
+    Annotations, CaseError, CaseStore, Landmark, Library, Measurement, MeasurementKind, NewCase, SCHEMA_VERSION,
+    SavedView, Storage,
+};
+
+fn model(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const TRIANGLE: &str = "# SPACE=RAS\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+fn stored_files(lib: &Path) -> usize {
+    walk(&lib.join("files")).into_iter().filter(|p| !p.to_string_lossy().contains("incoming")).count()
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = vec![];
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() { out.extend(walk(&p)) } else { out.push(p) }
+        }
+    }
+    out
+}
+
+#[test]
+fn cases_are_added_found_annotated_and_removed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lib_dir = tmp.path().join("lib");
+    let mut lib = Library::open(&lib_dir).unwrap();
+    let file = model(tmp.path(), "veins.obj", TRIANGLE);
+    let fields = BTreeMap::from([
+        ("patient".to_owned(), "P-0042".to_owned()),
+        ("study-date".to_owned(), "2026-11-03".to_owned()),
+    ]);
+    let a = lib
+        .add_case(&NewCase {
+            name: "Left jugular stenosis".into(),
+            fields: fields.clone(),
+            notes: vec!["Narrowing below the bifurcation".into()],
+            files: vec![(file.clone(), false)],
+            ..Default::default()
+        })
+        .unwrap();
+    let b = lib
+        .add_case(&NewCase { name: "Control".into(), files: vec![(file.clone(), false)], ..Default::default() })
+        .unwrap();
+    // The same bytes are stored once.
+    assert_eq!(stored_files(&lib_dir), 1);
+    let case = lib.case(a).unwrap();
+    assert_eq!(case.fields, fields);
+    assert_eq!(case.files[0].name, "veins.obj");
+    assert_eq!(case.files[0].storage, Storage::Copied);
+    assert_eq!(case.files[0].space, vena_cases::space::Space::Ras);
+    assert_eq!(std::fs::read_to_string(lib.open_file(&case.files[0]).unwrap()).unwrap(), TRIANGLE);
+
+    // Search: any field, note or name, by word prefix, every word required.
+    let ids = |lib: &Library, q: &str| lib.list(Some(q)).unwrap().into_iter().map(|c| c.id).collect::<Vec<_>>();
+    assert_eq!(ids(&lib, "bifurc"), vec![a]);
+    assert_eq!(ids(&lib, "P-0042"), vec![a]);
+    assert_eq!(ids(&lib, "jugular narrowing"), vec![a]);
+    assert_eq!(ids(&lib, "jugular control"), Vec::<i64>::new());
+    assert_eq!(ids(&lib, "veins").len(), 2);
+    assert_eq!(ids(&lib, "\"; DROP TABLE cases; --"), Vec::<i64>::new());
+    assert_eq!(lib.list(None).unwrap().len(), 2);
+
+    lib.add_note(b, "Re-read by a second observer").unwrap();
+    lib.add_landmark(b, &Landmark { label: "L1".into(), comment: "valve".into(), position: [1.0, 2.0, 3.0], file: 0 })
+        .unwrap();
+    assert_eq!(ids(&lib, "observer valve"), vec![b]);
+    assert_eq!(lib.list(None).unwrap()[0].id, b, "the newest change comes first");
+
+    let annotations = Annotations {
+        landmarks: vec![Landmark { label: "neck".into(), comment: "".into(), position: [0.5, 0.5, 0.0], file: 0 }],
+        measurements: vec![Measurement {
+            kind: MeasurementKind::SurfaceDistance,
+            label: "along".into(),
+            comment: "".into(),
+            points: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
+            value: 1.0,
+            unit: "mm".into(),
+            file: 0,
+        }],
+        views: vec![SavedView {
+            name: "anterior".into(),
+            state: serde_json::json!({"azimuth": 30}),
+            thumbnail: Some(vec![1, 2, 3]),
+        }],
+        thumbnail: Some(vec![9, 9]),
+    };
+    lib.save_annotations(a, &annotations).unwrap();
+    let case = lib.case(a).unwrap();
+    assert_eq!(
+        (case.landmarks, case.measurements, case.views),
+        (annotations.landmarks, annotations.measurements, annotations.views)
+    );
+    assert_eq!(case.thumbnail, Some(vec![9, 9]));
+
+    // Removing one case keeps the file the other still uses; removing both lets it go.
+    lib.remove(a).unwrap();
+    assert!(matches!(lib.case(a), Err(CaseError::NoCase(_))));
+    assert_eq!(stored_files(&lib_dir), 1);
+    lib.remove(b).unwrap();
+    assert_eq!(stored_files(&lib_dir), 0);
+    assert!(lib.list(Some("veins")).unwrap().is_empty());
+    assert!(lib.check().unwrap().problems.is_empty());
+}
+
+#[test]
+fn libraries_of_every_older_version_are_brought_up_to_date() {
+    for version in 0..SCHEMA_VERSION {
+        let tmp = tempfile::tempdir().unwrap();
+        let old = Library::open_at_version(tmp.path(), version).unwrap();
+        if version >= 1 {
+            old.execute_batch(
+                "INSERT INTO cases (id, name) VALUES (7, 'Old carotid');
+                 INSERT INTO fields VALUES (7, 'tag', 'archive');
+                 INSERT INTO notes (case_id, text) VALUES (7, 'kept since version one');
+                 INSERT INTO landmarks (case_id, label, x, y, z) VALUES (7, 'apex', 1, 2, 3);",
+            )
+            .unwrap();
+        }
+        drop(old);
+        let lib = Library::open(tmp.path()).unwrap();
+        if version >= 1 {
+            let case = lib.case(7).unwrap();
+            assert_eq!(case.notes[0].text, "kept since version one");
+            assert_eq!(case.landmarks[0].position, [1.0, 2.0, 3.0]);
+            assert_eq!(lib.list(Some("archive")).unwrap()[0].id, 7, "from version {version}");
+        }
+        assert!(lib.check().unwrap().problems.is_empty());
+    }
+    // A library from a newer Vena is not touched.
+    let tmp = tempfile::tempdir().unwrap();
+    let lib = Library::open(tmp.path()).unwrap();
+    lib.execute_batch(&format!("PRAGMA user_version = {}", SCHEMA_VERSION + 1)).unwrap();
+    drop(lib);
+    assert!(matches!(Library::open(tmp.path()), Err(CaseError::Newer { .. })));
+}
+
+#[test]
+fn damaged_and_moved_files_are_reported_and_annotations_kept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut lib = Library::open(&tmp.path().join("lib")).unwrap();
+    let copied = model(tmp.path(), "a.obj", TRIANGLE);
+    let linked = model(tmp.path(), "b.obj", "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+    let id = lib
+        .add_case(&NewCase {
+            name: "two".into(),
+            files: vec![(copied, false), (linked.clone(), true)],
+            ..Default::default()
+        })
+        .unwrap();
+    lib.add_landmark(id, &Landmark { label: "kept".into(), comment: "".into(), position: [0.0; 3], file: 1 }).unwrap();
+    let case = lib.case(id).unwrap();
+    assert!(matches!(&case.files[1].storage, Storage::Linked(p) if p.is_absolute()));
+    assert!(lib.check().unwrap().problems.is_empty());
+    // Damage the stored copy and move the linked file away.
+    let stored = lib.open_file(&case.files[0]).unwrap();
+    std::fs::write(&stored, "v 9 9 9\n").unwrap();
+    std::fs::rename(&linked, tmp.path().join("moved.obj")).unwrap();
+    assert!(matches!(lib.open_file(&case.files[0]), Err(CaseError::Damaged { .. })));
+    let e = lib.open_file(&case.files[1]).unwrap_err();
+    assert!(e.to_string().contains("missing or moved") && e.to_string().contains("annotations are kept"), "{e}");
+    let report = lib.check().unwrap();
+    assert_eq!(report.problems.len(), 2, "{:?}", report.problems);
+    assert_eq!(lib.case(id).unwrap().landmarks[0].label, "kept");
+}
+
+#[test]
+fn two_processes_write_at_once_without_locking_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut lib = Library::open(tmp.path()).unwrap();
+    let id = lib.add_case(&NewCase { name: "shared".into(), ..Default::default() }).unwrap();
+    let writers: Vec<_> = (0..4)
+        .map(|w| {
+            let dir = tmp.path().to_owned();
+            std::thread::spawn(move || {
+                let mut lib = Library::open(&dir).unwrap();
+                for k in 0..25 {
+                    lib.add_note(id, &format!("writer {w} note {k}")).unwrap();
+                }
+            })
+        })
+        .collect();
+    for w in writers {
+        w.join().unwrap();
+    }
+    assert_eq!(lib.case(id).unwrap().notes.len(), 100);
+}
+
+#[test]
+fn a_case_moves_between_libraries_and_hostile_directories_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut first = Library::open(&tmp.path().join("one")).unwrap();
+    let file = model(tmp.path(), "vessel.obj", TRIANGLE);
+    let id = first
+        .add_case(&NewCase {
+            name: "Exported".into(),
+            fields: BTreeMap::from([("tag".into(), "teaching".into())]),
+            notes: vec!["first note".into()],
+            files: vec![(file, false)],
+            annotations: Annotations {
+                landmarks: vec![Landmark {
+                    label: "F-1".into(),
+                    comment: "tip".into(),
+                    position: [0.25, 0.5, 0.0],
+                    file: 0,
+                }],
+                measurements: vec![Measurement {
+                    kind: MeasurementKind::Distance,
+                    label: "d".into(),
+                    comment: "".into(),
+                    points: vec![[0.0; 3], [1.0, 0.0, 0.0]],
+                    value: 1.0,
+                    unit: "mm".into(),
+                    file: 0,
+                }],
+                ..Default::default()
+            },
+        })
+        .unwrap();
+    let out = tmp.path().join("out");
+    export(&first, id, &out).unwrap();
+    for f in ["case.json", "models/vessel.obj", "landmarks.mrk.json", "lines.mrk.json"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // The point list is in the file's own space (the model says SPACE=RAS).
+    let mrk = std::fs::read_to_string(out.join("landmarks.mrk.json")).unwrap();
+    assert!(mrk.contains("\"coordinateSystem\": \"RAS\""), "{mrk}");
+    let mut second = Library::open(&tmp.path().join("two")).unwrap();
+    let new = import(&mut second, &out).unwrap();
+    let (a, b) = (first.case(id).unwrap(), second.case(new).unwrap());
+    assert_eq!((a.name, a.fields, a.landmarks, a.measurements), (b.name, b.fields, b.landmarks, b.measurements));
+    assert_eq!(a.files[0].hash, b.files[0].hash);
+    assert!(export(&first, id, &out).is_err(), "export into a directory that is not empty");
+
+    // Hostile directories: each refused with a reason, nothing written.
+    let case_json = std::fs::read_to_string(out.join("case.json")).unwrap();
+    let hostile = |name: &str, json: &str, extra: &dyn Fn(&Path)| {
+        let d = tmp.path().join(name);
+        std::fs::create_dir_all(d.join("models")).unwrap();
+        std::fs::copy(out.join("models/vessel.obj"), d.join("models/vessel.obj")).unwrap();
+        std::fs::write(d.join("case.json"), json).unwrap();
+        extra(&d);
+        d
+    };
+    let secret = model(tmp.path(), "secret.obj", TRIANGLE);
+    let cases = [
+        ("dotdot", case_json.replace("models/vessel.obj", "../secret.obj")),
+        ("absolute", case_json.replace("models/vessel.obj", &secret.display().to_string())),
+        ("mismatch", case_json.replace("\"size\": ", "\"size\": 1")),
+        ("malformed", case_json[..case_json.len() / 2].to_owned()),
+        ("wrong-format", case_json.replace("vena-case", "something-else")),
+        ("symlink", case_json.replace("models/vessel.obj", "models/link.obj")),
+        ("huge", format!("{{\"pad\": \"{}\"}}", "x".repeat(17 << 20))),
+    ];
+    let before = second.list(None).unwrap().len();
+    let files_before = stored_files(&tmp.path().join("two"));
+    for (name, json) in &cases {
+        let d = hostile(name, json, &|d: &Path| {
+            if *name == "symlink" {
+                std::os::unix::fs::symlink(&secret, d.join("models/link.obj")).unwrap();
+            }
+        });
+        let e = import(&mut second, &d).unwrap_err();
+        assert!(matches!(e, CaseError::Import { .. }), "{name}: {e}");
+    }
+    // A symbolic link as the directory's case.json itself.
+    let d = tmp.path().join("linked-json");
+    std::fs::create_dir_all(&d).unwrap();
+    std::os::unix::fs::symlink(out.join("case.json"), d.join("case.json")).unwrap();
+    assert!(import(&mut second, &d).is_err());
+    assert_eq!(second.list(None).unwrap().len(), before);
+    assert_eq!(stored_files(&tmp.path().join("two")), files_before);
+}
