@@ -35,6 +35,134 @@ pub enum Command {
     Centerline(CenterlineArgs),
     /// Split the surface into one group per vessel branch and write it (.vtp with BranchId, or .obj).
     Branches(BranchesArgs),
+    /// The surface point under a pixel of the picture `vena render` makes with the same options.
+    Pick(PickArgs),
+    /// Distances between two points (straight and along the surface), or the diameter at a point.
+    Measure(MeasureArgs),
+    /// The case library: cases, their files, notes and landmarks.
+    Case(CaseArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PickArgs {
+    /// The pixel, x,y from the picture's top-left corner (fractions allowed).
+    #[arg(long, value_parser = parse_pixel)]
+    pub pixel: [f32; 2],
+    /// Print the hit as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub render: RenderArgs,
+}
+
+fn parse_pixel(s: &str) -> Result<[f32; 2], String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("'{s}' is not x,y"))?;
+    match v[..] {
+        [x, y] if x.is_finite() && y.is_finite() => Ok([x, y]),
+        _ => Err(format!("'{s}' is not x,y")),
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct MeasureArgs {
+    pub file: PathBuf,
+    /// The first point, x,y,z in the file's coordinates (snapped to the surface).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true, requires = "to")]
+    pub from: Option<[f32; 3]>,
+    /// The second point.
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    pub to: Option<[f32; 3]>,
+    /// The vessel's diameter at this point: the section across its centreline (computed first),
+    /// or the section of least area through it where there is none.
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true, conflicts_with_all = ["from", "to"])]
+    pub at: Option<[f32; 3]>,
+    /// A third point: the angle at --to between --from and --third.
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true, requires = "from")]
+    pub third: Option<[f32; 3]>,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct CaseArgs {
+    /// The library's directory (default: $VENA_LIBRARY, else the platform's data directory).
+    #[arg(long, global = true)]
+    pub library: Option<PathBuf>,
+    #[command(subcommand)]
+    pub command: CaseCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum CaseCommand {
+    /// Make a case of model files; prints its id.
+    Add {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long)]
+        name: Option<String>,
+        /// A field, KEY=VALUE (patient pseudonym, study date, tags…); repeat for more.
+        #[arg(long = "field", value_parser = parse_key_value)]
+        fields: Vec<(String, String)>,
+        #[arg(long)]
+        note: Option<String>,
+        /// Leave the files where they are instead of copying them into the library.
+        #[arg(long)]
+        link: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The cases, newest change first; --search keeps those where every word starts a word of
+    /// any field, note, name, file, landmark or comment.
+    List {
+        #[arg(long)]
+        search: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Everything about one case.
+    Show {
+        id: i64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Add a note to a case.
+    Note { id: i64, text: String },
+    /// Add a landmark (snapped to the case's model) to a case.
+    Landmark {
+        id: i64,
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        at: [f32; 3],
+        #[arg(long)]
+        label: String,
+        #[arg(long, default_value = "")]
+        comment: String,
+        /// Keep the point as given instead of moving it to the nearest surface point.
+        #[arg(long)]
+        no_snap: bool,
+    },
+    /// Add the points (and lines) of a 3D Slicer markups file (.mrk.json) to a case.
+    Markups { id: i64, file: PathBuf },
+    /// Remove a case (its stored files go when no other case uses them).
+    Remove { id: i64 },
+    /// Write a case into a new directory: case.json, models/, .mrk.json files.
+    Export { id: i64, dir: PathBuf },
+    /// Add a case from a directory `case export` wrote; prints its id.
+    Import { dir: PathBuf },
+    /// Check the database's integrity and every stored file's hash.
+    Check,
+}
+
+fn parse_key_value(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_owned(), v.to_owned())),
+        _ => Err(format!("'{s}' is not KEY=VALUE")),
+    }
 }
 
 /// Which ends to join; shared by `vena centerline` and `vena branches`.

@@ -2,10 +2,12 @@
 //! headless. Errors print their whole chain on one line and exit with status 2.
 
 mod anatomy;
+mod case;
 mod cli;
 mod info;
 mod legend;
 mod load;
+mod measure;
 mod render;
 
 use std::process::ExitCode;
@@ -23,6 +25,9 @@ fn main() -> ExitCode {
         Some(Command::Subdivide(args)) => load::subdivide(&args),
         Some(Command::Centerline(args)) => anatomy::centerline(&args),
         Some(Command::Branches(args)) => anatomy::branches(&args),
+        Some(Command::Pick(args)) => measure::pick(&args),
+        Some(Command::Measure(args)) => measure::measure(&args),
+        Some(Command::Case(args)) => case::run(&args),
         None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };
     match result {

@@ -132,6 +132,28 @@ pub fn framed_camera(
     (Mat4::from_translation(framing.model_offset), camera, framing.radius)
 }
 
+/// Where `vena render`'s picture is seen from: the model matrix, the centre camera (with the
+/// aspect of one eye's picture) and each eye's frame. `vena pick` uses exactly this.
+pub struct PictureCamera {
+    pub model: Mat4,
+    pub centre: vena_camera::FrameCamera,
+    pub eyes: [vena_camera::FrameCamera; 2],
+}
+
+pub fn picture_camera(args: &RenderArgs, options: &RenderOptions, bounds: &vena_mesh::Bounds) -> PictureCamera {
+    let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
+    // Each eye's camera frames the model for the eye's own picture (half of it, side by side).
+    let aspect = options.stereo.mode.eye_aspect(options.size);
+    let (model, camera, radius) = framed_camera(bounds, aspect, orientation, args.ortho);
+    let eyes = options.stereo.eye_frames(&camera, radius, aspect);
+    let centre = vena_camera::FrameCamera {
+        view: camera.view_matrix(),
+        projection: camera.projection_matrix(aspect, radius),
+        orthographic: args.ortho,
+    };
+    PictureCamera { model, centre, eyes }
+}
+
 pub fn run(args: &RenderArgs) -> Result<()> {
     let start = Instant::now();
     let mut steps = Steps::new(args.timings);
@@ -192,11 +214,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         gpu_mesh.set_levels(vena_render::Levels::make(&ctx, mesh, &levels)?);
         steps.mark("levels of detail");
     }
-    let orientation = orbit(args.view, args.azimuth, args.elevation, args.roll);
-    // Each eye's camera frames the model for the eye's own picture (half of it, side by side).
-    let aspect = options.stereo.mode.eye_aspect(options.size);
-    let (model, camera, radius) = framed_camera(&mesh.bounds(), aspect, orientation, args.ortho);
-    let eyes = options.stereo.eye_frames(&camera, radius, aspect);
+    let PictureCamera { model, eyes, .. } = picture_camera(args, &options, &mesh.bounds());
     let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;

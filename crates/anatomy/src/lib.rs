@@ -436,6 +436,23 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
 }
 
 impl Centerlines {
+    /// The centreline's unit direction at the point of it nearest `p`, and how far that is.
+    pub fn tangent_near(&self, p: Vec3) -> Option<(Vec3, f32)> {
+        let mut best: Option<(Vec3, f32)> = None;
+        for branch in &self.branches {
+            for w in branch.points.windows(2) {
+                let (a, b) = (Vec3::from(w[0]), Vec3::from(w[1]));
+                let Some(dir) = (b - a).try_normalize() else { continue };
+                let t = (p - a).dot(b - a) / (b - a).length_squared();
+                let d = (a + (b - a) * t.clamp(0.0, 1.0) - p).length();
+                if best.is_none_or(|(_, e)| d < e) {
+                    best = Some((dir, d));
+                }
+            }
+        }
+        best
+    }
+
     /// All branches as one polyline shape (parry3d, with its hierarchy) and the branch of each segment.
     fn polyline(&self) -> Option<(parry3d::shape::Polyline, Vec<u32>)> {
         let mut vertices = Vec::new();

@@ -1,0 +1,136 @@
+//! `vena pick` and `vena measure`: the surface point under a pixel, and distances, diameters and
+//! angles on the surface, through vena-measure.
+
+use anyhow::{Context, Result, bail};
+use glam::Vec3;
+use serde_json::json;
+use vena_measure::{Picker, Ray, Surface, SurfacePoint};
+
+use crate::cli::{MeasureArgs, PickArgs};
+use crate::load::{SAMPLE, load};
+
+fn v(p: Vec3) -> [f32; 3] {
+    p.to_array()
+}
+
+pub fn pick(args: &PickArgs) -> Result<()> {
+    let r = &args.render;
+    let path = r.file.clone().unwrap_or_else(|| SAMPLE.into());
+    let loaded = load(&path, &r.load)?;
+    let subdivided;
+    let mesh = if r.subdivide > 0 {
+        subdivided = crate::load::subdivide_mesh(&loaded.mesh, r.subdivide, &r.how)?;
+        &subdivided
+    } else {
+        &loaded.mesh
+    };
+    let options = crate::render::options(r);
+    let [w, h] = options.size;
+    let [x, y] = args.pixel;
+    if !(0.0..w as f32).contains(&x) || !(0.0..h as f32).contains(&y) {
+        bail!("pixel {x},{y} is outside the {w}×{h} picture");
+    }
+    let camera = crate::render::picture_camera(r, &options, &mesh.bounds());
+    // Stereo pictures are picked through the centre camera (the eyes straddle it).
+    let frame = if options.stereo.mode.is_stereo() { camera.centre } else { camera.eyes[0] };
+    let clip = frame.projection * frame.view * camera.model;
+    let ray = Ray::through_pixel(clip, args.pixel, options.size).context("that pixel has no ray through it")?;
+    let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{}", path.display()))?;
+    let hit = picker.cast(&ray);
+    if args.json {
+        let out = match hit {
+            Some(h) => json!({
+                "hit": true, "point": v(h.point), "triangle": h.triangle, "normal": v(h.normal),
+                "distance": h.distance, "group": mesh.group_of_triangle(h.triangle).map(|g| mesh.groups[g].name.clone()),
+            }),
+            None => json!({ "hit": false }),
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        match hit {
+            Some(h) => println!(
+                "hit triangle {} at {:.4}, {:.4}, {:.4} (normal {:.3}, {:.3}, {:.3}), {:.4} from the camera",
+                h.triangle, h.point.x, h.point.y, h.point.z, h.normal.x, h.normal.y, h.normal.z, h.distance
+            ),
+            None => println!("no surface under pixel {x},{y}"),
+        }
+    }
+    Ok(())
+}
+
+pub fn measure(args: &MeasureArgs) -> Result<()> {
+    let loaded = load(&args.file, &args.load)?;
+    let mesh = &loaded.mesh;
+    let name = args.file.display();
+    let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{name}"))?;
+    let snap = |p: [f32; 3]| {
+        let h = picker.closest(Vec3::from(p));
+        (SurfacePoint { point: h.point, triangle: h.triangle }, h.distance)
+    };
+    let surface = || Surface::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{name}"));
+    if let Some(at) = args.at {
+        let (point, moved) = snap(at);
+        let surface = surface()?;
+        let centre = crate::anatomy::compute(&args.file, mesh, &crate::cli::EndsArgs { ends: None, source: None })
+            .ok()
+            .and_then(|c| c.tangent_near(point.point));
+        let (section, how) = match centre {
+            Some((tangent, _)) => (vena_measure::section_at(&surface, point, tangent), "across the centreline"),
+            None => (vena_measure::thinnest_section(&surface, point), "the least-area plane (no centreline)"),
+        };
+        let s = section.with_context(|| format!("{name}: no diameter at {:?}", at))?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json!({
+                    "point": v(point.point), "snapped_by": moved, "plane": how, "normal": v(s.normal), "centre": v(s.centre),
+                    "diameter": s.diameter, "min_diameter": s.min_diameter, "max_diameter": s.max_diameter,
+                    "area": s.area, "perimeter": s.perimeter,
+                }))?
+            );
+        } else {
+            println!(
+                "diameter {:.4} (circle of the same area; narrowest {:.4}, widest {:.4}), area {:.4}, perimeter {:.4}; section {how}",
+                s.diameter, s.min_diameter, s.max_diameter, s.area, s.perimeter
+            );
+        }
+        return Ok(());
+    }
+    let (Some(from), Some(to)) = (args.from, args.to) else {
+        bail!("give --from and --to (distances, and with --third an angle), or --at (a diameter)");
+    };
+    let ((a, moved_a), (b, moved_b)) = (snap(from), snap(to));
+    if let Some(third) = args.third {
+        let (c, _) = snap(third);
+        let angle = vena_measure::angle_degrees(a.point, b.point, c.point).context("two of the points are the same")?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(
+                    &json!({ "angle_degrees": angle, "points": [v(a.point), v(b.point), v(c.point)] })
+                )?
+            );
+        } else {
+            println!("angle at the second point: {angle:.3}°");
+        }
+        return Ok(());
+    }
+    let straight = (b.point - a.point).length();
+    let surface = surface()?;
+    let path = vena_measure::surface_distance(&surface, a, b, None).with_context(|| format!("{name}"))?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({
+                "from": v(a.point), "to": v(b.point), "snapped_by": [moved_a, moved_b],
+                "straight": straight, "along_surface": path.length, "path_points": path.points.len(),
+            }))?
+        );
+    } else {
+        println!(
+            "straight {straight:.4}, along the surface {:.4} (points moved onto the surface by {moved_a:.4} and {moved_b:.4})",
+            path.length
+        );
+    }
+    Ok(())
+}

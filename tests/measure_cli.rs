@@ -1,0 +1,118 @@
+//! `vena pick`, `vena measure` and `vena case` as a user runs them.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vena(args: &[&str], library: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vena")).args(args).env("VENA_LIBRARY", library).output().expect("run vena")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "vena failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// A sphere of radius 10 around (1, 2, 3), as OBJ.
+fn sphere(dir: &Path) -> std::path::PathBuf {
+    let m = vena_mesh::samples::icosphere(5);
+    let mut text = String::new();
+    for p in &m.positions {
+        let q = glam::Vec3::from(*p).normalize() * 10.0 + glam::Vec3::new(1.0, 2.0, 3.0);
+        text += &format!("v {} {} {}\n", q.x, q.y, q.z);
+    }
+    for t in &m.triangles {
+        text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    let path = dir.join("sphere.obj");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_str(&ok(out)).unwrap()
+}
+
+fn point(v: &serde_json::Value) -> glam::Vec3 {
+    let a: Vec<f32> = v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap() as f32).collect();
+    glam::Vec3::new(a[0], a[1], a[2])
+}
+
+#[test]
+fn the_centre_pixel_of_a_sphere_is_its_front_pole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    let centre = glam::Vec3::new(1.0, 2.0, 3.0);
+    for extra in [&[][..], &["--ortho"][..], &["--view", "left", "--azimuth", "30"][..]] {
+        let mut args = vec!["pick", f, "--size", "641x481", "--pixel", "320,240", "--json"];
+        args.extend_from_slice(extra);
+        let hit = json(&vena(&args, tmp.path()));
+        assert_eq!(hit["hit"], true, "{extra:?}");
+        let p = point(&hit["point"]);
+        assert!(((p - centre).length() - 10.0).abs() < 0.05, "{p}");
+        // The front pole: its normal points back along the ray, at the camera.
+        let n = point(&hit["normal"]);
+        let towards_camera = (p - centre).normalize();
+        assert!(n.dot(towards_camera) > 0.99, "{extra:?}: {n} vs {towards_camera}");
+    }
+    // A corner of the picture shows the background; a pixel outside it is refused.
+    let miss = json(&vena(&["pick", f, "--size", "641x481", "--pixel", "2,2", "--json"], tmp.path()));
+    assert_eq!(miss["hit"], false);
+    let outside = vena(&["pick", f, "--size", "641x481", "--pixel", "900,2"], tmp.path());
+    assert!(!outside.status.success() && String::from_utf8_lossy(&outside.stderr).contains("outside"));
+}
+
+#[test]
+fn measuring_a_sphere_pole_to_pole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    let m = json(&vena(&["measure", f, "--from", "1,12.5,3", "--to", "1,-9,3", "--json"], tmp.path()));
+    let along = m["along_surface"].as_f64().unwrap();
+    let straight = m["straight"].as_f64().unwrap();
+    let pi_r = std::f64::consts::PI * 10.0;
+    assert!((along - pi_r).abs() / pi_r < 0.01, "{along}");
+    assert!((straight - 20.0).abs() < 0.05, "{straight}");
+    let angle =
+        json(&vena(&["measure", f, "--from", "11,2,3", "--to", "1,12,3", "--third", "1,2,13", "--json"], tmp.path()));
+    assert!((angle["angle_degrees"].as_f64().unwrap() - 60.0).abs() < 0.5);
+    // The least-area section through a point of a sphere is a great circle's neighbour: the
+    // section through the point itself is at most the great circle.
+    let d = json(&vena(&["measure", f, "--at", "11,2,3", "--json"], tmp.path()));
+    assert!(d["diameter"].as_f64().unwrap() <= 20.01);
+}
+
+#[test]
+fn a_case_from_the_command_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let lib = tmp.path().join("lib");
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    let id = ok(&vena(
+        &["case", "add", f, "--name", "Sphere phantom", "--field", "patient=P-7", "--note", "made for a test"],
+        &lib,
+    ));
+    let id = id.trim();
+    ok(&vena(&["case", "note", id, "second reading"], &lib));
+    let saved =
+        ok(&vena(&["case", "landmark", id, "--at", "1,2,20", "--label", "top", "--comment", "north pole"], &lib));
+    assert!(saved.contains("saved landmark top"), "{saved}");
+    let shown = json(&vena(&["case", "show", id, "--json"], &lib));
+    let top =
+        shown["landmarks"][0]["position"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<_>>();
+    assert!((top[2] - 13.0).abs() < 0.05, "snapped onto the sphere: {top:?}");
+    assert_eq!(shown["notes"].as_array().unwrap().len(), 2);
+    let found = json(&vena(&["case", "list", "--search", "north", "--json"], &lib));
+    assert_eq!(found.as_array().unwrap().len(), 1);
+    let out = tmp.path().join("out");
+    ok(&vena(&["case", "export", id, out.to_str().unwrap()], &lib));
+    let id2 = ok(&vena(&["case", "import", out.to_str().unwrap()], &lib));
+    ok(&vena(&["case", "markups", id2.trim(), out.join("landmarks.mrk.json").to_str().unwrap()], &lib));
+    let again = json(&vena(&["case", "show", id2.trim(), "--json"], &lib));
+    assert_eq!(again["landmarks"].as_array().unwrap().len(), 2);
+    assert!(ok(&vena(&["case", "check"], &lib)).contains("sound"));
+    ok(&vena(&["case", "remove", id], &lib));
+    let missing = vena(&["case", "show", id], &lib);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no case"));
+}
