@@ -173,43 +173,6 @@ pub(crate) fn section_radius(surface: &Surface, p: Vec3, normal: Vec3) -> Option
 
 /// The points where the plane cuts the edges of the loop of triangles through `start`.
 fn walk_section(surface: &Surface, p: Vec3, normal: Vec3, start: u32) -> Option<Vec<Vec3>> {
-    use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
-    let side = |v: u32| (surface.positions[v as usize] - p).dot(normal) >= 0.0;
-    let point = |a: u32, b: u32| {
-        let (a, b) = (a.min(b), a.max(b));
-        let (pa, pb) = (surface.positions[a as usize], surface.positions[b as usize]);
-        let (sa, sb) = ((pa - p).dot(normal), (pb - p).dot(normal));
-        pa.lerp(pb, if sa != sb { sa / (sa - sb) } else { 0.5 })
-    };
-    let crossing = |t: u32| -> Vec<u32> {
-        let tri = surface.triangles[t as usize];
-        (0..3).filter(|&k| side(tri[k]) != side(tri[(k + 1) % 3])).map(|k| 3 * t + k as u32).collect()
-    };
-    let edge_ends = |h: u32| {
-        let tri = surface.triangles[h as usize / 3];
-        (tri[h as usize % 3], tri[(h as usize % 3 + 1) % 3])
-    };
-    let first = crossing(start);
-    let [h0, mut out] = first[..] else { return None };
-    let (a, b) = edge_ends(h0);
-    let mut ring = vec![point(a, b)];
-    for _ in 0..surface.triangles.len() {
-        let (a, b) = edge_ends(out);
-        ring.push(point(a, b));
-        let across = surface.topology.opposite[out as usize];
-        if across == BOUNDARY || across == NON_MANIFOLD {
-            return None;
-        }
-        if across == h0 {
-            ring.pop(); // back at the first edge
-            return (ring.len() >= 3).then_some(ring);
-        }
-        let next = crossing(across / 3);
-        out = match next[..] {
-            [x, y] if x == across => y,
-            [x, y] if y == across => x,
-            _ => return None,
-        };
-    }
-    None
+    let s = surface;
+    vena_mesh::section::plane_loop(&s.positions, &s.triangles, &s.topology.opposite, p, normal, start).ok()
 }

@@ -15,15 +15,25 @@ pub fn path_of(dir: &Path, hash: &str) -> PathBuf {
 /// BLAKE3 of a file's bytes, hex, and its size.
 pub fn hash_file(path: &Path) -> Result<(String, u64), CaseError> {
     let mut f = File::open(path).map_err(CaseError::io(path))?;
+    hash_through(&mut f, path, |_| Ok(()))
+}
+
+/// Reads `input` (named `name`) to its end, handing each block to `sink`; returns its hash and size.
+fn hash_through(
+    input: &mut File,
+    name: &Path,
+    mut sink: impl FnMut(&[u8]) -> Result<(), CaseError>,
+) -> Result<(String, u64), CaseError> {
     let mut hasher = blake3::Hasher::new();
     let mut buf = vec![0u8; 1 << 20];
     let mut size = 0u64;
     loop {
-        let n = f.read(&mut buf).map_err(CaseError::io(path))?;
+        let n = input.read(&mut buf).map_err(CaseError::io(name))?;
         if n == 0 {
             break;
         }
         hasher.update(&buf[..n]);
+        sink(&buf[..n])?;
         size += n as u64;
     }
     Ok((hasher.finalize().to_hex().to_string(), size))
@@ -37,20 +47,8 @@ pub fn store(dir: &Path, src: &Path) -> Result<(String, u64, bool), CaseError> {
     let tmp = tmp_dir.join(format!("{}-{}", std::process::id(), unique()));
     let result = (|| {
         let mut out = File::create(&tmp).map_err(CaseError::io(&tmp))?;
-        let mut hasher = blake3::Hasher::new();
-        let mut buf = vec![0u8; 1 << 20];
-        let mut size = 0u64;
-        loop {
-            let n = input.read(&mut buf).map_err(CaseError::io(src))?;
-            if n == 0 {
-                break;
-            }
-            hasher.update(&buf[..n]);
-            out.write_all(&buf[..n]).map_err(CaseError::io(&tmp))?;
-            size += n as u64;
-        }
+        let (hash, size) = hash_through(&mut input, src, |block| out.write_all(block).map_err(CaseError::io(&tmp)))?;
         out.sync_all().map_err(CaseError::io(&tmp))?;
-        let hash = hasher.finalize().to_hex().to_string();
         let dest = path_of(dir, &hash);
         if dest.exists() {
             std::fs::remove_file(&tmp).map_err(CaseError::io(&tmp))?;

@@ -88,15 +88,6 @@ impl Library {
         tx.commit().map_err(db)?;
         Ok(out)
     }
-
-    fn exists(&self, id: CaseId) -> Result<(), CaseError> {
-        let found: Option<i64> = self
-            .conn
-            .query_row("SELECT id FROM cases WHERE id = ?1", [id], |r| r.get(0))
-            .optional()
-            .map_err(|e| self.db(e))?;
-        found.map(|_| ()).ok_or(CaseError::NoCase(id))
-    }
 }
 
 fn sql(dir: &Path) -> impl Fn(rusqlite::Error) -> CaseError + '_ {
@@ -416,7 +407,6 @@ impl CaseStore for Library {
     }
 
     fn add_file(&mut self, id: CaseId, path: &Path, link: bool) -> Result<CaseFile, CaseError> {
-        self.exists(id)?;
         self.change(|tx, dir| {
             check_exists(tx, dir, id)?;
             let next: u32 = tx

@@ -99,9 +99,6 @@ pub fn surface_distance(
             }
         }
     }
-    if std::env::var_os("VENA_GEODESIC_STATS").is_some() {
-        eprintln!("geodesic: {pops} nodes settled, {} reached", best.len());
-    }
     let (_, last) = found.ok_or(MeasureError::NotConnected)?;
     let mut nodes = vec![];
     let mut n = last;

@@ -6,7 +6,7 @@
 
 use glam::Vec3;
 use serde::Serialize;
-use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
+use vena_mesh::section::{NoLoop, plane_loop};
 
 use crate::MeasureError;
 use crate::geodesic::SurfacePoint;
@@ -139,54 +139,13 @@ fn measure(points: Vec<Vec3>, normal: Vec3) -> Section {
 /// The points where the plane through `at` across `normal` cuts the edges of the loop of
 /// triangles through `at.triangle`.
 fn walk(s: &Surface, at: SurfacePoint, normal: Vec3) -> Result<Vec<Vec3>, MeasureError> {
-    let p = at.point;
-    let side = |v: u32| (s.positions[v as usize] - p).dot(normal) >= 0.0;
-    let point = |a: u32, b: u32| {
-        let (a, b) = (a.min(b), a.max(b));
-        let (pa, pb) = (s.positions[a as usize], s.positions[b as usize]);
-        let (sa, sb) = ((pa - p).dot(normal), (pb - p).dot(normal));
-        pa.lerp(pb, if sa != sb { sa / (sa - sb) } else { 0.5 })
-    };
-    let crossing = |t: u32| -> ([u32; 2], usize) {
-        let tri = s.triangles[t as usize];
-        let mut out = [0; 2];
-        let mut n = 0;
-        for k in 0..3 {
-            if side(tri[k]) != side(tri[(k + 1) % 3]) {
-                if n < 2 {
-                    out[n] = 3 * t + k as u32;
-                }
-                n += 1;
+    plane_loop(&s.positions, &s.triangles, &s.topology.opposite, at.point, normal, at.triangle).map_err(|e| {
+        MeasureError::NoSection(
+            match e {
+                NoLoop::Touches => ": the plane only touches the surface there",
+                NoLoop::Open => ": the plane's loop runs into an open edge of the surface",
             }
-        }
-        (out, n)
-    };
-    let ends = |h: u32| {
-        let tri = s.triangles[h as usize / 3];
-        (tri[h as usize % 3], tri[(h as usize % 3 + 1) % 3])
-    };
-    let open = || MeasureError::NoSection(": the plane's loop runs into an open edge of the surface".to_owned());
-    let ([h0, mut out], 2) = crossing(at.triangle) else {
-        return Err(MeasureError::NoSection(": the plane only touches the surface there".to_owned()));
-    };
-    let (a, b) = ends(h0);
-    let mut ring = vec![point(a, b)];
-    for _ in 0..s.triangles.len() {
-        let (a, b) = ends(out);
-        ring.push(point(a, b));
-        let across = s.topology.opposite[out as usize];
-        if across == BOUNDARY || across == NON_MANIFOLD {
-            return Err(open());
-        }
-        if across == h0 {
-            ring.pop();
-            return if ring.len() >= 3 { Ok(ring) } else { Err(open()) };
-        }
-        out = match crossing(across / 3) {
-            ([x, y], 2) if x == across => y,
-            ([x, y], 2) if y == across => x,
-            _ => return Err(open()),
-        };
-    }
-    Err(open())
+            .to_owned(),
+        )
+    })
 }

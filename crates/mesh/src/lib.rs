@@ -13,6 +13,7 @@ pub mod normals;
 pub mod orient;
 pub mod regroup;
 pub mod samples;
+pub mod section;
 pub mod simplify;
 pub mod stats;
 pub mod subdivide;
