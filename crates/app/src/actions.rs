@@ -90,7 +90,7 @@ impl VenaApp {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
             }
             Action::CancelLoad => {
-                if !self.anatomy.cancel() && !self.colouring.cancel() {
+                if !self.annotations.cancel() && !self.anatomy.cancel() && !self.colouring.cancel() {
                     self.models.cancel();
                 }
             }
@@ -102,6 +102,16 @@ impl VenaApp {
             },
             Action::BranchColours => self.colour_by_branch(!self.coloured_by_branch(), ctx),
             Action::GroupsPanel => self.groups.open = !self.groups.open,
+            Action::AnnotationsPanel => self.annotations.open = !self.annotations.open,
+            Action::Tool(t) => {
+                self.annotations.cancel();
+                self.annotations.tool = t;
+            }
+            Action::Undo => self.annotations.undo(),
+            Action::Redo => self.annotations.redo(),
+            Action::SaveView => self.save_view(None),
+            Action::CasesPanel => self.cases.open = !self.cases.open,
+            Action::SaveCase => self.save_case(ctx),
             Action::ToggleClipping => {
                 self.clipping.on = !self.clipping.on;
                 if self.clipping.on {

@@ -56,6 +56,13 @@ pub struct VenaApp {
     pub groups: crate::groups::Groups,
     /// The clipping plane (View > Clipping plane…).
     pub clipping: crate::clipping::Clipping,
+    /// Landmarks, measurements and saved views (Mark menu, Annotations panel).
+    pub annotations: crate::annotations::Annotations,
+    /// The case library (Cases panel).
+    pub cases: crate::cases::Cases,
+    pub(crate) thumbnails: crate::annotations_window::Thumbnails,
+    /// The saved view waiting for its thumbnail.
+    pub(crate) thumbnail_pending: Option<usize>,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
@@ -119,6 +126,10 @@ impl VenaApp {
             colouring: crate::colour::Colouring::default(),
             groups: crate::groups::Groups::default(),
             clipping: crate::clipping::Clipping::default(),
+            annotations: crate::annotations::Annotations::default(),
+            cases: crate::cases::Cases::default(),
+            thumbnails: crate::annotations_window::Thumbnails::default(),
+            thumbnail_pending: None,
             view,
             gpu,
             control: ViewControl::default(),
@@ -200,6 +211,7 @@ impl VenaApp {
                     if let Some(p) = model.path.clone() {
                         self.settings.remember(&p);
                     }
+                    self.case_arrived();
                 }
                 Event::Error(e) => {
                     // A benchmark cannot go on without its model: stop and report why.
@@ -213,7 +225,10 @@ impl VenaApp {
         }
         self.follow_grouping(ctx);
         self.groups.follow(self.models.shown());
-        let found = self.anatomy.poll();
+        self.annotations.follow(self.models.shown(), ctx);
+        let mut found = self.anatomy.poll();
+        found.extend(self.annotations.poll());
+        self.poll_cases(ctx);
         let anatomy = &self.anatomy;
         let coloured = self.colouring.update(self.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);
         for event in found.into_iter().chain(coloured) {
@@ -280,7 +295,13 @@ impl eframe::App for VenaApp {
             self.open(Some(p), &ctx);
         }
         self.keyboard(&ctx);
-        if self.models.busy() || self.anatomy.job().is_some() || self.colouring.job().is_some() {
+        if self.models.busy()
+            || self.anatomy.job().is_some()
+            || self.colouring.job().is_some()
+            || self.annotations.job().is_some()
+            || self.cases.busy()
+            || self.thumbnail_pending.is_some()
+        {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         self.keep_window_size(&ctx);
@@ -290,6 +311,7 @@ impl eframe::App for VenaApp {
         let draw_ms = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view_panel(ui)).inner;
         self.frame_draw_ms = draw_ms;
         self.save_when_ready(&ctx);
+        self.thumbnails_step();
         self.windows(&ctx);
         self.display.window(&ctx, frame, &mut self.settings);
         if self.quit {

@@ -5,6 +5,8 @@ use egui::{Key, Modifiers};
 use vena_camera::StandardView;
 use vena_render::ShadingMode;
 
+use crate::annotations::Tool;
+
 /// Something the user can ask for, from a key or a menu.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Action {
@@ -33,6 +35,13 @@ pub enum Action {
     CycleColourBy,
     GroupsPanel,
     ToggleClipping,
+    AnnotationsPanel,
+    Tool(Tool),
+    Undo,
+    Redo,
+    SaveView,
+    CasesPanel,
+    SaveCase,
 }
 
 impl Action {
@@ -62,6 +71,13 @@ impl Action {
             Action::BranchList => "List the branches and bifurcations with their measurements".to_owned(),
             Action::GroupsPanel => "The groups (vessels): show, hide, colour, isolate".to_owned(),
             Action::ToggleClipping => "Clipping plane on or off (Ctrl+drag in the view moves it)".to_owned(),
+            Action::AnnotationsPanel => "Landmarks, measurements and saved views".to_owned(),
+            Action::Tool(t) => format!("Clicks: {}", t.label().to_lowercase()),
+            Action::Undo => "Undo the last change to the landmarks and measurements".to_owned(),
+            Action::Redo => "Redo it".to_owned(),
+            Action::SaveView => "Save this view (camera and display settings)".to_owned(),
+            Action::CasesPanel => "The case library: search, open, save".to_owned(),
+            Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
             Action::CycleColourBy => {
                 "Colour by the next value: mean and Gaussian curvature, radius, branch, the file's arrays, none"
                     .to_owned()
@@ -125,6 +141,18 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::V, modifiers: NONE, action: Action::CycleColourBy },
     Binding { key: Key::G, modifiers: NONE, action: Action::GroupsPanel },
     Binding { key: Key::X, modifiers: NONE, action: Action::ToggleClipping },
+    Binding { key: Key::T, modifiers: NONE, action: Action::AnnotationsPanel },
+    Binding { key: Key::Z, modifiers: NONE, action: Action::Tool(Tool::Look) },
+    Binding { key: Key::P, modifiers: NONE, action: Action::Tool(Tool::Landmark) },
+    Binding { key: Key::U, modifiers: NONE, action: Action::Tool(Tool::Distance) },
+    Binding { key: Key::Y, modifiers: NONE, action: Action::Tool(Tool::SurfaceDistance) },
+    Binding { key: Key::I, modifiers: NONE, action: Action::Tool(Tool::Diameter) },
+    Binding { key: Key::J, modifiers: NONE, action: Action::Tool(Tool::Angle) },
+    Binding { key: Key::Z, modifiers: CTRL, action: Action::Undo },
+    Binding { key: Key::Y, modifiers: CTRL, action: Action::Redo },
+    Binding { key: Key::B, modifiers: CTRL, action: Action::SaveView },
+    Binding { key: Key::K, modifiers: NONE, action: Action::CasesPanel },
+    Binding { key: Key::S, modifiers: CTRL, action: Action::SaveCase },
 ];
 
 /// The key that runs `action`, for menus.

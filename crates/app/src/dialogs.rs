@@ -19,6 +19,8 @@ impl VenaApp {
         self.anatomy.list_window(ctx);
         self.groups.window(ctx, self.settings.render.material.color);
         self.clipping.window(ctx, self.scene.as_ref());
+        self.annotations_window(ctx);
+        self.cases_window(ctx);
         if !self.errors.is_empty() {
             let mut dismiss = false;
             egui::Window::new("Problem").collapsible(false).resizable(false).show(ctx, |ui| {

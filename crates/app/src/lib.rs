@@ -1,13 +1,16 @@
 //! `vena-app` owns the interactive viewer: the eframe window, menus and status bar, the 3D view
 //! (drawn by vena-render at the view's physical pixel size), the arcball, free camera and HUD pads,
-//! background loading, the vessel centrelines' display, colour by value, per-group display, the clipping plane, settings, help and licences. Only the `vena` binary depends on it, so the
+//! background loading, the vessel centrelines' display, colour by value, per-group display, the clipping plane, landmarks, measurements, saved views and the case library, settings, help and licences. Only the `vena` binary depends on it, so the
 //! headless paths never link egui or winit.
 
 mod actions;
 pub mod anatomy;
+pub mod annotations;
+mod annotations_window;
 pub mod app;
 mod benchmark;
 pub mod bindings;
+pub mod cases;
 pub mod clipping;
 pub mod colour;
 mod dialogs;
@@ -19,6 +22,7 @@ pub mod hud;
 pub mod labels;
 pub mod licences;
 pub mod loader;
+mod mark_menu;
 pub mod menus;
 pub mod models;
 pub mod scene;
@@ -26,6 +30,7 @@ pub mod settings;
 pub mod view3d;
 pub mod view_input;
 mod view_panel;
+pub mod view_state;
 
 use std::path::PathBuf;
 

@@ -22,6 +22,7 @@ pub const CLIPPING_ITEM: &str = "Clipping plane…";
 pub const SUBDIVIDE: &str = "Subdivide";
 pub const STEREO: &str = "Stereo";
 pub const ANATOMY: &str = "Anatomy";
+pub const MARK: &str = "Mark";
 pub const HELP: &str = "Help";
 
 /// Every menu, submenu and window-opening item as the help writes it ("View > Shading").
@@ -41,6 +42,7 @@ pub const MENU_PATHS: &[&str] = &[
     "Subdivide",
     "Stereo",
     "Anatomy",
+    "Mark",
     "Help",
 ];
 
@@ -53,6 +55,7 @@ impl VenaApp {
             ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui, &ctx));
             ui.menu_button(STEREO, |ui| self.stereo_menu(ui, &ctx));
             ui.menu_button(ANATOMY, |ui| self.anatomy_menu(ui, &ctx));
+            ui.menu_button(MARK, |ui| self.mark_menu(ui, &ctx));
             ui.menu_button(HELP, |ui| {
                 self.menu_item(ui, Action::ToggleHelp, &ctx);
                 if ui.button("Licences").clicked() {
@@ -351,6 +354,14 @@ impl VenaApp {
             {
                 self.anatomy.cancel();
             }
+            if let Some((label, (stage, fraction))) = self.annotations.job()
+                && progress_row(ui, &format!("{stage}: {label}…"), fraction)
+            {
+                self.annotations.cancel();
+            }
+            if let Some((label, (stage, _))) = self.cases.job() {
+                ui.label(format!("{stage}: {label}…"));
+            }
             if cancel {
                 self.models.cancel();
             }
@@ -366,7 +377,7 @@ fn progress_row(ui: &mut egui::Ui, what: &str, fraction: f32) -> bool {
     ui.button("Cancel").clicked()
 }
 
-fn shortcut_text(action: Action) -> String {
+pub(crate) fn shortcut_text(action: Action) -> String {
     shortcut(action).map(key_text).unwrap_or_default()
 }
 

@@ -52,6 +52,10 @@ impl VenaApp {
             }
             input.drag_started = None;
         }
+        let message = self.annotate(ui, &response, rect, &mut input);
+        if let Some(m) = message {
+            self.notify(m);
+        }
         if let Some(scene) = &mut self.scene {
             let outcome = self.control.apply(scene, rect, &input, self.settings.hud, self.settings.camera_speed);
             if outcome.animate {
@@ -84,6 +88,7 @@ impl VenaApp {
                 if !self.settings.stereo.on {
                     let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
                     self.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
+                    self.annotations.paint(&painter, rect, scene);
                 }
                 if options.color_by.is_some() {
                     self.colouring.legend(&painter, rect, model.generation);
@@ -121,6 +126,44 @@ impl VenaApp {
             hud::paint(&painter, &hud::pads(rect), self.control.pad_active);
         }
         draw_ms
+    }
+}
+
+impl VenaApp {
+    /// Clicks place marks with the current tool (or select a landmark); a drag that starts on a
+    /// landmark moves it along the surface instead of turning the model. Returns a message for
+    /// the user, if any.
+    fn annotate(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        rect: egui::Rect,
+        input: &mut InputFrame,
+    ) -> Option<String> {
+        let scene = self.scene.as_ref()?;
+        let on_pad = |p: egui::Pos2| self.settings.hud && hud::hit(&hud::pads(rect), p).is_some();
+        if let Some((p, Button::Primary)) = input.drag_started
+            && !on_pad(p)
+            && self.annotations.begin_drag(scene, rect, p)
+        {
+            input.drag_started = None;
+        }
+        if self.annotations.dragging() {
+            if let Some(p) = input.pointer {
+                self.annotations.drag_to(scene, rect, p);
+            }
+            if !input.any_down {
+                self.annotations.end_drag();
+            }
+            input.drag_started = None;
+            return None;
+        }
+        let p = response.interact_pointer_pos().filter(|_| response.clicked()).filter(|&p| !on_pad(p))?;
+        let centerlines = self.models.shown().and_then(|m| match self.anatomy.of(m.shape) {
+            crate::anatomy::Known::Done(c) => Some(c),
+            _ => None,
+        });
+        self.annotations.click(scene, rect, p, centerlines, ui.ctx())
     }
 }
 

@@ -187,6 +187,8 @@ pub trait CaseStore {
     /// name, file name, landmark or comment; newest change first.
     fn list(&self, search: Option<&str>) -> Result<Vec<CaseSummary>, CaseError>;
     fn case(&self, id: CaseId) -> Result<Case, CaseError>;
+    /// The case's thumbnail (a small PNG), without the rest of it.
+    fn thumbnail(&self, id: CaseId) -> Result<Option<Vec<u8>>, CaseError>;
     fn add_note(&mut self, id: CaseId, text: &str) -> Result<(), CaseError>;
     fn add_landmark(&mut self, id: CaseId, landmark: &Landmark) -> Result<(), CaseError>;
     fn set_fields(

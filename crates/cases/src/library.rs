@@ -360,6 +360,14 @@ impl CaseStore for Library {
         Ok(Case { id, name, created, modified, fields, notes, files, landmarks, measurements, views, thumbnail })
     }
 
+    fn thumbnail(&self, id: CaseId) -> Result<Option<Vec<u8>>, CaseError> {
+        self.conn
+            .query_row("SELECT thumbnail FROM cases WHERE id = ?1", [id], |r| r.get(0))
+            .optional()
+            .map_err(|e| self.db(e))?
+            .ok_or(CaseError::NoCase(id))
+    }
+
     fn add_note(&mut self, id: CaseId, text: &str) -> Result<(), CaseError> {
         if text.trim().is_empty() {
             return Err(CaseError::Invalid("the note is empty".to_owned()));

@@ -105,6 +105,8 @@ fn cases_are_added_found_annotated_and_removed() {
         (annotations.landmarks, annotations.measurements, annotations.views)
     );
     assert_eq!(case.thumbnail, Some(vec![9, 9]));
+    assert_eq!(lib.thumbnail(a).unwrap(), Some(vec![9, 9]));
+    assert_eq!(lib.thumbnail(b).unwrap(), None);
 
     // Removing one case keeps the file the other still uses; removing both lets it go.
     lib.remove(a).unwrap();

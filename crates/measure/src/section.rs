@@ -39,9 +39,10 @@ pub fn section_at(surface: &Surface, at: SurfacePoint, normal: Vec3) -> Result<S
     Ok(measure(ring, normal))
 }
 
-/// The section of least area through `at`: planes whose normals lie within 60° of the surface's
-/// tangent plane there (so they cut across the wall), searched on a coarse grid of directions and
-/// then refined around the best.
+/// The section of least area through `at`: planes whose normals lie within 25° of the surface's
+/// tangent plane there, so each plane nearly holds the wall's normal and cuts across the vessel
+/// (a plane nearer the tangent plane would cut off a small cap of the wall), searched on a coarse
+/// grid of directions and then refined around the best.
 pub fn thinnest_section(surface: &Surface, at: SurfacePoint) -> Result<Section, MeasureError> {
     surface.check(at.triangle)?;
     let [a, b, c] = surface.corners(at.triangle);
@@ -63,10 +64,11 @@ pub fn thinnest_section(surface: &Surface, at: SurfacePoint) -> Result<Section, 
             *best = Some(f);
         }
     };
-    let (turns, tilts) = (36, 7);
+    const MAX_TILT: f32 = 25.0 * std::f32::consts::PI / 180.0;
+    let (turns, tilts) = (36, 5);
     for i in 0..turns {
         for j in 0..tilts {
-            let tilt = (j as f32 / (tilts - 1) as f32 - 0.5) * 120f32.to_radians();
+            let tilt = (j as f32 / (tilts - 1) as f32 * 2.0 - 1.0) * MAX_TILT;
             keep(&mut best, try_plane(i as f32 / turns as f32 * std::f32::consts::PI, tilt));
         }
     }
@@ -79,7 +81,7 @@ pub fn thinnest_section(surface: &Surface, at: SurfacePoint) -> Result<Section, 
     while step > 0.05f32.to_radians() {
         let before = best;
         for (dt, dl) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
-            keep(&mut best, try_plane(turn + dt, (tilt + dl).clamp(-1.4, 1.4)));
+            keep(&mut best, try_plane(turn + dt, (tilt + dl).clamp(-MAX_TILT, MAX_TILT)));
         }
         if best == before {
             step *= 0.5;

@@ -1,0 +1,489 @@
+//! Marks on the model: landmarks placed by clicking on the surface (labelled, commented, dragged
+//! along it), measurements (straight and along-surface distances, diameters, angles) and saved
+//! views, with undo and redo. Picking goes through vena-measure's hierarchy, built in a worker for
+//! the model on screen; distances along the surface and diameters are measured in workers too.
+//! Points are kept in the model file's own coordinates.
+
+use std::sync::Arc;
+
+use glam::Vec3;
+use vena_cases::{Landmark, Measurement, MeasurementKind, SavedView};
+use vena_measure::{Hit, Picker, Ray, Surface, SurfacePoint};
+
+use crate::loader::{Job, JobError, Model};
+use crate::models::Event;
+use crate::scene::Scene;
+
+/// What a click in the view does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Clicks select landmarks; drags turn the model.
+    #[default]
+    Look,
+    Landmark,
+    Distance,
+    SurfaceDistance,
+    Diameter,
+    Angle,
+}
+
+impl Tool {
+    pub const ALL: [Tool; 6] =
+        [Tool::Look, Tool::Landmark, Tool::Distance, Tool::SurfaceDistance, Tool::Diameter, Tool::Angle];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Tool::Look => "Look (clicks select landmarks)",
+            Tool::Landmark => "Place landmarks",
+            Tool::Distance => "Measure a straight distance (two clicks)",
+            Tool::SurfaceDistance => "Measure a distance along the surface (two clicks)",
+            Tool::Diameter => "Measure the vessel's diameter (one click)",
+            Tool::Angle => "Measure an angle (three clicks, the vertex second)",
+        }
+    }
+
+    fn points(self) -> usize {
+        match self {
+            Tool::Look => 0,
+            Tool::Landmark | Tool::Diameter => 1,
+            Tool::Distance | Tool::SurfaceDistance => 2,
+            Tool::Angle => 3,
+        }
+    }
+}
+
+/// The hierarchy and edge structure of one model (by generation).
+struct Geometry {
+    generation: u64,
+    picker: Arc<Picker>,
+    surface: Arc<Surface>,
+}
+
+/// One state of the marks, for undo.
+#[derive(Clone, PartialEq, Default)]
+struct Snapshot {
+    landmarks: Vec<Landmark>,
+    measurements: Vec<Measurement>,
+    shapes: Vec<Vec<Vec3>>,
+}
+
+#[derive(Default)]
+pub struct Annotations {
+    pub tool: Tool,
+    pub landmarks: Vec<Landmark>,
+    pub measurements: Vec<Measurement>,
+    /// What each measurement draws: its path along the surface, its section, its segments.
+    shapes: Vec<Vec<Vec3>>,
+    pub views: Vec<SavedView>,
+    /// The selected landmark.
+    pub selected: Option<usize>,
+    /// Points clicked so far for the measurement being made.
+    pub pending: Vec<Vec3>,
+    geometry: Option<Geometry>,
+    geometry_job: Option<(u64, Job<Geometry>)>,
+    measure_job: Option<Job<(Measurement, Vec<Vec3>)>>,
+    undo: Vec<Snapshot>,
+    redo: Vec<Snapshot>,
+    /// The landmark being dragged along the surface.
+    dragging: Option<usize>,
+    /// Changes since the case was last saved.
+    pub unsaved: bool,
+    pub open: bool,
+}
+
+impl Annotations {
+    /// Starts building the model's hierarchy when it has none yet.
+    pub fn follow(&mut self, model: Option<&Model>, ctx: &egui::Context) {
+        let Some(model) = model else { return };
+        let generation = model.generation;
+        if self.geometry.as_ref().is_some_and(|g| g.generation == generation)
+            || self.geometry_job.as_ref().is_some_and(|(g, _)| *g == generation)
+        {
+            return;
+        }
+        if let Some((_, old)) = self.geometry_job.take() {
+            old.cancel();
+        }
+        let mesh = model.mesh.clone();
+        let job = Job::spawn("picking", "Building the picking hierarchy", ctx.clone(), move |_, progress| {
+            let fail = |e: vena_measure::MeasureError| JobError::Failed(format!("The surface cannot be picked: {e}."));
+            let picker = Picker::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
+            progress.set("Numbering the edges", 0.5);
+            let surface = Surface::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
+            Ok(Geometry { generation, picker: Arc::new(picker), surface: Arc::new(surface) })
+        });
+        self.geometry_job = Some((generation, job));
+    }
+
+    /// Whether picking works for `model` now.
+    pub fn ready(&self, model: &Model) -> bool {
+        self.geometry.as_ref().is_some_and(|g| g.generation == model.generation)
+    }
+
+    pub fn job(&self) -> Option<(&str, (String, f32))> {
+        match (&self.measure_job, &self.geometry_job) {
+            (Some(j), _) => Some((j.label(), j.progress())),
+            (None, Some((_, j))) => Some((j.label(), j.progress())),
+            (None, None) => None,
+        }
+    }
+
+    /// What finished since the last poll.
+    pub fn poll(&mut self) -> Vec<Event> {
+        let mut events = Vec::new();
+        if let Some(result) = self.geometry_job.as_ref().and_then(|(_, j)| j.poll()) {
+            self.geometry_job = None;
+            match result {
+                Ok(g) => self.geometry = Some(g),
+                Err(JobError::Cancelled) => {}
+                Err(e) => events.push(Event::Error(e.to_string())),
+            }
+        }
+        if let Some(result) = self.measure_job.as_ref().and_then(Job::poll) {
+            self.measure_job = None;
+            match result {
+                Ok((m, shape)) => {
+                    self.remember();
+                    self.measurements.push(m);
+                    self.shapes.push(shape);
+                }
+                Err(JobError::Cancelled) => {}
+                Err(e) => events.push(Event::Error(e.to_string())),
+            }
+        }
+        events
+    }
+
+    /// Cancels a measurement in progress (Esc); whether there was one.
+    pub fn cancel(&mut self) -> bool {
+        let had = self.measure_job.is_some() || !self.pending.is_empty();
+        if let Some(j) = self.measure_job.take() {
+            j.cancel();
+        }
+        self.pending.clear();
+        had
+    }
+
+    /// Forgets everything (another model was opened).
+    pub fn clear(&mut self) {
+        self.cancel();
+        *self = Annotations { open: self.open, tool: self.tool, geometry: self.geometry.take(), ..Default::default() };
+    }
+
+    /// The surface under a point of the view (in points), in the model's coordinates.
+    pub fn pick(&self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<Hit> {
+        let g = self.geometry.as_ref()?;
+        g.picker.cast(&view_ray(scene, rect, at)?)
+    }
+
+    fn remember(&mut self) {
+        self.undo.push(self.snapshot());
+        self.redo.clear();
+        self.unsaved = true;
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            landmarks: self.landmarks.clone(),
+            measurements: self.measurements.clone(),
+            shapes: self.shapes.clone(),
+        }
+    }
+
+    fn restore(&mut self, s: Snapshot) {
+        (self.landmarks, self.measurements, self.shapes) = (s.landmarks, s.measurements, s.shapes);
+        self.selected = self.selected.filter(|&k| k < self.landmarks.len());
+        self.unsaved = true;
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    pub fn undo(&mut self) {
+        if let Some(s) = self.undo.pop() {
+            self.redo.push(self.snapshot());
+            self.restore(s);
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if let Some(s) = self.redo.pop() {
+            self.undo.push(self.snapshot());
+            self.restore(s);
+        }
+    }
+
+    /// Replaces the marks (a case was opened); undo starts afresh.
+    pub fn set(&mut self, landmarks: Vec<Landmark>, measurements: Vec<Measurement>, views: Vec<SavedView>) {
+        self.cancel();
+        self.shapes = measurements.iter().map(|m| m.points.iter().map(|p| vec3(*p)).collect()).collect();
+        (self.landmarks, self.measurements, self.views) = (landmarks, measurements, views);
+        (self.undo, self.redo, self.selected, self.unsaved) = (Vec::new(), Vec::new(), None, false);
+    }
+
+    pub fn rename(&mut self, k: usize, label: String, comment: String) {
+        if let Some(l) = self.landmarks.get(k)
+            && (l.label != label || l.comment != comment)
+        {
+            self.remember();
+            (self.landmarks[k].label, self.landmarks[k].comment) = (label, comment);
+        }
+    }
+
+    pub fn delete_landmark(&mut self, k: usize) {
+        if k < self.landmarks.len() {
+            self.remember();
+            self.landmarks.remove(k);
+            self.selected = None;
+        }
+    }
+
+    pub fn delete_measurement(&mut self, k: usize) {
+        if k < self.measurements.len() {
+            self.remember();
+            self.measurements.remove(k);
+            self.shapes.remove(k);
+        }
+    }
+
+    /// A label not in use yet: `prefix` and the next number.
+    fn next_label(&self, prefix: &str) -> String {
+        let used =
+            |s: &str| self.landmarks.iter().any(|l| l.label == s) || self.measurements.iter().any(|m| m.label == s);
+        (1..).map(|n| format!("{prefix}{n}")).find(|s| !used(s)).unwrap_or_default()
+    }
+
+    /// A click at `at` in the view with the current tool; `centerlines` give diameters their plane.
+    pub fn click(
+        &mut self,
+        scene: &Scene,
+        rect: egui::Rect,
+        at: egui::Pos2,
+        centerlines: Option<Arc<vena_anatomy::Centerlines>>,
+        ctx: &egui::Context,
+    ) -> Option<String> {
+        if self.tool == Tool::Look {
+            self.selected = self.landmark_at(scene, rect, at);
+            return None;
+        }
+        if self.geometry.is_none() {
+            return Some("The surface is still being prepared for picking: try again in a moment.".to_owned());
+        }
+        let hit = self.pick(scene, rect, at)?;
+        if self.measure_job.is_some() {
+            return Some("A measurement is being made: wait for it, or press Esc.".to_owned());
+        }
+        self.pending.push(hit.point);
+        if self.pending.len() < self.tool.points() {
+            return None;
+        }
+        let points: Vec<Vec3> = std::mem::take(&mut self.pending);
+        match self.tool {
+            Tool::Look => {}
+            Tool::Landmark => {
+                self.remember();
+                let label = self.next_label("L");
+                self.landmarks.push(Landmark { label, comment: String::new(), position: as_f64(hit.point), file: 0 });
+                self.selected = Some(self.landmarks.len() - 1);
+            }
+            Tool::Distance => {
+                self.remember();
+                let m = measurement(
+                    MeasurementKind::Distance,
+                    self.next_label("D"),
+                    (points[1] - points[0]).length(),
+                    "mm",
+                    &points,
+                );
+                self.measurements.push(m);
+                self.shapes.push(points);
+            }
+            Tool::Angle => {
+                let Some(a) = vena_measure::angle_degrees(points[0], points[1], points[2]) else {
+                    return Some("Two of the angle's points are the same.".to_owned());
+                };
+                self.remember();
+                self.measurements.push(measurement(MeasurementKind::Angle, self.next_label("A"), a, "deg", &points));
+                self.shapes.push(points);
+            }
+            Tool::SurfaceDistance | Tool::Diameter => {
+                let g = self.geometry.as_ref()?;
+                let (surface, picker, tool) = (g.surface.clone(), g.picker.clone(), self.tool);
+                let label = self.next_label(if tool == Tool::Diameter { "Ø" } else { "S" });
+                let what = if tool == Tool::Diameter { "the diameter" } else { "the distance along the surface" };
+                self.measure_job = Some(Job::spawn(what, "Measuring", ctx.clone(), move |cancel, _| {
+                    let at = |p: Vec3| {
+                        let h = picker.closest(p);
+                        SurfacePoint { point: h.point, triangle: h.triangle }
+                    };
+                    let fail = |e: vena_measure::MeasureError| match e {
+                        vena_measure::MeasureError::Cancelled => JobError::Cancelled,
+                        e => JobError::Failed(format!("No measurement: {e}.")),
+                    };
+                    if tool == Tool::SurfaceDistance {
+                        let path =
+                            vena_measure::surface_distance(&surface, at(points[0]), at(points[1]), Some(&cancel))
+                                .map_err(fail)?;
+                        let m = measurement(MeasurementKind::SurfaceDistance, label, path.length, "mm", &points);
+                        return Ok((m, path.points));
+                    }
+                    let p = at(points[0]);
+                    let section = match centerlines.as_ref().and_then(|c| c.tangent_near(p.point)) {
+                        Some((tangent, _)) => vena_measure::section_at(&surface, p, tangent),
+                        None => vena_measure::thinnest_section(&surface, p),
+                    }
+                    .map_err(fail)?;
+                    let mut m = measurement(MeasurementKind::Diameter, label, section.diameter, "mm", &points);
+                    m.comment = format!(
+                        "narrowest {:.2}, widest {:.2} mm, area {:.2} mm²",
+                        section.min_diameter, section.max_diameter, section.area
+                    );
+                    let mut ring = section.points;
+                    ring.push(ring[0]);
+                    Ok((m, ring))
+                }));
+            }
+        }
+        None
+    }
+
+    /// The landmark drawn within a few points of `at`.
+    fn landmark_at(&self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<usize> {
+        self.landmarks
+            .iter()
+            .enumerate()
+            .filter_map(|(k, l)| to_screen(scene, rect, vec3(l.position)).map(|s| (k, s.distance(at))))
+            .filter(|&(_, d)| d < 8.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(k, _)| k)
+    }
+
+    /// A drag starting at `at`: takes it (returns true) when it starts on a landmark, which then
+    /// follows the pointer along the surface.
+    pub fn begin_drag(&mut self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> bool {
+        let Some(k) = self.landmark_at(scene, rect, at) else { return false };
+        self.remember();
+        self.dragging = Some(k);
+        self.selected = Some(k);
+        true
+    }
+
+    pub fn drag_to(&mut self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) {
+        if let (Some(k), Some(hit)) = (self.dragging, self.pick(scene, rect, at)) {
+            self.landmarks[k].position = as_f64(hit.point);
+        }
+    }
+
+    pub fn end_drag(&mut self) {
+        self.dragging = None;
+    }
+
+    pub fn dragging(&self) -> bool {
+        self.dragging.is_some()
+    }
+
+    /// Draws the landmarks, the measurements and the points clicked so far over the view.
+    /// Marks hidden behind the surface are drawn faint.
+    pub fn paint(&self, painter: &egui::Painter, rect: egui::Rect, scene: &Scene) {
+        let visible = |p: Vec3| -> bool {
+            let (Some(g), Some(ray)) =
+                (&self.geometry, to_screen(scene, rect, p).and_then(|s| view_ray(scene, rect, s)))
+            else {
+                return true;
+            };
+            g.picker.cast(&ray).is_none_or(|h| h.distance >= (p - ray.origin).length() - scene.radius * 2e-3)
+        };
+        let font = egui::FontId::proportional(13.0);
+        let outline = egui::Stroke::new(3.0, egui::Color32::from_black_alpha(170));
+        for (m, shape) in self.measurements.iter().zip(&self.shapes) {
+            let colour = egui::Color32::from_rgb(255, 210, 80);
+            let screen: Vec<Option<egui::Pos2>> = shape.iter().map(|&p| to_screen(scene, rect, p)).collect();
+            for w in screen.windows(2) {
+                if let [Some(a), Some(b)] = w {
+                    painter.line_segment([*a, *b], outline);
+                    painter.line_segment([*a, *b], egui::Stroke::new(1.5, colour));
+                }
+            }
+            let anchor = if m.kind == MeasurementKind::Angle { screen.get(1) } else { screen.get(screen.len() / 2) };
+            if let Some(Some(at)) = anchor {
+                let text = format!("{} {}", m.label, value_text(m));
+                painter.text(*at + egui::vec2(7.0, -7.0), egui::Align2::LEFT_BOTTOM, text, font.clone(), colour);
+            }
+        }
+        for (k, l) in self.landmarks.iter().enumerate() {
+            let p = vec3(l.position);
+            let Some(s) = to_screen(scene, rect, p) else { continue };
+            let shown = visible(p);
+            let selected = self.selected == Some(k);
+            let colour = match (selected, shown) {
+                (true, _) => egui::Color32::from_rgb(80, 200, 255),
+                (false, true) => egui::Color32::from_rgb(240, 80, 60),
+                (false, false) => egui::Color32::from_rgba_unmultiplied(240, 80, 60, 90),
+            };
+            painter.circle(s, if selected { 6.5 } else { 5.0 }, colour, egui::Stroke::new(1.5, egui::Color32::WHITE));
+            painter.text(s + egui::vec2(8.0, -6.0), egui::Align2::LEFT_BOTTOM, &l.label, font.clone(), colour);
+        }
+        for &p in &self.pending {
+            if let Some(s) = to_screen(scene, rect, p) {
+                painter.circle(
+                    s,
+                    4.0,
+                    egui::Color32::from_rgb(255, 210, 80),
+                    egui::Stroke::new(1.0, egui::Color32::BLACK),
+                );
+            }
+        }
+    }
+}
+
+fn as_f64(p: Vec3) -> [f64; 3] {
+    p.to_array().map(f64::from)
+}
+
+fn measurement(kind: MeasurementKind, label: String, value: f32, unit: &str, points: &[Vec3]) -> Measurement {
+    Measurement {
+        kind,
+        label,
+        comment: String::new(),
+        points: points.iter().map(|&p| as_f64(p)).collect(),
+        value: f64::from(value),
+        unit: unit.to_owned(),
+        file: 0,
+    }
+}
+
+/// How a measurement reads.
+pub fn value_text(m: &Measurement) -> String {
+    match m.kind {
+        MeasurementKind::Angle => format!("{:.1}°", m.value),
+        _ => format!("{:.2} {}", m.value, m.unit),
+    }
+}
+
+fn vec3(p: [f64; 3]) -> Vec3 {
+    Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)
+}
+
+/// Where a model point is drawn in the view, if in front of the camera.
+fn to_screen(scene: &Scene, rect: egui::Rect, p: Vec3) -> Option<egui::Pos2> {
+    let aspect = rect.width().max(1.0) / rect.height().max(1.0);
+    let ndc = scene.project(p, aspect);
+    (ndc.z > 0.0 && ndc.z < 1.0 && ndc.x.is_finite()).then(|| {
+        egui::pos2(rect.min.x + (ndc.x + 1.0) * 0.5 * rect.width(), rect.min.y + (1.0 - ndc.y) * 0.5 * rect.height())
+    })
+}
+
+/// The ray through a point of the view, in the model's coordinates (through the centre camera
+/// in stereo).
+fn view_ray(scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<Ray> {
+    let aspect = rect.width().max(1.0) / rect.height().max(1.0);
+    let f = scene.frame(aspect);
+    let x = (at.x - rect.left()) / rect.width().max(1.0) * 2.0 - 1.0;
+    let y = 1.0 - (at.y - rect.top()) / rect.height().max(1.0) * 2.0;
+    Ray::through_ndc(f.projection * f.view * scene.model_matrix(), x, y)
+}

@@ -1,0 +1,250 @@
+//! Landmarks, measurements, saved views and cases in the real viewer (egui_kittest, lavapipe):
+//! placed by clicks, edited, dragged, deleted, undone, saved in a case and opened again.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+mod common;
+
+use common::{drop_file, shared};
+use egui::{Key, Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use vena_app::annotations::Tool;
+use vena_app::settings::SettingsStore;
+use vena_app::{Startup, VenaApp};
+
+fn wait_until(h: &mut Harness<'_, VenaApp>, what: &str, done: impl Fn(&VenaApp) -> bool) {
+    let start = Instant::now();
+    while !done(h.state()) {
+        assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for {what}");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.run_steps(3);
+}
+
+/// The Aneurisk artery, ready to be picked on.
+fn artery(library: Option<PathBuf>) -> Harness<'static, VenaApp> {
+    let file = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let mut h = Harness::builder().wgpu().with_size(Vec2::new(900.0, 650.0)).build_eframe(move |cc| {
+        assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
+        let mut app = VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(file)));
+        app.cases.dir = library;
+        app
+    });
+    wait_until(&mut h, "the model and its picking", |app| {
+        app.shown().is_some_and(|m| app.annotations.ready(m)) && app.frames_drawn > 0
+    });
+    h
+}
+
+fn click(h: &mut Harness<'_, VenaApp>, pos: Pos2) {
+    let button = egui::PointerButton::Primary;
+    for e in [
+        egui::Event::PointerMoved(pos),
+        egui::Event::PointerButton { pos, button, pressed: true, modifiers: egui::Modifiers::NONE },
+        egui::Event::PointerButton { pos, button, pressed: false, modifiers: egui::Modifiers::NONE },
+    ] {
+        h.event(e);
+        h.step();
+    }
+    h.run_steps(2);
+}
+
+fn drag(h: &mut Harness<'_, VenaApp>, from: Pos2, to: Pos2) {
+    let button = egui::PointerButton::Primary;
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(egui::Event::PointerButton { pos: from, button, pressed: true, modifiers: egui::Modifiers::NONE });
+    h.step();
+    for k in 1..=8 {
+        h.event(egui::Event::PointerMoved(from + (to - from) * (k as f32 / 8.0)));
+        h.step();
+    }
+    h.event(egui::Event::PointerButton { pos: to, button, pressed: false, modifiers: egui::Modifiers::NONE });
+    h.run_steps(3);
+}
+
+/// The point of the artery under the view's centre, found by the app's own picking.
+fn centre_hit(h: &Harness<'_, VenaApp>) -> (Pos2, glam::Vec3) {
+    let app = h.state();
+    let rect = app.view_rect;
+    let hit =
+        app.annotations.pick(app.scene.as_ref().unwrap(), rect, rect.center()).expect("the artery is under the centre");
+    (rect.center(), hit.point)
+}
+
+fn position(app: &VenaApp, k: usize) -> glam::Vec3 {
+    let p = app.annotations.landmarks[k].position;
+    glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)
+}
+
+#[test]
+fn landmarks_are_placed_edited_dragged_deleted_and_undone() {
+    let mut h = artery(None);
+    let (centre, surface_point) = centre_hit(&h);
+    h.key_press(Key::P);
+    h.run_steps(2);
+    assert_eq!(h.state().annotations.tool, Tool::Landmark);
+    click(&mut h, centre);
+    assert_eq!(h.state().annotations.landmarks.len(), 1, "a click placed a landmark");
+    let placed = position(h.state(), 0);
+    assert!((placed - surface_point).length() < 1e-3, "on the surface under the click: {placed} vs {surface_point}");
+    assert_eq!(h.state().annotations.landmarks[0].label, "L1");
+    // A second one, numbered on.
+    click(&mut h, centre + Vec2::new(12.0, 30.0));
+    assert_eq!(h.state().annotations.landmarks.len(), 2);
+    assert_eq!(h.state().annotations.landmarks[1].label, "L2");
+
+    // The panel lists them; its Delete removes one, Ctrl+Z brings it back.
+    h.key_press(Key::T);
+    h.run_steps(3);
+    assert!(h.state().annotations.open);
+    h.get_all_by_label("Delete").next().expect("a Delete button per landmark").click();
+    h.run_steps(3);
+    assert_eq!(h.state().annotations.landmarks.len(), 1);
+    assert_eq!(h.state().annotations.landmarks[0].label, "L2");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().annotations.landmarks.len(), 2, "undone");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Y);
+    h.run_steps(2);
+    assert_eq!(h.state().annotations.landmarks.len(), 1, "redone");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+
+    // Renamed with a comment (as the panel's fields do), and undone.
+    h.state_mut().annotations.rename(0, "neck".into(), "aneurysm neck".into());
+    assert_eq!(h.state().annotations.landmarks[0].label, "neck");
+    h.key_press(Key::T); // the panel closes
+    h.run_steps(2);
+
+    // Dragging the landmark moves it along the surface; the model does not turn.
+    let rotation = h.state().scene.as_ref().unwrap().model_rotation;
+    h.key_press(Key::Z);
+    drag(&mut h, centre, centre + Vec2::new(0.0, -25.0));
+    let moved = position(h.state(), 0);
+    assert!((moved - placed).length() > 0.2, "the landmark moved: {placed} → {moved}");
+    assert_eq!(h.state().scene.as_ref().unwrap().model_rotation, rotation, "the drag did not turn the model");
+    let app = h.state();
+    let at = app.annotations.pick(app.scene.as_ref().unwrap(), app.view_rect, centre + Vec2::new(0.0, -25.0)).unwrap();
+    assert!((at.point - moved).length() < 1e-3, "it lies on the surface under the pointer");
+}
+
+#[test]
+fn distances_angles_and_diameters_are_measured_by_clicks() {
+    let mut h = artery(None);
+    let (centre, _) = centre_hit(&h);
+    let (a, b) = (centre + Vec2::new(0.0, -40.0), centre + Vec2::new(0.0, 40.0));
+    h.key_press(Key::U);
+    click(&mut h, a);
+    click(&mut h, b);
+    let (pa, pb) = {
+        let app = h.state();
+        let s = app.scene.as_ref().unwrap();
+        (
+            app.annotations.pick(s, app.view_rect, a).unwrap().point,
+            app.annotations.pick(s, app.view_rect, b).unwrap().point,
+        )
+    };
+    let m = &h.state().annotations.measurements;
+    assert_eq!(m.len(), 1);
+    assert!((m[0].value as f32 - (pb - pa).length()).abs() < 1e-3, "{} vs {}", m[0].value, (pb - pa).length());
+    // Along the surface, in a worker: at least the straight distance.
+    h.key_press(Key::Y);
+    click(&mut h, a);
+    click(&mut h, b);
+    wait_until(&mut h, "the distance along the surface", |app| app.annotations.measurements.len() == 2);
+    let along = h.state().annotations.measurements[1].value;
+    assert!(along >= m_value(&h, 0) - 1e-4 && along < m_value(&h, 0) * 2.0, "{along}");
+    // The diameter at a point: a vessel's, a few millimetres.
+    h.key_press(Key::I);
+    click(&mut h, centre);
+    wait_until(&mut h, "the diameter", |app| app.annotations.measurements.len() == 3);
+    let d = m_value(&h, 2);
+    assert!(d > 1.0 && d < 9.0, "{d}");
+    // An angle of three clicks.
+    h.key_press(Key::J);
+    for p in [a, centre, b] {
+        click(&mut h, p);
+    }
+    assert_eq!(h.state().annotations.measurements.len(), 4);
+    let angle = m_value(&h, 3);
+    assert!(angle > 0.0 && angle <= 180.0, "{angle}");
+    // Esc drops points placed for a measurement not finished.
+    h.key_press(Key::U);
+    click(&mut h, a);
+    assert_eq!(h.state().annotations.pending.len(), 1);
+    h.key_press(Key::Escape);
+    h.run_steps(2);
+    assert!(h.state().annotations.pending.is_empty());
+}
+
+fn m_value(h: &Harness<'_, VenaApp>, k: usize) -> f64 {
+    h.state().annotations.measurements[k].value
+}
+
+#[test]
+fn a_saved_view_comes_back_exactly() {
+    let mut h = artery(None);
+    h.key_press(Key::L); // wireframe on: display settings are part of the view
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::B);
+    h.run_steps(3);
+    let saved = h.state().scene.clone().unwrap();
+    assert_eq!(h.state().annotations.views.len(), 1);
+    wait_until(&mut h, "the view's thumbnail", |app| app.annotations.views[0].thumbnail.is_some());
+    let c = h.state().view_rect.center();
+    h.key_press(Key::L);
+    drag(&mut h, c + Vec2::new(-60.0, 0.0), c + Vec2::new(80.0, 30.0));
+    assert_ne!(h.state().scene.as_ref().unwrap().model_rotation, saved.model_rotation);
+    h.state_mut().restore_view(0);
+    h.run_steps(2);
+    let now = h.state().scene.clone().unwrap();
+    assert_eq!(now.camera, saved.camera);
+    assert!(now.model_rotation.abs_diff_eq(saved.model_rotation, 1e-6));
+    assert!(h.state().settings.render.wireframe, "the display settings came back");
+}
+
+#[test]
+fn a_case_is_saved_and_opened_again_with_its_marks_and_view() {
+    let library = tempfile::tempdir().unwrap();
+    let mut h = artery(Some(library.path().to_owned()));
+    let (centre, _) = centre_hit(&h);
+    h.key_press(Key::P);
+    click(&mut h, centre);
+    h.state_mut().annotations.rename(0, "dome".into(), "aneurysm dome".into());
+    let c = h.state().view_rect.center();
+    drag(&mut h, c + Vec2::new(-50.0, 10.0), c + Vec2::new(40.0, -20.0));
+    let camera = h.state().scene.clone().unwrap();
+    // Ctrl+S makes a case of the open file.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::S);
+    wait_until(&mut h, "the new case", |app| app.cases.current.is_some());
+    assert!(!h.state().annotations.unsaved);
+    // Another file: the marks go.
+    drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
+    wait_until(&mut h, "the other file", |app| {
+        app.models.load.is_none() && app.shown().is_some_and(|m| m.mesh.triangle_count() == 1402)
+    });
+    assert!(h.state().annotations.landmarks.is_empty());
+    assert!(h.state().cases.current.is_none());
+    // The Cases panel finds it by its landmark's comment and opens it.
+    h.key_press(Key::K);
+    h.run_steps(3);
+    h.state_mut().cases.search = "dome".into();
+    h.run_steps(3);
+    assert_eq!(h.state().cases.list.len(), 1, "found by the comment");
+    h.get_by_label("Open").click();
+    wait_until(&mut h, "the case's model", |app| {
+        app.models.load.is_none()
+            && app.shown().is_some_and(|m| m.mesh.triangle_count() == 7485)
+            && !app.annotations.landmarks.is_empty()
+    });
+    let app = h.state();
+    assert_eq!(app.annotations.landmarks[0].label, "dome");
+    assert_eq!(app.annotations.landmarks[0].comment, "aneurysm dome");
+    let scene = app.scene.as_ref().unwrap();
+    assert_eq!(scene.camera, camera.camera, "the view as it was saved");
+    assert!(scene.model_rotation.abs_diff_eq(camera.model_rotation, 1e-6));
+    assert!(app.cases.current.is_some());
+}
