@@ -251,6 +251,37 @@ impl Annotations {
         }
     }
 
+    /// Writes the landmarks as a Slicer point list in `space` (the model file's coordinate system).
+    pub fn export_markups(&self, path: &std::path::Path, space: vena_cases::space::Space) -> Result<(), String> {
+        let json = vena_cases::markups::landmarks_json(&self.landmarks, space);
+        let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+        std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Adds the points and lines of a Slicer markups file; returns how many, and what was left out.
+    pub fn import_markups(
+        &mut self,
+        path: &std::path::Path,
+        space: vena_cases::space::Space,
+    ) -> Result<String, String> {
+        let size = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?.len();
+        if size > vena_cases::markups::MAX_BYTES {
+            return Err(format!("{}: {size} bytes is more than a markups file may hold", path.display()));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let got = vena_cases::markups::parse(&text, space).map_err(|e| format!("{}: {e}", path.display()))?;
+        self.remember();
+        let (points, lines) = (got.landmarks.len(), got.lines.len());
+        self.landmarks.extend(got.landmarks);
+        for m in got.lines {
+            self.shapes.push(m.points.iter().map(|p| vec3(*p)).collect());
+            self.measurements.push(m);
+        }
+        let skipped =
+            if got.skipped.is_empty() { String::new() } else { format!("; left out: {}", got.skipped.join("; ")) };
+        Ok(format!("Read {points} landmarks and {lines} lines from {}{skipped}", path.display()))
+    }
+
     /// A label not in use yet: `prefix` and the next number.
     fn next_label(&self, prefix: &str) -> String {
         let used =

@@ -82,9 +82,29 @@ impl VenaApp {
         }
     }
 
+    /// Exports the landmarks to, or imports markups from, the path in the panel, in the open
+    /// file's coordinate system (what its header says; LPS when it says nothing).
+    fn markups(&mut self, export: bool) {
+        let path = std::path::PathBuf::from(self.markups_path.trim());
+        let space =
+            self.shown().and_then(|m| m.path.as_deref()).map(vena_cases::space::Space::of_file).unwrap_or_default();
+        let done = if export {
+            self.annotations
+                .export_markups(&path, space)
+                .map(|()| format!("Wrote {} ({})", path.display(), space.name()))
+        } else {
+            self.annotations.import_markups(&path, space)
+        };
+        match done {
+            Ok(message) => self.notify(message),
+            Err(e) => self.errors.push(e),
+        }
+    }
+
     pub(crate) fn annotations_window(&mut self, ctx: &egui::Context) {
         let mut open = self.annotations.open;
         let mut restore = None;
+        let mut markups = None;
         egui::Window::new("Annotations").open(&mut open).default_width(340.0).show(ctx, |ui| {
             let a = &mut self.annotations;
             ui.label("A click in the view:");
@@ -152,6 +172,21 @@ impl VenaApp {
                 a.delete_measurement(k);
             }
             ui.separator();
+            ui.horizontal(|ui| {
+                ui.label("Slicer markups:");
+                ui.add(
+                    egui::TextEdit::singleline(&mut self.markups_path)
+                        .hint_text("path/to/points.mrk.json")
+                        .desired_width(170.0),
+                );
+                if ui.button("Import").clicked() {
+                    markups = Some(false);
+                }
+                if ui.add_enabled(!a.landmarks.is_empty(), egui::Button::new("Export")).clicked() {
+                    markups = Some(true);
+                }
+            });
+            ui.separator();
             ui.strong(format!("Saved views ({})", a.views.len()));
             let mut delete = None;
             for (k, v) in a.views.iter().enumerate() {
@@ -178,6 +213,9 @@ impl VenaApp {
             }
         });
         self.annotations.open = open;
+        if let Some(export) = markups {
+            self.markups(export);
+        }
         match restore {
             Some(usize::MAX) => self.save_view(None),
             Some(k) => self.restore_view(k),

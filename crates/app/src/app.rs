@@ -63,6 +63,8 @@ pub struct VenaApp {
     pub(crate) thumbnails: crate::annotations_window::Thumbnails,
     /// The saved view waiting for its thumbnail.
     pub(crate) thumbnail_pending: Option<usize>,
+    /// The Annotations panel's path for Slicer markups.
+    pub markups_path: String,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
@@ -130,6 +132,7 @@ impl VenaApp {
             cases: crate::cases::Cases::default(),
             thumbnails: crate::annotations_window::Thumbnails::default(),
             thumbnail_pending: None,
+            markups_path: String::new(),
             view,
             gpu,
             control: ViewControl::default(),

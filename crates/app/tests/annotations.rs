@@ -248,3 +248,42 @@ fn a_case_is_saved_and_opened_again_with_its_marks_and_view() {
     assert!(scene.model_rotation.abs_diff_eq(camera.model_rotation, 1e-6));
     assert!(app.cases.current.is_some());
 }
+
+#[test]
+fn landmarks_go_to_slicer_markups_and_come_back() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("points.mrk.json");
+    let mut h = artery(None);
+    let (centre, _) = centre_hit(&h);
+    h.key_press(Key::P);
+    click(&mut h, centre);
+    click(&mut h, centre + Vec2::new(10.0, 25.0));
+    let before = h.state().annotations.landmarks.clone();
+    h.key_press(Key::T);
+    h.run_steps(3);
+    h.state_mut().markups_path = path.display().to_string();
+    h.get_by_label("Export").click();
+    h.run_steps(3);
+    let text = std::fs::read_to_string(&path).expect("the markups file was written");
+    assert!(text.contains("\"Fiducial\"") && text.contains("\"LPS\""), "{text}");
+    // Delete both in the panel, then import the file.
+    for _ in 0..2 {
+        h.get_all_by_label("Delete").next().unwrap().click();
+        h.run_steps(3);
+    }
+    assert!(h.state().annotations.landmarks.is_empty());
+    h.get_by_label("Import").click();
+    h.run_steps(3);
+    let after = &h.state().annotations.landmarks;
+    assert_eq!(after.len(), 2);
+    for (a, b) in after.iter().zip(&before) {
+        assert_eq!(a.label, b.label);
+        assert!((0..3).all(|k| (a.position[k] - b.position[k]).abs() < 1e-9));
+    }
+    // A broken file says why and changes nothing.
+    std::fs::write(&path, "{ not json").unwrap();
+    h.get_by_label("Import").click();
+    h.run_steps(3);
+    assert_eq!(h.state().annotations.landmarks.len(), 2);
+    assert!(h.state().errors.iter().any(|e| e.contains("not JSON")), "{:?}", h.state().errors);
+}

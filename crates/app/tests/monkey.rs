@@ -67,10 +67,14 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
     corpus(&data, &mut files);
     files.sort();
     assert!(files.len() >= 30, "the shared corpus is missing: {} files under {}", files.len(), data.display());
-    let mut h = Harness::builder()
-        .wgpu()
-        .with_size(SIZE)
-        .build_eframe(|cc| VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(PathBuf::from("sample")))));
+    let library = tempfile::tempdir().unwrap();
+    let library_dir = library.path().to_owned();
+    let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {
+        let mut app = VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(PathBuf::from("sample"))));
+        // Ctrl+S would make cases: in a library of the test's own.
+        app.cases.dir = Some(library_dir.clone());
+        app
+    });
     settle(&mut h);
     // Keys that would leave the test (quit), open a native dialog or write into the user's
     // pictures are left out; everything else in the table is fair game.

@@ -12,10 +12,13 @@ pub fn path_of(dir: &Path, hash: &str) -> PathBuf {
     dir.join("files").join(&hash[..2.min(hash.len())]).join(hash)
 }
 
-/// BLAKE3 of a file's bytes, hex, and its size.
+/// BLAKE3 of a file's bytes, hex, and its size: the file mapped and hashed on every core, since
+/// each case opened checks its model this way.
 pub fn hash_file(path: &Path) -> Result<(String, u64), CaseError> {
-    let mut f = File::open(path).map_err(CaseError::io(path))?;
-    hash_through(&mut f, path, |_| Ok(()))
+    let size = std::fs::metadata(path).map_err(CaseError::io(path))?.len();
+    let mut hasher = blake3::Hasher::new();
+    hasher.update_mmap_rayon(path).map_err(CaseError::io(path))?;
+    Ok((hasher.finalize().to_hex().to_string(), size))
 }
 
 /// Reads `input` (named `name`) to its end, handing each block to `sink`; returns its hash and size.
