@@ -164,12 +164,6 @@ impl Annotations {
         had
     }
 
-    /// Forgets everything (another model was opened).
-    pub fn clear(&mut self) {
-        self.cancel();
-        *self = Annotations { open: self.open, tool: self.tool, geometry: self.geometry.take(), ..Default::default() };
-    }
-
     /// The surface under a point of the view (in points), in the model's coordinates.
     pub fn pick(&self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<Hit> {
         let g = self.geometry.as_ref()?;

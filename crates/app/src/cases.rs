@@ -23,6 +23,8 @@ pub struct Cases {
     pub list: Vec<CaseSummary>,
     /// The case the open model belongs to.
     pub current: Option<(CaseId, String)>,
+    /// The file the marks on screen belong to.
+    pub(crate) marks_for: Option<PathBuf>,
     /// A case being opened, waiting for its model to load.
     pub(crate) arriving: Option<Case>,
     job: Option<Job<Arrived>>,
@@ -180,8 +182,10 @@ impl VenaApp {
         }
     }
 
-    /// Called when a model has opened: the marks of the case it came from, or none.
+    /// Called when a model has opened: the marks of the case it came from; the same marks when the
+    /// same file was opened again (reloaded); else none, saying so when unsaved marks go.
     pub(crate) fn case_arrived(&mut self) {
+        let path = self.shown().and_then(|m| m.path.clone());
         match self.cases.arriving.take() {
             Some(case) => {
                 self.annotations.set(case.landmarks, case.measurements, case.views);
@@ -189,11 +193,17 @@ impl VenaApp {
                     self.restore_view(k);
                 }
             }
+            None if path.is_some() && path == self.cases.marks_for => {}
             None => {
+                let a = &self.annotations;
+                if a.unsaved && !(a.landmarks.is_empty() && a.measurements.is_empty() && a.views.is_empty()) {
+                    self.notify("The marks of the previous model were not saved in a case and are gone.");
+                }
                 self.annotations.set(Vec::new(), Vec::new(), Vec::new());
                 self.cases.current = None;
             }
         }
+        self.cases.marks_for = path;
     }
 
     pub(crate) fn cases_window(&mut self, ctx: &egui::Context) {

@@ -114,11 +114,20 @@ fn landmarks_are_placed_edited_dragged_deleted_and_undone() {
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
 
-    // Renamed with a comment (as the panel's fields do), and undone.
-    h.state_mut().annotations.rename(0, "neck".into(), "aneurysm neck".into());
-    assert_eq!(h.state().annotations.landmarks[0].label, "neck");
-    h.key_press(Key::T); // the panel closes
+    // Typed into the panel's comment field (the first landmark's label, then its comment).
+    let comment =
+        h.get_all_by_role(egui::accesskit::Role::TextInput).nth(1).expect("the first landmark's comment field");
+    comment.focus();
+    comment.type_text("aneurysm neck");
+    h.run_steps(3);
+    assert_eq!(h.state().annotations.landmarks[0].comment, "aneurysm neck");
+    assert_eq!(h.state().annotations.landmarks[0].label, "L1");
+    // Away from the field, T closes the panel.
+    h.get_by_label_contains("Landmarks (").click();
     h.run_steps(2);
+    h.key_press(Key::T);
+    h.run_steps(2);
+    assert!(!h.state().annotations.open);
 
     // Dragging the landmark moves it along the surface; the model does not turn.
     let rotation = h.state().scene.as_ref().unwrap().model_rotation;
@@ -221,6 +230,14 @@ fn a_case_is_saved_and_opened_again_with_its_marks_and_view() {
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::S);
     wait_until(&mut h, "the new case", |app| app.cases.current.is_some());
     assert!(!h.state().annotations.unsaved);
+    // Reloading the file (F5) keeps the marks and the case.
+    let generation = h.state().shown().unwrap().generation;
+    h.key_press(Key::F5);
+    wait_until(&mut h, "the reload", |app| {
+        app.models.load.is_none() && app.shown().is_some_and(|m| m.generation != generation)
+    });
+    assert_eq!(h.state().annotations.landmarks.len(), 1);
+    assert!(h.state().cases.current.is_some());
     // Another file: the marks go.
     drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
     wait_until(&mut h, "the other file", |app| {

@@ -1,6 +1,6 @@
 //! Picking: the surface point, triangle and normal a ray meets first, and the surface point nearest
 //! a point (for snapping a landmark to the surface), through obvhs's PLOC-built bounding volume
-//! hierarchy, built over runs of triangles in Morton order: about 0.33 s for 3.76 M triangles on two
+//! hierarchy, built over runs of triangles in Morton order: about 0.21 s for 3.76 M triangles on two
 //! cores, a few microseconds a query.
 
 use std::time::Duration;
@@ -58,8 +58,8 @@ pub struct Hit {
 }
 
 /// The hierarchy over one mesh's triangles, with its own copy of the geometry so it can be shared
-/// with worker threads while the model changes: 24 bytes per triangle for the geometry and about
-/// 40 for the hierarchy.
+/// with worker threads while the model changes: about 22 bytes per triangle for the geometry
+/// (positions, triangles, each triangle's number in the mesh) and 4 for the hierarchy.
 pub struct Picker {
     bvh: Bvh2,
     positions: Vec<Vec3>,
@@ -70,7 +70,7 @@ pub struct Picker {
 }
 
 /// Triangles per leaf primitive of the hierarchy.
-const RUN: usize = 8;
+const RUN: usize = 16;
 
 /// The bits of a 10-bit number spread three apart.
 fn morton(x: u32) -> u32 {
@@ -95,7 +95,7 @@ impl Picker {
             return Err(MeasureError::Hierarchy("a vertex is not a finite number".to_owned()));
         }
         // Triangles in Morton order of their centres, then in runs of `RUN`: the hierarchy is
-        // built over the runs' boxes, an eighth as many primitives, which is most of its cost.
+        // built over the runs' boxes, a sixteenth as many primitives, which is most of its cost.
         let (lo, hi) =
             positions.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
         let scale = 1023.0 / (hi - lo).max_element().max(f32::MIN_POSITIVE);
