@@ -258,13 +258,10 @@ impl VenaApp {
                         let fields: Vec<String> = s.fields.iter().map(|(k, v)| format!("{k}: {v}")).collect();
                         ui.vertical(|ui| {
                             ui.strong(format!("{} — {}", s.id, s.name));
-                            ui.weak(format!(
-                                "{} · {} notes, {} landmarks · {}",
-                                s.files.join(", "),
-                                s.notes,
-                                s.landmarks,
-                                fields.join(", ")
-                            ));
+                            let mut about =
+                                vec![s.files.join(", "), format!("{} notes, {} landmarks", s.notes, s.landmarks)];
+                            about.extend((!fields.is_empty()).then(|| fields.join(", ")));
+                            ui.weak(about.join(" · "));
                         });
                     });
                 }
