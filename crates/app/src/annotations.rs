@@ -84,8 +84,8 @@ pub struct Annotations {
     measure_job: Option<Job<(Measurement, Vec<Vec3>)>>,
     undo: Vec<Snapshot>,
     redo: Vec<Snapshot>,
-    /// The landmark being dragged along the surface.
-    dragging: Option<usize>,
+    /// The landmark being dragged along the surface, and the marks before the drag.
+    dragging: Option<(usize, Snapshot)>,
     /// Changes since the case was last saved.
     pub unsaved: bool,
     pub open: bool,
@@ -392,20 +392,26 @@ impl Annotations {
     /// follows the pointer along the surface.
     pub fn begin_drag(&mut self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> bool {
         let Some(k) = self.landmark_at(scene, rect, at) else { return false };
-        self.remember();
-        self.dragging = Some(k);
+        self.dragging = Some((k, self.snapshot()));
         self.selected = Some(k);
         true
     }
 
     pub fn drag_to(&mut self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) {
-        if let (Some(k), Some(hit)) = (self.dragging, self.pick(scene, rect, at)) {
+        if let (Some(k), Some(hit)) = (self.dragging.as_ref().map(|d| d.0), self.pick(scene, rect, at)) {
             self.landmarks[k].position = as_f64(hit.point);
         }
     }
 
+    /// Ends a drag; one that moved the landmark can be undone.
     pub fn end_drag(&mut self) {
-        self.dragging = None;
+        if let Some((_, before)) = self.dragging.take()
+            && before.landmarks != self.landmarks
+        {
+            self.undo.push(before);
+            self.redo.clear();
+            self.unsaved = true;
+        }
     }
 
     pub fn dragging(&self) -> bool {

@@ -139,6 +139,10 @@ fn landmarks_are_placed_edited_dragged_deleted_and_undone() {
     let app = h.state();
     let at = app.annotations.pick(app.scene.as_ref().unwrap(), app.view_rect, centre + Vec2::new(0.0, -25.0)).unwrap();
     assert!((at.point - moved).length() < 1e-3, "it lies on the surface under the pointer");
+    // The drag is one step of undo.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
+    h.run_steps(2);
+    assert!((position(h.state(), 0) - placed).length() < 1e-6, "the drag was undone");
 }
 
 #[test]
