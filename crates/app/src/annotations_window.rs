@@ -12,22 +12,25 @@ use crate::app::VenaApp;
 /// Thumbnails are this wide.
 const THUMBNAIL_WIDTH: u32 = 160;
 
-/// Saved views' thumbnails as textures, by their PNG bytes' address in the list.
+/// Thumbnails as textures, by a hash of their PNG bytes (made once each).
 #[derive(Default)]
 pub struct Thumbnails {
-    textures: HashMap<(usize, usize), egui::TextureHandle>,
+    textures: HashMap<u64, egui::TextureHandle>,
 }
 
 impl Thumbnails {
-    pub fn texture(&mut self, ctx: &egui::Context, key: usize, png: &[u8]) -> Option<egui::TextureHandle> {
-        let k = (key, png.len());
+    pub fn texture(&mut self, ctx: &egui::Context, png: &[u8]) -> Option<egui::TextureHandle> {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        png.hash(&mut hasher);
+        let k = hasher.finish();
         if let Some(t) = self.textures.get(&k) {
             return Some(t.clone());
         }
         let image = image::load_from_memory(png).ok()?.to_rgba8();
         let size = [image.width() as usize, image.height() as usize];
         let colour = egui::ColorImage::from_rgba_unmultiplied(size, image.as_raw());
-        let t = ctx.load_texture(format!("thumbnail {key}"), colour, egui::TextureOptions::LINEAR);
+        let t = ctx.load_texture(format!("thumbnail {k:x}"), colour, egui::TextureOptions::LINEAR);
         self.textures.insert(k, t.clone());
         Some(t)
     }
@@ -104,6 +107,7 @@ impl VenaApp {
     pub(crate) fn annotations_window(&mut self, ctx: &egui::Context) {
         let mut open = self.annotations.open;
         let mut restore = None;
+        let mut save_view = false;
         let mut markups = None;
         egui::Window::new("Annotations").open(&mut open).default_width(340.0).show(ctx, |ui| {
             let a = &mut self.annotations;
@@ -192,7 +196,7 @@ impl VenaApp {
             for (k, v) in a.views.iter().enumerate() {
                 ui.horizontal(|ui| {
                     if let Some(png) = &v.thumbnail
-                        && let Some(t) = self.thumbnails.texture(ctx, k, png)
+                        && let Some(t) = self.thumbnails.texture(ctx, png)
                     {
                         ui.add(egui::Image::new(&t).max_width(64.0));
                     }
@@ -209,17 +213,18 @@ impl VenaApp {
                 a.unsaved = true;
             }
             if ui.button("Save this view (Ctrl+B)").clicked() {
-                restore = Some(usize::MAX);
+                save_view = true;
             }
         });
         self.annotations.open = open;
         if let Some(export) = markups {
             self.markups(export);
         }
-        match restore {
-            Some(usize::MAX) => self.save_view(None),
-            Some(k) => self.restore_view(k),
-            None => {}
+        if save_view {
+            self.save_view(None);
+        }
+        if let Some(k) = restore {
+            self.restore_view(k);
         }
     }
 }

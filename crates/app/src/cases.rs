@@ -248,7 +248,7 @@ impl VenaApp {
                 for s in list {
                     ui.horizontal(|ui| {
                         if let Some(Some(png)) = bytes.get(&s.id)
-                            && let Some(t) = thumbnails.texture(ctx, s.id as usize, png)
+                            && let Some(t) = thumbnails.texture(ctx, png)
                         {
                             ui.add(egui::Image::new(&t).max_width(80.0));
                         }
