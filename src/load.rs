@@ -24,6 +24,17 @@ pub fn options(args: &LoadArgs) -> LoadOptions {
 
 /// Loads `path` (or the sample), showing progress on stderr when it is slow.
 pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
+    load_oriented(path, args, options(args).orientation)
+}
+
+/// [`load`] with the file's winding kept, for the caller to orient it afterwards (unless
+/// `--keep-winding` keeps it for good), with its volume as wound measured for that.
+pub fn load_later(path: &Path, args: &LoadArgs) -> Result<Loaded> {
+    let orientation = if args.keep_winding { Orientation::KeepFile } else { Orientation::Later };
+    load_oriented(path, args, orientation)
+}
+
+fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Result<Loaded> {
     let start = Instant::now();
     if let Some(mesh) = vena_mesh::samples::named(path) {
         return Ok(Loaded {
@@ -35,6 +46,7 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
             timings: vec![("generate", start.elapsed())],
             topology: None,
             made_from: None,
+            wound_volume: None,
         });
     }
     if vena_volume::is_volume(path) {
@@ -42,6 +54,7 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
     }
     let (bar, report) = late_progress_bar();
     let mut opts = options(args);
+    opts.orientation = orientation;
     opts.progress = Some(Arc::new(move |stage: vena_mesh::Stage, fraction: f32| report(Some(stage.label()), fraction)));
     let loaded = vena_mesh::load_with(path, &opts);
     bar.finish_and_clear();
@@ -77,6 +90,7 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
         timings: vec![("read the volume", read), ("surfaces", start.elapsed() - read)],
         topology: None,
         made_from: Some((description, true)),
+        wound_volume: None,
     })
 }
 

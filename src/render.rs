@@ -9,7 +9,7 @@ use vena_camera::{Camera, Framing, orbit};
 use vena_render::{AdapterRequest, GpuContext, GpuMesh, RenderOptions, Renderer};
 
 use crate::cli::RenderArgs;
-use crate::load::{SAMPLE, load};
+use crate::load::{SAMPLE, load, load_later};
 
 /// The options a `vena render` command line asks for.
 pub fn options(args: &RenderArgs) -> RenderOptions {
@@ -171,10 +171,41 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         })
     });
     let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());
-    let loaded = load(&path, &args.load)?;
+    // A plain picture of a file to be turned outward reads the file as it is and orients it in
+    // a worker while the model is uploaded: the picture waits for the upload or the orientation,
+    // not both. When triangles flip, they and the normals are uploaded again, so the picture is
+    // the one of the oriented model.
+    let speculate = !args.load.keep_winding
+        && args.subdivide == 0
+        && args.color_by.is_none()
+        && matches!(args.groups, crate::cli::Groups::File)
+        && !options.wireframe;
+    let (mut loaded, orienting) = if speculate {
+        let as_read = load_later(&path, &args.load)?;
+        if as_read.made_from.is_some() || vena_mesh::samples::named(&path).is_some() {
+            // A volume's surfaces and the built-in samples are made outward already.
+            (as_read, None)
+        } else {
+            let mut as_read = as_read;
+            let mesh = std::sync::Arc::new(std::mem::take(&mut as_read.mesh));
+            let shared = mesh.clone();
+            let wound = as_read.wound_volume;
+            let worker = std::thread::spawn(move || {
+                let mut topology = vena_mesh::topology::Topology::build(mesh.positions.len(), &mesh.triangles);
+                let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
+                (report, oriented, topology)
+            });
+            (as_read, Some((shared, worker)))
+        }
+    } else {
+        (load(&path, &args.load)?, None)
+    };
     steps.mark("load");
+    let (shared, orienting) = orienting.unzip();
     let subdivided;
-    let mesh = if args.subdivide > 0 {
+    let mesh = if let Some(shared) = &shared {
+        shared.as_ref()
+    } else if args.subdivide > 0 {
         subdivided = crate::load::subdivide_mesh(&loaded.mesh, args.subdivide, &args.how)?;
         steps.mark("subdivide");
         &subdivided
@@ -189,6 +220,25 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let (ctx, mut renderer) = gpu.join().map_err(|_| anyhow::anyhow!("the graphics set-up thread failed"))??;
     steps.mark("wait for the adapter");
     let mut gpu_mesh = GpuMesh::upload(&ctx, mesh)?;
+    let oriented;
+    let mesh = match orienting {
+        None => mesh,
+        Some(worker) => {
+            let (report, flipped, topology) =
+                worker.join().map_err(|_| anyhow::anyhow!("the orientation thread failed"))?;
+            steps.mark("upload while orienting");
+            loaded.orientation = report;
+            loaded.topology = Some(topology);
+            match flipped {
+                None => mesh,
+                Some(m) => {
+                    oriented = m;
+                    gpu_mesh = GpuMesh::upload(&ctx, &oriented)?;
+                    &oriented
+                }
+            }
+        }
+    };
     gpu_mesh.closed = loaded.closed_outward();
     if options.wireframe {
         gpu_mesh.prepare_wireframe(&ctx, mesh)?;

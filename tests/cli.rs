@@ -615,3 +615,57 @@ fn a_segmentation_volume_opens_as_one_surface_per_label_everywhere_a_mesh_goes()
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && said.contains("no voxel has label 9: the labels are 1, 2"), "{said}");
 }
+
+/// A closed sphere as OBJ text, its faces wound outward, or inward where `inward(face)` says so
+/// (corners 1 and 2 swapped: what turning it outward undoes exactly).
+fn sphere_obj(inward: impl Fn(usize) -> bool) -> String {
+    let (rings, segments) = (12, 24);
+    let mut text = String::new();
+    text.push_str("v 0 0 1\n");
+    for r in 1..rings {
+        let theta = std::f64::consts::PI * f64::from(r) / f64::from(rings);
+        for k in 0..segments {
+            let phi = 2.0 * std::f64::consts::PI * f64::from(k) / f64::from(segments);
+            text.push_str(&format!("v {} {} {}\n", theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()));
+        }
+    }
+    text.push_str("v 0 0 -1\n");
+    let ring = |r: u32, k: u32| 2 + (r - 1) * segments + k % segments;
+    let south = 2 + (rings - 1) * segments;
+    let mut faces = Vec::new();
+    for k in 0..segments {
+        faces.push([1, ring(1, k), ring(1, k + 1)]);
+        faces.push([south, ring(rings - 1, k + 1), ring(rings - 1, k)]);
+        for r in 1..rings - 1 {
+            faces.push([ring(r, k), ring(r + 1, k), ring(r + 1, k + 1)]);
+            faces.push([ring(r, k), ring(r + 1, k + 1), ring(r, k + 1)]);
+        }
+    }
+    for (i, [a, b, c]) in faces.into_iter().enumerate() {
+        let (b, c) = if inward(i) { (c, b) } else { (b, c) };
+        text.push_str(&format!("f {a} {b} {c}\n"));
+    }
+    text
+}
+
+#[test]
+fn render_draws_a_file_wound_inward_or_inconsistently_as_the_outward_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let picture = |name: &str, inward: &dyn Fn(usize) -> bool| {
+        let obj = dir.path().join(format!("{name}.obj"));
+        std::fs::write(&obj, sphere_obj(inward)).unwrap();
+        let png = dir.path().join(format!("{name}.png"));
+        let run = vena(&["render", s(&obj), "-o", s(&png), "--size", "160x120", "--view", "iso"]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        image::open(&png).unwrap().to_rgb8()
+    };
+    let outward = picture("outward", &|_| false);
+    let lit = outward.pixels().filter(|p| p[0] > 60).count();
+    assert!(lit > 3000, "the sphere fills part of the picture: {lit} lit pixels");
+    // Turned outward while it is uploaded: the triangles that flip reach the picture.
+    assert!(picture("inward", &|_| true) == outward, "a sphere wound inward is drawn as the outward one");
+    assert!(
+        picture("mixed", &|i| i % 7 == 3) == outward,
+        "a sphere with some faces wound against the rest is drawn as the outward one"
+    );
+}

@@ -87,6 +87,8 @@ pub struct Model {
     /// winding first (two-sided lighting draws it the same either way) and checked in a worker
     /// afterwards ([`orient`]); until then nothing is culled.
     pub oriented: bool,
+    /// The volume of its triangles as the file winds them, measured while loading, for [`orient`].
+    pub wound_volume: Option<vena_mesh::normals::WoundVolume>,
     pub bounds: Bounds,
     /// Its levels of detail once made (none for a small model), kept to attach again to buffers
     /// uploaded again.
@@ -233,26 +235,27 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         let mut options = options;
         let later = options.orientation == Orientation::Outward;
         if later {
-            options.orientation = Orientation::KeepFile;
+            options.orientation = Orientation::Later;
         }
         options.cancel = Some(cancel);
         let report = progress.clone();
         options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
-        let (path, mesh, closed, oriented) = match path {
-            None => (None, vena_mesh::samples::neck_veins(), true, true),
+        let (path, mesh, closed, oriented, wound) = match path {
+            None => (None, vena_mesh::samples::neck_veins(), true, true, None),
             Some(p) if vena_volume::is_volume(&p) => {
                 let mesh = volume_surfaces(&p, options.cancel.clone(), &progress)?;
-                (Some(p), mesh, true, true)
+                (Some(p), mesh, true, true, None)
             }
             Some(p) => {
                 let loaded = vena_mesh::load_with(&p, &options)?;
                 let closed = loaded.closed_outward();
-                (Some(p), loaded.mesh, closed, !later)
+                (Some(p), loaded.mesh, closed, !later, loaded.wound_volume)
             }
         };
         progress.set("Preparing the picture", 0.97);
         let mut model = finish(path, mesh, gpu.as_ref(), closed, 0)?;
         model.oriented = oriented;
+        model.wound_volume = wound;
         Ok(model)
     })
 }
@@ -284,14 +287,14 @@ pub enum Oriented {
 /// and flips what must flip, exactly as loading with orientation would have.
 pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) -> Job<Oriented> {
     let mesh = model.mesh.clone();
-    let (path, shape) = (model.path.clone(), model.shape);
+    let (path, shape, wound) = (model.path.clone(), model.shape, model.wound_volume);
     Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
         let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
         if cancel.load(Ordering::Relaxed) {
             return Err(JobError::Cancelled);
         }
         progress.set("Orienting", 0.6);
-        let (report, oriented) = vena_mesh::orient::orient_loaded(&mesh, &mut topology);
+        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
         let closed = vena_mesh::orient::closed_outward(&report, &topology);
         drop(topology);
         let Some(oriented) = oriented else { return Ok(Oriented::Already { closed }) };
@@ -475,6 +478,7 @@ fn finish(
         proxy_triangles,
         closed,
         oriented: true,
+        wound_volume: None,
         bounds,
         levels: None,
         level,

@@ -11,7 +11,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::mesh::Mesh;
-use crate::normals::compute_normals;
+use crate::normals::{WoundVolume, compute_normals};
 use crate::topology::{BOUNDARY, DisjointSets, NON_MANIFOLD, Topology};
 use crate::warning::{Location, Warning};
 
@@ -23,6 +23,9 @@ pub enum Orientation {
     Outward,
     /// Keep the winding exactly as the file lists it.
     KeepFile,
+    /// Keep the file's winding now, to orient it afterwards with [`orient_loaded_with`], given
+    /// [`crate::Loaded::wound_volume`] (which the normals' pass measures for it).
+    Later,
 }
 
 /// What orientation changed.
@@ -40,7 +43,18 @@ pub struct OrientReport {
 
 /// Orients `triangles` in place; `topology` must describe them and is updated if anything flips.
 pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topology: &mut Topology) -> OrientReport {
-    let (report, flip) = plan(positions, triangles, topology);
+    orient_outward_with(positions, triangles, topology, None)
+}
+
+/// [`orient_outward`], given the volume of the triangles as wound (from the normals' pass), which
+/// saves a pass over them when the surface is one consistent patch.
+pub fn orient_outward_with(
+    positions: &[[f32; 3]],
+    triangles: &mut [[u32; 3]],
+    topology: &mut Topology,
+    wound: Option<&WoundVolume>,
+) -> OrientReport {
+    let (report, flip) = plan(positions, triangles, topology, wound);
     if let Some(flip) = flip {
         apply(triangles, &flip);
         topology.apply_flips(triangles, &flip);
@@ -54,7 +68,16 @@ pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topolo
 /// once and check it afterwards without copying it. `topology` must describe `mesh` and describes
 /// the result afterwards.
 pub fn orient_loaded(mesh: &Mesh, topology: &mut Topology) -> (OrientReport, Option<Mesh>) {
-    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology);
+    orient_loaded_with(mesh, topology, None)
+}
+
+/// [`orient_loaded`], given the volume of the mesh's triangles as loaded (see [`orient_outward_with`]).
+pub fn orient_loaded_with(
+    mesh: &Mesh,
+    topology: &mut Topology,
+    wound: Option<&WoundVolume>,
+) -> (OrientReport, Option<Mesh>) {
+    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, wound);
     let Some(flip) = flip else { return (report, None) };
     let mut triangles = mesh.triangles.clone();
     apply(&mut triangles, &flip);
@@ -104,7 +127,12 @@ pub(crate) fn warnings_of(report: &OrientReport) -> Vec<(&'static str, u64, Stri
 }
 
 /// Which triangles must flip to make every patch consistent and outward (`None`: none).
-fn plan(positions: &[[f32; 3]], triangles: &[[u32; 3]], topology: &Topology) -> (OrientReport, Option<Vec<bool>>) {
+fn plan(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    topology: &Topology,
+    wound: Option<&WoundVolume>,
+) -> (OrientReport, Option<Vec<bool>>) {
     let n = triangles.len();
     let mut report = OrientReport::default();
     if n == 0 {
@@ -130,9 +158,17 @@ fn plan(positions: &[[f32; 3]], triangles: &[[u32; 3]], topology: &Topology) -> 
         (labels, flip)
     };
 
-    let (volumes, areas) = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize);
+    // One patch, none of it flipped to be consistent: its volume is the triangles' as wound.
+    let whole = wound.filter(|_| report.patches == 1 && report.made_consistent == 0);
+    let volumes = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize, whole);
     // A (nearly) flat patch has no inside: keep its file order. The threshold is far below any
-    // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5).
+    // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5). Only a
+    // patch of negative volume needs its area.
+    let areas = if volumes.iter().any(|v| *v < 0.0) {
+        patch_areas(positions, triangles, &patch, report.patches as usize)
+    } else {
+        vec![0.0; volumes.len()]
+    };
     let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
     report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
     if report.flipped_patches == 0 && report.made_consistent == 0 {
@@ -206,9 +242,63 @@ fn make_consistent(triangles: &[[u32; 3]], topology: &Topology) -> (Vec<u32>, Ve
     (patch, flip, patches, conflicted)
 }
 
+/// Per-patch sums over the triangles, in parallel: a vector per task when there are few
+/// patches, else one pass on this thread.
+fn per_patch<T: Send + Sync>(
+    n: usize,
+    patches: usize,
+    patch: &[u32],
+    one: impl Fn(usize) -> T + Sync,
+    zero: impl Fn() -> T + Sync + Send,
+    add: impl Fn(&mut T, T) + Sync + Send,
+) -> Vec<T> {
+    let fresh = || (0..patches).map(|_| zero()).collect::<Vec<T>>();
+    if patches > 4096 {
+        let mut sums = fresh();
+        for t in 0..n {
+            add(&mut sums[patch[t] as usize], one(t));
+        }
+        return sums;
+    }
+    (0..n)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .fold(fresh, |mut acc, t| {
+            add(&mut acc[patch[t] as usize], one(t));
+            acc
+        })
+        .reduce(fresh, |mut x, y| {
+            x.iter_mut().zip(y).for_each(|(a, b)| add(a, b));
+            x
+        })
+}
+
+/// A point inside the model's box, to measure volumes from: it keeps the sums well conditioned.
+pub(crate) fn inner_point(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> DVec3 {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for t in triangles.iter().step_by((triangles.len() / 4096).max(1)) {
+        let p = DVec3::from(positions[t[0] as usize].map(f64::from));
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    (lo + hi) * 0.5
+}
+
+/// The area of each patch.
+fn patch_areas(positions: &[[f32; 3]], triangles: &[[u32; 3]], patch: &[u32], patches: usize) -> Vec<f64> {
+    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
+    let area = |t: usize| {
+        let [a, b, c] = triangles[t].map(p);
+        (b - a).cross(c - a).length() * 0.5
+    };
+    per_patch(triangles.len(), patches, patch, area, || 0.0, |s, a| *s += a)
+}
+
 /// Signed volume of each patch as oriented by `flip`, with every boundary loop capped by a cone to
-/// its centroid (edges shared by three or more triangles count as boundary of each patch), and the
-/// area of each patch.
+/// its centroid (edges shared by three or more triangles count as boundary of each patch). The
+/// boundary half-edges are gathered in the same pass as the volumes: a closed surface has none.
+/// `whole`: the volume of the one patch as wound, measured already; then only the boundary is read.
 fn patch_volumes(
     positions: &[[f32; 3]],
     triangles: &[[u32; 3]],
@@ -216,75 +306,59 @@ fn patch_volumes(
     patch: &[u32],
     flip: &[bool],
     patches: usize,
-) -> (Vec<f64>, Vec<f64>) {
+    whole: Option<&WoundVolume>,
+) -> Vec<f64> {
     let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
-    // Measure from a point inside the model's box to keep the sums well conditioned.
-    let origin = {
-        let mut lo = DVec3::splat(f64::INFINITY);
-        let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for t in triangles.iter().step_by((triangles.len() / 4096).max(1)) {
-            lo = lo.min(p(t[0]));
-            hi = hi.max(p(t[0]));
-        }
-        (lo + hi) * 0.5
-    };
-    // Per triangle: its patch's share of volume (cone from the origin) and area.
-    let contribution = |t: usize| {
+    if let Some(w) = whole {
+        let boundary: Vec<(u32, u32, u32)> = topology
+            .opposite
+            .par_iter()
+            .enumerate()
+            .with_min_len(1 << 14)
+            .filter(|(_, o)| **o >= NON_MANIFOLD)
+            .map(|(h, _)| {
+                let t = triangles[h / 3];
+                (0, t[h % 3], t[(h + 1) % 3])
+            })
+            .collect();
+        return vec![(w.six_times + boundary_caps(positions, w.origin, &boundary, 1)[0]) / 6.0];
+    }
+    let origin = inner_point(positions, triangles);
+    // Per triangle: its patch's share of volume (a cone from the origin), and its oriented
+    // boundary half-edges (patch, from, to).
+    let one = |t: usize| {
         let tri = triangles[t];
         let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { tri };
         let (a, b, c) = (p(oriented[0]) - origin, p(oriented[1]) - origin, p(oriented[2]) - origin);
-        (a.dot(b.cross(c)), (b - a).cross(c - a).length() * 0.5)
-    };
-    let (mut volume, area) = if patches <= 4096 {
-        let sums = (0..triangles.len())
-            .into_par_iter()
-            .with_min_len(1 << 14)
-            .fold(
-                || vec![(0.0f64, 0.0f64); patches],
-                |mut acc, t| {
-                    let (v, a) = contribution(t);
-                    let e = &mut acc[patch[t] as usize];
-                    e.0 += v;
-                    e.1 += a;
-                    acc
-                },
-            )
-            .reduce(
-                || vec![(0.0f64, 0.0f64); patches],
-                |mut x, y| {
-                    x.iter_mut().zip(y).for_each(|(a, b)| {
-                        a.0 += b.0;
-                        a.1 += b.1;
-                    });
-                    x
-                },
-            );
-        sums.into_iter().unzip()
-    } else {
-        let mut volume = vec![0.0f64; patches];
-        let mut area = vec![0.0f64; patches];
-        for t in 0..triangles.len() {
-            let (v, a) = contribution(t);
-            volume[patch[t] as usize] += v;
-            area[patch[t] as usize] += a;
+        let mut open = Vec::new();
+        for i in 0..3 {
+            // Oriented half-edge i of a flipped triangle is the original's half-edge 2 - i.
+            let original = if flip[t] { 2 - i } else { i };
+            let o = topology.opposite[3 * t + original];
+            if o == BOUNDARY || o == NON_MANIFOLD {
+                open.push((patch[t], oriented[i], oriented[(i + 1) % 3]));
+            }
         }
-        (volume, area)
+        (a.dot(b.cross(c)), open)
     };
-    // Oriented boundary half-edges (patch, from, to).
-    let boundary: Vec<(u32, u32, u32)> = (0..triangles.len())
-        .into_par_iter()
-        .with_min_len(1 << 14)
-        .flat_map_iter(|t| {
-            let tri = triangles[t];
-            let oriented = if flip[t] { [tri[0], tri[2], tri[1]] } else { tri };
-            (0..3).filter_map(move |i| {
-                // Oriented half-edge i of a flipped triangle is the original's half-edge 2 - i.
-                let original = if flip[t] { 2 - i } else { i };
-                let o = topology.opposite[3 * t + original];
-                (o == BOUNDARY || o == NON_MANIFOLD).then_some((patch[t], oriented[i], oriented[(i + 1) % 3]))
-            })
-        })
-        .collect();
+    let add = |s: &mut (f64, Vec<(u32, u32, u32)>), (v, open): (f64, Vec<(u32, u32, u32)>)| {
+        s.0 += v;
+        s.1.extend(open);
+    };
+    let sums = per_patch(triangles.len(), patches, patch, one, || (0.0, Vec::new()), add);
+    let mut volume: Vec<f64> = sums.iter().map(|s| s.0).collect();
+    let boundary: Vec<(u32, u32, u32)> = sums.into_iter().flat_map(|s| s.1).collect();
+    for (v, cap) in volume.iter_mut().zip(boundary_caps(positions, origin, &boundary, patches)) {
+        *v = (*v + cap) / 6.0;
+    }
+    volume
+}
+
+/// Six times the volume of the cones that cap each patch's boundary loops (to each loop's
+/// centroid), per patch: the oriented boundary half-edges are (patch, from, to).
+fn boundary_caps(positions: &[[f32; 3]], origin: DVec3, boundary: &[(u32, u32, u32)], patches: usize) -> Vec<f64> {
+    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
+    let mut volume = vec![0.0; patches];
     if !boundary.is_empty() {
         // Boundary loops: (patch, vertex) nodes joined by boundary edges.
         let mut nodes: Vec<(u32, u32)> = boundary.iter().flat_map(|&(q, a, b)| [(q, a), (q, b)]).collect();
@@ -292,7 +366,7 @@ fn patch_volumes(
         nodes.dedup();
         let id = |q: u32, v: u32| nodes.binary_search(&(q, v)).unwrap_or(0) as u32;
         let loops = DisjointSets::new(nodes.len());
-        for &(q, a, b) in &boundary {
+        for &(q, a, b) in boundary {
             loops.union(id(q, a), id(q, b));
         }
         let (label, count) = loops.labels();
@@ -302,13 +376,12 @@ fn patch_volumes(
             c.0 += p(v) - origin;
             c.1 += 1;
         }
-        for &(q, a, b) in &boundary {
+        for &(q, a, b) in boundary {
             let (sum, k) = centroid[label[id(q, a) as usize] as usize];
             let c = sum / f64::from(k);
             // The cap triangle runs the edge backwards: (b, a, centroid).
             volume[q as usize] += (p(b) - origin).dot((p(a) - origin).cross(c));
         }
     }
-    volume.iter_mut().for_each(|v| *v /= 6.0);
-    (volume, area)
+    volume
 }

@@ -195,7 +195,7 @@ fn materials_colour_their_groups() {
 /// exactly where orienting while loading does, on every file and on a vessel turned inside out.
 #[test]
 fn orienting_after_loading_ends_where_loading_oriented() {
-    use vena_mesh::orient::{Orientation, closed_outward, orient_loaded};
+    use vena_mesh::orient::{Orientation, closed_outward, orient_loaded_with};
     use vena_mesh::{LoadOptions, load_with};
     let dir = std::env::temp_dir().join(format!("vena-orient-later-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -214,25 +214,29 @@ fn orienting_after_loading_ends_where_loading_oriented() {
     for path in &paths {
         let name = path.display();
         let outward = load_with(path, &LoadOptions::default()).unwrap();
-        let keep = LoadOptions { orientation: Orientation::KeepFile, ..LoadOptions::default() };
-        let kept = load_with(path, &keep).unwrap();
-        assert!(kept.topology.is_none(), "{name}: keeping the winding builds no topology");
-        let mut topology = Topology::build(kept.mesh.positions.len(), &kept.mesh.triangles);
-        let (report, oriented) = orient_loaded(&kept.mesh, &mut topology);
-        changed += usize::from(oriented.is_some());
-        let mesh = oriented.as_ref().unwrap_or(&kept.mesh);
-        let expected = outward.topology.as_ref().unwrap();
-        let same = report == outward.orientation
-            && mesh.triangles == outward.mesh.triangles
-            && mesh.normals == outward.mesh.normals
-            && mesh.warnings == outward.mesh.warnings
-            && topology.opposite == expected.opposite
-            && closed_outward(&report, &topology) == outward.closed_outward();
-        if !same {
-            failures.push(format!("{name}: oriented afterwards {report:?}, while loading {:?}", outward.orientation));
+        // Kept for good (no volume measured), or to be oriented later with the volume as wound.
+        for orientation in [Orientation::KeepFile, Orientation::Later] {
+            let kept = load_with(path, &LoadOptions { orientation, ..LoadOptions::default() }).unwrap();
+            assert!(kept.topology.is_none(), "{name}: keeping the winding builds no topology");
+            assert_eq!(kept.wound_volume.is_some(), orientation == Orientation::Later, "{name}: {orientation:?}");
+            let mut topology = Topology::build(kept.mesh.positions.len(), &kept.mesh.triangles);
+            let (report, oriented) = orient_loaded_with(&kept.mesh, &mut topology, kept.wound_volume.as_ref());
+            changed += usize::from(oriented.is_some());
+            let mesh = oriented.as_ref().unwrap_or(&kept.mesh);
+            let expected = outward.topology.as_ref().unwrap();
+            let same = report == outward.orientation
+                && mesh.triangles == outward.mesh.triangles
+                && mesh.normals == outward.mesh.normals
+                && mesh.warnings == outward.mesh.warnings
+                && topology.opposite == expected.opposite
+                && closed_outward(&report, &topology) == outward.closed_outward();
+            if !same {
+                let o = outward.orientation;
+                failures.push(format!("{name}, {orientation:?}: oriented afterwards {report:?}, while loading {o:?}"));
+            }
         }
     }
     std::fs::remove_dir_all(&dir).ok();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(changed >= 2, "only {changed} files needed flips: the inside-out vessel and the corpus's own must");
+    assert!(changed >= 4, "only {changed} loads needed flips: the inside-out vessel and the corpus's own must");
 }

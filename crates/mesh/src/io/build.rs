@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use super::{Ctx, Locate, NormalsSource, Stage};
 use crate::error::{ErrorKind, ParseError};
 use crate::mesh::{Group, Mesh};
-use crate::normals::compute_normals;
-use crate::orient::{OrientReport, Orientation, orient_outward};
+use crate::normals::{compute_normals, compute_normals_and_volume};
+use crate::orient::{OrientReport, Orientation, orient_outward_with};
 use crate::topology::Topology;
 use crate::warning::Warnings;
 
@@ -41,7 +41,9 @@ pub(crate) struct Run {
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
 /// The mesh, what orientation changed, and the topology of the final triangles when it was built.
-pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>);
+/// The mesh, what orientation did, the topology it built, and the volume as wound for
+/// [`Orientation::Later`].
+pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>, Option<crate::normals::WoundVolume>);
 
 /// Refuses a mesh past [`Mesh::MAX_TRIANGLES`], which the topology and the GPU cannot number.
 pub(crate) fn check_triangle_count(triangles: usize) -> Result<(), ErrorKind> {
@@ -74,14 +76,36 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
     let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs), &mut raw.cell_data);
     ctx.mark("clean");
 
-    ctx.stage(Stage::Orienting, 0.88);
+    // Normals first when they are computed: their pass also measures the volume as wound, which
+    // orientation then needs of a surface that is one consistent patch (the usual case), and
+    // they stay right unless a triangle flips.
+    let outward = ctx.options().orientation == Orientation::Outward;
+    let measure_volume = outward || ctx.options().orientation == Orientation::Later;
+    let file_normals = raw.normals.take().filter(|_| ctx.options().normals == NormalsSource::File);
+    let computed = if file_normals.is_none() {
+        ctx.stage(Stage::Normals, 0.88);
+        ctx.check()?;
+        let (normals, wound) = if measure_volume {
+            let (n, w) = compute_normals_and_volume(&raw.positions, &raw.triangles);
+            (n, Some(w))
+        } else {
+            (compute_normals(&raw.positions, &raw.triangles), None)
+        };
+        ctx.mark("normals");
+        Some((normals, wound))
+    } else {
+        None
+    };
+
+    ctx.stage(Stage::Orienting, 0.9);
     ctx.check()?;
     let mut report = OrientReport::default();
     let mut kept_topology = None;
-    if ctx.options().orientation == Orientation::Outward {
+    if outward {
         let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
         ctx.mark("topology");
-        report = orient_outward(&raw.positions, &mut raw.triangles, &mut topology);
+        let wound = computed.as_ref().and_then(|c| c.1.as_ref());
+        report = orient_outward_with(&raw.positions, &mut raw.triangles, &mut topology, wound);
         ctx.mark("orient");
         kept_topology = Some(topology);
         for (kind, count, message) in crate::orient::warnings_of(&report) {
@@ -89,19 +113,26 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         }
     }
 
-    ctx.stage(Stage::Normals, 0.95);
-    ctx.check()?;
-    let normals = match (ctx.options().normals, raw.normals.take()) {
-        (NormalsSource::File, Some(n)) if report.made_consistent == 0 && report.flipped_patches == 0 => n,
-        (NormalsSource::File, Some(_)) => {
+    let flipped = report.made_consistent > 0 || report.flipped_patches > 0;
+    let wound = computed.as_ref().and_then(|c| c.1).filter(|_| !outward);
+    let normals = match (computed, file_normals) {
+        (Some((n, _)), _) if !flipped => n,
+        (_, Some(n)) if !flipped => n,
+        (None, Some(_)) => {
             raw.warnings.add("normals-recomputed", None, || {
                 "the file's normals belong to faces that were re-oriented, so normals were computed".to_owned()
             });
+            ctx.stage(Stage::Normals, 0.95);
             compute_normals(&raw.positions, &raw.triangles)
         }
-        _ => compute_normals(&raw.positions, &raw.triangles),
+        _ => {
+            ctx.stage(Stage::Normals, 0.95);
+            compute_normals(&raw.positions, &raw.triangles)
+        }
     };
-    ctx.mark("normals");
+    if flipped {
+        ctx.mark("normals again");
+    }
     let mesh = Mesh {
         positions: raw.positions,
         triangles: raw.triangles,
@@ -113,7 +144,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         warnings: raw.warnings.finish(|o| locate.locate(o)),
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
-    Ok((mesh, report, kept_topology))
+    Ok((mesh, report, kept_topology, wound))
 }
 
 /// Colour components that are not numbers become white, with a warning; the rest are clamped

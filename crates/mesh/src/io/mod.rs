@@ -155,6 +155,9 @@ pub struct Loaded {
     /// What the mesh was made from when it was not read from a mesh file (a volume's surfaces),
     /// in words, and whether it is closed and outward by construction.
     pub made_from: Option<(String, bool)>,
+    /// The volume of the triangles as wound, for [`crate::orient::orient_loaded_with`] (measured
+    /// when loading with [`crate::Orientation::Later`]).
+    pub wound_volume: Option<crate::normals::WoundVolume>,
 }
 
 impl Loaded {
@@ -276,7 +279,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
         // resident while the topology is built.
         source.release(0..source.len());
     }
-    let (mesh, orientation, topology) =
+    let (mesh, orientation, topology, wound_volume) =
         build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
     ctx.stage(Stage::Normals, 1.0);
     let timings = ctx.take_timings();
@@ -289,6 +292,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
         timings,
         topology,
         made_from: None,
+        wound_volume,
     })
 }
 
