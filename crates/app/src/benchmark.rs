@@ -77,11 +77,17 @@ impl VenaApp {
         let per = elapsed / b.done as f32;
         let [w, h] = self.view_size;
         let levels = model.gpu.as_ref().map_or(0, vena_render::GpuMesh::level_count);
+        let on_screen = self.view.as_ref().and_then(crate::view3d::View3d::on_screen);
+        let resolution = if on_screen.is_some_and(|s| s.scale > 1) { "half" } else { "full" };
         let what = match (b.phase, model.proxy.is_some()) {
             (0, _) if levels > 0 && self.settings.render.lod => {
-                format!("moving (its levels of detail, up to 2 px of error, 1 sample, of {levels})")
+                format!(
+                    "moving (its levels of detail, up to 2 px of error, 1 sample, {resolution} resolution, of {levels})"
+                )
             }
-            (0, true) => format!("moving (stand-in of {} triangles, 1 sample)", model.proxy_triangles),
+            (0, true) => {
+                format!("moving (stand-in of {} triangles, 1 sample, {resolution} resolution)", model.proxy_triangles)
+            }
             (0, false) => "moving".to_owned(),
             _ => {
                 let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);

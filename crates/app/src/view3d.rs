@@ -21,6 +21,16 @@ use crate::scene::Scene;
 pub const PART_MS: f64 = 12.0;
 /// The fewest triangles a part draws, so that a slow start still ends.
 const MIN_PART: u64 = 20_000;
+/// A full picture whose whole draw took at most this long is drawn whole, in one frame.
+const WHOLE_MS: f64 = 45.0;
+/// Views of more pixels than this move at half resolution.
+const MOVING_FULL_PIXELS: u64 = 1_500_000;
+/// A moving picture of a large model that draws in at most this long stays at full resolution;
+/// a slower one moves at half resolution.
+const MOVING_FULL_MS: f64 = 60.0;
+/// Moving pictures at half resolution between two tries of full resolution (the cost changes as
+/// the model turns and comes closer).
+const RETRY_FULL_EVERY: u32 = 10;
 
 /// What a picture shows, to tell whether it must be drawn again.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +44,17 @@ struct Drawn {
     preview: bool,
     /// The view's size in pixels (the picture may be half of it).
     view_size: [u32; 2],
+}
+
+/// What moving pictures of one model at one view size cost at full resolution.
+#[derive(Debug, Clone, Copy)]
+struct MovingCost {
+    model: u64,
+    size: [u32; 2],
+    /// Milliseconds of the last full-resolution moving picture.
+    full_ms: f64,
+    /// Half-resolution pictures since the last full-resolution one.
+    since_full: u32,
 }
 
 /// How to draw a picture of the current state.
@@ -97,6 +118,12 @@ pub struct View3d {
     /// The last full picture finished: which model, how many triangles, and the milliseconds its
     /// parts took in all (pixels and anti-aliasing included, which the rate leaves out).
     last_full: Option<(u64, usize, f64)>,
+    /// The same for the last full picture drawn whole in one frame (drawn in parts, a picture
+    /// costs more: every part loads and stores the whole target).
+    last_whole: Option<(u64, usize, f64)>,
+    moving_cost: Option<MovingCost>,
+    /// The last quick picture drawn at full resolution: model, triangles, milliseconds.
+    last_moving: Option<(u64, usize, f64)>,
     /// Whether this frame waited for the GPU.
     ctx_waited: bool,
     /// Milliseconds the last drawing took (a part or a quick picture), waiting for the GPU.
@@ -114,6 +141,8 @@ pub struct OnScreen {
     pub full: bool,
     /// A full picture is being drawn in parts, or waits for the model's buffers.
     pub drawing: bool,
+    /// 2: drawn at half resolution (a moving picture of a large view).
+    pub scale: u32,
 }
 
 /// A rectangle snapped to whole physical pixels, and its size in pixels.
@@ -141,7 +170,16 @@ fn drawn_triangles(gpu: &GpuMesh, d: &Drawn) -> u32 {
 
 /// The picture of `model` to draw: quick (`preview`) or in full.
 /// `software`: whether the adapter is a software rasteriser (what automatic anti-aliasing means).
-fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], preview: bool, software: bool) -> Plan {
+/// `half`: whether a quick picture of a large view is drawn at half resolution.
+fn plan(
+    model: &Model,
+    scene: &Scene,
+    options: &RenderOptions,
+    size: [u32; 2],
+    preview: bool,
+    software: bool,
+    half: bool,
+) -> Plan {
     // Once a model has levels of detail, it moves as its own coarser levels (up to MOVING_PIXELS
     // of error), so moving never turns it into a different-looking model; until then, and
     // under the wireframe, as its clustered stand-in.
@@ -149,10 +187,11 @@ fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], p
     let stand_in = model.proxy.is_some() && ((preview && !by_levels) || model.gpu.is_none());
     // The quick picture is not smoothed: it is replaced as soon as the view rests.
     let aa = if preview { AntiAliasing::Off } else { options.anti_aliasing(software) };
-    // Large views move at half resolution: a quarter of the pixels to shade. Never in stereo,
-    // whose rows and columns must reach the screen exactly (they draw a cheaper preview).
-    let big = model.proxy.is_some() || u64::from(size[0]) * u64::from(size[1]) > 1_000_000;
-    let scale = if preview && big && !options.stereo.mode.is_stereo() { 2 } else { 1 };
+    // Large views move at full resolution while that is quick enough (the picture does not
+    // blur as the hand moves it), else at half: a quarter of the pixels to shade. Never in
+    // stereo, whose rows and columns must reach the screen exactly (they draw a cheaper preview).
+    let big = is_big(model, size);
+    let scale = if preview && big && half && !options.stereo.mode.is_stereo() { 2 } else { 1 };
     let drawn_size = [size[0].div_ceil(scale), size[1].div_ceil(scale)];
     // The wireframe is drawn once its edges are made (a worker makes them; the status bar shows
     // it), and never over the stand-in.
@@ -171,6 +210,15 @@ fn plan(model: &Model, scene: &Scene, options: &RenderOptions, size: [u32; 2], p
         scale,
         samples,
     }
+}
+
+/// Views whose moving pictures may need fewer pixels: a large model's, or a large view's.
+fn is_big(model: &Model, size: [u32; 2]) -> bool {
+    model.proxy.is_some() || pixels(size) > 1_000_000
+}
+
+fn pixels(size: [u32; 2]) -> u64 {
+    u64::from(size[0]) * u64::from(size[1])
 }
 
 impl View3d {
@@ -203,6 +251,9 @@ impl View3d {
             waiting: false,
             rate: 3_000.0,
             last_full: None,
+            last_whole: None,
+            moving_cost: None,
+            last_moving: None,
             ctx_waited: false,
             draw_ms: 0.0,
             error: None,
@@ -227,6 +278,7 @@ impl View3d {
             level: p.level,
             full: !p.drawn.preview,
             drawing: self.build.is_some() || self.waiting,
+            scale: p.scale,
         })
     }
 
@@ -300,13 +352,13 @@ impl View3d {
         let shows = |p: &Plan| self.shown.as_ref().is_some_and(|s| s.drawn == p.drawn);
         if moving || model.gpu.is_none() {
             self.build = None;
-            let quick = plan(model, scene, options, size, true, self.ctx.is_software());
+            let quick = plan(model, scene, options, size, true, self.ctx.is_software(), self.moving_half(model, size));
             if !shows(&quick) {
                 self.draw_quick(model, quick)?;
             }
             return Ok(());
         }
-        let full = plan(model, scene, options, size, false, self.ctx.is_software());
+        let full = plan(model, scene, options, size, false, self.ctx.is_software(), false);
         if shows(&full) {
             self.build = None;
             return Ok(());
@@ -322,21 +374,58 @@ impl View3d {
             model.gpu.as_ref().map_or(model.mesh.triangle_count() as u32, |g| drawn_triangles(g, &full.drawn)),
         );
         // A picture whose like (same model, same triangles: a level of detail, often) took at
-        // most 2.5 parts' time in all is drawn whole in this frame, its anti-aliasing too: a
-        // quick picture first would only add frames. Measured, not estimated from the rate: a
-        // picture of few triangles costs mostly its pixels, and a busy machine makes it cost more.
-        let whole = self.last_full.is_some_and(|(generation, n, ms)| {
-            generation == model.generation && n == triangles as usize && ms <= 2.5 * PART_MS
+        // most WHOLE_MS drawn whole is drawn whole in this frame, its anti-aliasing too: a quick
+        // picture first would only add frames. So is one of at most twice the triangles of a
+        // full-resolution moving picture that took at most two thirds of that: it costs mostly
+        // its pixels, which every part would load and store again. Measured, not estimated from
+        // the rate: a busy machine makes a picture cost more.
+        let like = |r: Option<(u64, usize, f64)>| {
+            r.filter(|&(generation, n, _)| generation == model.generation && n == triangles as usize).map(|r| r.2)
+        };
+        let like_moving = self.last_moving.is_some_and(|(generation, n, ms)| {
+            generation == model.generation && triangles <= 2.0 * n as f64 && ms <= WHOLE_MS / 1.5
         });
+        let whole = like_moving
+            || match (like(self.last_whole), like(self.last_full)) {
+                (Some(ms), _) => ms <= WHOLE_MS,
+                (None, Some(ms)) => ms <= 2.0 * WHOLE_MS,
+                (None, None) => false,
+            };
         let quick_pays = !whole && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
-        let quick = plan(model, scene, options, size, true, self.ctx.is_software());
+        let quick = plan(model, scene, options, size, true, self.ctx.is_software(), self.moving_half(model, size));
         if stale && quick_pays && !shows(&quick) {
             return self.draw_quick(model, quick);
         }
         self.draw_part(model, full, whole)
     }
 
+    /// Whether a moving picture of `model` at `size` is drawn at half resolution: in a view of
+    /// more than [`MOVING_FULL_PIXELS`], or when a full one took longer than [`MOVING_FULL_MS`],
+    /// but at full resolution again every
+    /// [`RETRY_FULL_EVERY`] pictures, to see whether it still does.
+    fn moving_half(&self, model: &Model, size: [u32; 2]) -> bool {
+        pixels(size) > MOVING_FULL_PIXELS
+            || self.moving_cost.is_some_and(|c| {
+                c.model == model.generation
+                    && c.size == size
+                    && c.full_ms > MOVING_FULL_MS
+                    && c.since_full < RETRY_FULL_EVERY
+            })
+    }
+
+    /// Keeps what a moving picture of a large view cost, for [`View3d::moving_half`].
+    fn note_moving(&mut self, model: &Model, size: [u32; 2], scale: u32, ms: f64) {
+        let same = self.moving_cost.filter(|c| c.model == model.generation && c.size == size);
+        self.moving_cost = match (same, scale) {
+            (None, 1) => Some(MovingCost { model: model.generation, size, full_ms: ms, since_full: 0 }),
+            (None, _) => None,
+            (Some(c), 1) => Some(MovingCost { full_ms: ms, since_full: 0, ..c }),
+            (Some(c), _) => Some(MovingCost { since_full: c.since_full + 1, ..c }),
+        };
+    }
+
     fn draw_quick(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
+        let start = self.drained();
         let gpu = if plan.stand_in { model.proxy.as_ref() } else { model.gpu.as_ref() };
         let Some(gpu) = gpu else { return Ok(()) };
         self.slot(QUICK, plan.drawn.options.size, plan.samples)?;
@@ -349,7 +438,13 @@ impl View3d {
             .draw_stereo(&self.ctx, &slot.target, gpu, d.scene.model_matrix(), &eyes, &d.options)
             .map_err(|e| e.to_string())?;
         self.wait();
+        if is_big(model, plan.drawn.view_size) {
+            self.note_moving(model, plan.drawn.view_size, plan.scale, start.elapsed().as_secs_f64() * 1e3);
+        }
         let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
+        if plan.scale == 1 && !plan.stand_in {
+            self.last_moving = Some((model.generation, triangles, start.elapsed().as_secs_f64() * 1e3));
+        }
         self.shown = Some(Picture { slot: QUICK, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level });
         Ok(())
     }
@@ -365,13 +460,13 @@ impl View3d {
             let picture = Picture { slot, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level };
             self.build = Some(Build { picture, progress: DrawProgress::default(), spent: 0.0 });
         }
+        let start = self.drained();
         let Some(build) = &mut self.build else { return Ok(()) };
         let Some(slot) = &self.slots[build.picture.slot] else { return Ok(()) };
         let d = &build.picture.drawn;
         let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
         let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
         let budget = if whole { u64::MAX } else { ((self.rate * PART_MS) as u64).max(MIN_PART) };
-        let start = std::time::Instant::now();
         let Some(renderer) = &mut self.renderer else { return Ok(()) };
         let drawn = renderer
             .draw_stereo_part(
@@ -397,10 +492,21 @@ impl View3d {
             self.rate = if rate < self.rate { rate } else { (0.9 * self.rate + 0.1 * rate).min(1.2 * self.rate) };
         }
         if build.progress.is_done() {
-            self.last_full = Some((model.generation, build.picture.triangles, build.spent));
+            let record = Some((model.generation, build.picture.triangles, build.spent));
+            self.last_full = record;
+            if whole {
+                self.last_whole = record;
+            }
             self.shown = self.build.take().map(|b| b.picture);
         }
         Ok(())
+    }
+
+    /// Waits for the work already queued (the window's last frame, on a software rasteriser that
+    /// shares the cores) and returns the time, so that a draw is timed alone.
+    fn drained(&self) -> std::time::Instant {
+        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        std::time::Instant::now()
     }
 
     fn wait(&mut self) {
@@ -417,7 +523,7 @@ impl View3d {
         options: &RenderOptions,
         size: [u32; 2],
     ) -> Option<Result<image::RgbaImage, String>> {
-        let full = plan(model, scene, options, size, false, self.ctx.is_software());
+        let full = plan(model, scene, options, size, false, self.ctx.is_software(), false);
         let picture = self
             .shown
             .as_ref()
