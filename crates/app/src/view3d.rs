@@ -25,12 +25,9 @@ const MIN_PART: u64 = 20_000;
 const WHOLE_MS: f64 = 45.0;
 /// Views of more pixels than this move at half resolution.
 const MOVING_FULL_PIXELS: u64 = 1_500_000;
-/// A moving picture of a large model that draws in at most this long stays at full resolution;
-/// a slower one moves at half resolution.
-const MOVING_FULL_MS: f64 = 60.0;
-/// Moving pictures at half resolution between two tries of full resolution (the cost changes as
-/// the model turns and comes closer).
-const RETRY_FULL_EVERY: u32 = 10;
+/// A moving picture of a large model expected to draw in at most this long is drawn at full
+/// resolution; a slower one at half resolution.
+const MOVING_FULL_MS: f64 = 40.0;
 
 /// What a picture shows, to tell whether it must be drawn again.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,15 +43,30 @@ struct Drawn {
     view_size: [u32; 2],
 }
 
-/// What moving pictures of one model at one view size cost at full resolution.
-#[derive(Debug, Clone, Copy)]
+/// What moving pictures of one model at one view size cost, in milliseconds.
+#[derive(Debug, Clone, Copy, Default)]
 struct MovingCost {
     model: u64,
     size: [u32; 2],
-    /// Milliseconds of the last full-resolution moving picture.
-    full_ms: f64,
-    /// Half-resolution pictures since the last full-resolution one.
-    since_full: u32,
+    /// The last one at half resolution.
+    half: Option<f64>,
+    /// The last one at full resolution, and the last at half before it.
+    full: Option<(f64, Option<f64>)>,
+}
+
+impl MovingCost {
+    /// What a full-resolution picture would cost now: the last one's cost, scaled as the
+    /// half-resolution pictures' cost changed since (they follow the view as it turns and comes
+    /// closer); before any, 2.5 times a half-resolution one (four times the pixels, but part
+    /// of a picture's cost is its triangles; measured on lavapipe: 1.6–2×).
+    fn full_expected(&self) -> Option<f64> {
+        match (self.full, self.half) {
+            (Some((full, Some(then))), Some(now)) if then > 0.0 => Some(full * now / then),
+            (Some((full, _)), _) => Some(full),
+            (None, Some(half)) => Some(2.5 * half),
+            (None, None) => None,
+        }
+    }
 }
 
 /// How to draw a picture of the current state.
@@ -219,6 +231,12 @@ fn is_big(model: &Model, size: [u32; 2]) -> bool {
 
 fn pixels(size: [u32; 2]) -> u64 {
     u64::from(size[0]) * u64::from(size[1])
+}
+
+/// See [`View3d::moving_half`]: `cost` is what moving pictures have cost, for `model` at `size`.
+fn half_while_moving(cost: Option<MovingCost>, model: u64, size: [u32; 2]) -> bool {
+    let expected = cost.filter(|c| c.model == model && c.size == size).and_then(|c| c.full_expected());
+    pixels(size) > MOVING_FULL_PIXELS || expected.is_none_or(|ms| ms > MOVING_FULL_MS)
 }
 
 impl View3d {
@@ -400,28 +418,25 @@ impl View3d {
     }
 
     /// Whether a moving picture of `model` at `size` is drawn at half resolution: in a view of
-    /// more than [`MOVING_FULL_PIXELS`], or when a full one took longer than [`MOVING_FULL_MS`],
-    /// but at full resolution again every
-    /// [`RETRY_FULL_EVERY`] pictures, to see whether it still does.
+    /// more than [`MOVING_FULL_PIXELS`], the first one, and any one expected to take longer than
+    /// [`MOVING_FULL_MS`] at full resolution ([`MovingCost::full_expected`]).
     fn moving_half(&self, model: &Model, size: [u32; 2]) -> bool {
-        pixels(size) > MOVING_FULL_PIXELS
-            || self.moving_cost.is_some_and(|c| {
-                c.model == model.generation
-                    && c.size == size
-                    && c.full_ms > MOVING_FULL_MS
-                    && c.since_full < RETRY_FULL_EVERY
-            })
+        half_while_moving(self.moving_cost, model.generation, size)
     }
 
     /// Keeps what a moving picture of a large view cost, for [`View3d::moving_half`].
     fn note_moving(&mut self, model: &Model, size: [u32; 2], scale: u32, ms: f64) {
-        let same = self.moving_cost.filter(|c| c.model == model.generation && c.size == size);
-        self.moving_cost = match (same, scale) {
-            (None, 1) => Some(MovingCost { model: model.generation, size, full_ms: ms, since_full: 0 }),
-            (None, _) => None,
-            (Some(c), 1) => Some(MovingCost { full_ms: ms, since_full: 0, ..c }),
-            (Some(c), _) => Some(MovingCost { since_full: c.since_full + 1, ..c }),
-        };
+        let mut c = self.moving_cost.filter(|c| c.model == model.generation && c.size == size).unwrap_or(MovingCost {
+            model: model.generation,
+            size,
+            ..MovingCost::default()
+        });
+        if scale == 1 {
+            c.full = Some((ms, c.half));
+        } else {
+            c.half = Some(ms);
+        }
+        self.moving_cost = Some(c);
     }
 
     fn draw_quick(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
@@ -569,5 +584,39 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
         _resources: &egui_wgpu::CallbackResources,
     ) {
         self.blit.draw(pass, &self.source);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_pictures_go_to_full_resolution_when_expected_to_be_quick() {
+        let size = [1280, 750];
+        let cost = |half, full| Some(MovingCost { model: 7, size, half, full });
+        // The first picture is drawn at half resolution, to measure.
+        assert!(half_while_moving(None, 7, size));
+        // 2.5 times a quick half-resolution picture is quick: full resolution.
+        assert!(!half_while_moving(cost(Some(15.0), None), 7, size));
+        assert!(half_while_moving(cost(Some(17.0), None), 7, size));
+        // A full-resolution picture measured quick, or slow.
+        assert!(!half_while_moving(cost(Some(8.0), Some((25.0, Some(8.0)))), 7, size));
+        assert!(half_while_moving(cost(Some(8.0), Some((50.0, Some(8.0)))), 7, size));
+        // Slow, until the half-resolution pictures say the view became cheaper (or dearer).
+        assert!(!half_while_moving(cost(Some(5.0), Some((50.0, Some(8.0)))), 7, size));
+        assert!(half_while_moving(cost(Some(12.0), Some((30.0, Some(8.0)))), 7, size));
+        // What another model or another view size cost says nothing.
+        assert!(half_while_moving(
+            cost(Some(8.0), Some((25.0, Some(8.0)))).map(|c| MovingCost { model: 8, ..c }),
+            7,
+            size
+        ));
+        // A view of more than 1.5 million pixels always moves at half resolution.
+        assert!(half_while_moving(
+            cost(Some(1.0), Some((2.0, Some(1.0)))).map(|c| MovingCost { size: [1920, 1080], ..c }),
+            7,
+            [1920, 1080]
+        ));
     }
 }

@@ -699,11 +699,6 @@ fn a_large_model_moves_and_rests_at_its_levels_of_detail() {
         pointer(&mut h, egui::Event::PointerMoved(c + Vec2::new(10.0 * i as f32, 0.0)));
         let moving = h.state().on_screen().unwrap();
         assert!(!moving.full, "{moving:?}");
-        // The view is small enough to move at full resolution (unless that proves slow, which
-        // only a picture already drawn can tell).
-        if i == 1 {
-            assert_eq!(moving.scale, 1, "moving at full resolution: {moving:?}");
-        }
         assert!(
             levels.contains(&moving.triangles),
             "moving as a level ({levels:?}), not {moving:?} (stand-in {proxy})"
