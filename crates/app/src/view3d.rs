@@ -23,6 +23,9 @@ pub const PART_MS: f64 = 12.0;
 const MIN_PART: u64 = 20_000;
 /// A full picture whose whole draw took at most this long is drawn whole, in one frame.
 const WHOLE_MS: f64 = 45.0;
+/// What a picture at rest costs over its moving picture, drawn whole: anti-aliasing, a finer
+/// level (measured on lavapipe at 1280×720: 1.4× in mono, 1.7× in row-interlaced stereo).
+const AT_REST_OVER_MOVING: f64 = 1.4;
 /// Views of more pixels than this move at half resolution.
 const MOVING_FULL_PIXELS: u64 = 1_500_000;
 /// A moving picture of a large model expected to draw in at most this long is drawn at full
@@ -394,14 +397,14 @@ impl View3d {
         // A picture whose like (same model, same triangles: a level of detail, often) took at
         // most WHOLE_MS drawn whole is drawn whole in this frame, its anti-aliasing too: a quick
         // picture first would only add frames. So is one of at most twice the triangles of a
-        // full-resolution moving picture that took at most two thirds of that: it costs mostly
-        // its pixels, which every part would load and store again. Measured, not estimated from
-        // the rate: a busy machine makes a picture cost more.
+        // full-resolution moving picture that took at most WHOLE_MS / AT_REST_OVER_MOVING: it
+        // costs mostly its pixels, which every part would load and store again.
+        // Measured, not estimated from the rate: a busy machine makes a picture cost more.
         let like = |r: Option<(u64, usize, f64)>| {
             r.filter(|&(generation, n, _)| generation == model.generation && n == triangles as usize).map(|r| r.2)
         };
         let like_moving = self.last_moving.is_some_and(|(generation, n, ms)| {
-            generation == model.generation && triangles <= 2.0 * n as f64 && ms <= WHOLE_MS / 1.5
+            generation == model.generation && triangles <= 2.0 * n as f64 && ms * AT_REST_OVER_MOVING <= WHOLE_MS
         });
         let whole = like_moving
             || match (like(self.last_whole), like(self.last_full)) {
