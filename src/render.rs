@@ -182,7 +182,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         && !options.wireframe;
     let (mut loaded, orienting) = if speculate {
         let as_read = load_later(&path, &args.load)?;
-        if as_read.made_from.is_some() || vena_mesh::samples::named(&path).is_some() {
+        if as_read.made_from.is_some() || vena_mesh::samples::names_sample(&path) {
             // A volume's surfaces and the built-in samples are made outward already.
             (as_read, None)
         } else {

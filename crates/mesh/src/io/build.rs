@@ -40,9 +40,8 @@ pub(crate) struct Run {
 }
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
-/// The mesh, what orientation changed, and the topology of the final triangles when it was built.
-/// The mesh, what orientation did, the topology it built, and the volume as wound for
-/// [`Orientation::Later`].
+/// The mesh, what orientation changed, the topology of the final triangles when it was built, and
+/// the volume as wound for [`Orientation::Later`].
 pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>, Option<crate::normals::WoundVolume>);
 
 /// Refuses a mesh past [`Mesh::MAX_TRIANGLES`], which the topology and the GPU cannot number.
