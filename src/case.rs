@@ -120,13 +120,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         CaseCommand::Markups { id, file } => {
             let case = lib.case(*id)?;
             let space = case.files.first().map(|f| f.space).unwrap_or_default();
-            let size = std::fs::metadata(file).with_context(|| format!("{}", file.display()))?.len();
-            if size > vena_cases::markups::MAX_BYTES {
-                anyhow::bail!("{}: {size} bytes is more than a markups file may hold", file.display());
-            }
-            let text = std::fs::read_to_string(file).with_context(|| format!("{}", file.display()))?;
-            let got =
-                vena_cases::markups::parse(&text, space).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+            let got = vena_cases::markups::read(file, space).map_err(|e| anyhow::anyhow!(e))?;
             for s in &got.skipped {
                 eprintln!("vena: {}: left out: {s}", file.display());
             }

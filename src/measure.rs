@@ -74,10 +74,9 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
         let centre = crate::anatomy::compute(&args.file, mesh, &crate::cli::EndsArgs { ends: None, source: None })
             .ok()
             .and_then(|c| c.tangent_near(point.point));
-        let (section, how) = match centre {
-            Some((tangent, _)) => (vena_measure::section_at(&surface, point, tangent), "across the centreline"),
-            None => (vena_measure::thinnest_section(&surface, point), "the least-area plane (no centreline)"),
-        };
+        let axis = centre.map(|(tangent, _)| tangent);
+        let section = vena_measure::diameter_section(&surface, point, axis);
+        let how = if axis.is_some() { "across the centreline" } else { "the least-area plane (no centreline)" };
         let s = section.with_context(|| format!("{name}: no diameter at {:?}", at))?;
         if args.json {
             println!(

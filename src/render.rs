@@ -171,35 +171,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         })
     });
     let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());
-    // A plain picture of a file to be turned outward reads the file as it is and orients it in
-    // a worker while the model is uploaded: the picture waits for the upload or the orientation,
-    // not both. When triangles flip, they and the normals are uploaded again, so the picture is
-    // the one of the oriented model.
+    // A plain picture of a file to be turned outward: the picture waits for the upload or the
+    // orientation, not both.
     let speculate = !args.load.keep_winding
         && args.subdivide == 0
         && args.color_by.is_none()
         && matches!(args.groups, crate::cli::Groups::File)
         && !options.wireframe;
-    let (mut loaded, orienting) = if speculate {
-        let as_read = load_later(&path, &args.load)?;
-        if as_read.made_from.is_some() || vena_mesh::samples::names_sample(&path) {
-            // A volume's surfaces and the built-in samples are made outward already.
-            (as_read, None)
-        } else {
-            let mut as_read = as_read;
-            let mesh = std::sync::Arc::new(std::mem::take(&mut as_read.mesh));
-            let shared = mesh.clone();
-            let wound = as_read.wound_volume;
-            let worker = std::thread::spawn(move || {
-                let mut topology = vena_mesh::topology::Topology::build(mesh.positions.len(), &mesh.triangles);
-                let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
-                (report, oriented, topology)
-            });
-            (as_read, Some((shared, worker)))
-        }
-    } else {
-        (load(&path, &args.load)?, None)
-    };
+    let (mut loaded, orienting) =
+        if speculate { load_orienting(&path, args)? } else { (load(&path, &args.load)?, None) };
     steps.mark("load");
     let (shared, orienting) = orienting.unzip();
     let subdivided;
@@ -323,6 +303,33 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// What orients a mesh read with its file's winding, in a worker: the mesh (shared with it), and
+/// the report, the oriented mesh if triangles flipped, and the topology.
+type Orienting = (
+    std::sync::Arc<vena_mesh::Mesh>,
+    std::thread::JoinHandle<(vena_mesh::orient::OrientReport, Option<vena_mesh::Mesh>, vena_mesh::Topology)>,
+);
+
+/// Reads `path` as the file winds it and starts orienting it in a worker, so the model can be
+/// uploaded meanwhile; when triangles flip, the caller uploads them and the normals again, so
+/// the picture is the one of the oriented model. `loaded.mesh` is left empty: the mesh is the
+/// worker's. A volume's surfaces and the built-in sample are outward already: no worker.
+fn load_orienting(path: &Path, args: &RenderArgs) -> Result<(vena_mesh::Loaded, Option<Orienting>)> {
+    let mut as_read = load_later(path, &args.load)?;
+    if as_read.made_from.is_some() || vena_mesh::samples::names_sample(path) {
+        return Ok((as_read, None));
+    }
+    let mesh = std::sync::Arc::new(std::mem::take(&mut as_read.mesh));
+    let shared = mesh.clone();
+    let wound = as_read.wound_volume;
+    let worker = std::thread::spawn(move || {
+        let mut topology = vena_mesh::Topology::build(mesh.positions.len(), &mesh.triangles);
+        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
+        (report, oriented, topology)
+    });
+    Ok((as_read, Some((shared, worker))))
 }
 
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<()> {

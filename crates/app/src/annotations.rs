@@ -258,12 +258,7 @@ impl Annotations {
         path: &std::path::Path,
         space: vena_cases::space::Space,
     ) -> Result<String, String> {
-        let size = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?.len();
-        if size > vena_cases::markups::MAX_BYTES {
-            return Err(format!("{}: {size} bytes is more than a markups file may hold", path.display()));
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let got = vena_cases::markups::parse(&text, space).map_err(|e| format!("{}: {e}", path.display()))?;
+        let got = vena_cases::markups::read(path, space)?;
         self.remember();
         let (points, lines) = (got.landmarks.len(), got.lines.len());
         self.landmarks.extend(got.landmarks);
@@ -358,11 +353,8 @@ impl Annotations {
                         return Ok((m, path.points));
                     }
                     let p = at(points[0]);
-                    let section = match centerlines.as_ref().and_then(|c| c.tangent_near(p.point)) {
-                        Some((tangent, _)) => vena_measure::section_at(&surface, p, tangent),
-                        None => vena_measure::thinnest_section(&surface, p),
-                    }
-                    .map_err(fail)?;
+                    let axis = centerlines.as_ref().and_then(|c| c.tangent_near(p.point)).map(|(tangent, _)| tangent);
+                    let section = vena_measure::diameter_section(&surface, p, axis).map_err(fail)?;
                     let mut m = measurement(MeasurementKind::Diameter, label, section.diameter, "mm", &points);
                     m.comment = format!(
                         "narrowest {:.2}, widest {:.2} mm, area {:.2} mm²",

@@ -88,6 +88,17 @@ pub struct Imported {
     pub skipped: Vec<String>,
 }
 
+/// Reads a markups file (refusing one over [`MAX_BYTES`]); messages name the file.
+pub fn read(path: &std::path::Path, into: Space) -> Result<Imported, String> {
+    let name = path.display();
+    let size = std::fs::metadata(path).map_err(|e| format!("{name}: {e}"))?.len();
+    if size > MAX_BYTES {
+        return Err(format!("{name}: {size} bytes is more than a markups file may hold"));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
+    parse(&text, into).map_err(|e| format!("{name}: {e}"))
+}
+
 /// Reads a markups file's text; points go into `into` (the model's coordinate system).
 pub fn parse(text: &str, into: Space) -> Result<Imported, String> {
     let v: Value = serde_json::from_str(text).map_err(|e| format!("not JSON: {e}"))?;

@@ -14,7 +14,7 @@ mod surface;
 pub use error::MeasureError;
 pub use geodesic::{SurfacePath, SurfacePoint, surface_distance};
 pub use pick::{Hit, Picker, Ray};
-pub use section::{Section, section_at, thinnest_section};
+pub use section::{Section, diameter_section, section_at, thinnest_section};
 pub use surface::Surface;
 
 use glam::Vec3;

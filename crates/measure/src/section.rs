@@ -39,6 +39,15 @@ pub fn section_at(surface: &Surface, at: SurfacePoint, normal: Vec3) -> Result<S
     Ok(measure(ring, normal))
 }
 
+/// The section that gives the vessel's diameter at `at`: across `axis` (the centreline's
+/// direction there) when it is known, else the least-area section ([`thinnest_section`]).
+pub fn diameter_section(surface: &Surface, at: SurfacePoint, axis: Option<Vec3>) -> Result<Section, MeasureError> {
+    match axis {
+        Some(axis) => section_at(surface, at, axis),
+        None => thinnest_section(surface, at),
+    }
+}
+
 /// The section of least area through `at`: planes whose normals lie within 25° of the surface's
 /// tangent plane there, so each plane nearly holds the wall's normal and cuts across the vessel
 /// (a plane nearer the tangent plane would cut off a small cap of the wall), searched on a coarse
