@@ -16,7 +16,7 @@ pub const SAMPLE: &str = vena_mesh::samples::SAMPLE_NAME;
 
 pub fn options(args: &LoadArgs) -> LoadOptions {
     LoadOptions {
-        orientation: if args.keep_winding { Orientation::KeepFile } else { Orientation::Outward },
+        orientation: if args.keep_winding { Orientation::KeepFile } else { Orientation::Checked },
         normals: if args.file_normals { NormalsSource::File } else { NormalsSource::Compute },
         ..LoadOptions::default()
     }
@@ -27,10 +27,10 @@ pub fn load(path: &Path, args: &LoadArgs) -> Result<Loaded> {
     load_oriented(path, args, options(args).orientation)
 }
 
-/// [`load`] with the file's winding kept, for the caller to orient it afterwards (unless
-/// `--keep-winding` keeps it for good), with its volume as wound measured for that.
-pub fn load_later(path: &Path, args: &LoadArgs) -> Result<Loaded> {
-    let orientation = if args.keep_winding { Orientation::KeepFile } else { Orientation::Later };
+/// [`load`] with the surface only turned outward by its volume, for the caller to check it edge
+/// by edge afterwards ([`Loaded::unchecked`]; unless `--keep-winding` keeps the file's winding).
+pub fn load_unchecked(path: &Path, args: &LoadArgs) -> Result<Loaded> {
+    let orientation = if args.keep_winding { Orientation::KeepFile } else { Orientation::Outward };
     load_oriented(path, args, orientation)
 }
 
@@ -46,7 +46,7 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
             timings: vec![("generate", start.elapsed())],
             topology: None,
             made_from: None,
-            wound_volume: None,
+            unchecked: None,
         });
     }
     if vena_volume::is_volume(path) {
@@ -90,7 +90,7 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
         timings: vec![("read the volume", read), ("surfaces", start.elapsed() - read)],
         topology: None,
         made_from: Some((description, true)),
-        wound_volume: None,
+        unchecked: None,
     })
 }
 

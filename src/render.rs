@@ -9,7 +9,7 @@ use vena_camera::{Camera, Framing, orbit};
 use vena_render::{AdapterRequest, GpuContext, GpuMesh, RenderOptions, Renderer};
 
 use crate::cli::RenderArgs;
-use crate::load::{SAMPLE, load, load_later};
+use crate::load::{SAMPLE, load, load_unchecked};
 
 /// The options a `vena render` command line asks for.
 pub fn options(args: &RenderArgs) -> RenderOptions {
@@ -305,28 +305,26 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// What orients a mesh read with its file's winding, in a worker: the mesh (shared with it), and
-/// the report, the oriented mesh if triangles flipped, and the topology.
+/// What checks the orientation of a mesh that loading only turned, in a worker: the mesh (shared
+/// with it), and the report, the oriented mesh if triangles flipped, and the topology.
 type Orienting = (
     std::sync::Arc<vena_mesh::Mesh>,
     std::thread::JoinHandle<(vena_mesh::orient::OrientReport, Option<vena_mesh::Mesh>, vena_mesh::Topology)>,
 );
 
-/// Reads `path` as the file winds it and starts orienting it in a worker, so the model can be
-/// uploaded meanwhile; when triangles flip, the caller uploads them and the normals again, so
-/// the picture is the one of the oriented model. `loaded.mesh` is left empty: the mesh is the
-/// worker's. A volume's surfaces and the built-in sample are outward already: no worker.
+/// Reads `path`, turned outward by its volume, and starts checking it edge by edge in a worker,
+/// so the model can be uploaded meanwhile; when triangles flip, the caller uploads them and the
+/// normals again, so the picture is the one of the oriented model. `loaded.mesh` is left empty:
+/// the mesh is the worker's. A volume's surfaces and the built-in sample are outward already: no
+/// worker.
 fn load_orienting(path: &Path, args: &RenderArgs) -> Result<(vena_mesh::Loaded, Option<Orienting>)> {
-    let mut as_read = load_later(path, &args.load)?;
-    if as_read.made_from.is_some() || vena_mesh::samples::names_sample(path) {
-        return Ok((as_read, None));
-    }
+    let mut as_read = load_unchecked(path, &args.load)?;
+    let Some(unchecked) = as_read.unchecked.take() else { return Ok((as_read, None)) };
     let mesh = std::sync::Arc::new(std::mem::take(&mut as_read.mesh));
     let shared = mesh.clone();
-    let wound = as_read.wound_volume;
     let worker = std::thread::spawn(move || {
         let mut topology = vena_mesh::Topology::build(mesh.positions.len(), &mesh.triangles);
-        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
+        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, Some(&unchecked));
         (report, oriented, topology)
     });
     Ok((as_read, Some((shared, worker))))

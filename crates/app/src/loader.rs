@@ -7,7 +7,6 @@ use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
 
-use vena_mesh::orient::Orientation;
 use vena_mesh::{Bounds, ErrorKind, LoadOptions, Mesh, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
@@ -83,12 +82,12 @@ pub struct Model {
     /// Whether the surface is closed and outward, so back faces can be culled (kept for uploading
     /// it again).
     pub closed: bool,
-    /// Whether its faces are known to be consistent and outward. A file is shown with its own
-    /// winding first (two-sided lighting draws it the same either way) and checked in a worker
-    /// afterwards ([`orient`]); until then nothing is culled.
+    /// Whether its faces are known to be consistent and outward. A file is shown as loading
+    /// turned it (outward by its volume, right for a consistently wound file) and checked edge
+    /// by edge in a worker afterwards ([`orient`]); until then nothing is culled.
     pub oriented: bool,
-    /// The volume of its triangles as the file winds them, measured while loading, for [`orient`].
-    pub wound_volume: Option<vena_mesh::normals::WoundVolume>,
+    /// What loading left to check, for [`orient`].
+    pub unchecked: Option<vena_mesh::orient::Unchecked>,
     pub bounds: Bounds,
     /// Its levels of detail once made (none for a small model), kept to attach again to buffers
     /// uploaded again.
@@ -227,16 +226,12 @@ impl<T> Job<T> {
 }
 
 /// Starts loading `path` (the sample when `None`); `gpu` uploads it in the worker too. A file to
-/// be oriented outward is read with its own winding, to be shown at once, and oriented afterwards
-/// by [`orient`]: the edge check costs more than reading.
+/// be oriented outward is turned by its volume, to be shown at once, and checked afterwards by
+/// [`orient`]: the edge check costs about half as much as reading.
 pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>, repaint: egui::Context) -> LoadJob {
     let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
     Job::spawn(what, "Reading", repaint, move |cancel, progress| {
         let mut options = options;
-        let later = options.orientation == Orientation::Outward;
-        if later {
-            options.orientation = Orientation::Later;
-        }
         options.cancel = Some(cancel);
         let report = progress.clone();
         options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
@@ -249,13 +244,13 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
             Some(p) => {
                 let loaded = vena_mesh::load_with(&p, &options)?;
                 let closed = loaded.closed_outward();
-                (Some(p), loaded.mesh, closed, !later, loaded.wound_volume)
+                (Some(p), loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
             }
         };
         progress.set("Preparing the picture", 0.97);
         let mut model = finish(path, mesh, gpu.as_ref(), closed, 0)?;
         model.oriented = oriented;
-        model.wound_volume = wound;
+        model.unchecked = wound;
         Ok(model)
     })
 }
@@ -283,18 +278,18 @@ pub enum Oriented {
     Changed(Box<Model>),
 }
 
-/// Orients `model` (shown with its file's winding) outward, in a worker: builds its edge topology
-/// and flips what must flip, exactly as loading with orientation would have.
+/// Checks `model`'s orientation (as loading turned it) edge by edge, in a worker: builds its edge
+/// topology and flips what must flip, exactly as loading with [`vena_mesh::Orientation::Checked`] would have.
 pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) -> Job<Oriented> {
     let mesh = model.mesh.clone();
-    let (path, shape, wound) = (model.path.clone(), model.shape, model.wound_volume);
+    let (path, shape, unchecked) = (model.path.clone(), model.shape, model.unchecked);
     Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
         let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
         if cancel.load(Ordering::Relaxed) {
             return Err(JobError::Cancelled);
         }
         progress.set("Orienting", 0.6);
-        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, wound.as_ref());
+        let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, unchecked.as_ref());
         let closed = vena_mesh::orient::closed_outward(&report, &topology);
         drop(topology);
         let Some(oriented) = oriented else { return Ok(Oriented::Already { closed }) };
@@ -478,7 +473,7 @@ fn finish(
         proxy_triangles,
         closed,
         oriented: true,
-        wound_volume: None,
+        unchecked: None,
         bounds,
         levels: None,
         level,

@@ -371,8 +371,8 @@ impl Models {
                     base.gpu.iter_mut().chain(&mut base.proxy).for_each(|g| g.closed = closed);
                 }
                 Ok(loader::Oriented::Changed(model)) => {
-                    let known = base.mesh.warnings.len();
-                    for w in model.mesh.warnings.iter().skip(known) {
+                    let known = &base.mesh.warnings;
+                    for w in model.mesh.warnings.iter().filter(|w| !known.contains(w)) {
                         events.push(Event::Notice(format!("{}: {w}", model.name())));
                     }
                     self.base = Some(*model);

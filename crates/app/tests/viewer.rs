@@ -601,52 +601,80 @@ fn past_the_gpu_budget_the_least_recently_shown_levels_let_their_buffers_go_and_
     assert_eq!(on_gpu(&h), [false, true, false], "level 2, shown least recently, let its buffers go");
 }
 
-/// A file is shown with its own winding at once and oriented outward in a worker afterwards; a
-/// level asked for meanwhile is made from the oriented model.
-#[test]
-fn a_file_turned_inside_out_is_shown_at_once_and_turned_outward_afterwards() {
-    let vessel = vena_mesh::load(shared("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
-    let mut inside_out = vessel.clone();
-    inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
-    let dir = std::env::temp_dir().join(format!("vena-viewer-inside-out-{}", std::process::id()));
+/// Opens `mesh`, saved as a binary PLY, in a viewer, and steps until the model is shown.
+fn shown(mesh: &vena_mesh::Mesh, name: &str) -> (Harness<'static, VenaApp>, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("vena-viewer-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("inside_out.ply");
-    vena_mesh::save(&inside_out, &path, vena_mesh::WriteFormat::PlyBinary).unwrap();
-
+    let path = dir.join(format!("{name}.ply"));
+    vena_mesh::save(mesh, &path, vena_mesh::WriteFormat::PlyBinary).unwrap();
     let settings = SettingsStore::none();
+    let file = path.clone();
     let mut h = Harness::builder()
         .wgpu()
         .with_size(SIZE)
-        .build_eframe(move |cc| VenaApp::new(cc, Startup::new(settings, Some(path.clone()))));
+        .build_eframe(move |cc| VenaApp::new(cc, Startup::new(settings, Some(file.clone()))));
     let start = Instant::now();
     while h.state().models.base.is_none() {
         assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the model");
         h.step();
     }
-    // The frame that took the model started its orientation; the result can only be taken by a
-    // later frame, so this is the model exactly as the file has it.
+    (h, dir)
+}
+
+/// A file wound inside out is shown turned outward at once (by its volume) and checked edge by
+/// edge in a worker afterwards; a level asked for meanwhile waits for the check.
+#[test]
+fn a_file_turned_inside_out_is_shown_turned_outward_at_once_and_checked_afterwards() {
+    let vessel = vena_mesh::load(shared("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
+    let mut inside_out = vessel.clone();
+    inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let (mut h, dir) = shown(&inside_out, "inside-out");
+    // The frame that took the model started its check; the result can only be taken by a later
+    // frame, so this is the model as loading turned it.
     let ctx = h.ctx.clone();
     let app = h.state_mut();
     let first = app.models.base.as_ref().unwrap();
     assert!(!first.oriented && !first.closed, "shown before the edge check, nothing culled");
-    assert_eq!(first.mesh.triangles, inside_out.triangles, "shown with the file's winding");
+    assert_eq!(first.mesh.triangles, vessel.triangles, "turned outward by loading");
+    assert_eq!(first.mesh.normals, vessel.normals);
     let first_generation = first.generation;
+    assert!(app.notices.iter().any(|(n, _)| n.contains("faced inward")), "{:?}", app.notices);
     app.models.subdivide_more(None, &ctx).unwrap();
-    assert!(app.models.subdivide.is_none(), "the level waits for the orientation");
+    assert!(app.models.subdivide.is_none(), "the level waits for the check");
 
     wait_until(&mut h, |app| !app.models.busy() && app.models.level == 1);
     let app = h.state();
     let base = app.models.base.as_ref().unwrap();
     assert!(base.oriented);
-    assert_ne!(base.generation, first_generation, "flipped triangles make a new model (and picture)");
-    assert_eq!(base.mesh.triangles, vessel.triangles, "turned outward as loading would have");
-    assert_eq!(base.mesh.normals, vessel.normals);
-    assert!(app.notices.iter().any(|(n, _)| n.contains("faced inward")), "{:?}", app.notices);
+    assert_eq!(base.generation, first_generation, "nothing flipped: the same model (and picture)");
+    assert_eq!(base.mesh.triangles, vessel.triangles);
     let options = vena_mesh::subdivide::SubdivideOptions { levels: 1, ..app.settings.subdivision.options() };
     let expected = vena_mesh::subdivide::subdivide(&vessel, &options).unwrap();
     assert!(app.models.levels[0].mesh.triangles == expected.triangles, "the level is of the oriented model");
     let times = app.models.times;
     assert!(times.shown.unwrap() <= times.oriented.unwrap(), "{times:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A file with faces wound against their neighbours is shown at once and replaced by the
+/// consistent model once the worker's edge check has flipped them.
+#[test]
+fn a_file_wound_inconsistently_is_made_consistent_afterwards() {
+    let vessel = vena_mesh::load(shared("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
+    let mut mixed = vessel.clone();
+    mixed.triangles.iter_mut().step_by(7).for_each(|t| t.swap(1, 2));
+    let (mut h, dir) = shown(&mixed, "mixed");
+    let first = h.state().models.base.as_ref().unwrap();
+    assert!(!first.oriented);
+    assert_ne!(first.mesh.triangles, vessel.triangles, "the check has not run yet");
+    let first_generation = first.generation;
+    wait_until(&mut h, |app| !app.models.busy() && app.models.base.as_ref().is_some_and(|b| b.oriented));
+    let app = h.state();
+    let base = app.models.base.as_ref().unwrap();
+    assert_ne!(base.generation, first_generation, "flipped triangles make a new model (and picture)");
+    assert_eq!(base.mesh.triangles, vessel.triangles, "made consistent and outward as loading would have");
+    assert_eq!(base.mesh.normals, vessel.normals);
+    assert!(app.notices.iter().any(|(n, _)| n.contains("flipped to match")), "{:?}", app.notices);
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -21,7 +21,10 @@ fn main() {
     let (ms, loaded) = best(n, || vena_mesh::load_with(&path, &keep).unwrap());
     println!("load (keep winding, normals): {ms:.1} ms");
     let (ms, _) = best(n, || vena_mesh::load_with(&path, &Default::default()).unwrap());
-    println!("load (default: orient, normals): {ms:.1} ms");
+    println!("load (the default: normals, turned outward): {ms:.1} ms");
+    let checked = vena_mesh::LoadOptions { orientation: vena_mesh::Orientation::Checked, ..Default::default() };
+    let (ms, _) = best(n, || vena_mesh::load_with(&path, &checked).unwrap());
+    println!("load (checked edge by edge): {ms:.1} ms");
     let m = loaded.mesh;
     let (ms, topo) = best(n, || vena_mesh::Topology::build(m.positions.len(), &m.triangles));
     println!("topology: {ms:.1} ms");
@@ -35,6 +38,8 @@ fn main() {
     println!("  of which the clones: {ms:.1} ms");
     let (ms, _) = best(n, || vena_mesh::compute_normals(&m.positions, &m.triangles));
     println!("normals: {ms:.1} ms");
+    let (ms, _) = best(n, || vena_mesh::normals::compute_normals_and_winding(&m.positions, &m.triangles));
+    println!("normals and winding: {ms:.1} ms");
     let (ms, _) = best(n, || vena_mesh::topology::Components::compute(m.positions.len(), &m.triangles));
     println!("components: {ms:.1} ms");
     let (ms, _) = best(n, || vena_mesh::MeshStats::compute(&m, &topo));

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 /// Area-weighted vertex normals, unit length or exactly zero (isolated vertices, vertices whose
 /// triangles are all degenerate or cancel out). Never NaN, whatever the coordinates.
 pub fn compute_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
-    normals_and::<false>(positions, triangles).0
+    normals_and::<true, false>(positions, triangles).0.unwrap_or_default()
 }
 
 /// The signed volume enclosed by the triangles as they are wound (six times it), measured from
@@ -19,65 +19,136 @@ pub struct WoundVolume {
     pub six_times: f64,
 }
 
-/// [`compute_normals`], and the [`WoundVolume`] in the same pass over the triangles.
-pub fn compute_normals_and_volume(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> (Vec<[f32; 3]>, WoundVolume) {
-    let (normals, origin, six_times) = normals_and::<true>(positions, triangles);
-    (normals, WoundVolume { origin, six_times })
+/// What the normals' pass finds of the triangles as wound: their volume, and the vertices where
+/// the winding does not close up (an open end's rim, an edge wound twice the same way or shared
+/// by three triangles), found without matching edges: each half-edge `a → b` adds a hash of `b`
+/// at `a` and takes one of `a` from `b`, so every vertex whose edges all pair up sums to zero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Winding {
+    pub volume: WoundVolume,
+    /// In ascending order; none for a closed, consistently wound surface.
+    pub open_vertices: Vec<u32>,
 }
 
-fn normals_and<const VOLUME: bool>(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> (Vec<[f32; 3]>, DVec3, f64) {
+/// [`compute_normals`], and the [`Winding`] in the same pass over the triangles.
+pub fn compute_normals_and_winding(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> (Vec<[f32; 3]>, Winding) {
+    let (normals, winding) = normals_and::<true, true>(positions, triangles);
+    (normals.unwrap_or_default(), winding.expect("measured"))
+}
+
+/// The [`Winding`] alone, for a mesh whose normals come from its file.
+pub fn winding(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Winding {
+    normals_and::<false, true>(positions, triangles).1.expect("measured")
+}
+
+/// A vertex's hash for [`Winding`]: mixed (murmur3's finaliser), so that sums over different
+/// neighbours cancel only by a 1 in 2³² chance.
+#[inline]
+fn mix(v: u32) -> u32 {
+    let mut h = v ^ 0x9e37_79b9;
+    h ^= h >> 16;
+    h = h.wrapping_mul(0x85eb_ca6b);
+    h ^= h >> 13;
+    h = h.wrapping_mul(0xc2b2_ae35);
+    h ^ (h >> 16)
+}
+
+fn normals_and<const NORMALS: bool, const WINDING: bool>(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+) -> (Option<Vec<[f32; 3]>>, Option<Winding>) {
     let n = positions.len();
-    let origin = if VOLUME { crate::orient::inner_point(positions, triangles) } else { DVec3::ZERO };
-    // Each worker sums its share of triangles into a private array; the arrays are then added.
+    let origin = if WINDING { crate::orient::inner_point(positions, triangles) } else { DVec3::ZERO };
+    // Each worker sums its share of triangles into private arrays; the arrays are then added.
     // On few cores this beats both atomics and a gather over a vertex → triangle table.
     let parts = rayon::current_num_threads().clamp(1, 8).min(triangles.len() / 100_000 + 1);
     let part_len = triangles.len().div_ceil(parts).max(1);
-    let (mut sums, volumes): (Vec<Vec<Vec3>>, Vec<f64>) = triangles
+    type Part = (Vec<Vec3>, Vec<u32>, f64);
+    let mut sums: Vec<Part> = triangles
         .par_chunks(part_len)
         .map(|part| {
-            let mut acc = vec![Vec3::ZERO; n];
+            let mut acc = if NORMALS { vec![Vec3::ZERO; n] } else { Vec::new() };
+            let mut hash = if WINDING { vec![0u32; n] } else { Vec::new() };
             let mut volume = 0.0f64;
+            let o = origin.as_vec3();
             for t in part {
-                let w = face_weight(positions, t);
-                for &v in t {
-                    acc[v as usize] += w;
+                // (A − O) · (AB × AC) is six times the cone from O, so the normal's weight
+                // serves the volume too (in f64 only for coordinates too large for f32).
+                let (w, exact) = face_weight(positions, t);
+                if NORMALS {
+                    for &v in t {
+                        acc[v as usize] += w;
+                    }
                 }
-                if VOLUME {
-                    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from)) - origin;
-                    volume += p(t[0]).dot(p(t[1]).cross(p(t[2])));
+                if WINDING {
+                    let [a, b, c] = t.map(mix);
+                    hash[t[0] as usize] = hash[t[0] as usize].wrapping_add(b.wrapping_sub(c));
+                    hash[t[1] as usize] = hash[t[1] as usize].wrapping_add(c.wrapping_sub(a));
+                    hash[t[2] as usize] = hash[t[2] as usize].wrapping_add(a.wrapping_sub(b));
+                    let six = (Vec3::from(positions[t[0] as usize]) - o).dot(w);
+                    volume += if exact && six.is_finite() {
+                        f64::from(six)
+                    } else {
+                        let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from)) - origin;
+                        p(t[0]).dot(p(t[1]).cross(p(t[2])))
+                    };
                 }
             }
-            (acc, volume)
+            (acc, hash, volume)
         })
-        .unzip();
-    let mut total = sums.pop().unwrap_or_else(|| vec![Vec3::ZERO; n]);
-    let others = &sums;
-    total.par_chunks_mut(64 * 1024).enumerate().for_each(|(c, out)| {
-        let base = c * 64 * 1024;
-        for (k, s) in out.iter_mut().enumerate() {
-            let mut sum = *s;
-            for other in others {
-                sum += other[base + k];
+        .collect();
+    let six_times: f64 = sums.iter().map(|s| s.2).sum();
+    let (mut total, mut total_hash, _) = sums.pop().unwrap_or_else(|| {
+        (if NORMALS { vec![Vec3::ZERO; n] } else { Vec::new() }, if WINDING { vec![0; n] } else { Vec::new() }, 0.0)
+    });
+    const CHUNK: usize = 64 * 1024;
+    if NORMALS {
+        total.par_chunks_mut(CHUNK).enumerate().for_each(|(c, out)| {
+            let base = c * CHUNK;
+            for (k, s) in out.iter_mut().enumerate() {
+                let mut sum = *s;
+                for other in &sums {
+                    sum += other.0[base + k];
+                }
+                *s = normalize_or_zero(sum);
             }
-            *s = normalize_or_zero(sum);
-        }
+        });
+    }
+    let winding = WINDING.then(|| {
+        let open: Vec<Vec<u32>> = total_hash
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, out)| {
+                let base = c * CHUNK;
+                let mut open = Vec::new();
+                for (k, h) in out.iter_mut().enumerate() {
+                    let sum = sums.iter().fold(*h, |s, other| s.wrapping_add(other.1[base + k]));
+                    if sum != 0 {
+                        open.push((base + k) as u32);
+                    }
+                }
+                open
+            })
+            .collect();
+        Winding { volume: WoundVolume { origin, six_times }, open_vertices: open.concat() }
     });
     // Vec3 and [f32; 3] share a layout, so this reuses the allocation.
-    (total.into_iter().map(|v| v.to_array()).collect(), origin, volumes.iter().sum())
+    (NORMALS.then(|| total.into_iter().map(|v| v.to_array()).collect()), winding)
 }
 
-/// The triangle's `AB × AC`, finite even for absurdly large coordinates (then scaled down).
-#[inline]
-fn face_weight(positions: &[[f32; 3]], t: &[u32; 3]) -> Vec3 {
+/// The triangle's `AB × AC`, finite even for absurdly large coordinates (then scaled down, and
+/// not exact: the flag).
+#[inline(always)]
+fn face_weight(positions: &[[f32; 3]], t: &[u32; 3]) -> (Vec3, bool) {
     let a = Vec3::from(positions[t[0] as usize]);
     let b = Vec3::from(positions[t[1] as usize]);
     let c = Vec3::from(positions[t[2] as usize]);
     let n = (b - a).cross(c - a);
     if n.is_finite() {
-        return n;
+        return (n, true);
     }
     let n = (b.as_dvec3() - a.as_dvec3()).cross(c.as_dvec3() - a.as_dvec3());
-    scale_into_f32(n)
+    (scale_into_f32(n), false)
 }
 
 fn scale_into_f32(n: DVec3) -> Vec3 {

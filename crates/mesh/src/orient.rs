@@ -5,27 +5,46 @@
 //! directions. Second, each patch is flipped if its signed volume is negative. Open patches — vessel
 //! tubes cut at the inlets and outlets — get each boundary loop closed by a cone to the loop's
 //! centroid before the volume is taken, so the sign is right even for bent tubes.
+//!
+//! Matching every edge costs about half as much as reading the file, so the default load does
+//! less first: [`turn_outward`] turns the whole surface by its volume as wound, its open ends
+//! found by the normals' pass without matching edges. That is the final answer for any file whose
+//! patches are each wound consistently and all face one way (nearly every file); the edge check
+//! ([`orient_loaded_with`]) runs afterwards, in a worker where a model is shown meanwhile, and
+//! fixes the rest.
 
 use glam::DVec3;
 
 use rayon::prelude::*;
 
 use crate::mesh::Mesh;
-use crate::normals::{WoundVolume, compute_normals};
+use crate::normals::{Winding, WoundVolume, compute_normals};
 use crate::topology::{BOUNDARY, DisjointSets, NON_MANIFOLD, Topology};
 use crate::warning::{Location, Warning};
 
 /// Whether to fix the file's face order or keep it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Orientation {
-    /// Make every patch consistent and outward facing (the default).
+    /// Turn the surface outward at once by its volume as wound ([`turn_outward`]), which is right
+    /// whenever the file winds its patches consistently and all one way, and leave the
+    /// edge-by-edge check that makes every patch consistent and outward to afterwards:
+    /// [`crate::Loaded::confirm`], or [`orient_loaded_with`] in a worker while the model is
+    /// shown (the default).
     #[default]
     Outward,
+    /// Every patch consistent and outward, checked edge by edge before the load returns.
+    Checked,
     /// Keep the winding exactly as the file lists it.
     KeepFile,
-    /// Keep the file's winding now, to orient it afterwards with [`orient_loaded_with`], given
-    /// [`crate::Loaded::wound_volume`] (which the normals' pass measures for it).
-    Later,
+}
+
+/// A surface turned outward by [`turn_outward`] and not yet checked edge by edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unchecked {
+    /// The volume of its triangles as they are now (turned, when `turned`).
+    pub wound: WoundVolume,
+    /// Whether every triangle was turned from the file's winding.
+    pub turned: bool,
 }
 
 /// What orientation changed.
@@ -54,7 +73,7 @@ pub fn orient_outward_with(
     topology: &mut Topology,
     wound: Option<&WoundVolume>,
 ) -> OrientReport {
-    let (report, flip) = plan(positions, triangles, topology, wound);
+    let (report, flip) = plan(positions, triangles, topology, wound, false);
     if let Some(flip) = flip {
         apply(triangles, &flip);
         topology.apply_flips(triangles, &flip);
@@ -63,7 +82,7 @@ pub fn orient_outward_with(
 }
 
 /// Orients a mesh that was loaded with its file's winding ([`Orientation::KeepFile`]) as loading
-/// it with [`Orientation::Outward`] would have: the same triangles, normals computed again and the
+/// it with [`Orientation::Checked`] would have: the same triangles, normals computed again and the
 /// same warnings. `None` when nothing had to flip (the usual case), so a viewer can show the file at
 /// once and check it afterwards without copying it. `topology` must describe `mesh` and describes
 /// the result afterwards.
@@ -71,21 +90,20 @@ pub fn orient_loaded(mesh: &Mesh, topology: &mut Topology) -> (OrientReport, Opt
     orient_loaded_with(mesh, topology, None)
 }
 
-/// [`orient_loaded`], given the volume of the mesh's triangles as loaded (see [`orient_outward_with`]).
+/// [`orient_loaded`] of a mesh loaded with [`Orientation::Outward`], given what the load's turn
+/// left to check ([`crate::Loaded::unchecked`]; `None`: the file's winding, unmeasured). The
+/// report is of the whole orientation, from the file's winding.
 pub fn orient_loaded_with(
     mesh: &Mesh,
     topology: &mut Topology,
-    wound: Option<&WoundVolume>,
+    unchecked: Option<&Unchecked>,
 ) -> (OrientReport, Option<Mesh>) {
-    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, wound);
+    let turned = unchecked.is_some_and(|u| u.turned);
+    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, unchecked.map(|u| &u.wound), turned);
     let Some(flip) = flip else { return (report, None) };
     let mut triangles = mesh.triangles.clone();
     apply(&mut triangles, &flip);
     topology.apply_flips(&triangles, &flip);
-    let mut warnings = mesh.warnings.clone();
-    for (kind, count, message) in warnings_of(&report) {
-        warnings.push(Warning { kind, location: Location::None, message, count });
-    }
     let oriented = Mesh {
         normals: Some(compute_normals(&mesh.positions, &triangles)),
         positions: mesh.positions.clone(),
@@ -94,9 +112,102 @@ pub fn orient_loaded_with(
         groups: mesh.groups.clone(),
         point_data: mesh.point_data.clone(),
         cell_data: mesh.cell_data.clone(),
-        warnings,
+        warnings: warnings_after(&mesh.warnings, &report),
     };
     (report, Some(oriented))
+}
+
+/// [`orient_loaded_with`] in place, for a caller that owns the mesh.
+pub fn orient_loaded_in_place(mesh: &mut Mesh, topology: &mut Topology, unchecked: Option<&Unchecked>) -> OrientReport {
+    let turned = unchecked.is_some_and(|u| u.turned);
+    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, unchecked.map(|u| &u.wound), turned);
+    if let Some(flip) = flip {
+        apply(&mut mesh.triangles, &flip);
+        topology.apply_flips(&mesh.triangles, &flip);
+        mesh.normals = Some(compute_normals(&mesh.positions, &mesh.triangles));
+    }
+    mesh.warnings = warnings_after(&mesh.warnings, &report);
+    report
+}
+
+/// A load's warnings with those of orientation replaced by `report`'s.
+fn warnings_after(warnings: &[Warning], report: &OrientReport) -> Vec<Warning> {
+    let mut out: Vec<Warning> = warnings.iter().filter(|w| !ORIENT_KINDS.contains(&w.kind)).cloned().collect();
+    for (kind, count, message) in warnings_of(report) {
+        out.push(Warning { kind, location: Location::None, message, count });
+    }
+    out
+}
+
+/// The kinds of warning that orientation gives.
+const ORIENT_KINDS: [&str; 3] = ["made-consistent", "flipped-inward", "non-orientable"];
+
+/// Turns every triangle (and negates `normals`, which stay exact) when the surface's volume as
+/// wound, with each open end capped, is clearly negative: what [`Orientation::Outward`] does at
+/// once. The open ends come from the normals' pass ([`Winding`]); only the edges between their
+/// vertices are matched. Its report claims one inward patch until [`orient_loaded_with`] checks.
+pub fn turn_outward(
+    positions: &[[f32; 3]],
+    triangles: &mut [[u32; 3]],
+    normals: Option<&mut [[f32; 3]]>,
+    winding: &Winding,
+) -> (OrientReport, Unchecked) {
+    let wound = winding.volume;
+    let open = open_half_edges(positions.len(), triangles, &winding.open_vertices);
+    let volume = (wound.six_times + boundary_caps(positions, wound.origin, &open, 1)[0]) / 6.0;
+    let turn = volume < 0.0 && volume < -1e-4 * area(positions, triangles).powf(1.5);
+    if !turn {
+        return (OrientReport::default(), Unchecked { wound, turned: false });
+    }
+    triangles.par_iter_mut().for_each(|t| t.swap(1, 2));
+    if let Some(normals) = normals {
+        // 0 − x keeps a zero normal +0.
+        normals.par_iter_mut().for_each(|n| *n = n.map(|c| 0.0 - c));
+    }
+    let report = OrientReport {
+        patches: 1,
+        flipped_patches: 1,
+        flipped_triangles: triangles.len() as u64,
+        ..OrientReport::default()
+    };
+    (report, Unchecked { wound: WoundVolume { six_times: -wound.six_times, ..wound }, turned: true })
+}
+
+/// The half-edges along which the winding does not close up, as (0, from, to): edges run once,
+/// or by three or more triangles (as the topology counts them). Only edges between `open`
+/// vertices can be such, so only those are matched.
+fn open_half_edges(vertex_count: usize, triangles: &[[u32; 3]], open: &[u32]) -> Vec<(u32, u32, u32)> {
+    if open.is_empty() {
+        return Vec::new();
+    }
+    let mut is_open = vec![false; vertex_count];
+    for &v in open {
+        is_open[v as usize] = true;
+    }
+    let mut halves: Vec<(u64, u32, u32)> = triangles
+        .par_chunks(1 << 14)
+        .flat_map_iter(|part| {
+            let mut out = Vec::new();
+            for t in part {
+                for i in 0..3 {
+                    let (a, b) = (t[i], t[(i + 1) % 3]);
+                    if is_open[a as usize] && is_open[b as usize] {
+                        out.push(((u64::from(a.min(b)) << 32) | u64::from(a.max(b)), a, b));
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    halves.par_sort_unstable();
+    let mut boundary = Vec::new();
+    for run in halves.chunk_by(|x, y| x.0 == y.0) {
+        // Two half-edges either way round close up; one the same way round is left for the check.
+        if run.len() != 2 {
+            boundary.extend(run.iter().map(|&(_, a, b)| (0, a, b)));
+        }
+    }
+    boundary
 }
 
 /// Whether an oriented surface is closed and outward, so its back faces can be culled: only when
@@ -114,8 +225,13 @@ pub(crate) fn warnings_of(report: &OrientReport) -> Vec<(&'static str, u64, Stri
     }
     if report.flipped_patches > 0 {
         let (p, t) = (report.flipped_patches, report.flipped_triangles);
-        let message =
-            format!("{p} of {} surface patches faced inward and were turned outward ({t} triangles)", report.patches);
+        // The same words whatever the count when all of it turned, as the load's quick turn
+        // says it before the check counts the patches.
+        let message = if p == report.patches {
+            format!("the surface faced inward and was turned outward ({t} triangles)")
+        } else {
+            format!("{p} of {} surface patches faced inward and were turned outward ({t} triangles)", report.patches)
+        };
         out.push(("flipped-inward", 1, message));
     }
     if report.non_orientable > 0 {
@@ -132,6 +248,7 @@ fn plan(
     triangles: &[[u32; 3]],
     topology: &Topology,
     wound: Option<&WoundVolume>,
+    turned: bool,
 ) -> (OrientReport, Option<Vec<bool>>) {
     let n = triangles.len();
     let mut report = OrientReport::default();
@@ -163,19 +280,25 @@ fn plan(
     let volumes = patch_volumes(positions, triangles, topology, &patch, &flip, report.patches as usize, whole);
     // A (nearly) flat patch has no inside: keep its file order. The threshold is far below any
     // tube's volume-to-area ratio (a tube 10⁴ radii long still has V ≈ 0.002 A^1.5). Only a
-    // patch of negative volume needs its area.
-    let areas = if volumes.iter().any(|v| *v < 0.0) {
+    // patch that faced inward in the file needs its area. `turned`: the triangles are the file's
+    // turned, so the file's volumes are the negatives of these.
+    let file_volume = |v: f64| if turned { -v } else { v };
+    let areas = if volumes.iter().any(|v| file_volume(*v) < 0.0) {
         patch_areas(positions, triangles, &patch, report.patches as usize)
     } else {
         vec![0.0; volumes.len()]
     };
-    let flip_patch: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| *v < -1e-4 * a.powf(1.5)).collect();
-    report.flipped_patches = flip_patch.iter().filter(|f| **f).count() as u32;
-    if report.flipped_patches == 0 && report.made_consistent == 0 {
+    let inward: Vec<bool> = volumes.iter().zip(&areas).map(|(v, a)| file_volume(*v) < -1e-4 * a.powf(1.5)).collect();
+    report.flipped_patches = inward.iter().filter(|f| **f).count() as u32;
+    if report.flipped_patches > 0 {
+        report.flipped_triangles = patch.par_iter().filter(|&&p| inward[p as usize]).count() as u64;
+    }
+    // Relative to the triangles as they are: a turned patch that faced inward stays.
+    let flip_patch: Vec<bool> = inward.iter().map(|&f| f != turned).collect();
+    if !flip_patch.contains(&true) && report.made_consistent == 0 {
         return (report, None);
     }
     flip.par_iter_mut().zip(patch.par_iter()).for_each(|(f, &p)| *f ^= flip_patch[p as usize]);
-    report.flipped_triangles = patch.par_iter().filter(|&&p| flip_patch[p as usize]).count() as u64;
     (report, Some(flip))
 }
 
@@ -285,6 +408,18 @@ pub(crate) fn inner_point(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> DVe
     (lo + hi) * 0.5
 }
 
+/// The surface's area.
+fn area(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> f64 {
+    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
+    triangles
+        .par_iter()
+        .map(|t| {
+            let [a, b, c] = t.map(p);
+            (b - a).cross(c - a).length() * 0.5
+        })
+        .sum()
+}
+
 /// The area of each patch.
 fn patch_areas(positions: &[[f32; 3]], triangles: &[[u32; 3]], patch: &[u32], patches: usize) -> Vec<f64> {
     let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
@@ -384,4 +519,51 @@ fn boundary_caps(positions: &[[f32; 3]], origin: DVec3, boundary: &[(u32, u32, u
         }
     }
     volume
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Soups of few vertices: open, shared, wound-against and non-manifold edges all occur.
+    fn soup(seed: u64, vertices: u32, triangles: usize) -> Vec<[u32; 3]> {
+        let mut x = seed;
+        let mut next = || {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((x >> 33) % u64::from(vertices)) as u32
+        };
+        (0..triangles)
+            .map(|_| [next(), next(), next()])
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .collect()
+    }
+
+    #[test]
+    fn the_open_half_edges_are_the_topologys_boundary() {
+        for seed in 0..200 {
+            let triangles = soup(seed, 4 + (seed % 20) as u32, 1 + (seed % 50) as usize);
+            let n = triangles.iter().flatten().max().map_or(0, |m| *m as usize + 1);
+            let positions = vec![[0.0f32; 3]; n];
+            let winding = crate::normals::winding(&positions, &triangles);
+            let mut found: Vec<(u32, u32)> =
+                open_half_edges(n, &triangles, &winding.open_vertices).iter().map(|&(_, a, b)| (a, b)).collect();
+            found.sort();
+            let topology = Topology::build(n, &triangles);
+            let half = |h: usize| (triangles[h / 3][h % 3], triangles[h / 3][(h + 1) % 3]);
+            let open = |kind: u32| {
+                let mut v: Vec<(u32, u32)> =
+                    (0..3 * triangles.len()).filter(|&h| topology.opposite[h] == kind).map(half).collect();
+                v.sort();
+                v
+            };
+            let (boundary, non_manifold) = (open(BOUNDARY), open(NON_MANIFOLD));
+            for h in &boundary {
+                assert!(found.binary_search(h).is_ok(), "seed {seed}: boundary half-edge {h:?} not found");
+            }
+            for h in &found {
+                let known = boundary.binary_search(h).is_ok() || non_manifold.binary_search(h).is_ok();
+                assert!(known, "seed {seed}: {h:?} is not open");
+            }
+        }
+    }
 }

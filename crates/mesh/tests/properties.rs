@@ -1,5 +1,6 @@
 //! Property tests: normals are unit length or zero for any mesh; orientation makes any scrambled
-//! closed surface or open tube face outward.
+//! closed surface or open tube face outward, and the load's quick turn, checked afterwards, ends
+//! where orienting does.
 
 mod common;
 
@@ -117,6 +118,29 @@ fn assert_consistent(triangles: &[[u32; 3]], topology: &Topology) -> Result<(), 
     Ok(())
 }
 
+/// The load's path: the quick turn by volume, then the edge-by-edge check; the triangles and report
+/// must be orienting's. A consistently wound surface must need only the turn.
+fn turn_then_check_agrees(positions: Vec<[f32; 3]>, triangles: Vec<[u32; 3]>) -> Result<(), TestCaseError> {
+    use vena_mesh::orient::{orient_loaded_with, turn_outward};
+    let mut expected = triangles.clone();
+    let mut topology = Topology::build(positions.len(), &expected);
+    let consistent = topology.inconsistent_edges == 0;
+    let report = orient_outward(&positions, &mut expected, &mut topology);
+    let mut turned = triangles;
+    let winding = vena_mesh::normals::winding(&positions, &turned);
+    let (_, unchecked) = turn_outward(&positions, &mut turned, None, &winding);
+    if consistent && report.patches == 1 {
+        prop_assert_eq!(&turned, &expected, "a consistent surface needs only the turn");
+    }
+    let normals = Some(compute_normals(&positions, &turned));
+    let mesh = vena_mesh::Mesh { positions, triangles: turned, normals, ..Default::default() };
+    let mut after = Topology::build(mesh.positions.len(), &mesh.triangles);
+    let (checked, oriented) = orient_loaded_with(&mesh, &mut after, Some(&unchecked));
+    prop_assert_eq!(checked, report);
+    prop_assert_eq!(&oriented.as_ref().unwrap_or(&mesh).triangles, &expected);
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -130,6 +154,7 @@ proptest! {
     ) {
         let (positions, mut triangles) = bumpy_sphere(rings, segments, &bumps, Vec3::from(centre));
         scramble(&mut triangles, &flips);
+        turn_then_check_agrees(positions.clone(), triangles.clone())?;
         let mut topology = Topology::build(positions.len(), &triangles);
         orient_outward(&positions, &mut triangles, &mut topology);
         assert_consistent(&triangles, &topology)?;
@@ -147,6 +172,7 @@ proptest! {
     ) {
         let (positions, mut triangles, centres) = bent_tube(segments, length, bend, radius);
         scramble(&mut triangles, &flips);
+        turn_then_check_agrees(positions.clone(), triangles.clone())?;
         let mut topology = Topology::build(positions.len(), &triangles);
         orient_outward(&positions, &mut triangles, &mut topology);
         assert_consistent(&triangles, &topology)?;
@@ -157,6 +183,29 @@ proptest! {
             let away = (p[0] + p[1] + p[2]) / 3.0 - c;
             prop_assert!(n.dot(away) > 0.0, "a triangle faces the tube's axis");
         }
+    }
+}
+
+proptest! {
+    #[test]
+    fn the_winding_finds_the_vertices_whose_edges_do_not_pair_up(
+        (n, triangles) in (3usize..30).prop_flat_map(|n| (Just(n), prop::collection::vec([0..n as u32, 0..n as u32, 0..n as u32], 0..60)))
+    ) {
+        // By definition: a vertex is open when the half-edges leaving it and those reaching it do
+        // not go to and come from the same vertices, as many times each.
+        let mut count = std::collections::HashMap::<(u32, u32), i32>::new();
+        for t in &triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                *count.entry((a, b)).or_default() += 1;
+                *count.entry((b, a)).or_default() -= 1;
+            }
+        }
+        let mut open: Vec<u32> = count.iter().filter(|(_, c)| **c != 0).map(|((a, _), _)| *a).collect();
+        open.sort();
+        open.dedup();
+        let positions = vec![[0.0f32; 3]; n];
+        prop_assert_eq!(vena_mesh::normals::winding(&positions, &triangles).open_vertices, open);
     }
 }
 

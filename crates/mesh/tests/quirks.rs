@@ -240,7 +240,10 @@ fn mixed_up_windings_are_made_consistent() {
         format!("f {}", c.join(" "))
     });
     let path = write(dir.path(), "mixed.obj", mixed);
-    let loaded = vena_mesh::load_with(&path, &Default::default()).unwrap();
+    // The default load only turns the surface; confirming it makes the patches consistent.
+    let mut loaded = vena_mesh::load_with(&path, &Default::default()).unwrap();
+    assert!(loaded.unchecked.is_some() && loaded.topology.is_none());
+    loaded.confirm();
     let original = common::load(&common::shared_file(ANEURISM_OBJ));
     assert!(common::mesh_corners(&loaded.mesh) == common::mesh_corners(&original));
     assert!(loaded.orientation.made_consistent > 100, "{:?}", loaded.orientation);

@@ -191,8 +191,9 @@ fn materials_colour_their_groups() {
     assert_eq!(sizes, [2, 6, 4], "usemtl mtl comes back later in the file: its faces are gathered");
 }
 
-/// The viewer shows a file with its own winding first and orients it afterwards: that must end
-/// exactly where orienting while loading does, on every file and on a vessel turned inside out.
+/// The viewer shows a file as loading turned it and checks it afterwards; `vena render` too, and
+/// a file kept as wound can be oriented later: each must end exactly where checking while loading
+/// does, on every file and on a vessel turned inside out (which the turn alone must get right).
 #[test]
 fn orienting_after_loading_ends_where_loading_oriented() {
     use vena_mesh::orient::{Orientation, closed_outward, orient_loaded_with};
@@ -209,34 +210,56 @@ fn orienting_after_loading_ends_where_loading_oriented() {
         .filter(|(_, e)| matches!(e, Opens { .. }))
         .map(|(name, _)| common::shared_file(name))
         .collect();
-    paths.push(turned);
+    paths.push(turned.clone());
     let (mut failures, mut changed) = (Vec::new(), 0);
     for path in &paths {
         let name = path.display();
-        let outward = load_with(path, &LoadOptions::default()).unwrap();
-        // Kept for good (no volume measured), or to be oriented later with the volume as wound.
-        for orientation in [Orientation::KeepFile, Orientation::Later] {
+        let checked =
+            load_with(path, &LoadOptions { orientation: Orientation::Checked, ..LoadOptions::default() }).unwrap();
+        let expected = checked.topology.as_ref().unwrap();
+        // Kept for good, or turned by the default load: oriented afterwards from a copy.
+        for orientation in [Orientation::KeepFile, Orientation::Outward] {
             let kept = load_with(path, &LoadOptions { orientation, ..LoadOptions::default() }).unwrap();
-            assert!(kept.topology.is_none(), "{name}: keeping the winding builds no topology");
-            assert_eq!(kept.wound_volume.is_some(), orientation == Orientation::Later, "{name}: {orientation:?}");
+            assert!(kept.topology.is_none(), "{name}: {orientation:?} builds no topology");
+            assert_eq!(kept.unchecked.is_some(), orientation == Orientation::Outward, "{name}: {orientation:?}");
+            if path == &turned && orientation == Orientation::Outward {
+                assert!(kept.unchecked.unwrap().turned, "the inside-out vessel is turned by loading");
+                assert_eq!(kept.mesh.triangles, checked.mesh.triangles, "the turn alone orients the inside-out vessel");
+                assert_eq!(kept.mesh.normals, checked.mesh.normals, "the turned normals are the computed ones");
+            }
             let mut topology = Topology::build(kept.mesh.positions.len(), &kept.mesh.triangles);
-            let (report, oriented) = orient_loaded_with(&kept.mesh, &mut topology, kept.wound_volume.as_ref());
-            changed += usize::from(oriented.is_some());
+            let (report, oriented) = orient_loaded_with(&kept.mesh, &mut topology, kept.unchecked.as_ref());
+            if orientation == Orientation::KeepFile {
+                changed += usize::from(oriented.is_some());
+            }
             let mesh = oriented.as_ref().unwrap_or(&kept.mesh);
-            let expected = outward.topology.as_ref().unwrap();
-            let same = report == outward.orientation
-                && mesh.triangles == outward.mesh.triangles
-                && mesh.normals == outward.mesh.normals
-                && mesh.warnings == outward.mesh.warnings
+            let same = report == checked.orientation
+                && mesh.triangles == checked.mesh.triangles
+                && mesh.normals == checked.mesh.normals
+                && mesh.warnings == checked.mesh.warnings
                 && topology.opposite == expected.opposite
-                && closed_outward(&report, &topology) == outward.closed_outward();
+                && closed_outward(&report, &topology) == checked.closed_outward();
             if !same {
-                let o = outward.orientation;
+                let o = checked.orientation;
                 failures.push(format!("{name}, {orientation:?}: oriented afterwards {report:?}, while loading {o:?}"));
             }
+        }
+        // The default load, confirmed in place.
+        let mut confirmed = load_with(path, &LoadOptions::default()).unwrap();
+        confirmed.confirm();
+        let same = confirmed.orientation == checked.orientation
+            && confirmed.mesh.triangles == checked.mesh.triangles
+            && confirmed.mesh.normals == checked.mesh.normals
+            && confirmed.mesh.warnings == checked.mesh.warnings
+            && confirmed.topology.as_ref().map(|t| &t.opposite) == Some(&expected.opposite)
+            && confirmed.closed_outward() == checked.closed_outward()
+            && confirmed.unchecked.is_none();
+        if !same {
+            let (c, o) = (confirmed.orientation, checked.orientation);
+            failures.push(format!("{name}, confirmed: {c:?}, while loading {o:?}"));
         }
     }
     std::fs::remove_dir_all(&dir).ok();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(changed >= 4, "only {changed} loads needed flips: the inside-out vessel and the corpus's own must");
+    assert!(changed >= 2, "only {changed} files needed flips: the inside-out vessel and the corpus's own must");
 }

@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use super::{Ctx, Locate, NormalsSource, Stage};
 use crate::error::{ErrorKind, ParseError};
 use crate::mesh::{Group, Mesh};
-use crate::normals::{compute_normals, compute_normals_and_volume};
-use crate::orient::{OrientReport, Orientation, orient_outward_with};
+use crate::normals::{compute_normals, compute_normals_and_winding, winding};
+use crate::orient::{OrientReport, Orientation, Unchecked, orient_outward_with, turn_outward};
 use crate::topology::Topology;
 use crate::warning::Warnings;
 
@@ -41,8 +41,8 @@ pub(crate) struct Run {
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
 /// The mesh, what orientation changed, the topology of the final triangles when it was built, and
-/// the volume as wound for [`Orientation::Later`].
-pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>, Option<crate::normals::WoundVolume>);
+/// what [`Orientation::Outward`] left to check.
+pub(crate) type Finished = (Mesh, OrientReport, Option<Topology>, Option<Unchecked>);
 
 /// Refuses a mesh past [`Mesh::MAX_TRIANGLES`], which the topology and the GPU cannot number.
 pub(crate) fn check_triangle_count(triangles: usize) -> Result<(), ErrorKind> {
@@ -75,61 +75,67 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
     let groups = form_groups(&mut raw.triangles, std::mem::take(&mut raw.runs), &mut raw.cell_data);
     ctx.mark("clean");
 
-    // Normals first when they are computed: their pass also measures the volume as wound, which
-    // orientation then needs of a surface that is one consistent patch (the usual case), and
-    // they stay right unless a triangle flips.
-    let outward = ctx.options().orientation == Orientation::Outward;
-    let measure_volume = outward || ctx.options().orientation == Orientation::Later;
+    // Normals first when they are computed: their pass also measures the winding, which
+    // orientation then needs (the volume of a surface that is one consistent patch, the usual
+    // case, and where it is open), and they stay right unless a triangle flips.
+    let orientation = ctx.options().orientation;
+    let measure = orientation != Orientation::KeepFile;
     let file_normals = raw.normals.take().filter(|_| ctx.options().normals == NormalsSource::File);
-    let computed = if file_normals.is_none() {
+    let computed = file_normals.is_none();
+    let (mut normals, winding) = if file_normals.is_none() {
         ctx.stage(Stage::Normals, 0.88);
         ctx.check()?;
-        let (normals, wound) = if measure_volume {
-            let (n, w) = compute_normals_and_volume(&raw.positions, &raw.triangles);
+        let (n, w) = if measure {
+            let (n, w) = compute_normals_and_winding(&raw.positions, &raw.triangles);
             (n, Some(w))
         } else {
             (compute_normals(&raw.positions, &raw.triangles), None)
         };
         ctx.mark("normals");
-        Some((normals, wound))
+        (n, w)
     } else {
-        None
+        let w = measure.then(|| winding(&raw.positions, &raw.triangles));
+        (file_normals.unwrap_or_default(), w)
     };
 
     ctx.stage(Stage::Orienting, 0.9);
     ctx.check()?;
     let mut report = OrientReport::default();
     let mut kept_topology = None;
-    if outward {
-        let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
-        ctx.mark("topology");
-        let wound = computed.as_ref().and_then(|c| c.1.as_ref());
-        report = orient_outward_with(&raw.positions, &mut raw.triangles, &mut topology, wound);
-        ctx.mark("orient");
-        kept_topology = Some(topology);
-        for (kind, count, message) in crate::orient::warnings_of(&report) {
-            raw.warnings.add_many(kind, None, count, || message);
+    let mut unchecked = None;
+    match (orientation, winding) {
+        (Orientation::Checked, Some(winding)) => {
+            let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
+            ctx.mark("topology");
+            report = orient_outward_with(&raw.positions, &mut raw.triangles, &mut topology, Some(&winding.volume));
+            ctx.mark("orient");
+            kept_topology = Some(topology);
         }
+        (Orientation::Outward, Some(winding)) => {
+            let exact = computed.then_some(normals.as_mut_slice());
+            let (turned, left) = turn_outward(&raw.positions, &mut raw.triangles, exact, &winding);
+            report = turned;
+            unchecked = Some(left);
+            ctx.mark("turn outward");
+        }
+        _ => {}
+    }
+    for (kind, count, message) in crate::orient::warnings_of(&report) {
+        raw.warnings.add_many(kind, None, count, || message);
     }
 
     let flipped = report.made_consistent > 0 || report.flipped_patches > 0;
-    let wound = computed.as_ref().and_then(|c| c.1).filter(|_| !outward);
-    let normals = match (computed, file_normals) {
-        (Some((n, _)), _) if !flipped => n,
-        (_, Some(n)) if !flipped => n,
-        (None, Some(_)) => {
+    // Turned normals were negated with their triangles; the file's, or any after a check that
+    // flipped some, are computed again.
+    let stale = flipped && (kept_topology.is_some() || !computed);
+    if stale {
+        if !computed {
             raw.warnings.add("normals-recomputed", None, || {
                 "the file's normals belong to faces that were re-oriented, so normals were computed".to_owned()
             });
-            ctx.stage(Stage::Normals, 0.95);
-            compute_normals(&raw.positions, &raw.triangles)
         }
-        _ => {
-            ctx.stage(Stage::Normals, 0.95);
-            compute_normals(&raw.positions, &raw.triangles)
-        }
-    };
-    if flipped {
+        ctx.stage(Stage::Normals, 0.95);
+        normals = compute_normals(&raw.positions, &raw.triangles);
         ctx.mark("normals again");
     }
     let mesh = Mesh {
@@ -143,7 +149,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         warnings: raw.warnings.finish(|o| locate.locate(o)),
     };
     debug_assert_eq!(mesh.validate(), Ok(()));
-    Ok((mesh, report, kept_topology, wound))
+    Ok((mesh, report, kept_topology, unchecked))
 }
 
 /// Colour components that are not numbers become white, with a warning; the rest are clamped

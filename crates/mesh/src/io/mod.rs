@@ -155,9 +155,9 @@ pub struct Loaded {
     /// What the mesh was made from when it was not read from a mesh file (a volume's surfaces),
     /// in words, and whether it is closed and outward by construction.
     pub made_from: Option<(String, bool)>,
-    /// The volume of the triangles as wound, for [`crate::orient::orient_loaded_with`] (measured
-    /// when loading with [`crate::Orientation::Later`]).
-    pub wound_volume: Option<crate::normals::WoundVolume>,
+    /// What [`crate::Orientation::Outward`] left to check edge by edge: [`Loaded::confirm`], or
+    /// [`crate::orient::orient_loaded_with`] in a worker. `None` once checked, or when not asked.
+    pub unchecked: Option<crate::orient::Unchecked>,
 }
 
 impl Loaded {
@@ -168,6 +168,21 @@ impl Loaded {
             return *closed;
         }
         self.topology.as_ref().is_some_and(|t| crate::orient::closed_outward(&self.orientation, t))
+    }
+
+    /// Finishes what [`crate::Orientation::Outward`] left: checks every edge, makes each patch
+    /// consistent and outward where the load's turn could not, and keeps the topology. Afterwards
+    /// the mesh, its report and warnings are those of [`crate::Orientation::Checked`].
+    pub fn confirm(&mut self) {
+        let Some(unchecked) = self.unchecked.take() else { return };
+        let start = Instant::now();
+        let mut topology = crate::Topology::build(self.mesh.positions.len(), &self.mesh.triangles);
+        self.timings.push(("topology", start.elapsed()));
+        let oriented = Instant::now();
+        self.orientation = crate::orient::orient_loaded_in_place(&mut self.mesh, &mut topology, Some(&unchecked));
+        self.timings.push(("orient", oriented.elapsed()));
+        self.topology = Some(topology);
+        self.elapsed += start.elapsed();
     }
 }
 
@@ -240,9 +255,10 @@ impl<'a> Ctx<'a> {
     }
 }
 
-/// Loads a mesh file with default options.
+/// Loads a mesh file with default options, its orientation checked edge by edge.
 pub fn load(path: impl AsRef<Path>) -> Result<Mesh, LoadError> {
-    load_with(path, &LoadOptions::default()).map(|l| l.mesh)
+    let options = LoadOptions { orientation: Orientation::Checked, ..LoadOptions::default() };
+    load_with(path, &options).map(|l| l.mesh)
 }
 
 /// Loads a mesh file: detects the format, parses, cleans, orients and computes normals.
@@ -279,7 +295,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
         // resident while the topology is built.
         source.release(0..source.len());
     }
-    let (mesh, orientation, topology, wound_volume) =
+    let (mesh, orientation, topology, unchecked) =
         build::finish(raw, &ctx, &locate).map_err(|e| locate_error(path, e, &locate))?;
     ctx.stage(Stage::Normals, 1.0);
     let timings = ctx.take_timings();
@@ -292,7 +308,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
         timings,
         topology,
         made_from: None,
-        wound_volume,
+        unchecked,
     })
 }
 
