@@ -98,8 +98,7 @@ pub fn orient_loaded_with(
     topology: &mut Topology,
     unchecked: Option<&Unchecked>,
 ) -> (OrientReport, Option<Mesh>) {
-    let turned = unchecked.is_some_and(|u| u.turned);
-    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, unchecked.map(|u| &u.wound), turned);
+    let (report, flip) = plan_loaded(mesh, topology, unchecked);
     let Some(flip) = flip else { return (report, None) };
     let mut triangles = mesh.triangles.clone();
     apply(&mut triangles, &flip);
@@ -119,8 +118,7 @@ pub fn orient_loaded_with(
 
 /// [`orient_loaded_with`] in place, for a caller that owns the mesh.
 pub fn orient_loaded_in_place(mesh: &mut Mesh, topology: &mut Topology, unchecked: Option<&Unchecked>) -> OrientReport {
-    let turned = unchecked.is_some_and(|u| u.turned);
-    let (report, flip) = plan(&mesh.positions, &mesh.triangles, topology, unchecked.map(|u| &u.wound), turned);
+    let (report, flip) = plan_loaded(mesh, topology, unchecked);
     if let Some(flip) = flip {
         apply(&mut mesh.triangles, &flip);
         topology.apply_flips(&mesh.triangles, &flip);
@@ -128,6 +126,12 @@ pub fn orient_loaded_in_place(mesh: &mut Mesh, topology: &mut Topology, unchecke
     }
     mesh.warnings = warnings_after(&mesh.warnings, &report);
     report
+}
+
+/// [`plan`] for a loaded mesh, from what its load left to check.
+fn plan_loaded(mesh: &Mesh, topology: &Topology, unchecked: Option<&Unchecked>) -> (OrientReport, Option<Vec<bool>>) {
+    let turned = unchecked.is_some_and(|u| u.turned);
+    plan(&mesh.positions, &mesh.triangles, topology, unchecked.map(|u| &u.wound), turned)
 }
 
 /// A load's warnings with those of orientation replaced by `report`'s.
