@@ -456,12 +456,13 @@ impl View3d {
             .draw_stereo(&self.ctx, &slot.target, gpu, d.scene.model_matrix(), &eyes, &d.options)
             .map_err(|e| e.to_string())?;
         self.wait();
+        let ms = start.elapsed().as_secs_f64() * 1e3;
         if is_big(model, plan.drawn.view_size) {
-            self.note_moving(model, plan.drawn.view_size, plan.scale, start.elapsed().as_secs_f64() * 1e3);
+            self.note_moving(model, plan.drawn.view_size, plan.scale, ms);
         }
         let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
         if plan.scale == 1 && !plan.stand_in {
-            self.last_moving = Some((model.generation, triangles, start.elapsed().as_secs_f64() * 1e3));
+            self.last_moving = Some((model.generation, triangles, ms));
         }
         self.shown = Some(Picture { slot: QUICK, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level });
         Ok(())
@@ -523,12 +524,16 @@ impl View3d {
     /// Waits for the work already queued (the window's last frame, on a software rasteriser that
     /// shares the cores) and returns the time, so that a draw is timed alone.
     fn drained(&self) -> std::time::Instant {
-        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        self.idle();
         std::time::Instant::now()
     }
 
-    fn wait(&mut self) {
+    fn idle(&self) {
         let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+
+    fn wait(&mut self) {
+        self.idle();
         self.ctx_waited = true;
     }
 

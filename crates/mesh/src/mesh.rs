@@ -159,19 +159,12 @@ impl Mesh {
 
     /// Total surface area.
     pub fn area(&self) -> f64 {
-        use rayon::prelude::*;
-        self.triangles
-            .par_chunks(16 * 1024)
-            .map(|chunk| chunk.iter().map(|t| f64::from(self.triangle_cross(t).length()) * 0.5).sum::<f64>())
-            .sum()
+        area_of(&self.positions, &self.triangles)
     }
 
     /// `(b - a) × (c - a)` for triangle `t`: twice its area, along its front-facing normal.
     pub fn triangle_cross(&self, t: &[u32; 3]) -> Vec3 {
-        let a = Vec3::from(self.positions[t[0] as usize]);
-        let b = Vec3::from(self.positions[t[1] as usize]);
-        let c = Vec3::from(self.positions[t[2] as usize]);
-        (b - a).cross(c - a)
+        triangle_cross(&self.positions, t)
     }
 
     /// Checks the invariants documented on [`Mesh`]; readers call it before returning, tests call it always.
@@ -241,4 +234,20 @@ impl Mesh {
         let i = self.groups.partition_point(|g| g.triangles.end <= triangle);
         (i < self.groups.len()).then_some(i)
     }
+}
+
+/// [`Mesh::area`] of triangles not yet made a mesh (a load's, while it orients them).
+pub(crate) fn area_of(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> f64 {
+    use rayon::prelude::*;
+    triangles
+        .par_chunks(16 * 1024)
+        .map(|chunk| chunk.iter().map(|t| f64::from(triangle_cross(positions, t).length()) * 0.5).sum::<f64>())
+        .sum()
+}
+
+fn triangle_cross(positions: &[[f32; 3]], t: &[u32; 3]) -> Vec3 {
+    let a = Vec3::from(positions[t[0] as usize]);
+    let b = Vec3::from(positions[t[1] as usize]);
+    let c = Vec3::from(positions[t[2] as usize]);
+    (b - a).cross(c - a)
 }

@@ -159,7 +159,7 @@ pub fn turn_outward(
     let wound = winding.volume;
     let open = open_half_edges(positions.len(), triangles, &winding.open_vertices);
     let volume = (wound.six_times + boundary_caps(positions, wound.origin, &open, 1)[0]) / 6.0;
-    let turn = volume < 0.0 && volume < -1e-4 * area(positions, triangles).powf(1.5);
+    let turn = volume < 0.0 && volume < -1e-4 * crate::mesh::area_of(positions, triangles).powf(1.5);
     if !turn {
         return (OrientReport::default(), Unchecked { wound, turned: false });
     }
@@ -410,18 +410,6 @@ pub(crate) fn inner_point(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> DVe
         hi = hi.max(p);
     }
     (lo + hi) * 0.5
-}
-
-/// The surface's area.
-fn area(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> f64 {
-    let p = |v: u32| DVec3::from(positions[v as usize].map(f64::from));
-    triangles
-        .par_iter()
-        .map(|t| {
-            let [a, b, c] = t.map(p);
-            (b - a).cross(c - a).length() * 0.5
-        })
-        .sum()
 }
 
 /// The area of each patch.
