@@ -290,3 +290,35 @@ fn large_files_parse_the_same_in_chunks() {
     let names = |m: &Mesh| m.groups.iter().map(|g| (g.name.clone(), g.triangles.clone())).collect::<Vec<_>>();
     assert_eq!(names(&back), names(&sample));
 }
+
+/// A file's own normals are kept only while its faces stay as listed: once a load turns or flips
+/// them, the normals are computed again (with a warning), however the load orients.
+#[test]
+fn file_normals_of_faces_that_turn_are_computed_again() {
+    use vena_mesh::{LoadOptions, NormalsSource, Orientation};
+    let dir = tempfile::tempdir().unwrap();
+    let outward = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    // The faces backwards, the (outward) normals as they were: they no longer match the faces.
+    let mut inside_out = outward.clone();
+    inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let path = dir.path().join("inside_out_with_normals.ply");
+    vena_mesh::save(&inside_out, &path, vena_mesh::WriteFormat::PlyBinary).unwrap();
+    let load = |orientation| {
+        let options = LoadOptions { orientation, normals: NormalsSource::File, ..LoadOptions::default() };
+        vena_mesh::load_with(&path, &options).unwrap().mesh
+    };
+    for orientation in [Orientation::Outward, Orientation::Checked] {
+        let mesh = load(orientation);
+        assert_eq!(mesh.triangles, outward.triangles, "{orientation:?}");
+        assert_eq!(mesh.normals, outward.normals, "{orientation:?}: computed for the turned faces");
+        assert!(mesh.warnings.iter().any(|w| w.kind == "normals-recomputed"), "{orientation:?}");
+    }
+    let kept = load(Orientation::KeepFile);
+    assert_eq!(kept.triangles, inside_out.triangles);
+    assert!(kept.warnings.iter().all(|w| w.kind != "normals-recomputed"));
+    let file_normals = kept.normals.unwrap();
+    let computed = outward.normals.unwrap();
+    let same =
+        file_normals.iter().zip(&computed).filter(|(f, c)| glam::Vec3::from(**f).dot(glam::Vec3::from(**c)) > 0.999);
+    assert!(same.count() > 3800, "the file's own normals are kept when the faces are");
+}
