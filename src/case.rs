@@ -181,6 +181,7 @@ fn snap(lib: &Library, id: i64, at: [f32; 3]) -> Result<[f64; 3]> {
         decimate: None,
     };
     let loaded = crate::load::load(&path, &load)?;
+    crate::measure::near_model(&format!("case {id}: --at"), at, &loaded.mesh.bounds())?;
     let picker = vena_measure::Picker::new(&loaded.mesh.positions, &loaded.mesh.triangles)?;
     Ok(picker.closest(glam::Vec3::from(at)).point.to_array().map(f64::from))
 }

@@ -5,27 +5,36 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 #[derive(Debug, Parser)]
-#[command(name = "vena", version, about = "A fast, dependable viewer for surface models of blood vessels")]
+#[command(
+    name = "vena",
+    version,
+    about = "A fast, dependable viewer for blood vessels: surface models (OBJ, STL, PLY, VTK, VTP) and segmentation volumes (NIfTI, NRRD, MetaImage, VTI)"
+)]
 #[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// A model to open (OBJ, STL, PLY, VTK, VTP); without one, the built-in sample vessel tree.
+    /// A model to open: a surface (OBJ, STL, PLY, VTK, VTP) or a segmentation volume (.nii, .nii.gz,
+    /// .nrrd, .nhdr, .seg.nrrd, .mha, .mhd, .vti), shown as one surface per label; `sample` or
+    /// nothing opens the built-in sample vessel tree.
     pub file: Option<PathBuf>,
     /// Benchmark: once the model is shown, draw this many frames while turning it, print the mean
     /// frame time, and quit.
     #[arg(long)]
     pub frames: Option<u32>,
-    /// Append one JSON object per frame to FILE: t, frame_ms, draw_ms, ui_ms, triangles, level, state.
+    /// Append one JSON object per frame to FILE: t, frame_ms, draw_ms, ui_ms, triangles, level,
+    /// picture, state and keys.
     #[arg(long, value_name = "FILE")]
     pub frame_log: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Print what a model file holds: counts, groups, components, edges, bounds, area, volume.
+    /// Print what a model or volume file holds: counts, groups, components, edges, bounds, area,
+    /// volume, data arrays, warnings (a volume: its grid, placement and labels).
     Info(InfoArgs),
-    /// Convert a model between OBJ, STL and PLY (chosen by the output's extension).
+    /// Write a model (or a volume's surfaces) as OBJ, STL, PLY or VTP, chosen by the output's
+    /// extension; --fields adds computed point data (curvatures, radius, branch) to a VTP.
     Convert(ConvertArgs),
     /// Render a model to a PNG without a window: any shading mode, view and size.
     Render(RenderArgs),
@@ -37,9 +46,11 @@ pub enum Command {
     Branches(BranchesArgs),
     /// The surface point under a pixel of the picture `vena render` makes with the same options.
     Pick(PickArgs),
-    /// Distances between two points (straight and along the surface), or the diameter at a point.
+    /// Distances between two points (straight and along the surface), the angle at a point
+    /// between two others (--third), or the vessel's diameter at a point (--at).
     Measure(MeasureArgs),
-    /// The case library: cases, their files, notes and landmarks.
+    /// The case library: cases and their model files, notes, landmarks, Slicer markups; export,
+    /// import and check.
     Case(CaseArgs),
 }
 
@@ -359,7 +370,7 @@ pub struct ConvertArgs {
 
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The model; without one, the built-in sample vessel tree.
+    /// The model or volume (any format `vena --help` lists); without one, the built-in sample.
     pub file: Option<PathBuf>,
     /// The PNG to write.
     #[arg(short, long, default_value = "vena.png")]

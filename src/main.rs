@@ -17,6 +17,7 @@ use clap::Parser;
 use cli::{Cli, Command};
 
 fn main() -> ExitCode {
+    quiet_vulkan_device_select();
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Info(args)) => info::run(&args),
@@ -36,5 +37,21 @@ fn main() -> ExitCode {
             eprintln!("vena: {e:#}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Mesa's device-select Vulkan layer connects to Wayland while listing GPUs, and libwayland
+/// prints "error: XDG_RUNTIME_DIR is invalid or not set" twice where there is no desktop session
+/// (a server, CI, an ssh login). Vena ranks the adapters itself, so there the layer is turned off
+/// (`NODEVICE_SELECT`, Mesa's own switch); with a session it stays as the user has it.
+fn quiet_vulkan_device_select() {
+    let session = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| std::path::Path::new(&d).is_dir());
+    if !session && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: the first thing main does, before any thread exists that could read the
+        // environment at the same time.
+        #[allow(unsafe_code)]
+        unsafe {
+            std::env::set_var("NODEVICE_SELECT", "1")
+        };
     }
 }

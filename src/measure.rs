@@ -13,6 +13,29 @@ fn v(p: Vec3) -> [f32; 3] {
     p.to_array()
 }
 
+/// Refuses a point given on the command line that lies absurdly far from the model: more than a
+/// thousand times the model's size from its box. Such a point is a typo or a unit mix-up, and
+/// snapping it in float32 would report a distance of inf (or the point itself) instead of a
+/// measurement.
+pub fn near_model(what: &str, p: [f32; 3], bounds: &vena_mesh::Bounds) -> Result<()> {
+    let p = Vec3::from(p).as_dvec3();
+    let (min, max) = (bounds.min.as_dvec3(), bounds.max.as_dvec3());
+    let size = (max - min).length().max(f64::MIN_POSITIVE);
+    let away = (p.clamp(min, max) - p).length();
+    if !(away <= 1000.0 * size) {
+        bail!(
+            "{what} {:?} is {away:.4e} from the model, which is {size:.4e} across: give a point on or near the surface",
+            p.to_array()
+        );
+    }
+    Ok(())
+}
+
+/// Where a point moved when it was snapped onto the surface, computed in float64.
+fn moved_by(given: [f32; 3], onto: Vec3) -> f64 {
+    (Vec3::from(given).as_dvec3() - onto.as_dvec3()).length()
+}
+
 pub fn pick(args: &PickArgs) -> Result<()> {
     let r = &args.render;
     let path = r.file.clone().unwrap_or_else(|| SAMPLE.into());
@@ -63,9 +86,15 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
     let mesh = &loaded.mesh;
     let name = args.file.display();
     let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{name}"))?;
+    let bounds = mesh.bounds();
+    for (what, p) in [("--from", args.from), ("--to", args.to), ("--third", args.third), ("--at", args.at)] {
+        if let Some(p) = p {
+            near_model(&format!("{name}: {what}"), p, &bounds)?;
+        }
+    }
     let snap = |p: [f32; 3]| {
         let h = picker.closest(Vec3::from(p));
-        (SurfacePoint { point: h.point, triangle: h.triangle }, h.distance)
+        (SurfacePoint { point: h.point, triangle: h.triangle }, moved_by(p, h.point))
     };
     let surface = || Surface::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{name}"));
     if let Some(at) = args.at {

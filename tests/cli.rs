@@ -7,8 +7,8 @@ fn vena(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_vena")).args(args).output().expect("run vena")
 }
 
-fn shared(rel: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(rel);
+fn corpus(rel: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(rel);
     assert!(p.is_file(), "missing {}", p.display());
     p
 }
@@ -19,7 +19,7 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn info_json_reports_the_real_vessel() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let out = vena(&["info", "--json", s(&vtp)]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -38,7 +38,7 @@ fn info_json_reports_the_real_vessel() {
 
 #[test]
 fn info_text_lists_groups_and_warnings() {
-    let out = vena(&["info", s(&shared("quirks/assimp/testmixed.obj"))]);
+    let out = vena(&["info", s(&corpus("quirks/assimp/testmixed.obj"))]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("triangles    12"), "{text}");
@@ -50,14 +50,14 @@ fn info_text_lists_groups_and_warnings() {
 
 #[test]
 fn errors_are_one_line_with_file_and_line_and_exit_2() {
-    let bad = shared("quirks/trimesh/notenoughindices.obj");
+    let bad = corpus("quirks/trimesh/notenoughindices.obj");
     let out = vena(&["info", s(&bad)]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("notenoughindices.obj:9: a face needs at least 3 vertices, this one has 2"), "{err}");
     // Several files: the good ones are still reported.
-    let good = shared("quirks/draco/octagon.obj");
+    let good = corpus("quirks/draco/octagon.obj");
     let out = vena(&["info", "--json", s(&good), s(&bad)]);
     assert_eq!(out.status.code(), Some(2));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -70,7 +70,7 @@ fn errors_are_one_line_with_file_and_line_and_exit_2() {
 #[test]
 fn convert_between_formats() {
     let dir = tempfile::tempdir().unwrap();
-    let obj = shared("vascular/aneurisk_C0015_ica_vampy.obj");
+    let obj = corpus("vascular/aneurisk_C0015_ica_vampy.obj");
     for name in ["a.ply", "a.stl", "a.obj"] {
         let target = dir.path().join(name);
         let out = vena(&["convert", s(&obj), s(&target)]);
@@ -88,7 +88,7 @@ fn convert_between_formats() {
 fn render_writes_the_picture_asked_for() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("aneurysm.png");
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let run = vena(&[
         "render",
         s(&vtp),
@@ -217,7 +217,7 @@ fn render_refuses_bad_requests_with_exit_2() {
 #[test]
 fn subdivide_writes_the_finer_model_with_exact_counts() {
     let dir = tempfile::tempdir().unwrap();
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let before: serde_json::Value = serde_json::from_slice(&vena(&["info", "--json", s(&vtp)]).stdout).unwrap();
     let count = |key: &str| before[0][key].as_u64().unwrap();
     let (v, f, b) = (count("vertices"), count("triangles"), count("boundary_edges"));
@@ -268,7 +268,7 @@ fn subdivide_writes_the_finer_model_with_exact_counts() {
 #[test]
 fn render_draws_the_subdivided_model() {
     let dir = tempfile::tempdir().unwrap();
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let picture = |name: &str, extra: &[&str]| {
         let out = dir.path().join(name);
         let mut args = vec!["render", s(&vtp), "-o", s(&out), "--size", "96x96", "--shading", "flat"];
@@ -287,7 +287,7 @@ fn render_draws_the_subdivided_model() {
 #[test]
 fn render_stereo_interlaces_rows_from_the_screen_row() {
     let dir = tempfile::tempdir().unwrap();
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let picture = |name: &str, extra: &[&str]| {
         let out = dir.path().join(name);
         let mut args = vec!["render", s(&vtp), "-o", s(&out), "--size", "90x70"];
@@ -332,7 +332,7 @@ fn render_stereo_interlaces_rows_from_the_screen_row() {
 
 #[test]
 fn centerline_writes_vtp_and_json() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("cl.vtp");
     let out = vena(&["centerline", s(&vtp), "-o", s(&out_path), "--json"]);
@@ -362,7 +362,7 @@ fn centerline_writes_vtp_and_json() {
 
 #[test]
 fn branches_split_the_surface_into_groups() {
-    let obj = shared("vascular/aneurisk_C0015_ica_vampy.obj");
+    let obj = corpus("vascular/aneurisk_C0015_ica_vampy.obj");
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("split.obj");
     let out = vena(&["branches", s(&obj), "-o", s(&out_path)]);
@@ -384,7 +384,7 @@ fn vena_mesh_groups(path: &Path) -> Vec<String> {
 
 #[test]
 fn convert_writes_computed_fields_as_point_data() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("fields.vtp");
     let out = vena(&["convert", s(&vtp), s(&out_path), "--fields", "curvature-mean,curvature-gaussian,radius,branch"]);
@@ -405,7 +405,7 @@ fn convert_writes_computed_fields_as_point_data() {
 
 #[test]
 fn render_colours_by_the_vessel_radius() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("radius.png");
     let out = vena(&["render", s(&vtp), "-o", s(&png), "--size", "400x300", "--color-by", "radius"]);
@@ -500,7 +500,7 @@ fn render_colours_hides_and_cuts_groups() {
 
 #[test]
 fn render_takes_groups_from_the_branches_or_the_connected_parts() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let png = |name: &str| dir.path().join(name);
     let render = |out: &Path, extra: &[&str]| {
@@ -534,7 +534,7 @@ fn render_takes_groups_from_the_branches_or_the_connected_parts() {
 
 #[test]
 fn render_draws_a_legend_unless_told_not_to() {
-    let vtp = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let (with, without) = (dir.path().join("with.png"), dir.path().join("without.png"));
     for (png, extra) in [(&with, None), (&without, Some("--no-legend"))] {
@@ -668,4 +668,22 @@ fn render_draws_a_file_wound_inward_or_inconsistently_as_the_outward_one() {
         picture("mixed", &|i| i % 7 == 3) == outward,
         "a sphere with some faces wound against the rest is drawn as the outward one"
     );
+}
+
+/// A headless command on a machine without a desktop session prints nothing of Wayland's: Mesa's
+/// device-select layer used to make libwayland print "XDG_RUNTIME_DIR is invalid" twice.
+#[test]
+fn headless_commands_say_nothing_of_a_missing_desktop_session() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sample.png");
+    let run = Command::new(env!("CARGO_BIN_EXE_vena"))
+        .args(["render", "--size", "64x48", "-o", s(&out)])
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{err}");
+    assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
+    assert_eq!(err.lines().count(), 1, "one line, the picture written: {err}");
 }

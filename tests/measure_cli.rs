@@ -80,6 +80,28 @@ fn measuring_a_sphere_pole_to_pole() {
     // section through the point itself is at most the great circle.
     let d = json(&vena(&["measure", f, "--at", "11,2,3", "--json"], tmp.path()));
     assert!(d["diameter"].as_f64().unwrap() <= 20.01);
+    // How far each point moved onto the surface is reported exactly: (1, 12.5, 3) is 0.5 off.
+    let moved = m["snapped_by"][0].as_f64().unwrap();
+    assert!((moved - 0.5).abs() < 0.01, "{moved}");
+}
+
+#[test]
+fn a_point_absurdly_far_from_the_model_is_refused_not_measured() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    for args in [
+        vec!["measure", f, "--from", "0,0,0", "--to", "1e30,0,0"],
+        vec!["measure", f, "--from", "1e20,0,5", "--to", "1,12,3"],
+        vec!["measure", f, "--at", "0,-3e38,0"],
+        vec!["measure", f, "--from", "11,2,3", "--to", "1,12,3", "--third", "1,2,1e9"],
+    ] {
+        let run = vena(&args, tmp.path());
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("from the model") && !err.contains("inf"), "{args:?}: {err}");
+        assert!(run.stdout.is_empty(), "{args:?} printed a measurement");
+    }
 }
 
 #[test]

@@ -8,14 +8,14 @@ use glam::Vec3;
 use vena_anatomy::{Centerlines, EndKind, Options, centerlines};
 use vena_mesh::Mesh;
 
-fn shared() -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
-    assert!(p.is_dir(), "the shared test data must be at {} (it is beside the repository in CI)", p.display());
+fn corpus() -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    assert!(p.is_dir(), "the test corpus must be at {} (tests/data in the repository)", p.display());
     p
 }
 
 fn load(rel: &str) -> Mesh {
-    vena_mesh::load(shared().join(rel)).unwrap()
+    vena_mesh::load(corpus().join(rel)).unwrap()
 }
 
 /// The exact distance from `p` to triangle `abc` (Ericson, Real-Time Collision Detection 5.1.5).
@@ -158,7 +158,7 @@ fn closed_sample_ends_at_its_eleven_vessel_tips() {
 #[test]
 fn quirk_corpus_fails_cleanly() {
     let mut files: Vec<PathBuf> = Vec::new();
-    let mut dirs = vec![shared().join("quirks")];
+    let mut dirs = vec![corpus().join("quirks")];
     while let Some(d) = dirs.pop() {
         for entry in std::fs::read_dir(&d).unwrap() {
             let p = entry.unwrap().path();

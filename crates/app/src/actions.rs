@@ -208,15 +208,7 @@ impl VenaApp {
     /// take the keys away.
     pub(crate) fn keyboard(&mut self, ctx: &egui::Context) {
         let typing = ctx.text_edit_focused();
-        let pressed: Vec<(Key, Modifiers)> = ctx.input(|i| {
-            i.events
-                .iter()
-                .filter_map(|e| match e {
-                    egui::Event::Key { key, pressed: true, repeat: false, modifiers, .. } => Some((*key, *modifiers)),
-                    _ => None,
-                })
-                .collect()
-        });
+        let pressed = ctx.input(|i| self.key_presses.fresh(&i.events));
         for (key, modifiers) in pressed {
             let ctrl = modifiers.command || modifiers.ctrl;
             if typing && !ctrl {
@@ -228,6 +220,39 @@ impl VenaApp {
                 self.act(b.action, ctx);
             }
         }
+    }
+}
+
+/// Presses of keys, told from the platform's auto-repeat by the physical key. egui's own `repeat`
+/// flag follows the logical key: Shift+= gives "+", and when Shift is let go first the release
+/// is "=", so "+" would stay down for ever and every later "+" would count as a repeat. That
+/// happens on a real keyboard as well as under xdotool.
+#[derive(Debug, Default)]
+pub(crate) struct KeyPresses {
+    held: std::collections::HashSet<Key>,
+}
+
+impl KeyPresses {
+    /// The keys newly pressed in `events`, with their modifiers; a press of a key still held
+    /// (auto-repeat) is not one.
+    pub(crate) fn fresh(&mut self, events: &[egui::Event]) -> Vec<(Key, Modifiers)> {
+        let mut out = Vec::new();
+        for e in events {
+            match e {
+                egui::Event::Key { key, physical_key, pressed, modifiers, .. } => {
+                    let id = physical_key.unwrap_or(*key);
+                    if !*pressed {
+                        self.held.remove(&id);
+                    } else if self.held.insert(id) {
+                        out.push((*key, *modifiers));
+                    }
+                }
+                // Releases that happen while another window has the keyboard never arrive.
+                egui::Event::WindowFocused(false) => self.held.clear(),
+                _ => {}
+            }
+        }
+        out
     }
 }
 
@@ -265,4 +290,31 @@ fn default_image_path() -> PathBuf {
     let stamp =
         std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or_default();
     dir.join(format!("vena-{stamp}.png"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::KeyPresses;
+    use egui::{Event, Key, Modifiers};
+
+    fn key(key: Key, physical: Key, pressed: bool, modifiers: Modifiers) -> Event {
+        Event::Key { key, physical_key: Some(physical), pressed, repeat: false, modifiers }
+    }
+
+    #[test]
+    fn plus_released_after_shift_counts_again_but_auto_repeat_does_not() {
+        let mut k = KeyPresses::default();
+        let shift = Modifiers::SHIFT;
+        // Shift down, "=" down (gives "+"), Shift up, "=" up (now "="), then "+" once more.
+        let first =
+            k.fresh(&[key(Key::Plus, Key::Equals, true, shift), key(Key::Equals, Key::Equals, false, Modifiers::NONE)]);
+        let second = k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]);
+        assert_eq!(first, vec![(Key::Plus, shift)]);
+        assert_eq!(second, vec![(Key::Plus, shift)], "the second + was taken for a repeat");
+        // Held down: the platform repeats the press without a release.
+        assert!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).is_empty());
+        // A lost focus forgets what was held.
+        k.fresh(&[Event::WindowFocused(false)]);
+        assert_eq!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).len(), 1);
+    }
 }

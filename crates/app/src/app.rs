@@ -43,6 +43,9 @@ impl Startup {
     }
 }
 
+/// Frames further apart than this (ms) are not a frame rate: the viewer was idle between them.
+const IDLE_GAP_MS: f32 = 250.0;
+
 pub struct VenaApp {
     pub settings: Settings,
     store: SettingsStore,
@@ -68,6 +71,8 @@ pub struct VenaApp {
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
+    /// Which keys are down, to tell a press from auto-repeat.
+    pub(crate) key_presses: crate::actions::KeyPresses,
     pub help_open: bool,
     pub licences_open: bool,
     pub open_path_open: bool,
@@ -83,7 +88,7 @@ pub struct VenaApp {
     pub errors: Vec<String>,
     pub notices: Vec<(String, Instant)>,
     last_frame: Option<Instant>,
-    /// Smoothed time between frames, in milliseconds.
+    /// Smoothed time between frames, in milliseconds, while frames follow each other; 0 at rest.
     pub frame_ms: f32,
     pub(crate) view_size: [u32; 2],
     /// Where the 3D view was last laid out, in points.
@@ -136,6 +141,7 @@ impl VenaApp {
             view,
             gpu,
             control: ViewControl::default(),
+            key_presses: Default::default(),
             help_open: false,
             licences_open: false,
             open_path_open: false,
@@ -288,7 +294,12 @@ impl eframe::App for VenaApp {
         let now = Instant::now();
         let since_last = self.last_frame.map(|last| (now - last).as_secs_f32() * 1e3);
         if let Some(ms) = since_last {
-            self.frame_ms = if self.frame_ms == 0.0 { ms } else { self.frame_ms * 0.9 + ms * 0.1 };
+            // A long gap is the viewer waiting for input, not a slow frame: it says nothing of speed.
+            self.frame_ms = match ms {
+                ms if ms > IDLE_GAP_MS => 0.0,
+                ms if self.frame_ms == 0.0 => ms,
+                ms => self.frame_ms * 0.9 + ms * 0.1,
+            };
         }
         self.last_frame = Some(now);
         self.poll_models(&ctx);

@@ -188,6 +188,30 @@ pub fn key_name(key: Key) -> String {
     }
 }
 
+/// The viewer's key list as Markdown, for docs/user/keys.md: made from the same tables the input
+/// code dispatches from and the help window shows, and a test fails when the file differs.
+pub fn keys_markdown() -> String {
+    let mut s = String::from(
+        "# Keys and mouse\n\n\
+         <!-- Generated from crates/app/src/bindings.rs; `UPDATE_DOCS=1 cargo test -p vena-app keys_doc` \
+         rewrites it. -->\n\n\
+         Keys act whenever no text field has the keyboard; Ctrl shortcuts act even then. F1 in the viewer \
+         shows this list.\n\n| key | what it does |\n|---|---|\n",
+    );
+    for b in BINDINGS {
+        s.push_str(&format!("| {} | {} |\n", key_text(b), b.action.label()));
+    }
+    s.push_str("\n## The free camera (held keys; Shift: four times faster)\n\n| key | what it does |\n|---|---|\n");
+    for (key, _, _, what) in FLY_KEYS {
+        s.push_str(&format!("| {} | {what} |\n", key_name(*key)));
+    }
+    s.push_str("\n## Mouse\n\n| input | what it does |\n|---|---|\n");
+    for (input, what) in MOUSE {
+        s.push_str(&format!("| {input} | {what} |\n"));
+    }
+    s
+}
+
 /// What a held key does to the free camera: an axis of [`vena_camera::FlyInput`] and a direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlyAxis {
@@ -263,5 +287,20 @@ mod tests {
         }
         assert_eq!(key_text(shortcut(Action::Open).unwrap()), "Ctrl+O");
         assert_eq!(key_text(shortcut(Action::Shading(ShadingMode::Ambient)).unwrap()), "3");
+    }
+
+    #[test]
+    fn keys_doc_is_the_binding_table() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/user/keys.md");
+        let made = keys_markdown();
+        if std::env::var_os("UPDATE_DOCS").is_some() {
+            std::fs::write(&path, &made).unwrap();
+        }
+        let written = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            written == made,
+            "{} differs from the key bindings; run UPDATE_DOCS=1 cargo test -p vena-app keys_doc",
+            path.display()
+        );
     }
 }

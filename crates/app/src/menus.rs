@@ -331,7 +331,7 @@ impl VenaApp {
             }
             ui.separator();
             let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
-            ui.label(format!("frame {:.1} ms (draw {:.1} ms)", self.frame_ms, draw));
+            ui.label(status_timing(self.frame_ms, draw));
             if self.view.as_ref().and_then(crate::view3d::View3d::on_screen).is_some_and(|s| s.drawing) {
                 ui.separator();
                 ui.label("drawing in full…");
@@ -381,6 +381,16 @@ pub(crate) fn shortcut_text(action: Action) -> String {
     shortcut(action).map(key_text).unwrap_or_default()
 }
 
+/// The status bar's timing: the frame rate while frames follow each other, and at rest only what
+/// the last picture took to draw (the time since the previous frame is then the user's pause).
+fn status_timing(frame_ms: f32, draw_ms: f32) -> String {
+    if frame_ms > 0.0 {
+        format!("frame {frame_ms:.1} ms (draw {draw_ms:.1} ms)")
+    } else {
+        format!("draw {draw_ms:.1} ms")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -411,5 +421,11 @@ mod tests {
             }
         }
         assert!(named >= 3, "the help names menus ({named} found): the test must see them");
+    }
+
+    #[test]
+    fn at_rest_the_status_bar_shows_the_draw_time_not_the_pause() {
+        assert_eq!(status_timing(0.0, 12.34), "draw 12.3 ms");
+        assert_eq!(status_timing(40.0, 12.34), "frame 40.0 ms (draw 12.3 ms)");
     }
 }

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{drop_file, shared};
+use common::{corpus, drop_file};
 use egui::{Key, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -26,7 +26,7 @@ fn wait_until(h: &mut Harness<'_, VenaApp>, what: &str, done: impl Fn(&VenaApp) 
 
 /// The Aneurisk artery, ready to be picked on.
 fn artery(library: Option<PathBuf>) -> Harness<'static, VenaApp> {
-    let file = shared("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let file = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let mut h = Harness::builder().wgpu().with_size(Vec2::new(900.0, 650.0)).build_eframe(move |cc| {
         assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
         let mut app = VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(file)));
@@ -243,7 +243,7 @@ fn a_case_is_saved_and_opened_again_with_its_marks_and_view() {
     assert_eq!(h.state().annotations.landmarks.len(), 1);
     assert!(h.state().cases.current.is_some());
     // Another file: the marks go.
-    drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
+    drop_file(&mut h, &corpus("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
     wait_until(&mut h, "the other file", |app| {
         app.models.load.is_none() && app.shown().is_some_and(|m| m.mesh.triangle_count() == 1402)
     });

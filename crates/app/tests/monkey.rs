@@ -1,4 +1,4 @@
-//! A monkey in the real app state (egui_kittest, lavapipe): every file of the shared corpus is
+//! A monkey in the real app state (egui_kittest, lavapipe): every file of the test corpus is
 //! dropped on the viewer, each followed by random keys from the binding table, drags with every
 //! button, wheel turns and menu clicks. Nothing may panic, every frame must come back, and after
 //! each file the viewer shows a model or says why it could not.
@@ -62,11 +62,11 @@ fn settle(h: &mut Harness<'_, VenaApp>) {
 
 #[test]
 fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
-    let data = common::shared_data();
+    let data = common::corpus_dir();
     let mut files = Vec::new();
     corpus(&data, &mut files);
     files.sort();
-    assert!(files.len() >= 30, "the shared corpus is missing: {} files under {}", files.len(), data.display());
+    assert!(files.len() >= 30, "the test corpus is missing: {} files under {}", files.len(), data.display());
     let library = tempfile::tempdir().unwrap();
     let library_dir = library.path().to_owned();
     let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {

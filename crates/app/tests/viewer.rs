@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{drop_file, shared};
+use common::{corpus, drop_file};
 use egui::{Key, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -31,7 +31,7 @@ fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'static, V
 }
 
 fn aneurysm() -> Harness<'static, VenaApp> {
-    harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::none())
+    harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::none())
 }
 
 /// Lets the viewer finish reacting (a few frames; it repaints on its own while notices are shown),
@@ -66,10 +66,10 @@ fn view_centre(h: &Harness<'_, VenaApp>) -> Pos2 {
 fn dropped_files_open_and_bad_ones_keep_the_old_model() {
     let mut h = aneurysm();
     assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 7485);
-    drop_file(&mut h, &shared("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
+    drop_file(&mut h, &corpus("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
     wait_until(&mut h, |app| app.models.load.is_none());
     assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
-    drop_file(&mut h, &shared("quirks/trimesh/notenoughindices.obj"));
+    drop_file(&mut h, &corpus("quirks/trimesh/notenoughindices.obj"));
     wait_until(&mut h, |app| app.models.load.is_none());
     let app = h.state();
     assert_eq!(app.models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
@@ -373,7 +373,7 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
     use vena_render::StereoMode;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("settings.ron");
-    let mut h = harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
+    let mut h = harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
     h.key_press(Key::H); // The pads would cover part of the view.
     h.state_mut().settings.stereo.separation = 4.0;
     let (mono, _) = view_pixels(&mut h);
@@ -447,7 +447,7 @@ fn a_saved_wireframe_is_drawn_on_every_model_shown() {
     s.render.wireframe = true;
     s.hud = false;
     SettingsStore::at(&path).save(&s).unwrap();
-    let mut h = harness(Some(shared("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
+    let mut h = harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
     let has_wireframe = |app: &VenaApp| app.shown().and_then(|m| m.gpu.as_ref()).is_some_and(|g| g.has_wireframe());
     wait_until(&mut h, has_wireframe);
     let (wired, _) = view_pixels(&mut h);
@@ -471,11 +471,11 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     let mut h = aneurysm();
     let first = h.state().models.base.as_ref().unwrap().generation;
     let ctx = h.ctx.clone();
-    h.state_mut().open(Some(shared("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
+    h.state_mut().open(Some(corpus("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
     h.key_press(Key::Escape);
     wait_until(&mut h, |app| app.models.load.is_none());
     assert!(h.state().errors.is_empty(), "a cancelled load says nothing: {:?}", h.state().errors);
-    h.state_mut().open(Some(shared("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
+    h.state_mut().open(Some(corpus("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
     wait_until(&mut h, |app| app.models.load.is_none());
     let second = h.state().models.base.as_ref().unwrap().generation;
     assert_ne!(first, second, "a new model, a new generation (the view's cache keys on it)");
@@ -485,7 +485,7 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
         cancel: Some(Arc::new(std::sync::atomic::AtomicBool::new(true))),
         ..Default::default()
     };
-    let e = vena_mesh::load_with(shared("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();
+    let e = vena_mesh::load_with(corpus("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();
     assert_eq!(JobError::from(e), JobError::Cancelled);
     for (outcome, shown) in [(JobError::Cancelled, false), (JobError::Failed("the disk is gone".to_owned()), true)] {
         h.state_mut().models.load = Some(Job::spawn("a test", "Reading", ctx.clone(), move |_, _| Err(outcome)));
@@ -625,7 +625,7 @@ fn shown(mesh: &vena_mesh::Mesh, name: &str) -> (Harness<'static, VenaApp>, Path
 /// edge in a worker afterwards; a level asked for meanwhile waits for the check.
 #[test]
 fn a_file_turned_inside_out_is_shown_turned_outward_at_once_and_checked_afterwards() {
-    let vessel = vena_mesh::load(shared("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
+    let vessel = vena_mesh::load(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
     let mut inside_out = vessel.clone();
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
     let (mut h, dir) = shown(&inside_out, "inside-out");
@@ -660,7 +660,7 @@ fn a_file_turned_inside_out_is_shown_turned_outward_at_once_and_checked_afterwar
 /// consistent model once the worker's edge check has flipped them.
 #[test]
 fn a_file_wound_inconsistently_is_made_consistent_afterwards() {
-    let vessel = vena_mesh::load(shared("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
+    let vessel = vena_mesh::load(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
     let mut mixed = vessel.clone();
     mixed.triangles.iter_mut().step_by(7).for_each(|t| t.swap(1, 2));
     let (mut h, dir) = shown(&mixed, "mixed");

@@ -215,7 +215,8 @@ impl CaseStore for Library {
             }
         }
         self.change(|tx, dir| {
-            tx.execute("INSERT INTO cases (name) VALUES (?1)", [&new.name]).map_err(sql(dir))?;
+            tx.execute("INSERT INTO cases (id, name) VALUES ((SELECT last + 1 FROM case_ids), ?1)", [&new.name])
+                .map_err(sql(dir))?;
             let id = tx.last_insert_rowid();
             for (k, v) in &new.fields {
                 tx.execute("INSERT INTO fields (case_id, key, value) VALUES (?1, ?2, ?3)", params![id, k, v])

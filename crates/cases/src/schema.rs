@@ -6,7 +6,7 @@ use rusqlite::{Connection, Transaction};
 /// The newest version; `MIGRATIONS[k]` takes a database from version k to k + 1.
 pub const SCHEMA_VERSION: i64 = MIGRATIONS.len() as i64;
 
-const MIGRATIONS: [&str; 2] = [
+const MIGRATIONS: [&str; 3] = [
     // 1: cases with fields, notes, files and landmarks.
     "CREATE TABLE cases (
         id INTEGER PRIMARY KEY,
@@ -61,6 +61,15 @@ const MIGRATIONS: [&str; 2] = [
      CREATE INDEX views_by_case ON views(case_id);
      ALTER TABLE cases ADD COLUMN thumbnail BLOB;
      CREATE VIRTUAL TABLE case_text USING fts5(text);",
+    // 3: case ids are never reused. SQLite gives a new row the largest id plus one, so removing the
+    // newest case handed its id to the next one, and a command still working on the old case
+    // (a landmark snapped to its mesh) wrote to the new one. The largest id ever given is kept
+    // here; ids removed at the top before this version cannot be known, and start the count.
+    "CREATE TABLE case_ids (last INTEGER NOT NULL);
+     INSERT INTO case_ids SELECT COALESCE(MAX(id), 0) FROM cases;
+     CREATE TRIGGER case_ids_grow AFTER INSERT ON cases BEGIN
+        UPDATE case_ids SET last = MAX(last, NEW.id);
+     END;",
 ];
 
 /// The database's version now.

@@ -132,6 +132,11 @@ fn libraries_of_every_older_version_are_brought_up_to_date() {
             )
             .unwrap();
         }
+        if version >= 2 {
+            // Since version 2 Vena indexes a case's text as it writes the case.
+            old.execute_batch("INSERT INTO case_text (rowid, text) VALUES (7, 'Old carotid tag archive apex');")
+                .unwrap();
+        }
         drop(old);
         let lib = Library::open(tmp.path()).unwrap();
         if version >= 1 {
@@ -141,6 +146,10 @@ fn libraries_of_every_older_version_are_brought_up_to_date() {
             assert_eq!(lib.list(Some("archive")).unwrap()[0].id, 7, "from version {version}");
         }
         assert!(lib.check().unwrap().problems.is_empty());
+        // Ids go on past the largest one the old library held.
+        let mut lib = lib;
+        let next = lib.add_case(&NewCase { name: "new".into(), ..Default::default() }).unwrap();
+        assert_eq!(next, if version >= 1 { 8 } else { 1 }, "from version {version}");
     }
     // A library from a newer Vena is not touched.
     let tmp = tempfile::tempdir().unwrap();
@@ -285,4 +294,31 @@ fn a_case_moves_between_libraries_and_hostile_directories_are_refused() {
     assert!(import(&mut second, &d).is_err());
     assert_eq!(second.list(None).unwrap().len(), before);
     assert_eq!(stored_files(&tmp.path().join("two")), files_before);
+}
+
+/// A case removed gives its id to no later case, so a command still working on the removed case
+/// (a landmark snapped to its mesh, a markups import) fails instead of writing to another patient.
+#[test]
+fn case_ids_are_never_reused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut lib = Library::open(tmp.path()).unwrap();
+    let new = |name: &str| NewCase { name: name.into(), ..Default::default() };
+    let a = lib.add_case(&new("patient A")).unwrap();
+    let b = lib.add_case(&new("patient B")).unwrap();
+    lib.remove(b).unwrap();
+    let c = lib.add_case(&new("patient C")).unwrap();
+    lib.remove(c).unwrap();
+    lib.remove(a).unwrap();
+    let d = lib.add_case(&new("patient D")).unwrap();
+    assert!(d > c && c > b && b > a, "ids {a} {b} {c} {d}");
+    // And across a reopening.
+    drop(lib);
+    let mut lib = Library::open(tmp.path()).unwrap();
+    lib.remove(d).unwrap();
+    let e = lib.add_case(&new("patient E")).unwrap();
+    assert!(e > d, "{e} after {d}");
+    // The landmark meant for a removed case is refused, not saved to another.
+    let landmark = Landmark { label: "neck".into(), comment: String::new(), position: [0.0; 3], file: 0 };
+    assert!(matches!(lib.add_landmark(d, &landmark), Err(CaseError::NoCase(_))));
+    assert!(lib.case(e).unwrap().landmarks.is_empty());
 }

@@ -1,4 +1,4 @@
-//! Differential test: every OBJ under ../shared/data that `tobj` also loads gives the same triangles,
+//! Differential test: every OBJ under tests/data that `tobj` also loads gives the same triangles,
 //! corner by corner, as Vena (file winding kept). Where Vena deliberately differs it is said below.
 
 mod common;
@@ -46,7 +46,7 @@ fn key(tris: &[[[f32; 3]; 3]]) -> Vec<[[u32; 3]; 3]> {
 #[test]
 fn same_triangles_as_tobj() {
     let mut files = Vec::new();
-    objs(&common::shared(), &mut files);
+    objs(&common::corpus(), &mut files);
     files.sort();
     let mut compared = 0;
     let mut failures = Vec::new();

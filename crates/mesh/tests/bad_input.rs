@@ -175,7 +175,7 @@ fn seeds() -> Vec<PathBuf> {
         "quirks/assimp/box_UTF16BE.obj",
         "vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl",
     ] {
-        v.push(common::shared_file(rel));
+        v.push(common::corpus_file(rel));
     }
     v
 }

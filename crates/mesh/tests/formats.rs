@@ -116,7 +116,7 @@ fn every_cell_type_is_handled() {
 #[test]
 fn writers_round_trip() {
     let dir = tempfile::tempdir().unwrap();
-    let original = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let original = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
     let expected = common::mesh_corners(&original);
     for (name, format) in [
         ("a.obj", WriteFormat::Obj),
@@ -148,7 +148,7 @@ fn format_detection_by_content() {
         assert_eq!(loaded.format, format, "{fixture}");
     }
     let obj = dir.path().join("vessel.mesh");
-    std::fs::copy(common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj"), &obj).unwrap();
+    std::fs::copy(common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj"), &obj).unwrap();
     assert_eq!(vena_mesh::load_with(&obj, &LoadOptions::default()).unwrap().format, Format::Obj);
 }
 

@@ -27,7 +27,7 @@ fn loop_levels(mesh: &Mesh, levels: u32) -> Mesh {
 #[test]
 fn the_open_ends_of_a_real_vessel_stay_in_every_level() {
     // The clipped artery (open at its cut ends), subdivided to 89,728 triangles.
-    let clipped = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
+    let clipped = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
     let fine = loop_levels(&clipped, 3);
     let ends = open_edges(&fine.triangles);
     assert!(ends.len() > 100, "the cut ends are open: {} edges", ends.len());

@@ -9,7 +9,7 @@ use vena_mesh::{Mesh, MeshStats, Topology};
 const ANEURISM_OBJ: &str = "vascular/aneurisk_C0015_ica_vampy.obj";
 
 fn text(rel: &str) -> String {
-    std::fs::read_to_string(common::shared_file(rel)).unwrap()
+    std::fs::read_to_string(common::corpus_file(rel)).unwrap()
 }
 
 fn write(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> std::path::PathBuf {
@@ -45,7 +45,7 @@ fn negative_indices_match_absolute_ones() {
         let rel: Vec<String> = idx.iter().map(|i| (i - n - 1).to_string()).collect();
         format!("f {}", rel.join(" "))
     });
-    let original = common::load_keep(&common::shared_file(ANEURISM_OBJ));
+    let original = common::load_keep(&common::corpus_file(ANEURISM_OBJ));
     // Repeated 8 times so the file is large enough to be mapped and parsed in many chunks, whose
     // relative indices reach back into earlier chunks.
     let big = write(dir.path(), "relative.obj", relative.repeat(8));
@@ -58,7 +58,7 @@ fn negative_indices_match_absolute_ones() {
         assert_eq!(m.triangles[5 * t + k], tri.map(|i| i + copy), "triangle {k} of copy 5");
     }
     // The trimesh file with relative indices is a closed cube.
-    let cube = common::load(&common::shared_file("quirks/trimesh/negative_indices.obj"));
+    let cube = common::load(&common::corpus_file("quirks/trimesh/negative_indices.obj"));
     let stats = MeshStats::compute(&cube, &Topology::build(cube.vertex_count(), &cube.triangles));
     assert!(stats.is_closed() && (stats.closed_volume - 8.0).abs() < 1e-6, "a 2 × 2 × 2 cube: {stats:?}");
 }
@@ -69,7 +69,7 @@ fn line_continuation_joins_lines() {
     let original = text("quirks/trimesh/wallhole.obj");
     let joined = original.replace("\\\r\n", " ").replace("\\\n", " ");
     assert_ne!(joined, original, "the file has continued lines");
-    let a = common::load_keep(&common::shared_file("quirks/trimesh/wallhole.obj"));
+    let a = common::load_keep(&common::corpus_file("quirks/trimesh/wallhole.obj"));
     let b = common::load_keep(&write(dir.path(), "joined.obj", joined));
     assert_eq!(common::mesh_corners(&a), common::mesh_corners(&b));
     assert_eq!(a.triangle_count(), 66);
@@ -79,7 +79,7 @@ fn line_continuation_joins_lines() {
 fn line_ends_and_encodings_do_not_matter() {
     let dir = tempfile::tempdir().unwrap();
     let lf = text(ANEURISM_OBJ);
-    let reference = common::load_keep(&common::shared_file(ANEURISM_OBJ));
+    let reference = common::load_keep(&common::corpus_file(ANEURISM_OBJ));
     let crlf = lf.replace('\n', "\r\n");
     let cr = lf.replace('\n', "\r");
     let mut utf16le = vec![0xFF, 0xFE];
@@ -102,7 +102,7 @@ fn line_ends_and_encodings_do_not_matter() {
 
 #[test]
 fn concave_polygon_keeps_its_area() {
-    let path = common::shared_file("quirks/assimp/concave_polygon.obj");
+    let path = common::corpus_file("quirks/assimp/concave_polygon.obj");
     let m = common::load_keep(&path);
     // The polygon's own area by Newell's formula over its corners, as listed in the file.
     let face: Vec<usize> = text("quirks/assimp/concave_polygon.obj")
@@ -131,7 +131,7 @@ fn polygons_are_triangulated_in_their_plane() {
     for (rel, polygons) in
         [("quirks/draco/octagon.obj", 1), ("quirks/trimesh/rabbit.obj", 502), ("quirks/assimp/box_longline.obj", 6)]
     {
-        let m = common::load_keep(&common::shared_file(rel));
+        let m = common::load_keep(&common::corpus_file(rel));
         // The file's polygons (more than three corners), as vertex indices, read independently.
         let faces: Vec<Vec<u32>> = text(rel)
             .lines()
@@ -183,7 +183,7 @@ fn reversed(source: &str) -> String {
 fn inward_files_come_out_outward() {
     let dir = tempfile::tempdir().unwrap();
     // The real, open aneurism tube, every face listed backwards (SPEC §1.1a).
-    let original = common::load(&common::shared_file(ANEURISM_OBJ));
+    let original = common::load(&common::corpus_file(ANEURISM_OBJ));
     let inward = write(dir.path(), "inward.obj", reversed(&text(ANEURISM_OBJ)));
     let kept = common::load_keep(&inward);
     let fixed = common::load(&inward);
@@ -193,7 +193,7 @@ fn inward_files_come_out_outward() {
     );
     assert!(common::mesh_corners(&kept) != common::mesh_corners(&original));
     // The original is outward: VTK's normals in the VTP point the same way as ours.
-    let vtp = common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let vtp = common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp");
     let file = vena_mesh::load_with(
         &vtp,
         &vena_mesh::LoadOptions { normals: vena_mesh::NormalsSource::File, ..Default::default() },
@@ -244,7 +244,7 @@ fn mixed_up_windings_are_made_consistent() {
     let mut loaded = vena_mesh::load_with(&path, &Default::default()).unwrap();
     assert!(loaded.unchecked.is_some() && loaded.topology.is_none());
     loaded.confirm();
-    let original = common::load(&common::shared_file(ANEURISM_OBJ));
+    let original = common::load(&common::corpus_file(ANEURISM_OBJ));
     assert!(common::mesh_corners(&loaded.mesh) == common::mesh_corners(&original));
     assert!(loaded.orientation.made_consistent > 100, "{:?}", loaded.orientation);
     assert!(loaded.mesh.warnings.iter().any(|w| w.kind == "made-consistent"));
@@ -253,7 +253,7 @@ fn mixed_up_windings_are_made_consistent() {
 #[test]
 fn welded_stl_equals_the_obj() {
     let dir = tempfile::tempdir().unwrap();
-    let obj = common::load_keep(&common::shared_file(ANEURISM_OBJ));
+    let obj = common::load_keep(&common::corpus_file(ANEURISM_OBJ));
     let stl_path = dir.path().join("aneurism.stl");
     common::write_binary_stl(&obj, &stl_path);
     let stl = common::load_keep(&stl_path);
@@ -297,7 +297,7 @@ fn large_files_parse_the_same_in_chunks() {
 fn file_normals_of_faces_that_turn_are_computed_again() {
     use vena_mesh::{LoadOptions, NormalsSource, Orientation};
     let dir = tempfile::tempdir().unwrap();
-    let outward = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let outward = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
     // The faces backwards, the (outward) normals as they were: they no longer match the faces.
     let mut inside_out = outward.clone();
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));

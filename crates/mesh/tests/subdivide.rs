@@ -53,8 +53,8 @@ fn counts_are_exact() {
     let inputs = [
         ("icosphere", vena_mesh::samples::icosphere(2)),
         ("sample", vena_mesh::samples::neck_veins_with_voxel(6.0)),
-        ("aneurysm", common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj"))),
-        ("clip", common::load(&common::shared_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"))),
+        ("aneurysm", common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj"))),
+        ("clip", common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"))),
     ];
     for (name, m) in &inputs {
         let (v, e, f) = (m.vertex_count(), edge_count(m), m.triangle_count());
@@ -249,7 +249,7 @@ fn max_dihedral(m: &Mesh) -> f32 {
 
 #[test]
 fn the_real_aneurysm_gets_smoother() {
-    let m = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let m = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
     let before = max_dihedral(&m);
     for scheme in [Scheme::Original, Scheme::Loop] {
         let out = once(&m, scheme);
@@ -271,7 +271,7 @@ fn broken_inputs_subdivide_without_panics() {
         "quirks/trimesh/wallhole.obj",
         "quirks/draco/one_face_123.obj",
     ] {
-        let m = common::load(&common::shared_file(rel));
+        let m = common::load(&common::corpus_file(rel));
         for scheme in [Scheme::Original, Scheme::Loop] {
             let out = subdivide(&m, &SubdivideOptions { crease_groups: true, ..options(scheme, 2) }).unwrap();
             out.validate().unwrap_or_else(|e| panic!("{rel}, {scheme:?}: {e}"));
@@ -279,7 +279,7 @@ fn broken_inputs_subdivide_without_panics() {
             assert_eq!(out.triangle_count(), m.triangle_count() * (scheme.factor() as usize).pow(2));
         }
     }
-    let wrap = common::load(&common::shared_file("quirks/draco/non_manifold_wrap.obj"));
+    let wrap = common::load(&common::corpus_file("quirks/draco/non_manifold_wrap.obj"));
     let out = once(&wrap, Scheme::Loop);
     assert_eq!(stats(&out).edges.non_manifold, 2, "the non-manifold edge is a crease, split in two, never torn apart");
 }

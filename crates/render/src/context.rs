@@ -27,7 +27,13 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     /// The MSAA sample counts the adapter supports for both target formats (1 and 4 at least).
     pub sample_counts: Vec<u32>,
+    /// Errors the device reported outside an error scope since they were last taken: a picture
+    /// read back while there are any is refused, never written blank.
+    errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
 }
+
+/// How many of the device's errors are kept until they are taken (the rest are only printed).
+const KEPT_ERRORS: usize = 8;
 
 /// The limits to open a device with: the adapter's own buffer and texture sizes (wgpu's
 /// defaults cap buffers at 256 MiB, which a 15 M-triangle model already passes).
@@ -58,14 +64,22 @@ fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
 impl GpuContext {
     /// Opens an adapter as requested; fails with advice when there is none.
     pub fn new(request: &AdapterRequest) -> Result<GpuContext, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        // Native APIs first; OpenGL only when there is nothing else (probing it prints EGL noise).
+        // Native APIs first; OpenGL only when there is nothing else. An instance that includes
+        // OpenGL opens EGL as it is made (probing displays, printing their noise), so that
+        // instance is made only when it is needed.
+        let instance_for = |backends: wgpu::Backends| {
+            let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            descriptor.backends = backends;
+            wgpu::Instance::new(descriptor)
+        };
         let adapters = match wgpu::Backends::from_env() {
-            Some(backends) => pollster::block_on(instance.enumerate_adapters(backends)),
+            Some(backends) => pollster::block_on(instance_for(backends).enumerate_adapters(backends)),
             None => {
-                let primary = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::PRIMARY));
+                let primary = pollster::block_on(
+                    instance_for(wgpu::Backends::PRIMARY).enumerate_adapters(wgpu::Backends::PRIMARY),
+                );
                 if primary.is_empty() {
-                    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+                    pollster::block_on(instance_for(wgpu::Backends::all()).enumerate_adapters(wgpu::Backends::all()))
                 } else {
                     primary
                 }
@@ -106,8 +120,24 @@ impl GpuContext {
     pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter) -> GpuContext {
         // wgpu's default handler panics on any error; ours are checked where they can happen
         // (sizes before creating, error scopes around uploads), so the rest is logged, never fatal.
-        device.on_uncaptured_error(std::sync::Arc::new(|e: wgpu::Error| eprintln!("vena: graphics error: {e}")));
-        GpuContext { device, queue, info: adapter.get_info(), sample_counts: sample_counts(adapter) }
+        let errors = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let kept = errors.clone();
+        device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
+            eprintln!("vena: graphics error: {e}");
+            if let Ok(mut kept) = kept.lock()
+                && kept.len() < KEPT_ERRORS
+            {
+                kept.push(first_line(&e.to_string()));
+            }
+        }));
+        GpuContext { device, queue, info: adapter.get_info(), sample_counts: sample_counts(adapter), errors }
+    }
+
+    /// Fails with what the device reported since the last call, if it reported anything: the
+    /// work submitted meanwhile cannot be trusted.
+    pub fn take_errors(&self) -> Result<(), RenderError> {
+        let taken = self.errors.lock().map(|mut e| std::mem::take(&mut *e)).unwrap_or_default();
+        if taken.is_empty() { Ok(()) } else { Err(RenderError::Failed(taken.join("; "))) }
     }
 
     /// Refuses a sample count the adapter cannot draw with, naming the ones it can.
@@ -155,4 +185,10 @@ fn rank(info: &wgpu::AdapterInfo, prefer_cpu: bool) -> (u8, u8) {
         _ => 1,
     };
     (kind, api)
+}
+
+/// wgpu's errors run over several lines ("Validation Error\n\nCaused by: …"): the cause, on one.
+fn first_line(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().map(str::trim).filter(|l| !l.is_empty() && *l != "Caused by:").collect();
+    lines.iter().take(3).copied().collect::<Vec<_>>().join(": ")
 }

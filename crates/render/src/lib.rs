@@ -38,6 +38,8 @@ pub enum RenderError {
     AdapterNotFound { name: String, available: Vec<String> },
     #[error("the graphics device could not be opened: {0}")]
     Device(String),
+    #[error("the graphics device failed while drawing, so no picture was made: {0}")]
+    Failed(String),
     #[error("a {width}×{height} picture is not possible: each side must be 1 to {max} pixels")]
     Size { width: u32, height: u32, max: u32 },
     #[error("{samples}× MSAA is not supported by {adapter}: use one of {}", list(.allowed))]

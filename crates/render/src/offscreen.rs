@@ -173,6 +173,7 @@ pub fn read_texture(
         let _ = tx.send(r);
     });
     ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Device(e.to_string()))?;
+    ctx.take_errors()?;
     rx.recv().map_err(|e| RenderError::Device(e.to_string()))?.map_err(|e| RenderError::Device(e.to_string()))?;
     let data = slice.get_mapped_range().map_err(|e| RenderError::Device(e.to_string()))?;
     let mut pixels = Vec::with_capacity((row * h) as usize);

@@ -124,7 +124,7 @@ fn framed_models_fit_every_standard_view() {
 #[test]
 fn reversed_winding_renders_like_the_original() {
     let dir = tempfile::tempdir().unwrap();
-    let source = std::fs::read_to_string(common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj")).unwrap();
+    let source = std::fs::read_to_string(common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj")).unwrap();
     let reversed: String = source
         .lines()
         .map(|l| match l.strip_prefix("f ") {
@@ -138,7 +138,7 @@ fn reversed_winding_renders_like_the_original() {
         .collect();
     let path = dir.path().join("reversed.obj");
     std::fs::write(&path, reversed).unwrap();
-    let original = vena_mesh::load(common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj")).unwrap();
+    let original = vena_mesh::load(common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj")).unwrap();
     let fixed = vena_mesh::load(&path).unwrap();
     for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
         let a = common::render(&original, &common::options(256, mode));

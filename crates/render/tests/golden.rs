@@ -26,7 +26,7 @@ fn sphere_in_every_shading_mode() {
 
 #[test]
 fn wireframe_over_the_clipped_artery() {
-    let mesh = vena_mesh::load(common::shared_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl")).unwrap();
+    let mesh = vena_mesh::load(common::corpus_file("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl")).unwrap();
     let options =
         RenderOptions { size: [256, 256], wireframe: true, aa: AntiAliasing::Msaa, ..RenderOptions::default() };
     let image = common::render_oriented(&mesh, &options, vena_camera::StandardView::Iso.orientation(), true);

@@ -129,3 +129,34 @@ fn a_wireframe_asked_for_but_not_prepared_is_an_error_not_a_bare_surface() {
         .unwrap();
     assert_ne!(with, without, "the prepared wireframe is drawn");
 }
+
+/// A picture drawn while the device reported an error is refused, not returned blank: `vena render`
+/// once printed "graphics error: Out of Memory", then "wrote x.png" with exit 0.
+#[test]
+fn a_device_error_fails_the_picture_instead_of_returning_a_blank_one() {
+    let ctx = small_device(1 << 30);
+    let mesh = common::aneurism();
+    let options = RenderOptions { size: [64, 48], ..RenderOptions::default() };
+    let gpu = GpuMesh::upload(&ctx, &mesh).unwrap();
+    let (model, eyes) = common::eyes(&mesh, &options, options.aspect());
+    let mut renderer = Renderer::new(&ctx);
+    let good = renderer.render_image(&ctx, &gpu, model, &eyes[0], &options).unwrap();
+    // A texture with no pixels is invalid: the device reports it through its error handler.
+    let _bad = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("forced error"),
+        size: wgpu::Extent3d { width: 0, height: 0, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    match renderer.render_image(&ctx, &gpu, model, &eyes[0], &options) {
+        Err(RenderError::Failed(why)) => assert!(why.contains("forced error") || why.contains("zero"), "{why}"),
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a picture drawn after a device error was returned as good"),
+    }
+    // The error is reported once: the next picture is good again.
+    assert!(renderer.render_image(&ctx, &gpu, model, &eyes[0], &options).unwrap() == good);
+}

@@ -1,4 +1,4 @@
-//! Helpers the viewer tests share: the shared data folder and dropping files on the window.
+//! Helpers the viewer tests share: the test corpus (tests/data) and dropping files on the window.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -7,14 +7,14 @@ use std::sync::Arc;
 use egui_kittest::Harness;
 use vena_app::VenaApp;
 
-/// ../shared/data, beside the checkout.
-pub fn shared_data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data")
+/// The test corpus, tests/data at the repository root.
+pub fn corpus_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data")
 }
 
-/// A file under ../shared/data, which must exist.
-pub fn shared(rel: &str) -> PathBuf {
-    let p = shared_data().join(rel);
+/// A file of the test corpus, which must exist.
+pub fn corpus(rel: &str) -> PathBuf {
+    let p = corpus_dir().join(rel);
     assert!(p.is_file(), "missing {}", p.display());
     p
 }

@@ -33,16 +33,16 @@ pub fn naive_topology(triangles: &[[u32; 3]]) -> Topology {
     Topology { opposite, inconsistent_edges }
 }
 
-/// `../shared/data` beside the repository (CI checks it out there).
-pub fn shared() -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
-    assert!(p.is_dir(), "the shared test data must be at {} (it is beside the repository in CI)", p.display());
+/// The test corpus, `tests/data` at the repository root.
+pub fn corpus() -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    assert!(p.is_dir(), "the test corpus must be at {} (tests/data in the repository)", p.display());
     p
 }
 
-pub fn shared_file(rel: &str) -> PathBuf {
-    let p = shared().join(rel);
-    assert!(p.is_file(), "missing shared test file {}", p.display());
+pub fn corpus_file(rel: &str) -> PathBuf {
+    let p = corpus().join(rel);
+    assert!(p.is_file(), "missing test corpus file {}", p.display());
     p
 }
 

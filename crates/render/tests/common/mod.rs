@@ -25,14 +25,14 @@ pub fn ctx() -> &'static GpuContext {
     })
 }
 
-pub fn shared_file(rel: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data").join(rel);
-    assert!(p.is_file(), "missing shared test file {}", p.display());
+pub fn corpus_file(rel: &str) -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data").join(rel);
+    assert!(p.is_file(), "missing test corpus file {}", p.display());
     p
 }
 
 pub fn aneurism() -> Mesh {
-    vena_mesh::load(shared_file("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap()
+    vena_mesh::load(corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap()
 }
 
 pub const BLACK: Background = Background::Solid(Srgb([0, 0, 0]));

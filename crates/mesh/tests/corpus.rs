@@ -1,4 +1,4 @@
-//! Every mesh file under ../shared/data opens with the counts it should have, or fails with the
+//! Every mesh file under tests/data (the test corpus) opens with the counts it should have, or fails with the
 //! error it deserves. The table names each file, so a new file there fails the test until it has
 //! an expectation.
 
@@ -90,22 +90,22 @@ fn mesh_files(dir: &Path, out: &mut Vec<String>, root: &Path) {
 }
 
 #[test]
-fn every_shared_file_has_an_expectation() {
-    let root = common::shared();
+fn every_corpus_file_has_an_expectation() {
+    let root = common::corpus();
     let mut files = Vec::new();
     mesh_files(&root, &mut files, &root);
     let table = table();
     let named: Vec<&str> = table.iter().map(|(n, _)| *n).collect();
     let missing: Vec<&String> = files.iter().filter(|f| !named.contains(&f.as_str())).collect();
-    assert!(missing.is_empty(), "shared files with no expectation: {missing:?}");
+    assert!(missing.is_empty(), "corpus files with no expectation: {missing:?}");
     assert!(files.len() >= 38, "found only {} mesh files under {}", files.len(), root.display());
 }
 
 #[test]
-fn every_shared_file_opens_or_fails_as_it_deserves() {
+fn every_corpus_file_opens_or_fails_as_it_deserves() {
     let mut failures = Vec::new();
     for (name, expect) in table() {
-        let path = common::shared_file(name);
+        let path = common::corpus_file(name);
         let result = vena_mesh::load(&path);
         match (expect, result) {
             (Opens { vertices, triangles, boundary, groups }, Ok(mesh)) => {
@@ -151,40 +151,40 @@ fn every_shared_file_opens_or_fails_as_it_deserves() {
 
 #[test]
 fn real_vessel_files_agree_with_each_other() {
-    let obj = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.obj"));
-    let vtp = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let obj = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj"));
+    let vtp = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
     assert_eq!(common::mesh_corners(&obj), common::mesh_corners(&vtp), "the OBJ is a conversion of the VTP");
 }
 
 #[test]
 fn warnings_name_what_was_skipped() {
-    let mixed = common::load(&common::shared_file("quirks/assimp/testmixed.obj"));
+    let mixed = common::load(&common::corpus_file("quirks/assimp/testmixed.obj"));
     let kinds: Vec<&str> = mixed.warnings.iter().map(|w| w.kind).collect();
     assert!(kinds.contains(&"line-element") && kinds.contains(&"point-element"), "{kinds:?}");
     let lines = mixed.warnings.iter().find(|w| w.kind == "line-element").unwrap();
     assert_eq!((lines.location, lines.count), (vena_mesh::Location::Line(15), 6));
 
-    let group_name = common::load(&common::shared_file("quirks/trimesh/face_in_group_name_mid_file.obj"));
+    let group_name = common::load(&common::corpus_file("quirks/trimesh/face_in_group_name_mid_file.obj"));
     assert_eq!(group_name.groups[1].name, "An f Three Other Things");
     assert!(group_name.warnings.iter().any(|w| w.kind == "normal-index"));
 
-    let nan = common::load(&common::shared_file("quirks/trimesh/nancolor.obj"));
+    let nan = common::load(&common::corpus_file("quirks/trimesh/nancolor.obj"));
     let colors = nan.colors.as_ref().expect("vertex colours kept");
     assert!(colors.iter().flatten().all(|c| c.is_finite() && (0.0..=1.0).contains(c)));
     assert_eq!(colors[6], [1.0, 1.0, 1.0], "the nan colour becomes white");
     assert!((colors[0][0] - 0.5365).abs() < 1e-6);
 
-    let missing = common::load(&common::shared_file("quirks/trimesh/jacked.obj"));
+    let missing = common::load(&common::corpus_file("quirks/trimesh/jacked.obj"));
     assert!(missing.warnings.iter().any(|w| w.kind == "missing-mtl" && w.message.contains("nonexistent.mtl")));
 }
 
 #[test]
 fn materials_colour_their_groups() {
-    let m = common::load(&common::shared_file("quirks/assimp/regr01.obj"));
+    let m = common::load(&common::corpus_file("quirks/assimp/regr01.obj"));
     let base = m.groups.iter().find(|g| g.name == "Base").expect("group Base");
     assert_eq!(base.material.as_deref(), Some("Base"));
     assert_eq!(base.color, Some([0.2, 0.2, 0.2]));
-    let cube = common::load(&common::shared_file("quirks/assimp/cube_usemtl.obj"));
+    let cube = common::load(&common::corpus_file("quirks/assimp/cube_usemtl.obj"));
     let names: Vec<&str> = cube.groups.iter().map(|g| g.name.as_str()).collect();
     assert_eq!(names, ["cube (mtl3)", "cube (mtl)", "cube (mtl2)"]);
     let sizes: Vec<usize> = cube.groups.iter().map(|g| g.len()).collect();
@@ -200,7 +200,7 @@ fn orienting_after_loading_ends_where_loading_oriented() {
     use vena_mesh::{LoadOptions, load_with};
     let dir = std::env::temp_dir().join(format!("vena-orient-later-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut inside_out = common::load(&common::shared_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
+    let mut inside_out = common::load(&common::corpus_file("vascular/aneurisk_C0015_ica_vampy.vtp"));
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
     let turned = dir.join("aneurysm_inside_out.stl");
     common::write_binary_stl(&inside_out, &turned);
@@ -208,7 +208,7 @@ fn orienting_after_loading_ends_where_loading_oriented() {
     let mut paths: Vec<_> = table()
         .into_iter()
         .filter(|(_, e)| matches!(e, Opens { .. }))
-        .map(|(name, _)| common::shared_file(name))
+        .map(|(name, _)| common::corpus_file(name))
         .collect();
     paths.push(turned.clone());
     let (mut failures, mut changed) = (Vec::new(), 0);
