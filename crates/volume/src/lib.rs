@@ -95,7 +95,30 @@ pub fn is_volume(path: &Path) -> bool {
 
 /// Reads a volume file.
 pub fn read(path: &Path) -> Result<Volume, VolumeError> {
+    regular_file(path, "the file").map_err(|k| k.at(path))?;
     read_input(&Input::File(path))
+}
+
+/// Refuses what is not a regular file (a device such as /dev/zero, a FIFO, a directory, or a
+/// link to one) before it is opened: reading one never ends, or never starts.
+pub(crate) fn regular_file(path: &Path, what: &str) -> Result<(), ErrorKind> {
+    let meta = std::fs::metadata(path)
+        .map_err(|e| ErrorKind::Io(std::io::Error::new(e.kind(), format!("{what} {}: {e}", path.display()))))?;
+    if meta.is_file() {
+        Ok(())
+    } else {
+        let kind = if meta.is_dir() { "a directory" } else { "a device, FIFO or socket" };
+        Err(ErrorKind::Unsupported(format!("{what} {} is {kind}, not a regular file", path.display())))
+    }
+}
+
+/// Opens the data file a header names (NRRD `data file`, MetaImage `ElementDataFile`), beside
+/// the header; only a regular file.
+pub(crate) fn open_data_file(header: &Path, name: &str) -> Result<std::fs::File, ErrorKind> {
+    let at = header.parent().unwrap_or(Path::new(".")).join(name);
+    regular_file(&at, "the data file")?;
+    std::fs::File::open(&at)
+        .map_err(|e| ErrorKind::Io(std::io::Error::new(e.kind(), format!("the data file {}: {e}", at.display()))))
 }
 
 /// Reads a volume from bytes in memory; `name` gives its format (by extension) and stands for

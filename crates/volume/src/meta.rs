@@ -3,9 +3,7 @@
 //! `TransformMatrix` (or `Rotation`/`Orientation`), whose first three numbers are the direction of
 //! the first axis, as ITK writes them. MetaImage is ITK's: its coordinates are LPS already.
 
-use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
-use std::path::Path;
 
 use glam::{DMat4, DVec3};
 
@@ -116,10 +114,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     } else if file.eq_ignore_ascii_case("LIST") || file.contains('%') {
         return Err(ErrorKind::Unsupported("data split over several files: Vena reads one data file".into()));
     } else {
-        let at = path.parent().unwrap_or(Path::new(".")).join(file);
-        Box::new(BufReader::new(File::open(&at).map_err(|e| {
-            ErrorKind::Io(std::io::Error::new(e.kind(), format!("the data file {}: {e}", at.display())))
-        })?))
+        Box::new(BufReader::new(crate::open_data_file(path, file)?))
     };
     let raw = if compressed {
         read_exact_len(&mut flate2::read::ZlibDecoder::new(data), bytes)?

@@ -2,9 +2,7 @@
 //! placed by `space directions` and `space origin` in any of NRRD's spaces (or by `spacings`),
 //! and Slicer's `.seg.nrrd` segment names, colours and label values.
 
-use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
-use std::path::Path;
 
 use glam::{DMat4, DVec3, DVec4};
 
@@ -149,16 +147,18 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         Some(name) if name.starts_with("LIST") || name.contains('%') => {
             return Err(ErrorKind::Unsupported("data split over several files: Vena reads one data file".into()));
         }
-        Some(name) => {
-            let at = path.parent().unwrap_or(Path::new(".")).join(name);
-            Box::new(BufReader::new(File::open(&at).map_err(|e| {
-                ErrorKind::Io(std::io::Error::new(e.kind(), format!("the data file {}: {e}", at.display())))
-            })?))
-        }
+        Some(name) => Box::new(BufReader::new(crate::open_data_file(path, name)?)),
     };
-    for _ in 0..line_skip {
+    if byte_skip < -1 {
+        return Err(header(format!("byte skip {byte_skip}: only -1 (data at the end) or a count of bytes")));
+    }
+    for skipped_lines in 0..line_skip {
         let mut skipped = Vec::new();
-        data.read_until(b'\n', &mut skipped)?;
+        if data.read_until(b'\n', &mut skipped)? == 0 {
+            return Err(header(format!(
+                "line skip {line_skip} passes the end of the data after {skipped_lines} lines"
+            )));
+        }
     }
     let values = match encoding.as_str() {
         "raw" => {

@@ -135,8 +135,11 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     }
     .ok_or_else(|| header("no point data to read as the volume's values"))?;
     let scalar = scalar_type(&array.ty)?;
-    let values = decode_xml_array(&bytes, array, big, header_u64, compressed).map_err(header)?;
     let count = dims.iter().product::<usize>();
+    // The extent says how many bytes there are: a block table that claims more is refused before
+    // anything is inflated (4 MB of zlib can claim 4 GiB, 32 GiB once widened).
+    let needed = (count as u64).saturating_mul(scalar.size() as u64);
+    let values = decode_xml_array(&bytes, array, big, header_u64, compressed, needed).map_err(header)?;
     if (values.len() as u64) < count as u64 {
         return Err(ErrorKind::Truncated {
             got: (values.len() * scalar.size()) as u64,

@@ -150,3 +150,99 @@ fn cut_and_damaged_reference_files_never_panic() {
         }
     }
 }
+
+/// A zlib bomb: a 1×1×1 VTI whose four compressed blocks claim 64 MiB of zeros each. It used to
+/// be inflated whole and widened to float64 before the extent was checked (at 1 GiB a block, a
+/// 4 MB file aborted vena asking for 32 GiB); the block table is now checked against the extent
+/// first.
+#[test]
+fn a_vti_whose_blocks_claim_more_than_its_extent_is_refused_before_inflating() {
+    use std::io::Write;
+    let block = 64usize << 20;
+    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
+    let zeros = vec![0u8; 1 << 20];
+    for _ in 0..64 {
+        z.write_all(&zeros).unwrap();
+    }
+    let packed = z.finish().unwrap();
+    let mut data = Vec::new();
+    for word in [4u32, block as u32, block as u32] {
+        data.extend_from_slice(&word.to_le_bytes());
+    }
+    for _ in 0..4 {
+        data.extend_from_slice(&(packed.len() as u32).to_le_bytes());
+    }
+    for _ in 0..4 {
+        data.extend_from_slice(&packed);
+    }
+    let mut file = br#"<?xml version="1.0"?>
+<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt32" compressor="vtkZLibDataCompressor">
+  <ImageData WholeExtent="0 0 0 0 0 0" Origin="0 0 0" Spacing="1 1 1">
+    <Piece Extent="0 0 0 0 0 0">
+      <PointData Scalars="labels">
+        <DataArray type="UInt8" Name="labels" format="appended" offset="0"/>
+      </PointData>
+    </Piece>
+  </ImageData>
+  <AppendedData encoding="raw">
+   _"#
+    .to_vec();
+    file.extend_from_slice(&data);
+    file.extend_from_slice(b"\n  </AppendedData>\n</VTKFile>\n");
+    assert!(file.len() < 1 << 20, "the bomb is {} bytes", file.len());
+    let e = vena_volume::read_bytes(&file, Path::new("bomb.vti")).unwrap_err().to_string();
+    assert!(e.contains("268435456 uncompressed bytes") && e.contains("at most 1"), "{e}");
+    assert!(!e.contains('\n'), "{e}");
+}
+
+/// Headers that point the reader at what never ends (devices, FIFOs), at a directory, or far past
+/// the data end in a one-line error at once instead of hanging or reading until memory runs out.
+#[cfg(unix)]
+#[test]
+fn data_that_is_not_a_regular_file_or_skips_past_the_end_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n";
+    let fifo = dir.path().join("pipe.raw");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    std::fs::create_dir(dir.path().join("folder")).unwrap();
+    for (data, says) in [
+        ("/dev/zero", "a device, FIFO or socket, not a regular file"),
+        ("pipe.raw", "a device, FIFO or socket, not a regular file"),
+        ("folder", "a directory, not a regular file"),
+    ] {
+        let p = write("detached.nhdr", &format!("{head}data file: {data}\n\n"));
+        let e = read(&p).unwrap_err().to_string();
+        assert!(e.contains(says) && e.contains("the data file"), "{data}: {e}");
+        let mhd = write(
+            "detached.mhd",
+            &format!("NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = {data}\n"),
+        );
+        let e = read(&mhd).unwrap_err().to_string();
+        assert!(e.contains(says), "{data}: {e}");
+    }
+    // The volume file itself a link to /dev/zero.
+    let link = dir.path().join("zero.vti");
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let e = read(&link).unwrap_err().to_string();
+    assert!(e.contains("not a regular file"), "{e}");
+    // Skips past the end of the data.
+    let attached = |extra: &str| {
+        let mut bytes = format!("{head}{extra}\n").into_bytes();
+        bytes.extend_from_slice(&[0, 1, 2, 3, 4, 5, 6, 7]);
+        let p = dir.path().join("skip.nrrd");
+        std::fs::write(&p, bytes).unwrap();
+        read(&p)
+    };
+    let e = attached("line skip: 1000000000000000000\n").unwrap_err().to_string();
+    assert!(e.contains("line skip 1000000000000000000 passes the end of the data"), "{e}");
+    let e = attached("byte skip: 9223372036854775807\n").unwrap_err();
+    assert!(matches!(e.kind, ErrorKind::Truncated { .. }), "{e}");
+    let e = attached("byte skip: -2\n").unwrap_err().to_string();
+    assert!(e.contains("byte skip -2"), "{e}");
+    assert_eq!(attached("").unwrap().values, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+}

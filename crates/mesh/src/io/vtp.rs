@@ -64,6 +64,9 @@ struct Layout {
     endian: Endian,
     header: Scalar,
     compressed: bool,
+    /// The most bytes an array may hold (a volume's extent says how many it needs), checked
+    /// before anything is inflated or widened: a few MB of zlib can claim gigabytes.
+    max_bytes: u64,
 }
 
 fn attr(e: &BytesStart<'_>, name: &str) -> Option<String> {
@@ -101,13 +104,15 @@ fn appended_start(bytes: &[u8], tag: usize) -> ParseResult<(usize, bool)> {
 }
 
 /// The values of `array` of the VTK XML file `bytes` (the file's byte order, header type and
-/// zlib compression as its root element says).
+/// zlib compression as its root element says). An array that says it holds more than
+/// `max_bytes` is refused before it is inflated or converted.
 pub fn decode_xml_array(
     bytes: &[u8],
     array: &XmlArray,
     big_endian: bool,
     header_u64: bool,
     compressed: bool,
+    max_bytes: u64,
 ) -> Result<Vec<f64>, String> {
     let ty = Scalar::from_vtk(array.ty.as_bytes()).ok_or_else(|| format!("unknown DataArray type '{}'", array.ty))?;
     let format = match array.format.as_str() {
@@ -130,6 +135,7 @@ pub fn decode_xml_array(
         endian: if big_endian { Endian::Big } else { Endian::Little },
         header: if header_u64 { Scalar::U64 } else { Scalar::U32 },
         compressed,
+        max_bytes,
     };
     let appended = memchr::memmem::find(bytes, b"<AppendedData").map(|tag| appended_start(bytes, tag)).transpose();
     appended.and_then(|appended| decode(&a, bytes, appended, layout)).map_err(|e| e.kind.to_string())
@@ -143,7 +149,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
         .map_err(|e| syntax(e.valid_up_to(), "the XML part of the file is not valid UTF-8"))?;
     let appended = appended_tag.map(|tag| appended_start(bytes, tag)).transpose()?;
 
-    let mut layout = Layout { endian: Endian::Little, header: Scalar::U32, compressed: false };
+    let mut layout = Layout { endian: Endian::Little, header: Scalar::U32, compressed: false, max_bytes: u64::MAX };
     let mut pieces: Vec<Piece> = Vec::new();
     let mut section = Section::Other;
     let mut current: Option<Array> = None;
@@ -442,7 +448,11 @@ fn decode(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layo
     let raw: Vec<u8> = match a.format {
         ArrayFormat::Ascii => {
             let mut v = Vec::new();
+            let most = layout.max_bytes / a.ty.size() as u64;
             for t in a.text.split_ascii_whitespace() {
+                if v.len() as u64 >= most {
+                    return Err(too_many(a.at, "values", v.len() as u64 + 1, most));
+                }
                 v.push(fast_float2::parse::<f64, _>(t).map_err(|_| super::values::bad(t.as_bytes(), a.at))?);
             }
             return Ok(v);
@@ -477,6 +487,11 @@ fn decode(a: &Array, bytes: &[u8], appended: Option<(usize, bool)>, layout: Layo
     Ok(raw.chunks_exact(size).map(|b| a.ty.read_f64(b, layout.endian)).collect())
 }
 
+/// An array that claims more than the file's own sizes leave room for.
+fn too_many(at: usize, what: &'static str, claimed: u64, room: u64) -> ParseError {
+    ParseError::at(at, ErrorKind::ImpossibleCount { what, claimed, room })
+}
+
 fn header_word(bytes: &[u8], layout: Layout, index: usize) -> Option<u64> {
     let size = layout.header.size();
     let b = bytes.get(index * size..(index + 1) * size)?;
@@ -490,6 +505,9 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
     let truncated = || ParseError::at(at, ErrorKind::Truncated("a data array ends early".to_owned()));
     if !layout.compressed {
         let n = header_word(bytes, layout, 0).ok_or_else(truncated)? as usize;
+        if n as u64 > layout.max_bytes {
+            return Err(too_many(at, "bytes in a data array", n as u64, layout.max_bytes));
+        }
         let data = bytes.get(hs..hs.checked_add(n).ok_or_else(truncated)?).ok_or_else(truncated)?;
         return Ok((data.to_vec(), hs + n));
     }
@@ -521,6 +539,9 @@ fn unpack(bytes: &[u8], layout: Layout, at: usize) -> ParseResult<(Vec<u8>, usiz
     });
     if blocks == 0 {
         return Ok((Vec::new(), pos));
+    }
+    if total_out as u64 > layout.max_bytes {
+        return Err(too_many(at, "uncompressed bytes", total_out as u64, layout.max_bytes));
     }
     if total_out > total_in.saturating_mul(1100).saturating_add(1 << 20) {
         return Err(ParseError::at(
@@ -568,6 +589,9 @@ fn unpack_base64(text: &[u8], layout: Layout, at: usize) -> ParseResult<Vec<u8>>
     let word0 = header_word(&first, layout, 0).ok_or_else(|| bad("header"))? as usize;
     if !layout.compressed {
         let n = word0;
+        if n as u64 > layout.max_bytes {
+            return Err(too_many(at, "bytes in a data array", n as u64, layout.max_bytes));
+        }
         if n > text.len() {
             return Err(ParseError::at(
                 at,
