@@ -319,14 +319,24 @@ pub struct LoadArgs {
     pub label: Option<u32>,
     /// A volume: the surface of the voxels at or above this value (default for a grey-level
     /// image: halfway between its least and greatest value).
-    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X", allow_hyphen_values = true, value_parser = parse_level)]
     pub level: Option<f32>,
-    /// A volume: smoothing passes over its surfaces (0: the voxels' faces).
-    #[arg(long, value_name = "ITERATIONS", default_value_t = vena_volume::surface::DEFAULT_SMOOTHING)]
+    /// A volume: smoothing passes over its surfaces (0: the voxels' faces; at most 1000).
+    #[arg(long, value_name = "ITERATIONS", default_value_t = vena_volume::surface::DEFAULT_SMOOTHING,
+          value_parser = clap::value_parser!(u32).range(0..=1000))]
     pub smooth: u32,
     /// A volume: keep about this fraction of each surface's triangles (0 to 1).
     #[arg(long, value_name = "R", value_parser = parse_fraction)]
     pub decimate: Option<f32>,
+}
+
+/// A level within single precision, where volumes keep their values: NaN, inf or 1e40 (which
+/// float32 makes inf) would give a surface of nothing, or of everything.
+fn parse_level(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x.abs() <= f64::from(f32::MAX) => Ok(x as f32),
+        _ => Err(format!("'{s}' is not a level: give a finite number within ±3.4e38")),
+    }
 }
 
 fn parse_fraction(s: &str) -> Result<f32, String> {

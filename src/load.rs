@@ -126,6 +126,9 @@ pub fn convert(args: &ConvertArgs) -> Result<()> {
     for w in &loaded.mesh.warnings {
         eprintln!("vena: warning: {}: {w}", args.input.display());
     }
+    if loaded.mesh.triangle_count() == 0 {
+        bail!("{}: nothing to write: the surface has no triangles (a --decimate too small?)", args.input.display());
+    }
     if args.fields.is_empty() {
         vena_mesh::save(&loaded.mesh, &args.output, format)
             .with_context(|| format!("{}: cannot write", args.output.display()))?;

@@ -614,6 +614,21 @@ fn a_segmentation_volume_opens_as_one_surface_per_label_everywhere_a_mesh_goes()
     let out = vena(&["info", s(&nii), "--label", "9"]);
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && said.contains("no voxel has label 9: the labels are 1, 2"), "{said}");
+    // Values that would poison the surface are refused where they are given.
+    for (args, says) in [
+        (vec!["--level", "nan"], "is not a level"),
+        (vec!["--level", "1e40"], "is not a level"),
+        (vec!["--smooth", "1000000"], "1000000"),
+    ] {
+        let stl = dir.path().join("poisoned.stl");
+        let mut all = vec!["convert", s(&nii), s(&stl)];
+        all.extend(args.iter().copied());
+        let out = vena(&all);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {said}");
+        assert!(said.contains(says), "{args:?}: {said}");
+        assert!(!stl.exists(), "{args:?} wrote a file");
+    }
 }
 
 /// A closed sphere as OBJ text, its faces wound outward, or inward where `inward(face)` says so
