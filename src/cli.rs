@@ -23,7 +23,7 @@ pub struct Cli {
     #[arg(long)]
     pub frames: Option<u32>,
     /// Append one JSON object per frame to FILE: t, frame_ms, draw_ms, ui_ms, triangles, level,
-    /// picture, state and keys.
+    /// picture, state, keys and the actions carried out (which the tests can replay).
     #[arg(long, value_name = "FILE")]
     pub frame_log: Option<PathBuf>,
 }

@@ -22,7 +22,8 @@ pub fn near_model(what: &str, p: [f32; 3], bounds: &vena_mesh::Bounds) -> Result
     let (min, max) = (bounds.min.as_dvec3(), bounds.max.as_dvec3());
     let size = (max - min).length().max(f64::MIN_POSITIVE);
     let away = (p.clamp(min, max) - p).length();
-    if !(away <= 1000.0 * size) {
+    // NaN (a point of NaN or inf coordinates) is refused too.
+    if away.is_nan() || away > 1000.0 * size {
         bail!(
             "{what} {:?} is {away:.4e} from the model, which is {size:.4e} across: give a point on or near the surface",
             p.to_array()

@@ -6,7 +6,8 @@ use vena_mesh::Mesh;
 use crate::{AnatomyError, Centerlines, Options, centerlines};
 
 /// A value per vertex computed from the model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SurfaceField {
     MeanCurvature,
     GaussianCurvature,
@@ -88,7 +89,7 @@ pub fn compute(
 
 /// What to colour a model by: a field computed from it, or an array of its file's (one component,
 /// or the length of its vectors), of values per vertex or, with `cell`, per triangle.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum ColourSource {
     Computed(SurfaceField),
     File { name: String, component: Option<usize>, cell: bool },

@@ -35,10 +35,43 @@ impl VenaApp {
         }
     }
 
-    /// Runs an action from a key or a menu.
-    pub fn act(&mut self, action: Action, ctx: &egui::Context) {
+    /// Asks for an action: it is carried out where the frame drains the queue (this frame, when
+    /// it is pushed before the 3D view is laid out; else the next).
+    pub fn push(&mut self, action: Action) {
+        self.actions.push(action);
+    }
+
+    /// Carries out the queued actions, in order, and returns them for the frame log.
+    pub(crate) fn drain_actions(&mut self, ctx: &egui::Context) -> Vec<Action> {
+        let queued = std::mem::take(&mut self.actions);
+        for action in &queued {
+            self.apply(action.clone(), ctx);
+        }
+        queued
+    }
+
+    /// What an action does: the one place each is carried out.
+    fn apply(&mut self, action: Action, ctx: &egui::Context) {
         let aspect = self.aspect();
         match action {
+            Action::OpenFile(path) => self.open(Some(path), ctx),
+            Action::OpenRecent(n) => match self.settings.recent.get(n).cloned() {
+                Some(path) => self.open(Some(path), ctx),
+                None => self.errors.push(format!("There is no recent file {}.", n + 1)),
+            },
+            Action::OpenSample => self.open(None, ctx),
+            Action::OpenPathDialog => self.open_path_open = true,
+            Action::ShowLicences => self.licences_open = true,
+            Action::ShowPanel(panel) => {
+                if panel == crate::dock::PanelId::Branches && self.anatomy.result.is_none() {
+                    self.compute_centerlines(ctx);
+                }
+                self.set_panel_open(panel, true);
+            }
+            Action::SetAntiAliasing(aa) => self.settings.render.aa = aa,
+            Action::ColourBy(source) => self.colouring.choose(source),
+            Action::ColourMap(map) => self.colouring.set_map(map),
+            Action::GroupsFrom(grouping) => self.groups.wanted = grouping,
             Action::Open => {
                 // The platform's dialog runs in a worker: it can take long to appear (or never
                 // answer, without a desktop portal), and the window must keep drawing meanwhile.
@@ -90,7 +123,8 @@ impl VenaApp {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
             }
             Action::CancelLoad => {
-                if !self.annotations.cancel() && !self.anatomy.cancel() && !self.colouring.cancel() {
+                // The first feature with work in flight gives it up; else the model's own work.
+                if !self.features_mut().into_iter().any(|f| f.cancel()) {
                     self.models.cancel();
                 }
             }
@@ -217,7 +251,7 @@ impl VenaApp {
             if let Some(b) = BINDINGS.iter().find(|b| {
                 b.key == key && (b.modifiers.command || b.modifiers.ctrl) == ctrl && b.modifiers.alt == modifiers.alt
             }) {
-                self.act(b.action, ctx);
+                self.push(b.action.clone());
             }
         }
     }

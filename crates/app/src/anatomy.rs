@@ -239,62 +239,74 @@ impl Anatomy {
     }
 
     /// The branches and bifurcations with their measurements.
-    pub fn list_window(&mut self, ctx: &egui::Context) {
+    pub fn list_contents(&mut self, ui: &mut egui::Ui) {
         let Some(result) = &self.result else { return };
         let c = result.centerlines.clone();
-        egui::Window::new("Branches").open(&mut self.list_open).default_width(640.0).show(ctx, |ui| {
-            ui.label(format!(
-                "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in the model's units.",
-                c.ends.len(),
-                c.source,
-                c.branches.len(),
-                c.bifurcations.len()
-            ));
-            egui::ScrollArea::vertical().max_height(420.0).show(ui, |ui| {
-                egui::Grid::new("branches").striped(true).show(ui, |ui| {
-                    for h in [
-                        "",
-                        "branch",
-                        "from, to",
-                        "length",
-                        "tortuosity",
-                        "inscribed r (mean, min–max)",
-                        "equivalent r (mean)",
-                    ] {
-                        ui.strong(h);
-                    }
+        ui.label(format!(
+            "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in the model's units.",
+            c.ends.len(),
+            c.source,
+            c.branches.len(),
+            c.bifurcations.len()
+        ));
+        egui::ScrollArea::vertical().max_height(420.0).show(ui, |ui| {
+            egui::Grid::new("branches").striped(true).show(ui, |ui| {
+                for h in [
+                    "",
+                    "branch",
+                    "from, to",
+                    "length",
+                    "tortuosity",
+                    "inscribed r (mean, min–max)",
+                    "equivalent r (mean)",
+                ] {
+                    ui.strong(h);
+                }
+                ui.end_row();
+                let node = |n: Node| match n {
+                    Node::End(e) => format!("E{e}"),
+                    Node::Bifurcation(b) => format!("B{b}"),
+                };
+                for (i, b) in c.branches.iter().enumerate() {
+                    let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+                    ui.painter().rect_filled(rect, 2.0, branch_colour(i));
+                    ui.label(format!("{i}"));
+                    ui.label(format!("{}, {}", node(b.start), node(b.stop)));
+                    ui.label(format!("{:.2}", b.length));
+                    ui.label(format!("{:.3}", b.tortuosity));
+                    let r = b.inscribed_radius;
+                    ui.label(format!("{:.3} ({:.3}–{:.3})", r.mean, r.min, r.max));
+                    ui.label(format!("{:.3}", b.equivalent_radius.mean));
                     ui.end_row();
-                    let node = |n: Node| match n {
-                        Node::End(e) => format!("E{e}"),
-                        Node::Bifurcation(b) => format!("B{b}"),
-                    };
-                    for (i, b) in c.branches.iter().enumerate() {
-                        let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
-                        ui.painter().rect_filled(rect, 2.0, branch_colour(i));
-                        ui.label(format!("{i}"));
-                        ui.label(format!("{}, {}", node(b.start), node(b.stop)));
-                        ui.label(format!("{:.2}", b.length));
-                        ui.label(format!("{:.3}", b.tortuosity));
-                        let r = b.inscribed_radius;
-                        ui.label(format!("{:.3} ({:.3}–{:.3})", r.mean, r.min, r.max));
-                        ui.label(format!("{:.3}", b.equivalent_radius.mean));
-                        ui.end_row();
-                    }
-                });
-                ui.separator();
-                for (i, f) in c.bifurcations.iter().enumerate() {
-                    let angles: Vec<String> =
-                        f.between_daughters.iter().map(|a| format!("{} and {}: {:.1}°", a.a, a.b, a.degrees)).collect();
-                    let turns: Vec<String> =
-                        f.from_parent.iter().map(|a| format!("{}: {:.1}°", a.branch, a.degrees)).collect();
-                    ui.label(format!(
-                        "B{i}: radius {:.3}; between daughters {}; turn from the parent {}",
-                        f.radius,
-                        angles.join(", "),
-                        if turns.is_empty() { "–".to_owned() } else { turns.join(", ") }
-                    ));
                 }
             });
+            ui.separator();
+            for (i, f) in c.bifurcations.iter().enumerate() {
+                let angles: Vec<String> =
+                    f.between_daughters.iter().map(|a| format!("{} and {}: {:.1}°", a.a, a.b, a.degrees)).collect();
+                let turns: Vec<String> =
+                    f.from_parent.iter().map(|a| format!("{}: {:.1}°", a.branch, a.degrees)).collect();
+                ui.label(format!(
+                    "B{i}: radius {:.3}; between daughters {}; turn from the parent {}",
+                    f.radius,
+                    angles.join(", "),
+                    if turns.is_empty() { "–".to_owned() } else { turns.join(", ") }
+                ));
+            }
         });
+    }
+}
+
+impl crate::feature::Feature for Anatomy {
+    fn model_opened(&mut self) {
+        self.clear();
+    }
+
+    fn working(&self) -> Option<crate::feature::Working> {
+        self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, true))
+    }
+
+    fn cancel(&mut self) -> bool {
+        Anatomy::cancel(self)
     }
 }

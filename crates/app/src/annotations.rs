@@ -15,7 +15,7 @@ use crate::models::Event;
 use crate::scene::Scene;
 
 /// What a click in the view does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Tool {
     /// Clicks select landmarks; drags turn the model.
     #[default]
@@ -509,4 +509,14 @@ fn view_ray(scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<Ray> {
     let x = (at.x - rect.left()) / rect.width().max(1.0) * 2.0 - 1.0;
     let y = 1.0 - (at.y - rect.top()) / rect.height().max(1.0) * 2.0;
     Ray::through_ndc(f.projection * f.view * scene.model_matrix(), x, y)
+}
+
+impl crate::feature::Feature for Annotations {
+    fn working(&self) -> Option<crate::feature::Working> {
+        self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, true))
+    }
+
+    fn cancel(&mut self) -> bool {
+        Annotations::cancel(self)
+    }
 }

@@ -104,119 +104,115 @@ impl VenaApp {
         }
     }
 
-    pub(crate) fn annotations_window(&mut self, ctx: &egui::Context) {
-        let mut open = self.annotations.open;
+    pub(crate) fn annotations_panel(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
         let mut restore = None;
         let mut save_view = false;
         let mut markups = None;
-        egui::Window::new("Annotations").open(&mut open).default_width(340.0).show(ctx, |ui| {
-            let a = &mut self.annotations;
-            ui.label("A click in the view:");
-            for t in Tool::ALL {
-                ui.radio_value(&mut a.tool, t, t.label());
+        let a = &mut self.annotations;
+        ui.label("A click in the view:");
+        for t in Tool::ALL {
+            ui.radio_value(&mut a.tool, t, t.label());
+        }
+        if !a.pending.is_empty() {
+            ui.label(format!("{} point(s) placed; Esc starts again", a.pending.len()));
+        }
+        ui.horizontal(|ui| {
+            if ui.add_enabled(a.can_undo(), egui::Button::new("Undo (Ctrl+Z)")).clicked() {
+                a.undo();
             }
-            if !a.pending.is_empty() {
-                ui.label(format!("{} point(s) placed; Esc starts again", a.pending.len()));
-            }
-            ui.horizontal(|ui| {
-                if ui.add_enabled(a.can_undo(), egui::Button::new("Undo (Ctrl+Z)")).clicked() {
-                    a.undo();
-                }
-                if ui.add_enabled(a.can_redo(), egui::Button::new("Redo (Ctrl+Y)")).clicked() {
-                    a.redo();
-                }
-            });
-            ui.separator();
-            ui.strong(format!("Landmarks ({})", a.landmarks.len()));
-            let mut delete = None;
-            let mut edit = None;
-            egui::ScrollArea::vertical().id_salt("landmarks").max_height(220.0).show(ui, |ui| {
-                for k in 0..a.landmarks.len() {
-                    let l = &a.landmarks[k];
-                    let selected = a.selected == Some(k);
-                    ui.horizontal(|ui| {
-                        if ui.selectable_label(selected, format!("{}", k + 1)).clicked() {
-                            a.selected = Some(k);
-                        }
-                        let (mut label, mut comment) = (l.label.clone(), l.comment.clone());
-                        let r1 =
-                            ui.add(egui::TextEdit::singleline(&mut label).desired_width(70.0).id_salt(("label", k)));
-                        let r2 = ui
-                            .add(egui::TextEdit::singleline(&mut comment).hint_text("comment").id_salt(("comment", k)));
-                        if r1.changed() || r2.changed() {
-                            edit = Some((k, label, comment));
-                        }
-                        if ui.small_button("Delete").on_hover_text("Delete this landmark").clicked() {
-                            delete = Some(k);
-                        }
-                    });
-                }
-            });
-            if let Some((k, label, comment)) = edit {
-                a.rename(k, label, comment);
-            }
-            if let Some(k) = delete {
-                a.delete_landmark(k);
-            }
-            ui.separator();
-            ui.strong(format!("Measurements ({})", a.measurements.len()));
-            let mut delete = None;
-            for (k, m) in a.measurements.iter().enumerate() {
-                ui.horizontal(|ui| {
-                    ui.label(format!("{}: {} {}", m.label, m.kind.name().replace('-', " "), value_text(m)));
-                    if ui.small_button("Delete").clicked() {
-                        delete = Some(k);
-                    }
-                });
-                if !m.comment.is_empty() {
-                    ui.weak(&m.comment);
-                }
-            }
-            if let Some(k) = delete {
-                a.delete_measurement(k);
-            }
-            ui.separator();
-            ui.horizontal(|ui| {
-                ui.label("Slicer markups:");
-                ui.add(
-                    egui::TextEdit::singleline(&mut self.markups_path)
-                        .hint_text("path/to/points.mrk.json")
-                        .desired_width(170.0),
-                );
-                if ui.button("Import").clicked() {
-                    markups = Some(false);
-                }
-                if ui.add_enabled(!a.landmarks.is_empty(), egui::Button::new("Export")).clicked() {
-                    markups = Some(true);
-                }
-            });
-            ui.separator();
-            ui.strong(format!("Saved views ({})", a.views.len()));
-            let mut delete = None;
-            for (k, v) in a.views.iter().enumerate() {
-                ui.horizontal(|ui| {
-                    if let Some(png) = &v.thumbnail
-                        && let Some(t) = self.thumbnails.texture(ctx, png)
-                    {
-                        ui.add(egui::Image::new(&t).max_width(64.0));
-                    }
-                    if ui.button(&v.name).on_hover_text("Restore this view").clicked() {
-                        restore = Some(k);
-                    }
-                    if ui.small_button("Delete").clicked() {
-                        delete = Some(k);
-                    }
-                });
-            }
-            if let Some(k) = delete {
-                a.views.remove(k);
-                a.unsaved = true;
-            }
-            if ui.button("Save this view (Ctrl+B)").clicked() {
-                save_view = true;
+            if ui.add_enabled(a.can_redo(), egui::Button::new("Redo (Ctrl+Y)")).clicked() {
+                a.redo();
             }
         });
-        self.annotations.open = open;
+        ui.separator();
+        ui.strong(format!("Landmarks ({})", a.landmarks.len()));
+        let mut delete = None;
+        let mut edit = None;
+        egui::ScrollArea::vertical().id_salt("landmarks").max_height(220.0).show(ui, |ui| {
+            for k in 0..a.landmarks.len() {
+                let l = &a.landmarks[k];
+                let selected = a.selected == Some(k);
+                ui.horizontal(|ui| {
+                    if ui.selectable_label(selected, format!("{}", k + 1)).clicked() {
+                        a.selected = Some(k);
+                    }
+                    let (mut label, mut comment) = (l.label.clone(), l.comment.clone());
+                    let r1 = ui.add(egui::TextEdit::singleline(&mut label).desired_width(70.0).id_salt(("label", k)));
+                    let r2 =
+                        ui.add(egui::TextEdit::singleline(&mut comment).hint_text("comment").id_salt(("comment", k)));
+                    if r1.changed() || r2.changed() {
+                        edit = Some((k, label, comment));
+                    }
+                    if ui.small_button("Delete").on_hover_text("Delete this landmark").clicked() {
+                        delete = Some(k);
+                    }
+                });
+            }
+        });
+        if let Some((k, label, comment)) = edit {
+            a.rename(k, label, comment);
+        }
+        if let Some(k) = delete {
+            a.delete_landmark(k);
+        }
+        ui.separator();
+        ui.strong(format!("Measurements ({})", a.measurements.len()));
+        let mut delete = None;
+        for (k, m) in a.measurements.iter().enumerate() {
+            ui.horizontal(|ui| {
+                ui.label(format!("{}: {} {}", m.label, m.kind.name().replace('-', " "), value_text(m)));
+                if ui.small_button("Delete").clicked() {
+                    delete = Some(k);
+                }
+            });
+            if !m.comment.is_empty() {
+                ui.weak(&m.comment);
+            }
+        }
+        if let Some(k) = delete {
+            a.delete_measurement(k);
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            ui.label("Slicer markups:");
+            ui.add(
+                egui::TextEdit::singleline(&mut self.markups_path)
+                    .hint_text("path/to/points.mrk.json")
+                    .desired_width(170.0),
+            );
+            if ui.button("Import").clicked() {
+                markups = Some(false);
+            }
+            if ui.add_enabled(!a.landmarks.is_empty(), egui::Button::new("Export")).clicked() {
+                markups = Some(true);
+            }
+        });
+        ui.separator();
+        ui.strong(format!("Saved views ({})", a.views.len()));
+        let mut delete = None;
+        for (k, v) in a.views.iter().enumerate() {
+            ui.horizontal(|ui| {
+                if let Some(png) = &v.thumbnail
+                    && let Some(t) = self.thumbnails.texture(&ctx, png)
+                {
+                    ui.add(egui::Image::new(&t).max_width(64.0));
+                }
+                if ui.button(&v.name).on_hover_text("Restore this view").clicked() {
+                    restore = Some(k);
+                }
+                if ui.small_button("Delete").clicked() {
+                    delete = Some(k);
+                }
+            });
+        }
+        if let Some(k) = delete {
+            a.views.remove(k);
+            a.unsaved = true;
+        }
+        if ui.button("Save this view (Ctrl+B)").clicked() {
+            save_view = true;
+        }
         if let Some(export) = markups {
             self.markups(export);
         }

@@ -12,6 +12,7 @@ use vena_render::GpuContext;
 
 use crate::benchmark::Benchmark;
 use crate::display::Display;
+use crate::feature::Feature;
 use crate::frame_log::FrameLog;
 use crate::models::{Event, Models};
 use crate::scene::Scene;
@@ -71,6 +72,8 @@ pub struct VenaApp {
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
+    /// What the user asked for this frame, carried out once per frame (actions.rs).
+    pub(crate) actions: Vec<crate::bindings::Action>,
     /// Which keys are down, to tell a press from auto-repeat.
     pub(crate) key_presses: crate::actions::KeyPresses,
     pub help_open: bool,
@@ -141,6 +144,7 @@ impl VenaApp {
             view,
             gpu,
             control: ViewControl::default(),
+            actions: Vec::new(),
             key_presses: Default::default(),
             help_open: false,
             licences_open: false,
@@ -196,6 +200,22 @@ impl VenaApp {
         self.view.as_ref().and_then(View3d::on_screen)
     }
 
+    /// Every feature, in the order Esc cancels their work: a new feature is one line here.
+    pub fn features_mut(&mut self) -> [&mut dyn Feature; 6] {
+        [
+            &mut self.annotations,
+            &mut self.anatomy,
+            &mut self.colouring,
+            &mut self.groups,
+            &mut self.clipping,
+            &mut self.cases,
+        ]
+    }
+
+    pub fn features(&self) -> [&dyn Feature; 6] {
+        [&self.annotations, &self.anatomy, &self.colouring, &self.groups, &self.clipping, &self.cases]
+    }
+
     /// The model on screen.
     pub fn shown(&self) -> Option<&crate::loader::Model> {
         self.models.shown()
@@ -212,8 +232,9 @@ impl VenaApp {
         for event in self.models.poll(wireframe, lod, self.gpu.as_ref(), ctx) {
             match event {
                 Event::Opened => {
-                    self.anatomy.clear();
-                    self.groups.reset_grouping();
+                    for feature in self.features_mut() {
+                        feature.model_opened();
+                    }
                     let Some(model) = self.models.base.as_ref() else { continue };
                     let fov = self.settings.fov_y_degrees.to_radians();
                     self.scene = Some(Scene::new(&model.bounds, fov, self.aspect(), self.settings.orthographic));
@@ -306,14 +327,11 @@ impl eframe::App for VenaApp {
         self.poll_file_dialog(&ctx);
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
         if let Some(p) = dropped.into_iter().next() {
-            self.open(Some(p), &ctx);
+            self.push(crate::bindings::Action::OpenFile(p));
         }
         self.keyboard(&ctx);
         if self.models.busy()
-            || self.anatomy.job().is_some()
-            || self.colouring.job().is_some()
-            || self.annotations.job().is_some()
-            || self.cases.busy()
+            || self.features().iter().any(|f| f.working().is_some())
             || self.thumbnail_pending.is_some()
         {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
@@ -322,6 +340,8 @@ impl eframe::App for VenaApp {
         self.benchmark_step(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        self.dock(ui);
+        let actions = self.drain_actions(&ctx);
         let draw_ms = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view_panel(ui)).inner;
         self.frame_draw_ms = draw_ms;
         self.save_when_ready(&ctx);
@@ -330,6 +350,10 @@ impl eframe::App for VenaApp {
         self.display.window(&ctx, frame, &mut self.settings);
         if self.quit {
             self.save_settings();
+        }
+        if !self.actions.is_empty() {
+            // Asked for after the drain (a floating panel's button): carried out next frame.
+            ctx.request_repaint();
         }
         if let Some(log) = &mut self.frame_log {
             let on_screen = self.view.as_ref().and_then(View3d::on_screen);
@@ -350,7 +374,7 @@ impl eframe::App for VenaApp {
                     })
                     .collect()
             });
-            log.record(since_last.unwrap_or(0.0), draw_ms, ui_ms, on_screen, state, &keys);
+            log.record(since_last.unwrap_or(0.0), draw_ms, ui_ms, on_screen, state, &keys, &actions);
         }
     }
 

@@ -7,8 +7,10 @@ use vena_render::ShadingMode;
 
 use crate::annotations::Tool;
 
-/// Something the user can ask for, from a key or a menu.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Something the user asks for, from a key, a menu, a panel's button, a dropped file or a test:
+/// pushed onto the app's queue and carried out where the frame drains it, and written to the
+/// frame log (as JSON), so a recorded session can be replayed.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     Open,
     Reload,
@@ -42,11 +44,25 @@ pub enum Action {
     SaveView,
     CasesPanel,
     SaveCase,
+    /// Open this file (a drop, a recent file, a path typed in).
+    OpenFile(std::path::PathBuf),
+    /// The n-th of the recent files.
+    OpenRecent(usize),
+    OpenSample,
+    /// The "open a path" dialog.
+    OpenPathDialog,
+    ShowLicences,
+    /// Show a panel (menus open it; its key toggles it).
+    ShowPanel(crate::dock::PanelId),
+    SetAntiAliasing(vena_render::AntiAliasing),
+    ColourBy(Option<vena_anatomy::field::ColourSource>),
+    ColourMap(Option<vena_render::ColorMap>),
+    GroupsFrom(crate::groups::Grouping),
 }
 
 impl Action {
-    pub fn label(self) -> String {
-        match self {
+    pub fn label(&self) -> String {
+        match self.clone() {
             Action::Open => "Open a model…".to_owned(),
             Action::Reload => "Reload the model from disk".to_owned(),
             Action::SaveImage => "Save the view as a PNG at full resolution".to_owned(),
@@ -78,6 +94,18 @@ impl Action {
             Action::SaveView => "Save this view (camera and display settings)".to_owned(),
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
+            Action::OpenFile(p) => format!("Open {}", p.display()),
+            Action::OpenRecent(n) => format!("Open recent file {}", n + 1),
+            Action::OpenSample => "Open the built-in sample".to_owned(),
+            Action::OpenPathDialog => "Open a path…".to_owned(),
+            Action::ShowLicences => "The licences of every bundled crate".to_owned(),
+            Action::ShowPanel(p) => format!("Show the {} panel", p.title()),
+            Action::SetAntiAliasing(aa) => format!("Anti-aliasing: {aa:?}"),
+            Action::ColourBy(None) => "Colour by nothing (the material colour)".to_owned(),
+            Action::ColourBy(Some(f)) => format!("Colour by {}", f.label()),
+            Action::ColourMap(None) => "The automatic colour map".to_owned(),
+            Action::ColourMap(Some(m)) => format!("Colour map {}", m.name()),
+            Action::GroupsFrom(g) => format!("Groups from {}", g.label()),
             Action::CycleColourBy => {
                 "Colour by the next value: mean and Gaussian curvature, radius, branch, the file's arrays, none"
                     .to_owned()
@@ -92,7 +120,7 @@ pub(crate) fn capitalised(s: &str) -> String {
 }
 
 /// A key (with modifiers) that runs an action when pressed.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Binding {
     pub key: Key,
     pub modifiers: Modifiers,

@@ -206,76 +206,77 @@ impl VenaApp {
         self.cases.marks_for = path;
     }
 
-    pub(crate) fn cases_window(&mut self, ctx: &egui::Context) {
-        let mut open = self.cases.open;
+    pub(crate) fn cases_panel(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
         let mut to_open = None;
         let mut save = false;
-        egui::Window::new("Cases").open(&mut open).default_width(420.0).show(ctx, |ui| {
-            let c = &mut self.cases;
-            ui.horizontal(|ui| {
-                ui.label("Search:");
-                ui.add(
-                    egui::TextEdit::singleline(&mut c.search)
-                        .hint_text("any field, note, name or landmark")
-                        .id_salt("case search"),
-                );
-            });
-            match &c.current {
-                Some((id, name)) => ui.label(format!(
-                    "Open: case {id}, {name}{}",
-                    if self.annotations.unsaved { " (changed)" } else { "" }
-                )),
-                None => ui.label("The open model is in no case."),
-            };
-            ui.horizontal(|ui| {
-                if c.current.is_none() {
-                    ui.add(
-                        egui::TextEdit::singleline(&mut c.new_name)
-                            .hint_text("name of the new case")
-                            .desired_width(160.0),
-                    );
-                }
-                let label =
-                    if c.current.is_some() { "Save the case (Ctrl+S)" } else { "New case from the open file (Ctrl+S)" };
-                if ui.add_enabled(!c.busy(), egui::Button::new(label)).clicked() {
-                    save = true;
-                }
-            });
-            ui.separator();
-            let busy = c.busy();
-            let (list, bytes, thumbnails) = (&c.list, &c.thumbnail_bytes, &mut c.thumbnails);
-            egui::ScrollArea::vertical().max_height(360.0).show(ui, |ui| {
-                for s in list {
-                    ui.horizontal(|ui| {
-                        if let Some(Some(png)) = bytes.get(&s.id)
-                            && let Some(t) = thumbnails.texture(ctx, png)
-                        {
-                            ui.add(egui::Image::new(&t).max_width(80.0));
-                        }
-                        if ui.add_enabled(!busy, egui::Button::new("Open")).clicked() {
-                            to_open = Some(s.id);
-                        }
-                        let fields: Vec<String> = s.fields.iter().map(|(k, v)| format!("{k}: {v}")).collect();
-                        ui.vertical(|ui| {
-                            ui.strong(format!("{} — {}", s.id, s.name));
-                            let mut about =
-                                vec![s.files.join(", "), format!("{} notes, {} landmarks", s.notes, s.landmarks)];
-                            about.extend((!fields.is_empty()).then(|| fields.join(", ")));
-                            ui.weak(about.join(" · "));
-                        });
-                    });
-                }
-                if list.is_empty() {
-                    ui.weak("No cases.");
-                }
-            });
+        let c = &mut self.cases;
+        ui.horizontal(|ui| {
+            ui.label("Search:");
+            ui.add(
+                egui::TextEdit::singleline(&mut c.search)
+                    .hint_text("any field, note, name or landmark")
+                    .id_salt("case search"),
+            );
         });
-        self.cases.open = open;
+        match &c.current {
+            Some((id, name)) => {
+                ui.label(format!("Open: case {id}, {name}{}", if self.annotations.unsaved { " (changed)" } else { "" }))
+            }
+            None => ui.label("The open model is in no case."),
+        };
+        ui.horizontal(|ui| {
+            if c.current.is_none() {
+                ui.add(
+                    egui::TextEdit::singleline(&mut c.new_name).hint_text("name of the new case").desired_width(160.0),
+                );
+            }
+            let label =
+                if c.current.is_some() { "Save the case (Ctrl+S)" } else { "New case from the open file (Ctrl+S)" };
+            if ui.add_enabled(!c.busy(), egui::Button::new(label)).clicked() {
+                save = true;
+            }
+        });
+        ui.separator();
+        let busy = c.busy();
+        let (list, bytes, thumbnails) = (&c.list, &c.thumbnail_bytes, &mut c.thumbnails);
+        egui::ScrollArea::vertical().max_height(360.0).show(ui, |ui| {
+            for s in list {
+                ui.horizontal(|ui| {
+                    if let Some(Some(png)) = bytes.get(&s.id)
+                        && let Some(t) = thumbnails.texture(&ctx, png)
+                    {
+                        ui.add(egui::Image::new(&t).max_width(80.0));
+                    }
+                    if ui.add_enabled(!busy, egui::Button::new("Open")).clicked() {
+                        to_open = Some(s.id);
+                    }
+                    let fields: Vec<String> = s.fields.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+                    ui.vertical(|ui| {
+                        ui.strong(format!("{} — {}", s.id, s.name));
+                        let mut about =
+                            vec![s.files.join(", "), format!("{} notes, {} landmarks", s.notes, s.landmarks)];
+                        about.extend((!fields.is_empty()).then(|| fields.join(", ")));
+                        ui.weak(about.join(" · "));
+                    });
+                });
+            }
+            if list.is_empty() {
+                ui.weak("No cases.");
+            }
+        });
         if save {
-            self.save_case(ctx);
+            self.save_case(&ctx);
         }
         if let Some(id) = to_open {
-            self.cases.open_case(id, ctx);
+            self.cases.open_case(id, &ctx);
         }
+    }
+}
+
+impl crate::feature::Feature for Cases {
+    /// A write to the library is never given up half way: no Cancel.
+    fn working(&self) -> Option<crate::feature::Working> {
+        self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, false))
     }
 }

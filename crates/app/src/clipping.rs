@@ -49,32 +49,31 @@ impl Clipping {
         self.offset = (self.offset - 2.0 * dy / height.max(1.0)).clamp(-1.0, 1.0);
     }
 
-    pub fn window(&mut self, ctx: &egui::Context, scene: Option<&Scene>) {
-        let mut open = self.open;
-        egui::Window::new("Clipping plane").open(&mut open).default_width(320.0).show(ctx, |ui| {
-            ui.checkbox(&mut self.on, "Cut the model (X)");
-            ui.horizontal(|ui| {
-                ui.label("Across");
-                for (label, n) in [("x", Vec3::X), ("y", Vec3::Y), ("z", Vec3::Z)] {
-                    if ui.selectable_label(self.normal == n || self.normal == -n, label).clicked() {
-                        self.normal = n;
-                        self.on = true;
-                    }
-                }
-                if let Some(scene) = scene
-                    && ui.button("Facing the view").clicked()
-                {
-                    self.face_view(scene);
+    pub fn contents(&mut self, ui: &mut egui::Ui, scene: Option<&Scene>) {
+        ui.checkbox(&mut self.on, "Cut the model (X)");
+        ui.horizontal(|ui| {
+            ui.label("Across");
+            for (label, n) in [("x", Vec3::X), ("y", Vec3::Y), ("z", Vec3::Z)] {
+                if ui.selectable_label(self.normal == n || self.normal == -n, label).clicked() {
+                    self.normal = n;
                     self.on = true;
                 }
-                if ui.button("Flip").on_hover_text("Keep the other side").clicked() {
-                    self.normal = -self.normal;
-                    self.offset = -self.offset;
-                }
-            });
-            ui.add(egui::Slider::new(&mut self.offset, -1.0..=1.0).text("position"));
-            ui.weak("Ctrl+drag up or down in the view moves the plane. A closed model's cut is filled.");
+            }
+            if let Some(scene) = scene
+                && ui.button("Facing the view").clicked()
+            {
+                self.face_view(scene);
+                self.on = true;
+            }
+            if ui.button("Flip").on_hover_text("Keep the other side").clicked() {
+                self.normal = -self.normal;
+                self.offset = -self.offset;
+            }
         });
-        self.open = open;
+        ui.add(egui::Slider::new(&mut self.offset, -1.0..=1.0).text("position"));
+        ui.weak("Ctrl+drag up or down in the view moves the plane. A closed model's cut is filled.");
     }
 }
+
+/// The plane stays where it is across models; it has no work of its own.
+impl crate::feature::Feature for Clipping {}

@@ -222,3 +222,13 @@ impl Colouring {
         }
     }
 }
+
+impl crate::feature::Feature for Colouring {
+    fn working(&self) -> Option<crate::feature::Working> {
+        self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, true))
+    }
+
+    fn cancel(&mut self) -> bool {
+        Colouring::cancel(self)
+    }
+}

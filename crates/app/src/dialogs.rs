@@ -16,11 +16,7 @@ impl VenaApp {
         crate::help::help_window(ctx, &mut self.help_open);
         crate::help::licences_window(ctx, &mut self.licences_open);
         self.open_path_window(ctx);
-        self.anatomy.list_window(ctx);
-        self.groups.window(ctx, self.settings.render.material.color);
-        self.clipping.window(ctx, self.scene.as_ref());
-        self.annotations_window(ctx);
-        self.cases_window(ctx);
+        self.floating_panels(ctx);
         if !self.errors.is_empty() {
             let mut dismiss = false;
             egui::Window::new("Problem").collapsible(false).resizable(false).show(ctx, |ui| {

@@ -22,7 +22,9 @@ impl FrameLog {
 
     /// Writes one frame's line; flushed at once, so a killed viewer leaves every frame it drew.
     /// `on_screen`: the picture in the view (its triangles, level, and whether it is the full
-    /// picture or the stand-in), none before the first; `keys`: the keys pressed in the frame.
+    /// picture or the stand-in), none before the first; `keys`: the keys pressed in the frame;
+    /// `actions`: what was carried out, which `vena_app::replay` can play back.
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
         frame_ms: f32,
@@ -31,6 +33,7 @@ impl FrameLog {
         on_screen: Option<OnScreen>,
         state: &str,
         keys: &[String],
+        actions: &[crate::bindings::Action],
     ) {
         let mut line = serde_json::json!({
             "t": self.start.elapsed().as_secs_f64(),
@@ -45,6 +48,48 @@ impl FrameLog {
         if !keys.is_empty() {
             line["keys"] = serde_json::json!(keys);
         }
+        if !actions.is_empty() {
+            line["actions"] = serde_json::to_value(actions).unwrap_or_default();
+        }
         let _ = writeln!(self.out, "{line}").and_then(|()| self.out.flush());
+    }
+}
+
+/// The actions of a frame log (or of a recording cut from one), frame by frame: each line that
+/// carried any out gives the list it carried out. Lines without actions are skipped; a line that
+/// is not JSON, or an action this viewer does not know, is an error naming the line.
+pub fn recorded_actions(log: &str) -> Result<Vec<Vec<crate::bindings::Action>>, String> {
+    let mut frames = Vec::new();
+    for (k, line) in log.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let value: serde_json::Value =
+            serde_json::from_str(line).map_err(|e| format!("line {}: not a frame log line: {e}", k + 1))?;
+        if let Some(actions) = value.get("actions") {
+            let actions = serde_json::from_value(actions.clone())
+                .map_err(|e| format!("line {}: an action this viewer does not know: {e}", k + 1))?;
+            frames.push(actions);
+        }
+    }
+    Ok(frames)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bindings::Action;
+
+    #[test]
+    fn a_log_gives_back_the_actions_it_recorded() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frames.jsonl");
+        let mut log = FrameLog::create(&path).unwrap();
+        let done = [Action::ToggleStereo, Action::OpenFile("a b.obj".into()), Action::ColourBy(None)];
+        log.record(16.0, 5.0, 6.0, None, "idle", &[], &done[..1]);
+        log.record(16.0, 5.0, 6.0, None, "idle", &[], &[]);
+        log.record(16.0, 5.0, 6.0, None, "idle", &["F3".to_owned()], &done[1..]);
+        drop(log);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(recorded_actions(&text).unwrap(), vec![done[..1].to_vec(), done[1..].to_vec()]);
+        let e = recorded_actions("{\"actions\": [\"Juggle\"]}").unwrap_err();
+        assert!(e.starts_with("line 1: an action this viewer does not know"), "{e}");
     }
 }

@@ -12,7 +12,7 @@ use crate::app::VenaApp;
 use crate::loader::Model;
 
 /// Where the groups of the model on screen come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Grouping {
     /// The file's groups (OBJ groups, STL solids, the sample's vessels).
     #[default]
@@ -141,60 +141,55 @@ impl Groups {
     }
 
     /// The panel; `model` is the colour of groups without one of their own.
-    pub fn window(&mut self, ctx: &egui::Context, model: Srgb) {
-        let mut open = self.open;
-        egui::Window::new("Groups").open(&mut open).default_width(360.0).show(ctx, |ui| {
-            ui.horizontal(|ui| {
-                ui.label("Groups from");
-                egui::ComboBox::from_id_salt("grouping").selected_text(self.wanted.label()).show_ui(ui, |ui| {
-                    for g in Grouping::ALL {
-                        ui.selectable_value(&mut self.wanted, g, g.label());
-                    }
-                });
-            });
-            if self.names.is_empty() {
-                ui.label("The model on screen has no groups.");
-                return;
-            }
-            ui.checkbox(&mut self.by_group, "Each group in its own colour");
-            ui.horizontal(|ui| {
-                if ui.button("Show all").clicked() {
-                    self.show_all(true);
-                }
-                if ui.button("Hide all").clicked() {
-                    self.show_all(false);
-                }
-                let n = self.names.len();
-                ui.weak(if n == 1 { "1 group".to_owned() } else { format!("{n} groups") });
-            });
-            ui.separator();
-            let row = ui.spacing().interact_size.y + 2.0;
-            egui::ScrollArea::vertical().max_height(420.0).show_rows(ui, row, self.names.len(), |ui, rows| {
-                for k in rows {
-                    ui.horizontal(|ui| {
-                        let (name, triangles) = self.names[k].clone();
-                        ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
-                        let mut rgb = self.colour_of(k).unwrap_or(model).0;
-                        if ui.color_edit_button_srgb(&mut rgb).changed() {
-                            self.choices[k].color = Some(Srgb(rgb));
-                        }
-                        if self.choices[k].color.is_some()
-                            && ui.small_button("×").on_hover_text("Back to the automatic colour").clicked()
-                        {
-                            self.choices[k].color = None;
-                        }
-                        ui.add(egui::DragValue::new(&mut self.choices[k].opacity).range(0.0..=1.0).speed(0.01))
-                            .on_hover_text("Opacity: 1 opaque, less to see through it");
-                        if ui.small_button("Isolate").on_hover_text("Show only this group (again: show all)").clicked()
-                        {
-                            self.isolate(k);
-                        }
-                        ui.label(name).on_hover_text(format!("{triangles} triangles"));
-                    });
+    pub fn contents(&mut self, ui: &mut egui::Ui, model: Srgb) {
+        ui.horizontal(|ui| {
+            ui.label("Groups from");
+            egui::ComboBox::from_id_salt("grouping").selected_text(self.wanted.label()).show_ui(ui, |ui| {
+                for g in Grouping::ALL {
+                    ui.selectable_value(&mut self.wanted, g, g.label());
                 }
             });
         });
-        self.open = open;
+        if self.names.is_empty() {
+            ui.label("The model on screen has no groups.");
+            return;
+        }
+        ui.checkbox(&mut self.by_group, "Each group in its own colour");
+        ui.horizontal(|ui| {
+            if ui.button("Show all").clicked() {
+                self.show_all(true);
+            }
+            if ui.button("Hide all").clicked() {
+                self.show_all(false);
+            }
+            let n = self.names.len();
+            ui.weak(if n == 1 { "1 group".to_owned() } else { format!("{n} groups") });
+        });
+        ui.separator();
+        let row = ui.spacing().interact_size.y + 2.0;
+        egui::ScrollArea::vertical().max_height(420.0).show_rows(ui, row, self.names.len(), |ui, rows| {
+            for k in rows {
+                ui.horizontal(|ui| {
+                    let (name, triangles) = self.names[k].clone();
+                    ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
+                    let mut rgb = self.colour_of(k).unwrap_or(model).0;
+                    if ui.color_edit_button_srgb(&mut rgb).changed() {
+                        self.choices[k].color = Some(Srgb(rgb));
+                    }
+                    if self.choices[k].color.is_some()
+                        && ui.small_button("×").on_hover_text("Back to the automatic colour").clicked()
+                    {
+                        self.choices[k].color = None;
+                    }
+                    ui.add(egui::DragValue::new(&mut self.choices[k].opacity).range(0.0..=1.0).speed(0.01))
+                        .on_hover_text("Opacity: 1 opaque, less to see through it");
+                    if ui.small_button("Isolate").on_hover_text("Show only this group (again: show all)").clicked() {
+                        self.isolate(k);
+                    }
+                    ui.label(name).on_hover_text(format!("{triangles} triangles"));
+                });
+            }
+        });
     }
 
     /// The key of group colours at the top left of the view, when each group has its own.
@@ -292,5 +287,11 @@ impl VenaApp {
         self.groups.computing = false;
         self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
         self.groups.asked = Some(wanted);
+    }
+}
+
+impl crate::feature::Feature for Groups {
+    fn model_opened(&mut self) {
+        self.reset_grouping();
     }
 }

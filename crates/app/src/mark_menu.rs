@@ -7,11 +7,11 @@ use crate::bindings::Action;
 use crate::menus::shortcut_text;
 
 impl VenaApp {
-    pub(crate) fn mark_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+    pub(crate) fn mark_menu(&mut self, ui: &mut egui::Ui) {
         for t in Tool::ALL {
             let key = shortcut_text(Action::Tool(t));
             if ui.radio(self.annotations.tool == t, format!("{}    {key}", t.label())).clicked() {
-                self.act(Action::Tool(t), ctx);
+                self.push(Action::Tool(t));
                 ui.close();
             }
         }
@@ -42,7 +42,7 @@ impl VenaApp {
             chosen = Some(Action::SaveCase);
         }
         if let Some(a) = chosen {
-            self.act(a, ctx);
+            self.push(a);
             ui.close();
         }
     }

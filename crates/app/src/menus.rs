@@ -50,60 +50,60 @@ impl VenaApp {
     pub(crate) fn menu_bar(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button(FILE, |ui| self.file_menu(ui, &ctx));
-            ui.menu_button(VIEW, |ui| self.view_menu(ui, &ctx));
-            ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui, &ctx));
-            ui.menu_button(STEREO, |ui| self.stereo_menu(ui, &ctx));
+            ui.menu_button(FILE, |ui| self.file_menu(ui));
+            ui.menu_button(VIEW, |ui| self.view_menu(ui));
+            ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui));
+            ui.menu_button(STEREO, |ui| self.stereo_menu(ui));
             ui.menu_button(ANATOMY, |ui| self.anatomy_menu(ui, &ctx));
-            ui.menu_button(MARK, |ui| self.mark_menu(ui, &ctx));
+            ui.menu_button(MARK, |ui| self.mark_menu(ui));
             ui.menu_button(HELP, |ui| {
-                self.menu_item(ui, Action::ToggleHelp, &ctx);
+                self.menu_item(ui, Action::ToggleHelp);
                 if ui.button("Licences").clicked() {
-                    self.licences_open = true;
+                    self.push(Action::ShowLicences);
                     ui.close();
                 }
             });
             let mut on = self.settings.stereo.on;
             let hint = format!("{}  ({})", Action::ToggleStereo.label(), shortcut_text(Action::ToggleStereo));
             if ui.toggle_value(&mut on, "Stereo 3D").on_hover_text(hint).changed() {
-                self.act(Action::ToggleStereo, &ctx);
+                self.push(Action::ToggleStereo);
             }
         });
     }
 
-    fn file_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
-        self.menu_item(ui, Action::Open, ctx);
+    fn file_menu(&mut self, ui: &mut egui::Ui) {
+        self.menu_item(ui, Action::Open);
         if ui.button("Open a path…").clicked() {
-            self.open_path_open = true;
+            self.push(Action::OpenPathDialog);
         }
         ui.menu_button(RECENT, |ui| {
             if self.settings.recent.is_empty() {
                 ui.label("(none yet)");
             }
-            for p in self.settings.recent.clone() {
+            for (n, p) in self.settings.recent.iter().enumerate() {
                 if ui.button(p.display().to_string()).clicked() {
-                    self.open(Some(p), ctx);
+                    self.actions.push(Action::OpenRecent(n));
                     ui.close();
                 }
             }
         });
         if ui.button("Open the built-in sample").clicked() {
-            self.open(None, ctx);
+            self.push(Action::OpenSample);
             ui.close();
         }
-        self.menu_item(ui, Action::Reload, ctx);
+        self.menu_item(ui, Action::Reload);
         ui.separator();
-        self.menu_item(ui, Action::SaveImage, ctx);
+        self.menu_item(ui, Action::SaveImage);
         ui.separator();
-        self.menu_item(ui, Action::Quit, ctx);
+        self.menu_item(ui, Action::Quit);
     }
 
-    fn view_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+    fn view_menu(&mut self, ui: &mut egui::Ui) {
         ui.menu_button(SHADING, |ui| {
             for m in ShadingMode::ALL {
                 let text = format!("{}    {}", crate::labels::shading(m), shortcut_text(Action::Shading(m)));
                 if ui.radio(self.settings.render.shading == m, text).clicked() {
-                    self.act(Action::Shading(m), ctx);
+                    self.push(Action::Shading(m));
                     ui.close();
                 }
             }
@@ -116,14 +116,14 @@ impl VenaApp {
                 )
                 .clicked()
             {
-                self.colouring.choose(None);
+                self.push(Action::ColourBy(None));
                 ui.close();
             }
             let all = self.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
             for f in all {
                 let chosen = self.colouring.field.as_ref() == Some(&f);
                 if ui.radio(chosen, crate::bindings::capitalised(&f.label())).clicked() {
-                    self.colouring.choose(Some(f));
+                    self.push(Action::ColourBy(Some(f)));
                     ui.close();
                 }
             }
@@ -133,38 +133,38 @@ impl VenaApp {
                 .radio(self.colouring.map.is_none(), "Automatic (diverging for signed values, categorical for labels)")
                 .clicked()
             {
-                self.colouring.set_map(None);
+                self.push(Action::ColourMap(None));
                 ui.close();
             }
             for m in vena_render::ColorMap::ALL {
                 if ui.radio(self.colouring.map == Some(m), m.name()).clicked() {
-                    self.colouring.set_map(Some(m));
+                    self.push(Action::ColourMap(Some(m)));
                     ui.close();
                 }
             }
         });
         if ui.button(format!("{GROUPS_ITEM}    {}", shortcut_text(Action::GroupsPanel))).clicked() {
-            self.groups.open = true;
+            self.push(Action::ShowPanel(crate::dock::PanelId::Groups));
             ui.close();
         }
         ui.menu_button("Groups from", |ui| {
             for g in crate::groups::Grouping::ALL {
                 if ui.radio(self.groups.wanted == g, g.label()).clicked() {
-                    self.groups.wanted = g;
+                    self.push(Action::GroupsFrom(g));
                     ui.close();
                 }
             }
         });
         if ui.button(format!("{CLIPPING_ITEM}    {}", shortcut_text(Action::ToggleClipping))).clicked() {
-            self.clipping.open = true;
+            self.push(Action::ShowPanel(crate::dock::PanelId::Clipping));
             ui.close();
         }
         ui.menu_button(STANDARD_VIEWS, |ui| {
             for v in vena_camera::StandardView::ALL {
-                self.menu_item(ui, Action::View(v), ctx);
+                self.menu_item(ui, Action::View(v));
             }
         });
-        self.menu_item(ui, Action::Fit, ctx);
+        self.menu_item(ui, Action::Fit);
         ui.separator();
         for (on, action, label) in [
             (self.settings.orthographic, Action::ToggleOrthographic, "Orthographic projection"),
@@ -172,14 +172,14 @@ impl VenaApp {
             (self.settings.hud, Action::ToggleHud, "Move and turn pads (HUD)"),
         ] {
             let mut ticked = on;
-            if ui.checkbox(&mut ticked, format!("{label}  ({})", shortcut_text(action))).changed() {
-                self.act(action, ctx);
+            if ui.checkbox(&mut ticked, format!("{label}  ({})", shortcut_text(action.clone()))).changed() {
+                self.push(action);
             }
         }
         ui.menu_button(ANTI_ALIASING, |ui| {
             for aa in vena_render::AntiAliasing::ALL {
                 if ui.radio(self.settings.render.aa == aa, aa.label(self.settings.render.msaa)).clicked() {
-                    self.settings.render.aa = aa;
+                    self.push(Action::SetAntiAliasing(aa));
                     ui.close();
                 }
             }
@@ -200,17 +200,17 @@ impl VenaApp {
             ui.add(egui::Slider::new(&mut self.settings.camera_speed, 0.05..=5.0).logarithmic(true).suffix(" radii/s"));
         });
         ui.separator();
-        self.menu_item(ui, Action::ToggleFullscreen, ctx);
+        self.menu_item(ui, Action::ToggleFullscreen);
         if ui.button(DISPLAY_ITEM).clicked() {
             self.display.open = true;
             ui.close();
         }
     }
 
-    fn stereo_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+    fn stereo_menu(&mut self, ui: &mut egui::Ui) {
         let mut on = self.settings.stereo.on;
         if ui.checkbox(&mut on, format!("Stereo 3D  ({})", shortcut_text(Action::ToggleStereo))).changed() {
-            self.act(Action::ToggleStereo, ctx);
+            self.push(Action::ToggleStereo);
         }
         ui.separator();
         let s = &mut self.settings.stereo;
@@ -227,7 +227,7 @@ impl VenaApp {
         ui.add(egui::Slider::new(&mut s.convergence, StereoSettings::CONVERGENCE_RANGE).logarithmic(true));
         let mut swap = s.swap_eyes;
         if ui.checkbox(&mut swap, format!("Swap eyes  ({})", shortcut_text(Action::SwapEyes))).changed() {
-            self.act(Action::SwapEyes, ctx);
+            self.push(Action::SwapEyes);
         }
         if ui.button("Defaults").clicked() {
             self.settings.stereo =
@@ -278,11 +278,11 @@ impl VenaApp {
         }
     }
 
-    fn subdivide_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+    fn subdivide_menu(&mut self, ui: &mut egui::Ui) {
         ui.label(format!("Level {} of {} made", self.models.level, self.models.levels.len()));
-        self.menu_item(ui, Action::SubdivideMore, ctx);
-        self.menu_item(ui, Action::SubdivideLess, ctx);
-        self.menu_item(ui, Action::ShowBase, ctx);
+        self.menu_item(ui, Action::SubdivideMore);
+        self.menu_item(ui, Action::SubdivideLess);
+        self.menu_item(ui, Action::ShowBase);
         ui.separator();
         // Changed settings drop the levels made the other way (the models follow them each frame).
         let s = &mut self.settings.subdivision;
@@ -295,13 +295,13 @@ impl VenaApp {
         ui.checkbox(&mut s.crease_groups, "Keep group borders sharp");
     }
 
-    fn menu_item(&mut self, ui: &mut egui::Ui, action: Action, ctx: &egui::Context) {
+    fn menu_item(&mut self, ui: &mut egui::Ui, action: Action) {
         let mut button = egui::Button::new(action.label());
-        if let Some(b) = shortcut(action) {
+        if let Some(b) = shortcut(action.clone()) {
             button = button.shortcut_text(key_text(b));
         }
         if ui.add(button).clicked() {
-            self.act(action, ctx);
+            self.push(action);
             ui.close();
         }
     }
@@ -344,23 +344,17 @@ impl VenaApp {
             for (label, (stage, fraction)) in self.models.jobs() {
                 cancel |= progress_row(ui, &format!("{stage} {label}…"), fraction);
             }
-            if let Some((label, (stage, fraction))) = self.colouring.job()
-                && progress_row(ui, &format!("{stage} {label}…"), fraction)
-            {
-                self.colouring.cancel();
-            }
-            if let Some((label, (stage, fraction))) = self.anatomy.job()
-                && progress_row(ui, &format!("{stage}: {label}…"), fraction)
-            {
-                self.anatomy.cancel();
-            }
-            if let Some((label, (stage, fraction))) = self.annotations.job()
-                && progress_row(ui, &format!("{stage}: {label}…"), fraction)
-            {
-                self.annotations.cancel();
-            }
-            if let Some((label, (stage, _))) = self.cases.job() {
-                ui.label(format!("{stage}: {label}…"));
+            let working: Vec<_> =
+                self.features().iter().enumerate().filter_map(|(k, f)| f.working().map(|w| (k, w))).collect();
+            for (k, w) in working {
+                if w.cancellable {
+                    if progress_row(ui, &w.what, w.fraction) {
+                        self.features_mut()[k].cancel();
+                    }
+                } else {
+                    ui.separator();
+                    ui.label(&w.what);
+                }
             }
             if cancel {
                 self.models.cancel();

@@ -28,6 +28,8 @@ pub struct Settings {
     pub recent: Vec<PathBuf>,
     pub subdivision: SubdivisionSettings,
     pub stereo: StereoSettings,
+    /// The side panel the panels dock in.
+    pub dock: crate::dock::DockSettings,
 }
 
 /// Stereo 3D in the viewer (SPEC §5). Separation and convergence are kept relative to the
@@ -133,6 +135,7 @@ impl Default for Settings {
             recent: Vec::new(),
             subdivision: SubdivisionSettings::default(),
             stereo: StereoSettings::default(),
+            dock: crate::dock::DockSettings::default(),
         }
     }
 }

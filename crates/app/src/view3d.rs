@@ -245,7 +245,7 @@ fn half_while_moving(cost: Option<MovingCost>, model: u64, size: [u32; 2]) -> bo
 impl View3d {
     /// `size`: the view's likely size in pixels, to prepare the renderer for (in a worker).
     pub fn new(state: &egui_wgpu::RenderState, size: [u32; 2]) -> View3d {
-        let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter);
+        let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter).log_errors_only();
         let (send, making_renderer) = std::sync::mpsc::channel();
         let worker_ctx = ctx.clone();
         let renderer_worker = std::thread::Builder::new().name("vena pipelines".to_owned()).spawn(move || {

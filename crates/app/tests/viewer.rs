@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{corpus, drop_file};
+use common::{SIZE, corpus, drop_file, harness, settle, wait_until};
 use egui::{Key, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -18,43 +18,8 @@ use vena_app::settings::SettingsStore;
 use vena_app::{Startup, VenaApp};
 use vena_render::ShadingMode;
 
-const SIZE: Vec2 = Vec2::new(800.0, 600.0);
-
-fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'static, VenaApp> {
-    let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {
-        assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
-        VenaApp::new(cc, Startup::new(settings, file))
-    });
-    wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.is_some() && app.frames_drawn > 0);
-    settle(&mut h);
-    h
-}
-
 fn aneurysm() -> Harness<'static, VenaApp> {
     harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::none())
-}
-
-/// Lets the viewer finish reacting (a few frames; it repaints on its own while notices are shown),
-/// and the view finish the full picture it draws in parts.
-fn settle(h: &mut Harness<'_, VenaApp>) {
-    h.run_steps(4);
-    let start = Instant::now();
-    // With a model, until its picture is on screen and finished (the first waits for the
-    // renderer, whose shaders compile in a worker).
-    while h.state().shown().is_some() && h.state().on_screen().is_none_or(|s| s.drawing) {
-        assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the full picture");
-        h.step();
-    }
-}
-
-fn wait_until(h: &mut Harness<'_, VenaApp>, done: impl Fn(&VenaApp) -> bool) {
-    let start = Instant::now();
-    while !done(h.state()) {
-        assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the viewer");
-        h.step();
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    h.step();
 }
 
 /// The centre of the 3D view in points.
@@ -934,4 +899,39 @@ fn a_segmentation_volume_opens_with_a_coloured_surface_per_label() {
     let (picture, _) = view_pixels(&mut h);
     let coloured = picture.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80).count();
     assert!(coloured > 1000, "{coloured} lit pixels of the surfaces");
+}
+
+/// Panels dock in a side panel beside the 3D view, never over it; one can float as a window and
+/// dock again, and the choice is kept in the settings.
+#[test]
+fn panels_dock_beside_the_view_and_can_float() {
+    let mut h = aneurysm();
+    let full = view_rect(&h).width();
+    assert!(full > SIZE.x - 2.0, "no panel open: the view is the whole width ({full})");
+    // Groups, Clipping, Annotations and Cases all open: stacked in the dock.
+    for key in [Key::G, Key::X, Key::T, Key::K] {
+        h.key_press(key);
+    }
+    settle(&mut h);
+    let view = view_rect(&h);
+    assert!(view.width() < full - 200.0, "the dock takes its width from the view: {view:?}");
+    for label in ["Groups from", "Cut the model (X)", "A click in the view:", "Search:"] {
+        let found = h.get_by_label(label);
+        assert!(found.rect().min.x >= view.max.x - 1.0, "'{label}' at {:?} covers the view {view:?}", found.rect());
+    }
+    // Float the first panel (Groups): it leaves the dock, as a window of its own.
+    h.get_all_by_label("Float").next().unwrap().click();
+    settle(&mut h);
+    assert_eq!(h.state().settings.dock.floating, vec!["Groups".to_owned()]);
+    assert!(h.state().groups.open);
+    h.get_by_label("Dock").click();
+    settle(&mut h);
+    assert!(h.state().settings.dock.floating.is_empty());
+    // Closing every panel gives the view back its width.
+    for _ in 0..4 {
+        h.get_all_by_label("×").next().unwrap().click();
+        settle(&mut h);
+    }
+    assert!(!h.state().groups.open && !h.state().clipping.open && !h.state().annotations.open && !h.state().cases.open);
+    assert!(view_rect(&h).width() > SIZE.x - 2.0, "{:?}", view_rect(&h));
 }

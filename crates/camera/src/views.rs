@@ -4,7 +4,8 @@
 use glam::{Quat, Vec3};
 
 /// The usual named views. Front looks at the model's +Z side with +Y up, as most mesh tools do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum StandardView {
     #[default]
     Front,

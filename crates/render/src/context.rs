@@ -30,6 +30,9 @@ pub struct GpuContext {
     /// Errors the device reported outside an error scope since they were last taken: a picture
     /// read back while there are any is refused, never written blank.
     errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+    /// Whether [`GpuContext::take_errors`] fails on them (not on a window's device, see
+    /// [`GpuContext::log_errors_only`]).
+    strict: bool,
 }
 
 /// How many of the device's errors are kept until they are taken (the rest are only printed).
@@ -130,14 +133,29 @@ impl GpuContext {
                 kept.push(first_line(&e.to_string()));
             }
         }));
-        GpuContext { device, queue, info: adapter.get_info(), sample_counts: sample_counts(adapter), errors }
+        GpuContext {
+            device,
+            queue,
+            info: adapter.get_info(),
+            sample_counts: sample_counts(adapter),
+            errors,
+            strict: true,
+        }
+    }
+
+    /// For a device the window toolkit shares: it also carries the toolkit's own work (a surface
+    /// reconfigured while the machine is loaded fails its idle wait, say), whose errors say
+    /// nothing of the picture, so they are printed but fail no read-back.
+    pub fn log_errors_only(mut self) -> GpuContext {
+        self.strict = false;
+        self
     }
 
     /// Fails with what the device reported since the last call, if it reported anything: the
     /// work submitted meanwhile cannot be trusted.
     pub fn take_errors(&self) -> Result<(), RenderError> {
         let taken = self.errors.lock().map(|mut e| std::mem::take(&mut *e)).unwrap_or_default();
-        if taken.is_empty() { Ok(()) } else { Err(RenderError::Failed(taken.join("; "))) }
+        if taken.is_empty() || !self.strict { Ok(()) } else { Err(RenderError::Failed(taken.join("; "))) }
     }
 
     /// Refuses a sample count the adapter cannot draw with, naming the ones it can.
