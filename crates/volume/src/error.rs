@@ -2,11 +2,43 @@
 
 use std::path::PathBuf;
 
-#[derive(Debug, thiserror::Error)]
-#[error("{}: {kind}", path.display())]
+#[derive(Debug)]
 pub struct VolumeError {
     pub path: PathBuf,
     pub kind: ErrorKind,
+}
+
+/// The message as a terminal may show it: a header line quoted back from a hostile file (terminal
+/// escapes, 32 KB of NUL bytes) must neither act on the terminal nor bury the message.
+impl std::fmt::Display for VolumeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&printable(&format!("{}: {}", self.path.display(), self.kind)))
+    }
+}
+
+impl std::error::Error for VolumeError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.kind)
+    }
+}
+
+/// The most characters of a message that are shown.
+const MAX_MESSAGE: usize = 400;
+
+/// `text` with control characters written as `\u{…}` escapes, cut to [`MAX_MESSAGE`] characters.
+pub fn printable(text: &str) -> String {
+    let mut out = String::new();
+    let mut shown = 0;
+    for c in text.chars() {
+        let piece: String = if c.is_control() { c.escape_unicode().collect() } else { c.to_string() };
+        shown += piece.chars().count();
+        if shown > MAX_MESSAGE {
+            out.push('…');
+            break;
+        }
+        out.push_str(&piece);
+    }
+    out
 }
 
 #[derive(Debug, thiserror::Error)]

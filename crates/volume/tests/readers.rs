@@ -246,3 +246,26 @@ fn data_that_is_not_a_regular_file_or_skips_past_the_end_is_refused_at_once() {
     assert!(e.contains("byte skip -2"), "{e}");
     assert_eq!(attached("").unwrap().values, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
 }
+
+/// A header line quoted back in an error cannot act on the terminal or bury the message: control
+/// characters come out escaped, and the message is cut short.
+#[test]
+fn errors_quote_hostile_header_text_escaped_and_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    };
+    let escape = write("escape.nrrd", b"NRRD0004\n\x1b]0;owned\x07\x1b[2J\n\n");
+    let e = read(&escape).unwrap_err().to_string();
+    assert!(!e.chars().any(char::is_control), "{e:?}");
+    assert!(e.contains("\\u{1b}]0;owned"), "{e}");
+    let mut nul = b"NRRD0004\n".to_vec();
+    nul.extend(std::iter::repeat_n(0u8, 32 * 1024));
+    nul.extend_from_slice(b"\n\n");
+    let e = read(&write("nul.nrrd", &nul)).unwrap_err().to_string();
+    assert!(e.chars().count() <= 401 && !e.contains('\0'), "{} characters", e.chars().count());
+    let e = read(&write("escape.mhd", b"NDims = 3\n\x1b[31mDimSize\n")).unwrap_err().to_string();
+    assert!(!e.chars().any(char::is_control), "{e:?}");
+}
