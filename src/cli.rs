@@ -181,10 +181,10 @@ fn parse_key_value(s: &str) -> Result<(String, String), String> {
 pub struct EndsArgs {
     /// The ends to join, as x,y,z;x,y,z;… in model units (default: every open end, else the caps
     /// or the tips of the vessel tree). Each snaps to the open end it lies in, or to the surface.
-    #[arg(long, value_parser = parse_points)]
+    #[arg(long, value_parser = parse_points, allow_hyphen_values = true)]
     pub ends: Option<Points>,
     /// A point at the inlet, x,y,z: the source is the end nearest it (default: the largest end).
-    #[arg(long, value_parser = parse_point)]
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub source: Option<[f32; 3]>,
 }
 

@@ -60,7 +60,16 @@ pub fn pick(args: &PickArgs) -> Result<()> {
     let clip = frame.projection * frame.view * camera.model;
     let ray = Ray::through_pixel(clip, args.pixel, options.size).context("that pixel has no ray through it")?;
     let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{}", path.display()))?;
-    let hit = picker.cast(&ray);
+    // Only what the picture shows can be picked: not the clipped side, nor a hidden or fully
+    // transparent group, nor anything of a model of opacity 0.
+    let clip = r.clip.map(|c| c.equation());
+    let opacity = crate::render::model_opacity(r)?;
+    let styles = crate::render::group_styles(&path, mesh, r)?;
+    let hit = picker.cast_where(&ray, |triangle, p| {
+        let kept = clip.is_none_or(|[a, b, c, d]| a * p.x + b * p.y + c * p.z + d >= 0.0);
+        let style = mesh.group_of_triangle(triangle).and_then(|g| styles.get(g));
+        kept && opacity > 0.0 && style.is_none_or(|s| s.visible && s.opacity > 0.0)
+    });
     if args.json {
         let out = match hit {
             Some(h) => json!({

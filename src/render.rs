@@ -50,7 +50,11 @@ fn is_group_colouring(spec: &str, mesh: &vena_mesh::Mesh) -> bool {
 }
 
 /// How each group is drawn, from `--color-by group`, `--hide-group` and `--group-color`.
-fn group_styles(path: &Path, mesh: &vena_mesh::Mesh, args: &RenderArgs) -> Result<Vec<vena_render::GroupStyle>> {
+pub(crate) fn group_styles(
+    path: &Path,
+    mesh: &vena_mesh::Mesh,
+    args: &RenderArgs,
+) -> Result<Vec<vena_render::GroupStyle>> {
     let by_group = args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh));
     let per_group: Vec<(&str, f32)> = args
         .opacity
@@ -111,7 +115,7 @@ fn opacity(s: &str) -> Result<f32> {
 }
 
 /// `--opacity A` without a group's name: the whole model's.
-fn model_opacity(args: &RenderArgs) -> Result<f32> {
+pub(crate) fn model_opacity(args: &RenderArgs) -> Result<f32> {
     match args.opacity.iter().rev().find(|o| !o.contains('=')) {
         Some(a) => opacity(a),
         None => Ok(1.0),

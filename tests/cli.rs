@@ -358,6 +358,10 @@ fn centerline_writes_vtp_and_json() {
     let out = vena(&["centerline", s(&vtp), "--ends", "1,2;3,4,5"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("is not x,y,z"));
+    // A negative first coordinate is a point, not an option (only `--ends=` worked).
+    let out = vena(&["centerline", s(&vtp), "--ends", "-37.5,28.7,29.8;31.5,31.7,41.0", "--source", "-37.5,28.7,29.8"]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(!said.contains("unexpected argument") && !said.contains("is not x,y,z"), "{said}");
 }
 
 #[test]

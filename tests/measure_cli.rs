@@ -62,6 +62,31 @@ fn the_centre_pixel_of_a_sphere_is_its_front_pole() {
     assert!(!outside.status.success() && String::from_utf8_lossy(&outside.stderr).contains("outside"));
 }
 
+/// A pixel picks what the picture shows there: through a clipped part and past what is hidden
+/// or fully transparent.
+#[test]
+fn picking_sees_what_is_drawn_through_clipping_and_opacity() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    let pick = |extra: &[&str]| {
+        let mut args = vec!["pick", f, "--size", "641x481", "--pixel", "320,240", "--json"];
+        args.extend_from_slice(extra);
+        json(&vena(&args, tmp.path()))
+    };
+    // Everything clipped away, or the model invisible: the pixel shows the background.
+    assert_eq!(pick(&["--clip", "0,0,1000,0,0,1"])["hit"], false);
+    assert_eq!(pick(&["--opacity", "0"])["hit"], false);
+    // The near half clipped (keep z < 3): the ray goes on to the inside of the far half.
+    let far = pick(&["--clip", "1,2,3,0,0,-1"]);
+    assert_eq!(far["hit"], true);
+    let p = point(&far["point"]);
+    assert!((p.z - (3.0 - 10.0)).abs() < 0.05, "{p}: the far pole, not the clipped near one");
+    // Half transparent is still drawn, so still picked.
+    let p = point(&pick(&["--opacity", "0.5"])["point"]);
+    assert!((p.z - 13.0).abs() < 0.05, "{p}");
+}
+
 #[test]
 fn measuring_a_sphere_pole_to_pole() {
     let tmp = tempfile::tempdir().unwrap();

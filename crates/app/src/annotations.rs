@@ -67,8 +67,42 @@ struct Snapshot {
     shapes: Vec<Vec<Vec3>>,
 }
 
+/// What the view draws now, so that clicks land, and marks hide, only on the surface the user
+/// sees: the kept side of the clipping plane, outside the hidden and fully transparent groups.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Drawn {
+    /// The clipping plane's equation (n, −n·p), positive on the kept side.
+    pub clip: Option<[f32; 4]>,
+    /// The triangles not drawn, as the groups' ranges.
+    pub hidden: Vec<std::ops::Range<u32>>,
+    /// The whole model is invisible (opacity 0).
+    pub nothing: bool,
+}
+
+impl Drawn {
+    pub fn of(mesh: &vena_mesh::Mesh, options: &vena_render::RenderOptions) -> Drawn {
+        let hidden = mesh
+            .groups
+            .iter()
+            .zip(&options.groups)
+            .filter(|(_, s)| !s.visible || s.opacity <= 0.0)
+            .map(|(g, _)| g.triangles.clone())
+            .collect();
+        Drawn { clip: options.clip.map(|c| c.equation()), hidden, nothing: options.opacity <= 0.0 }
+    }
+
+    /// Whether `triangle` is drawn at `p`.
+    pub fn shows(&self, triangle: u32, p: Vec3) -> bool {
+        !self.nothing
+            && self.clip.is_none_or(|[a, b, c, d]| a * p.x + b * p.y + c * p.z + d >= 0.0)
+            && !self.hidden.iter().any(|r| r.contains(&triangle))
+    }
+}
+
 #[derive(Default)]
 pub struct Annotations {
+    /// What the view draws, for picking (set each frame by the view).
+    pub drawn: Drawn,
     pub tool: Tool,
     pub landmarks: Vec<Landmark>,
     pub measurements: Vec<Measurement>,
@@ -164,10 +198,11 @@ impl Annotations {
         had
     }
 
-    /// The surface under a point of the view (in points), in the model's coordinates.
+    /// The surface drawn under a point of the view (in points), in the model's coordinates: not
+    /// on the clipped side, nor on a hidden or fully transparent group.
     pub fn pick(&self, scene: &Scene, rect: egui::Rect, at: egui::Pos2) -> Option<Hit> {
         let g = self.geometry.as_ref()?;
-        g.picker.cast(&view_ray(scene, rect, at)?)
+        g.picker.cast_where(&view_ray(scene, rect, at)?, |t, p| self.drawn.shows(t, p))
     }
 
     fn remember(&mut self) {
@@ -419,7 +454,9 @@ impl Annotations {
             else {
                 return true;
             };
-            g.picker.cast(&ray).is_none_or(|h| h.distance >= (p - ray.origin).length() - scene.radius * 2e-3)
+            g.picker
+                .cast_where(&ray, |t, q| self.drawn.shows(t, q))
+                .is_none_or(|h| h.distance >= (p - ray.origin).length() - scene.radius * 2e-3)
         };
         let font = egui::FontId::proportional(13.0);
         let outline = egui::Stroke::new(3.0, egui::Color32::from_black_alpha(170));

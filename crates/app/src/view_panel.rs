@@ -52,6 +52,9 @@ impl VenaApp {
             }
             input.drag_started = None;
         }
+        if let (Some(model), Some(scene)) = (self.models.shown(), &self.scene) {
+            self.annotations.drawn = crate::annotations::Drawn::of(&model.mesh, &self.frame_options(scene, model));
+        }
         let message = self.annotate(ui, &response, rect, &mut input);
         if let Some(m) = message {
             self.notify(m);

@@ -292,6 +292,9 @@ fn save_image_writes_the_view_at_full_resolution() {
 fn subdivision_keys_make_levels_in_the_background_and_come_back_at_once() {
     let mut h = aneurysm();
     let base = h.state().models.base.as_ref().unwrap().mesh.triangle_count();
+    // A level asked for while the model is still checked edge by edge waits for the check (on a
+    // loaded machine the check can outlast the first picture): start from a quiet viewer.
+    wait_until(&mut h, |app| !app.models.busy());
     h.key_press(Key::Plus);
     h.step();
     assert!(h.state().models.subdivide.is_some(), "the level is made in the background");

@@ -136,6 +136,13 @@ impl Picker {
 
     /// The first triangle the ray meets, from either side.
     pub fn cast(&self, ray: &Ray) -> Option<Hit> {
+        self.cast_where(ray, |_, _| true)
+    }
+
+    /// The nearest hit that `drawn(triangle, point)` keeps: picking through what a picture does
+    /// not show (a clipped part, a hidden or fully transparent group), so the point picked is the
+    /// point seen. `triangle` is the mesh's own number.
+    pub fn cast_where(&self, ray: &Ray, drawn: impl Fn(u32, Vec3) -> bool) -> Option<Hit> {
         let direction = ray.direction.try_normalize()?;
         let r = BvhRay::new_inf(ray.origin.into(), direction.into());
         let mut hit = RayHit::none();
@@ -147,7 +154,9 @@ impl Picker {
             let mut t_min = f32::INFINITY;
             for k in run..(run + RUN).min(self.triangles.len()) {
                 let [a, b, c] = self.triangles[k].map(|v| self.positions[v as usize]);
-                if let Some(t) = intersect(o, d, a, b, c).filter(|&t| t < nearest.0) {
+                if let Some(t) =
+                    intersect(o, d, a, b, c).filter(|&t| t < nearest.0 && drawn(self.original[k], o + d * t))
+                {
                     nearest = (t, k);
                     t_min = t;
                 }
@@ -283,6 +292,22 @@ mod tests {
         assert!(picker.cast(&Ray { origin: Vec3::new(3.0, 0.0, 5.0), direction: -Vec3::Z }).is_none());
         let near = picker.closest(Vec3::new(2.0, 0.0, 1.0));
         assert!((near.point - Vec3::new(1.0, 0.0, 0.0)).length() < 1e-5, "{near:?}");
+    }
+
+    #[test]
+    fn a_ray_goes_on_through_what_is_not_drawn() {
+        // Two squares, at z = 0 and z = -2 (triangles 2 and 3).
+        let (mut p, mut t) = square();
+        p.extend([[-1.0, -1.0, -2.0], [1.0, -1.0, -2.0], [1.0, 1.0, -2.0], [-1.0, 1.0, -2.0]]);
+        t.extend([[4, 5, 6], [4, 6, 7]]);
+        let picker = Picker::new(&p, &t).unwrap();
+        let ray = Ray { origin: Vec3::new(0.2, 0.5, 5.0), direction: -Vec3::Z };
+        assert_eq!(picker.cast(&ray).unwrap().point.z, 0.0);
+        // The near square clipped away (keep z < -1), or its triangles hidden.
+        let far = picker.cast_where(&ray, |_, q| q.z < -1.0).unwrap();
+        assert!((far.point.z + 2.0).abs() < 1e-6 && far.triangle == 3, "{far:?}");
+        assert_eq!(picker.cast_where(&ray, |tri, _| tri >= 2).unwrap().triangle, 3);
+        assert!(picker.cast_where(&ray, |_, _| false).is_none());
     }
 
     #[test]
