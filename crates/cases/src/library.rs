@@ -30,19 +30,34 @@ pub struct Library {
 impl Library {
     /// Opens (or makes) the library in `dir`, bringing an older database up to date.
     pub fn open(dir: &Path) -> Result<Library, CaseError> {
+        refuse_url(dir)?;
         std::fs::create_dir_all(dir).map_err(CaseError::io(dir))?;
         let path = dir.join("cases.sqlite");
         let db = |source| CaseError::Database { path: path.clone(), source };
-        let mut conn = Connection::open(&path).map_err(db)?;
+        let mut conn = open_plain(&path).map_err(db)?;
         // Another process may hold the write lock for a moment: wait rather than fail.
         conn.busy_timeout(Duration::from_secs(30)).map_err(db)?;
-        conn.pragma_update(None, "journal_mode", "WAL").map_err(db)?;
-        conn.pragma_update(None, "synchronous", "FULL").map_err(db)?;
-        conn.pragma_update(None, "foreign_keys", true).map_err(db)?;
+        // What the file is, before anything in it is changed (the journal mode is a change).
         let found = version(&conn).map_err(db)?;
         if found > SCHEMA_VERSION {
             return Err(CaseError::Newer { path, found, known: SCHEMA_VERSION });
         }
+        if found < 0 {
+            return Err(CaseError::Invalid(format!(
+                "{}: not a case library (its schema version is {found})",
+                path.display()
+            )));
+        }
+        if found == 0 && has_tables(&conn).map_err(db)? {
+            return Err(CaseError::Invalid(format!(
+                "{}: another program's database (it has tables but no case library version); \
+                 give the case library a directory of its own",
+                path.display()
+            )));
+        }
+        conn.pragma_update(None, "journal_mode", "WAL").map_err(db)?;
+        conn.pragma_update(None, "synchronous", "FULL").map_err(db)?;
+        conn.pragma_update(None, "foreign_keys", true).map_err(db)?;
         if found < SCHEMA_VERSION {
             let tx = conn.transaction_with_behavior(TransactionBehavior::Immediate).map_err(db)?;
             migrate(&tx, SCHEMA_VERSION).map_err(db)?;
@@ -57,7 +72,7 @@ impl Library {
         std::fs::create_dir_all(dir).map_err(CaseError::io(dir))?;
         let path = dir.join("cases.sqlite");
         let db = |source| CaseError::Database { path: path.clone(), source };
-        let mut conn = Connection::open(&path).map_err(db)?;
+        let mut conn = open_plain(&path).map_err(db)?;
         conn.pragma_update(None, "foreign_keys", true).map_err(db)?;
         let tx = conn.transaction().map_err(db)?;
         migrate(&tx, target).map_err(db)?;
@@ -88,6 +103,38 @@ impl Library {
         tx.commit().map_err(db)?;
         Ok(out)
     }
+}
+
+/// A library is a directory. A value like `postgresql://…` or `file:…` is an address, which
+/// SQLite would take as a URI (`file:mem?mode=memory` keeps nothing) or which would become a
+/// local folder named `postgresql:`.
+fn refuse_url(dir: &Path) -> Result<(), CaseError> {
+    let text = dir.to_string_lossy();
+    let scheme = text
+        .split_once(':')
+        .map(|(s, _)| s)
+        .filter(|s| s.len() > 1 && s.chars().all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c)));
+    match scheme {
+        Some(s) => Err(CaseError::Invalid(format!(
+            "'{text}' is an address ({s}:), not a directory: the case library is a directory on this \
+             machine (a department's PostgreSQL library is not served yet)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Opens the database file as a plain path, never as an SQLite URI.
+fn open_plain(path: &Path) -> rusqlite::Result<Connection> {
+    use rusqlite::OpenFlags;
+    Connection::open_with_flags(
+        path,
+        OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+    )
+}
+
+/// Whether the database holds any table (vena's or another program's).
+fn has_tables(conn: &Connection) -> rusqlite::Result<bool> {
+    conn.query_row("SELECT count(*) FROM sqlite_master WHERE type = 'table'", [], |r| r.get::<_, i64>(0)).map(|n| n > 0)
 }
 
 fn sql(dir: &Path) -> impl Fn(rusqlite::Error) -> CaseError + '_ {

@@ -322,3 +322,35 @@ fn case_ids_are_never_reused() {
     assert!(matches!(lib.add_landmark(d, &landmark), Err(CaseError::NoCase(_))));
     assert!(lib.case(e).unwrap().landmarks.is_empty());
 }
+
+/// What is not a case library of this Vena is refused before anything in it changes: an address
+/// instead of a directory, a newer library, a negative schema version, another program's
+/// database.
+#[test]
+fn foreign_newer_and_address_libraries_are_refused_untouched() {
+    for address in ["file:mem?mode=memory&x=", "file:///data/lib", "postgresql://pacs/cases"] {
+        match Library::open(Path::new(address)) {
+            Err(CaseError::Invalid(why)) => assert!(why.contains("not a directory"), "{address}: {why}"),
+            other => panic!("{address}: {:?}", other.map(|_| "opened")),
+        }
+        assert!(!Path::new(address.split(':').next().unwrap()).with_extension("").join("cases.sqlite").exists());
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let db = tmp.path().join("cases.sqlite");
+    let wal = tmp.path().join("cases.sqlite-wal");
+    for (setup, says) in [
+        ("PRAGMA user_version = -1;", "schema version is -1"),
+        (&*format!("PRAGMA user_version = {};", SCHEMA_VERSION + 1), "newer"),
+        ("CREATE TABLE patients (id INTEGER, name TEXT);", "another program's database"),
+    ] {
+        let _ = std::fs::remove_file(&db);
+        let conn = rusqlite::Connection::open(&db).unwrap();
+        conn.execute_batch(setup).unwrap();
+        drop(conn);
+        let before = std::fs::read(&db).unwrap();
+        let e = Library::open(tmp.path()).err().unwrap_or_else(|| panic!("{setup} opened"));
+        assert!(e.to_string().contains(says), "{setup}: {e}");
+        assert_eq!(std::fs::read(&db).unwrap(), before, "{setup}: the file was changed");
+        assert!(!wal.exists(), "{setup}: the journal was switched to WAL");
+    }
+}
