@@ -10,10 +10,20 @@ use vena_cases::{CaseStore, Landmark, Library, NewCase};
 use crate::cli::{CaseArgs, CaseCommand, LoadArgs};
 
 /// Prints a line; a reader that went away (a closed pipe) is no error, the change is committed.
+/// A line of text for people: what came from a case (names, notes, labels, imported from
+/// anywhere) has its control characters escaped, so it cannot act on the terminal or fake lines.
 macro_rules! say {
     ($($t:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
+        let _ = writeln!(std::io::stdout(), "{}", vena_mesh::text::escape_controls(&format!($($t)*)));
+    }};
+}
+
+/// JSON as serde writes it (its strings already escape what must be).
+macro_rules! say_json {
+    ($value:expr) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), "{}", $value);
     }};
 }
 
@@ -42,7 +52,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             };
             let id = lib.add_case(&new)?;
             if *json {
-                say!("{}", serde_json::json!({ "id": id }));
+                say_json!(serde_json::json!({ "id": id }));
             } else {
                 say!("{id}");
             }
@@ -50,7 +60,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         CaseCommand::List { search, json } => {
             let cases = lib.list(search.as_deref())?;
             if *json {
-                say!("{}", serde_json::to_string_pretty(&cases)?);
+                say_json!(serde_json::to_string_pretty(&cases)?);
             } else {
                 for c in &cases {
                     let fields: Vec<String> = c.fields.iter().map(|(k, v)| format!("{k}={v}")).collect();
@@ -73,7 +83,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         CaseCommand::Show { id, json } => {
             let c = lib.case(*id)?;
             if *json {
-                say!("{}", serde_json::to_string_pretty(&c)?);
+                say_json!(serde_json::to_string_pretty(&c)?);
             } else {
                 say!("case {}: {} (made {}, changed {})", c.id, c.name, c.created, c.modified);
                 for (k, v) in &c.fields {

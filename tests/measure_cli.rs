@@ -163,3 +163,24 @@ fn a_case_from_the_command_line() {
     assert_eq!(missing.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("no case"));
 }
+
+/// Names, notes and labels come from anywhere (an imported case.json): `case list` and `case show`
+/// write their control characters escaped, so they cannot retitle the terminal or fake lines.
+#[test]
+fn case_text_is_printed_with_control_characters_escaped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = sphere(tmp.path());
+    let f = file.to_str().unwrap();
+    let hostile = "A\x1b]0;owned\x07\x1b[2J\n     2  fake line";
+    let id = ok(&vena(&["case", "add", f, "--name", hostile, "--note", hostile], tmp.path())).trim().to_owned();
+    ok(&vena(&["case", "landmark", &id, "--at", "1,12,3", "--label", hostile], tmp.path()));
+    for args in [vec!["case", "list"], vec!["case", "show", &id]] {
+        let out = ok(&vena(&args, tmp.path()));
+        assert!(!out.contains('\x1b') && !out.contains('\x07'), "{args:?}: {out:?}");
+        assert!(out.contains("A\\u{1b}]0;owned\\u{7}"), "{args:?}: {out}");
+        assert!(!out.lines().any(|l| l.starts_with("     2  fake line")), "{args:?}: {out}");
+    }
+    // JSON keeps the text exact for scripts.
+    let json = json(&vena(&["case", "show", &id, "--json"], tmp.path()));
+    assert_eq!(json["name"], hostile);
+}

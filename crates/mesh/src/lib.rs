@@ -17,6 +17,7 @@ pub mod section;
 pub mod simplify;
 pub mod stats;
 pub mod subdivide;
+pub mod text;
 pub mod topology;
 pub mod triangulate;
 pub mod warning;

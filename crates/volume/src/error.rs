@@ -25,20 +25,8 @@ impl std::error::Error for VolumeError {
 /// The most characters of a message that are shown.
 const MAX_MESSAGE: usize = 400;
 
-/// `text` with control characters written as `\u{…}` escapes, cut to [`MAX_MESSAGE`] characters.
-pub fn printable(text: &str) -> String {
-    let mut out = String::new();
-    let mut shown = 0;
-    for c in text.chars() {
-        let piece: String = if c.is_control() { c.escape_unicode().collect() } else { c.to_string() };
-        shown += piece.chars().count();
-        if shown > MAX_MESSAGE {
-            out.push('…');
-            break;
-        }
-        out.push_str(&piece);
-    }
-    out
+fn printable(text: &str) -> String {
+    vena_mesh::text::printable(text, MAX_MESSAGE)
 }
 
 #[derive(Debug, thiserror::Error)]
