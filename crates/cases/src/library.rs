@@ -230,6 +230,10 @@ fn insert_annotations(tx: &Transaction, dir: &Path, id: CaseId, a: &Annotations)
         insert_landmark(tx, dir, id, l)?;
     }
     for m in &a.measurements {
+        // Refused at the door: a NaN or infinite value would be exported as null and never import.
+        if !m.value.is_finite() || !m.points.iter().flatten().all(|v| v.is_finite()) {
+            return Err(CaseError::Invalid(format!("measurement '{}': its value or points are not finite", m.label)));
+        }
         let points = serde_json::to_string(&m.points).map_err(|e| CaseError::Invalid(e.to_string()))?;
         tx.execute(
             "INSERT INTO measurements (case_id, file, kind, label, comment, points, value, unit) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",

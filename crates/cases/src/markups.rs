@@ -91,7 +91,12 @@ pub struct Imported {
 /// Reads a markups file (refusing one over [`MAX_BYTES`]); messages name the file.
 pub fn read(path: &std::path::Path, into: Space) -> Result<Imported, String> {
     let name = path.display();
-    let size = std::fs::metadata(path).map_err(|e| format!("{name}: {e}"))?.len();
+    let meta = std::fs::metadata(path).map_err(|e| format!("{name}: {e}"))?;
+    if !meta.is_file() {
+        // A device (/dev/zero) or FIFO has no size to check and would be read until memory ends.
+        return Err(format!("{name}: not a regular file"));
+    }
+    let size = meta.len();
     if size > MAX_BYTES {
         return Err(format!("{name}: {size} bytes is more than a markups file may hold"));
     }
@@ -101,6 +106,8 @@ pub fn read(path: &std::path::Path, into: Space) -> Result<Imported, String> {
 
 /// Reads a markups file's text; points go into `into` (the model's coordinate system).
 pub fn parse(text: &str, into: Space) -> Result<Imported, String> {
+    // Windows editors start UTF-8 files with a byte-order mark, which JSON does not allow.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let v: Value = serde_json::from_str(text).map_err(|e| format!("not JSON: {e}"))?;
     let markups = v.get("markups").and_then(Value::as_array).ok_or("no \"markups\" list: not a Slicer markups file")?;
     let mut out = Imported::default();
@@ -118,7 +125,11 @@ pub fn parse(text: &str, into: Space) -> Result<Imported, String> {
             other => return Err(format!("markup {m}: units '{other}' are not mm")),
         };
         let empty = vec![];
-        let points = markup.get("controlPoints").and_then(Value::as_array).unwrap_or(&empty);
+        let points = match markup.get("controlPoints") {
+            None | Some(Value::Null) => &empty,
+            Some(Value::Array(points)) => points,
+            Some(_) => return Err(format!("markup {m}: \"controlPoints\" is not a list")),
+        };
         let mut placed = Vec::new();
         for (k, p) in points.iter().enumerate() {
             let status = p.get("positionStatus").and_then(Value::as_str).unwrap_or("defined");
@@ -148,7 +159,10 @@ pub fn parse(text: &str, into: Space) -> Result<Imported, String> {
             }
             "Line" if placed.len() == 2 => {
                 let (a, b) = (placed[0].2, placed[1].2);
-                let length = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+                let length = distance(a, b);
+                if !length.is_finite() {
+                    return Err(format!("markup {m}: the line's length is not a finite number"));
+                }
                 let name = markup.get("name").and_then(Value::as_str).unwrap_or("").to_owned();
                 out.lines.push(Measurement {
                     kind: MeasurementKind::Distance,
@@ -164,6 +178,17 @@ pub fn parse(text: &str, into: Space) -> Result<Imported, String> {
         }
     }
     Ok(out)
+}
+
+/// The distance between two points, scaled first so that far-apart points (1e200 mm) do not
+/// overflow their squares into an infinite length.
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let m = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * d.iter().map(|x| (x / m).powi(2)).sum::<f64>().sqrt()
 }
 
 #[cfg(test)]
@@ -248,5 +273,18 @@ mod tests {
         assert!(parse(bad, Space::Lps).unwrap_err().contains("three numbers"));
         let units = r#"{"markups":[{"type":"Fiducial","coordinateUnits":"inch","controlPoints":[]}]}"#;
         assert!(parse(units, Space::Lps).unwrap_err().contains("not mm"));
+        let object = r#"{"markups":[{"type":"Fiducial","controlPoints":{"position":[1,2,3]}}]}"#;
+        assert!(parse(object, Space::Lps).unwrap_err().contains("\"controlPoints\" is not a list"));
+        assert!(read(std::path::Path::new("/dev/zero"), Space::Lps).unwrap_err().contains("not a regular file"));
+    }
+
+    #[test]
+    fn a_bom_is_skipped_and_far_lines_keep_a_finite_length() {
+        let one = r#"{"markups":[{"type":"Fiducial","controlPoints":[{"position":[1,2,3]}]}]}"#;
+        assert_eq!(parse(&format!("\u{feff}{one}"), Space::Lps).unwrap().landmarks.len(), 1);
+        let far =
+            r#"{"markups":[{"type":"Line","controlPoints":[{"position":[1e200,0,0]},{"position":[-1e200,0,0]}]}]}"#;
+        let line = &parse(far, Space::Lps).unwrap().lines[0];
+        assert!((line.value / 2e200 - 1.0).abs() < 1e-12, "{}", line.value);
     }
 }

@@ -354,3 +354,29 @@ fn foreign_newer_and_address_libraries_are_refused_untouched() {
         assert!(!wal.exists(), "{setup}: the journal was switched to WAL");
     }
 }
+
+/// A measurement of no finite value is refused at the door: stored, it was exported as `null` and
+/// the export could not be imported.
+#[test]
+fn measurements_that_are_not_finite_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut lib = Library::open(tmp.path()).unwrap();
+    for (value, end) in [(f64::INFINITY, 1.0), (f64::NAN, 1.0), (1.0, f64::INFINITY)] {
+        let m = Measurement {
+            kind: MeasurementKind::Distance,
+            label: "far".into(),
+            comment: "".into(),
+            points: vec![[0.0, 0.0, 0.0], [end, 0.0, 0.0]],
+            value,
+            unit: "mm".into(),
+            file: 0,
+        };
+        let new = NewCase {
+            name: "n".into(),
+            annotations: Annotations { measurements: vec![m], ..Default::default() },
+            ..Default::default()
+        };
+        assert!(matches!(lib.add_case(&new), Err(CaseError::Invalid(_))), "{value} {end}");
+    }
+    assert!(lib.list(None).unwrap().is_empty(), "nothing half-made");
+}
