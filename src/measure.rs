@@ -17,19 +17,27 @@ fn v(p: Vec3) -> [f32; 3] {
 /// thousand times the model's size from its box. Such a point is a typo or a unit mix-up, and
 /// snapping it in float32 would report a distance of inf (or the point itself) instead of a
 /// measurement.
-pub fn near_model(what: &str, p: [f32; 3], bounds: &vena_mesh::Bounds) -> Result<()> {
-    let p = Vec3::from(p).as_dvec3();
+pub fn near_model(what: &str, given: [f32; 3], bounds: &vena_mesh::Bounds) -> Result<()> {
+    let p = Vec3::from(given).as_dvec3();
     let (min, max) = (bounds.min.as_dvec3(), bounds.max.as_dvec3());
     let size = (max - min).length().max(f64::MIN_POSITIVE);
     let away = (p.clamp(min, max) - p).length();
     // NaN (a point of NaN or inf coordinates) is refused too.
     if away.is_nan() || away > 1000.0 * size {
+        let [x, y, z] = given;
         bail!(
-            "{what} {:?} is {away:.4e} from the model, which is {size:.4e} across: give a point on or near the surface",
-            p.to_array()
+            "{what} {x:?},{y:?},{z:?} is {} from the model, which is {} across: give a point on or near the surface",
+            readable(away),
+            readable(size)
         );
     }
     Ok(())
+}
+
+/// A length for a message: four decimals where that is readable, else three significant digits
+/// in scientific notation (1.000e30, 2.500e-6).
+fn readable(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) { format!("{x:.3e}") } else { format!("{x:.4}") }
 }
 
 /// Where a point moved when it was snapped onto the surface, computed in float64.
