@@ -104,13 +104,25 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
         }
     };
     progress("finding ends", 0.0);
-    let triangles: Vec<[u32; 3]> =
+    let mut triangles: Vec<[u32; 3]> =
         mesh.triangles.iter().copied().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
     if triangles.is_empty() {
         return Err(AnatomyError::Empty);
     }
     let positions: Vec<Vec3> = mesh.positions.iter().map(|p| Vec3::from(*p)).collect();
     let mut warnings = Vec::new();
+    // A triangle listed twice (either winding) adds no wall, but on an open end's rim it pairs
+    // the rim's edge with itself, so the end's boundary loop never closes and the end is lost.
+    let listed = triangles.len();
+    let mut seen = std::collections::HashSet::with_capacity(listed);
+    triangles.retain(|t| {
+        let mut key = *t;
+        key.sort_unstable();
+        seen.insert(key)
+    });
+    if triangles.len() < listed {
+        warnings.push(format!("{} triangle(s) listed twice were left out", listed - triangles.len()));
+    }
 
     // Open ends, and caps over every boundary loop for the inside test.
     let topology = vena_mesh::Topology::build(positions.len(), &triangles);

@@ -203,3 +203,30 @@ fn holes_in_the_wall_are_capped_not_ends() {
         assert!((inscribed - r).abs() < 0.03 * r);
     }
 }
+
+/// One triangle listed twice on an open end's rim used to lose that end ("the surface encloses no
+/// volume"); the same duplicate mid-wall was harmless. Both now give the tube's own centreline.
+#[test]
+fn a_triangle_listed_twice_on_the_rim_loses_no_end() {
+    let tube = shapes::straight_tube(1.0, 12.0);
+    let clean = compute(&tube);
+    let positions: Vec<Vec3> = tube.positions.iter().map(|p| Vec3::from(*p)).collect();
+    let on_rim = |t: &[u32; 3]| t.iter().any(|&v| positions[v as usize].z.abs() < 1e-6);
+    let rim = tube.triangles.iter().position(on_rim).expect("a triangle on the rim at z = 0");
+    for (k, reversed) in [(rim, false), (rim, true), (tube.triangles.len() / 2, false)] {
+        let mut twice = tube.clone();
+        let mut t = twice.triangles[k];
+        if reversed {
+            t.swap(1, 2);
+        }
+        twice.triangles.push(t);
+        if let Some(g) = twice.groups.last_mut() {
+            g.triangles.end += 1;
+        }
+        let c = centerlines(&twice, &Options::default()).unwrap_or_else(|e| panic!("triangle {k} twice: {e}"));
+        assert_eq!(c.ends.len(), 2, "triangle {k} twice ({reversed}): {:?}", c.ends);
+        let (a, b) = (c.branches[0].length, clean.branches[0].length);
+        assert!((a - b).abs() < 0.01 * b, "length {a} against {b}");
+        assert!(c.warnings.iter().any(|w| w.contains("listed twice")), "{:?}", c.warnings);
+    }
+}
