@@ -150,7 +150,16 @@ fn measure(points: Vec<Vec3>, normal: Vec3) -> Section {
 /// The points where the plane through `at` across `normal` cuts the edges of the loop of
 /// triangles through `at.triangle`.
 fn walk(s: &Surface, at: SurfacePoint, normal: Vec3) -> Result<Vec<Vec3>, MeasureError> {
-    plane_loop(&s.positions, &s.triangles, &s.topology.opposite, at.point, normal, at.triangle).map_err(|e| {
+    let through = |p: Vec3| plane_loop(&s.positions, &s.triangles, &s.topology.opposite, p, normal, at.triangle);
+    // A point on a vertex or an edge (as ParaView's point picking hands out) puts the plane
+    // through a corner of its triangle, which it then only touches: start again from a point a
+    // ten-thousandth of the way into the triangle, which moves the section by nothing that shows.
+    let centroid = s.corners(at.triangle).iter().copied().sum::<Vec3>() / 3.0;
+    let found = match through(at.point) {
+        Err(NoLoop::Touches) => through(at.point.lerp(centroid, 1e-4)),
+        other => other,
+    };
+    found.map_err(|e| {
         MeasureError::NoSection(
             match e {
                 NoLoop::Touches => ": the plane only touches the surface there",

@@ -191,3 +191,23 @@ fn moller_trumbore(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> {
     let t = e2.dot(qv) / det;
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
 }
+
+/// A point on a vertex, as ParaView's point picking hands them out, puts the plane through a
+/// corner of its triangle; it used to fail with "the plane only touches the surface there".
+#[test]
+fn a_section_through_a_mesh_vertex_is_measured() {
+    let r = 2.0;
+    let (p, t) = cylinder(r, 10.0, 96, 40);
+    let surface = Surface::new(&p, &t).unwrap();
+    // Vertex 20 · 96 + 5 is on ring 20, at z = 5; take it in each triangle round it.
+    let v = 20 * 96 + 5;
+    let point = Vec3::from(p[v as usize]);
+    let round: Vec<u32> = (0..t.len() as u32).filter(|&k| t[k as usize].contains(&v)).collect();
+    assert_eq!(round.len(), 6);
+    for triangle in round {
+        let s = section_at(&surface, SurfacePoint { point, triangle }, Vec3::Z)
+            .unwrap_or_else(|e| panic!("from triangle {triangle}: {e}"));
+        assert!((s.diameter - 2.0 * r).abs() < 0.01 * r, "{}", s.diameter);
+        assert!((s.centre.z - 5.0).abs() < 1e-3, "{}", s.centre);
+    }
+}
