@@ -90,21 +90,21 @@ fn print_summary(c: &Centerlines) {
     );
     for (i, e) in c.ends.iter().enumerate() {
         let [x, y, z] = e.position;
-        println!("  end {i}: {:?} at ({x:.3}, {y:.3}, {z:.3}), radius {:.3}", e.kind, e.radius);
+        println!("  end {i}: {:?} at ({}, {}, {}), radius {}", e.kind, g(x), g(y), g(z), g(e.radius));
     }
     for (i, b) in c.branches.iter().enumerate() {
         println!(
-            "  branch {i}: {} -> {}, length {:.3}, tortuosity {:.3}, inscribed radius {:.3} ({:.3}-{:.3}), equivalent radius {:.3} ({:.3}-{:.3})",
+            "  branch {i}: {} -> {}, length {}, tortuosity {:.3}, inscribed radius {} ({}-{}), equivalent radius {} ({}-{})",
             node(b.start),
             node(b.stop),
-            b.length,
+            g(b.length),
             b.tortuosity,
-            b.inscribed_radius.mean,
-            b.inscribed_radius.min,
-            b.inscribed_radius.max,
-            b.equivalent_radius.mean,
-            b.equivalent_radius.min,
-            b.equivalent_radius.max
+            g(b.inscribed_radius.mean),
+            g(b.inscribed_radius.min),
+            g(b.inscribed_radius.max),
+            g(b.equivalent_radius.mean),
+            g(b.equivalent_radius.min),
+            g(b.equivalent_radius.max)
         );
     }
     for (i, f) in c.bifurcations.iter().enumerate() {
@@ -112,12 +112,21 @@ fn print_summary(c: &Centerlines) {
         let angles: Vec<String> =
             f.between_daughters.iter().map(|a| format!("{}-{} {:.1}°", a.a, a.b, a.degrees)).collect();
         println!(
-            "  bifurcation {i}: at ({x:.3}, {y:.3}, {z:.3}), radius {:.3}, daughters {:?}, angles {}",
-            f.radius,
+            "  bifurcation {i}: at ({}, {}, {}), radius {}, daughters {:?}, angles {}",
+            g(x),
+            g(y),
+            g(z),
+            g(f.radius),
             f.daughters,
             angles.join(", ")
         );
     }
+}
+
+/// A length for people: four significant digits whatever the model's units (at micrometre scale
+/// three decimals printed every radius as 0.000).
+fn g(x: f32) -> String {
+    crate::measure::significant(f64::from(x))
 }
 
 pub fn branches(args: &BranchesArgs) -> Result<()> {

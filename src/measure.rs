@@ -40,6 +40,15 @@ fn readable(x: f64) -> String {
     if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) { format!("{x:.3e}") } else { format!("{x:.4}") }
 }
 
+/// `x` to four significant digits: 12.35, 0.001235, 1.235e-7; NaN as "nan".
+pub(crate) fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&magnitude) { format!("{x:.*}", (3 - magnitude).max(0) as usize) } else { format!("{x:.3e}") }
+}
+
 /// Where a point moved when it was snapped onto the surface, computed in float64.
 fn moved_by(given: [f32; 3], onto: Vec3) -> f64 {
     (Vec3::from(given).as_dvec3() - onto.as_dvec3()).length()
@@ -179,4 +188,16 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn four_significant_digits_at_any_scale() {
+        assert_eq!(super::significant(12.3456), "12.35");
+        assert_eq!(super::significant(0.00123456), "0.001235");
+        assert_eq!(super::significant(1.23456e-7), "1.235e-7");
+        assert_eq!(super::significant(123456.0), "123456");
+        assert_eq!(super::significant(0.0), "0");
+    }
 }
