@@ -30,7 +30,11 @@ pub enum ErrorKind {
     NotAFile,
     #[error("the file is empty")]
     Empty,
-    #[error("unrecognised file type{}: Vena reads .obj, .stl, .ply, .vtk and .vtp", extension_hint(.extension))]
+    #[error(
+        "unrecognised file type{}: Vena reads surface models (.obj, .stl, .ply, .vtk, .vtp) and segmentation \
+         volumes (.nii, .nii.gz, .nrrd, .nhdr, .seg.nrrd, .mha, .mhd, .vti)",
+        extension_hint(.extension)
+    )]
     UnknownFormat { extension: Option<String> },
     #[error("'{token}' is not a valid number")]
     BadNumber { token: String },
@@ -58,6 +62,9 @@ pub enum ErrorKind {
 
 fn extension_hint(extension: &Option<String>) -> String {
     match extension {
+        Some(e) if e.eq_ignore_ascii_case("hdr") || e.eq_ignore_ascii_case("img") => {
+            format!(" '.{e}' (an Analyze .hdr/.img pair: save it as NIfTI, .nii, with 3D Slicer or nibabel)")
+        }
         Some(e) => format!(" '.{e}'"),
         None => " (no extension, and the contents match no known format)".to_owned(),
     }

@@ -38,6 +38,10 @@ fn empty_files_and_directories() {
     assert!(matches!(missing.kind, ErrorKind::Io(_)), "{missing}");
     let unknown = error(&write(dir.path(), "notes.txt", b"\x00\x01\x02 not a mesh"));
     assert!(matches!(unknown.kind, ErrorKind::UnknownFormat { .. }), "{unknown}");
+    // The message names every format Vena opens, the volumes too, and what to do with Analyze.
+    assert!(unknown.to_string().contains(".obj") && unknown.to_string().contains(".nii.gz"), "{unknown}");
+    let analyze = error(&write(dir.path(), "head.hdr", b"\x00\x01\x02 not a mesh"));
+    assert!(analyze.to_string().contains("an Analyze .hdr/.img pair: save it as NIfTI"), "{analyze}");
 }
 
 #[test]
