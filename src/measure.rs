@@ -27,17 +27,11 @@ pub fn near_model(what: &str, given: [f32; 3], bounds: &vena_mesh::Bounds) -> Re
         let [x, y, z] = given;
         bail!(
             "{what} {x:?},{y:?},{z:?} is {} from the model, which is {} across: give a point on or near the surface",
-            readable(away),
-            readable(size)
+            significant(away),
+            significant(size)
         );
     }
     Ok(())
-}
-
-/// A length for a message: four decimals where that is readable, else three significant digits
-/// in scientific notation (1.000e30, 2.500e-6).
-fn readable(x: f64) -> String {
-    if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) { format!("{x:.3e}") } else { format!("{x:.4}") }
 }
 
 /// `x` to four significant digits: 12.35, 0.001235, 1.235e-7; NaN as "nan".
@@ -79,14 +73,12 @@ pub fn pick(args: &PickArgs) -> Result<()> {
     let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{}", path.display()))?;
     // Only what the picture shows can be picked: not the clipped side, nor a hidden or fully
     // transparent group, nor anything of a model of opacity 0.
-    let clip = r.clip.map(|c| c.equation());
-    let opacity = crate::render::model_opacity(r)?;
-    let styles = crate::render::group_styles(&path, mesh, r)?;
-    let hit = picker.cast_where(&ray, |triangle, p| {
-        let kept = clip.is_none_or(|[a, b, c, d]| a * p.x + b * p.y + c * p.z + d >= 0.0);
-        let style = mesh.group_of_triangle(triangle).and_then(|g| styles.get(g));
-        kept && opacity > 0.0 && style.is_none_or(|s| s.visible && s.opacity > 0.0)
-    });
+    let mut drawn = options.clone();
+    drawn.clip = r.clip;
+    drawn.opacity = crate::render::model_opacity(r)?;
+    drawn.groups = crate::render::group_styles(&path, mesh, r)?;
+    let visible = vena_render::VisibleSurface::of(mesh, &drawn);
+    let hit = picker.cast_where(&ray, |triangle, p| visible.shows(triangle, p));
     if args.json {
         let out = match hit {
             Some(h) => json!({

@@ -67,42 +67,10 @@ struct Snapshot {
     shapes: Vec<Vec<Vec3>>,
 }
 
-/// What the view draws now, so that clicks land, and marks hide, only on the surface the user
-/// sees: the kept side of the clipping plane, outside the hidden and fully transparent groups.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Drawn {
-    /// The clipping plane's equation (n, −n·p), positive on the kept side.
-    pub clip: Option<[f32; 4]>,
-    /// The triangles not drawn, as the groups' ranges.
-    pub hidden: Vec<std::ops::Range<u32>>,
-    /// The whole model is invisible (opacity 0).
-    pub nothing: bool,
-}
-
-impl Drawn {
-    pub fn of(mesh: &vena_mesh::Mesh, options: &vena_render::RenderOptions) -> Drawn {
-        let hidden = mesh
-            .groups
-            .iter()
-            .zip(&options.groups)
-            .filter(|(_, s)| !s.visible || s.opacity <= 0.0)
-            .map(|(g, _)| g.triangles.clone())
-            .collect();
-        Drawn { clip: options.clip.map(|c| c.equation()), hidden, nothing: options.opacity <= 0.0 }
-    }
-
-    /// Whether `triangle` is drawn at `p`.
-    pub fn shows(&self, triangle: u32, p: Vec3) -> bool {
-        !self.nothing
-            && self.clip.is_none_or(|[a, b, c, d]| a * p.x + b * p.y + c * p.z + d >= 0.0)
-            && !self.hidden.iter().any(|r| r.contains(&triangle))
-    }
-}
-
 #[derive(Default)]
 pub struct Annotations {
     /// What the view draws, for picking (set each frame by the view).
-    pub drawn: Drawn,
+    pub drawn: vena_render::VisibleSurface,
     pub tool: Tool,
     pub landmarks: Vec<Landmark>,
     pub measurements: Vec<Measurement>,

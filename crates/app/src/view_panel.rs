@@ -53,7 +53,7 @@ impl VenaApp {
             input.drag_started = None;
         }
         if let (Some(model), Some(scene)) = (self.models.shown(), &self.scene) {
-            self.annotations.drawn = crate::annotations::Drawn::of(&model.mesh, &self.frame_options(scene, model));
+            self.annotations.drawn = vena_render::VisibleSurface::of(&model.mesh, &self.frame_options(scene, model));
         }
         let message = self.annotate(ui, &response, rect, &mut input);
         if let Some(m) = message {

@@ -15,6 +15,7 @@ pub mod options;
 mod renderer;
 pub mod shaders;
 mod stereo;
+mod visible;
 
 pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext, device_limits};
@@ -25,6 +26,7 @@ pub use options::{
     Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_color, own_group_color,
 };
 pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
+pub use visible::VisibleSurface;
 
 /// What can go wrong while rendering.
 #[derive(Debug, thiserror::Error)]

@@ -5,6 +5,13 @@ use std::path::{Path, PathBuf};
 
 use vena_volume::{ErrorKind, read};
 
+/// Writes `bytes` to `dir/name`; its path.
+fn write_in(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)
 }
@@ -65,11 +72,7 @@ fn nifti_scaling_applies_to_every_voxel() {
 #[test]
 fn bad_headers_are_one_line_errors_before_any_large_allocation() {
     let dir = tempfile::tempdir().unwrap();
-    let write = |name: &str, bytes: &[u8]| {
-        let p = dir.path().join(name);
-        std::fs::write(&p, bytes).unwrap();
-        p
-    };
+    let write = |name: &str, bytes: &[u8]| write_in(dir.path(), name, bytes);
     let nifti = std::fs::read(fixture("nibabel_sform.nii")).unwrap();
     // Absurd dimensions.
     let mut huge = nifti.clone();
@@ -201,11 +204,7 @@ fn a_vti_whose_blocks_claim_more_than_its_extent_is_refused_before_inflating() {
 #[test]
 fn data_that_is_not_a_regular_file_or_skips_past_the_end_is_refused_at_once() {
     let dir = tempfile::tempdir().unwrap();
-    let write = |name: &str, text: &str| {
-        let p = dir.path().join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    };
+    let write = |name: &str, text: &str| write_in(dir.path(), name, text);
     let head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n";
     let fifo = dir.path().join("pipe.raw");
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
@@ -252,11 +251,7 @@ fn data_that_is_not_a_regular_file_or_skips_past_the_end_is_refused_at_once() {
 #[test]
 fn errors_quote_hostile_header_text_escaped_and_short() {
     let dir = tempfile::tempdir().unwrap();
-    let write = |name: &str, bytes: &[u8]| {
-        let p = dir.path().join(name);
-        std::fs::write(&p, bytes).unwrap();
-        p
-    };
+    let write = |name: &str, bytes: &[u8]| write_in(dir.path(), name, bytes);
     let escape = write("escape.nrrd", b"NRRD0004\n\x1b]0;owned\x07\x1b[2J\n\n");
     let e = read(&escape).unwrap_err().to_string();
     assert!(!e.chars().any(char::is_control), "{e:?}");
