@@ -21,6 +21,7 @@ pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Cent
     let options = Options {
         ends: ends.ends.as_ref().map(|p| p.0.clone()),
         source: ends.source,
+        max_voxels: ends.max_voxels.unwrap_or(0),
         progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
         ..Options::default()
     };
@@ -156,8 +157,8 @@ pub fn regroup(input: &Path, mesh: &Mesh, groups: crate::cli::Groups) -> Result<
         crate::cli::Groups::File => return Ok(None),
         crate::cli::Groups::Parts => Labels::parts(mesh),
         crate::cli::Groups::Branches => {
-            let c = compute(input, mesh, &EndsArgs { ends: None, source: None })?;
-            Labels::numbered(c.triangle_branches(mesh), "branch")
+            let c = compute(input, mesh, &EndsArgs { ends: None, source: None, max_voxels: None })?;
+            vena_anatomy::branch_labels(&c.triangle_branches(mesh))
         }
     };
     Ok(Some(apply(mesh, &labels).0))
@@ -172,7 +173,7 @@ pub fn fields(input: &Path, mesh: &Mesh, names: &[SurfaceField]) -> Result<Vec<v
         .any(|n| matches!(n, SurfaceField::MeanCurvature | SurfaceField::GaussianCurvature))
         .then(|| vena_mesh::fields::curvatures(mesh));
     let vessel = if names.iter().any(|n| n.needs_centerlines()) {
-        let c = compute(input, mesh, &EndsArgs { ends: None, source: None })?;
+        let c = compute(input, mesh, &EndsArgs { ends: None, source: None, max_voxels: None })?;
         Some(c.vertex_fields(mesh))
     } else {
         None

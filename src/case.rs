@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use vena_cases::{CaseStore, Landmark, Library, NewCase};
+use vena_cases::{CaseStore, Landmark, Library, NewCase, NewFile};
 
 use crate::cli::{CaseArgs, CaseCommand, LoadArgs};
 
@@ -46,8 +46,8 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             let new = NewCase {
                 name,
                 fields: fields.iter().cloned().collect::<BTreeMap<_, _>>(),
-                notes: note.iter().cloned().collect(),
-                files: files.iter().map(|f| (f.clone(), *link)).collect(),
+                notes: note.iter().map(|n| n.as_str().into()).collect(),
+                files: files.iter().map(|f| NewFile { path: f.clone(), link: *link, ..Default::default() }).collect(),
                 ..Default::default()
             };
             let id = lib.add_case(&new)?;
@@ -123,7 +123,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             say!("saved the note to case {id}");
         }
         CaseCommand::Landmark { id, at, label, comment, no_snap } => {
-            let position = if *no_snap { at.map(f64::from) } else { snap(&lib, *id, *at)? };
+            let position = if *no_snap { *at } else { snap(&lib, *id, at.map(|v| v as f32))? };
             lib.add_landmark(*id, &Landmark { label: label.clone(), comment: comment.clone(), position, file: 0 })?;
             say!("saved landmark {label} at {:.4}, {:.4}, {:.4} to case {id}", position[0], position[1], position[2]);
         }
@@ -134,15 +134,13 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             for s in &got.skipped {
                 eprintln!("vena: {}: left out: {s}", file.display());
             }
-            let mut annotations = vena_cases::Annotations {
-                landmarks: case.landmarks,
-                measurements: case.measurements,
-                views: case.views,
-                thumbnail: None,
+            // Appended in one change: a landmark saved meanwhile by another command stays.
+            let added = vena_cases::Annotations {
+                landmarks: got.landmarks.clone(),
+                measurements: got.lines.clone(),
+                ..Default::default()
             };
-            annotations.landmarks.extend(got.landmarks.iter().cloned());
-            annotations.measurements.extend(got.lines.iter().cloned());
-            lib.save_annotations(*id, &annotations)?;
+            lib.add_annotations(*id, &added)?;
             say!(
                 "saved {} landmarks and {} lines from {} to case {id}",
                 got.landmarks.len(),
@@ -162,7 +160,12 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             let id = vena_cases::exchange::import(&mut lib, dir)?;
             say!("{id}");
         }
-        CaseCommand::Check => {
+        CaseCommand::Check { clean } => {
+            if *clean {
+                for line in lib.clean()? {
+                    say!("{line}");
+                }
+            }
             let r = lib.check()?;
             for p in &r.problems {
                 say!("{p}");
@@ -187,6 +190,8 @@ fn snap(lib: &Library, id: i64, at: [f32; 3]) -> Result<[f64; 3]> {
         file_normals: true,
         label: None,
         level: None,
+        labels: false,
+        grey: false,
         smooth: vena_volume::surface::DEFAULT_SMOOTHING,
         decimate: None,
     };

@@ -147,8 +147,9 @@ pub enum CaseCommand {
     /// Add a landmark (snapped to the case's model) to a case.
     Landmark {
         id: i64,
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        at: [f32; 3],
+        /// The point, x,y,z in the model's units (kept as written with --no-snap).
+        #[arg(long, value_parser = parse_point64, allow_hyphen_values = true)]
+        at: [f64; 3],
         #[arg(long)]
         label: String,
         #[arg(long, default_value = "")]
@@ -165,8 +166,13 @@ pub enum CaseCommand {
     Export { id: i64, dir: PathBuf },
     /// Add a case from a directory `case export` wrote; prints its id.
     Import { dir: PathBuf },
-    /// Check the database's integrity and every stored file's hash.
-    Check,
+    /// Check the database's integrity, every file's hash, unused stored files and partial
+    /// copies left by interrupted adds.
+    Check {
+        /// Remove stored files no case uses and partial copies whose writer is gone, then check.
+        #[arg(long)]
+        clean: bool,
+    },
 }
 
 fn parse_key_value(s: &str) -> Result<(String, String), String> {
@@ -186,6 +192,10 @@ pub struct EndsArgs {
     /// A point at the inlet, x,y,z: the source is the end nearest it (default: the largest end).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
     pub source: Option<[f32; 3]>,
+    /// The most voxels the search grid may have (default 12000000, about 170 MB; 14 bytes each):
+    /// raise it when a vessel is thin for the model's extent and the grid is refused as too coarse.
+    #[arg(long, value_name = "N")]
+    pub max_voxels: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -244,13 +254,22 @@ fn parse_range(s: &str) -> Result<[f32; 2], String> {
 }
 
 fn parse_point(s: &str) -> Result<[f32; 3], String> {
-    let v: Vec<f32> = s
+    parse_xyz(s)
+}
+
+/// A point kept in double precision (a landmark given as 0.1 is stored as 0.1).
+fn parse_point64(s: &str) -> Result<[f64; 3], String> {
+    parse_xyz(s)
+}
+
+fn parse_xyz<T: std::str::FromStr + Into<f64> + Copy>(s: &str) -> Result<[T; 3], String> {
+    let v: Vec<T> = s
         .split(',')
-        .map(|c| c.trim().parse::<f32>())
+        .map(|c| c.trim().parse::<T>())
         .collect::<Result<_, _>>()
         .map_err(|_| format!("'{s}' is not x,y,z"))?;
     match v[..] {
-        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        [x, y, z] if v.iter().all(|&c| c.into().is_finite()) => Ok([x, y, z]),
         _ => Err(format!("'{s}' is not x,y,z (three finite numbers)")),
     }
 }
@@ -321,6 +340,13 @@ pub struct LoadArgs {
     /// image: halfway between its least and greatest value).
     #[arg(long, value_name = "X", allow_hyphen_values = true, value_parser = parse_level)]
     pub level: Option<f32>,
+    /// A volume: read its values as labels, one surface each (default: as the file and its values
+    /// say, which `vena info` tells).
+    #[arg(long, conflicts_with_all = ["grey", "level"])]
+    pub labels: bool,
+    /// A volume: read it as a grey-level image, one surface at --level.
+    #[arg(long, conflicts_with = "label")]
+    pub grey: bool,
     /// A volume: smoothing passes over its surfaces (0: the voxels' faces; at most 1000).
     #[arg(long, value_name = "ITERATIONS", default_value_t = vena_volume::surface::DEFAULT_SMOOTHING,
           value_parser = clap::value_parser!(u32).range(0..=1000))]

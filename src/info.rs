@@ -166,15 +166,30 @@ fn vec3(v: [f32; 3]) -> String {
     format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])
 }
 
+/// Text from a file (group, array and segment names) as it may be printed: control characters
+/// escaped, at most 200 characters (the whole description, with every label, may be longer).
+fn shown(text: &str, max: usize) -> String {
+    vena_mesh::text::printable(text, max)
+}
+
 fn print_text(r: &Report) {
-    println!("{}", r.file);
+    println!("{}", shown(&r.file, 4096));
     let size = if r.file_size > 0 { format!(", {:.1} kB", r.file_size as f64 / 1e3) } else { String::new() };
-    println!("  format       {}{size}, loaded in {:.1} ms (+{:.1} ms analysis)", r.format, r.load_ms, r.analysis_ms);
+    println!(
+        "  format       {}{size}, loaded in {:.1} ms (+{:.1} ms analysis)",
+        shown(&r.format, 64 * 1024),
+        r.load_ms,
+        r.analysis_ms
+    );
     println!("  vertices     {}", vena_mesh::stats::thousands(r.vertices as u64));
     println!("  triangles    {}", vena_mesh::stats::thousands(r.triangles as u64));
     println!("  groups       {}", r.groups.len());
     for g in r.groups.iter().take(40) {
-        println!("               {} ({} triangles)", g.name, vena_mesh::stats::thousands(g.triangles as u64));
+        println!(
+            "               {} ({} triangles)",
+            shown(&g.name, 200),
+            vena_mesh::stats::thousands(g.triangles as u64)
+        );
     }
     if r.groups.len() > 40 {
         println!("               … and {} more", r.groups.len() - 40);
@@ -188,7 +203,7 @@ fn print_text(r: &Report) {
             let range = a.range.map_or_else(|| "no finite value".to_owned(), |[lo, hi]| format!("{lo} to {hi}"));
             println!(
                 "               {} ({} component{}, {range})",
-                a.name,
+                shown(&a.name, 200),
                 a.components,
                 if a.components == 1 { "" } else { "s" }
             );

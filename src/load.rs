@@ -70,6 +70,11 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
     let options = vena_volume::SurfaceOptions {
         label: args.label,
         level: args.level,
+        reading: match (args.labels, args.grey) {
+            (true, _) => vena_volume::Reading::Labels,
+            (_, true) => vena_volume::Reading::Grey,
+            _ => vena_volume::Reading::Auto,
+        },
         smooth: args.smooth,
         decimate: args.decimate,
         progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),

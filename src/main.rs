@@ -34,10 +34,25 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("vena: {e:#}");
+            eprintln!("vena: {}", one_line(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error and its causes on one line, leaving out a cause the line already says (an error
+/// that quotes its source would otherwise print it twice: "…: File exists (os error 17): File
+/// exists (os error 17)").
+fn one_line(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    text
 }
 
 /// Mesa's device-select Vulkan layer connects to Wayland while listing GPUs, and libwayland

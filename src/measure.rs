@@ -119,9 +119,13 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
     if let Some(at) = args.at {
         let (point, moved) = snap(at);
         let surface = surface()?;
-        let centre = crate::anatomy::compute(&args.file, mesh, &crate::cli::EndsArgs { ends: None, source: None })
-            .ok()
-            .and_then(|c| c.tangent_near(point.point));
+        let centre = crate::anatomy::compute(
+            &args.file,
+            mesh,
+            &crate::cli::EndsArgs { ends: None, source: None, max_voxels: None },
+        )
+        .ok()
+        .and_then(|c| c.tangent_near(point.point));
         let axis = centre.map(|(tangent, _)| tangent);
         let section = vena_measure::diameter_section(&surface, point, axis);
         let how = if axis.is_some() { "across the centreline" } else { "the least-area plane (no centreline)" };

@@ -602,10 +602,18 @@ fn a_segmentation_volume_opens_as_one_surface_per_label_everywhere_a_mesh_goes()
         "LPS",
         "label 1: 76 voxels",
         "label 2: 36 voxels",
+        "read as a label map: 2 distinct whole values",
         "closed",
     ] {
         assert!(said.contains(part), "'{part}' in {said}");
     }
+    // --grey reads the same file as an image: one surface at the level.
+    let out = vena(&["info", s(&nii), "--grey"]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && said.contains("NIfTI image") && said.contains("read as a grey-level image, as asked"),
+        "{said}"
+    );
     let dir = tempfile::tempdir().unwrap();
     let obj = dir.path().join("two.obj");
     let out = vena(&["convert", s(&nii), s(&obj), "--label", "2", "--smooth", "10"]);
@@ -705,4 +713,21 @@ fn headless_commands_say_nothing_of_a_missing_desktop_session() {
     assert!(run.status.success(), "{err}");
     assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
     assert_eq!(err.lines().count(), 1, "one line, the picture written: {err}");
+}
+
+/// A segment name from a file cannot act on the terminal: `vena info` escapes it.
+#[test]
+fn info_escapes_names_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let seg = dir.path().join("hostile.seg.nrrd");
+    let mut bytes = b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\
+        Segment0_Name:=vein\x1b]0;owned\x07\x1b[2J\nSegment0_LabelValue:=1\n\n"
+        .to_vec();
+    bytes.extend_from_slice(&[1, 1, 1, 1, 1, 1, 1, 1]);
+    std::fs::write(&seg, bytes).unwrap();
+    let out = vena(&["info", s(&seg)]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(said.contains("vein\\u{1b}]0;owned"), "{said}");
+    assert!(!said.chars().any(|c| c.is_control() && c != '\n'), "{said:?}");
 }

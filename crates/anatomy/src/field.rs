@@ -83,7 +83,9 @@ pub fn compute(
         SurfaceField::MeanCurvature => vena_mesh::fields::curvatures(mesh).0,
         SurfaceField::GaussianCurvature => vena_mesh::fields::curvatures(mesh).1,
         SurfaceField::Radius => vessel(mesh)?.0,
-        SurfaceField::Branch => vessel(mesh)?.1.into_iter().map(|b| b as f32).collect(),
+        SurfaceField::Branch => {
+            vessel(mesh)?.1.into_iter().map(|b| if b == crate::NO_BRANCH { f32::NAN } else { b as f32 }).collect()
+        }
     })
 }
 

@@ -102,16 +102,19 @@ impl Grid {
     /// The inside voxel nearest `p` within `reach` (world units), if any.
     pub fn nearest_inside(&self, p: Vec3, reach: f32) -> Option<usize> {
         let c = ((p - self.origin) / self.voxel).round();
-        let r = (reach / self.voxel).ceil() as i64 + 1;
+        let r = ((reach / self.voxel).ceil() + 1.0).min(1e9) as i64;
+        // The search box, clipped to the grid: however large the reach, the work is bounded by it.
+        let span = |axis: usize, centre: f32| {
+            let centre = (centre as f64).clamp(-1e12, 1e12) as i64;
+            let lo = (centre - r).max(0);
+            let hi = (centre + r).min(self.dims[axis] as i64 - 1);
+            lo..=hi
+        };
         let mut best: Option<(f32, usize)> = None;
-        for dz in -r..=r {
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    let q = [c.x as i64 + dx, c.y as i64 + dy, c.z as i64 + dz];
-                    if q.iter().zip(self.dims).any(|(&v, d)| v < 0 || v >= d as i64) {
-                        continue;
-                    }
-                    let i = self.index(q.map(|v| v as usize));
+        for z in span(2, c.z) {
+            for y in span(1, c.y) {
+                for x in span(0, c.x) {
+                    let i = self.index([x as usize, y as usize, z as usize]);
                     if !self.inside[i] {
                         continue;
                     }

@@ -20,8 +20,10 @@
 mod ends;
 mod error;
 pub mod field;
+mod frame;
 mod grid;
 mod output;
+mod parts;
 mod paths;
 mod refine;
 mod surface;
@@ -38,7 +40,8 @@ use vena_mesh::Mesh;
 
 pub use ends::{End, EndKind};
 pub use error::AnatomyError;
-pub use output::{branch_groups, centerline_polydata, surface_polydata};
+pub use output::{NO_BRANCH, branch_groups, branch_labels, centerline_polydata, surface_polydata};
+pub use parts::Part;
 pub use tree::{Bifurcation, Branch, DaughterAngle, Node, ParentAngle, Range};
 
 use grid::Grid;
@@ -89,15 +92,40 @@ pub struct Centerlines {
     pub voxel: f32,
     /// Ends that could not be joined, small holes that were capped, and the like.
     pub warnings: Vec<String>,
+    /// The model's connected parts, largest first: each gets a tree of its own (a vessel does
+    /// not get the numbers of another it does not touch), or a reason it has none.
+    pub parts: Vec<Part>,
 }
 
 /// Below this fraction of the largest opening's radius a boundary loop is a hole in the wall (it is
 /// capped for the inside test) rather than a vessel end.
 const HOLE_FRACTION: f32 = 0.1;
 
-/// Computes the centrelines of `mesh` (an outward-facing surface; open ends are found and capped).
+/// Computes the centrelines of `mesh` (an outward-facing surface; open ends are found and capped):
+/// one tree for each connected part, each worked on in its own frame ([`frame`]).
 pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyError> {
+    parts::centerlines(mesh, options)
+}
+
+/// Positions of a part worked on in its frame are float32 differences from its centre; the
+/// model's own float32 coordinates are `quantum` apart at their farthest from the origin.
+pub(crate) fn in_frame(
+    mesh: &Mesh,
+    options: &Options,
+    frame: &frame::Frame,
+    quantum: f32,
+) -> Result<Centerlines, AnatomyError> {
     let cancel = Cancel(options.cancel.clone());
+    let model_size = {
+        let b = mesh.bounds();
+        (b.max - b.min).length()
+    };
+    // Points in messages are in the model's coordinates, not the frame's (what the frame's
+    // rounding leaves of a zero is shown as zero).
+    let at = |p: [f32; 3]| {
+        let [x, y, z] = frame.to_world(p).map(|c| if c.abs() < 1e-5 * model_size { 0.0 } else { c });
+        format!("({}, {}, {})", error::g(x), error::g(y), error::g(z))
+    };
     let progress = |stage: &'static str, f: f32| {
         if let Some(p) = &options.progress {
             p(stage, f);
@@ -152,32 +180,69 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
     if found.is_empty() {
         found = ends::planar_groups(mesh);
     }
-    if found.is_empty() {
-        found = ends::flat_caps(&positions, &triangles, &topology);
+    // Caps are looked for beside open ends too: a tube cut open at one end and capped at the
+    // other has both.
+    let open = found.len();
+    for cap in ends::flat_caps(&positions, &triangles, &topology) {
+        let c = Vec3::from(cap.position);
+        let known = found.iter().any(|e| (Vec3::from(e.position) - c).length() <= 1.5 * e.radius.max(cap.radius));
+        if !known {
+            found.push(cap);
+        }
     }
+    if open > 0 && found.len() > open {
+        warnings
+            .push(format!("{} flat cap(s) were taken as vessel ends beside {open} open end(s)", found.len() - open));
+    }
+    let closed_without_ends = found.is_empty() && loops.is_empty() && options.ends.is_none();
     cancel.check()?;
     progress("capping", 0.05);
     let surface = Surface::new(&mesh.positions, &triangles, topology)?;
 
-    // Given ends: snapped to the open end they lie in, or else to the surface.
+    // Given ends: snapped to the open end they lie in, or else to the surface; a snap further
+    // than a hundredth of the model's size is said, and two that land on one end are refused.
     let mut all_ends = match &options.ends {
-        Some(given) => given
-            .iter()
-            .map(|&g| {
+        Some(given) => {
+            let mut ends: Vec<End> = Vec::with_capacity(given.len());
+            let mut snapped_to: Vec<Option<usize>> = Vec::with_capacity(given.len());
+            for (k, &g) in given.iter().enumerate() {
                 let g = Vec3::from(g);
-                let near =
-                    found.iter().filter(|e| (Vec3::from(e.position) - g).length() <= 1.5 * e.radius).min_by(|a, b| {
+                let near = found
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, e)| (Vec3::from(e.position) - g).length() <= 1.5 * e.radius)
+                    .min_by(|(_, a), (_, b)| {
                         (Vec3::from(a.position) - g).length().total_cmp(&(Vec3::from(b.position) - g).length())
                     });
-                match near {
-                    Some(e) => e.clone(),
+                let (end, moved, which) = match near {
+                    Some((i, e)) => (e.clone(), (Vec3::from(e.position) - g).length(), Some(i)),
                     None => {
                         let (_, q) = surface.closest(g);
-                        End { position: q.to_array(), normal: [0.0; 3], radius: f32::NAN, kind: EndKind::Given }
+                        let end =
+                            End { position: q.to_array(), normal: [0.0; 3], radius: f32::NAN, kind: EndKind::Given };
+                        (end, (q - g).length(), None)
                     }
+                };
+                if let Some(i) = which
+                    && let Some(first) = snapped_to.iter().position(|s| *s == Some(i))
+                {
+                    return Err(AnatomyError::SameEnd { first: first + 1, second: k + 1, at: at(end.position) });
                 }
-            })
-            .collect(),
+                if moved > 0.01 * model_size {
+                    let onto = if which.is_some() { "the open end it lies in" } else { "the nearest surface point" };
+                    warnings.push(format!(
+                        "given end {} at {} was moved {} onto {onto}, {}",
+                        k + 1,
+                        at(g.to_array()),
+                        error::g(moved),
+                        at(end.position)
+                    ));
+                }
+                snapped_to.push(which);
+                ends.push(end);
+            }
+            ends
+        }
         None => found,
     };
 
@@ -206,12 +271,41 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
         .abs()
         / 6.0;
     let typical = (2.0 * enclosed / mesh.area().max(f64::MIN_POSITIVE)) as f32;
-    let target = if smallest.is_finite() { smallest / 5.0 } else { typical / 5.0 };
+    let reference = if smallest.is_finite() { smallest } else { typical };
+    // NaN (no finite radius) counts as too coarse.
+    let limit = QUANTUM_FRACTION * reference;
+    if !matches!(quantum.partial_cmp(&limit), Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)) {
+        return Err(AnatomyError::Imprecise { quantum, radius: reference });
+    }
+    // A closed surface with a handle (a torus, a ring) and no ends has no tree to find: its
+    // skeleton is a loop, and tips on it are arbitrary.
+    let genus = genus(capped_positions.len(), &capped);
+    if closed_without_ends && genus > 0 {
+        return Err(AnatomyError::NoTree { genus });
+    }
+    if genus > 0 {
+        warnings.push(format!(
+            "the surface has {genus} loop(s) (a vessel that joins itself, or walls that touch): \
+             the tree cuts each loop at one place"
+        ));
+    }
+    let target = reference / 5.0;
     let mut voxel = target.min((volume / 1.0e5).cbrt()).max((volume / max_voxels as f32).cbrt());
     let mut dims = Grid::dims_for(lo, hi, voxel);
     while dims.iter().product::<usize>() > max_voxels {
         voxel *= 1.05;
         dims = Grid::dims_for(lo, hi, voxel);
+    }
+    // Coarser than half the smallest radius, a path can cross from one wall to the next.
+    if voxel > 0.5 * reference {
+        return Err(AnatomyError::TooCoarse { voxel, radius: reference, limit: max_voxels });
+    }
+    if voxel > reference / 3.0 {
+        warnings.push(format!(
+            "the grid's voxel ({voxel:.4}) is more than a third of the smallest vessel radius ({reference:.4}), \
+             because the grid is limited to {max_voxels} voxels: the line may cut corners where walls are close; \
+             raise the limit (--max-voxels) for a finer grid"
+        ));
     }
     progress("voxelising", 0.1);
     let grid = Grid::build(&capped_positions, &capped, lo, voxel, dims, &cancel)?;
@@ -253,13 +347,25 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
     let source = match options.source {
         Some(s) => {
             let s = Vec3::from(s);
-            (0..all_ends.len())
+            let nearest = (0..all_ends.len())
                 .min_by(|&a, &b| {
                     (Vec3::from(all_ends[a].position) - s)
                         .length()
                         .total_cmp(&(Vec3::from(all_ends[b].position) - s).length())
                 })
-                .unwrap_or(0)
+                .unwrap_or(0);
+            let e = &all_ends[nearest];
+            let off = (Vec3::from(e.position) - s).length();
+            let within = if e.radius.is_finite() { 2.0 * e.radius } else { 0.01 * model_size };
+            if off > within {
+                warnings.push(format!(
+                    "the source point {} is on no end: the nearest end, end {nearest} at {}, {} away, is the source",
+                    at(s.to_array()),
+                    at(e.position),
+                    error::g(off)
+                ));
+            }
+            nearest
         }
         None => (0..all_ends.len())
             .filter(|&i| end_voxels[i].is_some())
@@ -280,8 +386,8 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
         match v.and_then(|v| search.path_to(v)) {
             Some(path) if path.len() >= 2 => voxel_paths.push((i, path)),
             _ => warnings.push(format!(
-                "end {i} at ({:.4}, {:.4}, {:.4}) cannot be reached from the source inside the surface",
-                all_ends[i].position[0], all_ends[i].position[1], all_ends[i].position[2]
+                "end {i} at {} cannot be reached from the source inside the surface",
+                at(all_ends[i].position)
             )),
         }
     }
@@ -444,7 +550,29 @@ pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, Anatom
         })
         .collect();
     progress("done", 1.0);
-    Ok(Centerlines { ends: all_ends, source, branches, bifurcations, voxel, warnings })
+    Ok(Centerlines { ends: all_ends, source, branches, bifurcations, voxel, warnings, parts: Vec::new() })
+}
+
+/// How far apart float32 coordinates may be, as a fraction of the smallest vessel radius,
+/// before the shape is lost in rounding.
+const QUANTUM_FRACTION: f32 = 0.02;
+
+/// The genus of a closed surface, from its Euler characteristic V − E + F = 2 − 2g (0 where the
+/// mesh is not a closed 2-manifold, which this count cannot tell).
+fn genus(vertices: usize, triangles: &[[u32; 3]]) -> u32 {
+    let mut used = vec![false; vertices];
+    let mut edges = std::collections::HashSet::with_capacity(triangles.len() * 3 / 2);
+    for t in triangles {
+        for k in 0..3 {
+            used[t[k] as usize] = true;
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    let v = used.iter().filter(|&&u| u).count() as i64;
+    let chi = v - edges.len() as i64 + triangles.len() as i64;
+    // Every edge of a closed 2-manifold has two triangles: 3F = 2E.
+    if 3 * triangles.len() != 2 * edges.len() || chi > 2 || chi % 2 != 0 { 0 } else { ((2 - chi) / 2) as u32 }
 }
 
 impl Centerlines {
@@ -465,12 +593,14 @@ impl Centerlines {
         best
     }
 
-    /// All branches as one polyline shape (parry3d, with its hierarchy) and the branch of each segment.
-    fn polyline(&self) -> Option<(parry3d::shape::Polyline, Vec<u32>)> {
+    /// The given branches as one polyline shape (parry3d, with its hierarchy) and the branch of
+    /// each segment.
+    fn polyline(&self, branches: std::ops::Range<usize>) -> Option<(parry3d::shape::Polyline, Vec<u32>)> {
         let mut vertices = Vec::new();
         let mut segments = Vec::new();
         let mut owner = Vec::new();
-        for (b, branch) in self.branches.iter().enumerate() {
+        for b in branches {
+            let branch = &self.branches[b];
             let first = vertices.len() as u32;
             vertices.extend(branch.points.iter().map(|p| surface::to_parry(Vec3::from(*p))));
             for k in 1..branch.points.len() as u32 {
@@ -481,31 +611,71 @@ impl Centerlines {
         (!segments.is_empty()).then(|| (parry3d::shape::Polyline::new(vertices, Some(segments)), owner))
     }
 
-    /// The nearest centreline to each point: its distance and its branch.
-    fn nearest(&self, points: impl IndexedParallelIterator<Item = Vec3>) -> Vec<(f32, u32)> {
+    /// For each point of `mesh` (a vertex, or a triangle's centroid with `per_triangle`): the
+    /// distance to the nearest centreline of its own part, and that centreline's branch (NaN and
+    /// [`NO_BRANCH`] on a part without a tree). When `mesh` is not the one the centrelines were
+    /// made of (its parts differ), the nearest of all.
+    fn nearest(&self, mesh: &Mesh, per_triangle: bool) -> Vec<(f32, u32)> {
         use parry3d::query::PointQueryWithLocation;
-        let Some((line, owner)) = self.polyline() else { return vec![(f32::NAN, 0); points.len()] };
-        points
-            .map(|p| {
+        let point_of = |i: usize| -> Vec3 {
+            if per_triangle {
+                mesh.triangles[i].iter().map(|&v| Vec3::from(mesh.positions[v as usize])).sum::<Vec3>() / 3.0
+            } else {
+                Vec3::from(mesh.positions[i])
+            }
+        };
+        let count = if per_triangle { mesh.triangles.len() } else { mesh.positions.len() };
+        // Which part each point is on, when the parts are those the centrelines were made of.
+        let components = vena_mesh::topology::Components::compute(mesh.positions.len(), &mesh.triangles);
+        let sizes = components.sizes();
+        let same = self.parts.len() == components.count as usize
+            && self.parts.iter().all(|p| sizes.get(p.component as usize) == Some(&(p.triangles as u64)));
+        let mut lines: Vec<Option<(parry3d::shape::Polyline, Vec<u32>)>> = Vec::new();
+        let mut line_of_component = vec![0usize; components.count as usize];
+        if same {
+            for p in &self.parts {
+                line_of_component[p.component as usize] = lines.len();
+                lines.push(self.polyline(p.first_branch..p.first_branch + p.branch_count));
+            }
+        } else {
+            lines.push(self.polyline(0..self.branches.len()));
+        }
+        let part_of: Vec<u32> = if same && per_triangle {
+            components.triangle_labels.clone()
+        } else if same {
+            let mut of = vec![0u32; mesh.positions.len()];
+            for (t, tri) in mesh.triangles.iter().enumerate() {
+                for &v in tri {
+                    of[v as usize] = components.triangle_labels[t];
+                }
+            }
+            of
+        } else {
+            Vec::new()
+        };
+        (0..count)
+            .into_par_iter()
+            .map(|i| {
+                let line = if same { &lines[line_of_component[part_of[i] as usize]] } else { &lines[0] };
+                let Some((line, owner)) = line else { return (f32::NAN, NO_BRANCH) };
+                let p = point_of(i);
                 let (projection, (segment, _)) = line.project_local_point_and_get_location(surface::to_parry(p), false);
                 let d = (surface::from_parry(projection.point) - p).length();
-                (d, owner.get(segment as usize).copied().unwrap_or(0))
+                (d, owner.get(segment as usize).copied().unwrap_or(NO_BRANCH))
             })
             .collect()
     }
 
     /// The branch nearest each triangle of `mesh` (by its centroid): the surface split by branch.
+    /// [`NO_BRANCH`] on a part without a tree.
     pub fn triangle_branches(&self, mesh: &Mesh) -> Vec<u32> {
-        let centroids = mesh
-            .triangles
-            .par_iter()
-            .map(|t| t.iter().map(|&i| Vec3::from(mesh.positions[i as usize])).sum::<Vec3>() / 3.0);
-        self.nearest(centroids).into_iter().map(|(_, b)| b).collect()
+        self.nearest(mesh, true).into_iter().map(|(_, b)| b).collect()
     }
 
     /// Per vertex of `mesh`: the distance to the nearest centreline (the local radius of the
-    /// vessel the vertex is on) and that centreline's branch.
+    /// vessel the vertex is on) and that centreline's branch; NaN and [`NO_BRANCH`] on a part
+    /// without a tree.
     pub fn vertex_fields(&self, mesh: &Mesh) -> (Vec<f32>, Vec<u32>) {
-        self.nearest(mesh.positions.par_iter().map(|p| Vec3::from(*p))).into_iter().unzip()
+        self.nearest(mesh, false).into_iter().unzip()
     }
 }

@@ -45,9 +45,24 @@ pub fn surface_polydata(mesh: &Mesh, branch_of_triangle: &[u32]) -> PolyData {
     data
 }
 
+/// The branch of a triangle on a part of the model that has no tree (`BranchId` −1 in files).
+pub const NO_BRANCH: u32 = u32::MAX;
+
+/// One group per branch ("branch 0", "branch 1", …), and "no centreline" for the triangles of a
+/// part without a tree.
+pub fn branch_labels(branch_of_triangle: &[u32]) -> vena_mesh::regroup::Labels {
+    let count = branch_of_triangle.iter().copied().filter(|&b| b != NO_BRANCH).max().map_or(0, |m| m + 1);
+    let labels: Vec<u32> = branch_of_triangle.iter().map(|&b| if b == NO_BRANCH { count } else { b }).collect();
+    let mut names: Vec<String> = (0..count).map(|k| format!("branch {k}")).collect();
+    if branch_of_triangle.contains(&NO_BRANCH) {
+        names.push("no centreline".to_owned());
+    }
+    vena_mesh::regroup::Labels { labels, names }
+}
+
 /// The surface with its triangles regrouped, one group per branch ("branch 0", "branch 1", …).
 pub fn branch_groups(mesh: &Mesh, branch_of_triangle: &[u32]) -> Mesh {
-    let labels = vena_mesh::regroup::Labels::numbered(branch_of_triangle.to_vec(), "branch");
+    let labels = branch_labels(branch_of_triangle);
     let (mut grouped, _) = vena_mesh::regroup::apply(mesh, &labels);
     grouped.warnings.clear();
     grouped

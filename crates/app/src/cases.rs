@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use vena_cases::{Annotations, Case, CaseId, CaseStore, CaseSummary, Library, NewCase, SavedView};
+use vena_cases::{Annotations, Case, CaseId, CaseStore, CaseSummary, Library, NewCase, NewFile, SavedView};
 
 use crate::app::VenaApp;
 use crate::loader::{Job, JobError};
@@ -94,7 +94,8 @@ impl Cases {
         self.job = Some(Job::spawn("the new case", "Copying the model into the library", ctx.clone(), move |_, _| {
             let mut lib =
                 Library::open(&dir.map_err(JobError::Failed)?).map_err(|e| JobError::Failed(e.to_string()))?;
-            let new = NewCase { name: name.clone(), files: vec![(path, false)], annotations, ..Default::default() };
+            let new =
+                NewCase { name: name.clone(), files: vec![NewFile::copy(path)], annotations, ..Default::default() };
             let id = lib.add_case(&new).map_err(|e| JobError::Failed(format!("No case made: {e}.")))?;
             Ok(Arrived::Made(id, name))
         }));

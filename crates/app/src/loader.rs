@@ -355,7 +355,7 @@ pub fn regroup(
                     Grouping::Branches => {
                         let c = centerlines.ok_or_else(|| JobError::Failed("No centrelines to group by.".into()))?;
                         progress.set("Finding each triangle's branch", 0.1);
-                        regroup::Labels::numbered(c.triangle_branches(&mesh), "branch")
+                        vena_anatomy::branch_labels(&c.triangle_branches(&mesh))
                     }
                     _ => {
                         progress.set("Finding the connected parts", 0.1);

@@ -32,7 +32,7 @@ fn main() {
                 ("tag".to_owned(), if k % 100 == 0 { "stenosis".into() } else { "routine".into() }),
             ]
             .into(),
-            notes: vec![format!("Jugular veins reviewed, note {k}")],
+            notes: vec![format!("Jugular veins reviewed, note {k}").into()],
             ..Default::default()
         };
         lib.add_case(&new).unwrap();
@@ -54,7 +54,7 @@ fn main() {
     let id = lib
         .add_case(&NewCase {
             name: "with landmarks".into(),
-            files: vec![(model.clone().into(), false)],
+            files: vec![vena_cases::NewFile::copy(&model)],
             annotations: Annotations { landmarks, ..Default::default() },
             ..Default::default()
         })

@@ -18,6 +18,11 @@ pub enum CaseError {
         "'{name}' was linked at {path}, which is missing or moved: put it back or add it again (the case's annotations are kept)"
     )]
     Missing { name: String, path: PathBuf },
+    #[error(
+        "'{name}' linked at {path} has changed since it was added (its hash is {found}, not {expected}): \
+         add it again to use the new file"
+    )]
+    Changed { name: String, path: PathBuf, expected: String, found: String },
     #[error("the library at {path} was made by a newer Vena (schema {found}; this one knows up to {known})")]
     Newer { path: PathBuf, found: i64, known: i64 },
     #[error("{0}")]

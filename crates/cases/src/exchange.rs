@@ -8,7 +8,8 @@
 //! lines.mrk.json       the straight distances as Slicer lines
 //! ```
 //!
-//! `case.json` (`"format": "vena-case"`, `"version": 1`): `name`; `fields` (string → string);
+//! `case.json` (`"format": "vena-case"`, `"version": 1`): `name`; `created` (when the case was
+//! made, ISO 8601 UTC); `fields` (string → string);
 //! `notes` [{`created`, `text`}]; `files` [{`path` (relative, under `models/`), `name`, `blake3`
 //! (hex), `size` (bytes), `space` ("LPS" or "RAS")}]; `landmarks` [{`label`, `comment`,
 //! `position` [x, y, z] in the file's coordinates, `file` (index into `files`)}];
@@ -27,8 +28,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::space::Space;
 use crate::{
-    Annotations, CaseError, CaseId, CaseStore, Landmark, Measurement, MeasurementKind, NewCase, Note, SavedView, files,
-    markups,
+    Annotations, CaseError, CaseId, CaseStore, Landmark, Measurement, MeasurementKind, NewCase, NewFile, NewNote, Note,
+    SavedView, files, hooks, markups,
 };
 
 /// The most `case.json` may hold.
@@ -39,6 +40,9 @@ struct CaseJson {
     format: String,
     version: u32,
     name: String,
+    /// When the case was made.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    created: Option<String>,
     #[serde(default)]
     fields: BTreeMap<String, String>,
     #[serde(default)]
@@ -63,23 +67,44 @@ struct FileJson {
     space: Space,
 }
 
-/// Writes case `id` into `dir` (which must not exist yet, or be empty).
+/// Writes case `id` into `dir` (which must not exist yet, or be empty). The case is written
+/// into a folder beside `dir` and renamed into place at the end, so a failed export leaves
+/// nothing behind and a retry starts clean.
 pub fn export(store: &dyn CaseStore, id: CaseId, dir: &Path) -> Result<(), CaseError> {
     let case = store.case(id)?;
-    if dir.exists() && std::fs::read_dir(dir).map_err(CaseError::io(dir))?.next().is_some() {
+    let existed = dir.exists();
+    if existed && std::fs::read_dir(dir).map_err(CaseError::io(dir))?.next().is_some() {
         return Err(CaseError::Invalid(format!("{}: not empty; export into a new directory", dir.display())));
     }
+    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "case".to_owned());
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let partial = parent.join(format!(".{name}.partial-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&partial);
+    std::fs::create_dir_all(&partial).map_err(CaseError::io(&partial))?;
+    let result = write_case(store, &case, &partial).and_then(|()| {
+        if existed {
+            std::fs::remove_dir(dir).map_err(CaseError::io(dir))?;
+        }
+        std::fs::rename(&partial, dir).map_err(CaseError::io(dir))
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&partial);
+    }
+    result
+}
+
+fn write_case(store: &dyn CaseStore, case: &crate::Case, dir: &Path) -> Result<(), CaseError> {
     let models = dir.join("models");
     std::fs::create_dir_all(&models).map_err(CaseError::io(&models))?;
+    let names = file_names(case.files.iter().map(|f| f.name.as_str()));
     let mut files_json = Vec::new();
-    for (k, f) in case.files.iter().enumerate() {
+    for (f, name) in case.files.iter().zip(names) {
         let from = store.open_file(f)?;
-        let mut name = sanitise(&f.name);
-        if case.files[..k].iter().any(|g| sanitise(&g.name) == name) {
-            name = format!("{}-{name}", k + 1);
-        }
-        let to = models.join(&name);
-        std::fs::copy(&from, &to).map_err(CaseError::io(&to))?;
+        // Checked again on the copy itself: the file could change between the two.
+        files::copy_verified(&from, &models.join(&name), &f.name, &f.hash)?;
         files_json.push(FileJson {
             path: format!("models/{name}"),
             name: f.name.clone(),
@@ -92,6 +117,7 @@ pub fn export(store: &dyn CaseStore, id: CaseId, dir: &Path) -> Result<(), CaseE
         format: "vena-case".into(),
         version: 1,
         name: case.name.clone(),
+        created: Some(case.created.clone()),
         fields: case.fields.clone(),
         notes: case.notes.clone(),
         files: files_json,
@@ -107,15 +133,43 @@ pub fn export(store: &dyn CaseStore, id: CaseId, dir: &Path) -> Result<(), CaseE
         let name = if file == 0 { "landmarks.mrk.json".to_owned() } else { format!("landmarks-{}.mrk.json", file + 1) };
         write_json(&dir.join(name), &markups::landmarks_json(&set, space_of(file)))?;
     }
-    let lines: Vec<&Measurement> = case.measurements.iter().filter(|m| m.kind == MeasurementKind::Distance).collect();
+    // Each line in the system of the model it was measured on.
+    let lines: Vec<(&Measurement, Space)> = case
+        .measurements
+        .iter()
+        .filter(|m| m.kind == MeasurementKind::Distance)
+        .map(|m| (m, space_of(m.file)))
+        .collect();
     if !lines.is_empty() {
-        write_json(&dir.join("lines.mrk.json"), &markups::lines_json(&lines, space_of(lines[0].file)))?;
+        write_json(&dir.join("lines.mrk.json"), &markups::lines_json(&lines))?;
     }
     if let Some(png) = &case.thumbnail {
         let p = dir.join("thumbnail.png");
         std::fs::write(&p, png).map_err(CaseError::io(&p))?;
     }
     Ok(())
+}
+
+/// A file name under `models/` for each stored name, no two alike even where case is ignored
+/// (macOS, Windows), and a renamed one never taking another file's own name: of `a.obj`,
+/// `sub/a.obj` and `2-a.obj`, the second becomes `5-a.obj`.
+fn file_names<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let names: Vec<String> = names.map(sanitise).collect();
+    let mut taken: std::collections::HashSet<String> = std::collections::HashSet::new();
+    let mut out = Vec::with_capacity(names.len());
+    for (k, base) in names.iter().enumerate() {
+        let mut name = base.clone();
+        let mut n = k + 1;
+        while taken.contains(&name.to_lowercase())
+            || (name != *base && names.iter().any(|b| b.eq_ignore_ascii_case(&name)))
+        {
+            name = format!("{n}-{base}");
+            n += names.len();
+        }
+        taken.insert(name.to_lowercase());
+        out.push(name);
+    }
+    out
 }
 
 /// Adds the case in `dir` (as [`export`] writes it) to the library; returns its new id.
@@ -141,14 +195,15 @@ pub fn import(store: &mut dyn CaseStore, dir: &Path) -> Result<CaseId, CaseError
     let mut paths = Vec::new();
     for (k, f) in json.files.iter().enumerate() {
         let path = inside(&root, &f.path).map_err(|r| bad(format!("file {}: {r}", k + 1)))?;
-        let (hash, size) = files::hash_file(&path)?;
-        if size != f.size || hash != f.blake3 {
-            return Err(bad(format!(
-                "{}: its contents do not match case.json ({size} bytes with hash {hash}; case.json says {} bytes, {})",
-                f.path, f.size, f.blake3
-            )));
-        }
-        paths.push((path, false));
+        // The hash and size are checked on the copy as it is made, from one handle that does
+        // not follow a symbolic link: a file swapped after the checks above is refused.
+        paths.push(NewFile {
+            path,
+            link: false,
+            name: Some(f.name.clone()),
+            space: Some(f.space),
+            expect: Some((f.blake3.clone(), f.size)),
+        });
     }
     let count = json.files.len() as u32;
     if let Some(l) = json.landmarks.iter().find(|l| l.file >= count.max(1)) {
@@ -157,19 +212,49 @@ pub fn import(store: &mut dyn CaseStore, dir: &Path) -> Result<CaseId, CaseError
     if let Some(m) = json.measurements.iter().find(|m| m.file >= count.max(1) || !m.value.is_finite()) {
         return Err(bad(format!("measurement '{}' names a file the case lacks or has no finite value", m.label)));
     }
+    let thumbnail = match inside(&root, "thumbnail.png") {
+        Ok(p) => Some(read_thumbnail(&p).map_err(&bad)?),
+        Err(_) => None,
+    };
     let new = NewCase {
         name: json.name,
         fields: json.fields,
-        notes: json.notes.into_iter().map(|n| n.text).collect(),
+        notes: json.notes.into_iter().map(|n| NewNote { text: n.text, created: Some(n.created) }).collect(),
+        created: json.created,
         files: paths,
         annotations: Annotations {
             landmarks: json.landmarks,
             measurements: json.measurements,
             views: json.views,
-            thumbnail: None,
+            thumbnail,
         },
     };
-    store.add_case(&new)
+    hooks::at("import-checked");
+    store.add_case(&new).map_err(|e| match e {
+        CaseError::Import { path, reason } => {
+            let at = path.strip_prefix(&root).unwrap_or(&path).display().to_string();
+            bad(format!("{at}: {reason}"))
+        }
+        CaseError::Invalid(reason) => bad(reason),
+        other => other,
+    })
+}
+
+/// The most a thumbnail may hold.
+const MAX_THUMBNAIL: u64 = 4 << 20;
+
+fn read_thumbnail(path: &Path) -> Result<Vec<u8>, String> {
+    use std::io::Read as _;
+    let file = files::open_regular(path, false).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_THUMBNAIL + 1).read_to_end(&mut bytes).map_err(|e| format!("thumbnail.png: {e}"))?;
+    if bytes.len() as u64 > MAX_THUMBNAIL {
+        return Err(format!("thumbnail.png is more than {MAX_THUMBNAIL} bytes"));
+    }
+    if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+        return Err("thumbnail.png is not a PNG".to_owned());
+    }
+    Ok(bytes)
 }
 
 /// `relative` as a plain file inside `root`: no absolute path, no `..`, no symbolic link anywhere

@@ -9,11 +9,14 @@
 //! **Nothing lost.** Every change is one transaction, begun `IMMEDIATE` so two writers queue
 //! rather than fail; the database runs in WAL mode with `synchronous = FULL`, so a change
 //! reported as saved survives the process being killed and power loss. A file is copied to a
-//! temporary name, flushed to disk and renamed before the transaction that names it commits.
+//! temporary name and hashed on the way, outside any transaction (a long copy blocks no other
+//! writer), then renamed into the store inside the short transaction that names it; a removal
+//! deletes a stored file only under the same lock, after checking that no case names it.
 
 mod error;
 pub mod exchange;
 mod files;
+pub mod hooks;
 mod library;
 pub mod markups;
 mod schema;
@@ -156,10 +159,108 @@ pub struct CaseSummary {
 pub struct NewCase {
     pub name: String,
     pub fields: BTreeMap<String, String>,
-    pub notes: Vec<String>,
-    /// Model files, each copied in or (`true`) linked in place.
-    pub files: Vec<(PathBuf, bool)>,
+    pub notes: Vec<NewNote>,
+    pub files: Vec<NewFile>,
     pub annotations: Annotations,
+    /// When the case was made (an import keeps it); default now.
+    pub created: Option<String>,
+}
+
+/// A note to add with a new case.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NewNote {
+    pub text: String,
+    /// When it was written (an import keeps it; ISO 8601 UTC, as the library writes them, else
+    /// now).
+    pub created: Option<String>,
+}
+
+impl From<&str> for NewNote {
+    fn from(text: &str) -> NewNote {
+        NewNote { text: text.to_owned(), created: None }
+    }
+}
+
+impl From<String> for NewNote {
+    fn from(text: String) -> NewNote {
+        NewNote { text, created: None }
+    }
+}
+
+/// Whether `s` is a time as the library writes them (`2026-12-21T23:07:22.123Z`), so that a
+/// time from an imported file is kept only when it is one.
+pub fn is_timestamp(s: &str) -> bool {
+    let b = s.as_bytes();
+    let digits = |r: std::ops::Range<usize>| b.get(r).is_some_and(|d| d.iter().all(u8::is_ascii_digit));
+    let fixed = b.len() >= 20
+        && digits(0..4)
+        && b[4] == b'-'
+        && digits(5..7)
+        && b[7] == b'-'
+        && digits(8..10)
+        && b[10] == b'T'
+        && digits(11..13)
+        && b[13] == b':'
+        && digits(14..16)
+        && b[16] == b':'
+        && digits(17..19);
+    if !fixed {
+        return false;
+    }
+    // The first 19 bytes are ASCII, so byte 19 starts a character.
+    s[19..].strip_suffix('Z').is_some_and(|f| {
+        f.is_empty()
+            || (f.len() >= 2 && f.len() <= 10 && f.starts_with('.') && f[1..].bytes().all(|c| c.is_ascii_digit()))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn only_the_librarys_own_times_are_timestamps() {
+        for good in ["2026-12-21T23:07:22.123Z", "2026-12-21T23:07:22Z", "1999-01-01T00:00:00.5Z"] {
+            assert!(super::is_timestamp(good), "{good}");
+        }
+        for bad in [
+            "",
+            "2026-12-21",
+            "2026-12-21T23:07:22",
+            "2026-12-21T23:07:22.Z",
+            "'; DROP",
+            "2026-12-21T23:07:22.1234567890123Z",
+            "２０２６-12-21T23:07:22Z",
+        ] {
+            assert!(!super::is_timestamp(bad), "{bad}");
+        }
+    }
+}
+
+/// A model file to add to a case.
+#[derive(Debug, Clone, Default)]
+pub struct NewFile {
+    pub path: PathBuf,
+    /// Left in place (its absolute path and hash are kept) instead of copied in.
+    pub link: bool,
+    /// The name to keep; by default the path's file name.
+    pub name: Option<String>,
+    /// Its coordinate system; by default what its header says.
+    pub space: Option<space::Space>,
+    /// The BLAKE3 hash (hex) and size its bytes must have, as an import's `case.json` says. It
+    /// is checked on the copy itself, and a symbolic link is refused: the directory it comes
+    /// from is not trusted.
+    pub expect: Option<(String, u64)>,
+}
+
+impl NewFile {
+    /// A file to copy into the library.
+    pub fn copy(path: impl Into<PathBuf>) -> NewFile {
+        NewFile { path: path.into(), ..Default::default() }
+    }
+
+    /// A file to leave where it is.
+    pub fn link(path: impl Into<PathBuf>) -> NewFile {
+        NewFile { path: path.into(), link: true, ..Default::default() }
+    }
 }
 
 /// What the viewer keeps of a case when it saves: everything it edits, replaced at once.
@@ -184,7 +285,8 @@ pub struct CheckReport {
 pub trait CaseStore {
     fn add_case(&mut self, new: &NewCase) -> Result<CaseId, CaseError>;
     /// Every case, or those where each word of `search` starts a word of any field, note,
-    /// name, file name, landmark or comment; newest change first.
+    /// name, file name, landmark or comment; newest change first. Words are runs of letters and
+    /// digits: punctuation separates them, and a search without a word lists every case.
     fn list(&self, search: Option<&str>) -> Result<Vec<CaseSummary>, CaseError>;
     fn case(&self, id: CaseId) -> Result<Case, CaseError>;
     /// The case's thumbnail (a small PNG), without the rest of it.
@@ -199,10 +301,17 @@ pub trait CaseStore {
     ) -> Result<(), CaseError>;
     fn add_file(&mut self, id: CaseId, path: &Path, link: bool) -> Result<CaseFile, CaseError>;
     fn save_annotations(&mut self, id: CaseId, annotations: &Annotations) -> Result<(), CaseError>;
+    /// Appends landmarks and measurements (a markups import) in one change, keeping whatever
+    /// else was saved to the case meanwhile.
+    fn add_annotations(&mut self, id: CaseId, annotations: &Annotations) -> Result<(), CaseError>;
     fn remove(&mut self, id: CaseId) -> Result<(), CaseError>;
-    /// Where a case's file can be read now: a copied file after its hash is checked, a linked
-    /// one if it is still there.
+    /// Where a case's file can be read now, after its hash is checked (a copied file against
+    /// damage, a linked one against being replaced).
     fn open_file(&self, file: &CaseFile) -> Result<PathBuf, CaseError>;
-    /// The database's integrity and every stored file's hash.
+    /// The database's integrity, every file's hash (each case that uses a file is told of its
+    /// damage), stored files no case uses and partial copies left by interrupted adds.
     fn check(&self) -> Result<CheckReport, CaseError>;
+    /// Removes stored files no case uses and partial copies whose writer is gone; returns one
+    /// line for each thing removed.
+    fn clean(&mut self) -> Result<Vec<String>, CaseError>;
 }

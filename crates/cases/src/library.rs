@@ -10,7 +10,7 @@ use crate::schema::{SCHEMA_VERSION, migrate, version};
 use crate::space::Space;
 use crate::{
     Annotations, Case, CaseError, CaseFile, CaseId, CaseStore, CaseSummary, CheckReport, Landmark, Measurement,
-    MeasurementKind, NewCase, Note, SavedView, Storage, files,
+    MeasurementKind, NewCase, NewFile, Note, SavedView, Storage, files, hooks,
 };
 
 /// Where the library lives unless `--library DIR` or `VENA_LIBRARY` says otherwise: the
@@ -33,6 +33,7 @@ impl Library {
         refuse_url(dir)?;
         std::fs::create_dir_all(dir).map_err(CaseError::io(dir))?;
         let path = dir.join("cases.sqlite");
+        refuse_lost_database(dir, &path)?;
         let db = |source| CaseError::Database { path: path.clone(), source };
         let mut conn = open_plain(&path).map_err(db)?;
         // Another process may hold the write lock for a moment: wait rather than fail.
@@ -123,6 +124,25 @@ fn refuse_url(dir: &Path) -> Result<(), CaseError> {
     }
 }
 
+/// A database that is missing or empty beside stored model files was lost (truncated, deleted):
+/// opening it as a new library would call it sound with 0 cases and orphan every model.
+fn refuse_lost_database(dir: &Path, path: &Path) -> Result<(), CaseError> {
+    let empty = |p: &Path| std::fs::metadata(p).map_or(true, |m| m.len() == 0);
+    if !empty(path) || !empty(&dir.join("cases.sqlite-wal")) {
+        return Ok(());
+    }
+    let stored = files::stored_hashes(dir).len();
+    if stored == 0 {
+        return Ok(());
+    }
+    Err(CaseError::Invalid(format!(
+        "{}: the database is missing or empty, but the library holds {stored} stored model file(s): \
+         it was lost or truncated. Restore cases.sqlite from a backup; Vena will not start an empty \
+         library over the orphaned models",
+        path.display()
+    )))
+}
+
 /// Opens the database file as a plain path, never as an SQLite URI.
 fn open_plain(path: &Path) -> rusqlite::Result<Connection> {
     use rusqlite::OpenFlags;
@@ -171,36 +191,76 @@ pub(crate) fn reindex(tx: &Transaction, id: CaseId) -> rusqlite::Result<()> {
     Ok(())
 }
 
-/// A user's words as an FTS5 query: each a quoted prefix, all of them required.
+/// A user's words as an FTS5 query: each a quoted prefix, all of them required. A word is a run
+/// of letters and digits, as the index splits text; punctuation (`_`, `-`, `.`) only separates
+/// words, so a search of punctuation alone has no words and lists every case.
 fn fts_query(search: &str) -> Option<String> {
     let words: Vec<String> = search
-        .split(|c: char| !c.is_alphanumeric() && c != '_' && c != '-' && c != '.')
-        .flat_map(|w| w.split(['-', '.']))
+        .split(|c: char| !c.is_alphanumeric())
         .filter(|w| !w.is_empty())
         .map(|w| format!("\"{}\"*", w.replace('"', "\"\"")))
         .collect();
     (!words.is_empty()).then(|| words.join(" "))
 }
 
-/// Copies or links `path` as file `position` of case `id`.
-fn insert_file(
-    tx: &Transaction,
-    dir: &Path,
-    id: CaseId,
-    position: u32,
-    path: &Path,
-    link: bool,
-) -> Result<CaseFile, CaseError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string());
-    let space = Space::of_file(path);
-    let (hash, size, storage) = if link {
-        let (hash, size) = files::hash_file(path)?;
+/// A new file made ready outside any transaction: copied in (not yet installed) and hashed, or
+/// hashed where it lies.
+struct Prepared {
+    name: String,
+    space: Space,
+    hash: String,
+    size: u64,
+    storage: Storage,
+    staged: Option<files::Staged>,
+}
+
+/// Copies (or, linked, hashes) a new file. The slow part of adding a file, done before the
+/// transaction so that no other writer waits for it.
+fn prepare(dir: &Path, file: &NewFile) -> Result<Prepared, CaseError> {
+    let path = &file.path;
+    let name = file.name.clone().unwrap_or_else(|| {
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| path.display().to_string())
+    });
+    let untrusted = file.expect.is_some();
+    let (hash, size, storage, staged) = if file.link {
         let absolute = std::path::absolute(path).map_err(CaseError::io(path))?;
-        (hash, size, Storage::Linked(absolute))
+        if absolute.to_str().is_none() {
+            return Err(CaseError::Invalid(format!(
+                "{}: the path is not valid UTF-8, so it cannot be kept as a link; copy the file in instead",
+                absolute.display()
+            )));
+        }
+        let (hash, size) = files::hash_file(path)?;
+        (hash, size, Storage::Linked(absolute), None)
     } else {
-        let (hash, size, _) = files::store(dir, path)?;
-        (hash, size, Storage::Copied)
+        let staged = files::stage(dir, path, !untrusted)?;
+        (staged.hash.clone(), staged.size, Storage::Copied, Some(staged))
     };
+    if let Some((want, want_size)) = &file.expect
+        && (&hash != want || size != *want_size)
+    {
+        return Err(CaseError::Import {
+            path: path.clone(),
+            reason: format!(
+                "its contents do not match case.json ({size} bytes with hash {hash}; case.json says {want_size} bytes, {want})"
+            ),
+        });
+    }
+    let space = match (file.space, &staged) {
+        (Some(s), _) => s,
+        // Read from the copy: the bytes that were hashed.
+        (None, Some(staged)) => Space::of_file(staged.path()),
+        (None, None) => Space::of_file(path),
+    };
+    Ok(Prepared { name, space, hash, size, storage, staged })
+}
+
+/// Installs a prepared file as file `position` of case `id`, inside the change's transaction.
+fn insert_file(tx: &Transaction, dir: &Path, id: CaseId, position: u32, file: Prepared) -> Result<CaseFile, CaseError> {
+    let Prepared { name, space, hash, size, storage, staged } = file;
+    if let Some(staged) = staged {
+        staged.install(dir)?;
+    }
     let linked = match &storage {
         Storage::Linked(p) => Some(p.to_string_lossy().into_owned()),
         Storage::Copied => None,
@@ -260,24 +320,37 @@ impl CaseStore for Library {
         if new.name.trim().is_empty() {
             return Err(CaseError::Invalid("a case needs a name".to_owned()));
         }
-        for (path, _) in &new.files {
-            if !path.is_file() {
-                return Err(CaseError::Invalid(format!("{}: no such file", path.display())));
+        for f in &new.files {
+            if !f.path.is_file() {
+                return Err(CaseError::Invalid(format!("{}: no such file", f.path.display())));
             }
         }
+        let prepared = new.files.iter().map(|f| prepare(&self.dir, f)).collect::<Result<Vec<_>, _>>()?;
+        hooks::at("staged");
         self.change(|tx, dir| {
-            tx.execute("INSERT INTO cases (id, name) VALUES ((SELECT last + 1 FROM case_ids), ?1)", [&new.name])
-                .map_err(sql(dir))?;
+            let created = new.created.as_deref().filter(|t| crate::is_timestamp(t));
+            tx.execute(
+                "INSERT INTO cases (id, name, created) VALUES ((SELECT last + 1 FROM case_ids), ?1, \
+                 coalesce(?2, strftime('%Y-%m-%dT%H:%M:%fZ', 'now')))",
+                params![&new.name, created],
+            )
+            .map_err(sql(dir))?;
             let id = tx.last_insert_rowid();
             for (k, v) in &new.fields {
                 tx.execute("INSERT INTO fields (case_id, key, value) VALUES (?1, ?2, ?3)", params![id, k, v])
                     .map_err(sql(dir))?;
             }
             for n in &new.notes {
-                tx.execute("INSERT INTO notes (case_id, text) VALUES (?1, ?2)", params![id, n]).map_err(sql(dir))?;
+                let created = n.created.as_deref().filter(|t| crate::is_timestamp(t));
+                tx.execute(
+                    "INSERT INTO notes (case_id, text, created) VALUES (?1, ?2, \
+                     coalesce(?3, strftime('%Y-%m-%dT%H:%M:%fZ', 'now')))",
+                    params![id, n.text, created],
+                )
+                .map_err(sql(dir))?;
             }
-            for (k, (path, link)) in new.files.iter().enumerate() {
-                insert_file(tx, dir, id, k as u32, path, *link)?;
+            for (k, file) in prepared.into_iter().enumerate() {
+                insert_file(tx, dir, id, k as u32, file)?;
             }
             insert_annotations(tx, dir, id, &new.annotations)?;
             reindex(tx, id).map_err(sql(dir))?;
@@ -467,12 +540,13 @@ impl CaseStore for Library {
     }
 
     fn add_file(&mut self, id: CaseId, path: &Path, link: bool) -> Result<CaseFile, CaseError> {
+        let prepared = prepare(&self.dir, &NewFile { path: path.to_owned(), link, ..Default::default() })?;
         self.change(|tx, dir| {
             check_exists(tx, dir, id)?;
             let next: u32 = tx
                 .query_row("SELECT coalesce(max(position) + 1, 0) FROM files WHERE case_id = ?1", [id], |r| r.get(0))
                 .map_err(sql(dir))?;
-            let file = insert_file(tx, dir, id, next, path, link)?;
+            let file = insert_file(tx, dir, id, next, prepared)?;
             touch(tx, dir, id)?;
             Ok(file)
         })
@@ -489,6 +563,14 @@ impl CaseStore for Library {
         })
     }
 
+    fn add_annotations(&mut self, id: CaseId, a: &Annotations) -> Result<(), CaseError> {
+        self.change(|tx, dir| {
+            check_exists(tx, dir, id)?;
+            insert_annotations(tx, dir, id, a)?;
+            touch(tx, dir, id)
+        })
+    }
+
     fn remove(&mut self, id: CaseId) -> Result<(), CaseError> {
         let hashes: Vec<String> = self.change(|tx, dir| {
             check_exists(tx, dir, id)?;
@@ -500,25 +582,37 @@ impl CaseStore for Library {
             tx.execute("DELETE FROM case_text WHERE rowid = ?1", [id]).map_err(sql(dir))?;
             Ok(hashes)
         })?;
-        // A stored file no other case uses goes too (after the commit: a crash here leaves a
-        // file that `check` reports as unused, never a case without its file).
-        for h in hashes {
-            let used: i64 = self
-                .conn
-                .query_row("SELECT count(*) FROM files WHERE hash = ?1 AND linked_path IS NULL", [&h], |r| r.get(0))
-                .map_err(|e| self.db(e))?;
-            if used == 0 {
-                let _ = std::fs::remove_file(files::path_of(&self.dir, &h));
+        hooks::at("removed");
+        // A stored file no case names now goes too, counted and deleted under the write lock so
+        // that no add can name it in between (an add installs its own copy under the same lock).
+        // A crash before this leaves an unused file, which `check` reports and `clean` removes,
+        // never a case without its file.
+        self.change(|tx, dir| {
+            for h in hashes {
+                if unused(tx, &h).map_err(sql(dir))? {
+                    let _ = std::fs::remove_file(files::path_of(dir, &h));
+                }
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn open_file(&self, file: &CaseFile) -> Result<PathBuf, CaseError> {
         match &file.storage {
             Storage::Copied => files::verify(&self.dir, &file.name, &file.hash),
-            Storage::Linked(p) if p.is_file() => Ok(p.clone()),
-            Storage::Linked(p) => Err(CaseError::Missing { name: file.name.clone(), path: p.clone() }),
+            Storage::Linked(p) if !p.exists() => Err(CaseError::Missing { name: file.name.clone(), path: p.clone() }),
+            Storage::Linked(p) => {
+                let (found, _) = files::hash_file(p)?;
+                if found != file.hash {
+                    return Err(CaseError::Changed {
+                        name: file.name.clone(),
+                        path: p.clone(),
+                        expected: file.hash.clone(),
+                        found,
+                    });
+                }
+                Ok(p.clone())
+            }
         }
     }
 
@@ -546,15 +640,17 @@ impl CaseStore for Library {
             .prepare("SELECT case_id, name, hash, linked_path FROM files ORDER BY case_id, position")
             .and_then(|mut s| s.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))?.collect())
             .map_err(db)?;
-        let mut seen = std::collections::HashSet::new();
+        // Each stored file is hashed once; its verdict is told to every case that uses it.
+        let mut verdicts: std::collections::HashMap<String, Option<String>> = std::collections::HashMap::new();
         for (case, name, hash, linked) in stored {
             match linked {
                 None => {
-                    if seen.insert(hash.clone()) {
+                    let verdict = verdicts.entry(hash.clone()).or_insert_with(|| {
                         report.files_checked += 1;
-                        if let Err(e) = files::verify(&self.dir, &name, &hash) {
-                            report.problems.push(format!("case {case}: {e}"));
-                        }
+                        files::verify(&self.dir, &name, &hash).err().map(|e| e.to_string())
+                    });
+                    if let Some(e) = verdict {
+                        report.problems.push(format!("case {case}: {e}"));
                     }
                 }
                 Some(p) => {
@@ -564,11 +660,58 @@ impl CaseStore for Library {
                         Ok(_) => report
                             .problems
                             .push(format!("case {case}: the linked file {p} has changed since it was added")),
-                        Err(_) => report.problems.push(format!("case {case}: the linked file {p} is missing or moved")),
+                        Err(_) if !Path::new(&p).exists() => {
+                            report.problems.push(format!("case {case}: the linked file {p} is missing or moved"))
+                        }
+                        Err(e) => report.problems.push(format!("case {case}: the linked file cannot be read: {e}")),
                     }
                 }
             }
         }
+        for h in files::stored_hashes(&self.dir) {
+            if !verdicts.contains_key(&h) {
+                let path = files::path_of(&self.dir, &h);
+                let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+                report.problems.push(format!(
+                    "{}: a stored file ({size} bytes) that no case uses (`vena case check --clean` removes it)",
+                    path.display()
+                ));
+            }
+        }
+        for (path, size, orphan) in files::partial_copies(&self.dir) {
+            if orphan {
+                report.problems.push(format!(
+                    "{}: a partial copy ({size} bytes) left by an add that was interrupted \
+                     (`vena case check --clean` removes it)",
+                    path.display()
+                ));
+            }
+        }
         Ok(report)
     }
+
+    fn clean(&mut self) -> Result<Vec<String>, CaseError> {
+        self.change(|tx, dir| {
+            let mut removed = Vec::new();
+            for h in files::stored_hashes(dir) {
+                if unused(tx, &h).map_err(sql(dir))? {
+                    let path = files::path_of(dir, &h);
+                    std::fs::remove_file(&path).map_err(CaseError::io(&path))?;
+                    removed.push(format!("removed {}, which no case used", path.display()));
+                }
+            }
+            for (path, size, orphan) in files::partial_copies(dir) {
+                if orphan {
+                    std::fs::remove_file(&path).map_err(CaseError::io(&path))?;
+                    removed.push(format!("removed {} ({size} bytes), a partial copy", path.display()));
+                }
+            }
+            Ok(removed)
+        })
+    }
+}
+
+/// Whether no case's copied file has this hash.
+fn unused(tx: &Transaction, hash: &str) -> rusqlite::Result<bool> {
+    tx.query_row("SELECT count(*) = 0 FROM files WHERE hash = ?1 AND linked_path IS NULL", [hash], |r| r.get(0))
 }

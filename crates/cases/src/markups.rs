@@ -49,11 +49,12 @@ pub fn landmarks_json(landmarks: &[Landmark], space: Space) -> Value {
     })
 }
 
-/// A markups file with each straight distance as a line.
-pub fn lines_json(lines: &[&Measurement], space: Space) -> Value {
+/// A markups file with each straight distance as a line, each in the coordinate system of the
+/// model it was measured on.
+pub fn lines_json(lines: &[(&Measurement, Space)]) -> Value {
     let markups: Vec<Value> = lines
         .iter()
-        .map(|m| {
+        .map(|&(m, space)| {
             let points: Vec<Value> = m
                 .points
                 .iter()
@@ -221,7 +222,7 @@ mod tests {
             unit: "mm".into(),
             file: 0,
         };
-        let text = serde_json::to_string(&lines_json(&[&line], Space::Lps)).unwrap();
+        let text = serde_json::to_string(&lines_json(&[(&line, Space::Lps)])).unwrap();
         assert_eq!(parse(&text, Space::Lps).unwrap().lines, vec![line]);
     }
 

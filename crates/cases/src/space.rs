@@ -42,7 +42,7 @@ impl Space {
     /// What a file's header says (its first 4 kB: the STL header, the OBJ, PLY or VTK comments).
     pub fn of_file(path: &Path) -> Space {
         let mut head = Vec::with_capacity(4096);
-        if let Ok(f) = std::fs::File::open(path) {
+        if let Ok(f) = crate::files::open_regular(path, true) {
             let _ = f.take(4096).read_to_end(&mut head);
         }
         Space::of_header(&head)

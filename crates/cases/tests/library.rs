@@ -6,8 +6,8 @@ use std::path::Path;
 
 use vena_cases::exchange::{export, import};
 use vena_cases::{
-    Annotations, CaseError, CaseStore, Landmark, Library, Measurement, MeasurementKind, NewCase, SCHEMA_VERSION,
-    SavedView, Storage,
+    Annotations, CaseError, CaseStore, Landmark, Library, Measurement, MeasurementKind, NewCase, NewFile,
+    SCHEMA_VERSION, SavedView, Storage,
 };
 
 fn model(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
@@ -48,12 +48,12 @@ fn cases_are_added_found_annotated_and_removed() {
             name: "Left jugular stenosis".into(),
             fields: fields.clone(),
             notes: vec!["Narrowing below the bifurcation".into()],
-            files: vec![(file.clone(), false)],
+            files: vec![NewFile::copy(file.clone())],
             ..Default::default()
         })
         .unwrap();
     let b = lib
-        .add_case(&NewCase { name: "Control".into(), files: vec![(file.clone(), false)], ..Default::default() })
+        .add_case(&NewCase { name: "Control".into(), files: vec![NewFile::copy(file.clone())], ..Default::default() })
         .unwrap();
     // The same bytes are stored once.
     assert_eq!(stored_files(&lib_dir), 1);
@@ -73,6 +73,13 @@ fn cases_are_added_found_annotated_and_removed() {
     assert_eq!(ids(&lib, "veins").len(), 2);
     assert_eq!(ids(&lib, "\"; DROP TABLE cases; --"), Vec::<i64>::new());
     assert_eq!(lib.list(None).unwrap().len(), 2);
+    // Punctuation only separates words: a search of it alone has none and lists every case.
+    for q in ["_", "--", ". _ -", "P_0042"] {
+        let want = if q == "P_0042" { vec![a] } else { vec![b, a] };
+        let mut got = ids(&lib, q);
+        got.sort_unstable_by(|x, y| y.cmp(x));
+        assert_eq!(got, want, "search '{q}'");
+    }
 
     lib.add_note(b, "Re-read by a second observer").unwrap();
     lib.add_landmark(b, &Landmark { label: "L1".into(), comment: "valve".into(), position: [1.0, 2.0, 3.0], file: 0 })
@@ -168,7 +175,7 @@ fn damaged_and_moved_files_are_reported_and_annotations_kept() {
     let id = lib
         .add_case(&NewCase {
             name: "two".into(),
-            files: vec![(copied, false), (linked.clone(), true)],
+            files: vec![NewFile::copy(copied), NewFile::link(linked.clone())],
             ..Default::default()
         })
         .unwrap();
@@ -220,7 +227,7 @@ fn a_case_moves_between_libraries_and_hostile_directories_are_refused() {
             name: "Exported".into(),
             fields: BTreeMap::from([("tag".into(), "teaching".into())]),
             notes: vec!["first note".into()],
-            files: vec![(file, false)],
+            files: vec![NewFile::copy(file)],
             annotations: Annotations {
                 landmarks: vec![Landmark {
                     label: "F-1".into(),
@@ -239,8 +246,10 @@ fn a_case_moves_between_libraries_and_hostile_directories_are_refused() {
                 }],
                 ..Default::default()
             },
+            created: Some("2020-05-01T10:00:00.000Z".into()),
         })
         .unwrap();
+    assert_eq!(first.case(id).unwrap().created, "2020-05-01T10:00:00.000Z");
     let out = tmp.path().join("out");
     export(&first, id, &out).unwrap();
     for f in ["case.json", "models/vessel.obj", "landmarks.mrk.json", "lines.mrk.json"] {
@@ -252,7 +261,12 @@ fn a_case_moves_between_libraries_and_hostile_directories_are_refused() {
     let mut second = Library::open(&tmp.path().join("two")).unwrap();
     let new = import(&mut second, &out).unwrap();
     let (a, b) = (first.case(id).unwrap(), second.case(new).unwrap());
-    assert_eq!((a.name, a.fields, a.landmarks, a.measurements), (b.name, b.fields, b.landmarks, b.measurements));
+    // Everything comes across, with the case's and the notes' own times and the files' names.
+    assert_eq!(
+        (a.name, a.fields, a.landmarks, a.measurements, a.created, a.notes),
+        (b.name, b.fields, b.landmarks, b.measurements, b.created, b.notes)
+    );
+    assert_eq!(a.files[0].name, b.files[0].name);
     assert_eq!(a.files[0].hash, b.files[0].hash);
     assert!(export(&first, id, &out).is_err(), "export into a directory that is not empty");
 

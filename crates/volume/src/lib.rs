@@ -22,6 +22,9 @@ pub use error::{ErrorKind, VolumeError};
 pub use samples::ScalarType;
 pub use surface::{SurfaceOptions, surface};
 
+/// The farthest from the origin (mm) a volume's grid may reach.
+pub const MAX_REACH_MM: f64 = 1e6;
+
 /// The most voxels a volume may have (4 GiB of values).
 pub const MAX_VOXELS: u64 = 1 << 30;
 
@@ -38,9 +41,41 @@ pub struct Volume {
     pub scalar: ScalarType,
     /// Named labels from the file (Slicer's segments), if it has any.
     pub segments: Vec<Segment>,
+    /// Why the file itself says its values are labels (Slicer's segments, a NIfTI label intent).
+    pub says_labels: Option<String>,
+    /// What the reader noticed and the user should know (a data file outside the header's
+    /// folder); never fatal.
+    pub warnings: Vec<String>,
     /// Where the placement came from, for `vena info` (e.g. "NIfTI sform (scanner), RAS → LPS").
     pub placement: String,
     pub format: Format,
+}
+
+/// Labels are below this: float32 samples hold whole numbers exactly only up to 2²⁴, and a
+/// sample of 2²⁴ may be a rounded 2²⁴ + 1.
+pub const MAX_LABEL: u32 = 1 << 24;
+/// The most labels a label map may have (its surfaces are told apart by 16-bit indices).
+pub const MAX_LABELS: usize = 65_535;
+/// The most distinct values a volume may have to be taken as a label map without being asked.
+pub const AUTO_LABELS: usize = 255;
+
+/// How to read a volume's values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Reading {
+    /// As the file and its values say ([`Volume::kind`]).
+    #[default]
+    Auto,
+    /// One surface per label.
+    Labels,
+    /// One surface at a level.
+    Grey,
+}
+
+/// What a volume's values were taken as, and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Kind {
+    pub labels: bool,
+    pub why: String,
 }
 
 /// A named label of a segmentation.
@@ -113,10 +148,26 @@ pub(crate) fn regular_file(path: &Path, what: &str) -> Result<(), ErrorKind> {
 }
 
 /// Opens the data file a header names (NRRD `data file`, MetaImage `ElementDataFile`), beside
-/// the header; only a regular file.
-pub(crate) fn open_data_file(header: &Path, name: &str) -> Result<std::fs::File, ErrorKind> {
-    let at = header.parent().unwrap_or(Path::new(".")).join(name);
+/// the header; only a regular file. A file outside the header's folder (an absolute path, `..`,
+/// a link out of it) is read with a warning: a header from elsewhere can name any file.
+pub(crate) fn open_data_file(
+    header: &Path,
+    name: &str,
+    warnings: &mut Vec<String>,
+) -> Result<std::fs::File, ErrorKind> {
+    let folder = header.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let at = folder.join(name);
     regular_file(&at, "the data file")?;
+    let inside = match (folder.canonicalize(), at.canonicalize()) {
+        (Ok(f), Ok(a)) => a.starts_with(f),
+        _ => false,
+    };
+    if !inside {
+        warnings.push(format!(
+            "the data file {} is outside the header's folder: check that the header is the one you meant",
+            vena_mesh::text::printable(&at.display().to_string(), 300)
+        ));
+    }
     std::fs::File::open(&at)
         .map_err(|e| ErrorKind::Io(std::io::Error::new(e.kind(), format!("the data file {}: {e}", at.display()))))
 }
@@ -146,10 +197,19 @@ fn read_input(input: &Input<'_>) -> Result<Volume, VolumeError> {
         + m.y_axis.truncate().abs() * (volume.dims[1] as f64 + 1.0)
         + m.z_axis.truncate().abs() * (volume.dims[2] as f64 + 1.0);
     let reach = reach.max_element();
-    if !m.is_finite() || m.determinant().abs() < 1e-12 || reach > 1e30 {
+    if !spans_space(m) {
         return Err(
             error::header(format!("{}: the voxel placement is not a usable transform", volume.placement)).at(path)
         );
+    }
+    // No scanner places a voxel a kilometre out: such an origin or spacing is a broken header,
+    // and its surface (in float32) would be rounded to nothing.
+    if reach > MAX_REACH_MM {
+        return Err(error::header(format!(
+            "{}: the grid reaches {reach:.3e} mm from the origin, more than {MAX_REACH_MM:.0e} mm: its origin or spacing is wrong",
+            volume.placement
+        ))
+        .at(path));
     }
     Ok(volume)
 }
@@ -211,14 +271,8 @@ impl Volume {
         self.ijk_to_lps.transform_point3(ijk)
     }
 
-    /// Whether the values are labels: an integer type with few distinct values (`labels`, from
-    /// [`Volume::labels`]).
-    pub fn is_label_map(&self, labels: &[(u32, u64)]) -> bool {
-        self.scalar.is_integer() && labels.len() <= 4096
-    }
-
-    /// Each non-zero value and its voxel count, in increasing order of value (for integer values;
-    /// counting stops past 4096 distinct values).
+    /// Each non-zero whole value below [`MAX_LABEL`] and its voxel count, in increasing
+    /// order of value; counting stops past [`MAX_LABELS`] distinct values.
     pub fn labels(&self) -> Vec<(u32, u64)> {
         const SMALL: usize = 1 << 16;
         let (small, large) = self
@@ -228,10 +282,10 @@ impl Volume {
                 let mut small = vec![0u64; SMALL];
                 let mut large = std::collections::BTreeMap::new();
                 for &v in chunk {
-                    if v > 0.0 && v.fract() == 0.0 {
+                    if v > 0.0 && v.fract() == 0.0 && v < MAX_LABEL as f32 {
                         if (v as usize) < SMALL {
                             small[v as usize] += 1;
-                        } else if large.len() <= 4096 {
+                        } else if large.len() <= MAX_LABELS {
                             *large.entry(v as u32).or_insert(0u64) += 1;
                         }
                     }
@@ -251,7 +305,92 @@ impl Volume {
         let mut out: Vec<(u32, u64)> =
             small.iter().enumerate().filter(|(_, n)| **n > 0).map(|(v, &n)| (v as u32, n)).collect();
         out.extend(large);
+        out.truncate(MAX_LABELS + 1);
         out
+    }
+
+    /// Whether the values are labels (one surface each) or a grey-level image (one surface at a
+    /// level), and why, as `reading` asks or (`Auto`) as the file and its values say: the file's
+    /// own word (segments, a NIfTI label intent) first; else labels are whole numbers from 0,
+    /// at most [`AUTO_LABELS`] of them, and neighbouring labelled voxels mostly share a value
+    /// (an image's change from voxel to voxel).
+    pub fn kind(&self, reading: Reading) -> Result<Kind, ErrorKind> {
+        let labels = |why: String| Ok(Kind { labels: true, why });
+        let grey = |why: String| Ok(Kind { labels: false, why });
+        match reading {
+            Reading::Grey => return grey("read as a grey-level image, as asked".into()),
+            Reading::Labels => {
+                if let Some(v) = self.values.iter().find(|v| !(**v >= 0.0 && v.fract() == 0.0)) {
+                    return Err(ErrorKind::Unsupported(format!(
+                        "read as labels, but it has the value {v}: labels are whole numbers from 0"
+                    )));
+                }
+                if let Some(v) = self.values.iter().find(|v| **v >= MAX_LABEL as f32) {
+                    return Err(ErrorKind::Unsupported(format!(
+                        "label {v} is 2²⁴ ({MAX_LABEL}) or more, where float32 samples cannot tell \
+                         labels apart: renumber the labels below it"
+                    )));
+                }
+                return labels("read as labels, as asked".into());
+            }
+            Reading::Auto => {}
+        }
+        if let Some(why) = &self.says_labels {
+            return labels(format!("a label map: {why}"));
+        }
+        if let Some(v) = self.values.par_iter().find_any(|v| !(**v >= 0.0 && v.fract() == 0.0)) {
+            return grey(format!("an image: it has the value {v}, which is no label (give --labels to insist)"));
+        }
+        if let Some(v) = self.values.par_iter().find_any(|v| **v >= MAX_LABEL as f32) {
+            return grey(format!(
+                "an image: it has the value {v}, at or above 2²⁴ where float32 cannot keep labels apart"
+            ));
+        }
+        let found = self.labels();
+        if found.len() > AUTO_LABELS {
+            return grey(format!(
+                "an image: it has {} distinct values, more than the {AUTO_LABELS} a label map is taken to have \
+                 (give --labels to make one surface for each)",
+                if found.len() > MAX_LABELS { format!("over {MAX_LABELS}") } else { found.len().to_string() }
+            ));
+        }
+        let changing = self.neighbours_that_differ();
+        if changing > 0.3 {
+            return grey(format!(
+                "an image: {:.0} % of neighbouring non-zero voxels differ, as an image's values do \
+                 (give --labels to make one surface for each of its {} values)",
+                100.0 * changing,
+                found.len()
+            ));
+        }
+        labels(format!("a label map: {} distinct whole values", found.len()))
+    }
+
+    /// Of pairs of neighbouring voxels (along i) that are both non-zero, the fraction whose values
+    /// differ: near 0 in a label map (only where labels meet), high in an image (noise, gradients).
+    fn neighbours_that_differ(&self) -> f64 {
+        let nx = self.dims[0];
+        if nx < 2 {
+            return 0.0;
+        }
+        let rows = self.values.len() / nx;
+        let step = (rows / 200_000).max(1);
+        let (both, differ) = (0..rows)
+            .into_par_iter()
+            .step_by(step)
+            .map(|r| {
+                let row = &self.values[r * nx..(r + 1) * nx];
+                let mut out = (0u64, 0u64);
+                for w in row.windows(2) {
+                    if w[0] != 0.0 && w[1] != 0.0 {
+                        out.0 += 1;
+                        out.1 += u64::from(w[0] != w[1]);
+                    }
+                }
+                out
+            })
+            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        if both == 0 { 0.0 } else { differ as f64 / both as f64 }
     }
 
     /// The segment's name for a label, or "label N".
@@ -259,9 +398,15 @@ impl Volume {
         self.segments.iter().find(|s| s.value == value).map_or_else(|| format!("label {value}"), |s| s.name.clone())
     }
 
-    /// The least and greatest value.
+    /// The least and greatest finite value (an Inf or NaN voxel would poison every default made
+    /// from it).
     pub fn range(&self) -> [f32; 2] {
-        self.values.iter().fold([f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+        self.values
+            .par_iter()
+            .with_min_len(1 << 16)
+            .filter(|v| v.is_finite())
+            .fold(|| [f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+            .reduce(|| [f32::INFINITY, f32::NEG_INFINITY], |[a, b], [c, d]| [a.min(c), b.max(d)])
     }
 }
 
@@ -272,10 +417,11 @@ pub fn describe(volume: &Volume, made: &surface::Made) -> String {
     let [nx, ny, nz] = volume.dims;
     let kind = if made.level.is_some() { "image" } else { "label map" };
     let mut out = format!(
-        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}), placed by {}; surfaces in LPS mm",
+        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}), placed by {}; read as {}; surfaces in LPS mm",
         volume.format.name(),
         volume.scalar.name(),
-        volume.placement
+        volume.placement,
+        made.why
     );
     let cubic = volume.voxel_volume();
     for &(value, voxels) in &made.labels {
@@ -287,6 +433,9 @@ pub fn describe(volume: &Volume, made: &surface::Made) -> String {
             None => volume.label_name(value),
         };
         out.push_str(&format!("; {what}: {voxels} voxels, {:.1} mm³", voxels as f64 * cubic));
+    }
+    for w in &volume.warnings {
+        out.push_str(&format!("; warning: {w}"));
     }
     if made.mended > 0 {
         out.push_str(&format!(
@@ -317,6 +466,15 @@ pub(crate) fn check_dims(dims: &[i64]) -> Result<[usize; 3], ErrorKind> {
             out[0], out[1], out[2]
         ))),
     }
+}
+
+/// Whether a voxel-to-patient transform is finite and its three axes span 3-D space, whatever
+/// their size (1e-4 mm voxels have a determinant of 1e-12 and are fine): the volume of the
+/// axes' box against the product of their lengths.
+pub(crate) fn spans_space(m: DMat4) -> bool {
+    let [x, y, z] = [m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate()];
+    let lengths = x.length() * y.length() * z.length();
+    m.is_finite() && lengths > 0.0 && lengths.is_finite() && (x.cross(y).dot(z).abs() / lengths) > 1e-6
 }
 
 /// RAS (NIfTI's space) to LPS: x and y change sign.

@@ -100,7 +100,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         origin[a] = offset[a];
     }
     let m = DMat4::from_cols(axes[0].extend(0.0), axes[1].extend(0.0), axes[2].extend(0.0), origin.extend(1.0));
-    if !m.is_finite() || m.determinant().abs() < 1e-12 {
+    if !crate::spans_space(m) {
         return Err(header("the spacing and transform matrix do not span 3-D space"));
     }
     let big = ["BinaryDataByteOrderMSB", "ElementByteOrderMSB"]
@@ -109,13 +109,42 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     let compressed = field("CompressedData").is_some_and(|v| v.eq_ignore_ascii_case("true"));
     let bytes = dims.iter().product::<usize>() as u64 * scalar.size() as u64;
     let file = need("ElementDataFile")?;
-    let mut data: Box<dyn Read> = if file.eq_ignore_ascii_case("LOCAL") {
-        Box::new(reader)
+    // HeaderSize: bytes to skip before the data (a raw file with a header of its own); -1 means
+    // the data is the last bytes of the file, as ITK reads it.
+    let header_size: i64 = match field("HeaderSize") {
+        None => 0,
+        Some(v) => v
+            .trim()
+            .parse()
+            .ok()
+            .filter(|&n: &i64| n >= -1)
+            .ok_or_else(|| header(format!("HeaderSize '{v}' is not -1 or a byte count")))?,
+    };
+    if header_size == -1 && compressed {
+        return Err(header("HeaderSize -1 (the data at the end of the file) with compressed data has no meaning"));
+    }
+    let mut warnings = Vec::new();
+    let (mut data, available): (Box<dyn Read>, u64) = if file.eq_ignore_ascii_case("LOCAL") {
+        let total = input.len()?;
+        (Box::new(reader), total.saturating_sub(read))
     } else if file.eq_ignore_ascii_case("LIST") || file.contains('%') {
         return Err(ErrorKind::Unsupported("data split over several files: Vena reads one data file".into()));
     } else {
-        Box::new(BufReader::new(crate::open_data_file(path, file)?))
+        let f = crate::open_data_file(path, file, &mut warnings)?;
+        let len = f.metadata()?.len();
+        (Box::new(BufReader::new(f)), len)
     };
+    let skip = match header_size {
+        -1 => available.checked_sub(bytes).ok_or(ErrorKind::Truncated { got: available, expected: bytes })?,
+        n => n as u64,
+    };
+    if skip > available {
+        return Err(header(format!("HeaderSize {skip} is more than the {available} bytes of the data file")));
+    }
+    let skipped = std::io::copy(&mut (&mut data).take(skip), &mut std::io::sink())?;
+    if skipped < skip {
+        return Err(ErrorKind::Truncated { got: skipped, expected: skip });
+    }
     let raw = if compressed {
         read_exact_len(&mut flate2::read::ZlibDecoder::new(data), bytes)?
     } else {
@@ -129,6 +158,8 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         ijk_to_lps: m,
         scalar,
         segments: Vec::new(),
+        says_labels: None,
+        warnings,
         placement: format!("MetaImage Offset, ElementSpacing and TransformMatrix (LPS{orientation})"),
         format: Format::MetaImage,
     })

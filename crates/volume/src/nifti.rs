@@ -5,7 +5,7 @@
 //! Written here rather than taken from the `nifti` crate, so that the header is checked against
 //! the file's length before the data is allocated, and gzip is streamed.
 
-use std::io::Read;
+use std::io::{BufRead, Read};
 
 use glam::{DMat3, DMat4, DQuat, DVec3, DVec4};
 
@@ -23,6 +23,8 @@ pub struct Header {
     pub pixdim: [f64; 8],
     pub vox_offset: f64,
     pub scl_slope: f64,
+    /// NIFTI_INTENT_LABEL (1002) says the values are labels.
+    pub intent_code: i32,
     pub scl_inter: f64,
     pub qform_code: i32,
     pub sform_code: i32,
@@ -33,9 +35,11 @@ pub struct Header {
 
 pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     let length = input.len()?;
-    let gz = input.path().to_string_lossy().to_ascii_lowercase().ends_with(".gz");
-    let mut reader: Box<dyn Read> =
-        if gz { Box::new(flate2::read::MultiGzDecoder::new(input.open()?)) } else { input.open()? };
+    // Gzipped or not as its first bytes say, whatever its name (a plain .nii named .nii.gz and a
+    // gzipped one named .nii are both met in practice).
+    let mut raw = input.open()?;
+    let gz = raw.fill_buf()?.starts_with(&[0x1f, 0x8b]);
+    let mut reader: Box<dyn Read> = if gz { Box::new(flate2::read::MultiGzDecoder::new(raw)) } else { Box::new(raw) };
     let mut start = vec![0u8; 348];
     reader.read_exact(&mut start).map_err(|_| header("too short for a NIfTI header (348 bytes)"))?;
     let sizeof = |big: bool| {
@@ -62,14 +66,22 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     // Extensions lie between the header and the data.
     std::io::copy(&mut (&mut reader).take(offset - header_len), &mut std::io::sink())?;
     let data = read_exact_len(&mut reader, bytes)?;
+    if gz {
+        crate::samples::finish_gzip(&mut reader)?;
+    }
     let mut values = decode(&data, scalar, h.big_endian);
     drop(data);
-    // A slope of 0 means no scaling (the standard).
-    if h.scl_slope != 0.0 && h.scl_slope.is_finite() && (h.scl_slope != 1.0 || h.scl_inter != 0.0) {
-        let (a, b) = (h.scl_slope as f32, h.scl_inter as f32);
+    // A slope of 0 means no scaling (the standard); so does a NaN or infinite one, as nibabel
+    // reads it, and a non-finite intercept counts as 0.
+    let slope = Some(h.scl_slope).filter(|s| s.is_finite() && *s != 0.0);
+    let inter = if h.scl_inter.is_finite() { h.scl_inter } else { 0.0 };
+    if let Some(slope) = slope
+        && (slope != 1.0 || inter != 0.0)
+    {
+        let (a, b) = (slope as f32, inter as f32);
         values.iter_mut().for_each(|v| *v = *v * a + b);
     }
-    let scaled = h.scl_slope != 0.0 && (h.scl_slope.fract() != 0.0 || h.scl_inter.fract() != 0.0);
+    let scaled = slope.is_some_and(|s| s.fract() != 0.0 || inter.fract() != 0.0);
     let (ras, placement) = placement(&h);
     Ok(Volume {
         dims,
@@ -77,10 +89,15 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         ijk_to_lps: ras_to_lps(ras),
         scalar: if scaled { ScalarType::F32 } else { scalar },
         segments: Vec::new(),
+        warnings: Vec::new(),
+        says_labels: (h.intent_code == NIFTI_INTENT_LABEL).then(|| "its NIfTI intent is NIFTI_INTENT_LABEL".to_owned()),
         placement: format!("NIfTI-{} {placement}, RAS turned to LPS", h.version),
         format: Format::Nifti,
     })
 }
+
+/// The intent code of a label map.
+const NIFTI_INTENT_LABEL: i32 = 1002;
 
 pub fn parse_header(b: &[u8]) -> Result<Header, ErrorKind> {
     let i32_at = |at: usize, big: bool| {
@@ -121,6 +138,7 @@ pub fn parse_header(b: &[u8]) -> Result<Header, ErrorKind> {
             pixdim: std::array::from_fn(|k| f32_at(76 + 4 * k)),
             vox_offset: f32_at(108),
             scl_slope: f32_at(112),
+            intent_code: i32::from(i16_at(68)),
             scl_inter: f32_at(116),
             qform_code: i32::from(i16_at(252)),
             sform_code: i32::from(i16_at(254)),
@@ -140,6 +158,7 @@ pub fn parse_header(b: &[u8]) -> Result<Header, ErrorKind> {
             pixdim: std::array::from_fn(|k| f64_at(104 + 8 * k)),
             vox_offset: i64_at(168) as f64,
             scl_slope: f64_at(176),
+            intent_code: i32_at(504, big),
             scl_inter: f64_at(184),
             qform_code: i32_at(344, big),
             sform_code: i32_at(348, big),

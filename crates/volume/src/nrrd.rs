@@ -95,7 +95,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         Some(s) => return Err(ErrorKind::Unsupported(format!("space '{s}': Vena places LPS, RAS and LAS volumes"))),
     };
     let mut axes = [DVec3::X, DVec3::Y, DVec3::Z];
-    let placement;
+    let mut placement;
     if let Some(d) = &directions {
         for (k, &a) in spatial.iter().enumerate() {
             let v = d[a].clone().unwrap_or_default();
@@ -107,13 +107,33 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         placement = format!("NRRD space directions, {space_name}");
     } else if let Some(s) = field("spacings") {
         let s: Vec<f64> = numbers_f(s)?;
+        let mut unknown = Vec::new();
         for (k, &a) in spatial.iter().enumerate() {
-            let v = s.get(a).copied().filter(|v| v.is_finite() && *v > 0.0).unwrap_or(1.0);
-            axes[k] *= v;
+            // NaN is NRRD's "not known": said in the placement. Anything else must be a size.
+            let v = match s.get(a).copied() {
+                None => f64::NAN,
+                Some(v) if v.is_nan() => v,
+                Some(v) if v.is_finite() && v > 0.0 => v,
+                Some(v) => return Err(header(format!("spacing {v} along axis {}: not a positive size", a + 1))),
+            };
+            if v.is_nan() {
+                unknown.push((a + 1).to_string());
+            }
+            axes[k] *= if v.is_nan() { 1.0 } else { v };
         }
         placement = format!("NRRD spacings (no directions), {space_name}");
+        if !unknown.is_empty() {
+            placement.push_str(&format!("; spacing not known along axis {}: taken as 1 mm", unknown.join(", ")));
+        }
     } else {
         placement = "no spacing in the header: 1 mm voxels".to_owned();
+    }
+    // A 2-D image (one slice) in any plane: its third axis is the slice's normal, one pixel deep.
+    if spatial.len() == 2 {
+        let normal = axes[0].cross(axes[1]);
+        if normal.length() > 0.0 {
+            axes[2] = normal.normalize() * axes[0].length().min(axes[1].length());
+        }
     }
     let origin = match field("space origin") {
         Some(o) => {
@@ -131,7 +151,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         (axes[2] * to_lps).extend(0.0),
         DVec4::from(((origin * to_lps), 1.0)),
     );
-    if !m.is_finite() || m.determinant().abs() < 1e-12 {
+    if !crate::spans_space(m) {
         return Err(header("the space directions do not span 3-D space"));
     }
     let big = field("endian").is_some_and(|e| e.eq_ignore_ascii_case("big"));
@@ -142,12 +162,13 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         field("line skip").map_or(Ok(0), |s| s.parse().map_err(|_| header(format!("line skip '{s}'"))))?;
     let byte_skip: i64 =
         field("byte skip").map_or(Ok(0), |s| s.parse().map_err(|_| header(format!("byte skip '{s}'"))))?;
+    let mut warnings = Vec::new();
     let mut data: Box<dyn BufRead> = match field("data file").or(field("datafile")) {
         None => Box::new(reader),
         Some(name) if name.starts_with("LIST") || name.contains('%') => {
             return Err(ErrorKind::Unsupported("data split over several files: Vena reads one data file".into()));
         }
-        Some(name) => Box::new(BufReader::new(crate::open_data_file(path, name)?)),
+        Some(name) => Box::new(BufReader::new(crate::open_data_file(path, name, &mut warnings)?)),
     };
     if byte_skip < -1 {
         return Err(header(format!("byte skip {byte_skip}: only -1 (data at the end) or a count of bytes")));
@@ -171,24 +192,16 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
         "gzip" | "gz" => {
             let mut gz = flate2::read::MultiGzDecoder::new(data);
             std::io::copy(&mut (&mut gz).take(byte_skip.max(0) as u64), &mut std::io::sink())?;
-            decode(&read_exact_len(&mut gz, bytes)?, scalar, big)
+            let raw = read_exact_len(&mut gz, bytes)?;
+            crate::samples::finish_gzip(&mut gz)?;
+            decode(&raw, scalar, big)
         }
-        "ascii" | "text" | "txt" => {
-            let mut text = String::new();
-            data.take(count.saturating_mul(64)).read_to_string(&mut text)?;
-            let v: Vec<f32> = text
-                .split_whitespace()
-                .map(|t| t.parse::<f32>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| header(format!("ASCII data: {e}")))?;
-            if (v.len() as u64) < count {
-                return Err(ErrorKind::Truncated { got: v.len() as u64 * scalar.size() as u64, expected: bytes });
-            }
-            v.into_iter().take(count as usize).collect()
-        }
+        "ascii" | "text" | "txt" => read_ascii(&mut data, count, scalar)?,
         e => return Err(ErrorKind::Unsupported(format!("encoding '{e}': Vena reads raw, gzip and ascii NRRD data"))),
     };
-    Ok(Volume { dims, values, ijk_to_lps: m, scalar, segments: segments(&pairs), placement, format: Format::Nrrd })
+    let segments = segments(&pairs);
+    let says_labels = (!segments.is_empty()).then(|| format!("it names {} segment(s)", segments.len()));
+    Ok(Volume { dims, values, ijk_to_lps: m, scalar, segments, says_labels, warnings, placement, format: Format::Nrrd })
 }
 
 /// Slicer's segments: `SegmentN_Name`, `SegmentN_Color` (r g b, 0–1), `SegmentN_LabelValue`.
@@ -272,4 +285,55 @@ fn vectors(s: &str) -> Result<Vec<Option<Vec<f64>>>, ErrorKind> {
         }
     }
     Ok(out)
+}
+
+/// The longest number the ASCII data may hold.
+const MAX_TOKEN: usize = 64;
+
+/// `count` numbers separated by any amount of white space, read as a stream (bounded by the
+/// file, never by a guess of bytes per value).
+fn read_ascii(data: &mut dyn BufRead, count: u64, scalar: ScalarType) -> Result<Vec<f32>, ErrorKind> {
+    let mut values = Vec::with_capacity(count.min(1 << 26) as usize);
+    let mut token: Vec<u8> = Vec::with_capacity(MAX_TOKEN);
+    let push = |token: &mut Vec<u8>, values: &mut Vec<f32>| -> Result<(), ErrorKind> {
+        if token.is_empty() {
+            return Ok(());
+        }
+        let text = std::str::from_utf8(token).map_err(|_| header("ASCII data: a value is not text"))?;
+        let v = text.parse::<f32>().map_err(|e| header(format!("ASCII data: '{text}': {e}")))?;
+        values.push(v);
+        token.clear();
+        Ok(())
+    };
+    'read: loop {
+        let buf = data.fill_buf()?;
+        if buf.is_empty() {
+            break;
+        }
+        let n = buf.len();
+        for &b in buf {
+            if b.is_ascii_whitespace() {
+                push(&mut token, &mut values)?;
+                if values.len() as u64 == count {
+                    break 'read;
+                }
+            } else if token.len() == MAX_TOKEN {
+                return Err(header(format!("ASCII data: a value of more than {MAX_TOKEN} characters")));
+            } else {
+                token.push(b);
+            }
+        }
+        data.consume(n);
+    }
+    if (values.len() as u64) < count {
+        push(&mut token, &mut values)?;
+    }
+    if (values.len() as u64) < count {
+        return Err(ErrorKind::Truncated {
+            got: values.len() as u64 * scalar.size() as u64,
+            expected: count * scalar.size() as u64,
+        });
+    }
+    values.truncate(count as usize);
+    Ok(values)
 }

@@ -89,3 +89,21 @@ pub fn read_exact_len(reader: &mut impl Read, expected: u64) -> Result<Vec<u8>, 
     }
     Ok(out)
 }
+
+/// Reads a gzip stream on to its end after the data (at most 64 KiB more), so that its checksum
+/// is checked: a damaged file is an error, not a volume of wrong values.
+pub fn finish_gzip(gz: &mut impl Read) -> Result<(), ErrorKind> {
+    let mut rest = [0u8; 1 << 14];
+    let mut read = 0;
+    while read < 1 << 16 {
+        match gz.read(&mut rest) {
+            Ok(0) => break,
+            Ok(n) => read += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => {
+                return Err(ErrorKind::Io(std::io::Error::new(e.kind(), format!("the gzip data is damaged: {e}"))));
+            }
+        }
+    }
+    Ok(())
+}

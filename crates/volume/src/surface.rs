@@ -16,8 +16,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 use vena_mesh::{Group, Mesh, PointArray};
 
-use crate::Volume;
 use crate::error::ErrorKind;
+use crate::{Reading, Volume};
 
 pub type Progress = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
 
@@ -25,6 +25,8 @@ pub type Progress = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
 pub struct SurfaceOptions {
     /// Only this label (others count as background).
     pub label: Option<u32>,
+    /// Labels, a grey-level image, or as the file says.
+    pub reading: Reading,
     /// Threshold a grey-level image here (default: halfway between its least and greatest value);
     /// given for a label map, the label map is thresholded too.
     pub level: Option<f32>,
@@ -40,6 +42,7 @@ impl Default for SurfaceOptions {
     fn default() -> Self {
         SurfaceOptions {
             label: None,
+            reading: Reading::Auto,
             level: None,
             smooth: DEFAULT_SMOOTHING,
             decimate: None,
@@ -63,6 +66,8 @@ pub struct Made {
     pub level: Option<f32>,
     /// Voxels given to a label where two of its voxels touched along an edge only.
     pub mended: usize,
+    /// Why the values were read as labels or as an image ([`Volume::kind`]).
+    pub why: String,
 }
 
 /// One voxel face: corners counter-clockwise seen from the `pos` side (the normal points from the
@@ -82,45 +87,69 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     };
     let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     report("Finding the labels", 0.0);
-    let fused = if options.level.is_none() && volume.scalar.is_integer() {
-        label_grid(&volume.values, options.label)
-    } else {
-        None
+    let reading = match (options.level, options.reading) {
+        (Some(_), Reading::Labels) => {
+            return Err(ErrorKind::Unsupported(
+                "--level reads the volume as a grey-level image and --labels as a label map: give one".into(),
+            ));
+        }
+        (Some(_), _) => Reading::Grey,
+        (None, r) => r,
     };
+    let kind = volume.kind(reading)?;
+    if let Some(only) = options.label
+        && !kind.labels
+    {
+        return Err(ErrorKind::Unsupported(format!(
+            "--label {only} picks one label of a label map, but this volume is read as {}{}",
+            kind.why,
+            if options.level.is_some() { " (--level was given)" } else { "" }
+        )));
+    }
+    let fused = if kind.labels { label_grid(&volume.values, options.label) } else { None };
     // The grid holds each voxel's label (its value in a fused pass, else its place in `labels`
     // from 1), and `marks` says which grid value each entry of `labels` has.
     let (grid, labels, marks, level) = match fused {
-        Some((grid, found)) if volume.is_label_map(&found) => {
+        Some((grid, found)) => {
             let labels = chosen(found, options.label)?;
             let marks = labels.iter().map(|&(v, _)| v as u16).collect();
             (grid, labels, marks, None)
         }
-        _ => {
-            let found =
-                if options.level.is_some() || !volume.scalar.is_integer() { Vec::new() } else { volume.labels() };
-            if options.level.is_none() && volume.is_label_map(&found) {
-                let labels = chosen(found, options.label)?;
-                let max = labels.last().map_or(0, |&(v, _)| v as usize);
-                let mut index = vec![0u16; max + 1];
-                for (k, &(v, _)) in labels.iter().enumerate() {
-                    index[v as usize] = k as u16 + 1;
-                }
-                let grid = volume
-                    .values
-                    .par_iter()
-                    .with_min_len(1 << 16)
-                    .map(|&v| if v > 0.0 && (v as usize) <= max && v.fract() == 0.0 { index[v as usize] } else { 0 })
-                    .collect();
-                let marks = (1..=labels.len() as u16).collect();
-                (grid, labels, marks, None)
-            } else {
-                let [lo, hi] = volume.range();
-                let level = options.level.unwrap_or((lo + hi) / 2.0);
-                let grid: Vec<u16> =
-                    volume.values.par_iter().with_min_len(1 << 16).map(|&v| u16::from(v >= level)).collect();
-                let count = grid.iter().filter(|&&g| g == 1).count() as u64;
-                (grid, vec![(0u32, count)], vec![1], Some(level))
+        None if kind.labels => {
+            // Labels past 65535: each voxel's place in the label list.
+            let found = volume.labels();
+            if found.len() > crate::MAX_LABELS {
+                return Err(ErrorKind::Unsupported(format!(
+                    "more than {} labels: Vena makes at most that many surfaces",
+                    crate::MAX_LABELS
+                )));
             }
+            let labels = chosen(found, options.label)?;
+            let place: std::collections::HashMap<u32, u16> =
+                labels.iter().enumerate().map(|(k, &(v, _))| (v, k as u16 + 1)).collect();
+            let grid = volume
+                .values
+                .par_iter()
+                .with_min_len(1 << 16)
+                .map(|&v| if v > 0.0 { place.get(&(v as u32)).copied().unwrap_or(0) } else { 0 })
+                .collect();
+            let marks = (1..=labels.len() as u16).collect();
+            (grid, labels, marks, None)
+        }
+        None => {
+            let [lo, hi] = volume.range();
+            if lo > hi {
+                return Err(ErrorKind::NoSurface("no voxel has a finite value".into()));
+            }
+            let level = options.level.unwrap_or((lo + hi) / 2.0);
+            let grid: Vec<u16> = volume
+                .values
+                .par_iter()
+                .with_min_len(1 << 16)
+                .map(|&v| u16::from(v.is_finite() && v >= level))
+                .collect();
+            let count = grid.iter().filter(|&&g| g == 1).count() as u64;
+            (grid, vec![(0u32, count)], vec![1], Some(level))
         }
     };
     if labels.iter().all(|&(_, n)| n == 0) {
@@ -186,7 +215,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     mesh.cell_data.push(PointArray { name: "Label".into(), components: 1, values: label_of });
     mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
     report("Making the surfaces", 1.0);
-    Ok(Made { mesh, labels, level, mended })
+    Ok(Made { mesh, labels, level, mended, why: kind.why })
 }
 
 /// Each voxel's label, and each label's value and voxel count.

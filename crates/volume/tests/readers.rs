@@ -67,6 +67,14 @@ fn nifti_scaling_applies_to_every_voxel() {
     bytes[116..120].copy_from_slice(&1f32.to_le_bytes());
     let v = vena_volume::read_bytes(&bytes, Path::new("scaled.nii")).unwrap();
     assert_eq!(v.labels(), vec![(1, 12 * 10 * 8 - 112), (3, 76), (5, 36)]);
+    // 36.8: a NaN slope is no scaling (as nibabel reads it): the uint8 label map stays one.
+    let plain = read(&fixture("nibabel_sform.nii")).unwrap();
+    for (slope, inter) in [(f32::NAN, 0.0), (f32::INFINITY, 5.0), (1.0, f32::NAN)] {
+        bytes[112..116].copy_from_slice(&slope.to_le_bytes());
+        bytes[116..120].copy_from_slice(&inter.to_le_bytes());
+        let v = vena_volume::read_bytes(&bytes, Path::new("nan.nii")).unwrap();
+        assert_eq!((v.scalar, &v.values), (plain.scalar, &plain.values), "slope {slope}, intercept {inter}");
+    }
 }
 
 #[test]
@@ -263,4 +271,151 @@ fn errors_quote_hostile_header_text_escaped_and_short() {
     assert!(e.chars().count() <= 401 && !e.contains('\0'), "{} characters", e.chars().count());
     let e = read(&write("escape.mhd", b"NDims = 3\n\x1b[31mDimSize\n")).unwrap_err().to_string();
     assert!(!e.chars().any(char::is_control), "{e:?}");
+}
+
+/// 36.7: MetaImage `HeaderSize` skips bytes before the data (4096 junk bytes became a "label 7"
+/// and shifted the volume); -1 means the data is at the end of the file, as ITK reads it.
+#[test]
+fn metaimage_header_size_skips_to_the_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let data: Vec<u8> = (0u8..8).collect();
+    let mut raw = vec![7u8; 4096];
+    raw.extend_from_slice(&data);
+    write_in(dir.path(), "junk.raw", &raw);
+    let head = "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n";
+    let want: Vec<f32> = data.iter().map(|&v| v as f32).collect();
+    for size in ["4096", "-1"] {
+        let mhd = write_in(dir.path(), "junk.mhd", format!("{head}HeaderSize = {size}\nElementDataFile = junk.raw\n"));
+        assert_eq!(read(&mhd).unwrap().values, want, "HeaderSize {size}");
+        let mut mha = format!("{head}HeaderSize = {size}\nElementDataFile = LOCAL\n").into_bytes();
+        mha.extend_from_slice(&raw);
+        let mha = write_in(dir.path(), "junk.mha", mha);
+        assert_eq!(read(&mha).unwrap().values, want, "LOCAL, HeaderSize {size}");
+    }
+    for (size, says) in [("-2", "HeaderSize '-2'"), ("9000", "HeaderSize 9000 is more than")] {
+        let mhd = write_in(dir.path(), "junk.mhd", format!("{head}HeaderSize = {size}\nElementDataFile = junk.raw\n"));
+        let e = read(&mhd).unwrap_err().to_string();
+        assert!(e.contains(says), "{size}: {e}");
+    }
+}
+
+/// 36.10: a VTI in two pieces (as VTK writes large images) reads whole; extents of inf or NaN and
+/// a negative offset are refused by name instead of giving nonsense sizes or offset 0.
+#[test]
+fn vti_pieces_are_put_together_and_bad_extents_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let vti = |whole: &str, pieces: &[(&str, &str)], offset: &str| {
+        let mut text = format!(
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">\n\
+             <ImageData WholeExtent=\"{whole}\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n"
+        );
+        for (extent, values) in pieces {
+            text.push_str(&format!(
+                "<Piece Extent=\"{extent}\"><PointData Scalars=\"v\">\
+                 <DataArray type=\"UInt8\" Name=\"v\" format=\"ascii\"{offset}>{values}</DataArray>\
+                 </PointData></Piece>\n"
+            ));
+        }
+        text.push_str("</ImageData>\n</VTKFile>\n");
+        write_in(dir.path(), "pieces.vti", text)
+    };
+    let two = vti("0 1 0 1 0 1", &[("0 1 0 1 0 0", "1 2 3 4"), ("0 1 0 1 1 1", "5 6 7 8")], "");
+    assert_eq!(read(&two).unwrap().values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+    // Split along x instead: each piece's rows land in their place.
+    let across = vti("0 1 0 1 0 1", &[("0 0 0 1 0 1", "1 3 5 7"), ("1 1 0 1 0 1", "2 4 6 8")], "");
+    assert_eq!(read(&across).unwrap().values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+    let half = vti("0 1 0 1 0 1", &[("0 1 0 1 0 0", "1 2 3 4")], "");
+    assert!(matches!(read(&half).unwrap_err().kind, ErrorKind::Truncated { .. }));
+    for (whole, says) in
+        [("0 inf 0 1 0 1", "'inf' is not a whole number"), ("0 nan 0 1 0 1", "'nan'"), ("0 1 0 1 3 1", "no range")]
+    {
+        let p = vti(whole, &[("0 1 0 1 0 1", "1 2 3 4 5 6 7 8")], "");
+        let e = read(&p).unwrap_err().to_string();
+        assert!(e.contains(says), "{whole}: {e}");
+    }
+    let outside = vti("0 1 0 1 0 1", &[("0 1 0 1 0 2", "1 2 3 4 5 6 7 8 9 10 11 12")], "");
+    assert!(read(&outside).unwrap_err().to_string().contains("outside the WholeExtent"));
+    let negative = vti("0 1 0 1 0 1", &[("0 1 0 1 0 1", "1 2 3 4 5 6 7 8")], " offset=\"-5\"");
+    assert!(read(&negative).unwrap_err().to_string().contains("offset '-5'"));
+}
+
+/// 36.9–36.11: a gzip stream with a wrong checksum is an error; a NIfTI is read gzipped or not as
+/// its bytes say, whatever its name; ASCII NRRD data may be spaced any way; a 2-D NRRD slice in
+/// a coronal plane is placed (its third axis is its normal).
+#[test]
+fn files_other_tools_write_read_and_damaged_ones_do_not() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let plain = std::fs::read(fixture("nibabel_sform.nii")).unwrap();
+    let want = read(&fixture("nibabel_sform.nii")).unwrap().values;
+    let gzip = |bytes: &[u8]| {
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        gz.write_all(bytes).unwrap();
+        gz.finish().unwrap()
+    };
+    let zipped = gzip(&plain);
+    assert_eq!(read(&write_in(dir.path(), "plain-named.nii.gz", &plain)).unwrap().values, want);
+    assert_eq!(read(&write_in(dir.path(), "zipped-named.nii", &zipped)).unwrap().values, want);
+    // The CRC-32 is the stream's last 8 bytes but 4: flip one bit of it.
+    let mut damaged = zipped.clone();
+    let at = damaged.len() - 8;
+    damaged[at] ^= 1;
+    let e = read(&write_in(dir.path(), "damaged.nii.gz", &damaged)).unwrap_err().to_string();
+    assert!(e.contains("gzip data is damaged"), "{e}");
+    let nrrd_head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n";
+    let mut bytes = nrrd_head.as_bytes().to_vec();
+    let mut stream = gzip(&[0, 1, 2, 3, 4, 5, 6, 7]);
+    let at = stream.len() - 8;
+    stream[at] ^= 1;
+    bytes.extend_from_slice(&stream);
+    let e = read(&write_in(dir.path(), "damaged.nrrd", &bytes)).unwrap_err().to_string();
+    assert!(e.contains("gzip data is damaged"), "{e}");
+
+    let ascii = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n";
+    let spaced = format!("{ascii}1{}2\t\t\t3\n\n\n\n4 {}5 6 7\r\n8\n", " ".repeat(500), " ".repeat(300));
+    assert_eq!(
+        read(&write_in(dir.path(), "spaced.nrrd", spaced)).unwrap().values,
+        vec![1., 2., 3., 4., 5., 6., 7., 8.]
+    );
+    let long = format!("{ascii}{} 2 3 4 5 6 7 8\n", "1".repeat(100));
+    assert!(
+        read(&write_in(dir.path(), "long.nrrd", long)).unwrap_err().to_string().contains("more than 64 characters")
+    );
+
+    let coronal = write_in(
+        dir.path(),
+        "coronal.nrrd",
+        "NRRD0004\ntype: uint8\ndimension: 2\nspace: left-posterior-superior\nsizes: 2 2\n\
+         space directions: (0.5,0,0) (0,0,0.8)\nspace origin: (10,20,30)\nencoding: ascii\n\n1 2 3 4\n",
+    );
+    // Micro-CT voxels of 1e-4 mm (their determinant is 1e-12).
+    let tiny = write_in(
+        dir.path(),
+        "tiny.mha",
+        "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementSpacing = 1e-4 1e-4 1e-4\nElementDataFile = LOCAL\n\x00\x01\x02\x03\x04\x05\x06\x07",
+    );
+    assert!((read(&tiny).unwrap().spacing()[0] - 1e-4).abs() < 1e-12);
+    let v = read(&coronal).unwrap();
+    assert_eq!(v.dims, [2, 2, 1]);
+    let p = v.position(glam::DVec3::new(1.0, 1.0, 0.0));
+    assert!((p - glam::DVec3::new(10.5, 20.0, 30.8)).length() < 1e-9, "{p}");
+    assert!((v.spacing()[2] - 0.5).abs() < 1e-9, "one pixel deep: {:?}", v.spacing());
+}
+
+/// 36.6: a data file outside the header's folder (`../…`, an absolute path) is read with a warning.
+#[test]
+fn a_data_file_outside_the_headers_folder_is_warned_of() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("headers")).unwrap();
+    let raw = write_in(dir.path(), "elsewhere.raw", [0u8, 1, 2, 3, 4, 5, 6, 7]);
+    let head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n";
+    for name in ["../elsewhere.raw".to_owned(), raw.display().to_string()] {
+        let p = write_in(&dir.path().join("headers"), "h.nhdr", format!("{head}data file: {name}\n\n"));
+        let v = read(&p).unwrap();
+        assert_eq!(v.values.len(), 8);
+        assert!(v.warnings.iter().any(|w| w.contains("outside the header's folder")), "{name}: {:?}", v.warnings);
+    }
+    write_in(&dir.path().join("headers"), "beside.raw", [0u8; 8]);
+    let p = write_in(&dir.path().join("headers"), "h.nhdr", format!("{head}data file: beside.raw\n\n"));
+    assert!(read(&p).unwrap().warnings.is_empty());
 }

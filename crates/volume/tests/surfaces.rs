@@ -95,6 +95,8 @@ fn two_touching_labels_give_two_closed_surfaces_sharing_their_interface() {
         ijk_to_lps: grid.ijk_to_lps,
         scalar: vena_volume::ScalarType::U8,
         segments: Vec::new(),
+        says_labels: None,
+        warnings: Vec::new(),
         placement: String::new(),
         format: vena_volume::Format::Nifti,
     };
@@ -151,6 +153,8 @@ fn volume_of_values(grid: &Grid, values: Vec<f32>, scalar: vena_volume::ScalarTy
         ijk_to_lps: grid.ijk_to_lps,
         scalar,
         segments: Vec::new(),
+        says_labels: None,
+        warnings: Vec::new(),
         placement: String::new(),
         format: vena_volume::Format::Nifti,
     }
@@ -286,4 +290,107 @@ fn labels_past_65535_are_told_apart_too() {
     assert_eq!(one.mesh.groups.len(), 1);
     assert_eq!(one.mesh.groups[0].triangles.len(), all.mesh.groups[1].triangles.len());
     assert_eq!(one.mesh.cell_data[0].values[0], 70000.0);
+}
+
+/// A pseudo-random number in 0..1 from an index (a fixed hash, so the tests repeat).
+fn noise(i: usize) -> f32 {
+    let mut x = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    x ^= x >> 29;
+    x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    ((x >> 40) as f32) / (1u64 << 24) as f32
+}
+
+/// 36.8: a float32 label map with labels 1, 2 and 3 (what MONAI writes) gives three surfaces; it
+/// used to be thresholded at 1.5, losing label 1 and merging 2 and 3. `--label` picks one of it.
+#[test]
+fn a_float_label_map_keeps_every_label() {
+    let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
+    let c = grid.centre();
+    let values: Vec<f32> = grid
+        .labels(|p| {
+            let d = p.distance(c);
+            if d <= 4.0 {
+                1
+            } else if d <= 8.0 {
+                2
+            } else if d <= 11.0 {
+                3
+            } else {
+                0
+            }
+        })
+        .into_iter()
+        .map(f32::from)
+        .collect();
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::F32);
+    let kind = volume.kind(vena_volume::Reading::Auto).unwrap();
+    assert!(kind.labels, "{}", kind.why);
+    let made = surface(&volume, &SurfaceOptions { smooth: 0, ..Default::default() }).unwrap();
+    let names: Vec<&str> = made.mesh.groups.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(names, ["label 1", "label 2", "label 3"]);
+    assert!(made.why.contains("3 distinct whole values"), "{}", made.why);
+    let one = surface(&volume, &SurfaceOptions { label: Some(1), smooth: 0, ..Default::default() }).unwrap();
+    assert_eq!(one.mesh.groups.len(), 1);
+    // --label with --level, or on an image, is an error, not ignored.
+    let e = surface(&volume, &SurfaceOptions { label: Some(2), level: Some(1.5), ..Default::default() }).unwrap_err();
+    assert!(e.to_string().contains("--label 2 picks one label"), "{e}");
+}
+
+/// 36.4: an ordinary int16 CT (many values, noisy) is an image, not hundreds of label surfaces;
+/// a uint8 image with few values but noise is one too; `--labels` insists.
+#[test]
+fn an_image_with_whole_values_is_not_taken_as_labels() {
+    let grid = Grid::oblique([40, 40, 20], [0.8, 0.8, 1.5]);
+    let c = grid.centre();
+    let [nx, ny, nz] = grid.dims;
+    let mut ct = Vec::new();
+    let mut mr = Vec::new();
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let at = i + nx * (j + ny * k);
+                let p = grid.ijk_to_lps.transform_point3(DVec3::new(i as f64, j as f64, k as f64));
+                let inside = p.distance(c) <= RADIUS;
+                ct.push((if inside { 300.0 } else { 40.0 } + 40.0 * noise(at)).round());
+                mr.push((if inside { 120.0 } else { 20.0 } + 8.0 * noise(at + 7)).round());
+            }
+        }
+    }
+    for (name, values, scalar) in [("ct", ct, vena_volume::ScalarType::I16), ("mr", mr, vena_volume::ScalarType::U8)] {
+        let volume = volume_of_values(&grid, values, scalar);
+        let kind = volume.kind(vena_volume::Reading::Auto).unwrap();
+        assert!(!kind.labels, "{name}: {}", kind.why);
+        assert!(kind.why.contains("--labels"), "{name}: {}", kind.why);
+        let made = surface(&volume, &SurfaceOptions::default()).unwrap();
+        assert_eq!(made.mesh.groups.len(), 1, "{name}: one surface at the level");
+        assert!(made.level.is_some());
+        let asked = volume.kind(vena_volume::Reading::Labels).unwrap();
+        assert!(asked.labels, "{name}");
+        let e = surface(&volume, &SurfaceOptions { label: Some(300), ..Default::default() }).unwrap_err();
+        assert!(e.to_string().contains("picks one label of a label map"), "{name}: {e}");
+    }
+}
+
+/// 36.9: one infinite voxel no longer makes the default level infinite; labels above 2²⁴, which
+/// float32 cannot tell apart, are refused by name rather than rounded.
+#[test]
+fn values_that_would_poison_the_defaults_are_kept_out() {
+    let grid = ball_grid();
+    let c = grid.centre();
+    let mut values: Vec<f32> =
+        grid.labels(|p| u8::from(p.distance(c) <= RADIUS)).into_iter().map(|v| 50.0 * v as f32 + 0.5).collect();
+    values[0] = f32::INFINITY;
+    values[1] = f32::NAN;
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::F32);
+    assert_eq!(volume.range(), [0.5, 50.5]);
+    let made = surface(&volume, &SurfaceOptions::default()).unwrap();
+    assert_eq!(made.level, Some(25.5));
+    check_ball(&made.mesh, &grid);
+
+    // 16777217 as a float32 sample is 16777216.
+    let big =
+        volume_of_values(&grid, vec![16_777_217u32 as f32; grid.dims.iter().product()], vena_volume::ScalarType::U32);
+    let e = big.kind(vena_volume::Reading::Labels).unwrap_err();
+    assert!(e.to_string().contains("16777216"), "{e}");
+    assert!(!big.kind(vena_volume::Reading::Auto).unwrap().labels);
 }

@@ -140,3 +140,80 @@ pub fn scaled(mesh: &Mesh, factor: f32) -> Mesh {
     }
     m
 }
+
+/// `mesh` turned by `turn` and moved by `offset`, in float64 before rounding to float32.
+pub fn moved(mesh: &Mesh, turn: glam::DQuat, offset: glam::DVec3) -> Mesh {
+    let mut m = mesh.clone();
+    for p in &mut m.positions {
+        *p = (turn * Vec3::from(*p).as_dvec3() + offset).as_vec3().to_array();
+    }
+    m.normals = Some(vena_mesh::compute_normals(&m.positions, &m.triangles));
+    m
+}
+
+/// A hairpin of tube radius `r`: two legs of `length` along +z, `gap` apart wall to wall, joined
+/// at the top by a half circle. Its centreline is `2 length + π (r + gap / 2)` long.
+pub fn hairpin(r: f32, length: f32, gap: f32) -> Mesh {
+    let bend = r + gap / 2.0;
+    let arc = std::f32::consts::PI * bend;
+    let total = 2.0 * length + arc;
+    let axis = move |s: f32| {
+        let d = s * total;
+        if d <= length {
+            Vec3::new(0.0, 0.0, d)
+        } else if d <= length + arc {
+            let a = (d - length) / bend;
+            Vec3::new(bend - bend * a.cos(), 0.0, length + bend * a.sin())
+        } else {
+            Vec3::new(2.0 * bend, 0.0, length - (d - length - arc))
+        }
+    };
+    tube(axis, |_| r, 32, (total / (0.25 * r)) as u32)
+}
+
+/// A closed torus: a tube of radius `r` round the circle of radius `big` in the xy plane.
+pub fn torus(big: f32, r: f32) -> Mesh {
+    let (around, along) = (32u32, 128u32);
+    let mut positions = Vec::new();
+    for j in 0..along {
+        let b = j as f32 / along as f32 * std::f32::consts::TAU;
+        let (c, radial) = (Vec3::new(b.cos(), b.sin(), 0.0) * big, Vec3::new(b.cos(), b.sin(), 0.0));
+        for i in 0..around {
+            let a = i as f32 / around as f32 * std::f32::consts::TAU;
+            positions.push((c + (radial * a.cos() + Vec3::Z * a.sin()) * r).to_array());
+        }
+    }
+    let mut triangles = Vec::new();
+    for j in 0..along {
+        for i in 0..around {
+            let (a, b) = (j * around + i, j * around + (i + 1) % around);
+            let (c, d) = (((j + 1) % along) * around + i, ((j + 1) % along) * around + (i + 1) % around);
+            triangles.push([a, d, b]);
+            triangles.push([a, c, d]);
+        }
+    }
+    mesh(positions, triangles)
+}
+
+/// `a` and `b` as one mesh (two separate parts).
+pub fn both(a: &Mesh, b: &Mesh) -> Mesh {
+    let mut positions = a.positions.clone();
+    positions.extend_from_slice(&b.positions);
+    let n = a.positions.len() as u32;
+    let mut triangles = a.triangles.clone();
+    triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + n)));
+    mesh(positions, triangles)
+}
+
+/// A straight tube (as [`straight_tube`]) closed by a flat fan at z = 0 only.
+pub fn tube_capped_at_one_end(r: f32, length: f32) -> Mesh {
+    let open = straight_tube(r, length);
+    let mut positions = open.positions.clone();
+    let mut triangles = open.triangles.clone();
+    let centre = positions.len() as u32;
+    positions.push([0.0, 0.0, 0.0]);
+    for i in 0..64u32 {
+        triangles.push([(i + 1) % 64, i, centre]);
+    }
+    mesh(positions, triangles)
+}
