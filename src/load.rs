@@ -75,6 +75,7 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
             (_, true) => vena_volume::Reading::Grey,
             _ => vena_volume::Reading::Auto,
         },
+        max_faces: None,
         smooth: args.smooth,
         decimate: args.decimate,
         progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),

@@ -41,6 +41,9 @@ pub enum ErrorKind {
     Truncated { got: u64, expected: u64 },
     #[error("{0}")]
     NoSurface(String),
+    /// More than this machine can build.
+    #[error("too large: {0}")]
+    TooLarge(String),
     #[error("cancelled")]
     Cancelled,
 }

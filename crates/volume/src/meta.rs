@@ -8,7 +8,7 @@ use std::io::{BufRead, BufReader, Read};
 use glam::{DMat4, DVec3};
 
 use crate::error::{ErrorKind, header};
-use crate::samples::{ScalarType, decode, read_exact_len};
+use crate::samples::{ScalarType, read_decoded};
 use crate::{Format, Input, Volume, check_dims};
 
 const MAX_HEADER: u64 = 1 << 20;
@@ -145,16 +145,17 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     if skipped < skip {
         return Err(ErrorKind::Truncated { got: skipped, expected: skip });
     }
-    let raw = if compressed {
-        read_exact_len(&mut flate2::read::ZlibDecoder::new(data), bytes)?
+    let count = dims.iter().product::<usize>() as u64;
+    let values = if compressed {
+        read_decoded(&mut flate2::read::ZlibDecoder::new(data), count, scalar, big)?
     } else {
-        read_exact_len(&mut data, bytes)?
+        read_decoded(&mut data, count, scalar, big)?
     };
     let orientation =
         field("AnatomicalOrientation").map(|o| format!(", AnatomicalOrientation {o}")).unwrap_or_default();
     Ok(Volume {
         dims,
-        values: decode(&raw, scalar, big),
+        values,
         ijk_to_lps: m,
         scalar,
         segments: Vec::new(),

@@ -10,7 +10,7 @@ use std::io::{BufRead, Read};
 use glam::{DMat3, DMat4, DQuat, DVec3, DVec4};
 
 use crate::error::{ErrorKind, header};
-use crate::samples::{ScalarType, decode, read_exact_len};
+use crate::samples::{ScalarType, read_decoded};
 use crate::{Format, Input, Volume, check_dims, ras_to_lps};
 
 /// The fields of either header version that matter here.
@@ -65,12 +65,11 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     }
     // Extensions lie between the header and the data.
     std::io::copy(&mut (&mut reader).take(offset - header_len), &mut std::io::sink())?;
-    let data = read_exact_len(&mut reader, bytes)?;
+    let count = dims.iter().product::<usize>() as u64;
+    let mut values = read_decoded(&mut reader, count, scalar, h.big_endian)?;
     if gz {
         crate::samples::finish_gzip(&mut reader)?;
     }
-    let mut values = decode(&data, scalar, h.big_endian);
-    drop(data);
     // A slope of 0 means no scaling (the standard); so does a NaN or infinite one, as nibabel
     // reads it, and a non-finite intercept counts as 0.
     let slope = Some(h.scl_slope).filter(|s| s.is_finite() && *s != 0.0);

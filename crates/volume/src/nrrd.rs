@@ -7,7 +7,7 @@ use std::io::{BufRead, BufReader, Read};
 use glam::{DMat4, DVec3, DVec4};
 
 use crate::error::{ErrorKind, header};
-use crate::samples::{ScalarType, decode, read_exact_len};
+use crate::samples::{ScalarType, read_decoded};
 use crate::{Format, Input, Segment, Volume, check_dims};
 
 /// The most header text read before the blank line that ends it.
@@ -157,7 +157,6 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     let big = field("endian").is_some_and(|e| e.eq_ignore_ascii_case("big"));
     let encoding = field("encoding").unwrap_or("raw").to_ascii_lowercase();
     let count = dims.iter().product::<usize>() as u64;
-    let bytes = count * scalar.size() as u64;
     let line_skip: u64 =
         field("line skip").map_or(Ok(0), |s| s.parse().map_err(|_| header(format!("line skip '{s}'"))))?;
     let byte_skip: i64 =
@@ -187,14 +186,14 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
                 return Err(ErrorKind::Unsupported("byte skip -1 (data at the end of the file) is not read".into()));
             }
             std::io::copy(&mut (&mut data).take(byte_skip.max(0) as u64), &mut std::io::sink())?;
-            decode(&read_exact_len(&mut data, bytes)?, scalar, big)
+            read_decoded(&mut data, count, scalar, big)?
         }
         "gzip" | "gz" => {
             let mut gz = flate2::read::MultiGzDecoder::new(data);
             std::io::copy(&mut (&mut gz).take(byte_skip.max(0) as u64), &mut std::io::sink())?;
-            let raw = read_exact_len(&mut gz, bytes)?;
+            let values = read_decoded(&mut gz, count, scalar, big)?;
             crate::samples::finish_gzip(&mut gz)?;
-            decode(&raw, scalar, big)
+            values
         }
         "ascii" | "text" | "txt" => read_ascii(&mut data, count, scalar)?,
         e => return Err(ErrorKind::Unsupported(format!("encoding '{e}': Vena reads raw, gzip and ascii NRRD data"))),

@@ -79,17 +79,6 @@ pub fn decode(bytes: &[u8], ty: ScalarType, big_endian: bool) -> Vec<f32> {
     }
 }
 
-/// Reads exactly `expected` bytes, growing the buffer only as data arrives (a header that claims
-/// more than the file holds costs no large allocation).
-pub fn read_exact_len(reader: &mut impl Read, expected: u64) -> Result<Vec<u8>, ErrorKind> {
-    let mut out = Vec::with_capacity(expected.min(1 << 26) as usize);
-    reader.take(expected).read_to_end(&mut out)?;
-    if (out.len() as u64) < expected {
-        return Err(ErrorKind::Truncated { got: out.len() as u64, expected });
-    }
-    Ok(out)
-}
-
 /// Reads a gzip stream on to its end after the data (at most 64 KiB more), so that its checksum
 /// is checked: a damaged file is an error, not a volume of wrong values.
 pub fn finish_gzip(gz: &mut impl Read) -> Result<(), ErrorKind> {
@@ -106,4 +95,41 @@ pub fn finish_gzip(gz: &mut impl Read) -> Result<(), ErrorKind> {
         }
     }
     Ok(())
+}
+
+/// Reads `count` samples of `ty` and decodes them as they come, 16 MiB of bytes at a time: the
+/// file's bytes are never all held beside their values (a float64 volume took 12 bytes a voxel
+/// at its peak, now 4). The values grow only as data arrives, so a header that claims more than
+/// the file holds costs no large allocation.
+pub fn read_decoded(
+    reader: &mut impl Read,
+    count: u64,
+    ty: ScalarType,
+    big_endian: bool,
+) -> Result<Vec<f32>, ErrorKind> {
+    let size = ty.size() as u64;
+    let expected = count.saturating_mul(size);
+    const BLOCK: u64 = 16 << 20;
+    let block = BLOCK - BLOCK % size;
+    let mut values: Vec<f32> = Vec::with_capacity(count.min(1 << 24) as usize);
+    let mut got = 0u64;
+    let mut buf = Vec::with_capacity(block.min(expected) as usize);
+    while got < expected {
+        buf.clear();
+        let want = block.min(expected - got);
+        reader.take(want).read_to_end(&mut buf)?;
+        if buf.is_empty() {
+            break;
+        }
+        let whole = buf.len() - buf.len() % size as usize;
+        values.extend(decode(&buf[..whole], ty, big_endian));
+        got += buf.len() as u64;
+        if (buf.len() as u64) < want {
+            break;
+        }
+    }
+    if got < expected {
+        return Err(ErrorKind::Truncated { got, expected });
+    }
+    Ok(values)
 }

@@ -27,6 +27,9 @@ pub struct SurfaceOptions {
     pub label: Option<u32>,
     /// Labels, a grey-level image, or as the file says.
     pub reading: Reading,
+    /// The most voxel faces to build surfaces of (default: what half this machine's memory holds,
+    /// [`BYTES_PER_FACE`] each, at most 16 GiB).
+    pub max_faces: Option<u64>,
     /// Threshold a grey-level image here (default: halfway between its least and greatest value);
     /// given for a label map, the label map is thresholded too.
     pub level: Option<f32>,
@@ -43,6 +46,7 @@ impl Default for SurfaceOptions {
         SurfaceOptions {
             label: None,
             reading: Reading::Auto,
+            max_faces: None,
             level: None,
             smooth: DEFAULT_SMOOTHING,
             decimate: None,
@@ -162,6 +166,20 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     // Outside the labelled voxels' box is background, as outside the grid is.
     let (mut grid, dims, offset) = crop(grid, volume.dims);
     let mended = mend_edge_contacts(&mut grid, dims);
+    // What the surfaces will take is known from the voxel faces before any is made: refuse what
+    // would not fit (a speckle of isolated voxels makes six faces each) instead of aborting.
+    let faces = count_faces(&grid, dims);
+    let budget = options.max_faces.unwrap_or_else(face_budget);
+    if faces > budget {
+        return Err(ErrorKind::TooLarge(format!(
+            "its surfaces would have {} voxel faces (about {:.1} GB to build, {BYTES_PER_FACE} bytes a face); \
+             Vena builds at most {} here: pick one label \
+             with --label, or crop the volume or clear its speckle first",
+            vena_mesh::stats::thousands(faces),
+            faces as f64 * BYTES_PER_FACE as f64 / 1e9,
+            vena_mesh::stats::thousands(budget)
+        )));
+    }
     let (mut corners, faces) = voxel_faces(&grid, dims);
     if let Some(level) = level {
         let [nx, ny, nz] = volume.dims.map(|n| n as i64);
@@ -377,6 +395,53 @@ fn mend_edge_contacts(grid: &mut [u16], dims: [usize; 3]) -> usize {
 
 /// Every face between voxels of different labels (outside the grid counts as background), with
 /// the corners they use, in voxel-corner coordinates (corner c of an axis lies at c - 0.5).
+/// What building the surfaces takes for each voxel face, at its peak (corners, faces, the
+/// smoothing's neighbours, the split mesh and its normals), measured on a speckle of isolated
+/// voxels, the worst case (docs/dev/PERFORMANCE.md, memory).
+pub const BYTES_PER_FACE: u64 = 160;
+
+/// The most voxel faces the surfaces may have: half of this machine's memory, at most 16 GiB.
+fn face_budget() -> u64 {
+    let total = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| {
+            m.lines()
+                .find(|l| l.starts_with("MemTotal:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|kb| kb.parse::<u64>().ok()).map(|kb| kb * 1024))
+        })
+        .unwrap_or(8 << 30);
+    (total / 2).min(16 << 30) / BYTES_PER_FACE
+}
+
+/// The number of voxel faces between different labels (outside the grid is background), in
+/// one parallel pass that allocates nothing.
+fn count_faces(grid: &[u16], dims: [usize; 3]) -> u64 {
+    let [nx, ny, nz] = dims;
+    let at = |i: usize, j: usize, k: usize| grid[i + nx * (j + ny * k)];
+    (0..nz)
+        .into_par_iter()
+        .map(|k| {
+            let mut n = 0u64;
+            for j in 0..ny {
+                for i in 0..nx {
+                    let a = at(i, j, k);
+                    let next = [
+                        if i + 1 < nx { at(i + 1, j, k) } else { 0 },
+                        if j + 1 < ny { at(i, j + 1, k) } else { 0 },
+                        if k + 1 < nz { at(i, j, k + 1) } else { 0 },
+                    ];
+                    n += next.iter().filter(|&&b| b != a).count() as u64;
+                    // The faces on the grid's low sides, against the background outside.
+                    if a != 0 {
+                        n += u64::from(i == 0) + u64::from(j == 0) + u64::from(k == 0);
+                    }
+                }
+            }
+            n
+        })
+        .sum()
+}
+
 fn voxel_faces(grid: &[u16], dims: [usize; 3]) -> (Vec<DVec3>, Vec<Face>) {
     let [nx, ny, nz] = dims;
     let at = |i: usize, j: usize, k: usize| grid[i + nx * (j + ny * k)];

@@ -394,3 +394,25 @@ fn values_that_would_poison_the_defaults_are_kept_out() {
     assert!(e.to_string().contains("16777216"), "{e}");
     assert!(!big.kind(vena_volume::Reading::Auto).unwrap().labels);
 }
+
+/// 36.2: a speckle of isolated voxels (six faces each) is refused before its surfaces are built,
+/// with the numbers; the count is exact.
+#[test]
+fn surfaces_too_large_to_build_are_refused_first() {
+    let grid = Grid::oblique([20, 20, 20], [1.0, 1.0, 1.0]);
+    // A voxel on every other grid point: 1000 isolated voxels, 6000 faces.
+    let mut values = vec![0f32; 8000];
+    for k in (0..20).step_by(2) {
+        for j in (0..20).step_by(2) {
+            for i in (0..20).step_by(2) {
+                values[i + 20 * (j + 20 * k)] = 1.0;
+            }
+        }
+    }
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::U8);
+    let e = surface(&volume, &SurfaceOptions { max_faces: Some(5999), ..Default::default() }).unwrap_err();
+    assert!(matches!(e, vena_volume::ErrorKind::TooLarge(_)), "{e}");
+    assert!(e.to_string().contains("6,000 voxel faces") && e.to_string().contains("--label"), "{e}");
+    let made = surface(&volume, &SurfaceOptions { max_faces: Some(6000), smooth: 0, ..Default::default() }).unwrap();
+    assert_eq!(made.mesh.triangles.len(), 12_000);
+}
