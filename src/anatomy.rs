@@ -89,9 +89,20 @@ fn print_summary(c: &Centerlines) {
         c.branches.len(),
         c.bifurcations.len()
     );
+    // A coordinate a millionth of the tree's extent from zero is zero: what float rounding
+    // leaves of it would print as 1.904e-6.
+    let extent = c.ends.iter().flat_map(|e| e.position).fold(0.0f32, |m, v| m.max(v.abs()));
+    let coordinate = |v: f32| g(if v.abs() < 1e-6 * extent { 0.0 } else { v });
     for (i, e) in c.ends.iter().enumerate() {
         let [x, y, z] = e.position;
-        println!("  end {i}: {:?} at ({}, {}, {}), radius {}", e.kind, g(x), g(y), g(z), g(e.radius));
+        println!(
+            "  end {i}: {:?} at ({}, {}, {}), radius {}",
+            e.kind,
+            coordinate(x),
+            coordinate(y),
+            coordinate(z),
+            g(e.radius)
+        );
     }
     for (i, b) in c.branches.iter().enumerate() {
         println!(
@@ -109,7 +120,7 @@ fn print_summary(c: &Centerlines) {
         );
     }
     for (i, f) in c.bifurcations.iter().enumerate() {
-        let [x, y, z] = f.position;
+        let [x, y, z] = f.position.map(|v| if v.abs() < 1e-6 * extent { 0.0 } else { v });
         let angles: Vec<String> =
             f.between_daughters.iter().map(|a| format!("{}-{} {:.1}°", a.a, a.b, a.degrees)).collect();
         println!(

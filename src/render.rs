@@ -248,6 +248,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         gpu_mesh.set_levels(vena_render::Levels::make(&ctx, mesh, &levels)?);
         steps.mark("levels of detail");
     }
+    if let Some(why) = vena_render::VisibleSurface::of(mesh, &options).nothing_shown(mesh) {
+        eprintln!("vena: warning: {}: the picture shows none of the model: {why}", path.display());
+    }
     let PictureCamera { model, eyes, .. } = picture_camera(args, &options, &mesh.bounds());
     let samples = if options.stereo.mode.composites() { 1 } else { options.sample_count(ctx.is_software()) };
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;

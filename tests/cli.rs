@@ -731,3 +731,21 @@ fn info_escapes_names_from_the_file() {
     assert!(said.contains("vein\\u{1b}]0;owned"), "{said}");
     assert!(!said.chars().any(|c| c.is_control() && c != '\n'), "{said:?}");
 }
+
+/// A model clipped away entirely gives a picture of the background only, and says so.
+#[test]
+fn a_picture_of_nothing_is_said_to_be_one() {
+    let sphere = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/mesh/tests/fixtures/sphere_binary.stl");
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("x.png");
+    for (clip, warned) in [("0,0,1000,0,0,1", true), ("0,0,0,0,0,1", false)] {
+        let out = vena(&["render", s(&sphere), "-o", s(&png), "--size", "64x64", "--clip", clip]);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{said}");
+        assert_eq!(
+            said.contains("the picture shows none of the model: the clipping plane keeps none"),
+            warned,
+            "{clip}: {said}"
+        );
+    }
+}

@@ -322,7 +322,8 @@ impl CaseStore for Library {
         }
         for f in &new.files {
             if !f.path.is_file() {
-                return Err(CaseError::Invalid(format!("{}: no such file", f.path.display())));
+                let what = if f.path.exists() { "not a regular file" } else { "no such file" };
+                return Err(CaseError::Invalid(format!("{}: {what}", f.path.display())));
             }
         }
         let prepared = new.files.iter().map(|f| prepare(&self.dir, f)).collect::<Result<Vec<_>, _>>()?;
