@@ -4,7 +4,6 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -22,7 +21,7 @@ pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Cent
         ends: ends.ends.as_ref().map(|p| p.0.clone()),
         source: ends.source,
         max_voxels: ends.max_voxels.unwrap_or(0),
-        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
+        progress: report,
         ..Options::default()
     };
     let result = vena_anatomy::centerlines(mesh, &options);
@@ -225,10 +224,7 @@ pub fn colour_by(
     range: Option<[f32; 2]>,
 ) -> Result<(vena_render::ColorBy, Colouring)> {
     let (bar, report) = late_progress_bar();
-    let options = Options {
-        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
-        ..Options::default()
-    };
+    let options = Options { progress: report, ..Options::default() };
     let values = source.values(mesh, &options, None);
     bar.finish_and_clear();
     let (values, labels) =

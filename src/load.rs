@@ -1,7 +1,6 @@
 //! Loading models for the command line, with a progress bar once loading takes over a second.
 
 use std::path::Path;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -55,7 +54,7 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
     let (bar, report) = late_progress_bar();
     let mut opts = options(args);
     opts.orientation = orientation;
-    opts.progress = Some(Arc::new(move |stage: vena_mesh::Stage, fraction: f32| report(Some(stage.label()), fraction)));
+    opts.progress = report;
     let loaded = vena_mesh::load_with(path, &opts);
     bar.finish_and_clear();
     Ok(loaded?)
@@ -64,7 +63,7 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
 /// The surfaces of a segmentation volume, as `--label`, `--level`, `--smooth` and `--decimate` ask.
 fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
     let (bar, report) = late_progress_bar();
-    report(Some("Reading"), 0.0);
+    report.report("Reading", 0.0);
     let volume = vena_volume::read(path)?;
     let read = start.elapsed();
     let options = vena_volume::SurfaceOptions {
@@ -78,8 +77,8 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
         max_faces: None,
         smooth: args.smooth,
         decimate: args.decimate,
-        progress: Some(Arc::new(move |stage: &'static str, f: f32| report(Some(stage), f))),
-        cancel: None,
+        progress: report,
+        cancel: vena_mesh::Cancel::never(),
     };
     let made = vena_volume::surface(&volume, &options);
     bar.finish_and_clear();
@@ -102,7 +101,7 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
 
 /// A progress bar on stderr that appears only once the work has taken over a second, and the
 /// function that moves it (with a new stage name, or `None` to keep the message).
-pub fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + Sync + 'static) {
+pub fn late_progress_bar() -> (ProgressBar, vena_mesh::Progress) {
     let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}%  {elapsed}")
@@ -112,15 +111,13 @@ pub fn late_progress_bar() -> (ProgressBar, impl Fn(Option<&str>, f32) + Send + 
     let started = Instant::now();
     let shown = AtomicBool::new(false);
     let progress_bar = bar.clone();
-    let report = move |stage: Option<&str>, fraction: f32| {
+    let report = vena_mesh::Progress::new(move |stage: &str, fraction: f32| {
         if started.elapsed() > Duration::from_secs(1) && !shown.swap(true, Ordering::Relaxed) {
             progress_bar.set_draw_target(ProgressDrawTarget::stderr());
         }
-        if let Some(stage) = stage {
-            progress_bar.set_message(stage.to_owned());
-        }
+        progress_bar.set_message(stage.to_owned());
         progress_bar.set_position((fraction * 1000.0) as u64);
-    };
+    });
     (bar, report)
 }
 
@@ -171,8 +168,8 @@ pub fn subdivide_mesh(mesh: &vena_mesh::Mesh, levels: u32, how: &SubdivisionArgs
         rule: how.rule,
         levels,
         crease_groups: how.crease_groups,
-        progress: Some(Arc::new(move |f: f32| report(None, f))),
-        cancel: None,
+        progress: report,
+        cancel: vena_mesh::Cancel::never(),
     };
     let result = vena_mesh::subdivide::subdivide(mesh, &options);
     bar.finish_and_clear();

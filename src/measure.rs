@@ -168,7 +168,10 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
     }
     let straight = (b.point - a.point).length();
     let surface = surface()?;
-    let path = vena_measure::surface_distance(&surface, a, b, None).with_context(|| format!("{name}"))?;
+    let (bar, report) = crate::load::late_progress_bar();
+    let path = vena_measure::surface_distance(&surface, a, b, &vena_mesh::Cancel::never(), &report);
+    bar.finish_and_clear();
+    let path = path.with_context(|| format!("{name}"))?;
     if args.json {
         println!(
             "{}",

@@ -244,7 +244,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         steps.mark("colour by value");
     }
     if options.lod {
-        let levels = vena_mesh::lod::chain(mesh, None, &|_| {}).unwrap_or_default();
+        let levels =
+            vena_mesh::lod::chain(mesh, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()).unwrap_or_default();
         gpu_mesh.set_levels(vena_render::Levels::make(&ctx, mesh, &levels)?);
         steps.mark("levels of detail");
     }

@@ -47,3 +47,9 @@ pub(crate) fn g(x: f32) -> String {
     let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
     format!("{x:.digits$}")
 }
+
+impl From<vena_mesh::Cancelled> for AnatomyError {
+    fn from(_: vena_mesh::Cancelled) -> AnatomyError {
+        AnatomyError::Cancelled
+    }
+}

@@ -30,8 +30,7 @@ mod surface;
 mod tree;
 
 use std::collections::HashMap;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -48,9 +47,6 @@ use grid::Grid;
 use paths::Joint;
 use surface::Surface;
 
-/// Progress as (stage, fraction of the whole job).
-pub type ProgressFn = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
-
 /// What to compute centrelines from.
 #[derive(Clone, Default)]
 pub struct Options {
@@ -61,24 +57,14 @@ pub struct Options {
     pub source: Option<[f32; 3]>,
     /// The most voxels the grid may have (memory: about 14 bytes each). 0: the default.
     pub max_voxels: usize,
-    pub progress: Option<ProgressFn>,
-    pub cancel: Option<Arc<AtomicBool>>,
+    pub progress: vena_mesh::Progress,
+    pub cancel: Cancel,
 }
 
 /// The default limit of the grid: 12 M voxels, about 170 MB.
 pub const MAX_VOXELS: usize = 12_000_000;
 
-/// Stops work that was cancelled.
-pub(crate) struct Cancel(Option<Arc<AtomicBool>>);
-
-impl Cancel {
-    pub fn check(&self) -> Result<(), AnatomyError> {
-        match &self.0 {
-            Some(c) if c.load(Ordering::Relaxed) => Err(AnatomyError::Cancelled),
-            _ => Ok(()),
-        }
-    }
-}
+pub(crate) use vena_mesh::Cancel;
 
 /// The vessel tree of a surface.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -115,7 +101,7 @@ pub(crate) fn in_frame(
     frame: &frame::Frame,
     quantum: f32,
 ) -> Result<Centerlines, AnatomyError> {
-    let cancel = Cancel(options.cancel.clone());
+    let cancel = &options.cancel;
     let model_size = {
         let b = mesh.bounds();
         (b.max - b.min).length()
@@ -126,11 +112,7 @@ pub(crate) fn in_frame(
         let [x, y, z] = frame.to_world(p).map(|c| if c.abs() < 1e-5 * model_size { 0.0 } else { c });
         format!("({}, {}, {})", error::g(x), error::g(y), error::g(z))
     };
-    let progress = |stage: &'static str, f: f32| {
-        if let Some(p) = &options.progress {
-            p(stage, f);
-        }
-    };
+    let progress = |stage: &str, f: f32| options.progress.report(stage, f);
     progress("finding ends", 0.0);
     let mut triangles: Vec<[u32; 3]> =
         mesh.triangles.iter().copied().filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]).collect();
@@ -308,7 +290,7 @@ pub(crate) fn in_frame(
         ));
     }
     progress("voxelising", 0.1);
-    let grid = Grid::build(&capped_positions, &capped, lo, voxel, dims, &cancel)?;
+    let grid = Grid::build(&capped_positions, &capped, lo, voxel, dims, cancel)?;
     if grid.inside_count() == 0 {
         return Err(AnatomyError::NoInterior { voxel });
     }
@@ -318,7 +300,7 @@ pub(crate) fn in_frame(
     let mut end_voxels: Vec<Option<usize>> = Vec::new();
     if all_ends.is_empty() {
         let seed = (0..grid.radius.len()).max_by(|&a, &b| grid.radius[a].total_cmp(&grid.radius[b])).unwrap_or(0);
-        let from_seed = paths::search(&grid, seed, &[], &cancel)?;
+        let from_seed = paths::search(&grid, seed, &[], cancel)?;
         for tip in paths::tips(&grid, &from_seed) {
             let (radius, normal) = paths::tip_radius(&grid, &from_seed, tip);
             all_ends.push(End {
@@ -377,7 +359,7 @@ pub(crate) fn in_frame(
     };
     let targets: Vec<usize> =
         end_voxels.iter().enumerate().filter(|(i, _)| *i != source).filter_map(|(_, v)| *v).collect();
-    let search = paths::search(&grid, source_voxel, &targets, &cancel)?;
+    let search = paths::search(&grid, source_voxel, &targets, cancel)?;
     let mut voxel_paths = Vec::new();
     for (i, v) in end_voxels.iter().enumerate() {
         if i == source {

@@ -4,8 +4,6 @@
 //! whose tree fails, is named in the warnings and its surface gets no radius and no branch,
 //! never the numbers of a vessel it does not touch.
 
-use std::sync::Arc;
-
 use glam::Vec3;
 use serde::Serialize;
 use vena_mesh::topology::Components;
@@ -88,10 +86,7 @@ pub(crate) fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines,
             ends: options.ends.as_ref().map(|ends| ends_of_part(ends, mesh, &components.triangle_labels, c)),
             source: options.source,
             max_voxels: options.max_voxels,
-            progress: options
-                .progress
-                .clone()
-                .map(|p| -> crate::ProgressFn { Arc::new(move |stage, f| p(stage, base + weight * f)) }),
+            progress: options.progress.part(base, weight),
             cancel: options.cancel.clone(),
         };
         done += size;

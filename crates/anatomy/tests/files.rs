@@ -108,7 +108,7 @@ fn split_surface_reads_back() {
 fn cancelled_and_empty() {
     let y = shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.3);
     let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
-    let options = Options { cancel: Some(cancel), ..Options::default() };
+    let options = Options { cancel: cancel.into(), ..Options::default() };
     assert_eq!(centerlines(&y.mesh, &options).unwrap_err(), vena_anatomy::AnatomyError::Cancelled);
     let empty = vena_mesh::Mesh::default();
     assert_eq!(centerlines(&empty, &Options::default()).unwrap_err(), vena_anatomy::AnatomyError::Empty);

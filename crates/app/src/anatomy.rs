@@ -57,12 +57,11 @@ impl Anatomy {
             shape,
             Job::spawn("the centrelines", "Finding ends", ctx.clone(), move |cancel, progress| {
                 let started = std::time::Instant::now();
-                let report = progress.clone();
                 let options = vena_anatomy::Options {
-                    cancel: Some(cancel),
-                    progress: Some(Arc::new(move |stage: &'static str, f: f32| {
-                        report.set(&crate::bindings::capitalised(stage), f)
-                    })),
+                    cancel,
+                    progress: vena_mesh::Progress::new(move |stage, f| {
+                        progress.report(&crate::bindings::capitalised(stage), f)
+                    }),
                     ..vena_anatomy::Options::default()
                 };
                 let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {

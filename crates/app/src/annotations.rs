@@ -110,7 +110,7 @@ impl Annotations {
         let job = Job::spawn("picking", "Building the picking hierarchy", ctx.clone(), move |_, progress| {
             let fail = |e: vena_measure::MeasureError| JobError::Failed(format!("The surface cannot be picked: {e}."));
             let picker = Picker::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
-            progress.set("Numbering the edges", 0.5);
+            progress.report("Numbering the edges", 0.5);
             let surface = Surface::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
             Ok(Geometry { generation, picker: Arc::new(picker), surface: Arc::new(surface) })
         });
@@ -339,7 +339,7 @@ impl Annotations {
                 let (surface, picker, tool) = (g.surface.clone(), g.picker.clone(), self.tool);
                 let label = self.next_label(if tool == Tool::Diameter { "Ø" } else { "S" });
                 let what = if tool == Tool::Diameter { "the diameter" } else { "the distance along the surface" };
-                self.measure_job = Some(Job::spawn(what, "Measuring", ctx.clone(), move |cancel, _| {
+                self.measure_job = Some(Job::spawn(what, "Measuring", ctx.clone(), move |cancel, progress| {
                     let at = |p: Vec3| {
                         let h = picker.closest(p);
                         SurfacePoint { point: h.point, triangle: h.triangle }
@@ -350,7 +350,7 @@ impl Annotations {
                     };
                     if tool == Tool::SurfaceDistance {
                         let path =
-                            vena_measure::surface_distance(&surface, at(points[0]), at(points[1]), Some(&cancel))
+                            vena_measure::surface_distance(&surface, at(points[0]), at(points[1]), &cancel, &progress)
                                 .map_err(fail)?;
                         let m = measurement(MeasurementKind::SurfaceDistance, label, path.length, "mm", &points);
                         return Ok((m, path.points));

@@ -125,12 +125,7 @@ impl Colouring {
             let mesh = model.mesh.clone();
             let source = field.clone();
             let job = Job::spawn(field.label(), "Computing", ctx.clone(), move |cancel, progress| {
-                let report = progress.clone();
-                let options = vena_anatomy::Options {
-                    cancel: Some(cancel),
-                    progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(stage, f))),
-                    ..vena_anatomy::Options::default()
-                };
+                let options = vena_anatomy::Options { cancel, progress, ..vena_anatomy::Options::default() };
                 source.values(&mesh, &options, known.as_deref()).map_err(|e| match e {
                     vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
                     e => JobError::Failed(e.to_string()),

@@ -3,7 +3,7 @@
 //! progress and cancellation, while the previous picture stays on screen.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
 
@@ -120,16 +120,16 @@ impl Model {
     }
 }
 
-/// Reports a background job's progress to the UI.
+/// What a background job last reported, for the status bar.
 #[derive(Clone)]
-pub struct Progress {
+struct Reported {
     fraction: Arc<AtomicU32>,
     stage: Arc<Mutex<String>>,
     repaint: egui::Context,
 }
 
-impl Progress {
-    pub fn set(&self, stage: &str, fraction: f32) {
+impl Reported {
+    fn set(&self, stage: &str, fraction: f32) {
         self.fraction.store((fraction.clamp(0.0, 1.0) * 1000.0) as u32, Ordering::Relaxed);
         if let Ok(mut s) = self.stage.lock()
             && *s != stage
@@ -144,8 +144,8 @@ impl Progress {
 pub struct Job<T> {
     pub started: Instant,
     what: String,
-    cancel: Arc<AtomicBool>,
-    progress: Progress,
+    cancel: vena_mesh::Cancel,
+    progress: Reported,
     result: mpsc::Receiver<Result<T, JobError>>,
 }
 
@@ -155,28 +155,26 @@ pub type LoadJob = Job<Model>;
 const STOPPED: &str = "the worker thread stopped unexpectedly";
 
 impl<T: Send + 'static> Job<T> {
-    /// Runs `work` in a worker thread; it gets the cancel flag and a progress handle. A panic in
-    /// the worker comes back as an error, not as a lost thread.
+    /// Runs `work` in a worker thread; it gets the job's cancel flag and progress, the shapes
+    /// every crate's long work takes. A panic in the worker comes back as an error, not as a
+    /// lost thread.
     pub fn spawn(
         what: impl Into<String>,
         stage: &str,
         repaint: egui::Context,
-        work: impl FnOnce(Arc<AtomicBool>, Progress) -> Result<T, JobError> + Send + 'static,
+        work: impl FnOnce(vena_mesh::Cancel, vena_mesh::Progress) -> Result<T, JobError> + Send + 'static,
     ) -> Job<T> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let progress = Progress {
+        let cancel = vena_mesh::Cancel::new();
+        let reported = Reported {
             fraction: Arc::new(AtomicU32::new(0)),
             stage: Arc::new(Mutex::new(stage.to_owned())),
             repaint: repaint.clone(),
         };
+        let to_ui = reported.clone();
+        let progress = vena_mesh::Progress::new(move |stage, f| to_ui.set(stage, f));
         let (tx, result) = mpsc::channel();
-        let job = Job {
-            started: Instant::now(),
-            what: what.into(),
-            cancel: cancel.clone(),
-            progress: progress.clone(),
-            result,
-        };
+        let job =
+            Job { started: Instant::now(), what: what.into(), cancel: cancel.clone(), progress: reported, result };
         let worker = move || {
             let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(cancel, progress)))
                 .unwrap_or_else(|panic| {
@@ -212,7 +210,7 @@ impl<T: Send + 'static> Job<T> {
 
 impl<T> Job<T> {
     pub fn cancel(&self) {
-        self.cancel.store(true, Ordering::Relaxed);
+        self.cancel.cancel();
     }
 
     pub fn progress(&self) -> (String, f32) {
@@ -232,9 +230,9 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
     let what = path.as_deref().map_or_else(|| "the sample".to_owned(), display_name);
     Job::spawn(what, "Reading", repaint, move |cancel, progress| {
         let mut options = options;
-        options.cancel = Some(cancel);
+        options.cancel = cancel;
         let report = progress.clone();
-        options.progress = Some(Arc::new(move |s: vena_mesh::Stage, f: f32| report.set(s.label(), f)));
+        options.progress = report;
         let (path, mesh, closed, oriented, wound) = match path {
             None => (None, vena_mesh::samples::neck_veins(), true, true, None),
             Some(p) if vena_volume::is_volume(&p) => {
@@ -247,7 +245,7 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
                 (Some(p), loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
             }
         };
-        progress.set("Preparing the picture", 0.97);
+        progress.report("Preparing the picture", 0.97);
         let mut model = finish(path, mesh, gpu.as_ref(), closed, 0)?;
         model.oriented = oriented;
         model.unchecked = wound;
@@ -257,15 +255,10 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
 
 /// The surfaces of a segmentation volume (one group per label, closed and outward), with the
 /// default smoothing.
-fn volume_surfaces(path: &Path, cancel: Option<Arc<AtomicBool>>, progress: &Progress) -> Result<Mesh, JobError> {
-    progress.set("Reading the volume", 0.0);
+fn volume_surfaces(path: &Path, cancel: vena_mesh::Cancel, progress: &vena_mesh::Progress) -> Result<Mesh, JobError> {
+    progress.report("Reading the volume", 0.0);
     let volume = vena_volume::read(path)?;
-    let report = progress.clone();
-    let options = vena_volume::SurfaceOptions {
-        progress: Some(Arc::new(move |stage: &'static str, f: f32| report.set(stage, 0.1 + 0.85 * f))),
-        cancel,
-        ..Default::default()
-    };
+    let options = vena_volume::SurfaceOptions { progress: progress.part(0.1, 0.85), cancel, ..Default::default() };
     let made = vena_volume::surface(&volume, &options).map_err(|k| k.at(path))?;
     Ok(made.mesh)
 }
@@ -285,18 +278,18 @@ pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) ->
     let (path, shape, unchecked) = (model.path.clone(), model.shape, model.unchecked);
     Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
         let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
-        if cancel.load(Ordering::Relaxed) {
+        if cancel.is_cancelled() {
             return Err(JobError::Cancelled);
         }
-        progress.set("Orienting", 0.6);
+        progress.report("Orienting", 0.6);
         let (report, oriented) = vena_mesh::orient::orient_loaded_with(&mesh, &mut topology, unchecked.as_ref());
         let closed = vena_mesh::orient::closed_outward(&report, &topology);
         drop(topology);
         let Some(oriented) = oriented else { return Ok(Oriented::Already { closed }) };
-        if cancel.load(Ordering::Relaxed) {
+        if cancel.is_cancelled() {
             return Err(JobError::Cancelled);
         }
-        progress.set("Preparing the picture", 0.8);
+        progress.report("Preparing the picture", 0.8);
         let mut model = finish(path, oriented, gpu.as_ref(), closed, 0)?;
         model.oriented = true;
         model.shape = shape;
@@ -316,14 +309,10 @@ pub fn subdivide(
     let (path, closed, grouping) = (base.path.clone(), base.closed, base.grouping);
     Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
         let report = progress.clone();
-        let options = vena_mesh::subdivide::SubdivideOptions {
-            levels: 1,
-            cancel: Some(cancel),
-            progress: Some(Arc::new(move |f: f32| report.set("Subdividing", f * 0.9))),
-            ..options
-        };
+        let options =
+            vena_mesh::subdivide::SubdivideOptions { levels: 1, cancel, progress: report.part(0.0, 0.9), ..options };
         let next = vena_mesh::subdivide::subdivide(&mesh, &options)?;
-        progress.set("Preparing the picture", 0.9);
+        progress.report("Preparing the picture", 0.9);
         let mut model = finish(path, next, gpu.as_ref(), closed, level)?;
         // Its triangles inherit their groups from the level they were made from.
         model.grouping = grouping;
@@ -354,18 +343,18 @@ pub fn regroup(
                 let labels = match to {
                     Grouping::Branches => {
                         let c = centerlines.ok_or_else(|| JobError::Failed("No centrelines to group by.".into()))?;
-                        progress.set("Finding each triangle's branch", 0.1);
+                        progress.report("Finding each triangle's branch", 0.1);
                         vena_anatomy::branch_labels(&c.triangle_branches(&mesh))
                     }
                     _ => {
-                        progress.set("Finding the connected parts", 0.1);
+                        progress.report("Finding the connected parts", 0.1);
                         regroup::Labels::parts(&mesh)
                     }
                 };
-                if cancel.load(Ordering::Relaxed) {
+                if cancel.is_cancelled() {
                     return Err(JobError::Cancelled);
                 }
-                progress.set("Sorting the triangles", 0.5);
+                progress.report("Sorting the triangles", 0.5);
                 let (regrouped, order) = regroup::apply(&mesh, &labels);
                 let original = match before {
                     Some(f) => (order.iter().map(|&t| f.0[t as usize]).collect(), f.1.clone()),
@@ -374,10 +363,10 @@ pub fn regroup(
                 (regrouped, Some(Arc::new(original)))
             }
         };
-        if cancel.load(Ordering::Relaxed) {
+        if cancel.is_cancelled() {
             return Err(JobError::Cancelled);
         }
-        progress.set("Preparing the picture", 0.8);
+        progress.report("Preparing the picture", 0.8);
         let mut model = finish(path, mesh, gpu.as_ref(), closed, level)?;
         model.oriented = oriented;
         model.shape = shape;
@@ -398,8 +387,7 @@ pub type MadeLevels = (Arc<Vec<vena_mesh::lod::Level>>, vena_render::Levels);
 /// Makes the levels of detail of `mesh` and puts them on the GPU, in a worker.
 pub fn levels(mesh: Arc<Mesh>, gpu: GpuContext, repaint: egui::Context) -> Job<MadeLevels> {
     Job::spawn("levels of detail", "Simplifying", repaint, move |cancel, progress| {
-        let levels = vena_mesh::lod::chain(&mesh, Some(&cancel), &|f| progress.set("Simplifying", f * 0.95))
-            .ok_or(JobError::Cancelled)?;
+        let levels = vena_mesh::lod::chain(&mesh, &cancel, &progress.part(0.0, 0.95)).ok_or(JobError::Cancelled)?;
         let buffers = vena_render::Levels::make(&gpu, &mesh, &levels)?;
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         Ok((Arc::new(levels), buffers))

@@ -450,7 +450,7 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     // The same without a race: a reader's own cancellation is the typed Cancelled, which the
     // viewer keeps quiet about, while a failure is shown.
     let options = vena_mesh::LoadOptions {
-        cancel: Some(Arc::new(std::sync::atomic::AtomicBool::new(true))),
+        cancel: Arc::new(std::sync::atomic::AtomicBool::new(true)).into(),
         ..Default::default()
     };
     let e = vena_mesh::load_with(corpus("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();

@@ -32,7 +32,7 @@ fn main() {
     };
     let (a, c) = (at(centre - size * Vec3::new(0.5, 0.0, 0.0)), at(centre + size * Vec3::new(0.5, 0.0, 0.0)));
     let t = Instant::now();
-    match surface_distance(&surface, a, c, None) {
+    match surface_distance(&surface, a, c, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()) {
         Ok(p) => println!(
             "along the surface: {:.4} (straight {:.4}, {} points) in {:.1} ms",
             p.length,

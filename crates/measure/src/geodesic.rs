@@ -9,7 +9,6 @@
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use glam::Vec3;
 use serde::Serialize;
@@ -34,12 +33,17 @@ pub struct SurfacePath {
     pub points: Vec<Vec3>,
 }
 
-/// The distance along `surface` from `from` to `to`, with its path. `cancel` stops a long search.
+/// The stage the search reports.
+pub const STAGE: &str = "Measuring along the surface";
+
+/// The distance along `surface` from `from` to `to`, with its path. `cancel` stops a long search;
+/// `progress` gets how much of the straight distance the search front has covered.
 pub fn surface_distance(
     surface: &Surface,
     from: SurfacePoint,
     to: SurfacePoint,
-    cancel: Option<&AtomicBool>,
+    cancel: &vena_mesh::Cancel,
+    progress: &vena_mesh::Progress,
 ) -> Result<SurfacePath, MeasureError> {
     surface.check(from.triangle)?;
     surface.check(to.triangle)?;
@@ -63,17 +67,23 @@ pub fn surface_distance(
     graph.nodes_of(to.triangle, &mut goal);
     let mut found: Option<(f32, u32)> = None;
     let mut pops = 0u32;
+    let whole = guess(from.point).max(f32::MIN_POSITIVE);
+    let mut nearest = whole;
     let mut around = Vec::new();
     while let Some(Reverse((f, n))) = heap.pop() {
         if found.is_some_and(|(d, _)| f32::from_bits(f) >= d) {
             break;
         }
         pops += 1;
-        if pops.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(MeasureError::Cancelled);
-        }
         let (g, _) = best[&n];
         let p = graph.position(n);
+        if pops.is_multiple_of(4096) {
+            if cancel.is_cancelled() {
+                return Err(MeasureError::Cancelled);
+            }
+            progress.report(STAGE, 1.0 - nearest / whole);
+        }
+        nearest = nearest.min(guess(p));
         if key(g + guess(p)) != f {
             continue; // a stale entry
         }

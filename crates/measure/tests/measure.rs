@@ -43,14 +43,28 @@ fn pole_to_pole_on_a_sphere_is_half_its_circumference() {
     let r = 7.5;
     let (p, t) = sphere(5, r);
     let (picker, surface) = (Picker::new(&p, &t).unwrap(), Surface::new(&p, &t).unwrap());
-    let path = surface_distance(&surface, at(&picker, Vec3::Y * r), at(&picker, -Vec3::Y * r), None).unwrap();
+    let path = surface_distance(
+        &surface,
+        at(&picker, Vec3::Y * r),
+        at(&picker, -Vec3::Y * r),
+        &vena_mesh::Cancel::never(),
+        &vena_mesh::Progress::none(),
+    )
+    .unwrap();
     let exact = PI * r;
     assert!((path.length - exact).abs() / exact < 0.005, "{} vs {exact}", path.length);
     // Every point of the path is on the sphere, and it runs from pole to pole.
     assert!(path.points.iter().all(|q| (q.length() - r).abs() < 0.02 * r));
     assert!((path.points[0] - Vec3::Y * r).length() < 0.01 * r);
     // A quarter of the way around, and the straight distance is shorter.
-    let q = surface_distance(&surface, at(&picker, Vec3::Y * r), at(&picker, Vec3::X * r), None).unwrap();
+    let q = surface_distance(
+        &surface,
+        at(&picker, Vec3::Y * r),
+        at(&picker, Vec3::X * r),
+        &vena_mesh::Cancel::never(),
+        &vena_mesh::Progress::none(),
+    )
+    .unwrap();
     assert!((q.length - exact / 2.0).abs() / (exact / 2.0) < 0.01, "{}", q.length);
 }
 
@@ -63,7 +77,14 @@ fn around_and_along_a_cylinder_is_the_unrolled_straight_line() {
         let a = Vec3::new(r, 0.0, 1.0);
         let b = Vec3::new(r * turn.cos(), r * turn.sin(), 1.0 + rise);
         let exact = ((r * turn).powi(2) + rise * rise).sqrt();
-        let path = surface_distance(&surface, at(&picker, a), at(&picker, b), None).unwrap();
+        let path = surface_distance(
+            &surface,
+            at(&picker, a),
+            at(&picker, b),
+            &vena_mesh::Cancel::never(),
+            &vena_mesh::Progress::none(),
+        )
+        .unwrap();
         assert!((path.length - exact).abs() / exact < 0.005, "turn {turn}: {} vs {exact}", path.length);
         assert!(path.length >= (b - a).length());
     }
@@ -77,7 +98,13 @@ fn unjoined_parts_have_no_path() {
     p.extend(q.iter().map(|v| [v[0] + 5.0, v[1], v[2]]));
     t.extend(s.iter().map(|f| f.map(|v| v + n)));
     let (picker, surface) = (Picker::new(&p, &t).unwrap(), Surface::new(&p, &t).unwrap());
-    let e = surface_distance(&surface, at(&picker, Vec3::X), at(&picker, Vec3::new(4.0, 0.0, 0.0)), None);
+    let e = surface_distance(
+        &surface,
+        at(&picker, Vec3::X),
+        at(&picker, Vec3::new(4.0, 0.0, 0.0)),
+        &vena_mesh::Cancel::never(),
+        &vena_mesh::Progress::none(),
+    );
     assert_eq!(e.err(), Some(vena_measure::MeasureError::NotConnected));
 }
 

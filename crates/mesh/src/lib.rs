@@ -21,6 +21,7 @@ pub mod text;
 pub mod topology;
 pub mod triangulate;
 pub mod warning;
+pub mod work;
 
 pub use error::{ErrorKind, LoadError};
 pub use io::write::{WriteFormat, save};
@@ -31,3 +32,4 @@ pub use orient::{OrientReport, Orientation};
 pub use stats::MeshStats;
 pub use topology::{Topology, VertexFans};
 pub use warning::{Location, Warning};
+pub use work::{Cancel, Cancelled, Progress};

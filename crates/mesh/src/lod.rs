@@ -5,8 +5,6 @@
 //! projects to at most half a pixel. Open boundaries (the cut ends of vessels) and the borders
 //! between groups are locked, so they stay exactly where they are.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use crate::mesh::Mesh;
 
 /// One level: the triangles (indices into the model's vertices, each group's after the previous
@@ -24,8 +22,11 @@ pub const SMALLEST: usize = 20_000;
 
 /// The levels of `mesh`, finest first, each about half the triangles of the one before, down to
 /// [`SMALLEST`] triangles or until the locked borders stop the simplifier from halving. `progress`
-/// gets the fraction done; `None` when `cancel` was set.
-pub fn chain(mesh: &Mesh, cancel: Option<&AtomicBool>, progress: &dyn Fn(f32)) -> Option<Vec<Level>> {
+/// gets the fraction done (stage "Making levels of detail"); `None` when `cancel` was raised.
+/// The stage levels of detail report.
+pub const STAGE: &str = "Making levels of detail";
+
+pub fn chain(mesh: &Mesh, cancel: &crate::Cancel, progress: &crate::Progress) -> Option<Vec<Level>> {
     let positions: &[u8] = bytemuck::cast_slice(&mesh.positions);
     let Ok(vertices) = meshopt::VertexDataAdapter::new(positions, 12, 0) else { return Some(Vec::new()) };
     let several = mesh.groups.len() > 1;
@@ -52,7 +53,7 @@ pub fn chain(mesh: &Mesh, cancel: Option<&AtomicBool>, progress: &dyn Fn(f32)) -
         let mut step_error = 0.0f32;
         let mut next = Vec::with_capacity(current.len());
         for indices in &current {
-            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if cancel.is_cancelled() {
                 return None;
             }
             let target = (indices.len() / 6) * 3;
@@ -60,7 +61,7 @@ pub fn chain(mesh: &Mesh, cancel: Option<&AtomicBool>, progress: &dyn Fn(f32)) -
             let simplified = meshopt::simplify(indices, &vertices, target, extent, options, Some(&mut e));
             step_error = step_error.max(e);
             done += indices.len() as f32 / (6 * total) as f32;
-            progress(done.min(1.0));
+            progress.report(STAGE, done);
             next.push(simplified);
         }
         let after: usize = next.iter().map(Vec::len).sum();
@@ -84,7 +85,7 @@ pub fn chain(mesh: &Mesh, cancel: Option<&AtomicBool>, progress: &dyn Fn(f32)) -
         levels.push(Level { triangles, groups, error });
         current = next;
     }
-    progress(1.0);
+    progress.report(STAGE, 1.0);
     Some(levels)
 }
 
@@ -95,7 +96,7 @@ mod tests {
     #[test]
     fn a_fine_sphere_gets_halving_levels_with_growing_small_errors() {
         let sphere = crate::samples::icosphere(7); // 327,680 triangles
-        let levels = chain(&sphere, None, &|_| {}).unwrap();
+        let levels = chain(&sphere, &crate::Cancel::never(), &crate::Progress::none()).unwrap();
         assert!(levels.len() >= 3, "{} levels", levels.len());
         let mut previous = sphere.triangle_count();
         for l in &levels {
@@ -113,8 +114,9 @@ mod tests {
     #[test]
     fn small_models_get_none_and_cancelling_stops() {
         let small = crate::samples::icosphere(4); // 5,120 triangles
-        assert!(chain(&small, None, &|_| {}).unwrap().is_empty());
-        let stop = AtomicBool::new(true);
-        assert!(chain(&crate::samples::icosphere(6), Some(&stop), &|_| {}).is_none());
+        assert!(chain(&small, &crate::Cancel::never(), &crate::Progress::none()).unwrap().is_empty());
+        let stop = crate::Cancel::new();
+        stop.cancel();
+        assert!(chain(&crate::samples::icosphere(6), &stop, &crate::Progress::none()).is_none());
     }
 }

@@ -31,7 +31,7 @@ fn the_open_ends_of_a_real_vessel_stay_in_every_level() {
     let fine = loop_levels(&clipped, 3);
     let ends = open_edges(&fine.triangles);
     assert!(ends.len() > 100, "the cut ends are open: {} edges", ends.len());
-    let levels = lod::chain(&fine, None, &|_| {}).unwrap();
+    let levels = lod::chain(&fine, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()).unwrap();
     assert!(levels.len() >= 2, "{} levels", levels.len());
     let mut previous = fine.triangle_count();
     for (k, level) in levels.iter().enumerate() {
@@ -52,7 +52,7 @@ fn group_borders_stay_in_every_level() {
     };
     let model_groups: Vec<_> = fine.groups.iter().map(|g| g.triangles.clone()).collect();
     let expected = border(&fine.triangles, &model_groups);
-    let levels = lod::chain(&fine, None, &|_| {}).unwrap();
+    let levels = lod::chain(&fine, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()).unwrap();
     assert!(!levels.is_empty());
     for (k, level) in levels.iter().enumerate() {
         assert_eq!(level.groups.len(), fine.groups.len());

@@ -48,7 +48,7 @@ fn large_vessels_drawn_at_their_level_of_detail_look_as_in_full() {
     for (name, mesh) in
         [("aneurysm", fine(&common::aneurism(), 3)), ("neck veins", fine(&vena_mesh::samples::neck_veins(), 1))]
     {
-        let levels = vena_mesh::lod::chain(&mesh, None, &|_| {}).unwrap();
+        let levels = vena_mesh::lod::chain(&mesh, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()).unwrap();
         let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
         gpu.set_levels(vena_render::Levels::make(ctx, &mesh, &levels).unwrap());
         assert_eq!(gpu.level_count(), levels.len());
@@ -75,7 +75,7 @@ fn the_level_grows_coarser_as_the_camera_moves_away_and_finer_as_it_comes_close(
     let ctx = common::ctx();
     let mesh = fine(&common::aneurism(), 3);
     let mut gpu = GpuMesh::upload(ctx, &mesh).unwrap();
-    let levels = vena_mesh::lod::chain(&mesh, None, &|_| {}).unwrap();
+    let levels = vena_mesh::lod::chain(&mesh, &vena_mesh::Cancel::never(), &vena_mesh::Progress::none()).unwrap();
     gpu.set_levels(vena_render::Levels::make(ctx, &mesh, &levels).unwrap());
     let b = mesh.bounds();
     let radius = b.size().length() * 0.5;

@@ -9,17 +9,12 @@
 //! with its own vertices, so normals do not cancel across an interface), optionally decimated
 //! with meshoptimizer (interface vertices kept), and placed in the volume's LPS coordinates.
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use glam::DVec3;
 use rayon::prelude::*;
 use vena_mesh::{Group, Mesh, PointArray};
 
 use crate::error::ErrorKind;
 use crate::{Reading, Volume};
-
-pub type Progress = Arc<dyn Fn(&'static str, f32) + Send + Sync>;
 
 #[derive(Clone)]
 pub struct SurfaceOptions {
@@ -37,8 +32,8 @@ pub struct SurfaceOptions {
     pub smooth: u32,
     /// Keep about this fraction of each label's triangles (meshoptimizer), 0–1.
     pub decimate: Option<f32>,
-    pub progress: Option<Progress>,
-    pub cancel: Option<Arc<AtomicBool>>,
+    pub progress: vena_mesh::Progress,
+    pub cancel: vena_mesh::Cancel,
 }
 
 impl Default for SurfaceOptions {
@@ -50,8 +45,8 @@ impl Default for SurfaceOptions {
             level: None,
             smooth: DEFAULT_SMOOTHING,
             decimate: None,
-            progress: None,
-            cancel: None,
+            progress: vena_mesh::Progress::none(),
+            cancel: vena_mesh::Cancel::never(),
         }
     }
 }
@@ -84,12 +79,7 @@ struct Face {
 }
 
 pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorKind> {
-    let report = |stage: &'static str, f: f32| {
-        if let Some(p) = &options.progress {
-            p(stage, f);
-        }
-    };
-    let cancelled = || options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+    let report = |stage: &str, f: f32| options.progress.report(stage, f);
     report("Finding the labels", 0.0);
     let reading = match (options.level, options.reading) {
         (Some(_), Reading::Labels) => {
@@ -192,7 +182,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         toward_level(&mut corners, &faces, value, level);
     }
     drop(grid);
-    if cancelled() {
+    if options.cancel.is_cancelled() {
         return Err(ErrorKind::Cancelled);
     }
     let shift = offset - DVec3::splat(0.5);
@@ -200,7 +190,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     drop(corners);
     if options.smooth > 0 {
         report("Smoothing", 0.3);
-        smooth(&mut positions, &faces, options.smooth, &|f| report("Smoothing", 0.3 + 0.5 * f), &cancelled)?;
+        smooth(&mut positions, &faces, options.smooth, &options.progress.part(0.3, 0.5), &options.cancel)?;
     }
     report("Making the surfaces", 0.8);
     // A volume whose axes are left-handed in LPS turns the faces' winding inside out.
@@ -569,8 +559,8 @@ fn smooth(
     positions: &mut [DVec3],
     faces: &[Face],
     passes: u32,
-    report: &dyn Fn(f32),
-    cancelled: &dyn Fn() -> bool,
+    progress: &vena_mesh::Progress,
+    cancel: &vena_mesh::Cancel,
 ) -> Result<(), ErrorKind> {
     let n = positions.len();
     let mut edges: Vec<(u32, u32)> = faces
@@ -637,10 +627,10 @@ fn smooth(
     for pass in 0..passes {
         step(positions, &mut other, LAMBDA);
         step(&other, positions, MU);
-        if cancelled() {
+        if cancel.is_cancelled() {
             return Err(ErrorKind::Cancelled);
         }
-        report((pass + 1) as f32 / passes as f32);
+        progress.report("Smoothing", (pass + 1) as f32 / passes as f32);
     }
     Ok(())
 }

@@ -17,8 +17,7 @@ mod weld;
 pub mod write;
 
 use std::path::Path;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 pub(crate) use build::RawMesh;
@@ -115,9 +114,6 @@ impl Stage {
     }
 }
 
-/// Called from worker threads with the stage and the overall fraction done (0..=1).
-pub type ProgressFn = Arc<dyn Fn(Stage, f32) + Send + Sync>;
-
 /// How to load a file.
 #[derive(Clone, Default)]
 pub struct LoadOptions {
@@ -125,9 +121,10 @@ pub struct LoadOptions {
     pub normals: NormalsSource,
     /// Forces a format instead of going by the extension.
     pub format: Option<Format>,
-    pub progress: Option<ProgressFn>,
-    /// Set it from another thread to stop loading with [`ErrorKind::Cancelled`].
-    pub cancel: Option<Arc<AtomicBool>>,
+    /// Each stage is reported by [`Stage::label`].
+    pub progress: crate::Progress,
+    /// Raised from another thread, loading stops with [`ErrorKind::Cancelled`].
+    pub cancel: crate::Cancel,
 }
 
 impl std::fmt::Debug for LoadOptions {
@@ -226,28 +223,24 @@ impl<'a> Ctx<'a> {
     /// Records `bytes` more parsed; reports at most every 1% to keep callbacks cheap.
     pub fn advance(&self, bytes: usize) {
         let done = self.done.fetch_add(bytes as u64, Ordering::Relaxed) + bytes as u64;
-        if let Some(progress) = &self.options.progress {
+        if !self.options.progress.is_none() {
             let step = self.total / 100 + 1;
             let last = self.last_report.load(Ordering::Relaxed);
             if done >= last + step
                 && self.last_report.compare_exchange(last, done, Ordering::Relaxed, Ordering::Relaxed).is_ok()
             {
-                progress(Stage::Reading, READ_SHARE * (done.min(self.total) as f32 / self.total as f32));
+                let fraction = READ_SHARE * (done.min(self.total) as f32 / self.total as f32);
+                self.options.progress.report(Stage::Reading.label(), fraction);
             }
         }
     }
 
     pub fn stage(&self, stage: Stage, fraction: f32) {
-        if let Some(progress) = &self.options.progress {
-            progress(stage, fraction);
-        }
+        self.options.progress.report(stage.label(), fraction);
     }
 
     pub fn check(&self) -> Result<(), ErrorKind> {
-        match &self.options.cancel {
-            Some(c) if c.load(Ordering::Relaxed) => Err(ErrorKind::Cancelled),
-            _ => Ok(()),
-        }
+        self.options.cancel.check().map_err(|_| ErrorKind::Cancelled)
     }
 
     pub fn options(&self) -> &LoadOptions {

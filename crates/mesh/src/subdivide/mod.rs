@@ -11,9 +11,6 @@
 mod catmull_clark;
 mod loop_subdivision;
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -67,9 +64,6 @@ pub enum VertexRule {
     Textbook,
 }
 
-/// Called with the fraction done (0..=1) of all levels.
-pub type ProgressFn = Arc<dyn Fn(f32) + Send + Sync>;
-
 #[derive(Clone, Default)]
 pub struct SubdivideOptions {
     pub scheme: Scheme,
@@ -77,8 +71,9 @@ pub struct SubdivideOptions {
     pub levels: u32,
     /// Keep edges between two groups sharp (creases), so that groups keep their outlines.
     pub crease_groups: bool,
-    pub progress: Option<ProgressFn>,
-    pub cancel: Option<Arc<AtomicBool>>,
+    /// The fraction done of all levels, as the stage "Subdividing".
+    pub progress: crate::Progress,
+    pub cancel: crate::Cancel,
 }
 
 impl std::fmt::Debug for SubdivideOptions {
@@ -174,20 +169,15 @@ pub fn subdivide(mesh: &Mesh, options: &SubdivideOptions) -> Result<Mesh, Subdiv
     }
     let mut current = std::borrow::Cow::Borrowed(mesh);
     for level in 0..options.levels {
-        if options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+        if options.cancel.is_cancelled() {
             return Err(SubdivideError::Cancelled);
         }
-        let report = |within: f32| {
-            if let Some(p) = &options.progress {
-                p((level as f32 + within) / options.levels as f32);
-            }
-        };
+        let report =
+            |within: f32| options.progress.report("Subdividing", (level as f32 + within) / options.levels as f32);
         let next = level_once(&current, options, &report);
         current = std::borrow::Cow::Owned(next);
     }
-    if let Some(p) = &options.progress {
-        p(1.0);
-    }
+    options.progress.report("Subdividing", 1.0);
     Ok(current.into_owned())
 }
 
