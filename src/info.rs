@@ -9,7 +9,7 @@ use vena_camera::Framing;
 use vena_mesh::{Loaded, MeshStats, Topology};
 
 use crate::cli::InfoArgs;
-use crate::load::{SAMPLE, load};
+use crate::load::load;
 
 /// Everything `vena info` reports about one file.
 #[derive(Debug, Serialize)]
@@ -81,11 +81,7 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
     let framing = Framing::for_box(stats.bounds.min, stats.bounds.max, fov, 1.0);
     Report {
         file: path.display().to_string(),
-        format: match &loaded.made_from {
-            _ if path.as_os_str() == SAMPLE => "built-in sample".to_owned(),
-            Some((what, _)) => what.clone(),
-            None => loaded.format.name().to_owned(),
-        },
+        format: loaded.origin.describe().to_owned(),
         file_size: loaded.file_size,
         vertices: stats.vertices,
         triangles: stats.triangles,

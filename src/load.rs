@@ -34,39 +34,11 @@ pub fn load_unchecked(path: &Path, args: &LoadArgs) -> Result<Loaded> {
 }
 
 fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Result<Loaded> {
-    let start = Instant::now();
-    if let Some(mesh) = vena_mesh::samples::named(path) {
-        return Ok(Loaded {
-            mesh,
-            format: vena_mesh::Format::Obj,
-            file_size: 0,
-            elapsed: start.elapsed(),
-            orientation: Default::default(),
-            timings: vec![("generate", start.elapsed())],
-            topology: None,
-            made_from: None,
-            unchecked: None,
-        });
-    }
-    if vena_volume::is_volume(path) {
-        return load_volume(path, args, start);
-    }
     let (bar, report) = late_progress_bar();
-    let mut opts = options(args);
-    opts.orientation = orientation;
-    opts.progress = report;
-    let loaded = vena_mesh::load_with(path, &opts);
-    bar.finish_and_clear();
-    Ok(loaded?)
-}
-
-/// The surfaces of a segmentation volume, as `--label`, `--level`, `--smooth` and `--decimate` ask.
-fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
-    let (bar, report) = late_progress_bar();
-    report.report("Reading", 0.0);
-    let volume = vena_volume::read(path)?;
-    let read = start.elapsed();
-    let options = vena_volume::SurfaceOptions {
+    let mut mesh = options(args);
+    mesh.orientation = orientation;
+    mesh.progress = report;
+    let volume = vena_volume::SurfaceOptions {
         label: args.label,
         level: args.level,
         reading: match (args.labels, args.grey) {
@@ -74,29 +46,13 @@ fn load_volume(path: &Path, args: &LoadArgs, start: Instant) -> Result<Loaded> {
             (_, true) => vena_volume::Reading::Grey,
             _ => vena_volume::Reading::Auto,
         },
-        max_faces: None,
         smooth: args.smooth,
         decimate: args.decimate,
-        progress: report,
-        cancel: vena_mesh::Cancel::never(),
+        ..Default::default()
     };
-    let made = vena_volume::surface(&volume, &options);
+    let loaded = vena_open::open(path, &vena_open::OpenOptions { mesh, volume });
     bar.finish_and_clear();
-    let made = made.map_err(|k| k.at(path))?;
-    let size = std::fs::metadata(path).map_or(0, |m| m.len());
-    let description = vena_volume::describe(&volume, &made);
-    Ok(Loaded {
-        mesh: made.mesh,
-        // Not a mesh format: `made_from` says what it is, and `vena info` prints that instead.
-        format: vena_mesh::Format::Vtp,
-        file_size: size,
-        elapsed: start.elapsed(),
-        orientation: Default::default(),
-        timings: vec![("read the volume", read), ("surfaces", start.elapsed() - read)],
-        topology: None,
-        made_from: Some((description, true)),
-        unchecked: None,
-    })
+    Ok(loaded?)
 }
 
 /// A progress bar on stderr that appears only once the work has taken over a second, and the

@@ -77,12 +77,10 @@ impl VenaApp {
                 // answer, without a desktop portal), and the window must keep drawing meanwhile.
                 if self.file_dialog.is_none() {
                     self.file_dialog = Some(Job::spawn("the file dialog", "Waiting for", ctx.clone(), |_, _| {
+                        use vena_open::{Kind, dialog_extensions};
                         Ok(rfd::FileDialog::new()
-                            .add_filter("Surface models", &["obj", "stl", "ply", "vtk", "vtp"])
-                            .add_filter(
-                                "Segmentations (label volumes)",
-                                &["nii", "gz", "nrrd", "nhdr", "mha", "mhd", "vti"],
-                            )
+                            .add_filter("Surface models", &dialog_extensions(Kind::Mesh))
+                            .add_filter("Segmentations and images (volumes)", &dialog_extensions(Kind::Volume))
                             .add_filter("All files", &["*"])
                             .pick_file())
                     }));

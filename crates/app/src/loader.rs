@@ -46,6 +46,12 @@ impl From<vena_mesh::subdivide::SubdivideError> for JobError {
     }
 }
 
+impl From<vena_open::OpenError> for JobError {
+    fn from(e: vena_open::OpenError) -> Self {
+        if e.is_cancelled() { JobError::Cancelled } else { JobError::Failed(e.to_string()) }
+    }
+}
+
 impl From<vena_volume::VolumeError> for JobError {
     fn from(e: vena_volume::VolumeError) -> Self {
         match e.kind {
@@ -235,12 +241,9 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         options.progress = report;
         let (path, mesh, closed, oriented, wound) = match path {
             None => (None, vena_mesh::samples::neck_veins(), true, true, None),
-            Some(p) if vena_volume::is_volume(&p) => {
-                let mesh = volume_surfaces(&p, options.cancel.clone(), &progress)?;
-                (Some(p), mesh, true, true, None)
-            }
             Some(p) => {
-                let loaded = vena_mesh::load_with(&p, &options)?;
+                let open = vena_open::OpenOptions { mesh: options, volume: Default::default() };
+                let loaded = vena_open::open(&p, &open)?;
                 let closed = loaded.closed_outward();
                 (Some(p), loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
             }
@@ -251,16 +254,6 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         model.unchecked = wound;
         Ok(model)
     })
-}
-
-/// The surfaces of a segmentation volume (one group per label, closed and outward), with the
-/// default smoothing.
-fn volume_surfaces(path: &Path, cancel: vena_mesh::Cancel, progress: &vena_mesh::Progress) -> Result<Mesh, JobError> {
-    progress.report("Reading the volume", 0.0);
-    let volume = vena_volume::read(path)?;
-    let options = vena_volume::SurfaceOptions { progress: progress.part(0.1, 0.85), cancel, ..Default::default() };
-    let made = vena_volume::surface(&volume, &options).map_err(|k| k.at(path))?;
-    Ok(made.mesh)
 }
 
 /// What checking a model's orientation found.

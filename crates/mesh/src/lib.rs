@@ -25,7 +25,7 @@ pub mod work;
 
 pub use error::{ErrorKind, LoadError};
 pub use io::write::{WriteFormat, save};
-pub use io::{Format, LoadOptions, Loaded, NormalsSource, Stage, load, load_bytes, load_with};
+pub use io::{Format, LoadOptions, Loaded, NormalsSource, Origin, Stage, load, load_bytes, load_with};
 pub use mesh::{Bounds, Group, Mesh, PointArray};
 pub use normals::compute_normals;
 pub use orient::{OrientReport, Orientation};

@@ -145,11 +145,14 @@ fn format_detection_by_content() {
         let path = dir.path().join(format!("{fixture}.model"));
         std::fs::copy(common::fixture(fixture), &path).unwrap();
         let loaded = vena_mesh::load_with(&path, &LoadOptions::default()).unwrap();
-        assert_eq!(loaded.format, format, "{fixture}");
+        assert_eq!(loaded.origin, vena_mesh::Origin::File(format), "{fixture}");
     }
     let obj = dir.path().join("vessel.mesh");
     std::fs::copy(common::corpus_file("vascular/aneurisk_C0015_ica_vampy.obj"), &obj).unwrap();
-    assert_eq!(vena_mesh::load_with(&obj, &LoadOptions::default()).unwrap().format, Format::Obj);
+    assert_eq!(
+        vena_mesh::load_with(&obj, &LoadOptions::default()).unwrap().origin,
+        vena_mesh::Origin::File(Format::Obj)
+    );
 }
 
 #[test]

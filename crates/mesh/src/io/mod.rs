@@ -51,16 +51,23 @@ impl Format {
         }
     }
 
+    /// Every format, in the order they are listed to users.
+    pub const ALL: [Format; 5] = [Format::Obj, Format::Stl, Format::Ply, Format::Vtk, Format::Vtp];
+
+    /// The file name extension (lower case, without the dot).
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Obj => "obj",
+            Format::Stl => "stl",
+            Format::Ply => "ply",
+            Format::Vtk => "vtk",
+            Format::Vtp => "vtp",
+        }
+    }
+
     pub fn from_extension(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        Some(match ext.as_str() {
-            "obj" => Format::Obj,
-            "stl" => Format::Stl,
-            "ply" => Format::Ply,
-            "vtk" => Format::Vtk,
-            "vtp" => Format::Vtp,
-            _ => return None,
-        })
+        Format::ALL.into_iter().find(|f| f.extension() == ext)
     }
 
     /// Guesses the format from the first bytes, for files with a wrong or missing extension.
@@ -137,11 +144,31 @@ impl std::fmt::Debug for LoadOptions {
     }
 }
 
+/// Where a loaded mesh came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Origin {
+    /// Read from a mesh file of this format.
+    File(Format),
+    /// Made from something that is not a mesh file (a volume's surfaces, the built-in sample):
+    /// what, in words, and whether it is closed and outward by construction.
+    Made { what: String, closed: bool },
+}
+
+impl Origin {
+    /// What it is, for people: the format's name, or what it was made from.
+    pub fn describe(&self) -> &str {
+        match self {
+            Origin::File(f) => f.name(),
+            Origin::Made { what, .. } => what,
+        }
+    }
+}
+
 /// A loaded mesh and what is known about the load.
 #[derive(Debug, Clone)]
 pub struct Loaded {
     pub mesh: Mesh,
-    pub format: Format,
+    pub origin: Origin,
     pub file_size: u64,
     pub elapsed: Duration,
     pub orientation: crate::orient::OrientReport,
@@ -149,9 +176,6 @@ pub struct Loaded {
     pub timings: Vec<(&'static str, Duration)>,
     /// The adjacency of the final triangles, when orienting built it (saves building it again).
     pub topology: Option<crate::topology::Topology>,
-    /// What the mesh was made from when it was not read from a mesh file (a volume's surfaces),
-    /// in words, and whether it is closed and outward by construction.
-    pub made_from: Option<(String, bool)>,
     /// What [`crate::Orientation::Outward`] left to check edge by edge: [`Loaded::confirm`], or
     /// [`crate::orient::orient_loaded_with`] in a worker. `None` once checked, or when not asked.
     pub unchecked: Option<crate::orient::Unchecked>,
@@ -161,7 +185,7 @@ impl Loaded {
     /// Whether the mesh is known to be closed and outward facing (its back faces can be culled):
     /// only when orientation ran and every surface patch could be oriented.
     pub fn closed_outward(&self) -> bool {
-        if let Some((_, closed)) = &self.made_from {
+        if let Origin::Made { closed, .. } = &self.origin {
             return *closed;
         }
         self.topology.as_ref().is_some_and(|t| crate::orient::closed_outward(&self.orientation, t))
@@ -294,13 +318,12 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
     let timings = ctx.take_timings();
     Ok(Loaded {
         mesh,
-        format,
+        origin: Origin::File(format),
         file_size: source.len() as u64,
         elapsed: start.elapsed(),
         orientation,
         timings,
         topology,
-        made_from: None,
         unchecked,
     })
 }
