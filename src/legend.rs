@@ -5,7 +5,7 @@
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgba, RgbaImage};
-use vena_render::{ColorBy, ColorMap};
+use vena_render::ColorBy;
 
 pub struct Legend<'a> {
     pub title: &'a str,
@@ -30,28 +30,30 @@ pub fn draw(img: &mut RgbaImage, legend: &Legend<'_>) {
     );
     shade(img, frame, [0, 0, 0], 0.66);
     let white = [255, 255, 255];
-    text(img, &font, text_px, x0, y0 - text_px * 1.35, legend.title, white, Align::Left);
+    let said = vena_render::legend::Legend::of(legend.title, legend.color_by, legend.full);
+    text(img, &font, text_px, x0, y0 - text_px * 1.35, &said.title, white, Align::Left);
     let below = y0 + bar_h + text_px * 0.2;
-    if legend.color_by.map == ColorMap::Categorical {
-        let n = (legend.full[1].max(0.0) as usize + 1).min(12);
-        let step = bar_w / n as f32;
-        for k in 0..n {
-            let [r, g, b] = vena_render::CATEGORICAL[k % vena_render::CATEGORICAL.len()];
-            let x = x0 + k as f32 * step;
-            fill(img, (x as i64, y0 as i64, (step - 2.0).max(1.0) as i64, bar_h as i64), [r, g, b]);
-            text(img, &font, text_px, x + step / 2.0, below, &k.to_string(), white, Align::Centre);
+    match &said.bar {
+        vena_render::legend::Bar::Key(entries) => {
+            let step = bar_w / entries.len().max(1) as f32;
+            for (k, (label, colour)) in entries.iter().enumerate() {
+                let x = x0 + k as f32 * step;
+                fill(img, (x as i64, y0 as i64, (step - 2.0).max(1.0) as i64, bar_h as i64), *colour);
+                text(img, &font, text_px, x + step / 2.0, below, label, white, Align::Centre);
+            }
         }
-        return;
+        vena_render::legend::Bar::Ramp { map, low, high } => {
+            for i in 0..bar_w as i64 {
+                let [r, g, b] = map.at((i as f32 + 0.5) / bar_w);
+                fill(img, ((x0 as i64) + i, y0 as i64, 1, bar_h as i64), [r, g, b]);
+            }
+            text(img, &font, text_px, x0, below, low, white, Align::Left);
+            text(img, &font, text_px, x0 + bar_w, below, high, white, Align::Right);
+        }
     }
-    for i in 0..bar_w as i64 {
-        let [r, g, b] = legend.color_by.map.at((i as f32 + 0.5) / bar_w);
-        fill(img, ((x0 as i64) + i, y0 as i64, 1, bar_h as i64), [r, g, b]);
+    if let Some(note) = &said.note {
+        text(img, &font, text_px * 0.9, x0 + bar_w / 2.0, below + text_px * 1.2, note, [200, 200, 200], Align::Centre);
     }
-    let [lo, hi] = legend.color_by.range;
-    text(img, &font, text_px, x0, below, &number(lo), white, Align::Left);
-    text(img, &font, text_px, x0 + bar_w, below, &number(hi), white, Align::Right);
-    let range = format!("values {} to {}", number(legend.full[0]), number(legend.full[1]));
-    text(img, &font, text_px * 0.9, x0 + bar_w / 2.0, below + text_px * 1.2, &range, [200, 200, 200], Align::Centre);
 }
 
 /// The key of `--color-by group`: a swatch and the name of each group (the first 16), at the top
@@ -86,15 +88,6 @@ pub fn draw_key(img: &mut RgbaImage, entries: &[(String, vena_render::Srgb)]) {
         let more = format!("… and {} more", entries.len() - MAX);
         text(img, &font, px, x0, y0 + MAX as f32 * line, &more, [200, 200, 200], Align::Left);
     }
-}
-
-/// Four significant figures, without a trail of zeros.
-fn number(v: f32) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
-    format!("{v:.digits$}")
 }
 
 #[derive(Clone, Copy)]

@@ -172,48 +172,38 @@ impl Colouring {
         let origin = rect.left_top() + egui::vec2(20.0, 34.0);
         let frame = egui::Rect::from_min_size(origin - egui::vec2(8.0, 22.0), egui::vec2(w + 16.0, 72.0));
         painter.rect_filled(frame, 4.0, egui::Color32::from_black_alpha(170));
-        painter.text(origin - egui::vec2(0.0, 4.0), egui::Align2::LEFT_BOTTOM, a.field.label(), font.clone(), white);
-        let colour = |t: f32| {
-            let [r, g, b] = a.color_by.map.at(t);
-            egui::Color32::from_rgb(r, g, b)
-        };
-        if a.color_by.map == ColorMap::Categorical {
-            // A key: the first labels' colours, numbered.
-            let n = (a.full[1].max(0.0) as usize + 1).min(12);
-            let step = w / n as f32;
-            for k in 0..n {
-                let r = egui::Rect::from_min_size(origin + egui::vec2(k as f32 * step, 0.0), egui::vec2(step - 2.0, h));
-                let [cr, cg, cb] = vena_render::CATEGORICAL[k % vena_render::CATEGORICAL.len()];
-                painter.rect_filled(r, 1.0, egui::Color32::from_rgb(cr, cg, cb));
-                painter.text(
-                    r.center_bottom() + egui::vec2(0.0, 3.0),
-                    egui::Align2::CENTER_TOP,
-                    k.to_string(),
-                    font.clone(),
-                    white,
-                );
+        let said = vena_render::legend::Legend::of(&a.field.label(), a.color_by, a.full);
+        painter.text(origin - egui::vec2(0.0, 4.0), egui::Align2::LEFT_BOTTOM, &said.title, font.clone(), white);
+        let below = origin + egui::vec2(0.0, h + 3.0);
+        match &said.bar {
+            vena_render::legend::Bar::Key(entries) => {
+                let step = w / entries.len().max(1) as f32;
+                for (k, (label, [cr, cg, cb])) in entries.iter().enumerate() {
+                    let r =
+                        egui::Rect::from_min_size(origin + egui::vec2(k as f32 * step, 0.0), egui::vec2(step - 2.0, h));
+                    painter.rect_filled(r, 1.0, egui::Color32::from_rgb(*cr, *cg, *cb));
+                    let at = r.center_bottom() + egui::vec2(0.0, 3.0);
+                    painter.text(at, egui::Align2::CENTER_TOP, label, font.clone(), white);
+                }
             }
-        } else {
-            let steps = 64;
-            for k in 0..steps {
-                let x0 = origin.x + w * k as f32 / steps as f32;
-                let r = egui::Rect::from_min_max(
-                    egui::pos2(x0, origin.y),
-                    egui::pos2(x0 + w / steps as f32 + 0.5, origin.y + h),
-                );
-                painter.rect_filled(r, 0.0, colour((k as f32 + 0.5) / steps as f32));
+            vena_render::legend::Bar::Ramp { map, low, high } => {
+                let steps = 64;
+                for k in 0..steps {
+                    let x0 = origin.x + w * k as f32 / steps as f32;
+                    let r = egui::Rect::from_min_max(
+                        egui::pos2(x0, origin.y),
+                        egui::pos2(x0 + w / steps as f32 + 0.5, origin.y + h),
+                    );
+                    let [cr, cg, cb] = map.at((k as f32 + 0.5) / steps as f32);
+                    painter.rect_filled(r, 0.0, egui::Color32::from_rgb(cr, cg, cb));
+                }
+                painter.text(below, egui::Align2::LEFT_TOP, low, font.clone(), white);
+                painter.text(below + egui::vec2(w, 0.0), egui::Align2::RIGHT_TOP, high, font.clone(), white);
             }
-            let [lo, hi] = a.color_by.range;
-            let below = origin + egui::vec2(0.0, h + 3.0);
-            painter.text(below, egui::Align2::LEFT_TOP, format!("{lo:.3}"), font.clone(), white);
-            painter.text(below + egui::vec2(w, 0.0), egui::Align2::RIGHT_TOP, format!("{hi:.3}"), font.clone(), white);
-            painter.text(
-                below + egui::vec2(w / 2.0, 15.0),
-                egui::Align2::CENTER_TOP,
-                format!("values {:.3} to {:.3}", a.full[0], a.full[1]),
-                font,
-                egui::Color32::LIGHT_GRAY,
-            );
+        }
+        if let Some(note) = &said.note {
+            let at = below + egui::vec2(w / 2.0, 15.0);
+            painter.text(at, egui::Align2::CENTER_TOP, note, font, egui::Color32::LIGHT_GRAY);
         }
     }
 }

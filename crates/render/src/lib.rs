@@ -10,6 +10,7 @@ mod context;
 mod fxaa;
 mod gpu_mesh;
 pub mod gpu_types;
+pub mod legend;
 pub mod offscreen;
 pub mod options;
 mod renderer;
