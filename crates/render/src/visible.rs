@@ -82,7 +82,7 @@ mod tests {
         assert_eq!(away.nothing_shown(&mesh), Some("the clipping plane keeps none of the model"));
         let touching = VisibleSurface { clip: Some([1.0, 0.0, 0.0, -0.5]), ..Default::default() };
         assert_eq!(touching.nothing_shown(&mesh), None);
-        let hidden = VisibleSurface { hidden: vec![0..1], ..Default::default() };
+        let hidden = VisibleSurface { hidden: vec![std::ops::Range { start: 0, end: 1 }], ..Default::default() };
         assert_eq!(hidden.nothing_shown(&mesh), Some("every group is hidden or fully transparent"));
         assert_eq!(
             VisibleSurface { nothing: true, ..Default::default() }.nothing_shown(&mesh),
