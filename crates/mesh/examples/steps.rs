@@ -31,7 +31,7 @@ fn main() {
     let (ms, _) = best(n, || {
         let mut t = m.triangles.clone();
         let mut topo = topo.clone();
-        vena_mesh::orient::orient_outward(&m.positions, &mut t, &mut topo)
+        vena_mesh::orient::orient_edge_by_edge(&m.positions, &mut t, &mut topo)
     });
     println!("orient (incl. clone of triangles and topology): {ms:.1} ms");
     let (ms, _) = best(n, || (m.triangles.clone(), topo.clone()));

@@ -7,7 +7,7 @@
 //! centroid before the volume is taken, so the sign is right even for bent tubes.
 //!
 //! Matching every edge costs about half as much as reading the file, so the default load does
-//! less first: [`turn_outward`] turns the whole surface by its volume as wound, its open ends
+//! less first: [`turn_by_volume`] turns the whole surface by its volume as wound, its open ends
 //! found by the normals' pass without matching edges. That is the final answer for any file whose
 //! patches are each wound consistently and all face one way (nearly every file); the edge check
 //! ([`orient_loaded_with`]) runs afterwards, in a worker where a model is shown meanwhile, and
@@ -25,7 +25,7 @@ use crate::warning::{Location, Warning};
 /// Whether to fix the file's face order or keep it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Orientation {
-    /// Turn the surface outward at once by its volume as wound ([`turn_outward`]), which is right
+    /// Turn the surface outward at once by its volume as wound ([`turn_by_volume`]), which is right
     /// whenever the file winds its patches consistently and all one way, and leave the
     /// edge-by-edge check that makes every patch consistent and outward to afterwards:
     /// [`crate::Loaded::confirm`], or [`orient_loaded_with`] in a worker while the model is
@@ -38,7 +38,7 @@ pub enum Orientation {
     KeepFile,
 }
 
-/// A surface turned outward by [`turn_outward`] and not yet checked edge by edge.
+/// A surface turned outward by [`turn_by_volume`] and not yet checked edge by edge.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Unchecked {
     /// The volume of its triangles as they are now (turned, when `turned`).
@@ -60,14 +60,23 @@ pub struct OrientReport {
     pub non_orientable: u32,
 }
 
-/// Orients `triangles` in place; `topology` must describe them and is updated if anything flips.
-pub fn orient_outward(positions: &[[f32; 3]], triangles: &mut [[u32; 3]], topology: &mut Topology) -> OrientReport {
-    orient_outward_with(positions, triangles, topology, None)
+/// The exact orientation, edge by edge: makes every patch consistent (each manifold edge joins
+/// two triangles that cross it in opposite directions) and outward (its volume, open ends capped,
+/// positive), flipping triangles in place. Contract: `topology` describes `triangles` on entry
+/// and afterwards (it is updated where anything flips). Right for any winding the file has;
+/// costs a pass over the edges. [`Orientation::Checked`] loads with it. Compare
+/// [`turn_by_volume`], the quick turn of the whole surface that [`Orientation::Outward`] makes.
+pub fn orient_edge_by_edge(
+    positions: &[[f32; 3]],
+    triangles: &mut [[u32; 3]],
+    topology: &mut Topology,
+) -> OrientReport {
+    orient_edge_by_edge_with(positions, triangles, topology, None)
 }
 
-/// [`orient_outward`], given the volume of the triangles as wound (from the normals' pass), which
+/// [`orient_edge_by_edge`], given the volume of the triangles as wound (from the normals' pass), which
 /// saves a pass over them when the surface is one consistent patch.
-pub fn orient_outward_with(
+pub fn orient_edge_by_edge_with(
     positions: &[[f32; 3]],
     triangles: &mut [[u32; 3]],
     topology: &mut Topology,
@@ -146,11 +155,14 @@ fn warnings_after(warnings: &[Warning], report: &OrientReport) -> Vec<Warning> {
 /// The kinds of warning that orientation gives.
 const ORIENT_KINDS: [&str; 3] = ["made-consistent", "flipped-inward", "non-orientable"];
 
-/// Turns every triangle (and negates `normals`, which stay exact) when the surface's volume as
-/// wound, with each open end capped, is clearly negative: what [`Orientation::Outward`] does at
-/// once. The open ends come from the normals' pass ([`Winding`]); only the edges between their
+/// The quick orientation, by volume: turns every triangle (and negates `normals`, which stay
+/// exact) when the surface's volume as wound, with each open end capped, is clearly negative:
+/// what [`Orientation::Outward`] does at once. Contract: right whenever the file winds its patches
+/// consistently and all one way; otherwise what it leaves ([`Unchecked`]) must be finished by
+/// [`orient_edge_by_edge`]'s check ([`orient_loaded_with`]) before the surface is called closed
+/// and outward. The open ends come from the normals' pass ([`Winding`]); only the edges between their
 /// vertices are matched. Its report claims one inward patch until [`orient_loaded_with`] checks.
-pub fn turn_outward(
+pub fn turn_by_volume(
     positions: &[[f32; 3]],
     triangles: &mut [[u32; 3]],
     normals: Option<&mut [[f32; 3]]>,

@@ -7,7 +7,7 @@ mod common;
 use glam::Vec3;
 use proptest::prelude::*;
 use vena_mesh::topology::{BOUNDARY, NON_MANIFOLD};
-use vena_mesh::{Topology, compute_normals, orient::orient_outward};
+use vena_mesh::{Topology, compute_normals, orient::orient_edge_by_edge};
 
 fn coordinate() -> impl Strategy<Value = f32> {
     prop_oneof![
@@ -121,14 +121,14 @@ fn assert_consistent(triangles: &[[u32; 3]], topology: &Topology) -> Result<(), 
 /// The load's path: the quick turn by volume, then the edge-by-edge check; the triangles and report
 /// must be orienting's. A consistently wound surface must need only the turn.
 fn turn_then_check_agrees(positions: Vec<[f32; 3]>, triangles: Vec<[u32; 3]>) -> Result<(), TestCaseError> {
-    use vena_mesh::orient::{orient_loaded_with, turn_outward};
+    use vena_mesh::orient::{orient_loaded_with, turn_by_volume};
     let mut expected = triangles.clone();
     let mut topology = Topology::build(positions.len(), &expected);
     let consistent = topology.inconsistent_edges == 0;
-    let report = orient_outward(&positions, &mut expected, &mut topology);
+    let report = orient_edge_by_edge(&positions, &mut expected, &mut topology);
     let mut turned = triangles;
     let winding = vena_mesh::normals::winding(&positions, &turned);
-    let (_, unchecked) = turn_outward(&positions, &mut turned, None, &winding);
+    let (_, unchecked) = turn_by_volume(&positions, &mut turned, None, &winding);
     if consistent && report.patches == 1 {
         prop_assert_eq!(&turned, &expected, "a consistent surface needs only the turn");
     }
@@ -156,7 +156,7 @@ proptest! {
         scramble(&mut triangles, &flips);
         turn_then_check_agrees(positions.clone(), triangles.clone())?;
         let mut topology = Topology::build(positions.len(), &triangles);
-        orient_outward(&positions, &mut triangles, &mut topology);
+        orient_edge_by_edge(&positions, &mut triangles, &mut topology);
         assert_consistent(&triangles, &topology)?;
         let mesh = vena_mesh::Mesh { positions, triangles, ..Default::default() };
         prop_assert!(common::signed_volume(&mesh) > 0.0);
@@ -174,7 +174,7 @@ proptest! {
         scramble(&mut triangles, &flips);
         turn_then_check_agrees(positions.clone(), triangles.clone())?;
         let mut topology = Topology::build(positions.len(), &triangles);
-        orient_outward(&positions, &mut triangles, &mut topology);
+        orient_edge_by_edge(&positions, &mut triangles, &mut topology);
         assert_consistent(&triangles, &topology)?;
         for t in &triangles {
             let p = t.map(|i| Vec3::from(positions[i as usize]));

@@ -9,7 +9,7 @@ use super::{Ctx, Locate, NormalsSource, Stage};
 use crate::error::{ErrorKind, ParseError};
 use crate::mesh::{Group, Mesh};
 use crate::normals::{compute_normals, compute_normals_and_winding, winding};
-use crate::orient::{OrientReport, Orientation, Unchecked, orient_outward_with, turn_outward};
+use crate::orient::{OrientReport, Orientation, Unchecked, orient_edge_by_edge_with, turn_by_volume};
 use crate::topology::Topology;
 use crate::warning::Warnings;
 
@@ -107,13 +107,13 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         (Orientation::Checked, Some(winding)) => {
             let mut topology = Topology::build(raw.positions.len(), &raw.triangles);
             ctx.mark("topology");
-            report = orient_outward_with(&raw.positions, &mut raw.triangles, &mut topology, Some(&winding.volume));
+            report = orient_edge_by_edge_with(&raw.positions, &mut raw.triangles, &mut topology, Some(&winding.volume));
             ctx.mark("orient");
             kept_topology = Some(topology);
         }
         (Orientation::Outward, Some(winding)) => {
             let exact = computed.then_some(normals.as_mut_slice());
-            let (turned, left) = turn_outward(&raw.positions, &mut raw.triangles, exact, &winding);
+            let (turned, left) = turn_by_volume(&raw.positions, &mut raw.triangles, exact, &winding);
             report = turned;
             unchecked = Some(left);
             ctx.mark("turn outward");
