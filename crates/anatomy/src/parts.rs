@@ -150,11 +150,13 @@ fn in_own_frame(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyEr
     let frame = Frame::of(&mesh.positions);
     let far = mesh.positions.iter().flat_map(|p| p.iter()).fold(0.0f32, |m, v| m.max(v.abs()));
     let quantum = far * f32::EPSILON;
-    let mut local = mesh.clone();
-    for p in &mut local.positions {
-        *p = frame.to_local(*p);
-    }
-    local.normals = None;
+    // Only what the centrelines read: the file's arrays and normals are not copied.
+    let local = Mesh {
+        positions: mesh.positions.iter().map(|&p| frame.to_local(p)).collect(),
+        triangles: mesh.triangles.clone(),
+        groups: mesh.groups.clone(),
+        ..Default::default()
+    };
     let local_options = Options {
         ends: options.ends.as_ref().map(|e| e.iter().map(|&p| frame.to_local(p)).collect()),
         source: options.source.map(|p| frame.to_local(p)),
@@ -179,40 +181,25 @@ fn in_own_frame(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyEr
 /// Part `label` of `mesh` as a mesh of its own: its vertices, its triangles in file order, and
 /// the file's groups it has triangles of.
 fn cut(mesh: &Mesh, labels: &[u32], label: u32) -> Mesh {
+    let whole = [Group::new("", 0..mesh.triangles.len() as u32)];
+    let file_groups = if mesh.groups.is_empty() { &whole[..] } else { &mesh.groups[..] };
     let mut index = vec![u32::MAX; mesh.positions.len()];
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
     let mut groups = Vec::new();
-    for g in &mesh.groups {
+    for g in file_groups {
         let start = triangles.len() as u32;
-        for t in g.triangles.start..g.triangles.end {
-            if labels[t as usize] != label {
-                continue;
-            }
-            let tri = mesh.triangles[t as usize].map(|v| {
+        for t in g.triangles.clone().filter(|&t| labels[t as usize] == label) {
+            triangles.push(mesh.triangles[t as usize].map(|v| {
                 if index[v as usize] == u32::MAX {
                     index[v as usize] = positions.len() as u32;
                     positions.push(mesh.positions[v as usize]);
                 }
                 index[v as usize]
-            });
-            triangles.push(tri);
+            }));
         }
-        if triangles.len() as u32 > start {
+        if triangles.len() as u32 > start && !mesh.groups.is_empty() {
             groups.push(Group::new(g.name.clone(), start..triangles.len() as u32));
-        }
-    }
-    if mesh.groups.is_empty() {
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            if labels[t] == label {
-                triangles.push(tri.map(|v| {
-                    if index[v as usize] == u32::MAX {
-                        index[v as usize] = positions.len() as u32;
-                        positions.push(mesh.positions[v as usize]);
-                    }
-                    index[v as usize]
-                }));
-            }
         }
     }
     Mesh { positions, triangles, groups, ..Default::default() }

@@ -102,8 +102,8 @@ fn write_case(store: &dyn CaseStore, case: &crate::Case, dir: &Path) -> Result<(
     let names = file_names(case.files.iter().map(|f| f.name.as_str()));
     let mut files_json = Vec::new();
     for (f, name) in case.files.iter().zip(names) {
-        let from = store.open_file(f)?;
-        // Checked again on the copy itself: the file could change between the two.
+        let from = store.locate(f)?;
+        // Hashed as it is copied, in one pass: the copy holds exactly the bytes that were checked.
         files::copy_verified(&from, &models.join(&name), &f.name, &f.hash)?;
         files_json.push(FileJson {
             path: format!("models/{name}"),

@@ -308,6 +308,9 @@ pub trait CaseStore {
     /// Where a case's file can be read now, after its hash is checked (a copied file against
     /// damage, a linked one against being replaced).
     fn open_file(&self, file: &CaseFile) -> Result<PathBuf, CaseError>;
+    /// Where a case's file lies, its hash not checked: for a caller that checks the bytes as it
+    /// reads them (an export copies and hashes in one pass).
+    fn locate(&self, file: &CaseFile) -> Result<PathBuf, CaseError>;
     /// The database's integrity, every file's hash (each case that uses a file is told of its
     /// damage), stored files no case uses and partial copies left by interrupted adds.
     fn check(&self) -> Result<CheckReport, CaseError>;

@@ -599,21 +599,23 @@ impl CaseStore for Library {
     }
 
     fn open_file(&self, file: &CaseFile) -> Result<PathBuf, CaseError> {
+        let path = self.locate(file)?;
+        let (found, _) = files::hash_file(&path)?;
+        if found == file.hash {
+            return Ok(path);
+        }
+        let (name, expected) = (file.name.clone(), file.hash.clone());
+        Err(match &file.storage {
+            Storage::Copied => CaseError::Damaged { name, path, expected, found },
+            Storage::Linked(_) => CaseError::Changed { name, path, expected, found },
+        })
+    }
+
+    fn locate(&self, file: &CaseFile) -> Result<PathBuf, CaseError> {
         match &file.storage {
-            Storage::Copied => files::verify(&self.dir, &file.name, &file.hash),
+            Storage::Copied => Ok(files::path_of(&self.dir, &file.hash)),
             Storage::Linked(p) if !p.exists() => Err(CaseError::Missing { name: file.name.clone(), path: p.clone() }),
-            Storage::Linked(p) => {
-                let (found, _) = files::hash_file(p)?;
-                if found != file.hash {
-                    return Err(CaseError::Changed {
-                        name: file.name.clone(),
-                        path: p.clone(),
-                        expected: file.hash.clone(),
-                        found,
-                    });
-                }
-                Ok(p.clone())
-            }
+            Storage::Linked(p) => Ok(p.clone()),
         }
     }
 

@@ -338,13 +338,14 @@ impl Volume {
         if let Some(why) = &self.says_labels {
             return labels(format!("a label map: {why}"));
         }
-        if let Some(v) = self.values.par_iter().find_any(|v| !(**v >= 0.0 && v.fract() == 0.0)) {
-            return grey(format!("an image: it has the value {v}, which is no label (give --labels to insist)"));
-        }
-        if let Some(v) = self.values.par_iter().find_any(|v| **v >= MAX_LABEL as f32) {
-            return grey(format!(
-                "an image: it has the value {v}, at or above 2²⁴ where float32 cannot keep labels apart"
-            ));
+        // One pass for both: a value that is no label, or one float32 cannot keep apart.
+        let unfit = |v: f32| !(v >= 0.0 && v.fract() == 0.0) || v >= MAX_LABEL as f32;
+        if let Some(&v) = self.values.par_iter().find_any(|v| unfit(**v)) {
+            return grey(if v.is_finite() && v >= MAX_LABEL as f32 {
+                format!("an image: it has the value {v}, at or above 2²⁴ where float32 cannot keep labels apart")
+            } else {
+                format!("an image: it has the value {v}, which is no label (give --labels to insist)")
+            });
         }
         let found = self.labels();
         if found.len() > AUTO_LABELS {
