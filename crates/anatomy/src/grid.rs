@@ -17,6 +17,9 @@ pub(crate) struct Grid {
     pub voxel: f32,
     pub dims: [usize; 3],
     pub inside: Vec<bool>,
+    /// Voxels inside the surface twice (where it passes through itself): by parity they are
+    /// outside, a hole where two of its parts cross, which the caller must warn of.
+    pub twice: usize,
     /// Distance to the wall (world units) of each inside voxel's centre, about; 0 outside.
     pub radius: Vec<f32>,
 }
@@ -26,7 +29,9 @@ impl Grid {
         ((hi - lo) / voxel).ceil().as_uvec3().to_array().map(|d| d as usize + 1 + 2 * MARGIN)
     }
 
-    /// Voxelises the closed surface `triangles` by ray parity along z, one ray per column of voxels.
+    /// Voxelises the closed surface `triangles` by ray parity along z, one ray per column of
+    /// voxels (whichever way the triangles face), and counts the voxels that parity leaves out
+    /// though the winding number of an outward surface says they are inside (twice).
     pub fn build(
         positions: &[Vec3],
         triangles: &[[u32; 3]],
@@ -37,8 +42,8 @@ impl Grid {
     ) -> Result<Grid, AnatomyError> {
         let origin = lo - Vec3::splat(MARGIN as f32 * voxel);
         let [nx, ny, nz] = dims;
-        // Every ray crossing: (column, z).
-        let mut crossings: Vec<(u32, f32)> = triangles
+        // Every ray crossing: (column, z, +1 entering an outward surface upward or -1 leaving).
+        let mut crossings: Vec<(u32, f32, i8)> = triangles
             .par_chunks(4096)
             .flat_map_iter(|chunk| {
                 let mut out = Vec::new();
@@ -51,6 +56,7 @@ impl Grid {
         cancel.check()?;
         crossings.par_sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let mut inside = vec![false; nx * ny * nz];
+        let mut twice = 0;
         let mut k = 0;
         while k < crossings.len() {
             let column = crossings[k].0;
@@ -62,14 +68,26 @@ impl Grid {
             // An odd count means a hole the caps did not close: the column is left outside.
             if zs.len().is_multiple_of(2) {
                 let (x, y) = (column as usize % nx, column as usize / nx);
-                for pair in zs.chunks(2) {
+                let mut winding = 0i32;
+                for (c, pair) in zs.windows(2).enumerate() {
+                    winding += i32::from(pair[0].2);
+                    let odd = c % 2 == 0;
+                    if !odd && winding == 0 {
+                        continue;
+                    }
+                    // The union of a surface that passes through itself would join parts of the
+                    // vessel that only cross (and shortcut a loop): parity keeps them apart.
                     let first = ((pair[0].1 - origin.z) / voxel).ceil().max(0.0) as usize;
                     let last = ((pair[1].1 - origin.z) / voxel).floor().min((nz - 1) as f32);
                     if last < 0.0 {
                         continue;
                     }
-                    for z in first..=last as usize {
-                        inside[x + nx * (y + ny * z)] = true;
+                    if odd {
+                        for z in first..=last as usize {
+                            inside[x + nx * (y + ny * z)] = true;
+                        }
+                    } else {
+                        twice += (last as usize + 1).saturating_sub(first);
                     }
                 }
             }
@@ -82,7 +100,7 @@ impl Grid {
             .zip(inside.par_iter())
             .map(|(&d2, &is)| if is { ((d2.sqrt() - 0.5) * voxel).max(0.25 * voxel) } else { 0.0 })
             .collect();
-        Ok(Grid { origin, voxel, dims, inside, radius })
+        Ok(Grid { origin, voxel, dims, inside, twice, radius })
     }
 
     pub fn index(&self, [x, y, z]: [usize; 3]) -> usize {
@@ -167,7 +185,7 @@ fn column_crossings(
     origin: Vec3,
     voxel: f32,
     [nx, ny]: [usize; 2],
-    out: &mut Vec<(u32, f32)>,
+    out: &mut Vec<(u32, f32, i8)>,
 ) {
     let p = t.map(|i| positions[i as usize]);
     let xy = p.map(|v| [f64::from(v.x), f64::from(v.y)]);
@@ -198,7 +216,8 @@ fn column_crossings(
             } else {
                 f64::from(p[0].z + p[1].z + p[2].z) / 3.0
             };
-            out.push(((i + nx * j) as u32, z as f32));
+            // Seen from above, a counter-clockwise triangle faces up: an upward ray leaves there.
+            out.push(((i + nx * j) as u32, z as f32, -s[0]));
         }
     }
 }

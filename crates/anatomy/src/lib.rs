@@ -294,6 +294,13 @@ pub(crate) fn in_frame(
     if grid.inside_count() == 0 {
         return Err(AnatomyError::NoInterior { voxel });
     }
+    if grid.twice > 0 {
+        warnings.push(format!(
+            "the surface passes through itself ({} voxels of {voxel:.4} are inside it twice and were left out): \
+             the lines may go around where it does, or shortcut there; mend the surface for lines you can trust",
+            grid.twice
+        ));
+    }
     progress("finding paths", 0.3);
 
     // Tips of the skeleton when the surface has no ends of its own.

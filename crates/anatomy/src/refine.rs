@@ -106,6 +106,15 @@ pub(crate) fn tangents(points: &[Vec3]) -> Vec<Vec3> {
 pub(crate) fn centre(surface: &Surface, p: Vec3, tangent: Vec3, reach: f32) -> Vec3 {
     let start = p;
     let (mut d, mut q) = surface.closest(p);
+    // The nearest wall lies ahead or behind (a flat cap, the far wall of a tight bend): the
+    // section's wall centres the point instead.
+    let g = p - q;
+    if tangent != Vec3::ZERO
+        && (g - tangent * g.dot(tangent)).length() < 0.7 * g.length()
+        && let Some(c) = centre_in_section(surface, p, tangent, reach)
+    {
+        return c;
+    }
     let mut best = p;
     let mut step = 0.5 * d;
     for _ in 0..40 {
@@ -133,11 +142,30 @@ pub(crate) fn centre(surface: &Surface, p: Vec3, tangent: Vec3, reach: f32) -> V
 }
 
 /// The circle-equivalent radius √(A/π) of the section of the surface by the plane through `p`
-/// across `normal`: the closed loop of the section around `p`, found where a ray from `p` in the
-/// plane meets the wall and followed from triangle to triangle across the edges the plane cuts, so
-/// the cost is the loop's length, not the mesh's size. `None` when that loop runs into an open
-/// boundary or a non-manifold edge, or does not go around `p`.
+/// across `normal` ([`section`]).
 pub(crate) fn section_radius(surface: &Surface, p: Vec3, normal: Vec3) -> Option<f32> {
+    let ring = section(surface, p, normal)?;
+    let mut area = 0.0;
+    for k in 0..ring.points.len() {
+        let (a, b) = (ring.points[k], ring.points[(k + 1) % ring.points.len()]);
+        area += a[0] * b[1] - b[0] * a[1];
+    }
+    Some(((area.abs() * 0.5) as f32 / std::f32::consts::PI).sqrt())
+}
+
+/// A closed section of the surface around a point, in the plane's coordinates from that point.
+struct Ring {
+    points: Vec<[f64; 2]>,
+    u: Vec3,
+    w: Vec3,
+}
+
+/// The closed loop of the section of the surface by the plane through `p` across `normal` that
+/// goes around `p`: found where a ray from `p` in the plane meets the wall and followed from
+/// triangle to triangle across the edges the plane cuts, so the cost is the loop's length, not
+/// the mesh's size. `None` when that loop runs into an open boundary or a non-manifold edge, or
+/// does not go around `p`.
+fn section(surface: &Surface, p: Vec3, normal: Vec3) -> Option<Ring> {
     let normal = normal.normalize_or_zero();
     if normal == Vec3::ZERO {
         return None;
@@ -147,28 +175,72 @@ pub(crate) fn section_radius(surface: &Surface, p: Vec3, normal: Vec3) -> Option
     for dir in [u, -u, w, -w] {
         let Some(start) = surface.hit(p, dir) else { continue };
         if let Some(ring) = walk_section(surface, p, normal, start) {
-            let flat: Vec<[f64; 2]> = ring
+            let points: Vec<[f64; 2]> = ring
                 .iter()
                 .map(|&q| {
                     let d = q - p;
                     [f64::from(d.dot(u)), f64::from(d.dot(w))]
                 })
                 .collect();
-            let mut area = 0.0;
             let mut inside = false;
-            for k in 0..flat.len() {
-                let (a, b) = (flat[k], flat[(k + 1) % flat.len()]);
-                area += a[0] * b[1] - b[0] * a[1];
+            for k in 0..points.len() {
+                let (a, b) = (points[k], points[(k + 1) % points.len()]);
                 if (a[1] > 0.0) != (b[1] > 0.0) && 0.0 < a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1]) {
                     inside = !inside;
                 }
             }
             if inside {
-                return Some(((area.abs() * 0.5) as f32 / std::f32::consts::PI).sqrt());
+                return Some(Ring { points, u, w });
             }
         }
     }
     None
+}
+
+/// The centre of the largest circle inside the section through `p` across `tangent`, at most
+/// `reach` from `p`: where a flat cap ahead is the nearest wall, the distance to the surface is
+/// the same all over the plane and cannot centre the point, but the section's own wall can.
+fn centre_in_section(surface: &Surface, p: Vec3, tangent: Vec3, reach: f32) -> Option<Vec3> {
+    let ring = section(surface, p, tangent)?;
+    let n = ring.points.len();
+    // The nearest point of the ring to x, and the distance to it.
+    let nearest = |x: [f64; 2]| {
+        let mut best = (f64::INFINITY, x);
+        for k in 0..n {
+            let (a, b) = (ring.points[k], ring.points[(k + 1) % n]);
+            let (ab, ax) = ([b[0] - a[0], b[1] - a[1]], [x[0] - a[0], x[1] - a[1]]);
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if len2 > 0.0 { ((ax[0] * ab[0] + ax[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
+            let d = ((x[0] - q[0]).powi(2) + (x[1] - q[1]).powi(2)).sqrt();
+            if d < best.0 {
+                best = (d, q);
+            }
+        }
+        best
+    };
+    let reach = f64::from(reach);
+    let (mut x, (mut d, mut q)) = ([0.0, 0.0], nearest([0.0, 0.0]));
+    let mut step = 0.5 * d;
+    for _ in 0..60 {
+        let g = [x[0] - q[0], x[1] - q[1]];
+        let len = (g[0] * g[0] + g[1] * g[1]).sqrt();
+        if len <= 1e-12 * d.max(f64::MIN_POSITIVE) || step <= 1e-4 * d {
+            break;
+        }
+        let mut c = [x[0] + g[0] / len * step, x[1] + g[1] / len * step];
+        let far = (c[0] * c[0] + c[1] * c[1]).sqrt();
+        if far > reach {
+            c = [c[0] * reach / far, c[1] * reach / far];
+        }
+        let (dc, qc) = nearest(c);
+        if dc > d {
+            (x, d, q) = (c, dc, qc);
+        } else {
+            step *= 0.5;
+        }
+    }
+    Some(p + ring.u * x[0] as f32 + ring.w * x[1] as f32)
 }
 
 /// The points where the plane cuts the edges of the loop of triangles through `start`.

@@ -162,6 +162,16 @@ fn capped_tube_ends_at_its_flat_caps() {
         assert!(Vec3::new(p.x, p.y, 0.0).length() < 0.02 * r, "point {p} off the axis");
         assert!((inscribed - r).abs() < 0.02 * r);
     }
+    // 37.12: near the caps too the line keeps to the axis (it ran 0.26 r off it), and its
+    // inscribed sphere is the one a flat cap allows: no larger than the distance to the cap.
+    for b in &c.branches {
+        for (p, inscribed) in b.points.iter().map(|p| Vec3::from(*p)).zip(&b.inscribed) {
+            let off = Vec3::new(p.x, p.y, 0.0).length();
+            assert!(off < 0.03 * r, "point {p} near a cap, {off} off the axis");
+            let to_cap = p.z.min(length - p.z);
+            assert!(*inscribed <= to_cap.min(r) + 0.02 * r, "inscribed {inscribed} at {p}");
+        }
+    }
 }
 
 #[test]

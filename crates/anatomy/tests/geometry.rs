@@ -196,3 +196,27 @@ fn snapped_ends_and_sources_are_said() {
     let e = centerlines(&tube, &twice).unwrap_err();
     assert!(matches!(e, AnatomyError::SameEnd { first: 1, second: 2, .. }), "{e}");
 }
+
+/// 37.12: two tubes crossing in an X are two parts, each with its own straight line; one tube
+/// that passes through itself (a figure of eight) is answered with a warning that says so (it
+/// gave a line with no word of the hole that parity leaves where it crosses).
+#[test]
+fn a_crossing_is_two_lines_and_a_surface_through_itself_is_warned_of() {
+    let a = shapes::moved(&shapes::straight_tube(1.0, 20.0), DQuat::IDENTITY, DVec3::new(0.0, 0.0, -10.0));
+    let b = shapes::moved(&a, DQuat::from_rotation_x(1.2), DVec3::ZERO);
+    let c = centerlines(&shapes::both(&a, &b), &Options::default()).unwrap();
+    assert_eq!(c.branches.len(), 2);
+    for b in &c.branches {
+        assert!((b.length - 20.0).abs() < 0.2, "length {}", b.length);
+    }
+    assert!(c.warnings.iter().all(|w| !w.contains("through itself")), "{:?}", c.warnings);
+    let eight = |t: f32| {
+        let s = t * (std::f32::consts::PI + 2.0) - 1.0;
+        glam::Vec3::new(12.0 * (2.0 * s).sin(), 12.0 * s.sin(), 0.0)
+    };
+    let c = centerlines(&shapes::tube(eight, |_| 1.0, 32, 400), &Options::default()).unwrap();
+    assert!(c.warnings.iter().any(|w| w.contains("the surface passes through itself")), "{:?}", c.warnings);
+    // One straight tube says nothing of it.
+    let c = centerlines(&shapes::straight_tube(1.0, 20.0), &Options::default()).unwrap();
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+}

@@ -19,13 +19,13 @@ use glam::{DMat4, DVec3};
 use rayon::prelude::*;
 
 pub use error::{ErrorKind, VolumeError};
-pub use samples::ScalarType;
+pub use samples::{Samples, ScalarType};
 pub use surface::{SurfaceOptions, surface};
 
 /// The farthest from the origin (mm) a volume's grid may reach.
 pub const MAX_REACH_MM: f64 = 1e6;
 
-/// The most voxels a volume may have (4 GiB of values).
+/// The most voxels a volume may have (1 GiB of 8-bit values, 4 GiB of float32).
 pub const MAX_VOXELS: u64 = 1 << 30;
 
 /// A 3-D image: values on a grid, and where each voxel centre is in the patient.
@@ -33,8 +33,9 @@ pub const MAX_VOXELS: u64 = 1 << 30;
 pub struct Volume {
     /// Voxels along i, j, k; i varies fastest in `values`.
     pub dims: [usize; 3],
-    /// Each voxel's value (after the file's scaling, e.g. NIfTI's scl_slope).
-    pub values: Vec<f32>,
+    /// Each voxel's value (after the file's scaling, e.g. NIfTI's scl_slope), in the file's own
+    /// type where that is narrower than float32.
+    pub values: Samples,
     /// Voxel index (i, j, k) to physical LPS millimetres (voxel centres at whole indices).
     pub ijk_to_lps: DMat4,
     /// The file's sample type.
@@ -275,13 +276,13 @@ impl Volume {
     /// order of value; counting stops past [`MAX_LABELS`] distinct values.
     pub fn labels(&self) -> Vec<(u32, u64)> {
         const SMALL: usize = 1 << 16;
+        // Chunks of 1 MB of float32 at most, decoded one at a time on each thread.
         let (small, large) = self
             .values
-            .par_chunks((self.values.len() / (4 * rayon::current_num_threads())).max(1 << 18))
-            .map(|chunk| {
+            .par_chunks(1 << 18, |_, values| {
                 let mut small = vec![0u64; SMALL];
                 let mut large = std::collections::BTreeMap::new();
-                for &v in chunk {
+                for &v in values {
                     if v > 0.0 && v.fract() == 0.0 && v < MAX_LABEL as f32 {
                         if (v as usize) < SMALL {
                             small[v as usize] += 1;
@@ -320,12 +321,12 @@ impl Volume {
         match reading {
             Reading::Grey => return grey("read as a grey-level image, as asked".into()),
             Reading::Labels => {
-                if let Some(v) = self.values.iter().find(|v| !(**v >= 0.0 && v.fract() == 0.0)) {
+                if let Some(v) = self.values.find_any(|v| !(v >= 0.0 && v.fract() == 0.0)) {
                     return Err(ErrorKind::Unsupported(format!(
                         "read as labels, but it has the value {v}: labels are whole numbers from 0"
                     )));
                 }
-                if let Some(v) = self.values.iter().find(|v| **v >= MAX_LABEL as f32) {
+                if let Some(v) = self.values.find_any(|v| v >= MAX_LABEL as f32) {
                     return Err(ErrorKind::Unsupported(format!(
                         "label {v} is 2²⁴ ({MAX_LABEL}) or more, where float32 samples cannot tell \
                          labels apart: renumber the labels below it"
@@ -340,7 +341,7 @@ impl Volume {
         }
         // One pass for both: a value that is no label, or one float32 cannot keep apart.
         let unfit = |v: f32| !(v >= 0.0 && v.fract() == 0.0) || v >= MAX_LABEL as f32;
-        if let Some(&v) = self.values.par_iter().find_any(|v| unfit(**v)) {
+        if let Some(v) = self.values.find_any(unfit) {
             return grey(if v.is_finite() && v >= MAX_LABEL as f32 {
                 format!("an image: it has the value {v}, at or above 2²⁴ where float32 cannot keep labels apart")
             } else {
@@ -380,7 +381,8 @@ impl Volume {
             .into_par_iter()
             .step_by(step)
             .map(|r| {
-                let row = &self.values[r * nx..(r + 1) * nx];
+                let mut buf = Vec::new();
+                let row = self.values.slice_into(r * nx..(r + 1) * nx, &mut buf);
                 let mut out = (0u64, 0u64);
                 for w in row.windows(2) {
                     if w[0] != 0.0 && w[1] != 0.0 {
@@ -403,10 +405,12 @@ impl Volume {
     /// from it).
     pub fn range(&self) -> [f32; 2] {
         self.values
-            .par_iter()
-            .with_min_len(1 << 16)
-            .filter(|v| v.is_finite())
-            .fold(|| [f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+            .par_chunks(1 << 18, |_, values| {
+                values
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .fold([f32::INFINITY, f32::NEG_INFINITY], |[lo, hi], &v| [lo.min(v), hi.max(v)])
+            })
             .reduce(|| [f32::INFINITY, f32::NEG_INFINITY], |[a, b], [c, d]| [a.min(c), b.max(d)])
     }
 }
@@ -418,9 +422,11 @@ pub fn describe(volume: &Volume, made: &surface::Made) -> String {
     let [nx, ny, nz] = volume.dims;
     let kind = if made.level.is_some() { "image" } else { "label map" };
     let mut out = format!(
-        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}), placed by {}; read as {}; surfaces in LPS mm",
+        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}, {} byte{} a voxel in memory), placed by {}; read as {}; surfaces in LPS mm",
         volume.format.name(),
         volume.scalar.name(),
+        volume.values.bytes_per_voxel(),
+        if volume.values.bytes_per_voxel() == 1 { "" } else { "s" },
         volume.placement,
         made.why
     );

@@ -77,8 +77,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     if let Some(slope) = slope
         && (slope != 1.0 || inter != 0.0)
     {
-        let (a, b) = (slope as f32, inter as f32);
-        values.iter_mut().for_each(|v| *v = *v * a + b);
+        values = values.scaled(slope as f32, inter as f32);
     }
     let scaled = slope.is_some_and(|s| s.fract() != 0.0 || inter.fract() != 0.0);
     let (ras, placement) = placement(&h);

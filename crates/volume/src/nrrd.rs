@@ -195,7 +195,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
             crate::samples::finish_gzip(&mut gz)?;
             values
         }
-        "ascii" | "text" | "txt" => read_ascii(&mut data, count, scalar)?,
+        "ascii" | "text" | "txt" => read_ascii(&mut data, count, scalar)?.into(),
         e => return Err(ErrorKind::Unsupported(format!("encoding '{e}': Vena reads raw, gzip and ascii NRRD data"))),
     };
     let segments = segments(&pairs);

@@ -1,6 +1,8 @@
-//! Sample types and their decoding to f32, shared by the readers.
+//! Sample types, their decoding, and [`Samples`], the voxel values kept in the file's own type
+//! where that is smaller than float32; shared by the readers.
 
 use std::io::Read;
+use std::ops::Range;
 
 use rayon::prelude::*;
 
@@ -50,24 +52,186 @@ impl ScalarType {
     }
 }
 
-/// Decodes `count` samples of `ty` from `bytes` (exactly `count * size` long).
-pub fn decode(bytes: &[u8], ty: ScalarType, big_endian: bool) -> Vec<f32> {
+/// A volume's values. 8- and 16-bit samples stay as they are (1 or 2 bytes a voxel: a 1024³
+/// uint8 volume takes 1 GB, not the 4 GB of float32); wider ones become float32, as before. A
+/// file's linear scaling (NIfTI's scl_slope and scl_inter) is kept beside the samples and applied
+/// as each value is read, so scaling does not widen them either.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Samples {
+    data: Data,
+    slope: f32,
+    inter: f32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Data {
+    U8(Vec<u8>),
+    I8(Vec<i8>),
+    U16(Vec<u16>),
+    I16(Vec<i16>),
+    F32(Vec<f32>),
+}
+
+/// Runs `$body` with `$v` bound to the samples' vector, whatever its type (the body is compiled
+/// once per type, so loops over values stay tight).
+macro_rules! each_data {
+    ($data:expr, $v:ident => $body:expr) => {
+        match $data {
+            Data::U8($v) => $body,
+            Data::I8($v) => $body,
+            Data::U16($v) => $body,
+            Data::I16($v) => $body,
+            Data::F32($v) => $body,
+        }
+    };
+}
+
+impl From<Vec<f32>> for Samples {
+    fn from(values: Vec<f32>) -> Samples {
+        Samples { data: Data::F32(values), slope: 1.0, inter: 0.0 }
+    }
+}
+
+macro_rules! from_vec {
+    ($($t:ty => $variant:ident),*) => {$(
+        impl From<Vec<$t>> for Samples {
+            fn from(values: Vec<$t>) -> Samples {
+                Samples { data: Data::$variant(values), slope: 1.0, inter: 0.0 }
+            }
+        }
+    )*};
+}
+from_vec!(u8 => U8, i8 => I8, u16 => U16, i16 => I16);
+
+impl Samples {
+    pub fn len(&self) -> usize {
+        each_data!(&self.data, v => v.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The bytes each voxel's value takes in memory.
+    pub fn bytes_per_voxel(&self) -> usize {
+        match self.data {
+            Data::U8(_) | Data::I8(_) => 1,
+            Data::U16(_) | Data::I16(_) => 2,
+            Data::F32(_) => 4,
+        }
+    }
+
+    /// The value of voxel `i` (after the file's scaling).
+    pub fn get(&self, i: usize) -> f32 {
+        let (a, b) = (self.slope, self.inter);
+        each_data!(&self.data, v => v[i] as f32 * a + b)
+    }
+
+    /// Every value, as float32 (for tests and small volumes).
+    pub fn to_vec(&self) -> Vec<f32> {
+        self.par_map(|v| v)
+    }
+
+    /// `f` of every value, in order.
+    pub fn par_map<T: Send>(&self, f: impl Fn(f32) -> T + Sync + Send) -> Vec<T> {
+        let (a, b) = (self.slope, self.inter);
+        each_data!(&self.data, v => v.par_iter().with_min_len(1 << 16).map(|&x| f(x as f32 * a + b)).collect())
+    }
+
+    /// Some value for which `f` holds, if one does.
+    pub fn find_any(&self, f: impl Fn(f32) -> bool + Sync + Send) -> Option<f32> {
+        let (a, b) = (self.slope, self.inter);
+        each_data!(&self.data, v => v.par_iter().with_min_len(1 << 16).map(|&x| x as f32 * a + b).find_any(|&x| f(x)))
+    }
+
+    /// The values of `range`: borrowed where they are float32 already, else decoded into `buf`.
+    pub fn slice_into<'a>(&'a self, range: Range<usize>, buf: &'a mut Vec<f32>) -> &'a [f32] {
+        if let (Data::F32(v), 1.0, 0.0) = (&self.data, self.slope, self.inter) {
+            return &v[range];
+        }
+        let (a, b) = (self.slope, self.inter);
+        buf.clear();
+        each_data!(&self.data, v => buf.extend(v[range].iter().map(|&x| x as f32 * a + b)));
+        buf
+    }
+
+    /// `f` of each run of `chunk` values (the last may be shorter) and where it starts, in
+    /// parallel: the values decoded a chunk at a time, never all at once.
+    pub fn par_chunks<A: Send>(
+        &self,
+        chunk: usize,
+        f: impl Fn(usize, &[f32]) -> A + Sync + Send,
+    ) -> impl IndexedParallelIterator<Item = A> {
+        let n = self.len();
+        (0..n.div_ceil(chunk)).into_par_iter().map(move |c| {
+            let mut buf = Vec::new();
+            f(c * chunk, self.slice_into(c * chunk..((c + 1) * chunk).min(n), &mut buf))
+        })
+    }
+
+    /// The same samples read as `value · slope + inter`; whole-number scaling of whole numbers
+    /// (the common intercept of -1024 on a CT) keeps them whole.
+    pub(crate) fn scaled(self, slope: f32, inter: f32) -> Samples {
+        Samples { slope: self.slope * slope, inter: self.inter * slope + inter, ..self }
+    }
+
+    fn extend(&mut self, bytes: &[u8], ty: ScalarType, big_endian: bool) {
+        let size = ty.size();
+        macro_rules! native {
+            ($v:expr, $t:ty) => {
+                $v.extend(bytes.chunks_exact(size).map(|c| {
+                    let a = c.try_into().unwrap();
+                    if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
+                }))
+            };
+        }
+        match &mut self.data {
+            Data::U8(v) => v.extend_from_slice(bytes),
+            Data::I8(v) => v.extend(bytes.iter().map(|&b| b as i8)),
+            Data::U16(v) => native!(v, u16),
+            Data::I16(v) => native!(v, i16),
+            Data::F32(v) => decode_into(bytes, ty, big_endian, v),
+        }
+    }
+
+    /// Makes room for `more` values, growing by doubling (a header may claim more data than the
+    /// file holds) but never past `total`, so a whole volume's values take no more than it.
+    fn reserve(&mut self, more: usize, total: usize) {
+        each_data!(&mut self.data, v => {
+            if v.capacity() - v.len() < more {
+                let want = (2 * v.capacity()).max(v.len() + more).min(total.max(v.len() + more));
+                v.reserve_exact(want - v.len());
+            }
+        })
+    }
+
+    fn with_capacity(ty: ScalarType, n: usize) -> Samples {
+        let data = match ty {
+            ScalarType::U8 => Data::U8(Vec::with_capacity(n)),
+            ScalarType::I8 => Data::I8(Vec::with_capacity(n)),
+            ScalarType::U16 => Data::U16(Vec::with_capacity(n)),
+            ScalarType::I16 => Data::I16(Vec::with_capacity(n)),
+            _ => Data::F32(Vec::with_capacity(n)),
+        };
+        Samples { data, slope: 1.0, inter: 0.0 }
+    }
+}
+
+/// Decodes the samples of `ty` in `bytes` (a whole number of them) onto the end of `out`, in
+/// place (no block of values is made beside it).
+fn decode_into(bytes: &[u8], ty: ScalarType, big_endian: bool, out: &mut Vec<f32>) {
     let size = ty.size();
     macro_rules! each {
         ($t:ty) => {
-            bytes
-                .par_chunks_exact(size)
-                .with_min_len(1 << 16)
-                .map(|c| {
-                    let a = c.try_into().unwrap();
-                    (if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }) as f32
-                })
-                .collect()
+            out.par_extend(bytes.par_chunks_exact(size).with_min_len(1 << 16).map(|c| {
+                let a = c.try_into().unwrap();
+                (if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }) as f32
+            }))
         };
     }
     match ty {
-        ScalarType::U8 => bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b)).collect(),
-        ScalarType::I8 => bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b as i8)).collect(),
+        ScalarType::U8 => out.par_extend(bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b))),
+        ScalarType::I8 => out.par_extend(bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b as i8))),
         ScalarType::U16 => each!(u16),
         ScalarType::I16 => each!(i16),
         ScalarType::U32 => each!(u32),
@@ -99,19 +263,19 @@ pub fn finish_gzip(gz: &mut impl Read) -> Result<(), ErrorKind> {
 
 /// Reads `count` samples of `ty` and decodes them as they come, 16 MiB of bytes at a time: the
 /// file's bytes are never all held beside their values (a float64 volume took 12 bytes a voxel
-/// at its peak, now 4). The values grow only as data arrives, so a header that claims more than
-/// the file holds costs no large allocation.
+/// at its peak, now 4; a uint8 one 1). The values grow only as data arrives, so a header that
+/// claims more than the file holds costs no large allocation.
 pub fn read_decoded(
     reader: &mut impl Read,
     count: u64,
     ty: ScalarType,
     big_endian: bool,
-) -> Result<Vec<f32>, ErrorKind> {
+) -> Result<Samples, ErrorKind> {
     let size = ty.size() as u64;
     let expected = count.saturating_mul(size);
     const BLOCK: u64 = 16 << 20;
     let block = BLOCK - BLOCK % size;
-    let mut values: Vec<f32> = Vec::with_capacity(count.min(1 << 24) as usize);
+    let mut values = Samples::with_capacity(ty, count.min(1 << 24) as usize);
     let mut got = 0u64;
     let mut buf = Vec::with_capacity(block.min(expected) as usize);
     while got < expected {
@@ -122,7 +286,8 @@ pub fn read_decoded(
             break;
         }
         let whole = buf.len() - buf.len() % size as usize;
-        values.extend(decode(&buf[..whole], ty, big_endian));
+        values.reserve(whole / size as usize, count as usize);
+        values.extend(&buf[..whole], ty, big_endian);
         got += buf.len() as u64;
         if (buf.len() as u64) < want {
             break;

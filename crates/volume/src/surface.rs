@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use vena_mesh::{Group, Mesh, PointArray};
 
 use crate::error::ErrorKind;
-use crate::{Reading, Volume};
+use crate::{Reading, Samples, Volume};
 
 #[derive(Clone)]
 pub struct SurfaceOptions {
@@ -100,16 +100,34 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
             if options.level.is_some() { " (--level was given)" } else { "" }
         )));
     }
-    let fused = if kind.labels { label_grid(&volume.values, options.label) } else { None };
+    // The grids hold only the box of the voxels that can be on a surface (non-zero labels, or
+    // values at or above the level), found from the samples before anything is widened: a
+    // vessel in a 1024³ volume costs its box, not 2 GB of labels.
+    let [lo, hi] = if kind.labels { [0.0; 2] } else { volume.range() };
+    if !kind.labels && lo > hi {
+        return Err(ErrorKind::NoSurface("no voxel has a finite value".into()));
+    }
+    let level = (!kind.labels).then(|| options.level.unwrap_or((lo + hi) / 2.0));
+    let wanted = |v: f32| match level {
+        Some(l) => v.is_finite() && v >= l,
+        None => v != 0.0,
+    };
+    let Some(bounds) = box_of(&volume.values, volume.dims, wanted) else {
+        return Err(ErrorKind::NoSurface(match level {
+            Some(l) => format!("no voxel is at or above the level {l}"),
+            None => "the label map has no labelled voxel".to_owned(),
+        }));
+    };
+    let fused = if kind.labels { label_grid(&volume.values, volume.dims, bounds, options.label) } else { None };
     // The grid holds each voxel's label (its value in a fused pass, else its place in `labels`
     // from 1), and `marks` says which grid value each entry of `labels` has.
-    let (grid, labels, marks, level) = match fused {
-        Some((grid, found)) => {
+    let (grid, labels, marks) = match (fused, level) {
+        (Some((grid, found)), _) => {
             let labels = chosen(found, options.label)?;
             let marks = labels.iter().map(|&(v, _)| v as u16).collect();
-            (grid, labels, marks, None)
+            (grid, labels, marks)
         }
-        None if kind.labels => {
+        (None, None) => {
             // Labels past 65535: each voxel's place in the label list.
             let found = volume.labels();
             if found.len() > crate::MAX_LABELS {
@@ -121,29 +139,39 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
             let labels = chosen(found, options.label)?;
             let place: std::collections::HashMap<u32, u16> =
                 labels.iter().enumerate().map(|(k, &(v, _))| (v, k as u16 + 1)).collect();
-            let grid = volume
-                .values
-                .par_iter()
-                .with_min_len(1 << 16)
-                .map(|&v| if v > 0.0 { place.get(&(v as u32)).copied().unwrap_or(0) } else { 0 })
-                .collect();
+            let (grid, _) = box_grid(
+                &volume.values,
+                volume.dims,
+                bounds,
+                || (),
+                |_, values, out| {
+                    for (o, &v) in out.iter_mut().zip(values) {
+                        *o = if v > 0.0 { place.get(&(v as u32)).copied().unwrap_or(0) } else { 0 };
+                    }
+                    true
+                },
+            )
+            .expect("every row is taken");
             let marks = (1..=labels.len() as u16).collect();
-            (grid, labels, marks, None)
+            (grid, labels, marks)
         }
-        None => {
-            let [lo, hi] = volume.range();
-            if lo > hi {
-                return Err(ErrorKind::NoSurface("no voxel has a finite value".into()));
-            }
-            let level = options.level.unwrap_or((lo + hi) / 2.0);
-            let grid: Vec<u16> = volume
-                .values
-                .par_iter()
-                .with_min_len(1 << 16)
-                .map(|&v| u16::from(v.is_finite() && v >= level))
-                .collect();
-            let count = grid.iter().filter(|&&g| g == 1).count() as u64;
-            (grid, vec![(0u32, count)], vec![1], Some(level))
+        (None, Some(level)) => {
+            let (grid, counts) = box_grid(
+                &volume.values,
+                volume.dims,
+                bounds,
+                || 0u64,
+                |count, values, out| {
+                    for (o, &v) in out.iter_mut().zip(values) {
+                        let above = v.is_finite() && v >= level;
+                        *o = u16::from(above);
+                        *count += u64::from(above);
+                    }
+                    true
+                },
+            )
+            .expect("every row is taken");
+            (grid, vec![(0u32, counts.iter().sum())], vec![1])
         }
     };
     if labels.iter().all(|&(_, n)| n == 0) {
@@ -153,8 +181,9 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         }));
     }
     report("Finding the surface", 0.1);
-    // Outside the labelled voxels' box is background, as outside the grid is.
-    let (mut grid, dims, offset) = crop(grid, volume.dims);
+    // Outside the box (of the chosen label, once more) is background, as outside the grid is.
+    let (mut grid, dims, inner) = crop(grid, bounds.size);
+    let offset = inner + DVec3::from_array(bounds.first.map(|v| v as f64));
     let mended = mend_edge_contacts(&mut grid, dims);
     // What the surfaces will take is known from the voxel faces before any is made: refuse what
     // would not fit (a speckle of isolated voxels makes six faces each) instead of aborting.
@@ -177,7 +206,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         let value = |v: [i64; 3]| {
             let [i, j, k] = [v[0] + o[0], v[1] + o[1], v[2] + o[2]];
             let inside = (0..nx).contains(&i) && (0..ny).contains(&j) && (0..nz).contains(&k);
-            inside.then(|| volume.values[(i + nx * (j + ny * k)) as usize])
+            inside.then(|| volume.values.get((i + nx * (j + ny * k)) as usize))
         };
         toward_level(&mut corners, &faces, value, level);
     }
@@ -229,41 +258,110 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
 /// Each voxel's label, and each label's value and voxel count.
 type LabelGrid = (Vec<u16>, Vec<(u32, u64)>);
 
-/// One pass over a label map: the grid of labels (each voxel's value, 0 for background and for
-/// labels other than `only`) and every label's voxel count; `None` when a value is not a whole
-/// number from 0 to 65535.
-fn label_grid(values: &[f32], only: Option<u32>) -> Option<LabelGrid> {
+/// One pass over a label map's box: the grid of labels (each voxel's value, 0 for background and
+/// for labels other than `only`) and every label's voxel count; `None` when a value is not a
+/// whole number from 0 to 65535.
+fn label_grid(values: &Samples, dims: [usize; 3], bounds: Bounds, only: Option<u32>) -> Option<LabelGrid> {
     const LABELS: usize = 1 << 16;
-    let chunk = (values.len() / (4 * rayon::current_num_threads())).max(1 << 18);
-    let mut grid = vec![0u16; values.len()];
-    let counts = grid
-        .par_chunks_mut(chunk)
-        .zip(values.par_chunks(chunk))
-        .map(|(out, values)| {
-            let mut counts = vec![0u64; LABELS];
+    let (grid, counts) = box_grid(
+        values,
+        dims,
+        bounds,
+        || vec![0u64; LABELS],
+        |counts, values, out| {
             for (o, &v) in out.iter_mut().zip(values) {
                 if v == 0.0 {
+                    *o = 0;
                     continue;
                 }
                 if !(v > 0.0 && v < LABELS as f32 && v.fract() == 0.0) {
-                    return None;
+                    return false;
                 }
                 counts[v as usize] += 1;
-                if only.is_none_or(|l| l == v as u32) {
-                    *o = v as u16;
+                *o = if only.is_none_or(|l| l == v as u32) { v as u16 } else { 0 };
+            }
+            true
+        },
+    )?;
+    let mut total = vec![0u64; LABELS];
+    for c in counts {
+        total.iter_mut().zip(&c).for_each(|(a, b)| *a += b);
+    }
+    let found = total.iter().enumerate().filter(|(_, n)| **n > 0).map(|(v, &n)| (v as u32, n)).collect();
+    Some((grid, found))
+}
+
+/// A box of voxels: its first corner and its size, in voxels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Bounds {
+    first: [usize; 3],
+    size: [usize; 3],
+}
+
+/// The box of the voxels for which `wanted` holds, in one pass over the values (slab by slab).
+fn box_of(values: &Samples, dims: [usize; 3], wanted: impl Fn(f32) -> bool + Sync + Send) -> Option<Bounds> {
+    let [nx, ny, _] = dims;
+    let slabs: Vec<_> = values.par_chunks(nx * ny, |_, slab| slab_box(slab, nx, |v| wanted(*v))).collect();
+    joined(&slabs)
+}
+
+/// The rows (along i) and columns of a slab that hold a wanted voxel: `[i0, i1, j0, j1]`.
+fn slab_box<T>(slab: &[T], nx: usize, wanted: impl Fn(&T) -> bool) -> Option<[usize; 4]> {
+    let mut b: Option<[usize; 4]> = None;
+    for (j, row) in slab.chunks(nx).enumerate() {
+        let Some(first) = row.iter().position(&wanted) else { continue };
+        let last = row.iter().rposition(&wanted).unwrap_or(first);
+        b = Some(match b {
+            None => [first, last, j, j],
+            Some([a, z, j0, _]) => [a.min(first), z.max(last), j0, j],
+        });
+    }
+    b
+}
+
+/// The box of the slabs' boxes (one per k).
+fn joined(slabs: &[Option<[usize; 4]>]) -> Option<Bounds> {
+    let k0 = slabs.iter().position(Option::is_some)?;
+    let k1 = slabs.iter().rposition(Option::is_some)?;
+    let [mut i0, mut i1, mut j0, mut j1] = [usize::MAX, 0, usize::MAX, 0];
+    for b in slabs.iter().flatten() {
+        (i0, i1, j0, j1) = (i0.min(b[0]), i1.max(b[1]), j0.min(b[2]), j1.max(b[3]));
+    }
+    Some(Bounds { first: [i0, j0, k0], size: [i1 - i0 + 1, j1 - j0 + 1, k1 - k0 + 1] })
+}
+
+/// The grid of a box of the volume, row by row: `row(acc, values, out)` fills one row of the grid
+/// from the row's values, with one accumulator for each group of slabs (made in parallel).
+/// `None` as soon as a row says to stop.
+fn box_grid<A: Send>(
+    values: &Samples,
+    dims: [usize; 3],
+    bounds: Bounds,
+    init: impl Fn() -> A + Sync + Send,
+    row: impl Fn(&mut A, &[f32], &mut [u16]) -> bool + Sync + Send,
+) -> Option<(Vec<u16>, Vec<A>)> {
+    let [nx, ny, _] = dims;
+    let [sx, sy, sz] = bounds.size;
+    let [i0, j0, k0] = bounds.first;
+    let mut grid = vec![0u16; sx * sy * sz];
+    let slabs = sz.div_ceil(4 * rayon::current_num_threads()).max(1);
+    let accs = grid
+        .par_chunks_mut(sx * sy * slabs)
+        .enumerate()
+        .map(|(c, group)| {
+            let mut acc = init();
+            let mut buf = Vec::new();
+            for (r, out) in group.chunks_mut(sx).enumerate() {
+                let (j, k) = (r % sy, c * slabs + r / sy);
+                let from = i0 + nx * (j0 + j + ny * (k0 + k));
+                if !row(&mut acc, values.slice_into(from..from + sx, &mut buf), out) {
+                    return None;
                 }
             }
-            Some(counts)
+            Some(acc)
         })
-        .try_reduce(
-            || vec![0u64; LABELS],
-            |mut a, b| {
-                a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
-                Some(a)
-            },
-        )?;
-    let found = counts.iter().enumerate().filter(|(_, n)| **n > 0).map(|(v, &n)| (v as u32, n)).collect();
-    Some((grid, found))
+        .collect::<Option<Vec<A>>>()?;
+    Some((grid, accs))
 }
 
 /// The labels a surface is made of: all, or `only` (which must have voxels).
@@ -285,29 +383,10 @@ fn chosen(mut labels: Vec<(u32, u64)>, only: Option<u32>) -> Result<Vec<(u32, u6
 fn crop(grid: Vec<u16>, dims: [usize; 3]) -> (Vec<u16>, [usize; 3], DVec3) {
     let [nx, ny, _] = dims;
     let slab = nx * ny;
-    let boxes: Vec<Option<[usize; 4]>> = grid
-        .par_chunks(slab)
-        .map(|s| {
-            let mut b: Option<[usize; 4]> = None;
-            for (j, row) in s.chunks(nx).enumerate() {
-                let Some(first) = row.iter().position(|&v| v != 0) else { continue };
-                let last = row.iter().rposition(|&v| v != 0).unwrap_or(first);
-                b = Some(match b {
-                    None => [first, last, j, j],
-                    Some([a, z, j0, _]) => [a.min(first), z.max(last), j0, j],
-                });
-            }
-            b
-        })
-        .collect();
-    let (Some(k0), Some(k1)) = (boxes.iter().position(Option::is_some), boxes.iter().rposition(Option::is_some)) else {
+    let boxes: Vec<Option<[usize; 4]>> = grid.par_chunks(slab).map(|s| slab_box(s, nx, |&v| v != 0)).collect();
+    let Some(Bounds { first: [i0, j0, k0], size }) = joined(&boxes) else {
         return (grid, dims, DVec3::ZERO);
     };
-    let [mut i0, mut i1, mut j0, mut j1] = [usize::MAX, 0, usize::MAX, 0];
-    for b in boxes.iter().flatten() {
-        (i0, i1, j0, j1) = (i0.min(b[0]), i1.max(b[1]), j0.min(b[2]), j1.max(b[3]));
-    }
-    let size = [i1 - i0 + 1, j1 - j0 + 1, k1 - k0 + 1];
     if size == dims {
         return (grid, dims, DVec3::ZERO);
     }

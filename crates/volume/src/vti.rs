@@ -228,7 +228,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     }
     Ok(Volume {
         dims,
-        values,
+        values: values.into(),
         ijk_to_lps: m,
         scalar,
         segments: Vec::new(),

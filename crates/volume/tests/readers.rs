@@ -53,8 +53,8 @@ fn every_reference_file_reads_with_its_tools_placement() {
         let labels = v.labels();
         assert_eq!(labels, vec![(1, 76), (2, 36)], "{name}");
         match &first {
-            None => first = Some(v.values.clone()),
-            Some(f) => assert!(*f == v.values, "{name}: the same voxels"),
+            None => first = Some(v.values.to_vec().clone()),
+            Some(f) => assert!(*f == v.values.to_vec(), "{name}: the same voxels"),
         }
     }
 }
@@ -73,7 +73,11 @@ fn nifti_scaling_applies_to_every_voxel() {
         bytes[112..116].copy_from_slice(&slope.to_le_bytes());
         bytes[116..120].copy_from_slice(&inter.to_le_bytes());
         let v = vena_volume::read_bytes(&bytes, Path::new("nan.nii")).unwrap();
-        assert_eq!((v.scalar, &v.values), (plain.scalar, &plain.values), "slope {slope}, intercept {inter}");
+        assert_eq!(
+            (v.scalar, &v.values.to_vec()),
+            (plain.scalar, &plain.values.to_vec()),
+            "slope {slope}, intercept {inter}"
+        );
     }
 }
 
@@ -251,7 +255,7 @@ fn data_that_is_not_a_regular_file_or_skips_past_the_end_is_refused_at_once() {
     assert!(matches!(e.kind, ErrorKind::Truncated { .. }), "{e}");
     let e = attached("byte skip: -2\n").unwrap_err().to_string();
     assert!(e.contains("byte skip -2"), "{e}");
-    assert_eq!(attached("").unwrap().values, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+    assert_eq!(attached("").unwrap().values.to_vec(), vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
 }
 
 /// A header line quoted back in an error cannot act on the terminal or bury the message: control
@@ -286,11 +290,11 @@ fn metaimage_header_size_skips_to_the_data() {
     let want: Vec<f32> = data.iter().map(|&v| v as f32).collect();
     for size in ["4096", "-1"] {
         let mhd = write_in(dir.path(), "junk.mhd", format!("{head}HeaderSize = {size}\nElementDataFile = junk.raw\n"));
-        assert_eq!(read(&mhd).unwrap().values, want, "HeaderSize {size}");
+        assert_eq!(read(&mhd).unwrap().values.to_vec(), want, "HeaderSize {size}");
         let mut mha = format!("{head}HeaderSize = {size}\nElementDataFile = LOCAL\n").into_bytes();
         mha.extend_from_slice(&raw);
         let mha = write_in(dir.path(), "junk.mha", mha);
-        assert_eq!(read(&mha).unwrap().values, want, "LOCAL, HeaderSize {size}");
+        assert_eq!(read(&mha).unwrap().values.to_vec(), want, "LOCAL, HeaderSize {size}");
     }
     for (size, says) in [("-2", "HeaderSize '-2'"), ("9000", "HeaderSize 9000 is more than")] {
         let mhd = write_in(dir.path(), "junk.mhd", format!("{head}HeaderSize = {size}\nElementDataFile = junk.raw\n"));
@@ -320,10 +324,10 @@ fn vti_pieces_are_put_together_and_bad_extents_refused() {
         write_in(dir.path(), "pieces.vti", text)
     };
     let two = vti("0 1 0 1 0 1", &[("0 1 0 1 0 0", "1 2 3 4"), ("0 1 0 1 1 1", "5 6 7 8")], "");
-    assert_eq!(read(&two).unwrap().values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+    assert_eq!(read(&two).unwrap().values.to_vec(), vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
     // Split along x instead: each piece's rows land in their place.
     let across = vti("0 1 0 1 0 1", &[("0 0 0 1 0 1", "1 3 5 7"), ("1 1 0 1 0 1", "2 4 6 8")], "");
-    assert_eq!(read(&across).unwrap().values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+    assert_eq!(read(&across).unwrap().values.to_vec(), vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
     let half = vti("0 1 0 1 0 1", &[("0 1 0 1 0 0", "1 2 3 4")], "");
     assert!(matches!(read(&half).unwrap_err().kind, ErrorKind::Truncated { .. }));
     for (whole, says) in
@@ -347,15 +351,15 @@ fn files_other_tools_write_read_and_damaged_ones_do_not() {
     use std::io::Write as _;
     let dir = tempfile::tempdir().unwrap();
     let plain = std::fs::read(fixture("nibabel_sform.nii")).unwrap();
-    let want = read(&fixture("nibabel_sform.nii")).unwrap().values;
+    let want = read(&fixture("nibabel_sform.nii")).unwrap().values.to_vec();
     let gzip = |bytes: &[u8]| {
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
         gz.write_all(bytes).unwrap();
         gz.finish().unwrap()
     };
     let zipped = gzip(&plain);
-    assert_eq!(read(&write_in(dir.path(), "plain-named.nii.gz", &plain)).unwrap().values, want);
-    assert_eq!(read(&write_in(dir.path(), "zipped-named.nii", &zipped)).unwrap().values, want);
+    assert_eq!(read(&write_in(dir.path(), "plain-named.nii.gz", &plain)).unwrap().values.to_vec(), want);
+    assert_eq!(read(&write_in(dir.path(), "zipped-named.nii", &zipped)).unwrap().values.to_vec(), want);
     // The CRC-32 is the stream's last 8 bytes but 4: flip one bit of it.
     let mut damaged = zipped.clone();
     let at = damaged.len() - 8;
@@ -374,7 +378,7 @@ fn files_other_tools_write_read_and_damaged_ones_do_not() {
     let ascii = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n";
     let spaced = format!("{ascii}1{}2\t\t\t3\n\n\n\n4 {}5 6 7\r\n8\n", " ".repeat(500), " ".repeat(300));
     assert_eq!(
-        read(&write_in(dir.path(), "spaced.nrrd", spaced)).unwrap().values,
+        read(&write_in(dir.path(), "spaced.nrrd", spaced)).unwrap().values.to_vec(),
         vec![1., 2., 3., 4., 5., 6., 7., 8.]
     );
     let long = format!("{ascii}{} 2 3 4 5 6 7 8\n", "1".repeat(100));

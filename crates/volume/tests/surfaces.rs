@@ -91,7 +91,7 @@ fn two_touching_labels_give_two_closed_surfaces_sharing_their_interface() {
     let data = half_balls(&grid);
     let volume = vena_volume::Volume {
         dims: grid.dims,
-        values: data.iter().map(|&v| f32::from(v)).collect(),
+        values: data.clone().into(),
         ijk_to_lps: grid.ijk_to_lps,
         scalar: vena_volume::ScalarType::U8,
         segments: Vec::new(),
@@ -149,7 +149,7 @@ fn half_balls(grid: &Grid) -> Vec<u8> {
 fn volume_of_values(grid: &Grid, values: Vec<f32>, scalar: vena_volume::ScalarType) -> vena_volume::Volume {
     vena_volume::Volume {
         dims: grid.dims,
-        values,
+        values: values.into(),
         ijk_to_lps: grid.ijk_to_lps,
         scalar,
         segments: Vec::new(),
@@ -244,7 +244,9 @@ fn a_slicer_segmentation_names_and_colours_its_labels() {
     let made = surface(&volume, &SurfaceOptions::default()).unwrap();
     assert_eq!(made.mesh.groups[0].name, "internal carotid");
     assert_eq!(made.mesh.groups[0].color, Some([0.9, 0.1, 0.2]));
-    assert!(vena_volume::describe(&volume, &made).contains("internal carotid (label 1)"));
+    let said = vena_volume::describe(&volume, &made);
+    assert!(said.contains("internal carotid (label 1)"), "{said}");
+    assert!(said.contains("(unsigned 8-bit, 1 byte a voxel in memory)"), "{said}");
 }
 
 #[test]
