@@ -158,8 +158,9 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     }
 }
 
-fn vec3(v: [f32; 3]) -> String {
-    format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])
+/// A point or size, with the decimals `d`.
+fn vec3(v: [f32; 3], d: usize) -> String {
+    format!("({:.d$}, {:.d$}, {:.d$})", v[0], v[1], v[2])
 }
 
 /// Text from a file (group, array and segment names) as it may be printed: control characters
@@ -212,16 +213,18 @@ fn print_text(r: &Report) {
         vena_mesh::stats::thousands(r.non_manifold_edges),
         if r.closed { "closed" } else { "open" }
     );
-    println!("  bounds       min {}  max {}", vec3(r.bounds_min), vec3(r.bounds_max));
     let size = [0, 1, 2].map(|k| r.bounds_max[k] - r.bounds_min[k]);
-    println!("  size         {}  (bounding sphere radius {:.4})", vec3(size), r.radius);
+    // Decimals from the model's size: a model in metres keeps its digits.
+    let d = vena_mesh::stats::decimals(f64::from(r.radius), 4);
+    println!("  bounds       min {}  max {}", vec3(r.bounds_min, d), vec3(r.bounds_max, d));
+    println!("  size         {}  (bounding sphere radius {:.d$})", vec3(size, d), r.radius);
     println!(
-        "  stereo       framed at distance {:.4} (square 30° view): default convergence there, eye separation {:.4}",
+        "  stereo       framed at distance {:.d$} (square 30° view): default convergence there, eye separation {:.d$}",
         r.framing_distance, r.default_eye_separation
     );
-    println!("  area         {:.6}", r.area);
+    println!("  area         {:.*}", vena_mesh::stats::decimals(r.area, 6), r.area);
     match r.volume {
-        Some(v) => println!("  volume       {v:.6} (closed components)"),
+        Some(v) => println!("  volume       {v:.*} (closed components)", vena_mesh::stats::decimals(v.abs(), 6)),
         None => println!("  volume       none (no closed component)"),
     }
     if r.triangles_flipped > 0 {

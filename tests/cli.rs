@@ -749,3 +749,29 @@ fn a_picture_of_nothing_is_said_to_be_one() {
         );
     }
 }
+
+/// 37.12: a model scaled by 1e-6 keeps its digits in `vena info` (every number printed 0.0000).
+#[test]
+fn info_of_a_tiny_model_keeps_its_digits() {
+    let obj = std::fs::read_to_string(corpus("vascular/aneurisk_C0015_ica_vampy.obj")).unwrap();
+    let tiny: Vec<String> = obj
+        .lines()
+        .map(|l| match l.strip_prefix("v ") {
+            Some(xyz) => {
+                let v: Vec<f64> = xyz.split_whitespace().map(|x| x.parse::<f64>().unwrap() * 1e-6).collect();
+                format!("v {:e} {:e} {:e}", v[0], v[1], v[2])
+            }
+            None => l.to_owned(),
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tiny.obj");
+    std::fs::write(&path, tiny.join("\n")).unwrap();
+    let out = vena(&["info", s(&path)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = |key: &str| text.lines().find(|l| l.trim_start().starts_with(key)).unwrap().to_owned();
+    // The radius is 9.921e-6 and the area 1.97484e-10, as for the model in mm scaled.
+    assert!(line("size").contains("(bounding sphere radius 0.0000099"), "{text}");
+    assert!(line("area").contains("0.000000000197"), "{text}");
+}

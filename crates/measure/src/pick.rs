@@ -5,7 +5,7 @@
 
 use std::time::Duration;
 
-use glam::{Mat4, Vec3, Vec3A, Vec4};
+use glam::{DVec3, Mat4, Vec3, Vec3A, Vec4};
 use obvhs::BvhBuildParams;
 use obvhs::aabb::Aabb;
 use obvhs::bvh2::Bvh2;
@@ -172,16 +172,19 @@ impl Picker {
     }
 
     /// The surface point nearest `p`: the hierarchy's boxes in order of their distance, pruned by
-    /// the nearest point found so far.
+    /// the nearest point found so far. Worked in float64: from far away (1e5 model units) the
+    /// squared distances of float32 tie over several units of the surface, and the snap moved
+    /// by 5.2 there.
     pub fn closest(&self, p: Vec3) -> Hit {
         let nodes = &self.bvh.nodes;
+        let pd = p.as_dvec3();
         let box_distance = |k: usize| {
             let b = nodes[k].aabb();
-            let q = p.clamp(Vec3::from(b.min), Vec3::from(b.max));
-            (q - p).length_squared()
+            let q = pd.clamp(Vec3::from(b.min).as_dvec3(), Vec3::from(b.max).as_dvec3());
+            (q - pd).length_squared()
         };
-        let mut best = (f32::INFINITY, 0u32, p);
-        let mut stack = vec![(0.0f32, 0usize)];
+        let mut best = (f64::INFINITY, 0u32, pd);
+        let mut stack = vec![(0.0f64, 0usize)];
         while let Some((d, k)) = stack.pop() {
             if d >= best.0 {
                 continue;
@@ -191,9 +194,9 @@ impl Picker {
                 for slot in node.first_index..node.first_index + node.prim_count {
                     let run = self.bvh.primitive_indices[slot as usize] as usize * RUN;
                     for k in run..(run + RUN).min(self.triangles.len()) {
-                        let [a, b, c] = self.triangles[k].map(|v| self.positions[v as usize]);
-                        let q = closest_on_triangle(p, a, b, c);
-                        let e = (q - p).length_squared();
+                        let [a, b, c] = self.triangles[k].map(|v| self.positions[v as usize].as_dvec3());
+                        let q = closest_on_triangle(pd, a, b, c);
+                        let e = (q - pd).length_squared();
                         if e < best.0 {
                             best = (e, k as u32, q);
                         }
@@ -210,9 +213,9 @@ impl Picker {
                 }
             }
         }
-        let (_, k, q) = best;
+        let (e, k, q) = best;
         let triangle = self.original[k as usize];
-        Hit { point: q, triangle, normal: self.normal_at(k as usize), distance: (p - q).length() }
+        Hit { point: q.as_vec3(), triangle, normal: self.normal_at(k as usize), distance: e.sqrt() as f32 }
     }
 
     /// The unit normal, as wound (zero for a degenerate triangle), of the triangle in `slot`.
@@ -240,7 +243,7 @@ fn intersect(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> {
 }
 
 /// The point of triangle `abc` nearest `p` (Ericson, Real-Time Collision Detection, 5.1.5).
-fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
     if d1 <= 0.0 && d2 <= 0.0 {

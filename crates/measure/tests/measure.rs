@@ -238,3 +238,21 @@ fn a_section_through_a_mesh_vertex_is_measured() {
         assert!((s.centre.z - 5.0).abs() < 1e-3, "{}", s.centre);
     }
 }
+
+/// 37.12: from 1e5 away, float32 squared distances tie over several units of a wall seen side
+/// on (the snap moved by 5.2): the nearest point is the one a triangle-by-triangle search finds.
+#[test]
+fn the_nearest_point_from_far_away_is_the_nearest() {
+    let (p, t) = cylinder(2.0, 40.0, 48, 40);
+    let picker = Picker::new(&p, &t).unwrap();
+    for from in [Vec3::new(1e5, 0.3, 17.3), Vec3::new(-7e4, 7e4, 31.0), Vec3::new(3.0, -1e5, 4.0)] {
+        let far = from.as_dvec3();
+        let best = t
+            .iter()
+            .map(|tri| Picker::new(&p, &[*tri]).unwrap().closest(from).point)
+            .min_by(|a, b| (a.as_dvec3() - far).length().total_cmp(&(b.as_dvec3() - far).length()))
+            .unwrap();
+        let got = picker.closest(from).point;
+        assert!((got - best).length() < 1e-3, "from {from}: {got}, the nearest is {best}");
+    }
+}

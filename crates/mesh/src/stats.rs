@@ -91,6 +91,16 @@ impl MeshStats {
     }
 }
 
+/// The decimals to print numbers of about `scale` with: at least `least`, and more for a small
+/// model, so that its numbers keep five significant digits (a model in metres, or scaled by
+/// 1e-6, printed every number as 0.0000).
+pub fn decimals(scale: f64, least: usize) -> usize {
+    if !(scale.is_finite() && scale > 0.0) {
+        return least;
+    }
+    (4 - scale.log10().floor() as i64).clamp(least as i64, 20) as usize
+}
+
 /// A count as people read it: `3,762,176` (the command line and the viewer print counts so).
 pub fn thousands(n: u64) -> String {
     let s = n.to_string();
@@ -102,4 +112,18 @@ pub fn thousands(n: u64) -> String {
         out.push(c);
     }
     out
+}
+
+#[cfg(test)]
+mod decimal_tests {
+    use super::decimals;
+
+    #[test]
+    fn small_models_keep_their_digits() {
+        assert_eq!(decimals(60.0, 4), 4);
+        assert_eq!(decimals(6e-5, 4), 9);
+        assert_eq!(decimals(1.1e-8, 6), 12);
+        assert_eq!(decimals(0.0, 4), 4);
+        assert_eq!(decimals(f64::NAN, 6), 6);
+    }
 }
