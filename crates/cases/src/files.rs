@@ -61,7 +61,9 @@ const BLOCK: usize = 8 << 20;
 
 /// Reads `input` (named `name`) to its end, handing each block to `sink`; returns its hash and
 /// size. A file whose size changes while it is read (another process writing or truncating it)
-/// is an error, not a hash of whatever was there.
+/// is an error, not a hash of whatever was there. One thread reads the next block while this one
+/// hashes the last (two buffers go back and forth), so reading costs little beyond hashing, as a
+/// mapped file did.
 fn hash_through(
     input: &mut File,
     name: &Path,
@@ -69,26 +71,48 @@ fn hash_through(
 ) -> Result<(String, u64), CaseError> {
     let expected = input.metadata().map_err(CaseError::io(name))?.len();
     let mut hasher = blake3::Hasher::new();
-    let mut buf = vec![0u8; BLOCK];
     let mut size = 0u64;
-    loop {
-        let mut filled = 0;
-        while filled < buf.len() {
-            match input.read(&mut buf[filled..]) {
-                Ok(0) => break,
-                Ok(n) => filled += n,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(e) => return Err(CaseError::Io { path: name.to_owned(), source: e }),
-            }
-        }
-        if filled == 0 {
-            break;
-        }
-        hasher.update_rayon(&buf[..filled]);
-        sink(&buf[..filled])?;
-        size += filled as u64;
-        hooks::at("hashed-block");
+    let (full_tx, full) = std::sync::mpsc::sync_channel::<std::io::Result<(Vec<u8>, usize)>>(1);
+    let (empty, empty_rx) = std::sync::mpsc::channel::<Vec<u8>>();
+    for _ in 0..2 {
+        let _ = empty.send(vec![0u8; BLOCK]);
     }
+    let mut reader: &File = input;
+    std::thread::scope(|scope| -> Result<(), CaseError> {
+        scope.spawn(move || {
+            // Ends when the file does, on an error, or when the hashing side has gone.
+            while let Ok(mut buf) = empty_rx.recv() {
+                let mut filled = 0;
+                let result = loop {
+                    if filled == buf.len() {
+                        break Ok(());
+                    }
+                    match reader.read(&mut buf[filled..]) {
+                        Ok(0) => break Ok(()),
+                        Ok(n) => filled += n,
+                        Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                        Err(e) => break Err(e),
+                    }
+                };
+                let last = filled == 0 || result.is_err();
+                if full_tx.send(result.map(|()| (buf, filled))).is_err() || last {
+                    return;
+                }
+            }
+        });
+        for block in full {
+            let (buf, filled) = block.map_err(|source| CaseError::Io { path: name.to_owned(), source })?;
+            if filled == 0 {
+                break;
+            }
+            hasher.update_rayon(&buf[..filled]);
+            sink(&buf[..filled])?;
+            size += filled as u64;
+            hooks::at("hashed-block");
+            let _ = empty.send(buf);
+        }
+        Ok(())
+    })?;
     let now = input.metadata().map_err(CaseError::io(name))?.len();
     if size != expected || now != expected {
         return Err(CaseError::Invalid(format!(
