@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use vena_anatomy::{Centerlines, EndKind, Node};
+use vena_render::OverlaySegment;
 
 use crate::loader::{Job, JobError, Model};
 use crate::models::Event;
@@ -124,6 +125,35 @@ impl Anatomy {
             }
             Err(JobError::Cancelled) => Vec::new(),
             Err(JobError::Failed(e)) => vec![Event::Error(e)],
+        }
+    }
+
+    /// The centrelines and the end and bifurcation marks as lines and dots that the renderer
+    /// draws in each eye (stereo), as [`Self::paint`] draws them in 2-D; `ppp` is pixels per point.
+    /// The labels and the hover readout are left out: text drawn once would stand at the screen
+    /// in one eye only.
+    pub fn overlay(&self, by_branch: bool, ppp: f32, out: &mut Vec<OverlaySegment>) {
+        let Some(result) = &self.result else { return };
+        let c = &result.centerlines;
+        if self.show {
+            for (b, branch) in c.branches.iter().enumerate() {
+                let colour = if by_branch { egui::Color32::WHITE } else { branch_colour(b) };
+                for w in branch.points.windows(2) {
+                    let (a, z) = (Vec3::from(w[0]), Vec3::from(w[1]));
+                    out.push(OverlaySegment::line(a, z, [0, 0, 0, 160], 3.0 * ppp));
+                    out.push(OverlaySegment::line(a, z, colour.to_srgba_unmultiplied(), 1.6 * ppp));
+                }
+            }
+        }
+        if self.marks {
+            for (i, e) in c.ends.iter().enumerate() {
+                let (fill, r) = if i == c.source { ([0, 200, 90, 255], 6.0) } else { ([60, 140, 255, 255], 4.5) };
+                out.push(OverlaySegment::dot(Vec3::from(e.position), [0, 0, 0, 255], (2.0 * r + 2.0) * ppp));
+                out.push(OverlaySegment::dot(Vec3::from(e.position), fill, 2.0 * r * ppp));
+            }
+            for f in &c.bifurcations {
+                out.push(OverlaySegment::dot(Vec3::from(f.position), [255, 120, 40, 255], 9.0 * ppp));
+            }
         }
     }
 

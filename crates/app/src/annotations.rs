@@ -9,6 +9,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use vena_cases::{Landmark, Measurement, MeasurementKind, SavedView};
 use vena_measure::{Hit, Picker, Ray, Surface, SurfacePoint};
+use vena_render::OverlaySegment;
 
 use crate::loader::{Job, JobError, Model};
 use crate::models::Event;
@@ -411,6 +412,29 @@ impl Annotations {
 
     pub fn dragging(&self) -> bool {
         self.dragging.is_some()
+    }
+
+    /// The measurements, landmarks and points clicked so far as lines and dots that the renderer
+    /// draws in each eye (stereo), as [`Self::paint`] draws them in 2-D but for their labels;
+    /// `ppp` is pixels per point.
+    pub fn overlay(&self, ppp: f32, out: &mut Vec<OverlaySegment>) {
+        for shape in &self.shapes {
+            for w in shape.windows(2) {
+                out.push(OverlaySegment::line(w[0], w[1], [0, 0, 0, 170], 3.0 * ppp));
+                out.push(OverlaySegment::line(w[0], w[1], [255, 210, 80, 255], 1.5 * ppp));
+            }
+        }
+        for (k, l) in self.landmarks.iter().enumerate() {
+            let selected = self.selected == Some(k);
+            let colour = if selected { [80, 200, 255, 255] } else { [240, 80, 60, 255] };
+            let r = if selected { 6.5 } else { 5.0 };
+            out.push(OverlaySegment::dot(vec3(l.position), [255, 255, 255, 255], (2.0 * r + 3.0) * ppp));
+            out.push(OverlaySegment::dot(vec3(l.position), colour, 2.0 * r * ppp));
+        }
+        for &p in &self.pending {
+            out.push(OverlaySegment::dot(p, [0, 0, 0, 255], 10.0 * ppp));
+            out.push(OverlaySegment::dot(p, [255, 210, 80, 255], 8.0 * ppp));
+        }
     }
 
     /// Draws the landmarks, the measurements and the points clicked so far over the view.

@@ -75,7 +75,18 @@ impl VenaApp {
         let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
         self.view_corner = [corner.x as i32, corner.y as i32];
         let options = match (self.models.shown(), &self.scene) {
-            (Some(model), Some(scene)) => Some(self.frame_options(scene, model)),
+            (Some(model), Some(scene)) => {
+                let mut options = self.frame_options(scene, model);
+                // In stereo the lines and marks are drawn in each eye, at their depth.
+                if self.settings.stereo.on {
+                    let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
+                    let mut overlay = Vec::new();
+                    self.anatomy.overlay(by_branch, ppp, &mut overlay);
+                    self.annotations.overlay(ppp, &mut overlay);
+                    options.overlay = overlay.into();
+                }
+                Some(options)
+            }
             _ => None,
         };
         match (&mut self.view, self.models.shown(), &self.scene, options) {
@@ -87,7 +98,8 @@ impl VenaApp {
                     ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
                 }
                 draw_ms = view.paint(&painter, rect, size, model, scene, &options, moving);
-                // The lines follow the centre camera: not drawn over a stereo pair.
+                // In stereo the renderer draws the lines and marks in each eye (their labels,
+                // drawn once, would stand at the screen in one place for both eyes: left out).
                 if !self.settings.stereo.on {
                     let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
                     self.anatomy.paint(&painter, rect, scene, input.hover, by_branch);

@@ -748,6 +748,28 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     assert!(h.state().anatomy.result.is_none());
 }
 
+/// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
+/// 2-D through the centre camera only): the rows of each eye change when they appear.
+#[test]
+fn centrelines_are_drawn_in_both_eyes_in_stereo() {
+    let mut h = aneurysm();
+    h.key_press(Key::H);
+    h.key_press(Key::F3);
+    h.key_press(Key::C);
+    wait_until(&mut h, |app| app.anatomy.result.is_some());
+    let (lines, top) = view_pixels(&mut h);
+    // C again hides them: what changes is the lines.
+    h.key_press(Key::C);
+    h.step();
+    assert!(!h.state().anatomy.show);
+    let (plain, _) = view_pixels(&mut h);
+    let changed = |parity: u32| {
+        plain.enumerate_pixels().filter(|(x, y, p)| (y + top) % 2 == parity && lines.get_pixel(*x, *y) != *p).count()
+    };
+    let (even, odd) = (changed(0), changed(1));
+    assert!(even > 100 && odd > 100, "changed pixels on even rows {even}, odd rows {odd}");
+}
+
 #[test]
 fn colour_by_key_colours_the_surface_and_follows_the_level() {
     use vena_anatomy::field::{ColourSource, SurfaceField};

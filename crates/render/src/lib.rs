@@ -13,6 +13,7 @@ pub mod gpu_types;
 pub mod legend;
 pub mod offscreen;
 pub mod options;
+mod overlay;
 mod renderer;
 pub mod shaders;
 mod stereo;
@@ -26,6 +27,7 @@ pub use options::{
     AntiAliasing, Background, CATEGORICAL, COLORMAP_TEXELS, ClipPlane, ColorBy, ColorMap, GroupStyle, Light, LightKind,
     Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_color, own_group_color,
 };
+pub use overlay::OverlaySegment;
 pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
 pub use visible::VisibleSurface;
 

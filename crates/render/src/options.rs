@@ -582,6 +582,10 @@ pub struct RenderOptions {
     /// overlapping vessels look the same whatever their order in the file).
     #[serde(skip)]
     pub opacity: f32,
+    /// Lines and dots drawn over the picture with each eye's camera (the viewer's centrelines
+    /// and marks in stereo); shared, as the options are cloned every frame.
+    #[serde(skip)]
+    pub overlay: std::sync::Arc<[crate::OverlaySegment]>,
 }
 
 impl Default for RenderOptions {
@@ -603,6 +607,7 @@ impl Default for RenderOptions {
             groups: Vec::new(),
             clip: None,
             opacity: 1.0,
+            overlay: Default::default(),
         }
     }
 }

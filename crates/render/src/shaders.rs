@@ -35,6 +35,10 @@ pub fn fxaa() -> &'static str {
     include_str!("shaders/fxaa.wgsl")
 }
 
+pub fn overlay() -> &'static str {
+    include_str!("shaders/overlay.wgsl")
+}
+
 /// The transparency compositor for targets of `samples` samples per pixel.
 pub fn oit(samples: u32) -> String {
     let source = include_str!("shaders/oit.wgsl");
@@ -56,6 +60,7 @@ pub fn all() -> Vec<(&'static str, String)> {
         ("compositor.wgsl", compositor().to_owned()),
         ("blit.wgsl", blit().to_owned()),
         ("fxaa.wgsl", fxaa().to_owned()),
+        ("overlay.wgsl", overlay().to_owned()),
         ("oit.wgsl, single-sampled", oit(1)),
         ("oit.wgsl, multisampled", oit(4)),
     ]

@@ -258,3 +258,55 @@ fn the_moving_preview_draws_interlaced_eyes_at_half_resolution_across_the_interl
     let o = with(&options(size, StereoMode::Anaglyph, None), |s| s.preview = true);
     assert_eq!(o.stereo.eye_size(size), size);
 }
+
+/// Issue 26 (9): lines and dots over the picture (the viewer's centrelines and marks) are drawn
+/// in each eye with that eye's camera before the eyes are composed, so that in stereo they stand
+/// at their depth: every interlaced pixel is its eye's, overlay included, and both halves of a
+/// side-by-side pair show them.
+#[test]
+fn the_overlay_is_drawn_in_each_eye() {
+    let mesh = common::aneurism();
+    let b = mesh.bounds();
+    let (c, size3) = ((b.min + b.max) * 0.5, b.max - b.min);
+    let green = [0, 255, 0, 255];
+    let overlay: std::sync::Arc<[vena_render::OverlaySegment]> = vec![
+        vena_render::OverlaySegment::line(
+            c - glam::Vec3::X * 0.4 * size3.x,
+            c + glam::Vec3::X * 0.4 * size3.x,
+            green,
+            5.0,
+        ),
+        vena_render::OverlaySegment::line(
+            c - glam::Vec3::Y * 0.4 * size3.y,
+            c + glam::Vec3::Y * 0.4 * size3.y,
+            green,
+            5.0,
+        ),
+        // In front of the model: the eyes see it apart.
+        vena_render::OverlaySegment::dot(c + glam::Vec3::Z * size3.z, green, 9.0),
+    ]
+    .into();
+    let is_green = |p: &image::Rgba<u8>| p[1] > 200 && p[0] < 80 && p[2] < 80;
+    let size = [121, 91];
+    let base = RenderOptions { overlay: overlay.clone(), ..options(size, StereoMode::Mono, separation(&mesh)) };
+    let plain = common::render_stereo(&mesh, &RenderOptions { overlay: Default::default(), ..base.clone() });
+    let mono = common::render_stereo(&mesh, &base);
+    assert_eq!(plain.pixels().filter(|p| is_green(p)).count(), 0, "the model has no pure green");
+    assert!(mono.pixels().filter(|p| is_green(p)).count() > 150, "the lines are drawn");
+    let (left, right) = eye_pictures(&mesh, &base, size, size[0] as f32 / size[1] as f32);
+    let green_columns =
+        |image: &RgbaImage| image.enumerate_pixels().filter(|(_, _, p)| is_green(p)).map(|(x, _, _)| x).sum::<u32>();
+    assert_ne!(green_columns(&left), green_columns(&right), "each eye sees the overlay from its own place");
+    let rows = common::render_stereo(&mesh, &with(&base, |s| s.mode = StereoMode::RowInterlaced));
+    for (x, y, p) in rows.enumerate_pixels() {
+        let expected = if y % 2 == 0 { left.get_pixel(x, y) } else { right.get_pixel(x, y) };
+        assert_eq!(p, expected, "row-interlaced at ({x}, {y})");
+    }
+    assert!(rows.enumerate_pixels().any(|(_, y, p)| y % 2 == 1 && is_green(p)), "the right eye's rows show it");
+    let pair = common::render_stereo(&mesh, &with(&base, |s| s.mode = StereoMode::SideBySide));
+    let half = pair.width() / 2;
+    for side in [0..half, half..pair.width()] {
+        let n = pair.enumerate_pixels().filter(|(x, _, p)| side.contains(x) && is_green(p)).count();
+        assert!(n > 60, "{n} green pixels in the half {side:?}");
+    }
+}

@@ -2,7 +2,8 @@
 //! only write uniform blocks (one per group style), bind and draw. A picture is drawn in passes,
 //! one file each: the opaque pass ([`opaque`], with the [`background`] and the wireframe's
 //! [`lines`] in it), and with transparent groups the [`transparency`] pass and its composition;
-//! FXAA and the stereo compositor follow (`crate::fxaa`, `crate::stereo`). The order of the
+//! FXAA, the overlay's lines and dots (`crate::overlay`) and the stereo compositor follow
+//! (`crate::fxaa`, `crate::stereo`). The order of the
 //! triangles is [`order`]'s, the uniform blocks [`uniforms`]', the kept targets [`targets`]'.
 
 mod background;
@@ -22,6 +23,7 @@ use glam::{Mat4, Vec3};
 use crate::fxaa::Fxaa;
 use crate::offscreen::{OffscreenTarget, Part};
 use crate::options::{AntiAliasing, RenderOptions, ShadingMode, StereoMode};
+use crate::overlay::OverlayPass;
 use crate::stereo::{Compositor, EyeTargets};
 use crate::{GpuContext, GpuMesh, RenderError};
 
@@ -77,6 +79,7 @@ pub struct Renderer {
     pipelines: HashMap<u32, Pipelines>,
     compositor: Option<Compositor>,
     fxaa: Option<Fxaa>,
+    overlay: Option<OverlayPass>,
     targets: targets::TargetCache,
 }
 
@@ -100,6 +103,7 @@ impl Renderer {
             pipelines: HashMap::new(),
             compositor: None,
             fxaa: None,
+            overlay: None,
             targets: targets::TargetCache::default(),
         }
     }
@@ -283,6 +287,10 @@ impl Renderer {
             self.draw_part(ctx, &draw);
             if last && let Some(scratch) = &progress.scratch {
                 self.fxaa.get_or_insert_with(|| Fxaa::new(ctx)).apply(ctx, scratch, eye_target);
+            }
+            if last && !options.overlay.is_empty() {
+                let pass = self.overlay.get_or_insert_with(|| OverlayPass::new(ctx));
+                pass.draw(ctx, eye_target, &options.overlay, model, &camera);
             }
             drawn += u64::from(t + l);
             progress.triangles += t;
