@@ -147,9 +147,9 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     }
     let count = dims.iter().product::<usize>() as u64;
     let values = if compressed {
-        read_decoded(&mut flate2::read::ZlibDecoder::new(data), count, scalar, big)?
+        read_decoded(&mut flate2::read::ZlibDecoder::new(data), count, dims[0], scalar, big)?
     } else {
-        read_decoded(&mut data, count, scalar, big)?
+        read_decoded(&mut data, count, dims[0], scalar, big)?
     };
     let orientation =
         field("AnatomicalOrientation").map(|o| format!(", AnatomicalOrientation {o}")).unwrap_or_default();

@@ -66,7 +66,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     // Extensions lie between the header and the data.
     std::io::copy(&mut (&mut reader).take(offset - header_len), &mut std::io::sink())?;
     let count = dims.iter().product::<usize>() as u64;
-    let mut values = read_decoded(&mut reader, count, scalar, h.big_endian)?;
+    let mut values = read_decoded(&mut reader, count, dims[0], scalar, h.big_endian)?;
     if gz {
         crate::samples::finish_gzip(&mut reader)?;
     }

@@ -186,16 +186,16 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
                 return Err(ErrorKind::Unsupported("byte skip -1 (data at the end of the file) is not read".into()));
             }
             std::io::copy(&mut (&mut data).take(byte_skip.max(0) as u64), &mut std::io::sink())?;
-            read_decoded(&mut data, count, scalar, big)?
+            read_decoded(&mut data, count, dims[0], scalar, big)?
         }
         "gzip" | "gz" => {
             let mut gz = flate2::read::MultiGzDecoder::new(data);
             std::io::copy(&mut (&mut gz).take(byte_skip.max(0) as u64), &mut std::io::sink())?;
-            let values = read_decoded(&mut gz, count, scalar, big)?;
+            let values = read_decoded(&mut gz, count, dims[0], scalar, big)?;
             crate::samples::finish_gzip(&mut gz)?;
             values
         }
-        "ascii" | "text" | "txt" => read_ascii(&mut data, count, scalar)?.into(),
+        "ascii" | "text" | "txt" => crate::Samples::from(read_ascii(&mut data, count, scalar)?).in_rows(dims[0]),
         e => return Err(ErrorKind::Unsupported(format!("encoding '{e}': Vena reads raw, gzip and ascii NRRD data"))),
     };
     let segments = segments(&pairs);

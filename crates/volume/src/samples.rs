@@ -54,13 +54,28 @@ impl ScalarType {
 
 /// A volume's values. 8- and 16-bit samples stay as they are (1 or 2 bytes a voxel: a 1024³
 /// uint8 volume takes 1 GB, not the 4 GB of float32); wider ones become float32, as before. A
+/// row of voxels (along i) that holds one value throughout, as most of a label map's rows do, is
+/// kept as that value alone, so a vessel in a large, mostly empty volume costs its own rows. A
 /// file's linear scaling (NIfTI's scl_slope and scl_inter) is kept beside the samples and applied
 /// as each value is read, so scaling does not widen them either.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
+    /// The rows that are not of one value, one after another.
     data: Data,
+    /// Samples a row.
+    nx: usize,
+    rows: Vec<Row>,
+    len: usize,
     slope: f32,
     inter: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Row {
+    /// The k-th row of `data`.
+    Packed(u32),
+    /// Every sample of the row is this (the sample, before scaling).
+    Same(f32),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -86,33 +101,30 @@ macro_rules! each_data {
     };
 }
 
-impl From<Vec<f32>> for Samples {
-    fn from(values: Vec<f32>) -> Samples {
-        Samples { data: Data::F32(values), slope: 1.0, inter: 0.0 }
-    }
-}
-
 macro_rules! from_vec {
     ($($t:ty => $variant:ident),*) => {$(
+        /// The values as one row.
         impl From<Vec<$t>> for Samples {
             fn from(values: Vec<$t>) -> Samples {
-                Samples { data: Data::$variant(values), slope: 1.0, inter: 0.0 }
+                let len = values.len();
+                let rows = if len == 0 { Vec::new() } else { vec![Row::Packed(0)] };
+                Samples { data: Data::$variant(values), nx: len.max(1), rows, len, slope: 1.0, inter: 0.0 }
             }
         }
     )*};
 }
-from_vec!(u8 => U8, i8 => I8, u16 => U16, i16 => I16);
+from_vec!(u8 => U8, i8 => I8, u16 => U16, i16 => I16, f32 => F32);
 
 impl Samples {
     pub fn len(&self) -> usize {
-        each_data!(&self.data, v => v.len())
+        self.len
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.len == 0
     }
 
-    /// The bytes each voxel's value takes in memory.
+    /// The bytes each value of a row that is not of one value takes in memory.
     pub fn bytes_per_voxel(&self) -> usize {
         match self.data {
             Data::U8(_) | Data::I8(_) => 1,
@@ -121,37 +133,66 @@ impl Samples {
         }
     }
 
+    /// The bytes the values take in memory, rows of one value and their list included.
+    pub fn bytes(&self) -> usize {
+        each_data!(&self.data, v => v.len()) * self.bytes_per_voxel() + self.rows.len() * size_of::<Row>()
+    }
+
     /// The value of voxel `i` (after the file's scaling).
     pub fn get(&self, i: usize) -> f32 {
         let (a, b) = (self.slope, self.inter);
-        each_data!(&self.data, v => v[i] as f32 * a + b)
+        match self.rows[i / self.nx] {
+            Row::Same(v) => v * a + b,
+            Row::Packed(k) => {
+                let at = k as usize * self.nx + i % self.nx;
+                each_data!(&self.data, v => v[at] as f32 * a + b)
+            }
+        }
     }
 
     /// Every value, as float32 (for tests and small volumes).
     pub fn to_vec(&self) -> Vec<f32> {
-        self.par_map(|v| v)
-    }
-
-    /// `f` of every value, in order.
-    pub fn par_map<T: Send>(&self, f: impl Fn(f32) -> T + Sync + Send) -> Vec<T> {
-        let (a, b) = (self.slope, self.inter);
-        each_data!(&self.data, v => v.par_iter().with_min_len(1 << 16).map(|&x| f(x as f32 * a + b)).collect())
+        self.par_chunks(self.nx.max(1 << 16), |_, values| values.to_vec()).flatten_iter().collect()
     }
 
     /// Some value for which `f` holds, if one does.
     pub fn find_any(&self, f: impl Fn(f32) -> bool + Sync + Send) -> Option<f32> {
         let (a, b) = (self.slope, self.inter);
-        each_data!(&self.data, v => v.par_iter().with_min_len(1 << 16).map(|&x| x as f32 * a + b).find_any(|&x| f(x)))
+        self.rows.par_iter().enumerate().with_min_len(64).find_map_any(|(_, row)| match *row {
+            Row::Same(v) => Some(v * a + b).filter(|&v| f(v)),
+            Row::Packed(k) => {
+                let at = k as usize * self.nx;
+                each_data!(&self.data, v => v[at..at + self.nx].iter().map(|&x| x as f32 * a + b).find(|&x| f(x)))
+            }
+        })
     }
 
-    /// The values of `range`: borrowed where they are float32 already, else decoded into `buf`.
+    /// The values of `range`: borrowed where they are float32 already and in one row, else
+    /// decoded into `buf`.
     pub fn slice_into<'a>(&'a self, range: Range<usize>, buf: &'a mut Vec<f32>) -> &'a [f32] {
-        if let (Data::F32(v), 1.0, 0.0) = (&self.data, self.slope, self.inter) {
-            return &v[range];
-        }
+        let nx = self.nx;
         let (a, b) = (self.slope, self.inter);
+        let row = range.start / nx;
+        if let (Data::F32(v), 1.0, 0.0, Some(Row::Packed(k))) = (&self.data, a, b, self.rows.get(row))
+            && (range.end - 1) / nx == row
+        {
+            let at = *k as usize * nx;
+            return &v[at + range.start % nx..at + (range.end - 1) % nx + 1];
+        }
         buf.clear();
-        each_data!(&self.data, v => buf.extend(v[range].iter().map(|&x| x as f32 * a + b)));
+        let mut i = range.start;
+        while i < range.end {
+            let (r, from) = (i / nx, i % nx);
+            let to = (range.end - r * nx).min(nx);
+            match self.rows[r] {
+                Row::Same(v) => buf.extend(std::iter::repeat_n(v * a + b, to - from)),
+                Row::Packed(k) => {
+                    let at = k as usize * nx;
+                    each_data!(&self.data, v => buf.extend(v[at + from..at + to].iter().map(|&x| x as f32 * a + b)))
+                }
+            }
+            i = r * nx + to;
+        }
         buf
     }
 
@@ -169,28 +210,51 @@ impl Samples {
         })
     }
 
+    /// The same values seen as rows of `nx` (values made whole, from a list: no row is elided).
+    pub(crate) fn in_rows(self, nx: usize) -> Samples {
+        let nx = nx.max(1);
+        let rows = (0..self.len.div_ceil(nx)).map(|k| Row::Packed(k as u32)).collect();
+        Samples { nx, rows, ..self }
+    }
+
     /// The same samples read as `value · slope + inter`; whole-number scaling of whole numbers
     /// (the common intercept of -1024 on a CT) keeps them whole.
     pub(crate) fn scaled(self, slope: f32, inter: f32) -> Samples {
         Samples { slope: self.slope * slope, inter: self.inter * slope + inter, ..self }
     }
 
-    fn extend(&mut self, bytes: &[u8], ty: ScalarType, big_endian: bool) {
+    /// Appends whole rows of samples of `ty` (`bytes` holds a whole number of rows), each kept
+    /// as one value if it holds one; `total` is the most samples there will be.
+    fn push_rows(&mut self, bytes: &[u8], ty: ScalarType, big_endian: bool, total: usize) {
         let size = ty.size();
-        macro_rules! native {
-            ($v:expr, $t:ty) => {
-                $v.extend(bytes.chunks_exact(size).map(|c| {
-                    let a = c.try_into().unwrap();
-                    if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
-                }))
-            };
-        }
-        match &mut self.data {
-            Data::U8(v) => v.extend_from_slice(bytes),
-            Data::I8(v) => v.extend(bytes.iter().map(|&b| b as i8)),
-            Data::U16(v) => native!(v, u16),
-            Data::I16(v) => native!(v, i16),
-            Data::F32(v) => decode_into(bytes, ty, big_endian, v),
+        for row in bytes.chunks(self.nx * size) {
+            let first = &row[..size];
+            self.len += row.len() / size;
+            // One value throughout: the row equals itself moved on by one sample (one memcmp).
+            if row[size..] == row[..row.len() - size] {
+                let mut one = Vec::with_capacity(1);
+                decode_into(first, ty, big_endian, &mut one);
+                self.rows.push(Row::Same(one[0]));
+                continue;
+            }
+            let k = each_data!(&self.data, v => v.len()) / self.nx;
+            self.rows.push(Row::Packed(k as u32));
+            self.reserve(self.nx, total);
+            macro_rules! native {
+                ($v:expr, $t:ty) => {
+                    $v.extend(row.chunks_exact(size).map(|c| {
+                        let a = c.try_into().unwrap();
+                        if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
+                    }))
+                };
+            }
+            match &mut self.data {
+                Data::U8(v) => v.extend_from_slice(row),
+                Data::I8(v) => v.extend(row.iter().map(|&b| b as i8)),
+                Data::U16(v) => native!(v, u16),
+                Data::I16(v) => native!(v, i16),
+                Data::F32(v) => decode_into(row, ty, big_endian, v),
+            }
         }
     }
 
@@ -205,15 +269,16 @@ impl Samples {
         })
     }
 
-    fn with_capacity(ty: ScalarType, n: usize) -> Samples {
+    /// No samples yet, in rows of `nx`.
+    fn empty(ty: ScalarType, nx: usize) -> Samples {
         let data = match ty {
-            ScalarType::U8 => Data::U8(Vec::with_capacity(n)),
-            ScalarType::I8 => Data::I8(Vec::with_capacity(n)),
-            ScalarType::U16 => Data::U16(Vec::with_capacity(n)),
-            ScalarType::I16 => Data::I16(Vec::with_capacity(n)),
-            _ => Data::F32(Vec::with_capacity(n)),
+            ScalarType::U8 => Data::U8(Vec::new()),
+            ScalarType::I8 => Data::I8(Vec::new()),
+            ScalarType::U16 => Data::U16(Vec::new()),
+            ScalarType::I16 => Data::I16(Vec::new()),
+            _ => Data::F32(Vec::new()),
         };
-        Samples { data, slope: 1.0, inter: 0.0 }
+        Samples { data, nx: nx.max(1), rows: Vec::new(), len: 0, slope: 1.0, inter: 0.0 }
     }
 }
 
@@ -261,21 +326,23 @@ pub fn finish_gzip(gz: &mut impl Read) -> Result<(), ErrorKind> {
     Ok(())
 }
 
-/// Reads `count` samples of `ty` and decodes them as they come, 16 MiB of bytes at a time: the
-/// file's bytes are never all held beside their values (a float64 volume took 12 bytes a voxel
-/// at its peak, now 4; a uint8 one 1). The values grow only as data arrives, so a header that
-/// claims more than the file holds costs no large allocation.
+/// Reads `count` samples of `ty` in rows of `nx` and decodes them as they come, 16 MiB of bytes
+/// (whole rows) at a time: the file's bytes are never all held beside their values (a float64
+/// volume took 12 bytes a voxel at its peak, now 4 at most; a uint8 one 1). The values grow only
+/// as data arrives, so a header that claims more than the file holds costs no large allocation.
 pub fn read_decoded(
     reader: &mut impl Read,
     count: u64,
+    nx: usize,
     ty: ScalarType,
     big_endian: bool,
 ) -> Result<Samples, ErrorKind> {
     let size = ty.size() as u64;
     let expected = count.saturating_mul(size);
+    let row = nx.max(1) as u64 * size;
     const BLOCK: u64 = 16 << 20;
-    let block = BLOCK - BLOCK % size;
-    let mut values = Samples::with_capacity(ty, count.min(1 << 24) as usize);
+    let block = (BLOCK / row).max(1) * row;
+    let mut values = Samples::empty(ty, nx);
     let mut got = 0u64;
     let mut buf = Vec::with_capacity(block.min(expected) as usize);
     while got < expected {
@@ -285,16 +352,39 @@ pub fn read_decoded(
         if buf.is_empty() {
             break;
         }
-        let whole = buf.len() - buf.len() % size as usize;
-        values.reserve(whole / size as usize, count as usize);
-        values.extend(&buf[..whole], ty, big_endian);
         got += buf.len() as u64;
         if (buf.len() as u64) < want {
             break;
         }
+        values.push_rows(&buf, ty, big_endian, count as usize);
     }
     if got < expected {
         return Err(ErrorKind::Truncated { got, expected });
     }
     Ok(values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_of_one_value_read_as_the_others() {
+        let bytes = [1u8, 1, 1, 1, 2, 3, 0, 0, 0];
+        let s = read_decoded(&mut &bytes[..], 9, 3, ScalarType::U8, false).unwrap();
+        assert_eq!(s.rows, vec![Row::Same(1.0), Row::Packed(0), Row::Same(0.0)]);
+        assert_eq!(s.to_vec(), vec![1.0, 1.0, 1.0, 1.0, 2.0, 3.0, 0.0, 0.0, 0.0]);
+        let mut buf = Vec::new();
+        assert_eq!(s.slice_into(2..7, &mut buf), &[1.0, 1.0, 2.0, 3.0, 0.0]);
+        assert_eq!((s.get(4), s.get(8)), (2.0, 0.0));
+        assert_eq!(s.find_any(|v| v > 2.5), Some(3.0));
+        assert_eq!(s.bytes(), 3 + 3 * size_of::<Row>());
+        let scaled = s.scaled(2.0, 1.0);
+        assert_eq!(scaled.to_vec(), vec![3.0, 3.0, 3.0, 3.0, 5.0, 7.0, 1.0, 1.0, 1.0]);
+        assert_eq!(scaled.find_any(|v| v == 1.0), Some(1.0));
+        // Float32 in one row is borrowed; across rows it is copied.
+        let f = Samples::from(vec![0.5f32, 1.5, 2.5, 3.5]).in_rows(2);
+        assert_eq!(f.slice_into(2..4, &mut buf), &[2.5, 3.5]);
+        assert_eq!(f.slice_into(1..3, &mut buf), &[1.5, 2.5]);
+    }
 }

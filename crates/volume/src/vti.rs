@@ -9,7 +9,7 @@ use vena_mesh::io::vtp::{XmlArray, decode_xml_array};
 
 use crate::error::{ErrorKind, header};
 use crate::samples::ScalarType;
-use crate::{Format, Input, MAX_VOXELS, Volume, check_dims};
+use crate::{Format, Input, MAX_VOXELS, Samples, Volume, check_dims};
 
 fn attr(e: &BytesStart<'_>, name: &str) -> Option<String> {
     e.attributes().flatten().find(|a| a.key.as_ref() == name).map(|a| a.value.into_owned())
@@ -228,7 +228,7 @@ pub(crate) fn read(input: &Input<'_>) -> Result<Volume, ErrorKind> {
     }
     Ok(Volume {
         dims,
-        values: values.into(),
+        values: Samples::from(values).in_rows(dims[0]),
         ijk_to_lps: m,
         scalar,
         segments: Vec::new(),

@@ -1,6 +1,6 @@
 //! Memory per voxel, counted by this binary's allocator: a volume's samples stay in their own
-//! type (1 byte a voxel for 8-bit, 2 for 16-bit, scaled or not) and the surface step's grids
-//! take only the box that holds the surfaces. Before, every volume took 4 bytes a voxel for its
+//! type (1 byte a voxel for 8-bit, 2 for 16-bit, scaled or not), rows of one value are kept as
+//! one, and the surface step's grids take only the box that holds the surfaces. Before, every volume took 4 bytes a voxel for its
 //! values and 2 for a grid of the whole volume.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -111,6 +111,8 @@ fn a_volume_takes_its_own_sample_size_a_voxel_and_the_surfaces_only_their_box() 
             (volume, made)
         });
         assert_eq!(volume.values.bytes_per_voxel(), bytes, "{what}");
+        // The rows outside the ball hold one value each: kept as one.
+        assert!(volume.values.bytes() < voxels * bytes / 8, "{what}: {} bytes", volume.values.bytes());
         assert_eq!(made.labels.len(), 1, "{what}: one surface");
         assert!(made.mesh.triangle_count() > 10_000, "{what}: the ball's surface");
         let budget = bytes * voxels + FIXED;

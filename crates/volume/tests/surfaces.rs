@@ -246,7 +246,7 @@ fn a_slicer_segmentation_names_and_colours_its_labels() {
     assert_eq!(made.mesh.groups[0].color, Some([0.9, 0.1, 0.2]));
     let said = vena_volume::describe(&volume, &made);
     assert!(said.contains("internal carotid (label 1)"), "{said}");
-    assert!(said.contains("(unsigned 8-bit, 1 byte a voxel in memory)"), "{said}");
+    assert!(said.contains("(unsigned 8-bit, 1 byte a voxel, "), "{said}");
 }
 
 #[test]
