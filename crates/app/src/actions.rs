@@ -2,12 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use egui::{Key, Modifiers};
 use vena_camera::FlyInput;
 
+use crate::anatomy::Known;
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
-use crate::loader::{Job, JobError};
+use crate::loader::{Grouping, Job, JobError};
 use vena_anatomy::field::{ColourSource, SurfaceField};
 
 impl VenaApp {
@@ -20,7 +20,7 @@ impl VenaApp {
     pub(crate) fn colour_by_branch(&mut self, on: bool, ctx: &egui::Context) {
         if on
             && let Some(model) = self.models.shown()
-            && matches!(self.anatomy.of(model.shape), crate::anatomy::Known::No)
+            && matches!(self.anatomy.of(model.shape), Known::No)
         {
             self.compute_centerlines(ctx);
         }
@@ -63,7 +63,7 @@ impl VenaApp {
             Action::OpenPathDialog => self.open_path_open = true,
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
-                if panel == crate::dock::PanelId::Branches && self.anatomy.result.is_none() {
+                if panel == crate::panels::PanelId::Branches && self.anatomy.result.is_none() {
                     self.compute_centerlines(ctx);
                 }
                 self.set_panel_open(panel, true);
@@ -255,39 +255,6 @@ impl VenaApp {
     }
 }
 
-/// Presses of keys, told from the platform's auto-repeat by the physical key. egui's own `repeat`
-/// flag follows the logical key: Shift+= gives "+", and when Shift is let go first the release
-/// is "=", so "+" would stay down for ever and every later "+" would count as a repeat. That
-/// happens on a real keyboard as well as under xdotool.
-#[derive(Debug, Default)]
-pub(crate) struct KeyPresses {
-    held: std::collections::HashSet<Key>,
-}
-
-impl KeyPresses {
-    /// The keys newly pressed in `events`, with their modifiers; a press of a key still held
-    /// (auto-repeat) is not one.
-    pub(crate) fn fresh(&mut self, events: &[egui::Event]) -> Vec<(Key, Modifiers)> {
-        let mut out = Vec::new();
-        for e in events {
-            match e {
-                egui::Event::Key { key, physical_key, pressed, modifiers, .. } => {
-                    let id = physical_key.unwrap_or(*key);
-                    if !*pressed {
-                        self.held.remove(&id);
-                    } else if self.held.insert(id) {
-                        out.push((*key, *modifiers));
-                    }
-                }
-                // Releases that happen while another window has the keyboard never arrive.
-                egui::Event::WindowFocused(false) => self.held.clear(),
-                _ => {}
-            }
-        }
-        out
-    }
-}
-
 /// The free camera's input from held keys.
 pub(crate) fn fly_keys(ctx: &egui::Context) -> FlyInput {
     if ctx.text_edit_focused() {
@@ -324,29 +291,53 @@ fn default_image_path() -> PathBuf {
     dir.join(format!("vena-{stamp}.png"))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::KeyPresses;
-    use egui::{Event, Key, Modifiers};
-
-    fn key(key: Key, physical: Key, pressed: bool, modifiers: Modifiers) -> Event {
-        Event::Key { key, physical_key: Some(physical), pressed, repeat: false, modifiers }
-    }
-
-    #[test]
-    fn plus_released_after_shift_counts_again_but_auto_repeat_does_not() {
-        let mut k = KeyPresses::default();
-        let shift = Modifiers::SHIFT;
-        // Shift down, "=" down (gives "+"), Shift up, "=" up (now "="), then "+" once more.
-        let first =
-            k.fresh(&[key(Key::Plus, Key::Equals, true, shift), key(Key::Equals, Key::Equals, false, Modifiers::NONE)]);
-        let second = k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]);
-        assert_eq!(first, vec![(Key::Plus, shift)]);
-        assert_eq!(second, vec![(Key::Plus, shift)], "the second + was taken for a repeat");
-        // Held down: the platform repeats the press without a release.
-        assert!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).is_empty());
-        // A lost focus forgets what was held.
-        k.fresh(&[Event::WindowFocused(false)]);
-        assert_eq!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).len(), 1);
+impl VenaApp {
+    /// Gives the model as loaded the groups the Groups panel asks for, once it can: when it is
+    /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
+    /// or was cancelled goes back to what the model has.
+    pub(crate) fn follow_grouping(&mut self, ctx: &egui::Context) {
+        let Some(base) = self.models.base.as_ref() else { return };
+        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
+        if self.groups.asked == Some(wanted) {
+            if !self.models.regrouping() && now != wanted {
+                self.groups.wanted = now;
+                self.groups.asked = Some(now);
+            }
+            return;
+        }
+        if now == wanted {
+            self.groups.asked = Some(wanted);
+            return;
+        }
+        if !base.oriented {
+            return;
+        }
+        let centerlines = if wanted == Grouping::Branches {
+            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
+            let known = match self.anatomy.of(shown) {
+                Known::No => self.anatomy.of(base.shape),
+                k => k,
+            };
+            match known {
+                Known::Done(c) => Some(c),
+                Known::Coming => return,
+                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
+                    self.anatomy.compute(base, ctx);
+                    return;
+                }
+                Known::No => {
+                    // The centrelines failed or were cancelled.
+                    self.groups.computing = false;
+                    self.groups.wanted = now;
+                    self.groups.asked = Some(now);
+                    return;
+                }
+            }
+        } else {
+            None
+        };
+        self.groups.computing = false;
+        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
+        self.groups.asked = Some(wanted);
     }
 }

@@ -10,10 +10,9 @@ use std::time::Instant;
 use vena_mesh::{LoadOptions, NormalsSource, Orientation};
 use vena_render::GpuContext;
 
-use crate::benchmark::Benchmark;
 use crate::display::Display;
 use crate::feature::Feature;
-use crate::frame_log::FrameLog;
+use crate::frame_log::{Benchmark, FrameLog};
 use crate::models::{Event, Models};
 use crate::scene::Scene;
 use crate::settings::{Settings, SettingsStore};
@@ -64,7 +63,7 @@ pub struct VenaApp {
     pub annotations: crate::annotations::Annotations,
     /// The case library (Cases panel).
     pub cases: crate::cases::Cases,
-    pub(crate) thumbnails: crate::annotations_window::Thumbnails,
+    pub(crate) thumbnails: crate::thumbnails::Thumbnails,
     /// The saved view waiting for its thumbnail.
     pub(crate) thumbnail_pending: Option<usize>,
     /// The Annotations panel's path for Slicer markups.
@@ -75,7 +74,7 @@ pub struct VenaApp {
     /// What the user asked for this frame, carried out once per frame (actions.rs).
     pub(crate) actions: Vec<crate::bindings::Action>,
     /// Which keys are down, to tell a press from auto-repeat.
-    pub(crate) key_presses: crate::actions::KeyPresses,
+    pub(crate) key_presses: crate::view_input::KeyPresses,
     pub help_open: bool,
     pub licences_open: bool,
     pub open_path_open: bool,
@@ -138,7 +137,7 @@ impl VenaApp {
             clipping: crate::clipping::Clipping::default(),
             annotations: crate::annotations::Annotations::default(),
             cases: crate::cases::Cases::default(),
-            thumbnails: crate::annotations_window::Thumbnails::default(),
+            thumbnails: crate::thumbnails::Thumbnails::default(),
             thumbnail_pending: None,
             markups_path: String::new(),
             view,

@@ -5,30 +5,7 @@
 use std::time::Instant;
 
 use crate::app::VenaApp;
-
-#[derive(Debug, Clone, Copy)]
-pub struct Benchmark {
-    frames: u32,
-    /// 0: the view moving (what turning the model feels like); 1: every picture in full detail.
-    phase: u32,
-    /// Pictures finished.
-    done: u32,
-    /// Frames drawn.
-    frames_drawn: u32,
-    started: Option<Instant>,
-    draw_ms: f32,
-}
-
-impl Benchmark {
-    pub fn new(frames: u32) -> Benchmark {
-        Benchmark { frames, phase: 0, done: 0, frames_drawn: 0, started: None, draw_ms: 0.0 }
-    }
-
-    /// Whether this frame counts as moving.
-    pub fn moving(&self) -> bool {
-        self.phase == 0
-    }
-}
+use crate::frame_log::Benchmark;
 
 impl VenaApp {
     pub(crate) fn benchmark_step(&mut self, ctx: &egui::Context) {

@@ -53,11 +53,11 @@ pub enum Action {
     OpenPathDialog,
     ShowLicences,
     /// Show a panel (menus open it; its key toggles it).
-    ShowPanel(crate::dock::PanelId),
+    ShowPanel(crate::panels::PanelId),
     SetAntiAliasing(vena_render::AntiAliasing),
     ColourBy(Option<vena_anatomy::field::ColourSource>),
     ColourMap(Option<vena_render::ColorMap>),
-    GroupsFrom(crate::groups::Grouping),
+    GroupsFrom(crate::loader::Grouping),
 }
 
 impl Action {

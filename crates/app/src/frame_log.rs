@@ -1,6 +1,7 @@
 //! `vena --frame-log FILE`: one JSON object per frame, appended, so tests and benchmarks can show
 //! that no frame was held up (`ui_ms`: the UI thread's time in the frame, the 3D drawing included
 //! when it waited for it; `draw_ms`: that drawing, a part of the full picture or a quick one).
+//! Also where `vena --frames N` is in its run ([`Benchmark`]; the run itself is benchmark.rs).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -91,5 +92,30 @@ mod tests {
         assert_eq!(recorded_actions(&text).unwrap(), vec![done[..1].to_vec(), done[1..].to_vec()]);
         let e = recorded_actions("{\"actions\": [\"Juggle\"]}").unwrap_err();
         assert!(e.starts_with("line 1: an action this viewer does not know"), "{e}");
+    }
+}
+
+/// Where `vena --frames N` is (its run is benchmark.rs).
+#[derive(Debug, Clone, Copy)]
+pub struct Benchmark {
+    pub(crate) frames: u32,
+    /// 0: the view moving (what turning the model feels like); 1: every picture in full detail.
+    pub(crate) phase: u32,
+    /// Pictures finished.
+    pub(crate) done: u32,
+    /// Frames drawn.
+    pub(crate) frames_drawn: u32,
+    pub(crate) started: Option<Instant>,
+    pub(crate) draw_ms: f32,
+}
+
+impl Benchmark {
+    pub fn new(frames: u32) -> Benchmark {
+        Benchmark { frames, phase: 0, done: 0, frames_drawn: 0, started: None, draw_ms: 0.0 }
+    }
+
+    /// Whether this frame counts as moving.
+    pub fn moving(&self) -> bool {
+        self.phase == 0
     }
 }

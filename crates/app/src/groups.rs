@@ -7,33 +7,7 @@
 
 use vena_render::{GroupStyle, Srgb, own_group_color};
 
-use crate::anatomy::Known;
-use crate::app::VenaApp;
-use crate::loader::Model;
-
-/// Where the groups of the model on screen come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum Grouping {
-    /// The file's groups (OBJ groups, STL solids, the sample's vessels).
-    #[default]
-    File,
-    /// The connected parts, largest first.
-    Parts,
-    /// The branches of the centrelines (each triangle in its nearest branch's group).
-    Branches,
-}
-
-impl Grouping {
-    pub const ALL: [Grouping; 3] = [Grouping::File, Grouping::Parts, Grouping::Branches];
-
-    pub fn label(self) -> &'static str {
-        match self {
-            Grouping::File => "The file's groups",
-            Grouping::Parts => "Connected parts",
-            Grouping::Branches => "Branches (centrelines)",
-        }
-    }
-}
+use crate::loader::{Grouping, Model};
 
 /// One group's choices.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,7 +30,7 @@ pub struct Groups {
     pub by_group: bool,
     /// The model last followed.
     seen: u64,
-    /// Where the groups should come from (the model follows: see `VenaApp::follow_grouping`).
+    /// Where the groups should come from (the model follows: see `VenaApp::follow_grouping`, in actions.rs).
     pub wanted: Grouping,
     /// The grouping last asked of the models, so that one that failed is not asked again.
     pub asked: Option<Grouping>,
@@ -236,57 +210,6 @@ impl Groups {
                 egui::Color32::LIGHT_GRAY,
             );
         }
-    }
-}
-
-impl VenaApp {
-    /// Gives the model as loaded the groups the Groups panel asks for, once it can: when it is
-    /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
-    /// or was cancelled goes back to what the model has.
-    pub(crate) fn follow_grouping(&mut self, ctx: &egui::Context) {
-        let Some(base) = self.models.base.as_ref() else { return };
-        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
-        if self.groups.asked == Some(wanted) {
-            if !self.models.regrouping() && now != wanted {
-                self.groups.wanted = now;
-                self.groups.asked = Some(now);
-            }
-            return;
-        }
-        if now == wanted {
-            self.groups.asked = Some(wanted);
-            return;
-        }
-        if !base.oriented {
-            return;
-        }
-        let centerlines = if wanted == Grouping::Branches {
-            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
-            let known = match self.anatomy.of(shown) {
-                Known::No => self.anatomy.of(base.shape),
-                k => k,
-            };
-            match known {
-                Known::Done(c) => Some(c),
-                Known::Coming => return,
-                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
-                    self.anatomy.compute(base, ctx);
-                    return;
-                }
-                Known::No => {
-                    // The centrelines failed or were cancelled.
-                    self.groups.computing = false;
-                    self.groups.wanted = now;
-                    self.groups.asked = Some(now);
-                    return;
-                }
-            }
-        } else {
-            None
-        };
-        self.groups.computing = false;
-        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
-        self.groups.asked = Some(wanted);
     }
 }
 

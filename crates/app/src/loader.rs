@@ -10,8 +10,6 @@ use std::time::Instant;
 use vena_mesh::{Bounds, ErrorKind, LoadOptions, Mesh, Topology};
 use vena_render::{GpuContext, GpuMesh};
 
-use crate::groups::Grouping;
-
 /// Models larger than this get a coarse stand-in for moving the view (software rendering on two
 /// cores draws about ten million triangles a second).
 pub const PROXY_ABOVE: usize = 300_000;
@@ -74,6 +72,30 @@ static GENERATION: AtomicU64 = AtomicU64::new(1);
 /// A number no other model has.
 pub fn next_generation() -> u64 {
     GENERATION.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Where the groups of the model on screen come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum Grouping {
+    /// The file's groups (OBJ groups, STL solids, the sample's vessels).
+    #[default]
+    File,
+    /// The connected parts, largest first.
+    Parts,
+    /// The branches of the centrelines (each triangle in its nearest branch's group).
+    Branches,
+}
+
+impl Grouping {
+    pub const ALL: [Grouping; 3] = [Grouping::File, Grouping::Parts, Grouping::Branches];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Grouping::File => "The file's groups",
+            Grouping::Parts => "Connected parts",
+            Grouping::Branches => "Branches (centrelines)",
+        }
+    }
 }
 
 /// A model ready to show.

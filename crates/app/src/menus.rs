@@ -144,11 +144,11 @@ impl VenaApp {
             }
         });
         if ui.button(format!("{GROUPS_ITEM}    {}", shortcut_text(Action::GroupsPanel))).clicked() {
-            self.push(Action::ShowPanel(crate::dock::PanelId::Groups));
+            self.push(Action::ShowPanel(crate::panels::PanelId::Groups));
             ui.close();
         }
         ui.menu_button("Groups from", |ui| {
-            for g in crate::groups::Grouping::ALL {
+            for g in crate::loader::Grouping::ALL {
                 if ui.radio(self.groups.wanted == g, g.label()).clicked() {
                     self.push(Action::GroupsFrom(g));
                     ui.close();
@@ -156,7 +156,7 @@ impl VenaApp {
             }
         });
         if ui.button(format!("{CLIPPING_ITEM}    {}", shortcut_text(Action::ToggleClipping))).clicked() {
-            self.push(Action::ShowPanel(crate::dock::PanelId::Clipping));
+            self.push(Action::ShowPanel(crate::panels::PanelId::Clipping));
             ui.close();
         }
         ui.menu_button(STANDARD_VIEWS, |ui| {

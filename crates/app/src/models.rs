@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use vena_mesh::LoadOptions;
 use vena_render::GpuContext;
 
-use crate::groups::Grouping;
+use crate::loader::Grouping;
 use crate::loader::{self, Job, JobError, LoadJob, Model, display_name};
 use crate::settings::SubdivisionSettings;
 

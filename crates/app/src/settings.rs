@@ -29,7 +29,7 @@ pub struct Settings {
     pub subdivision: SubdivisionSettings,
     pub stereo: StereoSettings,
     /// The side panel the panels dock in.
-    pub dock: crate::dock::DockSettings,
+    pub dock: crate::panels::DockSettings,
 }
 
 /// Stereo 3D in the viewer (SPEC §5). Separation and convergence are kept relative to the
@@ -135,7 +135,7 @@ impl Default for Settings {
             recent: Vec::new(),
             subdivision: SubdivisionSettings::default(),
             stereo: StereoSettings::default(),
-            dock: crate::dock::DockSettings::default(),
+            dock: crate::panels::DockSettings::default(),
         }
     }
 }

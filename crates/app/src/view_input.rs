@@ -2,7 +2,7 @@
 //! changes out: the view panel gathers one [`InputFrame`] from egui each frame, and tests can
 //! feed frames without a window.
 
-use egui::{Pos2, Rect};
+use egui::{Key, Modifiers, Pos2, Rect};
 use glam::Vec2;
 use vena_camera::FlyInput;
 
@@ -208,5 +208,65 @@ mod tests {
         let wheel = InputFrame { scroll: 50.0, hover: Some(RECT.center()), ..frame(RECT.center(), false) };
         c.apply(&mut s, RECT, &wheel, true, 1.0);
         assert!(s.camera.position.length() < here.length(), "the wheel moves towards the model");
+    }
+}
+
+/// Presses of keys, told from the platform's auto-repeat by the physical key. egui's own `repeat`
+/// flag follows the logical key: Shift+= gives "+", and when Shift is let go first the release
+/// is "=", so "+" would stay down for ever and every later "+" would count as a repeat. That
+/// happens on a real keyboard as well as under xdotool.
+#[derive(Debug, Default)]
+pub(crate) struct KeyPresses {
+    held: std::collections::HashSet<Key>,
+}
+
+impl KeyPresses {
+    /// The keys newly pressed in `events`, with their modifiers; a press of a key still held
+    /// (auto-repeat) is not one.
+    pub(crate) fn fresh(&mut self, events: &[egui::Event]) -> Vec<(Key, Modifiers)> {
+        let mut out = Vec::new();
+        for e in events {
+            match e {
+                egui::Event::Key { key, physical_key, pressed, modifiers, .. } => {
+                    let id = physical_key.unwrap_or(*key);
+                    if !*pressed {
+                        self.held.remove(&id);
+                    } else if self.held.insert(id) {
+                        out.push((*key, *modifiers));
+                    }
+                }
+                // Releases that happen while another window has the keyboard never arrive.
+                egui::Event::WindowFocused(false) => self.held.clear(),
+                _ => {}
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod key_press_tests {
+    use super::KeyPresses;
+    use egui::{Event, Key, Modifiers};
+
+    fn key(key: Key, physical: Key, pressed: bool, modifiers: Modifiers) -> Event {
+        Event::Key { key, physical_key: Some(physical), pressed, repeat: false, modifiers }
+    }
+
+    #[test]
+    fn plus_released_after_shift_counts_again_but_auto_repeat_does_not() {
+        let mut k = KeyPresses::default();
+        let shift = Modifiers::SHIFT;
+        // Shift down, "=" down (gives "+"), Shift up, "=" up (now "="), then "+" once more.
+        let first =
+            k.fresh(&[key(Key::Plus, Key::Equals, true, shift), key(Key::Equals, Key::Equals, false, Modifiers::NONE)]);
+        let second = k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]);
+        assert_eq!(first, vec![(Key::Plus, shift)]);
+        assert_eq!(second, vec![(Key::Plus, shift)], "the second + was taken for a repeat");
+        // Held down: the platform repeats the press without a release.
+        assert!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).is_empty());
+        // A lost focus forgets what was held.
+        k.fresh(&[Event::WindowFocused(false)]);
+        assert_eq!(k.fresh(&[key(Key::Plus, Key::Equals, true, shift)]).len(), 1);
     }
 }

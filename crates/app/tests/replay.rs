@@ -83,12 +83,12 @@ fn every_kind_of_action_goes_through_the_frame_log() {
         Action::OpenSample,
         Action::OpenPathDialog,
         Action::ShowLicences,
-        Action::ShowPanel(vena_app::dock::PanelId::Cases),
+        Action::ShowPanel(vena_app::panels::PanelId::Cases),
         Action::SetAntiAliasing(vena_render::AntiAliasing::Fxaa),
         Action::ColourBy(Some(ColourSource::Computed(SurfaceField::Radius))),
         Action::ColourBy(Some(ColourSource::File { name: "Pressure".into(), component: Some(1), cell: true })),
         Action::ColourMap(Some(vena_render::ColorMap::Viridis)),
-        Action::GroupsFrom(vena_app::groups::Grouping::Parts),
+        Action::GroupsFrom(vena_app::loader::Grouping::Parts),
     ]);
     let line = serde_json::json!({ "t": 1.0, "actions": all }).to_string();
     assert_eq!(vena_app::frame_log::recorded_actions(&line).unwrap(), vec![all]);
