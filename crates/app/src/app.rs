@@ -1,7 +1,8 @@
 //! The viewer's state and its frame: `eframe::App` for [`VenaApp`]. The work of a frame lives in
 //! its own files — the models and their jobs (models.rs), actions (actions.rs), menus and status
 //! bar (menus.rs), the view and its input (view_panel.rs, view_input.rs), dialogs and notices
-//! (dialogs.rs), the benchmark (benchmark.rs) and the frame log (frame_log.rs).
+//! (dialogs.rs), the benchmark (benchmark.rs) and the frame log (frame_log.rs); how it starts is
+//! startup.rs.
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -19,36 +20,12 @@ use crate::settings::{Settings, SettingsStore};
 use crate::view_input::ViewControl;
 use crate::view3d::View3d;
 
-/// How the viewer starts: made once by [`Startup::new`], which reads the settings (so a notice
-/// about a damaged file reaches the window that opens).
-pub struct Startup {
-    /// The model to open; `None` opens the built-in sample.
-    pub file: Option<PathBuf>,
-    pub store: SettingsStore,
-    pub settings: Settings,
-    /// What reading the settings had to say, shown once the window is up.
-    pub notice: Option<String>,
-    /// Benchmark mode: draw this many frames once the model is shown, print the frame time, quit.
-    pub benchmark_frames: Option<u32>,
-    /// Append a line of JSON per frame to this file.
-    pub frame_log: Option<PathBuf>,
-    /// Why the viewer had to stop, for the caller to report (a benchmark whose model failed).
-    pub failure: Arc<Mutex<Option<String>>>,
-}
-
-impl Startup {
-    pub fn new(store: SettingsStore, file: Option<PathBuf>) -> Startup {
-        let (settings, notice) = store.load();
-        Startup { file, store, settings, notice, benchmark_frames: None, frame_log: None, failure: Arc::default() }
-    }
-}
-
 /// Frames further apart than this (ms) are not a frame rate: the viewer was idle between them.
 const IDLE_GAP_MS: f32 = 250.0;
 
 pub struct VenaApp {
     pub settings: Settings,
-    store: SettingsStore,
+    pub(crate) store: SettingsStore,
     pub scene: Option<Scene>,
     pub models: Models,
     /// The centrelines of the model on screen, and how they are shown.
@@ -89,7 +66,7 @@ pub struct VenaApp {
     /// Messages for the user: errors stay until dismissed.
     pub errors: Vec<String>,
     pub notices: Vec<(String, Instant)>,
-    last_frame: Option<Instant>,
+    pub(crate) last_frame: Option<Instant>,
     /// Smoothed time between frames, in milliseconds, while frames follow each other; 0 at rest.
     pub frame_ms: f32,
     pub(crate) view_size: [u32; 2],
@@ -101,9 +78,9 @@ pub struct VenaApp {
     pub frames_drawn: u64,
     pub(crate) quit: bool,
     pub(crate) benchmark: Option<Benchmark>,
-    failure: Arc<Mutex<Option<String>>>,
-    frame_log: Option<FrameLog>,
-    title: String,
+    pub(crate) failure: Arc<Mutex<Option<String>>>,
+    pub(crate) frame_log: Option<FrameLog>,
+    pub(crate) title: String,
     /// The 3D drawing of the last frame, in milliseconds.
     pub(crate) frame_draw_ms: f32,
     /// The view counts as moving (coarse, fast pictures) until then.
@@ -111,72 +88,6 @@ pub struct VenaApp {
 }
 
 impl VenaApp {
-    pub fn new(cc: &eframe::CreationContext<'_>, startup: Startup) -> VenaApp {
-        // The view's likely size: the window's, less the menu and status bars.
-        let ppp = cc.egui_ctx.pixels_per_point();
-        let [w, h] = startup.settings.window.size;
-        let size = [(w * ppp).round().max(1.0) as u32, ((h - 50.0).max(1.0) * ppp).round() as u32];
-        let view = cc.wgpu_render_state.as_ref().map(|state| View3d::new(state, size));
-        let gpu = view.as_ref().map(|v| v.ctx.clone());
-        let mut errors = Vec::new();
-        let frame_log = startup.frame_log.as_deref().and_then(|p| match FrameLog::create(p) {
-            Ok(log) => Some(log),
-            Err(e) => {
-                errors.push(format!("The frame log {} could not be written: {e}", p.display()));
-                None
-            }
-        });
-        let mut app = VenaApp {
-            settings: startup.settings,
-            store: startup.store,
-            scene: None,
-            models: Models::default(),
-            anatomy: crate::anatomy::Anatomy::default(),
-            colouring: crate::colour::Colouring::default(),
-            groups: crate::groups::Groups::default(),
-            clipping: crate::clipping::Clipping::default(),
-            annotations: crate::annotations::Annotations::default(),
-            cases: crate::cases::Cases::default(),
-            thumbnails: crate::thumbnails::Thumbnails::default(),
-            thumbnail_pending: None,
-            markups_path: String::new(),
-            view,
-            gpu,
-            control: ViewControl::default(),
-            actions: Vec::new(),
-            key_presses: Default::default(),
-            help_open: false,
-            licences_open: false,
-            open_path_open: false,
-            open_path_text: String::new(),
-            save_pending: None,
-            save_job: None,
-            file_dialog: None,
-            display: Display::default(),
-            errors,
-            notices: Vec::new(),
-            last_frame: None,
-            frame_ms: 0.0,
-            view_size: [1, 1],
-            view_rect: egui::Rect::NOTHING,
-            view_corner: [0, 0],
-            frames_drawn: 0,
-            quit: false,
-            benchmark: startup.benchmark_frames.map(Benchmark::new),
-            failure: startup.failure,
-            frame_log,
-            title: String::new(),
-            moving_until: None,
-            frame_draw_ms: 0.0,
-        };
-        if let Some(n) = startup.notice {
-            app.notify(n);
-        }
-        app.models.follow_settings(app.settings.subdivision);
-        app.open(startup.file, &cc.egui_ctx);
-        app
-    }
-
     pub(crate) fn notify(&mut self, text: impl Into<String>) {
         self.notices.push((text.into(), Instant::now()));
     }

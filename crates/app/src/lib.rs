@@ -31,6 +31,7 @@ pub mod models;
 pub mod panels;
 pub mod scene;
 pub mod settings;
+pub mod startup;
 pub mod thumbnails;
 pub mod view3d;
 pub mod view_input;
@@ -39,8 +40,9 @@ pub mod view_state;
 
 use std::path::PathBuf;
 
-pub use app::{Startup, VenaApp};
+pub use app::VenaApp;
 pub use settings::{Settings, SettingsStore};
+pub use startup::Startup;
 
 /// How `vena` opens the viewer.
 #[derive(Debug, Clone, Default)]
