@@ -219,8 +219,9 @@ impl VenaApp {
         self.save_pending = None;
         let what = path.display().to_string();
         self.save_job = Some(Job::spawn(what, "Saving", ctx.clone(), move |_, _| {
-            let fail = |e: String| JobError::Failed(format!("Could not save {}: {e}", path.display()));
-            picture.map_err(fail)?.save(&path).map_err(|e| fail(e.to_string()))?;
+            let before = format!("Could not save {}: ", path.display());
+            let picture = picture.map_err(|e| JobError::failed(format!("{before}{e}")))?;
+            picture.save(&path).map_err(|e| JobError::within(e, before, ""))?;
             Ok(path)
         }));
     }

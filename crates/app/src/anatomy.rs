@@ -67,7 +67,7 @@ impl Anatomy {
                 };
                 let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
                     vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
-                    e => JobError::Failed(format!("No centrelines: {e}.")),
+                    e => JobError::within(e, "No centrelines: ", "."),
                 })?;
                 let seconds = started.elapsed().as_secs_f32();
                 Ok(Computed { shape, centerlines: Arc::new(centerlines), seconds })
@@ -124,7 +124,7 @@ impl Anatomy {
                 events
             }
             Err(JobError::Cancelled) => Vec::new(),
-            Err(JobError::Failed(e)) => vec![Event::Error(e)],
+            Err(e @ JobError::Failed(_)) => vec![Event::Error(e.to_string())],
         }
     }
 

@@ -109,7 +109,7 @@ impl Annotations {
         }
         let mesh = model.mesh.clone();
         let job = Job::spawn("picking", "Building the picking hierarchy", ctx.clone(), move |_, progress| {
-            let fail = |e: vena_measure::MeasureError| JobError::Failed(format!("The surface cannot be picked: {e}."));
+            let fail = |e: vena_measure::MeasureError| JobError::within(e, "The surface cannot be picked: ", ".");
             let picker = Picker::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
             progress.report("Numbering the edges", 0.5);
             let surface = Surface::new(&mesh.positions, &mesh.triangles).map_err(fail)?;
@@ -347,7 +347,7 @@ impl Annotations {
                     };
                     let fail = |e: vena_measure::MeasureError| match e {
                         vena_measure::MeasureError::Cancelled => JobError::Cancelled,
-                        e => JobError::Failed(format!("No measurement: {e}.")),
+                        e => JobError::within(e, "No measurement: ", "."),
                     };
                     if tool == Tool::SurfaceDistance {
                         let path =

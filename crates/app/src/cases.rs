@@ -79,10 +79,10 @@ impl Cases {
     pub fn open_case(&mut self, id: CaseId, ctx: &egui::Context) {
         let dir = self.dir();
         self.job = Some(Job::spawn("the case", "Checking the case's model", ctx.clone(), move |_, _| {
-            let lib = Library::open(&dir.map_err(JobError::Failed)?).map_err(|e| JobError::Failed(e.to_string()))?;
-            let case = lib.case(id).map_err(|e| JobError::Failed(e.to_string()))?;
-            let file = case.files.first().ok_or_else(|| JobError::Failed(format!("Case {id} has no model file.")))?;
-            let path = lib.open_file(file).map_err(|e| JobError::Failed(format!("{e}.")))?;
+            let lib = Library::open(&dir.map_err(JobError::failed)?).map_err(JobError::of)?;
+            let case = lib.case(id).map_err(JobError::of)?;
+            let file = case.files.first().ok_or_else(|| JobError::failed(format!("Case {id} has no model file.")))?;
+            let path = lib.open_file(file).map_err(|e| JobError::within(e, "", "."))?;
             Ok(Arrived::Open(Box::new(case), path))
         }));
     }
@@ -91,11 +91,10 @@ impl Cases {
     pub fn new_case(&mut self, path: PathBuf, name: String, annotations: Annotations, ctx: &egui::Context) {
         let dir = self.dir();
         self.job = Some(Job::spawn("the new case", "Copying the model into the library", ctx.clone(), move |_, _| {
-            let mut lib =
-                Library::open(&dir.map_err(JobError::Failed)?).map_err(|e| JobError::Failed(e.to_string()))?;
+            let mut lib = Library::open(&dir.map_err(JobError::failed)?).map_err(JobError::of)?;
             let new =
                 NewCase { name: name.clone(), files: vec![NewFile::copy(path)], annotations, ..Default::default() };
-            let id = lib.add_case(&new).map_err(|e| JobError::Failed(format!("No case made: {e}.")))?;
+            let id = lib.add_case(&new).map_err(|e| JobError::within(e, "No case made: ", "."))?;
             Ok(Arrived::Made(id, name))
         }));
     }

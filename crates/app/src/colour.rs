@@ -128,7 +128,7 @@ impl Colouring {
                 let options = vena_anatomy::Options { cancel, progress, ..vena_anatomy::Options::default() };
                 source.values(&mesh, &options, known.as_deref()).map_err(|e| match e {
                     vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
-                    e => JobError::Failed(e.to_string()),
+                    e => JobError::of(e),
                 })
             });
             if let Some((_, _, old)) = self.job.replace((model.generation, field, job)) {

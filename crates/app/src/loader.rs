@@ -17,20 +17,78 @@ pub const PROXY_ABOVE: usize = 300_000;
 pub const PROXY_TRIANGLES: usize = 60_000;
 
 /// Why a job gave no result.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum JobError {
     /// The user (or a newer job) cancelled it: nothing to report.
     #[error("cancelled")]
     Cancelled,
+    /// What went wrong, still typed until it is shown.
     #[error("{0}")]
-    Failed(String),
+    Failed(Failure),
+}
+
+/// A job's failure: the reader's, renderer's or library's own error (its sources kept for
+/// whoever shows it), with what the job was doing said around it; or a message of the job's own.
+#[derive(Debug, Clone)]
+pub struct Failure {
+    /// Said before and after the error ("No centrelines: ", ".").
+    around: (String, String),
+    error: Option<Arc<dyn std::error::Error + Send + Sync>>,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.around.0)?;
+        if let Some(e) = &self.error {
+            write!(f, "{e}")?;
+        }
+        f.write_str(&self.around.1)
+    }
+}
+
+impl std::error::Error for Failure {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.error.as_deref().map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
+
+impl JobError {
+    /// A failure the job says in its own words.
+    pub fn failed(message: impl Into<String>) -> JobError {
+        JobError::Failed(Failure { around: (message.into(), String::new()), error: None })
+    }
+
+    /// `error`, said as it is.
+    pub fn of(error: impl std::error::Error + Send + Sync + 'static) -> JobError {
+        JobError::within(error, "", "")
+    }
+
+    /// `error`, with `before` and `after` said around it.
+    pub fn within(
+        error: impl std::error::Error + Send + Sync + 'static,
+        before: impl Into<String>,
+        after: impl Into<String>,
+    ) -> JobError {
+        JobError::Failed(Failure { around: (before.into(), after.into()), error: Some(Arc::new(error)) })
+    }
+}
+
+/// Failures are the same when they say the same.
+impl PartialEq for JobError {
+    fn eq(&self, other: &JobError) -> bool {
+        match (self, other) {
+            (JobError::Cancelled, JobError::Cancelled) => true,
+            (JobError::Failed(a), JobError::Failed(b)) => a.to_string() == b.to_string(),
+            _ => false,
+        }
+    }
 }
 
 impl From<vena_mesh::LoadError> for JobError {
     fn from(e: vena_mesh::LoadError) -> Self {
         match e.kind {
             ErrorKind::Cancelled => JobError::Cancelled,
-            _ => JobError::Failed(e.to_string()),
+            _ => JobError::of(e),
         }
     }
 }
@@ -39,14 +97,14 @@ impl From<vena_mesh::subdivide::SubdivideError> for JobError {
     fn from(e: vena_mesh::subdivide::SubdivideError) -> Self {
         match e {
             vena_mesh::subdivide::SubdivideError::Cancelled => JobError::Cancelled,
-            e => JobError::Failed(e.to_string()),
+            e => JobError::of(e),
         }
     }
 }
 
 impl From<vena_open::OpenError> for JobError {
     fn from(e: vena_open::OpenError) -> Self {
-        if e.is_cancelled() { JobError::Cancelled } else { JobError::Failed(e.to_string()) }
+        if e.is_cancelled() { JobError::Cancelled } else { JobError::of(e) }
     }
 }
 
@@ -54,14 +112,14 @@ impl From<vena_volume::VolumeError> for JobError {
     fn from(e: vena_volume::VolumeError) -> Self {
         match e.kind {
             vena_volume::ErrorKind::Cancelled => JobError::Cancelled,
-            _ => JobError::Failed(e.to_string()),
+            _ => JobError::of(e),
         }
     }
 }
 
 impl From<vena_render::RenderError> for JobError {
     fn from(e: vena_render::RenderError) -> Self {
-        JobError::Failed(e.to_string())
+        JobError::of(e)
     }
 }
 
@@ -211,7 +269,7 @@ impl<T: Send + 'static> Job<T> {
                         .cloned()
                         .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
                         .unwrap_or_default();
-                    Err(JobError::Failed(format!("{STOPPED} ({why})")))
+                    Err(JobError::failed(format!("{STOPPED} ({why})")))
                 });
             let _ = tx.send(outcome);
             repaint.request_repaint();
@@ -226,13 +284,13 @@ impl<T: Send + 'static> Job<T> {
         match self.result.try_recv() {
             Ok(r) => Some(r),
             Err(mpsc::TryRecvError::Empty) => None,
-            Err(mpsc::TryRecvError::Disconnected) => Some(Err(JobError::Failed(STOPPED.to_owned()))),
+            Err(mpsc::TryRecvError::Disconnected) => Some(Err(JobError::failed(STOPPED))),
         }
     }
 
     /// Waits for the result (tests and the command line).
     pub fn wait(&self) -> Result<T, JobError> {
-        self.result.recv().unwrap_or_else(|_| Err(JobError::Failed(STOPPED.to_owned())))
+        self.result.recv().unwrap_or_else(|_| Err(JobError::failed(STOPPED)))
     }
 }
 
@@ -357,7 +415,7 @@ pub fn regroup(
             (to, before) => {
                 let labels = match to {
                     Grouping::Branches => {
-                        let c = centerlines.ok_or_else(|| JobError::Failed("No centrelines to group by.".into()))?;
+                        let c = centerlines.ok_or_else(|| JobError::failed("No centrelines to group by."))?;
                         progress.report("Finding each triangle's branch", 0.1);
                         vena_anatomy::branch_labels(&c.triangle_branches(&mesh))
                     }
@@ -490,4 +548,20 @@ fn finish(
 /// A file name for messages.
 pub fn display_name(path: &Path) -> String {
     path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+#[cfg(test)]
+mod job_error_tests {
+    use super::JobError;
+
+    #[test]
+    fn a_failure_keeps_its_error_typed_and_says_it_as_before() {
+        let e = JobError::within(std::io::Error::other("the disk is gone"), "Could not save x.png: ", "");
+        assert_eq!(e.to_string(), "Could not save x.png: the disk is gone");
+        let JobError::Failed(failure) = &e else { panic!("{e:?}") };
+        let source = std::error::Error::source(failure).expect("the error is kept");
+        assert!(source.downcast_ref::<std::io::Error>().is_some(), "typed: {source:?}");
+        assert_eq!(JobError::failed("No centrelines to group by.").to_string(), "No centrelines to group by.");
+        assert_ne!(e, JobError::Cancelled);
+    }
 }

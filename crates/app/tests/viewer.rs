@@ -455,7 +455,7 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     };
     let e = vena_mesh::load_with(corpus("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();
     assert_eq!(JobError::from(e), JobError::Cancelled);
-    for (outcome, shown) in [(JobError::Cancelled, false), (JobError::Failed("the disk is gone".to_owned()), true)] {
+    for (outcome, shown) in [(JobError::Cancelled, false), (JobError::failed("the disk is gone"), true)] {
         h.state_mut().models.load = Some(Job::spawn("a test", "Reading", ctx.clone(), move |_, _| Err(outcome)));
         wait_until(&mut h, |app| app.models.load.is_none());
         assert_eq!(h.state().errors.iter().any(|e| e.contains("the disk is gone")), shown, "{:?}", h.state().errors);
