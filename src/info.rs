@@ -215,16 +215,16 @@ fn print_text(r: &Report) {
     );
     let size = [0, 1, 2].map(|k| r.bounds_max[k] - r.bounds_min[k]);
     // Decimals from the model's size: a model in metres keeps its digits.
-    let d = vena_mesh::stats::decimals(f64::from(r.radius), 4);
+    let d = vena_mesh::stats::decimals(f64::from(r.radius), 5, 4, 20);
     println!("  bounds       min {}  max {}", vec3(r.bounds_min, d), vec3(r.bounds_max, d));
     println!("  size         {}  (bounding sphere radius {:.d$})", vec3(size, d), r.radius);
     println!(
         "  stereo       framed at distance {:.d$} (square 30° view): default convergence there, eye separation {:.d$}",
         r.framing_distance, r.default_eye_separation
     );
-    println!("  area         {:.*}", vena_mesh::stats::decimals(r.area, 6), r.area);
+    println!("  area         {:.*}", vena_mesh::stats::decimals(r.area, 5, 6, 20), r.area);
     match r.volume {
-        Some(v) => println!("  volume       {v:.*} (closed components)", vena_mesh::stats::decimals(v.abs(), 6)),
+        Some(v) => println!("  volume       {v:.*} (closed components)", vena_mesh::stats::decimals(v, 5, 6, 20)),
         None => println!("  volume       none (no closed component)"),
     }
     if r.triangles_flipped > 0 {

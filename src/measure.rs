@@ -40,7 +40,11 @@ pub(crate) fn significant(x: f64) -> String {
         return format!("{x}");
     }
     let magnitude = x.abs().log10().floor() as i32;
-    if (-4..6).contains(&magnitude) { format!("{x:.*}", (3 - magnitude).max(0) as usize) } else { format!("{x:.3e}") }
+    if (-4..6).contains(&magnitude) {
+        format!("{x:.*}", vena_mesh::stats::decimals(x, 4, 0, 20))
+    } else {
+        format!("{x:.3e}")
+    }
 }
 
 /// Where a point moved when it was snapped onto the surface, computed in float64.

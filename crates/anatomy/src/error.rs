@@ -44,7 +44,7 @@ pub(crate) fn g(x: f32) -> String {
     if x == 0.0 || !x.is_finite() {
         return x.to_string();
     }
-    let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+    let digits = vena_mesh::stats::decimals(f64::from(x), 4, 0, 20);
     format!("{x:.digits$}")
 }
 

@@ -91,14 +91,14 @@ impl MeshStats {
     }
 }
 
-/// The decimals to print numbers of about `scale` with: at least `least`, and more for a small
-/// model, so that its numbers keep five significant digits (a model in metres, or scaled by
-/// 1e-6, printed every number as 0.0000).
-pub fn decimals(scale: f64, least: usize) -> usize {
-    if !(scale.is_finite() && scale > 0.0) {
+/// The decimals that print a number of about `scale` with `significant` significant digits, at
+/// least `least` and at most `most`: one rule for every number Vena prints whatever the model's
+/// units (a model in metres, or scaled by 1e-6, printed its numbers as 0.0000).
+pub fn decimals(scale: f64, significant: u32, least: usize, most: usize) -> usize {
+    if !(scale.is_finite() && scale != 0.0) {
         return least;
     }
-    (4 - scale.log10().floor() as i64).clamp(least as i64, 20) as usize
+    (i64::from(significant) - 1 - scale.abs().log10().floor() as i64).clamp(least as i64, most as i64) as usize
 }
 
 /// A count as people read it: `3,762,176` (the command line and the viewer print counts so).
@@ -120,10 +120,14 @@ mod decimal_tests {
 
     #[test]
     fn small_models_keep_their_digits() {
-        assert_eq!(decimals(60.0, 4), 4);
-        assert_eq!(decimals(6e-5, 4), 9);
-        assert_eq!(decimals(1.1e-8, 6), 12);
-        assert_eq!(decimals(0.0, 4), 4);
-        assert_eq!(decimals(f64::NAN, 6), 6);
+        assert_eq!(decimals(60.0, 5, 4, 20), 4);
+        assert_eq!(decimals(6e-5, 5, 4, 20), 9);
+        assert_eq!(decimals(1.1e-8, 5, 6, 20), 12);
+        assert_eq!(decimals(0.0, 5, 4, 20), 4);
+        assert_eq!(decimals(f64::NAN, 5, 6, 20), 6);
+        // Four significant digits, at most six decimals (the legend's numbers).
+        assert_eq!(decimals(0.001234, 4, 0, 6), 6);
+        assert_eq!(decimals(-12.35, 4, 0, 6), 2);
+        assert_eq!(decimals(1234.0, 4, 0, 6), 0);
     }
 }

@@ -27,7 +27,7 @@ impl Blit {
                     },
                     count: None,
                 },
-                uniform_entry(1, 16),
+                uniform_entry(1, 16, wgpu::ShaderStages::FRAGMENT),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -105,11 +105,12 @@ pub(crate) fn full_screen_pipeline(
     })
 }
 
-/// A fragment-stage uniform buffer of `size` bytes at `binding` (the blit's and compositor's parameters).
-pub(crate) fn uniform_entry(binding: u32, size: u64) -> wgpu::BindGroupLayoutEntry {
+/// A uniform buffer of `size` bytes at `binding`, seen by `stages` (the blit's, compositor's and
+/// overlay's parameters).
+pub(crate) fn uniform_entry(binding: u32, size: u64, stages: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
+        visibility: stages,
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Uniform,
             has_dynamic_offset: false,
@@ -117,4 +118,27 @@ pub(crate) fn uniform_entry(binding: u32, size: u64) -> wgpu::BindGroupLayoutEnt
         },
         count: None,
     }
+}
+
+/// A render pass with one colour attachment, `view`, loaded as `load` says and stored, and no
+/// depth: what the post-picture passes (FXAA, the overlay, the stereo compositor) draw into.
+pub(crate) fn colour_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }

@@ -46,7 +46,7 @@ pub fn number(v: f32) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let digits = vena_mesh::stats::decimals(f64::from(v), 4, 0, 6);
     format!("{v:.digits$}")
 }
 

@@ -45,7 +45,11 @@ impl Compositor {
         };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compositor layout"),
-            entries: &[texture(0), texture(1), crate::blit::uniform_entry(2, size_of::<Params>() as u64)],
+            entries: &[
+                texture(0),
+                texture(1),
+                crate::blit::uniform_entry(2, size_of::<Params>() as u64, wgpu::ShaderStages::FRAGMENT),
+            ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("compositor pipeline layout"),
@@ -98,22 +102,12 @@ impl Compositor {
         });
         let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("compose") });
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("stereo compositor"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: view(out),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = crate::blit::colour_pass(
+                &mut encoder,
+                "stereo compositor",
+                view(out),
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            );
             pass.set_pipeline(if linear { &self.linear_pipeline } else { &self.pipeline });
             pass.set_bind_group(0, &bind_group, &[]);
             pass.draw(0..3, 0..1);

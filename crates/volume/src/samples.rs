@@ -158,7 +158,7 @@ impl Samples {
     /// Some value for which `f` holds, if one does.
     pub fn find_any(&self, f: impl Fn(f32) -> bool + Sync + Send) -> Option<f32> {
         let (a, b) = (self.slope, self.inter);
-        self.rows.par_iter().enumerate().with_min_len(64).find_map_any(|(_, row)| match *row {
+        self.rows.par_iter().with_min_len(64).find_map_any(|row| match *row {
             Row::Same(v) => Some(v * a + b).filter(|&v| f(v)),
             Row::Packed(k) => {
                 let at = k as usize * self.nx;
@@ -224,37 +224,40 @@ impl Samples {
     }
 
     /// Appends whole rows of samples of `ty` (`bytes` holds a whole number of rows), each kept
-    /// as one value if it holds one; `total` is the most samples there will be.
+    /// as one value if it holds one; `total` is the most samples there will be. Each run of rows
+    /// that vary is decoded at once (in parallel, for float32).
     fn push_rows(&mut self, bytes: &[u8], ty: ScalarType, big_endian: bool, total: usize) {
-        let size = ty.size();
-        for row in bytes.chunks(self.nx * size) {
-            let first = &row[..size];
-            self.len += row.len() / size;
+        let row = self.nx * ty.size();
+        let mut run = 0..0;
+        for (r, samples) in bytes.chunks(row).enumerate() {
+            let size = ty.size();
+            self.len += samples.len() / size;
             // One value throughout: the row equals itself moved on by one sample (one memcmp).
-            if row[size..] == row[..row.len() - size] {
-                let mut one = Vec::with_capacity(1);
-                decode_into(first, ty, big_endian, &mut one);
-                self.rows.push(Row::Same(one[0]));
-                continue;
+            if samples[size..] == samples[..samples.len() - size] {
+                self.push_packed(&bytes[run.start * row..run.end * row], ty, big_endian, total);
+                run = r + 1..r + 1;
+                self.rows.push(Row::Same(decode_one(&samples[..size], ty, big_endian)));
+            } else {
+                let k = each_data!(&self.data, v => v.len()) / self.nx + (run.end - run.start);
+                self.rows.push(Row::Packed(k as u32));
+                run.end = r + 1;
             }
-            let k = each_data!(&self.data, v => v.len()) / self.nx;
-            self.rows.push(Row::Packed(k as u32));
-            self.reserve(self.nx, total);
-            macro_rules! native {
-                ($v:expr, $t:ty) => {
-                    $v.extend(row.chunks_exact(size).map(|c| {
-                        let a = c.try_into().unwrap();
-                        if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
-                    }))
-                };
-            }
-            match &mut self.data {
-                Data::U8(v) => v.extend_from_slice(row),
-                Data::I8(v) => v.extend(row.iter().map(|&b| b as i8)),
-                Data::U16(v) => native!(v, u16),
-                Data::I16(v) => native!(v, i16),
-                Data::F32(v) => decode_into(row, ty, big_endian, v),
-            }
+        }
+        self.push_packed(&bytes[run.start * row..run.end * row], ty, big_endian, total);
+    }
+
+    /// Appends whole rows that vary to the packed data.
+    fn push_packed(&mut self, bytes: &[u8], ty: ScalarType, big_endian: bool, total: usize) {
+        if bytes.is_empty() {
+            return;
+        }
+        self.reserve(bytes.len() / ty.size(), total);
+        match &mut self.data {
+            Data::U8(v) => v.extend_from_slice(bytes),
+            Data::I8(v) => extend_raw(v, bytes, big_endian),
+            Data::U16(v) => extend_raw(v, bytes, big_endian),
+            Data::I16(v) => extend_raw(v, bytes, big_endian),
+            Data::F32(v) => decode_into(bytes, ty, big_endian, v),
         }
     }
 
@@ -282,30 +285,93 @@ impl Samples {
     }
 }
 
+/// A sample type as files store it, read from its bytes in either byte order.
+trait Raw: Copy + Send + Sync {
+    const SIZE: usize;
+    fn read(bytes: &[u8], big_endian: bool) -> Self;
+    fn value(self) -> f32;
+}
+
+macro_rules! raw {
+    ($($t:ty),*) => {$(
+        impl Raw for $t {
+            const SIZE: usize = size_of::<$t>();
+            fn read(bytes: &[u8], big_endian: bool) -> $t {
+                let a = bytes.try_into().unwrap();
+                if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }
+            }
+            fn value(self) -> f32 {
+                self as f32
+            }
+        }
+    )*};
+}
+raw!(u8, i8, u16, i16, u32, i32, u64, i64, f32, f64);
+
+/// Runs `$body` with `$t` the Rust type of the sample type `$ty`.
+macro_rules! with_type {
+    ($ty:expr, $t:ident => $body:expr) => {
+        match $ty {
+            ScalarType::U8 => {
+                type $t = u8;
+                $body
+            }
+            ScalarType::I8 => {
+                type $t = i8;
+                $body
+            }
+            ScalarType::U16 => {
+                type $t = u16;
+                $body
+            }
+            ScalarType::I16 => {
+                type $t = i16;
+                $body
+            }
+            ScalarType::U32 => {
+                type $t = u32;
+                $body
+            }
+            ScalarType::I32 => {
+                type $t = i32;
+                $body
+            }
+            ScalarType::U64 => {
+                type $t = u64;
+                $body
+            }
+            ScalarType::I64 => {
+                type $t = i64;
+                $body
+            }
+            ScalarType::F32 => {
+                type $t = f32;
+                $body
+            }
+            ScalarType::F64 => {
+                type $t = f64;
+                $body
+            }
+        }
+    };
+}
+
 /// Decodes the samples of `ty` in `bytes` (a whole number of them) onto the end of `out`, in
-/// place (no block of values is made beside it).
+/// place (no block of values is made beside it), in parallel.
 fn decode_into(bytes: &[u8], ty: ScalarType, big_endian: bool, out: &mut Vec<f32>) {
-    let size = ty.size();
-    macro_rules! each {
-        ($t:ty) => {
-            out.par_extend(bytes.par_chunks_exact(size).with_min_len(1 << 16).map(|c| {
-                let a = c.try_into().unwrap();
-                (if big_endian { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }) as f32
-            }))
-        };
-    }
-    match ty {
-        ScalarType::U8 => out.par_extend(bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b))),
-        ScalarType::I8 => out.par_extend(bytes.par_iter().with_min_len(1 << 16).map(|&b| f32::from(b as i8))),
-        ScalarType::U16 => each!(u16),
-        ScalarType::I16 => each!(i16),
-        ScalarType::U32 => each!(u32),
-        ScalarType::I32 => each!(i32),
-        ScalarType::U64 => each!(u64),
-        ScalarType::I64 => each!(i64),
-        ScalarType::F32 => each!(f32),
-        ScalarType::F64 => each!(f64),
-    }
+    with_type!(ty, T => out.par_extend(
+        bytes.par_chunks_exact(T::SIZE).with_min_len(1 << 16).map(|c| T::read(c, big_endian).value())
+    ))
+}
+
+/// The value of one sample of `ty`.
+fn decode_one(bytes: &[u8], ty: ScalarType, big_endian: bool) -> f32 {
+    with_type!(ty, T => T::read(bytes, big_endian).value())
+}
+
+/// Appends the samples in `bytes` to `out` as they are.
+fn extend_raw<T: Raw>(out: &mut Vec<T>, bytes: &[u8], big_endian: bool) {
+    out.extend(bytes.chunks_exact(T::SIZE).map(|c| T::read(c, big_endian)));
 }
 
 /// Reads a gzip stream on to its end after the data (at most 64 KiB more), so that its checksum
@@ -382,6 +448,12 @@ mod tests {
         let scaled = s.scaled(2.0, 1.0);
         assert_eq!(scaled.to_vec(), vec![3.0, 3.0, 3.0, 3.0, 5.0, 7.0, 1.0, 1.0, 1.0]);
         assert_eq!(scaled.find_any(|v| v == 1.0), Some(1.0));
+        // Runs of rows that vary are decoded together, between rows of one value.
+        let values: [i16; 15] = [1, 1, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 8, 9, 8];
+        let bytes = values.map(i16::to_be_bytes).concat();
+        let s = read_decoded(&mut &bytes[..], 15, 3, ScalarType::I16, true).unwrap();
+        assert_eq!(s.rows, vec![Row::Same(1.0), Row::Packed(0), Row::Packed(1), Row::Same(0.0), Row::Packed(2)]);
+        assert_eq!(s.to_vec(), values.map(f32::from).to_vec());
         // Float32 in one row is borrowed; across rows it is copied.
         let f = Samples::from(vec![0.5f32, 1.5, 2.5, 3.5]).in_rows(2);
         assert_eq!(f.slice_into(2..4, &mut buf), &[2.5, 3.5]);

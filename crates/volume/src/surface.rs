@@ -112,12 +112,13 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         Some(l) => v.is_finite() && v >= l,
         None => v != 0.0,
     };
-    let Some(bounds) = box_of(&volume.values, volume.dims, wanted) else {
-        return Err(ErrorKind::NoSurface(match level {
+    let nothing = || {
+        ErrorKind::NoSurface(match level {
             Some(l) => format!("no voxel is at or above the level {l}"),
             None => "the label map has no labelled voxel".to_owned(),
-        }));
+        })
     };
+    let Some(bounds) = box_of(&volume.values, volume.dims, wanted) else { return Err(nothing()) };
     let fused = if kind.labels { label_grid(&volume.values, volume.dims, bounds, options.label) } else { None };
     // The grid holds each voxel's label (its value in a fused pass, else its place in `labels`
     // from 1), and `marks` says which grid value each entry of `labels` has.
@@ -175,10 +176,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         }
     };
     if labels.iter().all(|&(_, n)| n == 0) {
-        return Err(ErrorKind::NoSurface(match level {
-            Some(l) => format!("no voxel is at or above the level {l}"),
-            None => "the label map has no labelled voxel".to_owned(),
-        }));
+        return Err(nothing());
     }
     report("Finding the surface", 0.1);
     // Outside the box (of the chosen label, once more) is background, as outside the grid is.
