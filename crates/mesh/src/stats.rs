@@ -101,6 +101,18 @@ pub fn decimals(scale: f64, significant: u32, least: usize, most: usize) -> usiz
     (i64::from(significant) - 1 - scale.abs().log10().floor() as i64).clamp(least as i64, most as i64) as usize
 }
 
+/// A size in bytes as people read it: `416 B`, `12.3 kB`, `19.9 MB`, `2.13 GB` (a small volume's
+/// values printed as "0.0 MB").
+pub fn byte_size(n: u64) -> String {
+    let x = n as f64;
+    match n {
+        0..1_000 => format!("{n} B"),
+        1_000..1_000_000 => format!("{:.1} kB", x / 1e3),
+        1_000_000..1_000_000_000 => format!("{:.1} MB", x / 1e6),
+        _ => format!("{:.2} GB", x / 1e9),
+    }
+}
+
 /// A count as people read it: `3,762,176` (the command line and the viewer print counts so).
 pub fn thousands(n: u64) -> String {
     let s = n.to_string();
@@ -129,5 +141,12 @@ mod decimal_tests {
         assert_eq!(decimals(0.001234, 4, 0, 6), 6);
         assert_eq!(decimals(-12.35, 4, 0, 6), 2);
         assert_eq!(decimals(1234.0, 4, 0, 6), 0);
+    }
+
+    #[test]
+    fn sizes_are_said_in_their_unit() {
+        use super::byte_size;
+        assert_eq!([byte_size(416), byte_size(12_345), byte_size(19_900_000)], ["416 B", "12.3 kB", "19.9 MB"]);
+        assert_eq!(byte_size(2_130_000_000), "2.13 GB");
     }
 }

@@ -422,12 +422,12 @@ pub fn describe(volume: &Volume, made: &surface::Made) -> String {
     let [nx, ny, nz] = volume.dims;
     let kind = if made.level.is_some() { "image" } else { "label map" };
     let mut out = format!(
-        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}, {} byte{} a voxel, {:.1} MB in memory with rows of one value kept as one), placed by {}; read as {}; surfaces in LPS mm",
+        "{} {kind}, {nx} × {ny} × {nz} voxels of {sx:.4} × {sy:.4} × {sz:.4} mm ({}, {} byte{} a voxel, {} in memory with rows of one value kept as one), placed by {}; read as {}; surfaces in LPS mm",
         volume.format.name(),
         volume.scalar.name(),
         volume.values.bytes_per_voxel(),
         if volume.values.bytes_per_voxel() == 1 { "" } else { "s" },
-        volume.values.bytes() as f64 / 1e6,
+        vena_mesh::stats::byte_size(volume.values.bytes() as u64),
         volume.placement,
         made.why
     );
