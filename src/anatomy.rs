@@ -1,4 +1,4 @@
-//! `vena centerline` and `vena branches`: the vessel tree of a model, written for VMTK, ParaView
+//! `vena centreline` and `vena branches`: the vessel tree of a model, written for VMTK, ParaView
 //! and 3D Slicer, and printed for people or scripts.
 
 use std::fs::File;
@@ -7,15 +7,15 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use vena_anatomy::{Centerlines, Node, Options};
+use vena_anatomy::{Centrelines, Node, Options};
 use vena_mesh::{Mesh, WriteFormat};
 
 use vena_anatomy::field::SurfaceField;
 
-use crate::cli::{BranchesArgs, CenterlineArgs, EndsArgs};
+use crate::cli::{BranchesArgs, CentrelineArgs, EndsArgs};
 use crate::load::{late_progress_bar, load};
 
-pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centerlines> {
+pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Centrelines> {
     let (bar, report) = late_progress_bar();
     let options = Options {
         ends: ends.ends.as_ref().map(|p| p.0.clone()),
@@ -24,7 +24,7 @@ pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Cent
         progress: report,
         ..Options::default()
     };
-    let result = vena_anatomy::centerlines(mesh, &options);
+    let result = vena_anatomy::centrelines(mesh, &options);
     bar.finish_and_clear();
     let c = result.with_context(|| format!("{}: cannot compute centrelines", input.display()))?;
     for w in &c.warnings {
@@ -44,7 +44,7 @@ fn is_vtp(path: &Path) -> bool {
     path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("vtp"))
 }
 
-pub fn centerline(args: &CenterlineArgs) -> Result<()> {
+pub fn centreline(args: &CentrelineArgs) -> Result<()> {
     if let Some(out) = &args.output
         && !is_vtp(out)
     {
@@ -55,7 +55,7 @@ pub fn centerline(args: &CenterlineArgs) -> Result<()> {
     let c = compute(&args.input, &loaded.mesh, &args.ends)?;
     let took = start.elapsed();
     if let Some(out) = &args.output {
-        write_vtp(out, &vena_anatomy::centerline_polydata(&c))?;
+        write_vtp(out, &vena_anatomy::centreline_polydata(&c))?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&c)?);
@@ -80,7 +80,7 @@ fn node(n: Node) -> String {
     }
 }
 
-fn print_summary(c: &Centerlines) {
+fn print_summary(c: &Centrelines) {
     println!(
         "{} ends (source: end {}), {} branches, {} bifurcations",
         c.ends.len(),
@@ -182,7 +182,7 @@ pub fn fields(input: &Path, mesh: &Mesh, names: &[SurfaceField]) -> Result<Vec<v
         .iter()
         .any(|n| matches!(n, SurfaceField::MeanCurvature | SurfaceField::GaussianCurvature))
         .then(|| vena_mesh::fields::curvatures(mesh));
-    let vessel = if names.iter().any(|n| n.needs_centerlines()) {
+    let vessel = if names.iter().any(|n| n.needs_centrelines()) {
         let c = compute(input, mesh, &EndsArgs { ends: None, source: None, max_voxels: None })?;
         Some(c.vertex_fields(mesh))
     } else {
@@ -214,22 +214,22 @@ pub struct Colouring {
     pub full: [f32; 2],
 }
 
-/// Computes `field` on `mesh` and chooses the map and range ([`vena_render::ColorBy::automatic`]
+/// Computes `field` on `mesh` and chooses the map and range ([`vena_render::ColourBy::automatic`]
 /// unless given).
 pub fn colour_by(
     input: &Path,
     mesh: &Mesh,
     source: &vena_anatomy::field::ColourSource,
-    map: Option<vena_render::ColorMap>,
+    map: Option<vena_render::ColourMap>,
     range: Option<[f32; 2]>,
-) -> Result<(vena_render::ColorBy, Colouring)> {
+) -> Result<(vena_render::ColourBy, Colouring)> {
     let (bar, report) = late_progress_bar();
     let options = Options { progress: report, ..Options::default() };
     let values = source.values(mesh, &options, None);
     bar.finish_and_clear();
     let (values, labels) =
         values.with_context(|| format!("{}: cannot colour by {}", input.display(), source.label()))?;
-    let Some((automatic, full)) = vena_render::ColorBy::automatic(&values, labels, map) else {
+    let Some((automatic, full)) = vena_render::ColourBy::automatic(&values, labels, map) else {
         bail!("{}: {} has no value anywhere on this model", input.display(), source.label());
     };
     let (map, range) = (automatic.map, range.unwrap_or(automatic.range));
@@ -242,5 +242,5 @@ pub fn colour_by(
         full[0],
         full[1]
     );
-    Ok((vena_render::ColorBy { map, range }, Colouring { values, text, title: source.label(), full }))
+    Ok((vena_render::ColourBy { map, range }, Colouring { values, text, title: source.label(), full }))
 }

@@ -41,7 +41,8 @@ pub enum Command {
     /// Smooth a model by subdivision (the original 6× scheme or Loop) and write it out.
     Subdivide(SubdivideArgs),
     /// Compute the vessel centrelines (both radii, branches, bifurcations) and write them as VTP.
-    Centerline(CenterlineArgs),
+    #[command(name = "centerline", alias = "centreline")]
+    Centreline(CentrelineArgs),
     /// Split the surface into one group per vessel branch and write it (.vtp with BranchId, or .obj).
     Branches(BranchesArgs),
     /// The surface point under a pixel of the picture `vena render` makes with the same options.
@@ -199,7 +200,7 @@ pub struct EndsArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct CenterlineArgs {
+pub struct CentrelineArgs {
     pub input: PathBuf,
     /// The centrelines as VTK XML PolyData (.vtp): one polyline per branch, point data
     /// MaximumInscribedSphereRadius, EquivalentRadius, Abscissas, BranchId; cell data BranchId.
@@ -238,10 +239,10 @@ fn parse_field(s: &str) -> Result<vena_anatomy::field::SurfaceField, String> {
     })
 }
 
-fn parse_colormap(s: &str) -> Result<vena_render::ColorMap, String> {
-    use vena_render::ColorMap;
-    ColorMap::parse(s).ok_or_else(|| {
-        let names: Vec<&str> = ColorMap::ALL.iter().map(|m| m.name()).collect();
+fn parse_colour_map(s: &str) -> Result<vena_render::ColourMap, String> {
+    use vena_render::ColourMap;
+    ColourMap::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = ColourMap::ALL.iter().map(|m| m.name()).collect();
         format!("expected one of {}", names.join(", "))
     })
 }
@@ -440,8 +441,8 @@ pub struct RenderArgs {
     #[arg(long, conflicts_with = "aa", value_parser = clap::value_parser!(u32).range(1..=64))]
     pub msaa: Option<u32>,
     /// Model colour, #rrggbb (sRGB).
-    #[arg(long, value_parser = parse_color)]
-    pub color: Option<vena_render::Srgb>,
+    #[arg(long = "color", alias = "colour", value_parser = parse_colour)]
+    pub colour: Option<vena_render::Srgb>,
     /// Background: #rrggbb, or #top,#bottom for a vertical gradient.
     #[arg(long, value_parser = parse_background)]
     pub background: Option<vena_render::Background>,
@@ -454,8 +455,8 @@ pub struct RenderArgs {
     /// (`vena info` lists them), or a computed field: curvature-mean, curvature-gaussian, radius
     /// (the distance to the vessel's centreline) or branch; or `group`: each of the file's groups
     /// in its own colour.
-    #[arg(long)]
-    pub color_by: Option<String>,
+    #[arg(long = "color-by", alias = "colour-by")]
+    pub colour_by: Option<String>,
     /// Leave the legend (colour bar, name and range of `--color-by`) out of the picture.
     #[arg(long)]
     pub no_legend: bool,
@@ -467,8 +468,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "NAME")]
     pub hide_group: Vec<String>,
     /// Draw the group of this name in this colour, NAME=#rrggbb (again for more).
-    #[arg(long, value_name = "NAME=#RRGGBB", value_parser = parse_group_color)]
-    pub group_color: Vec<(String, vena_render::Srgb)>,
+    #[arg(long = "group-color", alias = "group-colour", value_name = "NAME=#RRGGBB", value_parser = parse_group_colour)]
+    pub group_colour: Vec<(String, vena_render::Srgb)>,
     /// The model's opacity, A (0 to 1), or one group's, NAME=A (again for more): transparent
     /// surfaces are blended whatever their order.
     #[arg(long, value_name = "[NAME=]A")]
@@ -479,8 +480,8 @@ pub struct RenderArgs {
     pub clip: Option<vena_render::ClipPlane>,
     /// The colour map: viridis, cividis, magma, inferno, plasma, turbo, coolwarm, greys or
     /// categorical (default: coolwarm for signed values, categorical for branches, else viridis).
-    #[arg(long, value_parser = parse_colormap)]
-    pub colormap: Option<vena_render::ColorMap>,
+    #[arg(long = "colormap", alias = "colour-map", value_parser = parse_colour_map)]
+    pub colour_map: Option<vena_render::ColourMap>,
     /// The values at the colour map's ends, MIN,MAX (default: the 2nd and 98th percentiles).
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub range: Option<[f32; 2]>,
@@ -567,13 +568,13 @@ fn parse_view(s: &str) -> Result<vena_camera::StandardView, String> {
         .ok_or_else(|| "expected front, back, left, right, top, bottom or iso".to_owned())
 }
 
-fn parse_color(s: &str) -> Result<vena_render::Srgb, String> {
+fn parse_colour(s: &str) -> Result<vena_render::Srgb, String> {
     vena_render::Srgb::parse(s).ok_or_else(|| format!("'{s}' is not a colour: expected #rrggbb"))
 }
 
-fn parse_group_color(s: &str) -> Result<(String, vena_render::Srgb), String> {
+fn parse_group_colour(s: &str) -> Result<(String, vena_render::Srgb), String> {
     let (name, colour) = s.rsplit_once('=').ok_or_else(|| format!("'{s}' is not NAME=#rrggbb"))?;
-    Ok((name.to_owned(), parse_color(colour)?))
+    Ok((name.to_owned(), parse_colour(colour)?))
 }
 
 fn parse_clip(s: &str) -> Result<vena_render::ClipPlane, String> {
@@ -583,9 +584,9 @@ fn parse_clip(s: &str) -> Result<vena_render::ClipPlane, String> {
 fn parse_background(s: &str) -> Result<vena_render::Background, String> {
     match s.split_once(',') {
         Some((top, bottom)) => {
-            Ok(vena_render::Background::Gradient { top: parse_color(top)?, bottom: parse_color(bottom)? })
+            Ok(vena_render::Background::Gradient { top: parse_colour(top)?, bottom: parse_colour(bottom)? })
         }
-        None => Ok(vena_render::Background::Solid(parse_color(s)?)),
+        None => Ok(vena_render::Background::Solid(parse_colour(s)?)),
     }
 }
 

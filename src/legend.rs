@@ -1,15 +1,15 @@
-//! The legend of `vena render --color-by`, drawn onto the picture after it is read back: a colour
+//! The legend of `vena render --colour-by`, drawn onto the picture after it is read back: a colour
 //! bar with the field's name, the map's range and the values' true range (for labels, a key of
 //! their colours; for groups, their colours and names), at the top left as the viewer draws it. Text is set in the viewer's own font
 //! (Ubuntu Light, from epaint_default_fonts) and rasterised with ab_glyph.
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgba, RgbaImage};
-use vena_render::ColorBy;
+use vena_render::ColourBy;
 
 pub struct Legend<'a> {
     pub title: &'a str,
-    pub color_by: ColorBy,
+    pub colour_by: ColourBy,
     /// The values' least and greatest.
     pub full: [f32; 2],
 }
@@ -30,7 +30,7 @@ pub fn draw(img: &mut RgbaImage, legend: &Legend<'_>) {
     );
     shade(img, frame, [0, 0, 0], 0.66);
     let white = [255, 255, 255];
-    let said = vena_render::legend::Legend::of(legend.title, legend.color_by, legend.full);
+    let said = vena_render::legend::Legend::of(legend.title, legend.colour_by, legend.full);
     text(img, &font, text_px, x0, y0 - text_px * 1.35, &said.title, white, Align::Left);
     let below = y0 + bar_h + text_px * 0.2;
     match &said.bar {
@@ -56,7 +56,7 @@ pub fn draw(img: &mut RgbaImage, legend: &Legend<'_>) {
     }
 }
 
-/// The key of `--color-by group`: a swatch and the name of each group (the first 16), at the top
+/// The key of `--colour-by group`: a swatch and the name of each group (the first 16), at the top
 /// left, as the viewer draws it.
 pub fn draw_key(img: &mut RgbaImage, entries: &[(String, vena_render::Srgb)]) {
     const MAX: usize = 16;

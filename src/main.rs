@@ -1,4 +1,4 @@
-//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centerline …` work
+//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centreline …` work
 //! headless. Errors print their whole chain on one line and exit with status 2.
 
 mod anatomy;
@@ -24,7 +24,7 @@ fn main() -> ExitCode {
         Some(Command::Convert(args)) => load::convert(&args),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Subdivide(args)) => load::subdivide(&args),
-        Some(Command::Centerline(args)) => anatomy::centerline(&args),
+        Some(Command::Centreline(args)) => anatomy::centreline(&args),
         Some(Command::Branches(args)) => anatomy::branches(&args),
         Some(Command::Pick(args)) => measure::pick(&args),
         Some(Command::Measure(args)) => measure::measure(&args),

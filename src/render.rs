@@ -35,8 +35,8 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
         },
         ..Default::default()
     };
-    if let Some(c) = args.color {
-        o.material.color = c;
+    if let Some(c) = args.colour {
+        o.material.colour = c;
     }
     if let Some(b) = args.background {
         o.background = b;
@@ -44,30 +44,30 @@ pub fn options(args: &RenderArgs) -> RenderOptions {
     o
 }
 
-/// `--color-by group`, unless the file has an array of that name.
+/// `--colour-by group`, unless the file has an array of that name.
 fn is_group_colouring(spec: &str, mesh: &vena_mesh::Mesh) -> bool {
     spec.eq_ignore_ascii_case("group") && !mesh.point_data.iter().any(|a| a.name == spec)
 }
 
-/// How each group is drawn, from `--color-by group`, `--hide-group` and `--group-color`.
+/// How each group is drawn, from `--colour-by group`, `--hide-group` and `--group-colour`.
 pub(crate) fn group_styles(
     path: &Path,
     mesh: &vena_mesh::Mesh,
     args: &RenderArgs,
 ) -> Result<Vec<vena_render::GroupStyle>> {
-    let by_group = args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh));
+    let by_group = args.colour_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh));
     let per_group: Vec<(&str, f32)> = args
         .opacity
         .iter()
         .filter_map(|o| o.rsplit_once('='))
         .map(|(name, a)| Ok((name, opacity(a)?)))
         .collect::<Result<_>>()?;
-    if !by_group && args.hide_group.is_empty() && args.group_color.is_empty() && per_group.is_empty() {
+    if !by_group && args.hide_group.is_empty() && args.group_colour.is_empty() && per_group.is_empty() {
         return Ok(Vec::new());
     }
     let mut styles: Vec<vena_render::GroupStyle> = (0..mesh.groups.len())
         .map(|k| vena_render::GroupStyle {
-            color: by_group.then(|| vena_render::own_group_color(mesh.groups[k].color, k)),
+            colour: by_group.then(|| vena_render::own_group_colour(mesh.groups[k].colour, k)),
             ..Default::default()
         })
         .collect();
@@ -93,9 +93,9 @@ pub(crate) fn group_styles(
             styles[k].visible = false;
         }
     }
-    for (name, colour) in &args.group_color {
+    for (name, colour) in &args.group_colour {
         for k in find(name)? {
-            styles[k].color = Some(*colour);
+            styles[k].colour = Some(*colour);
         }
     }
     for (name, a) in per_group {
@@ -179,7 +179,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     // orientation, not both.
     let speculate = !args.load.keep_winding
         && args.subdivide == 0
-        && args.color_by.is_none()
+        && args.colour_by.is_none()
         && matches!(args.groups, crate::cli::Groups::File)
         && !options.wireframe;
     let (mut loaded, orienting) =
@@ -233,12 +233,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     options.clip = args.clip;
     options.opacity = model_opacity(args)?;
     options.groups = group_styles(&path, mesh, args)?;
-    if let Some(spec) = args.color_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
+    if let Some(spec) = args.colour_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
         let source = vena_anatomy::field::ColourSource::parse(spec, mesh)
             .map_err(|e| anyhow::anyhow!("{}: {e}, or group (each group in its own colour)", path.display()))?;
-        let (color_by, summary) = crate::anatomy::colour_by(&path, mesh, &source, args.colormap, args.range)?;
+        let (colour_by, summary) = crate::anatomy::colour_by(&path, mesh, &source, args.colour_map, args.range)?;
         gpu_mesh.set_scalars(&ctx, &summary.values)?;
-        options.color_by = Some(color_by);
+        options.colour_by = Some(colour_by);
         println!("{}", summary.text);
         legend = Some((summary.title, summary.full));
         steps.mark("colour by value");
@@ -257,16 +257,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let target = vena_render::OffscreenTarget::new(&ctx, options.size, samples)?;
     renderer.draw_stereo(&ctx, &target, &gpu_mesh, model, &eyes, &options)?;
     let mut image = target.read(&ctx)?;
-    if let (Some((title, full)), Some(color_by), false) = (&legend, options.color_by, args.no_legend) {
-        crate::legend::draw(&mut image, &crate::legend::Legend { title, color_by, full: *full });
+    if let (Some((title, full)), Some(colour_by), false) = (&legend, options.colour_by, args.no_legend) {
+        crate::legend::draw(&mut image, &crate::legend::Legend { title, colour_by, full: *full });
     }
-    if args.color_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh)) && !args.no_legend {
+    if args.colour_by.as_deref().is_some_and(|s| is_group_colouring(s, mesh)) && !args.no_legend {
         let shown: Vec<(String, vena_render::Srgb)> = mesh
             .groups
             .iter()
             .zip(&options.groups)
             .filter(|(_, s)| s.visible)
-            .filter_map(|(g, s)| s.color.map(|c| (g.name.clone(), c)))
+            .filter_map(|(g, s)| s.colour.map(|c| (g.name.clone(), c)))
             .collect();
         crate::legend::draw_key(&mut image, &shown);
     }

@@ -331,7 +331,7 @@ fn render_stereo_interlaces_rows_from_the_screen_row() {
 }
 
 #[test]
-fn centerline_writes_vtp_and_json() {
+fn centreline_writes_vtp_and_json() {
     let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("cl.vtp");

@@ -3,7 +3,7 @@
 
 use vena_mesh::Mesh;
 
-use crate::{AnatomyError, Centerlines, Options, centerlines};
+use crate::{AnatomyError, Centrelines, Options, centrelines};
 
 /// A value per vertex computed from the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -21,7 +21,7 @@ impl SurfaceField {
     pub const ALL: [SurfaceField; 4] =
         [SurfaceField::MeanCurvature, SurfaceField::GaussianCurvature, SurfaceField::Radius, SurfaceField::Branch];
 
-    /// The name on the command line (`--color-by`, `--fields`).
+    /// The name on the command line (`--colour-by`, `--fields`).
     pub fn name(self) -> &'static str {
         match self {
             SurfaceField::MeanCurvature => "curvature-mean",
@@ -60,7 +60,7 @@ impl SurfaceField {
         self == SurfaceField::Branch
     }
 
-    pub fn needs_centerlines(self) -> bool {
+    pub fn needs_centrelines(self) -> bool {
         matches!(self, SurfaceField::Radius | SurfaceField::Branch)
     }
 }
@@ -71,12 +71,12 @@ pub fn compute(
     mesh: &Mesh,
     field: SurfaceField,
     options: &Options,
-    known: Option<&Centerlines>,
+    known: Option<&Centrelines>,
 ) -> Result<Vec<f32>, AnatomyError> {
     let vessel = |mesh: &Mesh| -> Result<(Vec<f32>, Vec<u32>), AnatomyError> {
         Ok(match known {
             Some(c) => c.vertex_fields(mesh),
-            None => centerlines(mesh, options)?.vertex_fields(mesh),
+            None => centrelines(mesh, options)?.vertex_fields(mesh),
         })
     };
     Ok(match field {
@@ -160,8 +160,8 @@ impl ColourSource {
         }
     }
 
-    pub fn needs_centerlines(&self) -> bool {
-        matches!(self, ColourSource::Computed(f) if f.needs_centerlines())
+    pub fn needs_centrelines(&self) -> bool {
+        matches!(self, ColourSource::Computed(f) if f.needs_centrelines())
     }
 
     /// The values at each vertex, and whether they are labels: branches, and integer arrays of
@@ -171,7 +171,7 @@ impl ColourSource {
         &self,
         mesh: &Mesh,
         options: &Options,
-        known: Option<&Centerlines>,
+        known: Option<&Centrelines>,
     ) -> Result<(Vec<f32>, bool), AnatomyError> {
         match self {
             ColourSource::Computed(f) => Ok((compute(mesh, *f, options, known)?, f.is_categorical())),

@@ -39,7 +39,7 @@ use vena_mesh::Mesh;
 
 pub use ends::{End, EndKind};
 pub use error::AnatomyError;
-pub use output::{NO_BRANCH, branch_groups, branch_labels, centerline_polydata, surface_polydata};
+pub use output::{NO_BRANCH, branch_groups, branch_labels, centreline_polydata, surface_polydata};
 pub use parts::Part;
 pub use tree::{Bifurcation, Branch, DaughterAngle, Node, ParentAngle, Range};
 
@@ -68,7 +68,7 @@ pub(crate) use vena_mesh::Cancel;
 
 /// The vessel tree of a surface.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Centerlines {
+pub struct Centrelines {
     pub ends: Vec<End>,
     /// The index of the inlet in `ends`.
     pub source: usize,
@@ -89,8 +89,8 @@ const HOLE_FRACTION: f32 = 0.1;
 
 /// Computes the centrelines of `mesh` (an outward-facing surface; open ends are found and capped):
 /// one tree for each connected part, each worked on in its own frame ([`frame`]).
-pub fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyError> {
-    parts::centerlines(mesh, options)
+pub fn centrelines(mesh: &Mesh, options: &Options) -> Result<Centrelines, AnatomyError> {
+    parts::centrelines(mesh, options)
 }
 
 /// Positions of a part worked on in its frame are float32 differences from its centre; the
@@ -100,7 +100,7 @@ pub(crate) fn in_frame(
     options: &Options,
     frame: &frame::Frame,
     quantum: f32,
-) -> Result<Centerlines, AnatomyError> {
+) -> Result<Centrelines, AnatomyError> {
     let cancel = &options.cancel;
     let model_size = {
         let b = mesh.bounds();
@@ -539,7 +539,7 @@ pub(crate) fn in_frame(
         })
         .collect();
     progress("done", 1.0);
-    Ok(Centerlines { ends: all_ends, source, branches, bifurcations, voxel, warnings, parts: Vec::new() })
+    Ok(Centrelines { ends: all_ends, source, branches, bifurcations, voxel, warnings, parts: Vec::new() })
 }
 
 /// How far apart float32 coordinates may be, as a fraction of the smallest vessel radius,
@@ -564,7 +564,7 @@ fn genus(vertices: usize, triangles: &[[u32; 3]]) -> u32 {
     if 3 * triangles.len() != 2 * edges.len() || chi > 2 || chi % 2 != 0 { 0 } else { ((2 - chi) / 2) as u32 }
 }
 
-impl Centerlines {
+impl Centrelines {
     /// The centreline's unit direction at the point of it nearest `p`, and how far that is.
     pub fn tangent_near(&self, p: Vec3) -> Option<(Vec3, f32)> {
         let mut best: Option<(Vec3, f32)> = None;

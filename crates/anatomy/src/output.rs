@@ -4,12 +4,12 @@
 use vena_mesh::Mesh;
 use vena_mesh::io::vtp_write::{DataArray, PolyData};
 
-use crate::Centerlines;
+use crate::Centrelines;
 
 /// One polyline per branch, with point data `MaximumInscribedSphereRadius`, `EquivalentRadius`
 /// (NaN where the section is not closed), `Abscissas` (distance from the source) and `BranchId`,
 /// and cell data `BranchId`.
-pub fn centerline_polydata(c: &Centerlines) -> PolyData {
+pub fn centreline_polydata(c: &Centrelines) -> PolyData {
     let mut data = PolyData::default();
     let (mut inscribed, mut equivalent, mut along, mut point_branch) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (b, branch) in c.branches.iter().enumerate() {

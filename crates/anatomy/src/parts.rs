@@ -1,6 +1,6 @@
 //! A model of several separate parts (two vessels segmented apart, a vessel and a loose piece)
 //! gets one tree per part: each part is cut out, worked on in its own frame, and the trees are
-//! joined into one [`Centerlines`] with their indices moved. A part too small for a tree, or
+//! joined into one [`Centrelines`] with their indices moved. A part too small for a tree, or
 //! whose tree fails, is named in the warnings and its surface gets no radius and no branch,
 //! never the numbers of a vessel it does not touch.
 
@@ -10,7 +10,7 @@ use vena_mesh::topology::Components;
 use vena_mesh::{Group, Mesh};
 
 use crate::frame::Frame;
-use crate::{AnatomyError, Centerlines, Node, Options, in_frame};
+use crate::{AnatomyError, Centrelines, Node, Options, in_frame};
 
 /// One connected part of the model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -19,10 +19,10 @@ pub struct Part {
     /// counted in the order of each part's first triangle in the file.
     pub component: u32,
     pub triangles: usize,
-    /// Its branches in [`Centerlines::branches`]: `first..first + count`.
+    /// Its branches in [`Centrelines::branches`]: `first..first + count`.
     pub first_branch: usize,
     pub branch_count: usize,
-    /// Its inlet in [`Centerlines::ends`], when it has a tree.
+    /// Its inlet in [`Centrelines::ends`], when it has a tree.
     pub source: Option<usize>,
     /// The voxel of its grid (0 when it has no tree).
     pub voxel: f32,
@@ -33,7 +33,7 @@ pub struct Part {
 /// Parts with fewer triangles than this (or than a thousandth of the model) are loose pieces.
 const MIN_PART_TRIANGLES: usize = 64;
 
-pub(crate) fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyError> {
+pub(crate) fn centrelines(mesh: &Mesh, options: &Options) -> Result<Centrelines, AnatomyError> {
     if mesh.triangles.is_empty() {
         return Err(AnatomyError::Empty);
     }
@@ -56,7 +56,7 @@ pub(crate) fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines,
     let mut order: Vec<u32> = (0..components.count).collect();
     order.sort_by_key(|&c| std::cmp::Reverse(sizes[c as usize]));
     let small = MIN_PART_TRIANGLES.max(total / 1000);
-    let mut out: Option<Centerlines> = None;
+    let mut out: Option<Centrelines> = None;
     let mut parts = Vec::new();
     let mut warnings = Vec::new();
     let mut loose = (0usize, 0u64);
@@ -96,7 +96,7 @@ pub(crate) fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines,
         };
         match result {
             Ok(tree) => {
-                let merged = out.get_or_insert_with(|| Centerlines {
+                let merged = out.get_or_insert_with(|| Centrelines {
                     ends: Vec::new(),
                     source: tree.source,
                     branches: Vec::new(),
@@ -146,7 +146,7 @@ pub(crate) fn centerlines(mesh: &Mesh, options: &Options) -> Result<Centerlines,
 
 /// One part's centrelines, worked on relative to its centre and (where that fits it better) in
 /// its principal axes, then put back in model coordinates.
-fn in_own_frame(mesh: &Mesh, options: &Options) -> Result<Centerlines, AnatomyError> {
+fn in_own_frame(mesh: &Mesh, options: &Options) -> Result<Centrelines, AnatomyError> {
     let frame = Frame::of(&mesh.positions);
     let far = mesh.positions.iter().flat_map(|p| p.iter()).fold(0.0f32, |m, v| m.max(v.abs()));
     let quantum = far * f32::EPSILON;
@@ -225,7 +225,7 @@ fn ends_of_part(ends: &[[f32; 3]], mesh: &Mesh, labels: &[u32], label: u32) -> V
 }
 
 /// Appends one part's tree to the others', moving its indices past theirs.
-fn append(to: &mut Centerlines, tree: Centerlines) {
+fn append(to: &mut Centrelines, tree: Centrelines) {
     let (ends, branches, forks) = (to.ends.len(), to.branches.len(), to.bifurcations.len());
     let node = |n: Node| match n {
         Node::End(e) => Node::End(e + ends),

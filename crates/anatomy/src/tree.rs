@@ -8,9 +8,9 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Node {
-    /// The end with this index in [`crate::Centerlines::ends`].
+    /// The end with this index in [`crate::Centrelines::ends`].
     End(usize),
-    /// The bifurcation with this index in [`crate::Centerlines::bifurcations`].
+    /// The bifurcation with this index in [`crate::Centrelines::bifurcations`].
     Bifurcation(usize),
 }
 

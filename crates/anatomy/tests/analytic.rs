@@ -4,14 +4,14 @@
 mod shapes;
 
 use glam::Vec3;
-use vena_anatomy::{Centerlines, EndKind, Node, Options, centerlines};
+use vena_anatomy::{Centrelines, EndKind, Node, Options, centrelines};
 
-fn compute(mesh: &vena_mesh::Mesh) -> Centerlines {
-    centerlines(mesh, &Options::default()).unwrap()
+fn compute(mesh: &vena_mesh::Mesh) -> Centrelines {
+    centrelines(mesh, &Options::default()).unwrap()
 }
 
 /// Every centreline point with its two radii, for points at least `margin` from every end.
-fn points_away_from_ends(c: &Centerlines, margin: f32) -> Vec<(Vec3, f32, f32)> {
+fn points_away_from_ends(c: &Centrelines, margin: f32) -> Vec<(Vec3, f32, f32)> {
     let ends: Vec<Vec3> = c.ends.iter().map(|e| Vec3::from(e.position)).collect();
     c.branches
         .iter()
@@ -233,7 +233,7 @@ fn a_triangle_listed_twice_on_the_rim_loses_no_end() {
         if let Some(g) = twice.groups.last_mut() {
             g.triangles.end += 1;
         }
-        let c = centerlines(&twice, &Options::default()).unwrap_or_else(|e| panic!("triangle {k} twice: {e}"));
+        let c = centrelines(&twice, &Options::default()).unwrap_or_else(|e| panic!("triangle {k} twice: {e}"));
         assert_eq!(c.ends.len(), 2, "triangle {k} twice ({reversed}): {:?}", c.ends);
         let (a, b) = (c.branches[0].length, clean.branches[0].length);
         assert!((a - b).abs() < 0.01 * b, "length {a} against {b}");

@@ -6,7 +6,7 @@ mod shapes;
 use base64::Engine;
 use quick_xml::Reader;
 use quick_xml::events::Event;
-use vena_anatomy::{Options, centerlines};
+use vena_anatomy::{Options, centrelines};
 
 /// A DataArray's Name, type, components and decoded byte count.
 type Array = (String, String, usize, usize);
@@ -54,10 +54,10 @@ fn arrays(xml: &str) -> (Vec<Array>, [usize; 3]) {
 }
 
 #[test]
-fn centerline_vtp_has_vmtk_arrays() {
+fn centreline_vtp_has_vmtk_arrays() {
     let y = shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.2);
-    let c = centerlines(&y.mesh, &Options::default()).unwrap();
-    let data = vena_anatomy::centerline_polydata(&c);
+    let c = centrelines(&y.mesh, &Options::default()).unwrap();
+    let data = vena_anatomy::centreline_polydata(&c);
     let mut buf = Vec::new();
     vena_mesh::io::vtp_write::write_polydata(&data, &mut buf).unwrap();
     let xml = String::from_utf8(buf).unwrap();
@@ -80,7 +80,7 @@ fn centerline_vtp_has_vmtk_arrays() {
 #[test]
 fn split_surface_reads_back() {
     let y = shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.2);
-    let c = centerlines(&y.mesh, &Options::default()).unwrap();
+    let c = centrelines(&y.mesh, &Options::default()).unwrap();
     let labels = c.triangle_branches(&y.mesh);
     assert_eq!(labels.len(), y.mesh.triangle_count());
     // Every branch owns a good share of the wall.
@@ -109,11 +109,11 @@ fn cancelled_and_empty() {
     let y = shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.3);
     let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
     let options = Options { cancel: cancel.into(), ..Options::default() };
-    assert_eq!(centerlines(&y.mesh, &options).unwrap_err(), vena_anatomy::AnatomyError::Cancelled);
+    assert_eq!(centrelines(&y.mesh, &options).unwrap_err(), vena_anatomy::AnatomyError::Cancelled);
     let empty = vena_mesh::Mesh::default();
-    assert_eq!(centerlines(&empty, &Options::default()).unwrap_err(), vena_anatomy::AnatomyError::Empty);
+    assert_eq!(centrelines(&empty, &Options::default()).unwrap_err(), vena_anatomy::AnatomyError::Empty);
     // A closed sphere has one tip at most: too few ends, said plainly.
     let sphere = vena_mesh::samples::icosphere(4);
-    let e = centerlines(&sphere, &Options::default()).unwrap_err();
+    let e = centrelines(&sphere, &Options::default()).unwrap_err();
     assert!(matches!(e, vena_anatomy::AnatomyError::TooFewEnds { .. }), "{e}");
 }

@@ -6,13 +6,13 @@ mod shapes;
 
 use glam::{DQuat, DVec3};
 use proptest::prelude::*;
-use vena_anatomy::{AnatomyError, Centerlines, EndKind, NO_BRANCH, Options, centerlines};
+use vena_anatomy::{AnatomyError, Centrelines, EndKind, NO_BRANCH, Options, centrelines};
 
-fn total_length(c: &Centerlines) -> f32 {
+fn total_length(c: &Centrelines) -> f32 {
     c.branches.iter().map(|b| b.length).sum()
 }
 
-fn mean_inscribed(c: &Centerlines) -> f32 {
+fn mean_inscribed(c: &Centrelines) -> f32 {
     let all: Vec<f32> = c.branches.iter().flat_map(|b| b.inscribed.iter().copied()).collect();
     all.iter().sum::<f32>() / all.len() as f32
 }
@@ -25,10 +25,10 @@ fn a_hairpin_gives_the_same_line_however_it_lies() {
     let upright = shapes::hairpin(r, length, gap);
     let truth = 2.0 * length + std::f32::consts::PI * (r + gap / 2.0);
     let options = Options { max_voxels: 1_000_000, ..Options::default() };
-    let straight = centerlines(&upright, &options).unwrap();
+    let straight = centrelines(&upright, &options).unwrap();
     let diagonal = DQuat::from_rotation_arc(DVec3::Z, DVec3::ONE.normalize());
     let turned = shapes::moved(&upright, diagonal, DVec3::new(40.0, -70.0, 15.0));
-    let c = centerlines(&turned, &options).unwrap();
+    let c = centrelines(&turned, &options).unwrap();
     for (name, c) in [("upright", &straight), ("diagonal", &c)] {
         assert_eq!(c.ends.len(), 2, "{name}");
         assert_eq!(c.branches.len(), 1, "{name}");
@@ -45,11 +45,11 @@ fn a_hairpin_gives_the_same_line_however_it_lies() {
 #[test]
 fn a_grid_too_coarse_for_the_vessel_is_refused_and_the_limit_can_be_raised() {
     let mesh = shapes::hairpin(1.5, 200.0, 0.8);
-    let e = centerlines(&mesh, &Options { max_voxels: 20_000, ..Options::default() }).unwrap_err();
+    let e = centrelines(&mesh, &Options { max_voxels: 20_000, ..Options::default() }).unwrap_err();
     assert!(matches!(e, AnatomyError::TooCoarse { .. }), "{e}");
     let text = e.to_string();
     assert!(text.contains("voxels of") && text.contains("radius of 1.49") && text.contains("--max-voxels"), "{text}");
-    assert!(centerlines(&mesh, &Options { max_voxels: 2_000_000, ..Options::default() }).is_ok());
+    assert!(centrelines(&mesh, &Options { max_voxels: 2_000_000, ..Options::default() }).is_ok());
 }
 
 /// 37.4: two vessels that do not touch each get a tree; each one's surface is measured against
@@ -59,7 +59,7 @@ fn separate_vessels_get_their_own_trees() {
     let big = shapes::straight_tube(2.0, 30.0);
     let small = shapes::moved(&shapes::straight_tube(1.0, 20.0), DQuat::IDENTITY, DVec3::new(10.0, 0.0, 5.0));
     let mesh = shapes::both(&big, &small);
-    let c = centerlines(&mesh, &Options::default()).unwrap();
+    let c = centrelines(&mesh, &Options::default()).unwrap();
     assert_eq!(c.parts.len(), 2);
     assert!(c.parts.iter().all(|p| p.none.is_none() && p.branch_count == 1), "{:?}", c.parts);
     assert_eq!(c.branches.len(), 2);
@@ -86,7 +86,7 @@ fn a_loose_piece_gets_no_numbers_of_its_neighbour() {
     let big = shapes::straight_tube(2.0, 30.0);
     let piece = shapes::mesh(vec![[20.0, 0.0, 0.0], [21.0, 0.0, 0.0], [20.0, 1.0, 0.0]], vec![[0, 1, 2]]);
     let mesh = shapes::both(&big, &piece);
-    let c = centerlines(&mesh, &Options::default()).unwrap();
+    let c = centrelines(&mesh, &Options::default()).unwrap();
     assert_eq!(c.branches.len(), 1);
     assert!(c.warnings.iter().any(|w| w.contains("loose piece")), "{:?}", c.warnings);
     let (radius, branch) = c.vertex_fields(&mesh);
@@ -101,7 +101,7 @@ fn a_loose_piece_gets_no_numbers_of_its_neighbour() {
 /// 37.5: a closed torus has no ends and no tree: refused (it gave two tips and a 4.66 branch).
 #[test]
 fn a_torus_is_said_to_have_no_tree() {
-    let e = centerlines(&shapes::torus(10.0, 2.0), &Options::default()).unwrap_err();
+    let e = centrelines(&shapes::torus(10.0, 2.0), &Options::default()).unwrap_err();
     assert!(matches!(e, AnatomyError::NoTree { genus: 1 }), "{e}");
     assert!(e.to_string().contains("no tree"), "{e}");
 }
@@ -111,7 +111,7 @@ fn a_torus_is_said_to_have_no_tree() {
 #[test]
 fn an_open_end_and_a_cap_are_found_together() {
     let (r, length) = (1.0, 12.0);
-    let c = centerlines(&shapes::tube_capped_at_one_end(r, length), &Options::default()).unwrap();
+    let c = centrelines(&shapes::tube_capped_at_one_end(r, length), &Options::default()).unwrap();
     let kinds: Vec<EndKind> = c.ends.iter().map(|e| e.kind).collect();
     assert_eq!(kinds.len(), 2, "{:?}", c.ends);
     assert!(kinds.contains(&EndKind::Open) && kinds.contains(&EndKind::Cap), "{kinds:?}");
@@ -124,7 +124,7 @@ fn an_open_end_and_a_cap_are_found_together() {
 #[test]
 fn a_model_too_far_out_for_float32_is_refused() {
     let far = shapes::moved(&shapes::straight_tube(2.0, 30.0), DQuat::IDENTITY, DVec3::new(1e7, 0.0, 0.0));
-    let e = centerlines(&far, &Options::default()).unwrap_err();
+    let e = centrelines(&far, &Options::default()).unwrap_err();
     assert!(matches!(e, AnatomyError::Imprecise { .. }), "{e}");
     assert!(e.to_string().contains("nearer the origin"), "{e}");
 }
@@ -134,9 +134,9 @@ fn a_model_too_far_out_for_float32_is_refused() {
 #[test]
 fn far_from_the_origin_the_numbers_are_the_same() {
     let tube = shapes::straight_tube(2.0, 30.0);
-    let here = centerlines(&tube, &Options::default()).unwrap();
+    let here = centrelines(&tube, &Options::default()).unwrap();
     let there =
-        centerlines(&shapes::moved(&tube, DQuat::IDENTITY, DVec3::new(1e4, -1e4, 1e4)), &Options::default()).unwrap();
+        centrelines(&shapes::moved(&tube, DQuat::IDENTITY, DVec3::new(1e4, -1e4, 1e4)), &Options::default()).unwrap();
     for (a, b) in here.ends.iter().zip(&there.ends) {
         assert!((a.radius - b.radius).abs() < 0.005 * a.radius, "end radius {} there, {} here", b.radius, a.radius);
     }
@@ -165,8 +165,8 @@ proptest! {
         let bend = shapes::torus_arc(10.0, 1.0);
         let tube = shapes::straight_tube(1.5, 20.0);
         for mesh in [tube, bend] {
-            let a = centerlines(&mesh, &Options::default()).unwrap();
-            let b = centerlines(&shapes::moved(&mesh, turn, offset), &Options::default()).unwrap();
+            let a = centrelines(&mesh, &Options::default()).unwrap();
+            let b = centrelines(&shapes::moved(&mesh, turn, offset), &Options::default()).unwrap();
             let (la, lb) = (total_length(&a), total_length(&b));
             prop_assert!((la - lb).abs() < 0.01 * la, "length {} moved, {} in place", lb, la);
             let (ra, rb) = (mean_inscribed(&a), mean_inscribed(&b));
@@ -187,13 +187,13 @@ fn snapped_ends_and_sources_are_said() {
         source: Some([0.0, 0.0, -20.0]),
         ..Options::default()
     };
-    let c = centerlines(&tube, &far).unwrap();
+    let c = centrelines(&tube, &far).unwrap();
     let moved = c.warnings.iter().find(|w| w.contains("given end 2 at (30.00, 30.00, 12.00) was moved"));
     assert!(moved.is_some_and(|w| w.contains("onto the nearest surface point")), "{:?}", c.warnings);
     assert!(!c.warnings.iter().any(|w| w.contains("given end 1")), "end 1 lies in its opening: {:?}", c.warnings);
     assert!(c.warnings.iter().any(|w| w.contains("the source point (0, 0, -20.00) is on no end")), "{:?}", c.warnings);
     let twice = Options { ends: Some(vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]]), ..Options::default() };
-    let e = centerlines(&tube, &twice).unwrap_err();
+    let e = centrelines(&tube, &twice).unwrap_err();
     assert!(matches!(e, AnatomyError::SameEnd { first: 1, second: 2, .. }), "{e}");
 }
 
@@ -204,7 +204,7 @@ fn snapped_ends_and_sources_are_said() {
 fn a_crossing_is_two_lines_and_a_surface_through_itself_is_warned_of() {
     let a = shapes::moved(&shapes::straight_tube(1.0, 20.0), DQuat::IDENTITY, DVec3::new(0.0, 0.0, -10.0));
     let b = shapes::moved(&a, DQuat::from_rotation_x(1.2), DVec3::ZERO);
-    let c = centerlines(&shapes::both(&a, &b), &Options::default()).unwrap();
+    let c = centrelines(&shapes::both(&a, &b), &Options::default()).unwrap();
     assert_eq!(c.branches.len(), 2);
     for b in &c.branches {
         assert!((b.length - 20.0).abs() < 0.2, "length {}", b.length);
@@ -214,9 +214,9 @@ fn a_crossing_is_two_lines_and_a_surface_through_itself_is_warned_of() {
         let s = t * (std::f32::consts::PI + 2.0) - 1.0;
         glam::Vec3::new(12.0 * (2.0 * s).sin(), 12.0 * s.sin(), 0.0)
     };
-    let c = centerlines(&shapes::tube(eight, |_| 1.0, 32, 400), &Options::default()).unwrap();
+    let c = centrelines(&shapes::tube(eight, |_| 1.0, 32, 400), &Options::default()).unwrap();
     assert!(c.warnings.iter().any(|w| w.contains("the surface passes through itself")), "{:?}", c.warnings);
     // One straight tube says nothing of it.
-    let c = centerlines(&shapes::straight_tube(1.0, 20.0), &Options::default()).unwrap();
+    let c = centrelines(&shapes::straight_tube(1.0, 20.0), &Options::default()).unwrap();
     assert!(c.warnings.is_empty(), "{:?}", c.warnings);
 }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use vena_anatomy::{Centerlines, EndKind, Options, centerlines};
+use vena_anatomy::{Centrelines, EndKind, Options, centrelines};
 use vena_mesh::Mesh;
 
 fn corpus() -> PathBuf {
@@ -76,7 +76,7 @@ fn winding(mesh: &Mesh, p: Vec3) -> f64 {
     total / (4.0 * std::f64::consts::PI)
 }
 
-fn check_against_surface(mesh: &Mesh, c: &Centerlines, margin: f32, at_least: usize) {
+fn check_against_surface(mesh: &Mesh, c: &Centrelines, margin: f32, at_least: usize) {
     let ends: Vec<(Vec3, f32)> = c.ends.iter().map(|e| (Vec3::from(e.position), e.radius)).collect();
     let mut checked = 0;
     for b in &c.branches {
@@ -94,9 +94,9 @@ fn check_against_surface(mesh: &Mesh, c: &Centerlines, margin: f32, at_least: us
     assert!(checked >= at_least, "only {checked} points away from the ends");
 }
 
-fn check_real(rel: &str, ends: usize, margin: f32, at_least: usize) -> Centerlines {
+fn check_real(rel: &str, ends: usize, margin: f32, at_least: usize) -> Centrelines {
     let mesh = load(rel);
-    let c = centerlines(&mesh, &Options::default()).unwrap();
+    let c = centrelines(&mesh, &Options::default()).unwrap();
     assert_eq!(c.ends.len(), ends, "{rel}: ends {:?}", c.ends);
     assert!(c.ends.iter().all(|e| e.kind == EndKind::Open));
     // Three open ends make a tree of three branches around one bifurcation.
@@ -127,7 +127,7 @@ fn clipped_stl() {
 #[test]
 fn given_ends_snap_to_openings_and_surface() {
     let mesh = load("vascular/aneurisk_C0015_ica_vampy.vtp");
-    let auto = centerlines(&mesh, &Options::default()).unwrap();
+    let auto = centrelines(&mesh, &Options::default()).unwrap();
     // Two openings given a little off their centres, and the source named by the second.
     let near = |e: &vena_anatomy::End| (Vec3::from(e.position) + Vec3::splat(0.2)).to_array();
     let options = Options {
@@ -135,7 +135,7 @@ fn given_ends_snap_to_openings_and_surface() {
         source: Some(auto.ends[1].position),
         ..Options::default()
     };
-    let c = centerlines(&mesh, &options).unwrap();
+    let c = centrelines(&mesh, &options).unwrap();
     assert_eq!(c.ends.len(), 2);
     assert_eq!(c.ends[0], auto.ends[0]);
     assert_eq!(c.source, 1);
@@ -146,7 +146,7 @@ fn given_ends_snap_to_openings_and_surface() {
 #[test]
 fn closed_sample_ends_at_its_eleven_vessel_tips() {
     let mesh = vena_mesh::samples::neck_veins();
-    let c = centerlines(&mesh, &Options::default()).unwrap();
+    let c = centrelines(&mesh, &Options::default()).unwrap();
     // Ten veins end at the top or the sides (five each side) and the superior vena cava at the bottom.
     assert_eq!(c.ends.len(), 11, "{:?}", c.ends.iter().map(|e| e.position).collect::<Vec<_>>());
     assert!(c.ends.iter().all(|e| e.kind == EndKind::Tip));
@@ -173,7 +173,7 @@ fn quirk_corpus_fails_cleanly() {
     let mut answered = 0;
     for f in &files {
         let Ok(mesh) = vena_mesh::load(f) else { continue };
-        match centerlines(&mesh, &Options::default()) {
+        match centrelines(&mesh, &Options::default()) {
             Ok(c) => {
                 answered += 1;
                 assert!(c.branches.iter().all(|b| b.points.iter().flatten().all(|x| x.is_finite())), "{}", f.display());

@@ -22,13 +22,13 @@ impl VenaApp {
             && let Some(model) = self.models.shown()
             && matches!(self.anatomy.of(model.shape), Known::No)
         {
-            self.compute_centerlines(ctx);
+            self.compute_centrelines(ctx);
         }
         self.colouring.choose(on.then_some(ColourSource::Computed(SurfaceField::Branch)));
     }
 
     /// Starts computing the centrelines of the model on screen.
-    pub(crate) fn compute_centerlines(&mut self, ctx: &egui::Context) {
+    pub(crate) fn compute_centrelines(&mut self, ctx: &egui::Context) {
         match self.models.shown() {
             Some(model) => self.anatomy.compute(model, ctx),
             None => self.errors.push("Open a model first: there is nothing to find centrelines in.".to_owned()),
@@ -64,7 +64,7 @@ impl VenaApp {
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
                 if panel == crate::panels::PanelId::Branches && self.anatomy.result.is_none() {
-                    self.compute_centerlines(ctx);
+                    self.compute_centrelines(ctx);
                 }
                 self.set_panel_open(panel, true);
             }
@@ -126,11 +126,11 @@ impl VenaApp {
                     self.models.cancel();
                 }
             }
-            Action::Centerlines => match &self.anatomy.result {
+            Action::Centrelines => match &self.anatomy.result {
                 Some(r) if self.models.shown().is_some_and(|m| m.shape == r.shape) => {
                     self.anatomy.show = !self.anatomy.show;
                 }
-                _ => self.compute_centerlines(ctx),
+                _ => self.compute_centrelines(ctx),
             },
             Action::BranchColours => self.colour_by_branch(!self.coloured_by_branch(), ctx),
             Action::GroupsPanel => self.groups.open = !self.groups.open,
@@ -150,9 +150,9 @@ impl VenaApp {
                     self.clipping.open = true;
                 }
             }
-            Action::CenterlineMarks => {
+            Action::CentrelineMarks => {
                 if self.anatomy.result.is_none() {
-                    self.compute_centerlines(ctx);
+                    self.compute_centrelines(ctx);
                 }
                 self.anatomy.marks = !self.anatomy.marks;
             }
@@ -166,7 +166,7 @@ impl VenaApp {
             }
             Action::BranchList => {
                 if self.anatomy.result.is_none() {
-                    self.compute_centerlines(ctx);
+                    self.compute_centrelines(ctx);
                 }
                 self.anatomy.list_open = !self.anatomy.list_open;
             }
@@ -313,7 +313,7 @@ impl VenaApp {
         if !base.oriented {
             return;
         }
-        let centerlines = if wanted == Grouping::Branches {
+        let centrelines = if wanted == Grouping::Branches {
             let shown = self.models.shown().map_or(base.shape, |m| m.shape);
             let known = match self.anatomy.of(shown) {
                 Known::No => self.anatomy.of(base.shape),
@@ -338,7 +338,7 @@ impl VenaApp {
             None
         };
         self.groups.computing = false;
-        self.models.regroup(wanted, centerlines, self.gpu.as_ref(), ctx);
+        self.models.regroup(wanted, centrelines, self.gpu.as_ref(), ctx);
         self.groups.asked = Some(wanted);
     }
 }

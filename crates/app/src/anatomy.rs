@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
-use vena_anatomy::{Centerlines, EndKind, Node};
+use vena_anatomy::{Centrelines, EndKind, Node};
 use vena_render::OverlaySegment;
 
 use crate::loader::{Job, JobError, Model};
@@ -23,13 +23,13 @@ pub fn branch_colour(branch: usize) -> egui::Color32 {
 pub struct Computed {
     /// The shape of the model they were computed for (see [`Model::shape`]).
     pub shape: u64,
-    pub centerlines: Arc<Centerlines>,
+    pub centrelines: Arc<Centrelines>,
     pub seconds: f32,
 }
 
 /// What is known of one model's centrelines.
 pub enum Known {
-    Done(Arc<Centerlines>),
+    Done(Arc<Centrelines>),
     /// Being computed.
     Coming,
     No,
@@ -65,12 +65,12 @@ impl Anatomy {
                     }),
                     ..vena_anatomy::Options::default()
                 };
-                let centerlines = vena_anatomy::centerlines(&mesh, &options).map_err(|e| match e {
+                let centrelines = vena_anatomy::centrelines(&mesh, &options).map_err(|e| match e {
                     vena_anatomy::AnatomyError::Cancelled => JobError::Cancelled,
                     e => JobError::within(e, "No centrelines: ", "."),
                 })?;
                 let seconds = started.elapsed().as_secs_f32();
-                Ok(Computed { shape, centerlines: Arc::new(centerlines), seconds })
+                Ok(Computed { shape, centrelines: Arc::new(centrelines), seconds })
             }),
         ));
     }
@@ -99,7 +99,7 @@ impl Anatomy {
     /// The centrelines of the models of `shape`, as far as they are known.
     pub fn of(&self, shape: u64) -> Known {
         match (&self.result, &self.job) {
-            (Some(r), _) if r.shape == shape => Known::Done(r.centerlines.clone()),
+            (Some(r), _) if r.shape == shape => Known::Done(r.centrelines.clone()),
             (_, Some((g, _))) if *g == shape => Known::Coming,
             _ => Known::No,
         }
@@ -111,7 +111,7 @@ impl Anatomy {
         self.job = None;
         match outcome {
             Ok(computed) => {
-                let c = &computed.centerlines;
+                let c = &computed.centrelines;
                 let mut events = vec![Event::Notice(format!(
                     "Centrelines: {} ends, {} branches, {} bifurcations ({:.2} s)",
                     c.ends.len(),
@@ -134,7 +134,7 @@ impl Anatomy {
     /// in one eye only.
     pub fn overlay(&self, by_branch: bool, ppp: f32, out: &mut Vec<OverlaySegment>) {
         let Some(result) = &self.result else { return };
-        let c = &result.centerlines;
+        let c = &result.centrelines;
         if self.show {
             for (b, branch) in c.branches.iter().enumerate() {
                 let colour = if by_branch { egui::Color32::WHITE } else { branch_colour(b) };
@@ -172,7 +172,7 @@ impl Anatomy {
         if !self.show && !self.marks {
             return;
         }
-        let c = &result.centerlines;
+        let c = &result.centrelines;
         let aspect = rect.width().max(1.0) / rect.height().max(1.0);
         let to_screen = |p: [f32; 3]| {
             let ndc = scene.project(Vec3::from(p), aspect);
@@ -270,7 +270,7 @@ impl Anatomy {
     /// The branches and bifurcations with their measurements.
     pub fn list_contents(&mut self, ui: &mut egui::Ui) {
         let Some(result) = &self.result else { return };
-        let c = result.centerlines.clone();
+        let c = result.centrelines.clone();
         ui.label(format!(
             "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in the model's units.",
             c.ends.len(),

@@ -282,13 +282,13 @@ impl Annotations {
         (1..).map(|n| format!("{prefix}{n}")).find(|s| !used(s)).unwrap_or_default()
     }
 
-    /// A click at `at` in the view with the current tool; `centerlines` give diameters their plane.
+    /// A click at `at` in the view with the current tool; `centrelines` give diameters their plane.
     pub fn click(
         &mut self,
         scene: &Scene,
         rect: egui::Rect,
         at: egui::Pos2,
-        centerlines: Option<Arc<vena_anatomy::Centerlines>>,
+        centrelines: Option<Arc<vena_anatomy::Centrelines>>,
         ctx: &egui::Context,
     ) -> Option<String> {
         if self.tool == Tool::Look {
@@ -357,7 +357,7 @@ impl Annotations {
                         return Ok((m, path.points));
                     }
                     let p = at(points[0]);
-                    let axis = centerlines.as_ref().and_then(|c| c.tangent_near(p.point)).map(|(tangent, _)| tangent);
+                    let axis = centrelines.as_ref().and_then(|c| c.tangent_near(p.point)).map(|(tangent, _)| tangent);
                     let section = vena_measure::diameter_section(&surface, p, axis).map_err(fail)?;
                     let mut m = measurement(MeasurementKind::Diameter, label, section.diameter, "mm", &points);
                     m.comment = format!(

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use vena_anatomy::field::ColourSource;
-use vena_render::{ColorBy, ColorMap, GpuContext};
+use vena_render::{ColourBy, ColourMap, GpuContext};
 
 use crate::anatomy::Known;
 use crate::loader::{Job, JobError, Model};
@@ -19,7 +19,7 @@ pub struct Applied {
     pub values: Arc<Vec<f32>>,
     /// Whether the values are labels.
     pub labels: bool,
-    pub color_by: ColorBy,
+    pub colour_by: ColourBy,
     /// The least and greatest value.
     pub full: [f32; 2],
 }
@@ -32,7 +32,7 @@ pub struct Colouring {
     /// The field chosen (None: the material colour).
     pub field: Option<ColourSource>,
     /// The map chosen (None: the field's default).
-    pub map: Option<ColorMap>,
+    pub map: Option<ColourMap>,
     job: Option<(u64, ColourSource, ValuesJob)>,
     pub applied: Option<Applied>,
     /// A field that failed on a model is not tried again on it.
@@ -53,12 +53,12 @@ impl Colouring {
         }
     }
 
-    pub fn set_map(&mut self, map: Option<ColorMap>) {
+    pub fn set_map(&mut self, map: Option<ColourMap>) {
         self.map = map;
         if let Some(a) = &mut self.applied
-            && let Some((color_by, _)) = ColorBy::automatic(&a.values, a.labels, map)
+            && let Some((colour_by, _)) = ColourBy::automatic(&a.values, a.labels, map)
         {
-            a.color_by = color_by;
+            a.colour_by = colour_by;
         }
     }
 
@@ -79,13 +79,13 @@ impl Colouring {
 
     /// Once a frame: starts the field's computation for the model on screen when it has not got
     /// it, attaches finished values to the model's GPU buffers (again, if they were uploaded anew).
-    /// `centerlines`: what the Anatomy menu knows of the shown model's centrelines, so that the
+    /// `centrelines`: what the Anatomy menu knows of the shown model's centrelines, so that the
     /// vessel fields do not compute them twice.
     pub fn update(
         &mut self,
         shown: Option<&mut Model>,
         gpu: Option<&GpuContext>,
-        centerlines: impl FnOnce(u64) -> Known,
+        centrelines: impl FnOnce(u64) -> Known,
         ctx: &egui::Context,
     ) -> Vec<Event> {
         let mut events = Vec::new();
@@ -96,10 +96,10 @@ impl Colouring {
             let (generation, f) = (*generation, f.clone());
             self.job = None;
             match result {
-                Ok((values, labels)) => match ColorBy::automatic(&values, labels, self.map) {
-                    Some((color_by, full)) => {
+                Ok((values, labels)) => match ColourBy::automatic(&values, labels, self.map) {
+                    Some((colour_by, full)) => {
                         self.applied =
-                            Some(Applied { generation, field: f, values: Arc::new(values), labels, color_by, full })
+                            Some(Applied { generation, field: f, values: Arc::new(values), labels, colour_by, full })
                     }
                     None => {
                         events.push(Event::Error(format!("The model has no value of {} anywhere.", f.label())));
@@ -115,7 +115,7 @@ impl Colouring {
         }
         let current = self.applied.as_ref().is_some_and(|a| a.generation == model.generation && a.field == field);
         let running = self.job.as_ref().is_some_and(|(g, f, _)| *g == model.generation && *f == field);
-        let known = if field.needs_centerlines() { centerlines(model.shape) } else { Known::No };
+        let known = if field.needs_centrelines() { centrelines(model.shape) } else { Known::No };
         let waiting = matches!(known, Known::Coming);
         if !current && !running && !waiting && self.failed != Some((model.generation, field.clone())) {
             let known = match known {
@@ -152,11 +152,11 @@ impl Colouring {
     }
 
     /// How the model with `generation` is coloured now, if it is.
-    pub fn color_by(&self, generation: u64) -> Option<ColorBy> {
+    pub fn colour_by(&self, generation: u64) -> Option<ColourBy> {
         self.applied
             .as_ref()
             .filter(|a| a.generation == generation && Some(&a.field) == self.field.as_ref())
-            .map(|a| a.color_by)
+            .map(|a| a.colour_by)
     }
 
     /// The legend, at the top left of `rect` (clear of the pads and the notices).
@@ -172,7 +172,7 @@ impl Colouring {
         let origin = rect.left_top() + egui::vec2(20.0, 34.0);
         let frame = egui::Rect::from_min_size(origin - egui::vec2(8.0, 22.0), egui::vec2(w + 16.0, 72.0));
         painter.rect_filled(frame, 4.0, egui::Color32::from_black_alpha(170));
-        let said = vena_render::legend::Legend::of(&a.field.label(), a.color_by, a.full);
+        let said = vena_render::legend::Legend::of(&a.field.label(), a.colour_by, a.full);
         painter.text(origin - egui::vec2(0.0, 4.0), egui::Align2::LEFT_BOTTOM, &said.title, font.clone(), white);
         let below = origin + egui::vec2(0.0, h + 3.0);
         match &said.bar {

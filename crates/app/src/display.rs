@@ -131,9 +131,9 @@ fn colour_edit(ui: &mut egui::Ui, label: &str, colour: &mut Srgb) {
 
 /// Model and background colours.
 pub fn colour_menu(ui: &mut egui::Ui, options: &mut RenderOptions) {
-    colour_edit(ui, "Model", &mut options.material.color);
+    colour_edit(ui, "Model", &mut options.material.colour);
     if ui.button("Blood red (default)").clicked() {
-        options.material.color = vena_render::Material::default().color;
+        options.material.colour = vena_render::Material::default().colour;
     }
     ui.separator();
     let mut gradient = matches!(options.background, Background::Gradient { .. });
@@ -155,6 +155,6 @@ pub fn colour_menu(ui: &mut egui::Ui, options: &mut RenderOptions) {
         options.background = Background::default();
     }
     ui.separator();
-    colour_edit(ui, "Wireframe", &mut options.wireframe_color);
-    ui.checkbox(&mut options.material.vertex_colors, "Use the file's vertex colours");
+    colour_edit(ui, "Wireframe", &mut options.wireframe_colour);
+    ui.checkbox(&mut options.material.vertex_colours, "Use the file's vertex colours");
 }

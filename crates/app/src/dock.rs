@@ -29,7 +29,7 @@ impl VenaApp {
 
     fn panel_contents(&mut self, panel: PanelId, ui: &mut egui::Ui) {
         match panel {
-            PanelId::Groups => self.groups.contents(ui, self.settings.render.material.color),
+            PanelId::Groups => self.groups.contents(ui, self.settings.render.material.colour),
             PanelId::Clipping => self.clipping.contents(ui, self.scene.as_ref()),
             PanelId::Annotations => self.annotations_panel(ui),
             PanelId::Cases => self.cases_panel(ui),

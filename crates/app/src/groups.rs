@@ -5,7 +5,7 @@
 //! the groups come from (the file, the connected parts, the branches) is chosen here too, and the
 //! app regroups the model to follow (`VenaApp::follow_grouping`, below).
 
-use vena_render::{GroupStyle, Srgb, own_group_color};
+use vena_render::{GroupStyle, Srgb, own_group_colour};
 
 use crate::loader::{Grouping, Model};
 
@@ -14,7 +14,7 @@ use crate::loader::{Grouping, Model};
 pub struct Choice {
     pub visible: bool,
     /// A colour the user picked for it.
-    pub color: Option<Srgb>,
+    pub colour: Option<Srgb>,
     pub opacity: f32,
 }
 
@@ -24,7 +24,7 @@ pub struct Groups {
     /// The names of the groups the choices are for, and their triangle counts.
     names: Vec<(String, usize)>,
     /// The colours the file gives its groups (a segmentation's segment colours).
-    file_colors: Vec<Option<[f32; 3]>>,
+    file_colours: Vec<Option<[f32; 3]>>,
     pub choices: Vec<Choice>,
     /// Each group in its own colour (where none was picked for it).
     pub by_group: bool,
@@ -54,8 +54,8 @@ impl Groups {
             return;
         }
         self.names = model.mesh.groups.iter().map(|g| (g.name.clone(), g.len())).collect();
-        self.file_colors = model.mesh.groups.iter().map(|g| g.color).collect();
-        self.choices = vec![Choice { visible: true, color: None, opacity: 1.0 }; self.names.len()];
+        self.file_colours = model.mesh.groups.iter().map(|g| g.colour).collect();
+        self.choices = vec![Choice { visible: true, colour: None, opacity: 1.0 }; self.names.len()];
         // The sample's vessels, a segmentation's labels and groups made from parts or branches
         // are told apart by colour from the start.
         let labels = model.path.as_deref().is_some_and(vena_volume::is_volume);
@@ -71,7 +71,7 @@ impl Groups {
 
     /// What the renderer draws each group with (empty: every group as usual).
     pub fn styles(&self) -> Vec<GroupStyle> {
-        let plain = self.choices.iter().all(|c| c.visible && c.color.is_none() && c.opacity >= 1.0);
+        let plain = self.choices.iter().all(|c| c.visible && c.colour.is_none() && c.opacity >= 1.0);
         if plain && !self.by_group {
             return Vec::new();
         }
@@ -80,7 +80,7 @@ impl Groups {
             .enumerate()
             .map(|(k, c)| GroupStyle {
                 visible: c.visible,
-                color: c.color.or(self.by_group.then(|| self.automatic(k))),
+                colour: c.colour.or(self.by_group.then(|| self.automatic(k))),
                 opacity: c.opacity,
             })
             .collect()
@@ -106,12 +106,12 @@ impl Groups {
     }
 
     fn colour_of(&self, k: usize) -> Option<Srgb> {
-        self.choices[k].color.or(self.by_group.then(|| self.automatic(k)))
+        self.choices[k].colour.or(self.by_group.then(|| self.automatic(k)))
     }
 
     /// A group's own colour: the file's, else the categorical palette's.
     fn automatic(&self, k: usize) -> Srgb {
-        own_group_color(self.file_colors.get(k).copied().flatten(), k)
+        own_group_colour(self.file_colours.get(k).copied().flatten(), k)
     }
 
     /// The panel; `model` is the colour of groups without one of their own.
@@ -148,12 +148,12 @@ impl Groups {
                     ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
                     let mut rgb = self.colour_of(k).unwrap_or(model).0;
                     if ui.color_edit_button_srgb(&mut rgb).changed() {
-                        self.choices[k].color = Some(Srgb(rgb));
+                        self.choices[k].colour = Some(Srgb(rgb));
                     }
-                    if self.choices[k].color.is_some()
+                    if self.choices[k].colour.is_some()
                         && ui.small_button("×").on_hover_text("Back to the automatic colour").clicked()
                     {
-                        self.choices[k].color = None;
+                        self.choices[k].colour = None;
                     }
                     ui.add(egui::DragValue::new(&mut self.choices[k].opacity).range(0.0..=1.0).speed(0.01))
                         .on_hover_text("Opacity: 1 opaque, less to see through it");

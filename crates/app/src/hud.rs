@@ -166,12 +166,12 @@ pub fn paint(painter: &egui::Painter, pads: &[Pad; 2], active: Option<(usize, Pa
 
 /// A semi-transparent arrow from `from` along `v`.
 fn arrow(painter: &egui::Painter, from: Pos2, v: Vec2) {
-    let color = Color32::from_rgba_unmultiplied(255, 230, 120, 150);
+    let colour = Color32::from_rgba_unmultiplied(255, 230, 120, 150);
     let tip = from + v;
     let head = v.normalized() * v.length().clamp(8.0, 16.0);
     let side = Vec2::new(-head.y, head.x) * 0.55;
-    painter.line_segment([from, tip - head * 0.6], Stroke::new(5.0, color));
-    painter.add(Shape::convex_polygon(vec![tip, tip - head + side, tip - head - side], color, Stroke::NONE));
+    painter.line_segment([from, tip - head * 0.6], Stroke::new(5.0, colour));
+    painter.add(Shape::convex_polygon(vec![tip, tip - head + side, tip - head - side], colour, Stroke::NONE));
 }
 
 #[cfg(test)]

@@ -398,7 +398,7 @@ pub fn subdivide(
 pub fn regroup(
     model: &Model,
     to: Grouping,
-    centerlines: Option<Arc<vena_anatomy::Centerlines>>,
+    centrelines: Option<Arc<vena_anatomy::Centrelines>>,
     gpu: Option<GpuContext>,
     repaint: egui::Context,
 ) -> LoadJob {
@@ -415,7 +415,7 @@ pub fn regroup(
             (to, before) => {
                 let labels = match to {
                     Grouping::Branches => {
-                        let c = centerlines.ok_or_else(|| JobError::failed("No centrelines to group by."))?;
+                        let c = centrelines.ok_or_else(|| JobError::failed("No centrelines to group by."))?;
                         progress.report("Finding each triangle's branch", 0.1);
                         vena_anatomy::branch_labels(&c.triangle_branches(&mesh))
                     }

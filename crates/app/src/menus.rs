@@ -136,7 +136,7 @@ impl VenaApp {
                 self.push(Action::ColourMap(None));
                 ui.close();
             }
-            for m in vena_render::ColorMap::ALL {
+            for m in vena_render::ColourMap::ALL {
                 if ui.radio(self.colouring.map == Some(m), m.name()).clicked() {
                     self.push(Action::ColourMap(Some(m)));
                     ui.close();
@@ -247,7 +247,7 @@ impl VenaApp {
             _ => false,
         };
         if ui.button("Compute the centrelines").clicked() {
-            self.compute_centerlines(ctx);
+            self.compute_centrelines(ctx);
             ui.close();
         }
         if !current && self.anatomy.result.is_some() {
@@ -257,9 +257,9 @@ impl VenaApp {
         let shortcut_of = |a: Action| shortcut_text(a);
         ui.add_enabled_ui(self.anatomy.result.is_some(), |ui| {
             let hint = |a: Action| format!("{}  ({})", a.label(), shortcut_of(a));
-            ui.checkbox(&mut self.anatomy.show, "Show the centrelines").on_hover_text(hint(Action::Centerlines));
+            ui.checkbox(&mut self.anatomy.show, "Show the centrelines").on_hover_text(hint(Action::Centrelines));
             ui.checkbox(&mut self.anatomy.marks, "Mark the ends and bifurcations")
-                .on_hover_text(hint(Action::CenterlineMarks));
+                .on_hover_text(hint(Action::CentrelineMarks));
             let mut by_branch = self.coloured_by_branch();
             if ui
                 .checkbox(&mut by_branch, "Colour the surface by branch")

@@ -185,12 +185,12 @@ impl Models {
         self.level = 0;
     }
 
-    /// Takes the groups of the model as loaded from `to` (branches need `centerlines`), in a
+    /// Takes the groups of the model as loaded from `to` (branches need `centrelines`), in a
     /// worker; its subdivided levels are made again from it, up to the one shown.
     pub fn regroup(
         &mut self,
         to: Grouping,
-        centerlines: Option<std::sync::Arc<vena_anatomy::Centerlines>>,
+        centrelines: Option<std::sync::Arc<vena_anatomy::Centrelines>>,
         gpu: Option<&GpuContext>,
         ctx: &egui::Context,
     ) {
@@ -202,7 +202,7 @@ impl Models {
             }
             return;
         }
-        let job = loader::regroup(base, to, centerlines, gpu.cloned(), ctx.clone());
+        let job = loader::regroup(base, to, centrelines, gpu.cloned(), ctx.clone());
         if let Some((_, _, old)) = self.regroup.replace((base.generation, to, job)) {
             old.cancel();
         }

@@ -30,7 +30,7 @@ impl VenaApp {
     /// value, group styles and clipping plane (the saved picture uses the same).
     pub(crate) fn frame_options(&self, scene: &Scene, model: &crate::loader::Model) -> RenderOptions {
         let mut options = view_options(&self.settings, scene, self.view_corner);
-        options.color_by = self.colouring.color_by(model.generation);
+        options.colour_by = self.colouring.colour_by(model.generation);
         options.groups = self.groups.styles();
         options.clip = self.clipping.plane(&model.bounds);
         options
@@ -79,7 +79,7 @@ impl VenaApp {
                 let mut options = self.frame_options(scene, model);
                 // In stereo the lines and marks are drawn in each eye, at their depth.
                 if self.settings.stereo.on {
-                    let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
+                    let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
                     let mut overlay = Vec::new();
                     self.anatomy.overlay(by_branch, ppp, &mut overlay);
                     self.annotations.overlay(ppp, &mut overlay);
@@ -101,11 +101,11 @@ impl VenaApp {
                 // In stereo the renderer draws the lines and marks in each eye (their labels,
                 // drawn once, would stand at the screen in one place for both eyes: left out).
                 if !self.settings.stereo.on {
-                    let by_branch = options.color_by.is_some_and(|c| c.map == vena_render::ColorMap::Categorical);
+                    let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
                     self.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
                     self.annotations.paint(&painter, rect, scene);
                 }
-                if options.color_by.is_some() {
+                if options.colour_by.is_some() {
                     self.colouring.legend(&painter, rect, model.generation);
                 } else {
                     self.groups.key(&painter, rect);
@@ -174,11 +174,11 @@ impl VenaApp {
             return None;
         }
         let p = response.interact_pointer_pos().filter(|_| response.clicked()).filter(|&p| !on_pad(p))?;
-        let centerlines = self.models.shown().and_then(|m| match self.anatomy.of(m.shape) {
+        let centrelines = self.models.shown().and_then(|m| match self.anatomy.of(m.shape) {
             crate::anatomy::Known::Done(c) => Some(c),
             _ => None,
         });
-        self.annotations.click(scene, rect, p, centerlines, ui.ctx())
+        self.annotations.click(scene, rect, p, centrelines, ui.ctx())
     }
 }
 

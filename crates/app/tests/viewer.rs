@@ -723,7 +723,7 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     h.key_press(Key::B);
     h.step();
     let generation = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.color_by(generation).is_some());
+    wait_until(&mut h, |app| app.colouring.colour_by(generation).is_some());
     let (coloured, _) = view_pixels(&mut h);
     let bluish =
         |img: &image::RgbaImage| img.pixels().filter(|p| u16::from(p[2]) > u16::from(p[0]) + 40 && p[2] > 90).count();
@@ -783,7 +783,7 @@ fn colour_by_key_colours_the_surface_and_follows_the_level() {
     }
     assert_eq!(h.state().colouring.field, Some(ColourSource::Computed(SurfaceField::Radius)));
     let generation = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.color_by(generation).is_some());
+    wait_until(&mut h, |app| app.colouring.colour_by(generation).is_some());
     let (coloured, _) = view_pixels(&mut h);
     assert_ne!(plain, coloured);
     let greenish = coloured.pixels().filter(|p| u16::from(p[1]) > u16::from(p[0]) + 30).count();
@@ -792,7 +792,7 @@ fn colour_by_key_colours_the_surface_and_follows_the_level() {
     h.key_press(Key::Plus);
     wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
     let level = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.color_by(level).is_some());
+    wait_until(&mut h, |app| app.colouring.colour_by(level).is_some());
     // V past the last field turns colouring off.
     h.key_press(Key::V);
     h.key_press(Key::V);
@@ -808,7 +808,7 @@ fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() 
     assert_eq!(h.state().groups.count(), 13, "the sample's 13 vessels");
     assert!(h.state().groups.by_group, "each vessel in its own colour");
     let styles = h.state().groups.styles();
-    let mut colours: Vec<_> = styles.iter().map(|s| s.color.unwrap().0).collect();
+    let mut colours: Vec<_> = styles.iter().map(|s| s.colour.unwrap().0).collect();
     colours.sort();
     colours.dedup();
     assert_eq!(colours.len(), 13, "13 distinct colours");

@@ -10,7 +10,7 @@ use crate::warning::Warning;
 ///
 /// Invariants kept by every reader and operation in this crate:
 /// - every index in `triangles` is `< positions.len()`, and every position is finite;
-/// - `normals` and `colors`, when present, have one entry per position;
+/// - `normals` and `colours`, when present, have one entry per position;
 /// - `groups` are non-empty, contiguous, in order and together cover `0..triangles.len()`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
@@ -19,7 +19,7 @@ pub struct Mesh {
     /// Per-vertex unit normals (or zero where undefined, e.g. isolated vertices).
     pub normals: Option<Vec<[f32; 3]>>,
     /// Per-vertex linear RGB in 0..=1, when the file carries vertex colours.
-    pub colors: Option<Vec<[f32; 3]>>,
+    pub colours: Option<Vec<[f32; 3]>>,
     pub groups: Vec<Group>,
     /// The file's values per vertex (simulation results, wall thickness, labels), in file order.
     pub point_data: Vec<PointArray>,
@@ -65,13 +65,13 @@ pub struct Group {
     /// The OBJ material (`usemtl`) the group's faces use, if any.
     pub material: Option<String>,
     /// The material's diffuse colour (`Kd` in the .mtl), when it could be read.
-    pub color: Option<[f32; 3]>,
+    pub colour: Option<[f32; 3]>,
     pub triangles: Range<u32>,
 }
 
 impl Group {
     pub fn new(name: impl Into<String>, triangles: Range<u32>) -> Self {
-        Self { name: name.into(), material: None, color: None, triangles }
+        Self { name: name.into(), material: None, colour: None, triangles }
     }
 
     pub fn len(&self) -> usize {
@@ -184,7 +184,7 @@ impl Mesh {
             ));
         }
         if let Some(bad) =
-            self.colors.as_ref().and_then(|c| c.iter().position(|c| !c.iter().all(|x| (0.0..=1.0).contains(x))))
+            self.colours.as_ref().and_then(|c| c.iter().position(|c| !c.iter().all(|x| (0.0..=1.0).contains(x))))
         {
             return Err(format!("vertex {bad} has a colour component that is not a number from 0 to 1"));
         }
@@ -209,7 +209,7 @@ impl Mesh {
                 ));
             }
         }
-        for (what, attr) in [("normals", &self.normals), ("colors", &self.colors)] {
+        for (what, attr) in [("normals", &self.normals), ("colors", &self.colours)] {
             if let Some(a) = attr
                 && a.len() != n
             {

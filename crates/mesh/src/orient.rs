@@ -116,7 +116,7 @@ pub fn orient_loaded_with(
         normals: Some(compute_normals(&mesh.positions, &triangles)),
         positions: mesh.positions.clone(),
         triangles,
-        colors: mesh.colors.clone(),
+        colours: mesh.colours.clone(),
         groups: mesh.groups.clone(),
         point_data: mesh.point_data.clone(),
         cell_data: mesh.cell_data.clone(),

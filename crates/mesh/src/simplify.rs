@@ -64,7 +64,7 @@ pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
             groups.push(Group { triangles: first..end, ..g.clone() });
         }
     }
-    let colors = mesh.colors.as_ref().map(|c| {
+    let colours = mesh.colours.as_ref().map(|c| {
         let mut out = vec![[0.0f32; 3]; positions.len()];
         let mut n = vec![0u32; positions.len()];
         for (i, col) in c.iter().enumerate() {
@@ -76,7 +76,7 @@ pub fn cluster(mesh: &Mesh, target: usize) -> Mesh {
         out
     });
     let normals = compute_normals(&positions, &triangles);
-    Mesh { positions, triangles, normals: Some(normals), colors, groups, ..Mesh::default() }
+    Mesh { positions, triangles, normals: Some(normals), colours, groups, ..Mesh::default() }
 }
 
 /// Each vertex's cell in a grid of `cells` (at most 2²⁴ of them): a dense table from cell to new

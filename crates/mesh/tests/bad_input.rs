@@ -324,16 +324,16 @@ fn non_finite_vertex_colours_become_white_with_a_warning_in_every_reader() {
     for (name, text) in [("nan.ply", ply), ("nan.vtk", vtk)] {
         let m = common::load(&write(dir.path(), name, text));
         assert_eq!(m.validate(), Ok(()), "{name}");
-        let colors = m.colors.as_ref().unwrap_or_else(|| panic!("{name}: colours kept"));
-        assert_eq!(colors[0], [1.0, 0.5, 0.5], "{name}: the NaN component becomes white");
-        assert_eq!(colors[1], [0.25, 1.0, 0.5], "{name}: so does the infinite one");
-        assert!((colors[2][2] - 0.3).abs() < 1e-6, "{name}: the others are kept");
+        let colours = m.colours.as_ref().unwrap_or_else(|| panic!("{name}: colours kept"));
+        assert_eq!(colours[0], [1.0, 0.5, 0.5], "{name}: the NaN component becomes white");
+        assert_eq!(colours[1], [0.25, 1.0, 0.5], "{name}: so does the infinite one");
+        assert!((colours[2][2] - 0.3).abs() < 1e-6, "{name}: the others are kept");
         let w = m.warnings.iter().find(|w| w.kind == "non-finite-color").unwrap_or_else(|| panic!("{name}: warned"));
         assert_eq!(w.count, 2, "{name}");
     }
     // And the check that every reader's output passes says so when it does not.
     let mut bad = common::load(&write(dir.path(), "ok.ply", ply));
-    bad.colors.as_mut().unwrap()[2][0] = f32::NAN;
+    bad.colours.as_mut().unwrap()[2][0] = f32::NAN;
     assert!(bad.validate().unwrap_err().contains("colour"), "validate() checks colours");
 }
 

@@ -169,10 +169,10 @@ fn warnings_name_what_was_skipped() {
     assert!(group_name.warnings.iter().any(|w| w.kind == "normal-index"));
 
     let nan = common::load(&common::corpus_file("quirks/trimesh/nancolor.obj"));
-    let colors = nan.colors.as_ref().expect("vertex colours kept");
-    assert!(colors.iter().flatten().all(|c| c.is_finite() && (0.0..=1.0).contains(c)));
-    assert_eq!(colors[6], [1.0, 1.0, 1.0], "the nan colour becomes white");
-    assert!((colors[0][0] - 0.5365).abs() < 1e-6);
+    let colours = nan.colours.as_ref().expect("vertex colours kept");
+    assert!(colours.iter().flatten().all(|c| c.is_finite() && (0.0..=1.0).contains(c)));
+    assert_eq!(colours[6], [1.0, 1.0, 1.0], "the nan colour becomes white");
+    assert!((colours[0][0] - 0.5365).abs() < 1e-6);
 
     let missing = common::load(&common::corpus_file("quirks/trimesh/jacked.obj"));
     assert!(missing.warnings.iter().any(|w| w.kind == "missing-mtl" && w.message.contains("nonexistent.mtl")));
@@ -183,7 +183,7 @@ fn materials_colour_their_groups() {
     let m = common::load(&common::corpus_file("quirks/assimp/regr01.obj"));
     let base = m.groups.iter().find(|g| g.name == "Base").expect("group Base");
     assert_eq!(base.material.as_deref(), Some("Base"));
-    assert_eq!(base.color, Some([0.2, 0.2, 0.2]));
+    assert_eq!(base.colour, Some([0.2, 0.2, 0.2]));
     let cube = common::load(&common::corpus_file("quirks/assimp/cube_usemtl.obj"));
     let names: Vec<&str> = cube.groups.iter().map(|g| g.name.as_str()).collect();
     assert_eq!(names, ["cube (mtl3)", "cube (mtl)", "cube (mtl2)"]);

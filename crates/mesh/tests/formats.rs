@@ -243,7 +243,7 @@ fn ply_extra_vertex_properties_are_kept_as_point_data() {
         let m = common::load_keep(&path);
         let names: Vec<&str> = m.point_data.iter().map(|a| a.name.as_str()).collect();
         assert_eq!(names, ["quality", "label"], "{name}: colours and alpha are not data");
-        assert!(m.colors.is_some(), "{name}");
+        assert!(m.colours.is_some(), "{name}");
         for (v, p) in m.positions.iter().enumerate() {
             let k = vertices.iter().position(|(q, _, _)| q == p).unwrap();
             assert_eq!(m.point_data[0].values[v], vertices[k].1, "{name}: quality of vertex {v}");

@@ -56,11 +56,11 @@ pub fn device_limits(adapter: &wgpu::Adapter) -> wgpu::Limits {
 
 /// Sample counts usable for both the colour and the depth target on `adapter`.
 fn sample_counts(adapter: &wgpu::Adapter) -> Vec<u32> {
-    let color = adapter.get_texture_format_features(crate::offscreen::COLOR_FORMAT).flags;
+    let colour = adapter.get_texture_format_features(crate::offscreen::COLOUR_FORMAT).flags;
     let depth = adapter.get_texture_format_features(crate::offscreen::DEPTH_FORMAT).flags;
     [1, 2, 4, 8, 16]
         .into_iter()
-        .filter(|&n| n == 1 || (color.sample_count_supported(n) && depth.sample_count_supported(n)))
+        .filter(|&n| n == 1 || (colour.sample_count_supported(n) && depth.sample_count_supported(n)))
         .collect()
 }
 

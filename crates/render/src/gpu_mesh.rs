@@ -14,7 +14,7 @@ pub struct GpuMesh {
     /// larger than the device allows in one buffer.
     chunks: Vec<Chunk>,
     pub index_count: u32,
-    pub has_colors: bool,
+    pub has_colours: bool,
     /// Whether [`GpuMesh::set_scalars`] gave it values to colour by.
     pub has_scalars: bool,
     /// Closed and outward facing, so back faces can be culled (set by the caller, who knows the
@@ -78,7 +78,7 @@ pub(crate) struct LevelBuffer {
 pub(crate) struct Chunk {
     pub positions: wgpu::Buffer,
     pub normals: wgpu::Buffer,
-    pub colors: wgpu::Buffer,
+    pub colours: wgpu::Buffer,
     pub indices: wgpu::Buffer,
     /// The value per vertex to colour by, once set.
     pub scalars: Option<wgpu::Buffer>,
@@ -199,7 +199,7 @@ impl GpuMesh {
 
     /// The bytes this mesh holds on the GPU, its wireframe's edges included.
     pub fn gpu_bytes(&self) -> u64 {
-        let chunks = self.chunks.iter().flat_map(|c| [&c.positions, &c.normals, &c.colors, &c.indices]);
+        let chunks = self.chunks.iter().flat_map(|c| [&c.positions, &c.normals, &c.colours, &c.indices]);
         let edges = self.edges.iter().flat_map(|e| e.pieces.iter().map(|p| &p.buffer));
         chunks.chain(edges).map(wgpu::Buffer::size).sum()
     }
@@ -249,7 +249,7 @@ impl GpuMesh {
                 &computed
             }
         };
-        let colors: Vec<[u8; 4]> = match &mesh.colors {
+        let colours: Vec<[u8; 4]> = match &mesh.colours {
             Some(c) => {
                 c.iter().map(|c| [c[0], c[1], c[2], 1.0].map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)).collect()
             }
@@ -257,27 +257,27 @@ impl GpuMesh {
         };
         let chunk = |positions: &[[f32; 3]],
                      normals: &[[f32; 3]],
-                     colors: &[[u8; 4]],
+                     colours: &[[u8; 4]],
                      triangles: &[[u32; 3]],
                      range: Range<usize>| {
             Chunk {
                 positions: buffer(ctx, "mesh positions", bytemuck::cast_slice(positions), wgpu::BufferUsages::VERTEX),
                 normals: buffer(ctx, "mesh normals", bytemuck::cast_slice(normals), wgpu::BufferUsages::VERTEX),
-                colors: buffer(ctx, "mesh colours", bytemuck::cast_slice(colors), wgpu::BufferUsages::VERTEX),
+                colours: buffer(ctx, "mesh colours", bytemuck::cast_slice(colours), wgpu::BufferUsages::VERTEX),
                 indices: buffer(ctx, "mesh indices", bytemuck::cast_slice(triangles), wgpu::BufferUsages::INDEX),
                 scalars: None,
                 triangles: range.start as u32..range.end as u32,
             }
         };
         let chunks = scoped(ctx, "uploading the model", || match &ranges {
-            None => vec![chunk(&mesh.positions, normals, &colors, &mesh.triangles[..], 0..mesh.triangles.len())],
+            None => vec![chunk(&mesh.positions, normals, &colours, &mesh.triangles[..], 0..mesh.triangles.len())],
             Some(ranges) => {
                 let mut slot = vec![u32::MAX; mesh.positions.len()];
                 ranges
                     .iter()
                     .map(|r| {
                         let (vertices, local) = localise(&mesh.triangles[r.clone()], &mut slot);
-                        let c: Vec<[u8; 4]> = vertices.iter().map(|&v| colors[v as usize]).collect();
+                        let c: Vec<[u8; 4]> = vertices.iter().map(|&v| colours[v as usize]).collect();
                         let pick = |a: &[[f32; 3]]| vertices.iter().map(|&v| a[v as usize]).collect::<Vec<_>>();
                         chunk(&pick(&mesh.positions), &pick(normals), &c, &local[..], r.clone())
                     })
@@ -289,7 +289,7 @@ impl GpuMesh {
         Ok(GpuMesh {
             chunks,
             index_count,
-            has_colors: mesh.colors.is_some(),
+            has_colours: mesh.colours.is_some(),
             has_scalars: false,
             closed: false,
             edges: None,
@@ -299,7 +299,7 @@ impl GpuMesh {
         })
     }
 
-    /// Sets the value per vertex that [`crate::ColorBy`] colours the surface by (NaN: no value).
+    /// Sets the value per vertex that [`crate::ColourBy`] colours the surface by (NaN: no value).
     /// Only a model in one chunk can be coloured; a larger one is refused with the reason.
     pub fn set_scalars(&mut self, ctx: &GpuContext, values: &[f32]) -> Result<(), RenderError> {
         let [chunk] = &mut self.chunks[..] else {

@@ -12,12 +12,12 @@ pub struct Uniforms {
     /// Inverse transpose of the model-view's upper 3×3, padded to 4×4.
     pub normal_matrix: [[f32; 4]; 4],
     /// Material colour, linear RGB; w unused.
-    pub color: [f32; 4],
+    pub colour: [f32; 4],
     /// View-space light position (w = 1) or direction towards the light (w = 0).
     pub light: [f32; 4],
     /// x ambient, y specular strength, z Phong exponent, w light intensity.
     pub params: [f32; 4],
-    pub wire_color: [f32; 4],
+    pub wire_colour: [f32; 4],
     /// Background: top and bottom colours, linear RGB.
     pub background_top: [f32; 4],
     pub background_bottom: [f32; 4],

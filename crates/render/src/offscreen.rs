@@ -4,7 +4,7 @@
 use crate::{GpuContext, RenderError};
 
 /// The colour format of every target: 8-bit sRGB, so shaders write linear light.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Where a pass stands in a picture drawn over several passes.
@@ -57,7 +57,7 @@ impl OffscreenTarget {
         };
         let resolved = texture(
             "resolved colour",
-            COLOR_FORMAT,
+            COLOUR_FORMAT,
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
@@ -66,7 +66,7 @@ impl OffscreenTarget {
             &[wgpu::TextureFormat::Rgba8Unorm],
         );
         let multisampled = (samples > 1).then(|| {
-            texture("multisampled colour", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
+            texture("multisampled colour", COLOUR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
                 .create_view(&Default::default())
         });
         let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT, &[]);

@@ -102,26 +102,29 @@ impl Srgb {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Material {
-    pub color: Srgb,
+    /// Settings written before the spelling was made one keep theirs (`color`).
+    #[serde(alias = "color")]
+    pub colour: Srgb,
     /// Ambient light as a fraction of the colour.
     pub ambient: f32,
     /// Strength of the highlight.
     pub specular: f32,
     /// Phong exponent (Blinn–Phong uses four times it, which gives a highlight of similar size).
     pub shininess: f32,
-    /// Use the file's vertex colours instead of `color` where it has them.
-    pub vertex_colors: bool,
+    /// Use the file's vertex colours instead of `colour` where it has them.
+    #[serde(alias = "vertex_colors")]
+    pub vertex_colours: bool,
 }
 
 impl Default for Material {
     /// Venous blood red, a little glossy like a wet vessel wall.
     fn default() -> Self {
         Material {
-            color: Srgb([0xa8, 0x1c, 0x1c]),
+            colour: Srgb([0xa8, 0x1c, 0x1c]),
             ambient: 0.18,
             specular: 0.45,
             shininess: 32.0,
-            vertex_colors: true,
+            vertex_colours: true,
         }
     }
 }
@@ -331,7 +334,7 @@ impl Stereo {
 /// the `colorous` crate), a diverging blue–red for signed data, greys, and a categorical palette
 /// for labels (the Okabe–Ito colours, integer values each their own colour).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum ColorMap {
+pub enum ColourMap {
     #[default]
     Viridis,
     Cividis,
@@ -356,59 +359,59 @@ pub const CATEGORICAL: [[u8; 3]; 8] = [
     [160, 160, 160],
 ];
 
-impl ColorMap {
-    pub const ALL: [ColorMap; 9] = [
-        ColorMap::Viridis,
-        ColorMap::Cividis,
-        ColorMap::Magma,
-        ColorMap::Inferno,
-        ColorMap::Plasma,
-        ColorMap::Turbo,
-        ColorMap::CoolWarm,
-        ColorMap::Greys,
-        ColorMap::Categorical,
+impl ColourMap {
+    pub const ALL: [ColourMap; 9] = [
+        ColourMap::Viridis,
+        ColourMap::Cividis,
+        ColourMap::Magma,
+        ColourMap::Inferno,
+        ColourMap::Plasma,
+        ColourMap::Turbo,
+        ColourMap::CoolWarm,
+        ColourMap::Greys,
+        ColourMap::Categorical,
     ];
 
     pub fn name(self) -> &'static str {
         match self {
-            ColorMap::Viridis => "viridis",
-            ColorMap::Cividis => "cividis",
-            ColorMap::Magma => "magma",
-            ColorMap::Inferno => "inferno",
-            ColorMap::Plasma => "plasma",
-            ColorMap::Turbo => "turbo",
-            ColorMap::CoolWarm => "coolwarm",
-            ColorMap::Greys => "greys",
-            ColorMap::Categorical => "categorical",
+            ColourMap::Viridis => "viridis",
+            ColourMap::Cividis => "cividis",
+            ColourMap::Magma => "magma",
+            ColourMap::Inferno => "inferno",
+            ColourMap::Plasma => "plasma",
+            ColourMap::Turbo => "turbo",
+            ColourMap::CoolWarm => "coolwarm",
+            ColourMap::Greys => "greys",
+            ColourMap::Categorical => "categorical",
         }
     }
 
-    pub fn parse(s: &str) -> Option<ColorMap> {
-        ColorMap::ALL.into_iter().find(|m| m.name().eq_ignore_ascii_case(s))
+    pub fn parse(s: &str) -> Option<ColourMap> {
+        ColourMap::ALL.into_iter().find(|m| m.name().eq_ignore_ascii_case(s))
     }
 
     /// The map as 256 sRGB colours, start to end; for the categorical map, entry `k` is the
     /// colour of the integer `k` (over the range -0.5 to 255.5, each integer mid-entry).
-    pub fn table(self) -> [[u8; 4]; COLORMAP_TEXELS] {
+    pub fn table(self) -> [[u8; 4]; COLOUR_MAP_TEXELS] {
         let gradient = match self {
-            ColorMap::Viridis => colorous::VIRIDIS,
-            ColorMap::Cividis => colorous::CIVIDIS,
-            ColorMap::Magma => colorous::MAGMA,
-            ColorMap::Inferno => colorous::INFERNO,
-            ColorMap::Plasma => colorous::PLASMA,
-            ColorMap::Turbo => colorous::TURBO,
-            ColorMap::CoolWarm => colorous::RED_BLUE,
-            ColorMap::Greys => colorous::GREYS,
-            ColorMap::Categorical => colorous::VIRIDIS,
+            ColourMap::Viridis => colorous::VIRIDIS,
+            ColourMap::Cividis => colorous::CIVIDIS,
+            ColourMap::Magma => colorous::MAGMA,
+            ColourMap::Inferno => colorous::INFERNO,
+            ColourMap::Plasma => colorous::PLASMA,
+            ColourMap::Turbo => colorous::TURBO,
+            ColourMap::CoolWarm => colorous::RED_BLUE,
+            ColourMap::Greys => colorous::GREYS,
+            ColourMap::Categorical => colorous::VIRIDIS,
         };
         std::array::from_fn(|k| {
-            if self == ColorMap::Categorical {
+            if self == ColourMap::Categorical {
                 let [r, g, b] = CATEGORICAL[k % CATEGORICAL.len()];
                 return [r, g, b, 255];
             }
-            let t = k as f64 / (COLORMAP_TEXELS - 1) as f64;
+            let t = k as f64 / (COLOUR_MAP_TEXELS - 1) as f64;
             // colorous's red–blue runs red to blue; negative values are blue here.
-            let t = if self == ColorMap::CoolWarm { 1.0 - t } else { t };
+            let t = if self == ColourMap::CoolWarm { 1.0 - t } else { t };
             let c = gradient.eval_continuous(t);
             [c.r, c.g, c.b, 255]
         })
@@ -416,31 +419,31 @@ impl ColorMap {
 
     /// The colour at `t` from 0 to 1 (for legends drawn outside the renderer).
     pub fn at(self, t: f32) -> [u8; 3] {
-        let k = (t.clamp(0.0, 1.0) * (COLORMAP_TEXELS - 1) as f32).round() as usize;
+        let k = (t.clamp(0.0, 1.0) * (COLOUR_MAP_TEXELS - 1) as f32).round() as usize;
         let [r, g, b, _] = self.table()[k];
         [r, g, b]
     }
 }
 
 /// Entries of a colour map's table (the texture the shader looks values up in).
-pub const COLORMAP_TEXELS: usize = 256;
+pub const COLOUR_MAP_TEXELS: usize = 256;
 
 /// Colour the surface by its per-vertex scalar (set on the GPU mesh with `GpuMesh::set_scalars`):
 /// the map and the values at its two ends. Values are interpolated across each triangle before
 /// the lookup (in data space), so thin bands stay sharp; labels (the categorical map) are not
 /// interpolated: each triangle takes its first vertex's. NaN ("no value") is drawn grey.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ColorBy {
-    pub map: ColorMap,
+pub struct ColourBy {
+    pub map: ColourMap,
     pub range: [f32; 2],
 }
 
-impl ColorBy {
+impl ColourBy {
     /// How `values` are shown by default, and their true range (least, greatest): the
     /// categorical map for labels (each integer its entry), a diverging map centred on zero for
     /// signed values, else viridis; over the 2nd to 98th percentile, so a few outliers do not wash
     /// out the map. `map` overrides the map. `None` when no value is finite.
-    pub fn automatic(values: &[f32], labels: bool, map: Option<ColorMap>) -> Option<(ColorBy, [f32; 2])> {
+    pub fn automatic(values: &[f32], labels: bool, map: Option<ColourMap>) -> Option<(ColourBy, [f32; 2])> {
         let mut finite: Vec<f32> = values.iter().copied().filter(|v| v.is_finite()).collect();
         if finite.is_empty() {
             return None;
@@ -451,22 +454,22 @@ impl ColorBy {
         let robust = if at(0.98) > at(0.02) { [at(0.02), at(0.98)] } else { full };
         let signed = robust[0] < 0.0 && robust[1] > 0.0;
         let map = map.unwrap_or(if labels {
-            ColorMap::Categorical
+            ColourMap::Categorical
         } else if signed {
-            ColorMap::CoolWarm
+            ColourMap::CoolWarm
         } else {
-            ColorMap::Viridis
+            ColourMap::Viridis
         });
         let range = match map {
-            ColorMap::Categorical => [-0.5, COLORMAP_TEXELS as f32 - 0.5],
-            ColorMap::CoolWarm if signed => {
+            ColourMap::Categorical => [-0.5, COLOUR_MAP_TEXELS as f32 - 0.5],
+            ColourMap::CoolWarm if signed => {
                 let m = robust[0].abs().max(robust[1].abs());
                 [-m, m]
             }
             _ if full[0] == full[1] => [full[0] - 0.5, full[0] + 0.5],
             _ => robust,
         };
-        Some((ColorBy { map, range }, full))
+        Some((ColourBy { map, range }, full))
     }
 }
 
@@ -475,27 +478,28 @@ impl ColorBy {
 pub struct GroupStyle {
     pub visible: bool,
     /// Its own colour instead of the material's.
-    pub color: Option<Srgb>,
+    #[serde(alias = "color")]
+    pub colour: Option<Srgb>,
     /// 1 opaque, less to see through it (times [`RenderOptions::opacity`]).
     pub opacity: f32,
 }
 
 impl Default for GroupStyle {
     fn default() -> Self {
-        GroupStyle { visible: true, color: None, opacity: 1.0 }
+        GroupStyle { visible: true, colour: None, opacity: 1.0 }
     }
 }
 
 /// The colour "each group in its own colour" gives the `k`th group: the file's own for it (a
-/// segmentation's segment colour, an OBJ material's), else [`group_color`].
-pub fn own_group_color(file: Option<[f32; 3]>, k: usize) -> Srgb {
-    file.map_or_else(|| group_color(k), |c| Srgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)))
+/// segmentation's segment colour, an OBJ material's), else [`group_colour`].
+pub fn own_group_colour(file: Option<[f32; 3]>, k: usize) -> Srgb {
+    file.map_or_else(|| group_colour(k), |c| Srgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)))
 }
 
 /// The `k`th colour for groups: the Okabe–Ito colours (without their grey), then ColorBrewer's
 /// Set2 (its yellow, too near Okabe–Ito's, swapped for Dark2's brown), so that up to 15 groups
 /// (the sample's 13 vessels) each get their own.
-pub fn group_color(k: usize) -> Srgb {
+pub fn group_colour(k: usize) -> Srgb {
     const SET2: [[u8; 3]; 8] = [
         [102, 194, 165],
         [252, 141, 98],
@@ -567,10 +571,10 @@ pub struct RenderOptions {
     pub lod_pixels: f32,
     /// Draw the triangle edges over the surface.
     pub wireframe: bool,
-    pub wireframe_color: Srgb,
+    pub wireframe_colour: Srgb,
     pub stereo: Stereo,
     /// Colour by the mesh's scalar instead of the material colour, when it has one.
-    pub color_by: Option<ColorBy>,
+    pub colour_by: Option<ColourBy>,
     /// How each of the model's groups is drawn, by index (a group without one is drawn as usual).
     /// Belongs to one model, so the viewer's saved settings leave it out.
     #[serde(skip)]
@@ -601,9 +605,9 @@ impl Default for RenderOptions {
             lod: true,
             lod_pixels: crate::LOD_PIXELS,
             wireframe: false,
-            wireframe_color: Srgb([0x10, 0x10, 0x10]),
+            wireframe_colour: Srgb([0x10, 0x10, 0x10]),
             stereo: Stereo::default(),
-            color_by: None,
+            colour_by: None,
             groups: Vec::new(),
             clip: None,
             opacity: 1.0,

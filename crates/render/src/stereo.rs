@@ -2,7 +2,7 @@
 //! writes the stereo picture into the output target's single-sample texture at its exact size.
 
 use crate::blit::full_screen_pipeline;
-use crate::offscreen::{COLOR_FORMAT, OffscreenTarget};
+use crate::offscreen::{COLOUR_FORMAT, OffscreenTarget};
 use crate::options::{Stereo, StereoMode};
 use crate::{GpuContext, RenderError};
 
@@ -58,7 +58,7 @@ impl Compositor {
         });
         let pipeline = full_screen_pipeline(device, "stereo compositor", &shader, &pipeline_layout, FORMAT);
         let linear_pipeline =
-            full_screen_pipeline(device, "stereo compositor, linear light", &shader, &pipeline_layout, COLOR_FORMAT);
+            full_screen_pipeline(device, "stereo compositor, linear light", &shader, &pipeline_layout, COLOUR_FORMAT);
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("compositor parameters"),
             size: size_of::<Params>() as u64,

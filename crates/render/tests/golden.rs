@@ -79,11 +79,11 @@ fn aneurysm_coloured_cut_and_transparent() {
     let base = RenderOptions { size: [256, 256], aa: AntiAliasing::Msaa, ..RenderOptions::default() };
     // Mean curvature in viridis, over the robust range.
     let curvature = vena_mesh::fields::curvatures(&mesh).0;
-    let (color_by, _) =
-        vena_render::ColorBy::automatic(&curvature, false, Some(vena_render::ColorMap::Viridis)).unwrap();
+    let (colour_by, _) =
+        vena_render::ColourBy::automatic(&curvature, false, Some(vena_render::ColourMap::Viridis)).unwrap();
     let mut gpu = vena_render::GpuMesh::upload(ctx, &mesh).unwrap();
     gpu.set_scalars(ctx, &curvature).unwrap();
-    let options = RenderOptions { color_by: Some(color_by), ..base.clone() };
+    let options = RenderOptions { colour_by: Some(colour_by), ..base.clone() };
     common::check_golden("aneurysm_curvature_viridis", &common::render_uploaded(&mesh, &gpu, &options));
     // Cut across z a little past its centre, the lower part kept: the sac opens and the inside of
     // its wall shows.

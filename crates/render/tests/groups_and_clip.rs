@@ -62,7 +62,7 @@ fn hiding_a_group_removes_exactly_its_pixels() {
 fn a_group_in_its_own_colour_changes_only_its_pixels() {
     let mesh = two_spheres();
     let plain = front(&mesh, &options());
-    let blue = GroupStyle { color: Some(Srgb([0, 90, 255])), ..GroupStyle::default() };
+    let blue = GroupStyle { colour: Some(Srgb([0, 90, 255])), ..GroupStyle::default() };
     let styled = front(&mesh, &RenderOptions { groups: vec![GroupStyle::default(), blue], ..options() });
     let (w, h) = plain.dimensions();
     let left = styled.get_pixel(w / 4, h / 2);
@@ -142,7 +142,7 @@ fn overlapping(order: [usize; 2]) -> Mesh {
 #[test]
 fn transparency_does_not_depend_on_the_draw_order() {
     let glass = |k: usize| GroupStyle {
-        color: Some(if k == 0 { Srgb([220, 40, 40]) } else { Srgb([40, 80, 230]) }),
+        colour: Some(if k == 0 { Srgb([220, 40, 40]) } else { Srgb([40, 80, 230]) }),
         opacity: 0.5,
         ..GroupStyle::default()
     };
@@ -160,8 +160,8 @@ fn transparency_does_not_depend_on_the_draw_order() {
 #[test]
 fn a_transparent_surface_shows_what_is_behind_it() {
     let mesh = overlapping([0, 1]);
-    let red = GroupStyle { color: Some(Srgb([220, 40, 40])), ..GroupStyle::default() };
-    let blue = GroupStyle { color: Some(Srgb([40, 80, 230])), ..GroupStyle::default() };
+    let red = GroupStyle { colour: Some(Srgb([220, 40, 40])), ..GroupStyle::default() };
+    let blue = GroupStyle { colour: Some(Srgb([40, 80, 230])), ..GroupStyle::default() };
     let opaque = front(&mesh, &RenderOptions { groups: vec![red, blue], ..options() });
     let glass = GroupStyle { opacity: 0.4, ..red };
     let seen_through = front(&mesh, &RenderOptions { groups: vec![glass, blue], ..options() });

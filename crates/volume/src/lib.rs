@@ -85,7 +85,7 @@ pub struct Segment {
     pub value: u32,
     pub name: String,
     /// sRGB, 0–1.
-    pub color: Option<[f32; 3]>,
+    pub colour: Option<[f32; 3]>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

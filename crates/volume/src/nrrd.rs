@@ -213,11 +213,11 @@ fn segments(pairs: &[(String, String)]) -> Vec<Segment> {
     for n in 0.. {
         let Some(name) = get(n, "Name") else { break };
         let value = get(n, "LabelValue").and_then(|v| v.parse().ok()).unwrap_or(n as u32 + 1);
-        let color = get(n, "Color").and_then(|c| {
+        let colour = get(n, "Color").and_then(|c| {
             let v: Vec<f32> = c.split_whitespace().filter_map(|t| t.parse().ok()).collect();
             (v.len() == 3).then(|| [v[0], v[1], v[2]])
         });
-        out.push(Segment { value, name: name.to_owned(), color });
+        out.push(Segment { value, name: name.to_owned(), colour });
     }
     out
 }

@@ -233,7 +233,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
                 None => volume.label_name(value),
             };
             let mut g = Group::new(name, mesh.groups[k].triangles.clone());
-            g.color = volume.segments.iter().find(|s| s.value == value).and_then(|s| s.color);
+            g.colour = volume.segments.iter().find(|s| s.value == value).and_then(|s| s.colour);
             g
         })
         .collect();

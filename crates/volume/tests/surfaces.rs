@@ -243,7 +243,7 @@ fn a_slicer_segmentation_names_and_colours_its_labels() {
     let volume = read(&path).unwrap();
     let made = surface(&volume, &SurfaceOptions::default()).unwrap();
     assert_eq!(made.mesh.groups[0].name, "internal carotid");
-    assert_eq!(made.mesh.groups[0].color, Some([0.9, 0.1, 0.2]));
+    assert_eq!(made.mesh.groups[0].colour, Some([0.9, 0.1, 0.2]));
     let said = vena_volume::describe(&volume, &made);
     assert!(said.contains("internal carotid (label 1)"), "{said}");
     assert!(said.contains("(unsigned 8-bit, 1 byte a voxel, "), "{said}");

@@ -18,7 +18,7 @@ use crate::warning::Warnings;
 pub(crate) struct RawMesh {
     pub positions: Vec<[f32; 3]>,
     pub triangles: Vec<[u32; 3]>,
-    pub colors: Option<Vec<[f32; 3]>>,
+    pub colours: Option<Vec<[f32; 3]>>,
     /// The file's per-vertex normals, when asked for and present.
     pub normals: Option<Vec<[f32; 3]>>,
     /// The file's other values per vertex.
@@ -36,7 +36,7 @@ pub(crate) struct Run {
     pub start: u32,
     pub name: String,
     pub material: Option<String>,
-    pub color: Option<[f32; 3]>,
+    pub colour: Option<[f32; 3]>,
 }
 
 /// Turns a reader's output into a [`Mesh`] that keeps every invariant documented there.
@@ -59,8 +59,8 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
     ctx.mark("parse");
     ctx.check()?;
     check_triangle_count(raw.triangles.len())?;
-    if let Some(colors) = raw.colors.as_mut() {
-        sanitise_colors(colors, &mut raw.warnings);
+    if let Some(colours) = raw.colours.as_mut() {
+        sanitise_colours(colours, &mut raw.warnings);
     }
     let declared = raw.triangles.len();
     drop_unusable(&mut raw);
@@ -142,7 +142,7 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
         positions: raw.positions,
         triangles: raw.triangles,
         normals: Some(normals),
-        colors: raw.colors,
+        colours: raw.colours,
         groups,
         point_data: raw.point_data,
         cell_data: raw.cell_data,
@@ -154,8 +154,8 @@ pub(crate) fn finish(mut raw: RawMesh, ctx: &Ctx<'_>, locate: &Locate<'_>) -> Re
 
 /// Colour components that are not numbers become white, with a warning; the rest are clamped
 /// to 0–1 (every reader's colours pass here, so none reaches the GPU undefined).
-pub(crate) fn sanitise_colors(colors: &mut [[f32; 3]], warnings: &mut Warnings) {
-    let nonfinite: u64 = colors
+pub(crate) fn sanitise_colours(colours: &mut [[f32; 3]], warnings: &mut Warnings) {
+    let nonfinite: u64 = colours
         .par_iter_mut()
         .map(|c| {
             let mut n = 0;
@@ -248,7 +248,7 @@ fn drop_unusable(raw: &mut RawMesh) {
             });
         };
         keep(&mut raw.positions);
-        if let Some(c) = raw.colors.as_mut() {
+        if let Some(c) = raw.colours.as_mut() {
             keep(c);
         }
         if let Some(n) = raw.normals.as_mut() {
@@ -277,7 +277,7 @@ fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>, cell_data: &mut [c
     let n = triangles.len() as u32;
     let mut runs: Vec<Run> = runs;
     if runs.first().is_none_or(|r| r.start > 0) {
-        runs.insert(0, Run { start: 0, name: "default".to_owned(), material: None, color: None });
+        runs.insert(0, Run { start: 0, name: "default".to_owned(), material: None, colour: None });
     }
     // (group key index, start, end) of each non-empty run.
     let mut keys: Vec<(String, Option<String>, Option<[f32; 3]>)> = Vec::new();
@@ -290,7 +290,7 @@ fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>, cell_data: &mut [c
         }
         let key = (run.name.clone(), run.material.clone());
         let k = *index.entry(key).or_insert_with(|| {
-            keys.push((run.name.clone(), run.material.clone(), run.color));
+            keys.push((run.name.clone(), run.material.clone(), run.colour));
             keys.len() - 1
         });
         match spans.last_mut() {
@@ -333,12 +333,12 @@ fn form_groups(triangles: &mut Vec<[u32; 3]>, runs: Vec<Run>, cell_data: &mut [c
         key_order = spans.iter().map(|s| s.0).collect();
     }
     for k in key_order {
-        let (name, material, color) = &keys[k];
+        let (name, material, colour) = &keys[k];
         let name = match material {
             Some(m) if name_uses[name.as_str()] > 1 => format!("{name} ({m})"),
             _ => name.clone(),
         };
-        groups.push(Group { name, material: material.clone(), color: *color, triangles: start..start + sizes[k] });
+        groups.push(Group { name, material: material.clone(), colour: *colour, triangles: start..start + sizes[k] });
         start += sizes[k];
     }
     groups

@@ -10,7 +10,7 @@ use crate::warning::Warnings;
 const MAX_MTL_SIZE: u64 = 16 << 20;
 
 pub(crate) fn load_libraries(obj: &Path, libraries: &[String], warnings: &mut Warnings) -> HashMap<String, [f32; 3]> {
-    let mut colors = HashMap::new();
+    let mut colours = HashMap::new();
     let dir = obj.parent().unwrap_or(Path::new("."));
     for lib in libraries {
         for name in split_names(lib) {
@@ -20,14 +20,14 @@ pub(crate) fn load_libraries(obj: &Path, libraries: &[String], warnings: &mut Wa
                 _ => None,
             };
             match text {
-                Some(text) => parse(&text, &mut colors),
+                Some(text) => parse(&text, &mut colours),
                 None => warnings.add("missing-mtl", None, || {
                     format!("material library '{name}' was not found next to the file; groups keep the default colour")
                 }),
             }
         }
     }
-    colors
+    colours
 }
 
 /// `mtllib a.mtl b.mtl` names several libraries; a single name with spaces is kept whole if it exists.
@@ -35,7 +35,7 @@ fn split_names(lib: &str) -> Vec<&str> {
     if lib.ends_with(".mtl") && lib.matches(".mtl").count() == 1 { vec![lib] } else { lib.split_whitespace().collect() }
 }
 
-fn parse(text: &[u8], colors: &mut HashMap<String, [f32; 3]>) {
+fn parse(text: &[u8], colours: &mut HashMap<String, [f32; 3]>) {
     let text = String::from_utf8_lossy(text);
     let mut current: Option<String> = None;
     for line in text.lines() {
@@ -47,7 +47,7 @@ fn parse(text: &[u8], colors: &mut HashMap<String, [f32; 3]>) {
             if let (Some(name), [r, g, b, ..]) = (&current, v.as_slice())
                 && [r, g, b].iter().all(|c| c.is_finite())
             {
-                colors.insert(name.clone(), [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0)]);
+                colours.insert(name.clone(), [r.clamp(0.0, 1.0), g.clamp(0.0, 1.0), b.clamp(0.0, 1.0)]);
             }
         }
     }

@@ -46,7 +46,7 @@ struct Polygon {
 struct ChunkOut {
     positions: Vec<[f32; 3]>,
     /// Empty, or one per position once a coloured vertex is seen.
-    colors: Vec<[f32; 3]>,
+    colours: Vec<[f32; 3]>,
     file_normals: Vec<[f32; 3]>,
     normal_lines: u32,
     texcoord_lines: u32,
@@ -146,16 +146,16 @@ pub(crate) fn read(
     }
 
     // Positions (and colours, normals) in file order.
-    let any_color = chunks.iter().any(|c| !c.colors.is_empty());
+    let any_colour = chunks.iter().any(|c| !c.colours.is_empty());
     let mut positions = Vec::with_capacity(totals.v as usize);
-    let mut colors = any_color.then(|| Vec::with_capacity(totals.v as usize));
+    let mut colours = any_colour.then(|| Vec::with_capacity(totals.v as usize));
     let mut file_normals = keep_normals.then(|| Vec::with_capacity(totals.vn as usize));
     for c in &mut chunks {
-        if let Some(colors) = colors.as_mut() {
-            if c.colors.is_empty() {
-                colors.resize(colors.len() + c.positions.len(), [1.0; 3]);
+        if let Some(colours) = colours.as_mut() {
+            if c.colours.is_empty() {
+                colours.resize(colours.len() + c.positions.len(), [1.0; 3]);
             } else {
-                colors.append(&mut c.colors);
+                colours.append(&mut c.colours);
             }
         }
         positions.append(&mut c.positions);
@@ -164,8 +164,8 @@ pub(crate) fn read(
             n.append(&mut c.file_normals);
         }
     }
-    if let Some(colors) = colors.as_mut() {
-        normalise_colors(colors);
+    if let Some(colours) = colours.as_mut() {
+        normalise_colours(colours);
     }
 
     // Polygons into their reserved slots, each chunk in parallel.
@@ -217,7 +217,7 @@ pub(crate) fn read(
 
     let materials = mtl::load_libraries(path, &libraries, &mut warnings);
     for run in &mut runs {
-        run.color = run.material.as_ref().and_then(|m| materials.get(m).copied());
+        run.colour = run.material.as_ref().and_then(|m| materials.get(m).copied());
     }
     let normals = match (file_normals, corner_normals) {
         (Some(n), Some(c)) if !n.is_empty() && bad_vn.is_none() => {
@@ -225,7 +225,7 @@ pub(crate) fn read(
         }
         _ => None,
     };
-    Ok(RawMesh { positions, triangles, colors, normals, runs, warnings, point_data: Vec::new(), ..RawMesh::default() })
+    Ok(RawMesh { positions, triangles, colours, normals, runs, warnings, point_data: Vec::new(), ..RawMesh::default() })
 }
 
 fn checked_add(a: u32, b: usize, what: &str) -> ParseResult<u32> {
@@ -256,17 +256,17 @@ impl GroupState {
 
     fn run(&self, start: u32) -> Run {
         let name = self.group.clone().or_else(|| self.object.clone()).unwrap_or_else(|| "default".to_owned());
-        Run { start, name, material: self.material.clone(), color: None }
+        Run { start, name, material: self.material.clone(), colour: None }
     }
 }
 
 /// Colours written as 0–255 are scaled to 0–1; unreadable ones become white later, in the
-/// shared clean-up (`sanitise_colors`).
-fn normalise_colors(colors: &mut [[f32; 3]]) {
-    let max = colors.iter().flatten().filter(|x| x.is_finite()).fold(0.0f32, |m, x| m.max(*x));
+/// shared clean-up (`sanitise_colours`).
+fn normalise_colours(colours: &mut [[f32; 3]]) {
+    let max = colours.iter().flatten().filter(|x| x.is_finite()).fold(0.0f32, |m, x| m.max(*x));
     if max > 1.0 {
         let scale = if max <= 255.0 { 1.0 / 255.0 } else { 1.0 / max };
-        colors.iter_mut().flatten().for_each(|x| *x *= scale);
+        colours.iter_mut().flatten().for_each(|x| *x *= scale);
     }
 }
 
@@ -549,8 +549,8 @@ impl ChunkParser {
             }
         }
         let next = fast_line_end(data, i)?;
-        if !self.out.colors.is_empty() {
-            self.out.colors.push([1.0; 3]);
+        if !self.out.colours.is_empty() {
+            self.out.colours.push([1.0; 3]);
         }
         self.out.positions.push(p);
         Some(next)
@@ -668,7 +668,7 @@ impl ChunkParser {
             }
             self.out.nonfinite.0 += 1;
         }
-        let color = match count {
+        let colour = match count {
             3 | 4 => None,
             6 => Some([v[3], v[4], v[5]]),
             7 => Some([v[4], v[5], v[6]]),
@@ -680,14 +680,14 @@ impl ChunkParser {
             }
         };
         let out = &mut self.out;
-        match color {
+        match colour {
             Some(c) => {
-                if out.colors.len() < out.positions.len() {
-                    out.colors.resize(out.positions.len(), [1.0; 3]);
+                if out.colours.len() < out.positions.len() {
+                    out.colours.resize(out.positions.len(), [1.0; 3]);
                 }
-                out.colors.push(c);
+                out.colours.push(c);
             }
-            None if !out.colors.is_empty() => out.colors.push([1.0; 3]),
+            None if !out.colours.is_empty() => out.colours.push([1.0; 3]),
             None => {}
         }
         out.positions.push(p);

@@ -187,7 +187,7 @@ fn parse_header(header: &[u8]) -> ParseResult<(Encoding, Vec<Element>)> {
 struct VertexLayout {
     xyz: [usize; 3],
     normal: Option<[usize; 3]>,
-    color: Option<([usize; 3], f32)>,
+    colour: Option<([usize; 3], f32)>,
     /// Every other scalar property (quality, radius, a label, a simulation result): one point-data
     /// array each, named as the property.
     extra: Vec<usize>,
@@ -207,7 +207,7 @@ fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
         _ => None,
     };
-    let color = match (
+    let colour = match (
         find(&[b"red", b"diffuse_red", b"r"]),
         find(&[b"green", b"diffuse_green", b"g"]),
         find(&[b"blue", b"diffuse_blue", b"b"]),
@@ -226,14 +226,14 @@ fn vertex_layout(e: &Element) -> ParseResult<VertexLayout> {
         o.is_none_or(|ix| ix.iter().all(|&i| matches!(e.properties[i], Property::Scalar { .. })))
     };
     let normal = normal.filter(|_| scalar(&normal));
-    let color = color.filter(|c| scalar(&Some(c.0)));
+    let colour = colour.filter(|c| scalar(&Some(c.0)));
     let used: Vec<usize> =
-        [x, y, z].into_iter().chain(normal.into_iter().flatten()).chain(color.iter().flat_map(|c| c.0)).collect();
+        [x, y, z].into_iter().chain(normal.into_iter().flatten()).chain(colour.iter().flat_map(|c| c.0)).collect();
     let extra = (0..e.properties.len())
         .filter(|i| !used.contains(i))
         .filter(|&i| matches!(&e.properties[i], Property::Scalar { name, .. } if !is_alpha(name)))
         .collect();
-    Ok(VertexLayout { xyz: [x, y, z], normal, color, extra })
+    Ok(VertexLayout { xyz: [x, y, z], normal, colour, extra })
 }
 
 /// The colour's opacity goes with the colour, not into an array of its own.
@@ -251,7 +251,7 @@ fn read_body(
     let keep_normals = ctx.options().normals == NormalsSource::File;
     let mut positions: Vec<[f32; 3]> = Vec::new();
     let mut normals: Option<Vec<[f32; 3]>> = None;
-    let mut colors: Option<Vec<[f32; 3]>> = None;
+    let mut colours: Option<Vec<[f32; 3]>> = None;
     let mut faces = Faces::default();
     let mut max_index: (i64, usize) = (-1, 0);
     let mut warnings = Warnings::default();
@@ -294,7 +294,7 @@ fn read_body(
             let read_vertex = |vals: &[f64],
                                positions: &mut Vec<[f32; 3]>,
                                normals: &mut Vec<[f32; 3]>,
-                               colors: &mut Vec<[f32; 3]>,
+                               colours: &mut Vec<[f32; 3]>,
                                extra: &mut [Vec<f32>]| {
                 positions.push(layout.xyz.map(|i| vals[i] as f32));
                 for (values, &i) in extra.iter_mut().zip(&layout.extra) {
@@ -303,8 +303,8 @@ fn read_body(
                 if let Some(ix) = layout.normal {
                     normals.push(ix.map(|i| vals[i] as f32));
                 }
-                if let Some((ix, scale)) = layout.color {
-                    colors.push(ix.map(|i| vals[i] as f32 * scale));
+                if let Some((ix, scale)) = layout.colour {
+                    colours.push(ix.map(|i| vals[i] as f32 * scale));
                 }
             };
             let mut ns = Vec::new();
@@ -336,7 +336,7 @@ fn read_body(
                     if let (Some(ix), true) = (layout.normal, keep_normals) {
                         ns = rows.clone().map(|r| ix.map(|i| get(r, i) as f32)).collect();
                     }
-                    if let Some((ix, scale)) = layout.color {
+                    if let Some((ix, scale)) = layout.colour {
                         cs = rows.clone().map(|r| ix.map(|i| get(r, i) as f32 * scale)).collect();
                     }
                     for (values, &i) in extra.iter_mut().zip(&layout.extra) {
@@ -354,8 +354,8 @@ fn read_body(
             if layout.normal.is_some() && keep_normals {
                 normals = Some(ns);
             }
-            if layout.color.is_some() {
-                colors = Some(cs);
+            if layout.colour.is_some() {
+                colours = Some(cs);
             }
             for (values, &i) in extra.into_iter().zip(&layout.extra) {
                 let name = String::from_utf8_lossy(element.properties[i].name()).into_owned();
@@ -427,7 +427,7 @@ fn read_body(
         return Err(ParseError::at(max_index.1, kind));
     }
     let triangles = faces.into_triangles(&positions);
-    Ok(RawMesh { positions, triangles, colors, normals, runs: Vec::new(), warnings, point_data, cell_data })
+    Ok(RawMesh { positions, triangles, colours, normals, runs: Vec::new(), warnings, point_data, cell_data })
 }
 
 /// Faces that are all triangles with nothing but the index list (what most writers, Vena

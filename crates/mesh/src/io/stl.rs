@@ -116,7 +116,7 @@ fn read_ascii(text: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
             b"solid" => {
                 let name = String::from_utf8_lossy(line[5..].trim_ascii()).trim_matches('"').to_owned();
                 let name = if name.is_empty() { "solid".to_owned() } else { name };
-                runs.push(Run { start: (corners.len() / 3) as u32, name, material: None, color: None });
+                runs.push(Run { start: (corners.len() / 3) as u32, name, material: None, colour: None });
             }
             b"facet" => {
                 if in_facet {

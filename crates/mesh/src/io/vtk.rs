@@ -76,7 +76,7 @@ impl<'a, 'c> Reader<'a, 'c> {
         let mut positions: Vec<[f32; 3]> = Vec::new();
         let mut faces = Faces::default();
         let mut normals = None;
-        let mut colors = None;
+        let mut colours = None;
         let mut max_index = (-1i64, 0usize);
         let mut point_data = false;
         // The point data's SCALARS, VECTORS and FIELD arrays, kept as the mesh's arrays; the cell
@@ -178,7 +178,7 @@ impl<'a, 'c> Reader<'a, 'c> {
                     let (ty, scale) = if self.binary { (Scalar::U8, 1.0 / 255.0) } else { (Scalar::F32, 1.0) };
                     let v = self.values(total, ty, at)?;
                     if point_data && n == positions.len() && comps >= 3 {
-                        colors = Some(
+                        colours = Some(
                             v.chunks_exact(comps).map(|c| [0, 1, 2].map(|k| (c[k] * scale) as f32)).collect::<Vec<_>>(),
                         );
                     }
@@ -264,7 +264,7 @@ impl<'a, 'c> Reader<'a, 'c> {
         Ok(RawMesh {
             positions,
             triangles,
-            colors,
+            colours,
             normals,
             runs: Vec::new(),
             warnings: self.warnings,

@@ -421,7 +421,7 @@ fn read_vtp(bytes: &[u8], ctx: &Ctx<'_>) -> ParseResult<RawMesh> {
     }
     let triangles = faces.into_triangles(&positions);
     let normals = (normals_ok && normals.len() == positions.len()).then_some(normals);
-    Ok(RawMesh { positions, triangles, colors: None, normals, runs: Vec::new(), warnings, point_data, cell_data })
+    Ok(RawMesh { positions, triangles, colours: None, normals, runs: Vec::new(), warnings, point_data, cell_data })
 }
 
 fn push_array(pieces: &mut [Piece], array: Array, at: usize) -> ParseResult<()> {

@@ -81,7 +81,7 @@ fn write_obj(mesh: &Mesh, w: &mut impl Write) -> io::Result<()> {
     writeln!(w, "# written by Vena {}", env!("CARGO_PKG_VERSION"))?;
     writeln!(w, "# {} vertices, {} triangles", mesh.vertex_count(), mesh.triangle_count())?;
     for (i, p) in mesh.positions.iter().enumerate() {
-        match &mesh.colors {
+        match &mesh.colours {
             Some(c) => writeln!(w, "v {} {} {} {} {} {}", p[0], p[1], p[2], c[i][0], c[i][1], c[i][2])?,
             None => writeln!(w, "v {} {} {}", p[0], p[1], p[2])?,
         }
@@ -158,7 +158,7 @@ fn write_ply(mesh: &Mesh, w: &mut impl Write, ascii: bool) -> io::Result<()> {
     if mesh.normals.is_some() {
         writeln!(w, "property float nx\nproperty float ny\nproperty float nz")?;
     }
-    if mesh.colors.is_some() {
+    if mesh.colours.is_some() {
         writeln!(w, "property uchar red\nproperty uchar green\nproperty uchar blue")?;
     }
     // The file's arrays as float properties: a scalar by its name, a vector's components as
@@ -181,7 +181,7 @@ fn write_ply(mesh: &Mesh, w: &mut impl Write, ascii: bool) -> io::Result<()> {
     let byte = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
     for (i, p) in mesh.positions.iter().enumerate() {
         let n = mesh.normals.as_ref().map(|n| n[i]);
-        let c = mesh.colors.as_ref().map(|c| c[i].map(byte));
+        let c = mesh.colours.as_ref().map(|c| c[i].map(byte));
         if ascii {
             write!(w, "{} {} {}", p[0], p[1], p[2])?;
             if let Some(n) = n {

@@ -198,7 +198,7 @@ fn level_once(mesh: &Mesh, options: &SubdivideOptions, report: &dyn Fn(f32)) -> 
         .iter()
         .map(|g| Group { triangles: g.triangles.start * factor..g.triangles.end * factor, ..g.clone() })
         .collect();
-    let colors = mesh.colors.as_ref().map(|c| child_colors(c, mesh, &edges, options.scheme));
+    let colours = mesh.colours.as_ref().map(|c| child_colours(c, mesh, &edges, options.scheme));
     let point_data = mesh.point_data.iter().map(|a| child_point_data(a, mesh, &edges, options.scheme)).collect();
     // Children are in their parent's order: each inherits its parent's values.
     let cell_data = mesh
@@ -221,7 +221,7 @@ fn level_once(mesh: &Mesh, options: &SubdivideOptions, report: &dyn Fn(f32)) -> 
         positions,
         triangles,
         normals: Some(normals),
-        colors,
+        colours,
         groups,
         point_data,
         cell_data,
@@ -261,10 +261,10 @@ fn child_point_data(
 }
 
 /// Colours of the new vertices: kept at old vertices, averaged at edge and face points.
-fn child_colors(colors: &[[f32; 3]], mesh: &Mesh, edges: &Edges, scheme: Scheme) -> Vec<[f32; 3]> {
+fn child_colours(colours: &[[f32; 3]], mesh: &Mesh, edges: &Edges, scheme: Scheme) -> Vec<[f32; 3]> {
     let mean =
-        |ids: &[u32]| (ids.iter().map(|&i| Vec3::from(colors[i as usize])).sum::<Vec3>() / ids.len() as f32).to_array();
-    let mut out = colors.to_vec();
+        |ids: &[u32]| (ids.iter().map(|&i| Vec3::from(colours[i as usize])).sum::<Vec3>() / ids.len() as f32).to_array();
+    let mut out = colours.to_vec();
     out.extend(edges.ends.iter().map(|e| mean(e)));
     if scheme == Scheme::Original {
         out.extend(mesh.triangles.iter().map(|t| mean(t)));

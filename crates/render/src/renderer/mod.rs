@@ -180,8 +180,8 @@ impl Renderer {
         let transparent = order.iter().any(|r| r.kind == order::Kind::Transparent);
         let pieces = order::pieces_of(&order, &draw.triangles);
         self.blocks.write(ctx, &blocks);
-        if let Some(c) = options.color_by {
-            self.blocks.load_colormap(ctx, c.map);
+        if let Some(c) = options.colour_by {
+            self.blocks.load_colour_map(ctx, c.map);
         }
         let bind_group = self.blocks.bind_group().clone();
         let stride = self.blocks.stride();

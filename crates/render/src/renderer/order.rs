@@ -67,9 +67,9 @@ pub(super) fn draw_order(
             } else {
                 Kind::Opaque
             };
-            let slot = if style.color.is_some() || kind == Kind::Transparent {
-                let [r, g, b, _] = style.color.map_or(base.color, linear4);
-                blocks.push(Uniforms { color: [r, g, b, opacity], ..base });
+            let slot = if style.colour.is_some() || kind == Kind::Transparent {
+                let [r, g, b, _] = style.colour.map_or(base.colour, linear4);
+                blocks.push(Uniforms { colour: [r, g, b, opacity], ..base });
                 blocks.len() as u32 - 1
             } else {
                 0
@@ -125,9 +125,9 @@ pub(super) fn draw_pieces<'a>(
         for (chunk, indices, r) in draws {
             pass.set_vertex_buffer(0, chunk.positions.slice(..));
             pass.set_vertex_buffer(1, chunk.normals.slice(..));
-            pass.set_vertex_buffer(2, chunk.colors.slice(..));
+            pass.set_vertex_buffer(2, chunk.colours.slice(..));
             // Without values the colours stand in (same stride); the shader ignores them.
-            pass.set_vertex_buffer(3, chunk.scalars.as_ref().unwrap_or(&chunk.colors).slice(..));
+            pass.set_vertex_buffer(3, chunk.scalars.as_ref().unwrap_or(&chunk.colours).slice(..));
             pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(r.start * 3..r.end * 3, 0, 0..1);
         }

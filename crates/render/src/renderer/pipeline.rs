@@ -1,7 +1,7 @@
 //! What every pass's pipelines share: the mesh's vertex buffers, the depth test, and one builder
 //! for a pipeline of the mesh's (or the background's) shader into the picture's colour target.
 
-use crate::offscreen::{COLOR_FORMAT, DEPTH_FORMAT};
+use crate::offscreen::{COLOUR_FORMAT, DEPTH_FORMAT};
 
 /// Positions, normals, colours and values, one buffer each (locations 0–3 of mesh.wgsl).
 pub(super) const VERTEX_BUFFERS: [Option<wgpu::VertexBufferLayout<'static>>; 4] = [
@@ -61,7 +61,7 @@ pub(super) fn make(
     spec: Spec<'_>,
 ) -> wgpu::RenderPipeline {
     let targets =
-        [Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+        [Some(wgpu::ColorTargetState { format: COLOUR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(spec.label),
         layout: Some(layout),

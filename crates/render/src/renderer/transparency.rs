@@ -8,7 +8,7 @@ use super::order::{Piece, draw_pieces};
 use super::pipeline::{self, VERTEX_BUFFERS};
 use super::{Draw, Pipelines};
 use crate::GpuContext;
-use crate::offscreen::{COLOR_FORMAT, OffscreenTarget, Part};
+use crate::offscreen::{COLOUR_FORMAT, OffscreenTarget, Part};
 
 /// The transparent surfaces' sums (weighted colour and coverage) and their product (the light
 /// they let through): see mesh.wgsl's `fs_transparent`.
@@ -108,7 +108,7 @@ impl Transparency {
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
+                    format: COLOUR_FORMAT,
                     blend: Some(wgpu::BlendState::ALPHA_BLENDING),
                     write_mask: wgpu::ColorWrites::ALL,
                 })],

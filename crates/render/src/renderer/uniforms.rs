@@ -16,10 +16,10 @@ pub(super) struct Blocks {
     stride: u64,
     slots: u64,
     bind_group: wgpu::BindGroup,
-    colormap: wgpu::Texture,
-    colormap_view: wgpu::TextureView,
+    colour_map: wgpu::Texture,
+    colour_map_view: wgpu::TextureView,
     /// Which map the colour-map texture holds.
-    colormap_loaded: Option<crate::ColorMap>,
+    colour_map_loaded: Option<crate::ColourMap>,
 }
 
 impl Blocks {
@@ -55,9 +55,9 @@ impl Blocks {
         let slots = 1;
         let buffer = uniform_buffer(device, stride * slots);
         // The colour map, looked up texel by texel (the values are interpolated, not the colours).
-        let colormap = device.create_texture(&wgpu::TextureDescriptor {
+        let colour_map = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("colour map"),
-            size: wgpu::Extent3d { width: crate::COLORMAP_TEXELS as u32, height: 1, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d { width: crate::COLOUR_MAP_TEXELS as u32, height: 1, depth_or_array_layers: 1 },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -65,9 +65,9 @@ impl Blocks {
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
-        let colormap_view = colormap.create_view(&wgpu::TextureViewDescriptor::default());
-        let bind_group = uniforms_bind_group(device, &layout, &buffer, &colormap_view);
-        Blocks { layout, buffer, stride, slots, bind_group, colormap, colormap_view, colormap_loaded: None }
+        let colour_map_view = colour_map.create_view(&wgpu::TextureViewDescriptor::default());
+        let bind_group = uniforms_bind_group(device, &layout, &buffer, &colour_map_view);
+        Blocks { layout, buffer, stride, slots, bind_group, colour_map, colour_map_view, colour_map_loaded: None }
     }
 
     pub fn bind_group(&self) -> &wgpu::BindGroup {
@@ -84,7 +84,7 @@ impl Blocks {
         if n > self.slots {
             self.slots = n.next_power_of_two();
             self.buffer = uniform_buffer(&ctx.device, self.stride * self.slots);
-            self.bind_group = uniforms_bind_group(&ctx.device, &self.layout, &self.buffer, &self.colormap_view);
+            self.bind_group = uniforms_bind_group(&ctx.device, &self.layout, &self.buffer, &self.colour_map_view);
         }
         let mut bytes = vec![0u8; (self.stride * n) as usize];
         for (k, b) in blocks.iter().enumerate() {
@@ -95,13 +95,13 @@ impl Blocks {
     }
 
     /// Puts `map` in the colour-map texture, unless it is there already.
-    pub fn load_colormap(&mut self, ctx: &GpuContext, map: crate::ColorMap) {
-        if self.colormap_loaded == Some(map) {
+    pub fn load_colour_map(&mut self, ctx: &GpuContext, map: crate::ColourMap) {
+        if self.colour_map_loaded == Some(map) {
             return;
         }
         let table = map.table();
         ctx.queue.write_texture(
-            self.colormap.as_image_copy(),
+            self.colour_map.as_image_copy(),
             bytemuck::cast_slice(&table),
             wgpu::TexelCopyBufferLayout {
                 offset: 0,
@@ -110,7 +110,7 @@ impl Blocks {
             },
             wgpu::Extent3d { width: table.len() as u32, height: 1, depth_or_array_layers: 1 },
         );
-        self.colormap_loaded = Some(map);
+        self.colour_map_loaded = Some(map);
     }
 }
 
@@ -127,7 +127,7 @@ fn uniforms_bind_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     uniforms: &wgpu::Buffer,
-    colormap: &wgpu::TextureView,
+    colour_map: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("uniforms"),
@@ -141,7 +141,7 @@ fn uniforms_bind_group(
                     size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
                 }),
             },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(colormap) },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(colour_map) },
         ],
     })
 }
@@ -170,24 +170,24 @@ pub(super) fn uniforms(mesh: &GpuMesh, model: Mat4, camera: &FrameCamera, option
         model_view: model_view.to_cols_array_2d(),
         projection: camera.projection.to_cols_array_2d(),
         normal_matrix: Mat4::from_mat3(normal).to_cols_array_2d(),
-        color: linear4(m.color),
+        colour: linear4(m.colour),
         light,
         params: [m.ambient, m.specular, m.shininess.max(1.0), options.light.intensity],
-        wire_color: linear4(options.wireframe_color),
+        wire_colour: linear4(options.wireframe_colour),
         background_top: linear4(top),
         background_bottom: linear4(bottom),
         mode: [
             options.shading.index(),
-            u32::from(mesh.has_colors && m.vertex_colors),
+            u32::from(mesh.has_colours && m.vertex_colours),
             u32::from(camera.orthographic),
             match options.clip {
                 Some(_) => 1 | if mesh.closed { 2 } else { 0 },
                 None => 0,
             },
         ],
-        scalar: match options.color_by {
+        scalar: match options.colour_by {
             Some(c) if mesh.has_scalars => {
-                [c.range[0], c.range[1], 1.0, f32::from(u8::from(c.map == crate::ColorMap::Categorical))]
+                [c.range[0], c.range[1], 1.0, f32::from(u8::from(c.map == crate::ColourMap::Categorical))]
             }
             _ => [0.0, 1.0, 0.0, 0.0],
         },

@@ -22,13 +22,13 @@ const SPECULAR_PHONG: u32 = 2u;
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) color: vec4<f32>,
+    @location(2) colour: vec4<f32>,
     // The value to colour by (u.scalar.z = 1), interpolated before the colour-map lookup.
     @location(3) scalar: f32,
 };
 
 // The colour map's 256 entries, start to end (sRGB, read as linear).
-@group(0) @binding(1) var colormap: texture_2d<f32>;
+@group(0) @binding(1) var colour_map: texture_2d<f32>;
 
 // The colour of `s` in the colour map over u.scalar.x..u.scalar.y; grey where there is no value.
 fn mapped(s: f32) -> vec3<f32> {
@@ -37,9 +37,9 @@ fn mapped(s: f32) -> vec3<f32> {
         return vec3<f32>(0.25, 0.25, 0.25);
     }
     let t = clamp((s - u.scalar.x) / (u.scalar.y - u.scalar.x), 0.0, 1.0);
-    let texels = i32(textureDimensions(colormap).x);
+    let texels = i32(textureDimensions(colour_map).x);
     let i = clamp(i32(floor(t * f32(texels))), 0, texels - 1);
-    return textureLoad(colormap, vec2<i32>(i, 0), 0).rgb;
+    return textureLoad(colour_map, vec2<i32>(i, 0), 0).rgb;
 }
 
 // Modes 2-5 and flat light each fragment; they interpolate its position, normal and colour.
@@ -78,7 +78,7 @@ fn cut_face(view_position: vec3<f32>) -> vec3<f32> {
     if dot(n, to_viewer(view_position)) < 0.0 {
         n = -n;
     }
-    return shade(n, view_position, u.color.rgb * 0.8, true, SPECULAR_NONE);
+    return shade(n, view_position, u.colour.rgb * 0.8, true, SPECULAR_NONE);
 }
 
 fn to_light(p: vec3<f32>) -> vec3<f32> {
@@ -121,9 +121,9 @@ fn albedo_of(v: VertexIn) -> vec3<f32> {
         return mapped(v.scalar);
     }
     if u.mode.y == 1u {
-        return v.color.rgb;
+        return v.colour.rgb;
     }
-    return u.color.rgb;
+    return u.colour.rgb;
 }
 
 // The vertex in view space and its unit normal (the normal matrix keeps it perpendicular).
@@ -145,7 +145,7 @@ fn vs_fragment_lit(v: VertexIn) -> FragmentLitOut {
     out.normal = view_normal(v);
     // Coloured by value, the fragment looks its colour up: no lookup here too.
     if u.scalar.z > 0.5 {
-        out.albedo = u.color.rgb;
+        out.albedo = u.colour.rgb;
     } else {
         out.albedo = albedo_of(v);
     }
@@ -182,7 +182,7 @@ fn fs_transparent(in: FragmentLitOut, @builtin(front_facing) front: bool) -> Tra
         discard;
     }
     let c = lit_fragment(in, front);
-    let a = u.color.a;
+    let a = u.colour.a;
     let z = in.clip.z;
     let w = clamp(pow(min(1.0, a * 10.0) + 0.01, 3.0) * 1.0e8 * pow(1.0 - z * 0.9, 3.0), 1.0e-2, 3.0e3);
     var out: TransparentOut;
@@ -282,5 +282,5 @@ fn fs_lines(in: LineOut) -> @location(0) vec4<f32> {
     if (u.mode.w & CLIP_ON) != 0u && in.side < 0.0 {
         discard;
     }
-    return vec4<f32>(u.wire_color.rgb, 1.0);
+    return vec4<f32>(u.wire_colour.rgb, 1.0);
 }

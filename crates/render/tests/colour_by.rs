@@ -5,7 +5,7 @@
 mod common;
 
 use vena_mesh::Mesh;
-use vena_render::{ColorBy, ColorMap, GpuMesh, RenderOptions, ShadingMode};
+use vena_render::{ColourBy, ColourMap, GpuMesh, RenderOptions, ShadingMode};
 
 fn picture(mesh: &Mesh, gpu: &GpuMesh, options: &RenderOptions) -> image::RgbaImage {
     common::render_uploaded(mesh, gpu, options)
@@ -29,12 +29,12 @@ fn hue(p: &image::Rgba<u8>) -> f32 {
     h * 60.0
 }
 
-fn options(map: ColorMap, range: [f32; 2]) -> RenderOptions {
+fn options(map: ColourMap, range: [f32; 2]) -> RenderOptions {
     RenderOptions {
         size: [320, 320],
         // Ambient and diffuse only: no white highlight over the colours.
         shading: ShadingMode::Ambient,
-        color_by: Some(ColorBy { map, range }),
+        colour_by: Some(ColourBy { map, range }),
         background: vena_render::Background::Solid(vena_render::Srgb([0, 0, 0])),
         ..RenderOptions::default()
     }
@@ -47,7 +47,7 @@ fn height_in_viridis_is_purple_at_the_bottom_and_yellow_at_the_top() {
     let mut gpu = GpuMesh::upload(ctx, &sphere).unwrap();
     let heights: Vec<f32> = sphere.positions.iter().map(|p| p[1]).collect();
     gpu.set_scalars(ctx, &heights).unwrap();
-    let img = picture(&sphere, &gpu, &options(ColorMap::Viridis, [-1.0, 1.0]));
+    let img = picture(&sphere, &gpu, &options(ColourMap::Viridis, [-1.0, 1.0]));
     let (w, h) = img.dimensions();
     // Near the bottom and the top of the sphere, on its middle column.
     let column: Vec<(u32, &image::Rgba<u8>)> = (0..h).map(|y| (y, img.get_pixel(w / 2, y))).collect();
@@ -56,12 +56,12 @@ fn height_in_viridis_is_purple_at_the_bottom_and_yellow_at_the_top() {
     assert!((40.0..80.0).contains(&hue(top)), "top {top:?} (hue {}) is not yellow", hue(top));
     assert!((250.0..320.0).contains(&hue(bottom)), "bottom {bottom:?} (hue {}) is not purple", hue(bottom));
     // The same mesh without values, or with colouring off, is the material's red.
-    let plain = picture(&sphere, &gpu, &RenderOptions { color_by: None, ..options(ColorMap::Viridis, [-1.0, 1.0]) });
+    let plain = picture(&sphere, &gpu, &RenderOptions { colour_by: None, ..options(ColourMap::Viridis, [-1.0, 1.0]) });
     let red = plain.get_pixel(w / 2, h / 2);
     assert!(red[0] > 2 * red[1].max(red[2]), "uncoloured {red:?}");
     let bare = GpuMesh::upload(ctx, &sphere).unwrap();
     assert_eq!(
-        picture(&sphere, &bare, &options(ColorMap::Viridis, [-1.0, 1.0])),
+        picture(&sphere, &bare, &options(ColourMap::Viridis, [-1.0, 1.0])),
         plain,
         "no values: the setting does nothing"
     );
@@ -79,7 +79,7 @@ fn five_labels_give_five_colours_and_no_value_is_grey() {
         .map(|p| if p[1] > 0.92 { f32::NAN } else { ((p[1] + 1.0) / 2.0 * 5.0).floor().min(4.0) })
         .collect();
     gpu.set_scalars(ctx, &labels).unwrap();
-    let img = picture(&sphere, &gpu, &options(ColorMap::Categorical, [-0.5, 255.5]));
+    let img = picture(&sphere, &gpu, &options(ColourMap::Categorical, [-0.5, 255.5]));
     let (w, h) = img.dimensions();
     let mut hues: Vec<i32> = Vec::new();
     for y in 0..h {
