@@ -596,6 +596,9 @@ pub enum Aa {
     Auto,
     Msaa4,
     Fxaa,
+    /// The mean of 8 pictures, each with its pixels moved by a fraction of a pixel (what the
+    /// viewer at rest shows on a software renderer; 8 times the drawing).
+    Accumulate,
     Off,
 }
 
@@ -609,6 +612,7 @@ impl Aa {
             (None, Aa::Auto) => (A::Auto, 4),
             (None, Aa::Msaa4) => (A::Msaa, 4),
             (None, Aa::Fxaa) => (A::Fxaa, 4),
+            (None, Aa::Accumulate) => (A::Accumulate, 4),
             (None, Aa::Off) => (A::Off, 4),
         }
     }

@@ -164,6 +164,9 @@ fn aa_chooses_the_anti_aliasing_and_auto_is_fxaa_on_a_software_renderer() {
     let (msaa, said) = render(&["--aa", "msaa4"]);
     assert!(said.contains("anti-aliasing 4× MSAA"), "{said}");
     assert!(off != fxaa && off != msaa && fxaa != msaa, "three different pictures");
+    let (mean, said) = render(&["--aa", "accumulate"]);
+    assert!(said.contains("anti-aliasing 8 jittered pictures"), "{said}");
+    assert!(mean != off && mean != fxaa && mean != msaa, "accumulation draws its own picture");
     assert!(render(&["--msaa", "1"]).0 == off, "--msaa 1 is --aa off");
     assert!(render(&["--msaa", "4"]).0 == msaa, "--msaa 4 is --aa msaa4");
     let run = vena(&["render", "-o", s(&dir.path().join("x.png")), "--aa", "fxaa", "--msaa", "4"]);

@@ -70,7 +70,7 @@ impl VenaApp {
                 let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
                 let render = &self.settings.render;
                 let lod = if levels > 0 && render.lod { ", levels of detail under half a pixel" } else { "" };
-                format!("full detail ({}{lod})", render.anti_aliasing(software).label(render.msaa))
+                format!("full detail ({}{lod})", crate::view3d::at_rest_anti_aliasing(render, software).label(render.msaa))
             }
         };
         let frames = if b.moving() {

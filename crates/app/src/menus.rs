@@ -185,7 +185,7 @@ impl VenaApp {
             }
             // What automatic means on this adapter.
             let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
-            let now = self.settings.render.anti_aliasing(software).label(self.settings.render.msaa);
+            let now = crate::view3d::at_rest_anti_aliasing(&self.settings.render, software).label(self.settings.render.msaa);
             ui.weak(format!("In use: {now}"));
         });
         ui.checkbox(&mut self.settings.render.lod, "Levels of detail (fewer triangles where no pixel shows them)");

@@ -7,12 +7,20 @@
 //! [`PART_MS`] of drawing a frame, into a target that is not on screen, while the last finished
 //! picture stays there; when the model or the camera changed, the model's coarse stand-in is shown
 //! first, in the same frame. The picture on screen changes only when a new one is finished.
+//!
+//! On a software rasteriser the picture at rest is smoothed over frames: it is drawn again
+//! [`vena_render::accumulate::SAMPLES`] times with its pixels moved by fractions of a pixel, each
+//! time costing about a moving picture, and the mean is shown as it grows (supersampling, where
+//! FXAA or MSAA in one frame would cost that frame 1.3–3× a moving one).
 
 use std::sync::Arc;
 
 use eframe::egui_wgpu;
 use egui::{Pos2, Rect};
-use vena_render::{AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer};
+use vena_render::accumulate::SAMPLES;
+use vena_render::{
+    Accumulation, AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer,
+};
 
 use crate::loader::Model;
 use crate::scene::Scene;
@@ -23,8 +31,9 @@ pub const PART_MS: f64 = 12.0;
 const MIN_PART: u64 = 20_000;
 /// A full picture whose whole draw took at most this long is drawn whole, in one frame.
 const WHOLE_MS: f64 = 45.0;
-/// What a picture at rest costs over its moving picture, drawn whole: anti-aliasing, a finer
-/// level (measured on lavapipe at 1280×720: 1.4× in mono, 1.7× in row-interlaced stereo).
+/// What a picture at rest costs over its moving picture, drawn whole: a finer level, and
+/// anti-aliasing (measured on lavapipe at 1280×720, a frame of the 940 k and 3.8 M bunnies: one of
+/// the jittered pictures 0.8–1.4×; with FXAA, 1.3–1.4× in mono, 1.7× in row-interlaced stereo).
 const AT_REST_OVER_MOVING: f64 = 1.4;
 /// Views of more pixels than this move at half resolution.
 const MOVING_FULL_PIXELS: u64 = 1_500_000;
@@ -72,9 +81,21 @@ impl MovingCost {
     }
 }
 
+/// How the view at rest is smoothed with `options` on an adapter that is (or is not) a software
+/// rasteriser: automatic means jittered pictures averaged there, as one frame of FXAA or MSAA would
+/// cost 1.3–3× a moving frame.
+pub fn at_rest_anti_aliasing(options: &RenderOptions, software: bool) -> AntiAliasing {
+    match options.aa {
+        AntiAliasing::Auto if software => AntiAliasing::Accumulate,
+        _ => options.anti_aliasing(software),
+    }
+}
+
 /// How to draw a picture of the current state.
 struct Plan {
     drawn: Drawn,
+    /// The picture is the mean of [`SAMPLES`] jittered pictures, drawn one after the other.
+    accumulate: bool,
     stand_in: bool,
     /// 2: drawn at half size and doubled by the blit.
     scale: u32,
@@ -87,6 +108,10 @@ struct Plan {
 struct Picture {
     slot: usize,
     drawn: Drawn,
+    /// The pictures in its mean, and how many it will have when finished (1 and 1 unless it
+    /// accumulates).
+    samples: u32,
+    wanted: u32,
     scale: u32,
     triangles: usize,
     level: u32,
@@ -95,6 +120,8 @@ struct Picture {
 /// A full picture being drawn in parts.
 struct Build {
     picture: Picture,
+    /// Which of the mean's pictures it is (its jitter), from 0.
+    sample: u32,
     progress: DrawProgress,
     /// Milliseconds spent drawing it so far.
     spent: f64,
@@ -126,6 +153,8 @@ pub struct View3d {
     /// The picture on screen.
     shown: Option<Picture>,
     build: Option<Build>,
+    /// The running mean of the picture at rest, when it accumulates.
+    accumulation: Option<Accumulation>,
     /// The model's full buffers are still on their way (its stand-in shows meanwhile).
     waiting: bool,
     /// Triangles drawn per millisecond, as measured: how large the next part may be.
@@ -201,7 +230,7 @@ fn plan(
     let by_levels = options.lod && !options.wireframe && model.gpu.as_ref().is_some_and(|g| g.level_count() > 0);
     let stand_in = model.proxy.is_some() && ((preview && !by_levels) || model.gpu.is_none());
     // The quick picture is not smoothed: it is replaced as soon as the view rests.
-    let aa = if preview { AntiAliasing::Off } else { options.anti_aliasing(software) };
+    let aa = if preview { AntiAliasing::Off } else { at_rest_anti_aliasing(options, software) };
     // Large views move at full resolution while that is quick enough (the picture does not
     // blur as the hand moves it), else at half: a quarter of the pixels to shade. Never in
     // stereo, whose rows and columns must reach the screen exactly (they draw a cheaper preview).
@@ -219,8 +248,10 @@ fn plan(
     // In stereo, the quick picture draws each interlaced eye at half resolution across its rows.
     options.stereo.preview = preview && big;
     let samples = if options.stereo.mode.composites() { 1 } else { samples };
+    let accumulate = aa == AntiAliasing::Accumulate;
     Plan {
         drawn: Drawn { model: model.generation, scene: scene.clone(), options, preview, view_size: size },
+        accumulate,
         stand_in,
         scale,
         samples,
@@ -269,6 +300,7 @@ impl View3d {
             slots: [None, None, None],
             shown: None,
             build: None,
+            accumulation: None,
             waiting: false,
             rate: 3_000.0,
             last_full: None,
@@ -298,9 +330,14 @@ impl View3d {
             triangles: p.triangles,
             level: p.level,
             full: !p.drawn.preview,
-            drawing: self.build.is_some() || self.waiting,
+            drawing: self.build.is_some() || self.waiting || self.refining(),
             scale: p.scale,
         })
+    }
+
+    /// Whether the picture on screen is a mean still growing.
+    fn refining(&self) -> bool {
+        self.shown.as_ref().is_some_and(|p| p.samples < p.wanted)
     }
 
     /// Draws whatever the view needs this frame (a quick picture at once, or the next part of the
@@ -338,7 +375,7 @@ impl View3d {
         {
             self.error = Some(e);
         }
-        if self.build.is_some() {
+        if self.build.is_some() || self.refining() {
             painter.ctx().request_repaint();
         }
         let draw_ms = if self.ctx_waited { start.elapsed().as_secs_f32() * 1e3 } else { 0.0 };
@@ -380,9 +417,14 @@ impl View3d {
             return Ok(());
         }
         let full = plan(model, scene, options, size, false, self.ctx.is_software(), false);
-        if shows(&full) {
-            self.build = None;
-            return Ok(());
+        // The next of the mean's pictures, if the one on screen is of this state but unfinished.
+        let mut sample = 0;
+        if let Some(s) = self.shown.as_ref().filter(|s| s.drawn == full.drawn) {
+            if s.samples >= s.wanted {
+                self.build = None;
+                return Ok(());
+            }
+            sample = s.samples;
         }
         // A picture of another model, camera or size is wrong, not just coarse: show a quick
         // picture at once (the stand-in, or a model without one drawn with one sample if that
@@ -417,7 +459,7 @@ impl View3d {
         if stale && quick_pays && !shows(&quick) {
             return self.draw_quick(model, quick);
         }
-        self.draw_part(model, full, whole)
+        self.draw_part(model, full, whole, sample)
     }
 
     /// Whether a moving picture of `model` at `size` is drawn at half resolution: in a view of
@@ -464,41 +506,76 @@ impl View3d {
         if plan.scale == 1 && !plan.stand_in {
             self.last_moving = Some((model.generation, triangles, ms));
         }
-        self.shown = Some(Picture { slot: QUICK, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level });
+        self.shown = Some(Picture {
+            slot: QUICK,
+            drawn: plan.drawn,
+            samples: 1,
+            wanted: 1,
+            scale: plan.scale,
+            triangles,
+            level: model.level,
+        });
         Ok(())
     }
 
-    /// Draws the next part of the full picture (all of it when `whole`); shows it once it is finished.
-    fn draw_part(&mut self, model: &Model, plan: Plan, whole: bool) -> Result<(), String> {
+    /// Draws the next part of the full picture (all of it when `whole`); shows it once it is
+    /// finished. `sample`: which of the mean's pictures, when it accumulates.
+    fn draw_part(&mut self, model: &Model, plan: Plan, whole: bool, mut sample: u32) -> Result<(), String> {
         let Some(gpu) = model.gpu.as_ref() else { return Ok(()) };
-        if self.build.as_ref().is_none_or(|b| b.picture.drawn != plan.drawn) {
+        if self.build.as_ref().is_none_or(|b| b.picture.drawn != plan.drawn || b.sample != sample) {
             // Into the full slot that is not on screen.
             let slot = if self.shown.as_ref().is_some_and(|s| s.slot == 1) { 2 } else { 1 };
-            self.slot(slot, plan.drawn.options.size, plan.samples)?;
+            let size = plan.drawn.options.size;
+            self.slot(slot, size, plan.samples)?;
+            if plan.accumulate {
+                if self.accumulation.as_ref().is_none_or(|a| a.size() != size) {
+                    self.accumulation = Some(Accumulation::new(&self.ctx, size).map_err(|e| e.to_string())?);
+                }
+                // A mean that is not the one on screen's starts again.
+                if self.accumulation.as_ref().is_some_and(|a| a.count() != sample) {
+                    sample = 0;
+                }
+            }
             let triangles = drawn_triangles(gpu, &plan.drawn) as usize;
-            let picture = Picture { slot, drawn: plan.drawn, scale: plan.scale, triangles, level: model.level };
-            self.build = Some(Build { picture, progress: DrawProgress::default(), spent: 0.0 });
+            let wanted = if plan.accumulate { SAMPLES } else { 1 };
+            let picture = Picture {
+                slot,
+                drawn: plan.drawn,
+                samples: sample + 1,
+                wanted,
+                scale: plan.scale,
+                triangles,
+                level: model.level,
+            };
+            self.build = Some(Build { picture, sample, progress: DrawProgress::default(), spent: 0.0 });
         }
         let start = self.drained();
         let Some(build) = &mut self.build else { return Ok(()) };
         let Some(slot) = &self.slots[build.picture.slot] else { return Ok(()) };
+        let accumulation = self.accumulation.as_mut().filter(|_| build.picture.wanted > 1);
         let d = &build.picture.drawn;
         let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
         let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
         let budget = if whole { u64::MAX } else { ((self.rate * PART_MS) as u64).max(MIN_PART) };
         let Some(renderer) = &mut self.renderer else { return Ok(()) };
+        let jittered;
+        let (target, options) = match &accumulation {
+            Some(a) => {
+                jittered = RenderOptions { jitter: vena_render::accumulate::JITTER[build.sample as usize], ..d.options.clone() };
+                (&a.picture, &jittered)
+            }
+            None => (&slot.target, &d.options),
+        };
         let drawn = renderer
-            .draw_stereo_part(
-                &self.ctx,
-                &slot.target,
-                gpu,
-                d.scene.model_matrix(),
-                &eyes,
-                &d.options,
-                &mut build.progress,
-                budget,
-            )
+            .draw_stereo_part(&self.ctx, target, gpu, d.scene.model_matrix(), &eyes, options, &mut build.progress, budget)
             .map_err(|e| e.to_string());
+        let done = build.progress.is_done();
+        if done && let Some(a) = accumulation {
+            if build.sample == 0 {
+                a.restart();
+            }
+            a.add(&self.ctx, &slot.target);
+        }
         let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
         self.ctx_waited = true;
         let drawn = drawn?;
@@ -510,7 +587,7 @@ impl View3d {
             let rate = drawn as f64 / ms;
             self.rate = if rate < self.rate { rate } else { (0.9 * self.rate + 0.1 * rate).min(1.2 * self.rate) };
         }
-        if build.progress.is_done() {
+        if done {
             let record = Some((model.generation, build.picture.triangles, build.spent));
             self.last_full = record;
             if whole {
@@ -550,7 +627,7 @@ impl View3d {
         let picture = self
             .shown
             .as_ref()
-            .filter(|s| s.drawn == full.drawn && full.drawn.options.wireframe == options.wireframe)?;
+            .filter(|s| s.drawn == full.drawn && s.samples >= s.wanted && full.drawn.options.wireframe == options.wireframe)?;
         let slot = self.slots[picture.slot].as_ref()?;
         Some(slot.target.read(&self.ctx).map_err(|e| e.to_string()))
     }

@@ -525,6 +525,15 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
         frames += 1;
         assert!(frames < 500, "the full picture comes");
     }
+    // Then smoothed over the next frames (jittered pictures averaged), each showing the full picture.
+    let mut smoothing = 0;
+    while on_screen(&h).drawing {
+        h.step();
+        smoothing += 1;
+        assert!(on_screen(&h).full, "the mean of full pictures, frame {smoothing}");
+        assert!(smoothing < 500, "the picture at rest is finished");
+    }
+    assert!(smoothing >= vena_render::accumulate::SAMPLES as usize - 1, "{smoothing} frames of smoothing");
     let full = on_screen(&h);
     let triangles = h.state().shown().unwrap().mesh.triangle_count();
     // In full, or at a level of detail if those were made meanwhile.
@@ -646,15 +655,22 @@ fn a_file_wound_inconsistently_is_made_consistent_afterwards() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// View ▸ Anti-aliasing chooses how edges are smoothed; automatic is FXAA on lavapipe.
+/// View ▸ Anti-aliasing chooses how edges are smoothed; automatic is jittered pictures averaged
+/// on lavapipe.
 #[test]
-fn the_anti_aliasing_menu_chooses_fxaa_msaa_or_none() {
+fn the_anti_aliasing_menu_chooses_fxaa_msaa_accumulation_or_none() {
     use vena_render::AntiAliasing;
     let mut h = aneurysm();
     assert_eq!(h.state().settings.render.aa, AntiAliasing::Auto, "the default");
     let auto = view_pixels(&mut h).0;
     let mut pictures = Vec::new();
-    for (label, aa) in [("FXAA", AntiAliasing::Fxaa), ("4× MSAA", AntiAliasing::Msaa), ("Off", AntiAliasing::Off)] {
+    let accumulate = AntiAliasing::Accumulate.label(4);
+    for (label, aa) in [
+        (accumulate.as_str(), AntiAliasing::Accumulate),
+        ("FXAA", AntiAliasing::Fxaa),
+        ("4× MSAA", AntiAliasing::Msaa),
+        ("Off", AntiAliasing::Off),
+    ] {
         h.get_by_label("View").click();
         settle(&mut h);
         h.get_by_label("Anti-aliasing").hover();
@@ -667,8 +683,12 @@ fn the_anti_aliasing_menu_chooses_fxaa_msaa_or_none() {
         h.event(egui::Event::PointerGone);
         pictures.push(view_pixels(&mut h).0);
     }
-    assert!(pictures[0] == auto, "automatic is FXAA on a software renderer");
-    assert!(pictures[0] != pictures[1] && pictures[1] != pictures[2] && pictures[0] != pictures[2]);
+    assert!(pictures[0] == auto, "automatic is accumulation on a software renderer");
+    for i in 0..pictures.len() {
+        for j in i + 1..pictures.len() {
+            assert!(pictures[i] != pictures[j], "modes {i} and {j} draw alike");
+        }
+    }
 }
 
 /// A large model gets levels of detail in a worker; then it moves as its own coarser levels (not

@@ -1,10 +1,11 @@
 //! `vena-render` owns drawing: the GPU context, meshes on the GPU, the pipelines of every shading
 //! mode, colour by value through a colour-map texture, per-group styles (hidden, coloured,
 //! transparent), the clipping plane, order-independent transparency, offscreen targets with depth
-//! and MSAA, post-process anti-aliasing (FXAA), the stereo compositor, readback to images, and the
+//! and MSAA, post-process anti-aliasing (FXAA), jittered pictures averaged over frames, the stereo compositor, readback to images, and the
 //! one [`RenderOptions`] type. It uses wgpu only — no window, no UI toolkit, no camera maths (vena-camera makes the matrices it takes) — so the
 //! command line renders exactly what the viewer shows, without linking either.
 
+pub mod accumulate;
 mod blit;
 mod context;
 mod fxaa;
@@ -19,6 +20,7 @@ pub mod shaders;
 mod stereo;
 mod visible;
 
+pub use accumulate::Accumulation;
 pub use blit::Blit;
 pub use context::{AdapterRequest, GpuContext, device_limits};
 pub use gpu_mesh::{GpuMesh, Levels, Wireframe};

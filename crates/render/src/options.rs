@@ -590,6 +590,10 @@ pub struct RenderOptions {
     /// and marks in stereo); shared, as the options are cloned every frame.
     #[serde(skip)]
     pub overlay: std::sync::Arc<[crate::OverlaySegment]>,
+    /// Moves every pixel's centre by this much, in pixels of each eye's picture: one of the
+    /// pictures a view at rest averages ([`crate::Accumulation`]).
+    #[serde(skip)]
+    pub jitter: [f32; 2],
 }
 
 impl Default for RenderOptions {
@@ -612,6 +616,7 @@ impl Default for RenderOptions {
             clip: None,
             opacity: 1.0,
             overlay: Default::default(),
+            jitter: [0.0, 0.0],
         }
     }
 }
@@ -649,18 +654,23 @@ impl RenderOptions {
 /// drawing four pictures, a post-process a fraction of one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum AntiAliasing {
-    /// MSAA on a GPU, FXAA on a software rasteriser.
+    /// MSAA on a GPU; on a software rasteriser, FXAA in one picture and [`AntiAliasing::Accumulate`]
+    /// in the viewer.
     #[default]
     Auto,
     /// Multisampling at [`RenderOptions::msaa`] samples per pixel.
     Msaa,
     /// A post-process on the finished picture.
     Fxaa,
+    /// The mean of [`crate::accumulate::SAMPLES`] pictures, each with its pixel centres moved
+    /// ([`crate::Accumulation`]); one picture alone is drawn without anti-aliasing.
+    Accumulate,
     Off,
 }
 
 impl AntiAliasing {
-    pub const ALL: [AntiAliasing; 4] = [AntiAliasing::Auto, AntiAliasing::Msaa, AntiAliasing::Fxaa, AntiAliasing::Off];
+    pub const ALL: [AntiAliasing; 5] =
+        [AntiAliasing::Auto, AntiAliasing::Msaa, AntiAliasing::Fxaa, AntiAliasing::Accumulate, AntiAliasing::Off];
 
     /// The name on the command line and in file names.
     pub fn name(self) -> &'static str {
@@ -668,6 +678,7 @@ impl AntiAliasing {
             AntiAliasing::Auto => "auto",
             AntiAliasing::Msaa => "msaa4",
             AntiAliasing::Fxaa => "fxaa",
+            AntiAliasing::Accumulate => "accumulate",
             AntiAliasing::Off => "off",
         }
     }
@@ -675,9 +686,12 @@ impl AntiAliasing {
     /// How the menu and messages say it, for `msaa` samples.
     pub fn label(self, msaa: u32) -> String {
         match self {
-            AntiAliasing::Auto => "Automatic (MSAA on a GPU, FXAA on a software renderer)".to_owned(),
+            AntiAliasing::Auto => {
+                "Automatic (MSAA on a GPU; on a software renderer, jittered pictures at rest)".to_owned()
+            }
             AntiAliasing::Msaa => format!("{msaa}× MSAA"),
             AntiAliasing::Fxaa => "FXAA".to_owned(),
+            AntiAliasing::Accumulate => format!("{} jittered pictures at rest", crate::accumulate::SAMPLES),
             AntiAliasing::Off => "Off".to_owned(),
         }
     }

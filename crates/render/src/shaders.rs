@@ -1,5 +1,6 @@
 //! The WGSL sources as the renderer compiles them: the mesh and background shaders share one
-//! `Uniforms` block (uniforms.wgsl), put before each, so it is written once.
+//! `Uniforms` block (uniforms.wgsl), put before each, so it is written once; the passes over a
+//! whole picture share their vertex stage (full_screen.wgsl) the same way.
 
 /// A shader module from WGSL source, labelled with its file's name.
 pub(crate) fn module(
@@ -15,6 +16,13 @@ pub(crate) fn module(
 
 pub const UNIFORMS: &str = include_str!("shaders/uniforms.wgsl");
 
+/// The vertex stage that the passes over a whole picture share, put before each.
+const FULL_SCREEN: &str = include_str!("shaders/full_screen.wgsl");
+
+fn full_screen(fragment: &str) -> String {
+    format!("{FULL_SCREEN}\n{fragment}")
+}
+
 pub fn mesh() -> String {
     format!("{UNIFORMS}\n{}", include_str!("shaders/mesh.wgsl"))
 }
@@ -23,16 +31,20 @@ pub fn background() -> String {
     format!("{UNIFORMS}\n{}", include_str!("shaders/background.wgsl"))
 }
 
-pub fn compositor() -> &'static str {
-    include_str!("shaders/compositor.wgsl")
+pub fn compositor() -> String {
+    full_screen(include_str!("shaders/compositor.wgsl"))
 }
 
-pub fn blit() -> &'static str {
-    include_str!("shaders/blit.wgsl")
+pub fn blit() -> String {
+    full_screen(include_str!("shaders/blit.wgsl"))
 }
 
-pub fn fxaa() -> &'static str {
-    include_str!("shaders/fxaa.wgsl")
+pub fn fxaa() -> String {
+    full_screen(include_str!("shaders/fxaa.wgsl"))
+}
+
+pub fn accumulate() -> String {
+    full_screen(include_str!("shaders/accumulate.wgsl"))
 }
 
 pub fn overlay() -> &'static str {
@@ -57,10 +69,11 @@ pub fn all() -> Vec<(&'static str, String)> {
     vec![
         ("mesh.wgsl", mesh()),
         ("background.wgsl", background()),
-        ("compositor.wgsl", compositor().to_owned()),
-        ("blit.wgsl", blit().to_owned()),
-        ("fxaa.wgsl", fxaa().to_owned()),
+        ("compositor.wgsl", compositor()),
+        ("blit.wgsl", blit()),
+        ("fxaa.wgsl", fxaa()),
         ("overlay.wgsl", overlay().to_owned()),
+        ("accumulate.wgsl", accumulate()),
         ("oit.wgsl, single-sampled", oit(1)),
         ("oit.wgsl, multisampled", oit(4)),
     ]

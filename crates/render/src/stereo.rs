@@ -33,21 +33,11 @@ impl Compositor {
     pub fn new(ctx: &GpuContext) -> Compositor {
         let device = &ctx.device;
         let shader = crate::shaders::module(device, "compositor.wgsl", crate::shaders::compositor());
-        let texture = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compositor layout"),
             entries: &[
-                texture(0),
-                texture(1),
+                crate::blit::texel_entry(0),
+                crate::blit::texel_entry(1),
                 crate::blit::uniform_entry(2, size_of::<Params>() as u64, wgpu::ShaderStages::FRAGMENT),
             ],
         });

@@ -9,10 +9,10 @@ fn every_shader_validates() {
         .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "wgsl"))
         .count();
     let shaders = vena_render::shaders::all();
-    // Every file is a shader (oit.wgsl in two variants, "oit.wgsl, …") or the shared block that
-    // each of them includes.
+    // Every file is a shader (oit.wgsl in two variants, "oit.wgsl, …") or one of the two shared
+    // parts put before them (uniforms.wgsl, full_screen.wgsl).
     let used: std::collections::BTreeSet<&str> = shaders.iter().filter_map(|(n, _)| n.split(',').next()).collect();
-    assert_eq!(used.len() + 1, files, "a .wgsl file in {} that no shader uses", dir.display());
+    assert_eq!(used.len() + 2, files, "a .wgsl file in {} that no shader uses", dir.display());
     for (name, source) in &shaders {
         let module =
             naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));

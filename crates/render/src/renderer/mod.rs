@@ -20,6 +20,7 @@ use std::ops::Range;
 
 use glam::{Mat4, Vec3};
 
+use crate::accumulate::Accumulation;
 use crate::fxaa::Fxaa;
 use crate::offscreen::{OffscreenTarget, Part};
 use crate::options::{AntiAliasing, RenderOptions, ShadingMode, StereoMode};
@@ -205,6 +206,7 @@ impl Renderer {
     /// Draws the picture of `options.stereo.mode` into `target`: `eyes` are the left and right
     /// eye's cameras (vena-camera's stereo rig makes them; mono draws the first). The compositing
     /// modes draw each eye into its own target and compose them into `target`'s finished picture.
+    /// With [`AntiAliasing::Accumulate`], the picture is the mean of its jittered pictures.
     pub fn draw_stereo(
         &mut self,
         ctx: &GpuContext,
@@ -214,6 +216,9 @@ impl Renderer {
         eyes: &[FrameCamera; 2],
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
+        if options.anti_aliasing(ctx.is_software()) == AntiAliasing::Accumulate {
+            return self.draw_accumulated(ctx, target, mesh, model, eyes, options);
+        }
         let mut progress = DrawProgress::default();
         self.draw_stereo_part(ctx, target, mesh, model, eyes, options, &mut progress, u64::MAX)?;
         Ok(())
@@ -257,7 +262,7 @@ impl Renderer {
         let mut left = budget.max(1);
         let mut drawn = 0;
         while progress.eye < cameras.len() && left > 0 {
-            let camera = cameras[progress.eye];
+            let camera = &jittered(cameras[progress.eye], options.jitter, eye_size);
             let eye_target = match &progress.eye_targets {
                 Some(t) if progress.eye == 0 => &t.left,
                 Some(t) => &t.right,
@@ -290,7 +295,7 @@ impl Renderer {
             }
             if last && !options.overlay.is_empty() {
                 let pass = self.overlay.get_or_insert_with(|| OverlayPass::new(ctx));
-                pass.draw(ctx, eye_target, &options.overlay, model, &camera);
+                pass.draw(ctx, eye_target, &options.overlay, model, camera);
             }
             drawn += u64::from(t + l);
             progress.triangles += t;
@@ -337,6 +342,27 @@ impl Renderer {
         target.read(ctx)
     }
 
+    /// Draws the mean of [`crate::accumulate::SAMPLES`] jittered pictures into `target`
+    /// (single-sampled): what a view at rest converges to, in one call.
+    fn draw_accumulated(
+        &mut self,
+        ctx: &GpuContext,
+        target: &OffscreenTarget,
+        mesh: &GpuMesh,
+        model: Mat4,
+        eyes: &[FrameCamera; 2],
+        options: &RenderOptions,
+    ) -> Result<(), RenderError> {
+        let mut accumulation = Accumulation::new(ctx, target.size)?;
+        while !accumulation.is_done() {
+            let jittered = RenderOptions { jitter: accumulation.next_jitter(), ..options.clone() };
+            let mut progress = DrawProgress::default();
+            self.draw_stereo_part(ctx, &accumulation.picture, mesh, model, eyes, &jittered, &mut progress, u64::MAX)?;
+            accumulation.add(ctx, target);
+        }
+        Ok(())
+    }
+
     /// Renders one picture into a new target of `options.size` and reads it back.
     pub fn render_image(
         &mut self,
@@ -346,10 +372,22 @@ impl Renderer {
         camera: &FrameCamera,
         options: &RenderOptions,
     ) -> Result<image::RgbaImage, RenderError> {
-        let target = OffscreenTarget::new(ctx, options.size, options.sample_count(ctx.is_software()))?;
-        self.draw(ctx, &target, mesh, model, camera, options)?;
-        target.read(ctx)
+        let mut mono = options.clone();
+        mono.stereo.mode = StereoMode::Mono;
+        mono.stereo.swap_eyes = false;
+        self.render_stereo_image(ctx, mesh, model, &[*camera, *camera], &mono)
     }
+}
+
+/// `camera` with its picture moved by `jitter` pixels of a picture of `size` (the overlay with
+/// it, so that lines are smoothed alike).
+fn jittered(camera: &FrameCamera, jitter: [f32; 2], size: [u32; 2]) -> FrameCamera {
+    if jitter == [0.0, 0.0] {
+        return *camera;
+    }
+    // In clip space, before the divide by w: x and y move by 2 / size per pixel (y up).
+    let shift = Vec3::new(2.0 * jitter[0] / size[0].max(1) as f32, -2.0 * jitter[1] / size[1].max(1) as f32, 0.0);
+    FrameCamera { projection: Mat4::from_translation(shift) * camera.projection, ..*camera }
 }
 
 /// The eyes a picture of `options` draws, in order, and how many (one unless it composes two).

@@ -33,13 +33,6 @@ const SIDE_BY_SIDE_HALF: u32 = 9u;
 const TOP_BOTTOM: u32 = 10u;
 const TOP_BOTTOM_HALF: u32 = 11u;
 
-@vertex
-fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    let x = f32((i << 1u) & 2u) * 2.0 - 1.0;
-    let y = f32(i & 2u) * 2.0 - 1.0;
-    return vec4<f32>(x, y, 0.0, 1.0);
-}
-
 fn load_left(p: vec2<i32>) -> vec4<f32> {
     return textureLoad(left, clamp(p, vec2<i32>(0), vec2<i32>(textureDimensions(left)) - vec2<i32>(1)), 0);
 }
