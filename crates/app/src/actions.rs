@@ -12,38 +12,38 @@ use vena_anatomy::field::{ColourSource, SurfaceField};
 
 impl VenaApp {
     pub(crate) fn coloured_by_branch(&self) -> bool {
-        self.colouring.field == Some(ColourSource::Computed(SurfaceField::Branch))
+        self.features.colouring.field == Some(ColourSource::Computed(SurfaceField::Branch))
     }
 
     /// Colours the surface by branch (computing the centrelines first, shown, when there are none)
     /// or not.
     pub(crate) fn colour_by_branch(&mut self, on: bool, ctx: &egui::Context) {
         if on
-            && let Some(model) = self.models.shown()
-            && matches!(self.anatomy.of(model.shape), Known::No)
+            && let Some(model) = self.state.models.shown()
+            && matches!(self.features.anatomy.of(model.shape), Known::No)
         {
             self.compute_centrelines(ctx);
         }
-        self.colouring.choose(on.then_some(ColourSource::Computed(SurfaceField::Branch)));
+        self.features.colouring.choose(on.then_some(ColourSource::Computed(SurfaceField::Branch)));
     }
 
     /// Starts computing the centrelines of the model on screen.
     pub(crate) fn compute_centrelines(&mut self, ctx: &egui::Context) {
-        match self.models.shown() {
-            Some(model) => self.anatomy.compute(model, ctx),
-            None => self.errors.push("Open a model first: there is nothing to find centrelines in.".to_owned()),
+        match self.state.models.shown() {
+            Some(model) => self.features.anatomy.compute(model, ctx),
+            None => self.state.errors.push("Open a model first: there is nothing to find centrelines in.".to_owned()),
         }
     }
 
     /// Asks for an action: it is carried out where the frame drains the queue (this frame, when
     /// it is pushed before the 3D view is laid out; else the next).
     pub fn push(&mut self, action: Action) {
-        self.actions.push(action);
+        self.state.push(action);
     }
 
     /// Carries out the queued actions, in order, and returns them for the frame log.
     pub(crate) fn drain_actions(&mut self, ctx: &egui::Context) -> Vec<Action> {
-        let queued = std::mem::take(&mut self.actions);
+        let queued = std::mem::take(&mut self.state.actions);
         for action in &queued {
             self.apply(action.clone(), ctx);
         }
@@ -55,23 +55,23 @@ impl VenaApp {
         let aspect = self.aspect();
         match action {
             Action::OpenFile(path) => self.open(Some(path), ctx),
-            Action::OpenRecent(n) => match self.settings.recent.get(n).cloned() {
+            Action::OpenRecent(n) => match self.state.settings.recent.get(n).cloned() {
                 Some(path) => self.open(Some(path), ctx),
-                None => self.errors.push(format!("There is no recent file {}.", n + 1)),
+                None => self.state.errors.push(format!("There is no recent file {}.", n + 1)),
             },
             Action::OpenSample => self.open(None, ctx),
             Action::OpenPathDialog => self.open_path_open = true,
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
-                if panel == crate::panels::PanelId::Branches && self.anatomy.result.is_none() {
+                if panel == crate::panels::PanelId::Branches && self.features.anatomy.result.is_none() {
                     self.compute_centrelines(ctx);
                 }
                 self.set_panel_open(panel, true);
             }
-            Action::SetAntiAliasing(aa) => self.settings.render.aa = aa,
-            Action::ColourBy(source) => self.colouring.choose(source),
-            Action::ColourMap(map) => self.colouring.set_map(map),
-            Action::GroupsFrom(grouping) => self.groups.wanted = grouping,
+            Action::SetAntiAliasing(aa) => self.state.settings.render.aa = aa,
+            Action::ColourBy(source) => self.features.colouring.choose(source),
+            Action::ColourMap(map) => self.features.colouring.set_map(map),
+            Action::GroupsFrom(grouping) => self.features.groups.wanted = grouping,
             Action::Open => {
                 // The platform's dialog runs in a worker: it can take long to appear (or never
                 // answer, without a desktop portal), and the window must keep drawing meanwhile.
@@ -87,7 +87,7 @@ impl VenaApp {
                 }
             }
             Action::Reload => {
-                let path = self.models.base.as_ref().and_then(|m| m.path.clone());
+                let path = self.state.models.base.as_ref().and_then(|m| m.path.clone());
                 self.open(path, ctx);
             }
             Action::SaveImage => self.save_image(None),
@@ -95,91 +95,93 @@ impl VenaApp {
                 self.quit = true;
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
-            Action::Shading(m) => self.settings.render.shading = m,
+            Action::Shading(m) => self.state.settings.render.shading = m,
             Action::View(v) => {
-                if let Some(s) = &mut self.scene {
+                if let Some(s) = &mut self.state.scene {
                     s.standard_view(v, aspect);
                 }
             }
             Action::Fit => {
-                if let Some(s) = &mut self.scene {
+                if let Some(s) = &mut self.state.scene {
                     s.fit(aspect);
                 }
             }
             Action::ToggleOrthographic => {
-                self.settings.orthographic = !self.settings.orthographic;
-                if let Some(s) = &mut self.scene {
-                    s.set_orthographic(self.settings.orthographic);
+                self.state.settings.orthographic = !self.state.settings.orthographic;
+                if let Some(s) = &mut self.state.scene {
+                    s.set_orthographic(self.state.settings.orthographic);
                 }
             }
             // The models make the edges in a worker on the next poll.
-            Action::ToggleWireframe => self.settings.render.wireframe = !self.settings.render.wireframe,
-            Action::ToggleHud => self.settings.hud = !self.settings.hud,
+            Action::ToggleWireframe => self.state.settings.render.wireframe = !self.state.settings.render.wireframe,
+            Action::ToggleHud => self.state.settings.hud = !self.state.settings.hud,
             Action::ToggleHelp => self.help_open = !self.help_open,
             Action::ToggleFullscreen => {
-                self.settings.window.fullscreen = !self.settings.window.fullscreen;
-                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.settings.window.fullscreen));
+                self.state.settings.window.fullscreen = !self.state.settings.window.fullscreen;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.state.settings.window.fullscreen));
             }
             Action::CancelLoad => {
                 // The first feature with work in flight gives it up; else the model's own work.
-                if !self.features_mut().into_iter().any(|f| f.cancel()) {
-                    self.models.cancel();
+                if !self.features.all_mut().into_iter().any(|f| f.cancel()) {
+                    self.state.models.cancel();
                 }
             }
-            Action::Centrelines => match &self.anatomy.result {
-                Some(r) if self.models.shown().is_some_and(|m| m.shape == r.shape) => {
-                    self.anatomy.show = !self.anatomy.show;
+            Action::Centrelines => match &self.features.anatomy.result {
+                Some(r) if self.state.models.shown().is_some_and(|m| m.shape == r.shape) => {
+                    self.features.anatomy.show = !self.features.anatomy.show;
                 }
                 _ => self.compute_centrelines(ctx),
             },
             Action::BranchColours => self.colour_by_branch(!self.coloured_by_branch(), ctx),
-            Action::GroupsPanel => self.groups.open = !self.groups.open,
-            Action::AnnotationsPanel => self.annotations.open = !self.annotations.open,
+            Action::ComputeCentrelines => self.compute_centrelines(ctx),
+            Action::GroupsPanel => self.features.groups.open = !self.features.groups.open,
+            Action::AnnotationsPanel => self.features.annotations.open = !self.features.annotations.open,
             Action::Tool(t) => {
-                self.annotations.cancel();
-                self.annotations.tool = t;
+                self.features.annotations.cancel();
+                self.features.annotations.tool = t;
             }
-            Action::Undo => self.annotations.undo(),
-            Action::Redo => self.annotations.redo(),
+            Action::Undo => self.features.annotations.undo(),
+            Action::Redo => self.features.annotations.redo(),
             Action::SaveView => self.save_view(None),
-            Action::CasesPanel => self.cases.open = !self.cases.open,
+            Action::RestoreView(k) => self.restore_view(k),
+            Action::CasesPanel => self.features.cases.open = !self.features.cases.open,
             Action::SaveCase => self.save_case(ctx),
             Action::ToggleClipping => {
-                self.clipping.on = !self.clipping.on;
-                if self.clipping.on {
-                    self.clipping.open = true;
+                self.features.clipping.on = !self.features.clipping.on;
+                if self.features.clipping.on {
+                    self.features.clipping.open = true;
                 }
             }
             Action::CentrelineMarks => {
-                if self.anatomy.result.is_none() {
+                if self.features.anatomy.result.is_none() {
                     self.compute_centrelines(ctx);
                 }
-                self.anatomy.marks = !self.anatomy.marks;
+                self.features.anatomy.marks = !self.features.anatomy.marks;
             }
             Action::CycleColourBy => {
-                let all = self.models.shown().map(|m| ColourSource::all(&m.mesh)).unwrap_or_default();
-                let next = match &self.colouring.field {
+                let all = self.state.models.shown().map(|m| ColourSource::all(&m.mesh)).unwrap_or_default();
+                let next = match &self.features.colouring.field {
                     None => all.first().cloned(),
                     Some(f) => all.iter().position(|g| g == f).and_then(|i| all.get(i + 1).cloned()),
                 };
-                self.colouring.choose(next);
+                self.features.colouring.choose(next);
             }
             Action::BranchList => {
-                if self.anatomy.result.is_none() {
+                if self.features.anatomy.result.is_none() {
                     self.compute_centrelines(ctx);
                 }
-                self.anatomy.list_open = !self.anatomy.list_open;
+                self.features.anatomy.list_open = !self.features.anatomy.list_open;
             }
             Action::SubdivideMore => {
-                self.models.follow_settings(self.settings.subdivision);
-                if let Err(e) = self.models.subdivide_more(self.gpu.as_ref(), ctx) {
-                    self.errors.push(e);
+                self.state.models.follow_settings(self.state.settings.subdivision);
+                if let Err(e) = self.state.models.subdivide_more(self.gpu.as_ref(), ctx) {
+                    self.state.errors.push(e);
                 }
             }
-            Action::SubdivideLess => self.models.subdivide_less(),
-            Action::ShowBase => self.models.show_base(),
-            Action::ToggleStereo => self.settings.stereo.on = !self.settings.stereo.on,
-            Action::SwapEyes => self.settings.stereo.swap_eyes = !self.settings.stereo.swap_eyes,
+            Action::SubdivideLess => self.state.models.subdivide_less(),
+            Action::ShowBase => self.state.models.show_base(),
+            Action::ToggleStereo => self.state.settings.stereo.on = !self.state.settings.stereo.on,
+            Action::SwapEyes => self.state.settings.stereo.swap_eyes = !self.state.settings.stereo.swap_eyes,
         }
     }
 
@@ -188,8 +190,8 @@ impl VenaApp {
     /// Saves the view's full picture, at the view's resolution, to `path` (a default name when
     /// `None`): once the full picture is finished (at once if it is on screen), written in a worker.
     pub fn save_image(&mut self, path: Option<PathBuf>) {
-        if self.view.is_none() || self.models.shown().is_none() || self.scene.is_none() {
-            self.errors.push("There is no picture to save yet.".to_owned());
+        if self.view.is_none() || self.state.models.shown().is_none() || self.state.scene.is_none() {
+            self.state.errors.push("There is no picture to save yet.".to_owned());
             return;
         }
         self.save_pending = Some(path.unwrap_or_else(default_image_path));
@@ -201,11 +203,11 @@ impl VenaApp {
             self.save_job = None;
             match result {
                 Ok(path) => self.notify(format!("Saved {}", path.display())),
-                Err(e) => self.errors.push(e.to_string()),
+                Err(e) => self.state.errors.push(e.to_string()),
             }
         }
         let (Some(path), None) = (&self.save_pending, &self.save_job) else { return };
-        let (Some(view), Some(model), Some(scene)) = (&self.view, self.models.shown(), &self.scene) else {
+        let (Some(view), Some(model), Some(scene)) = (&self.view, self.state.models.shown(), &self.state.scene) else {
             self.save_pending = None;
             return;
         };
@@ -297,48 +299,48 @@ impl VenaApp {
     /// oriented and, for branches, has its centrelines (computed first). A grouping that failed
     /// or was cancelled goes back to what the model has.
     pub(crate) fn follow_grouping(&mut self, ctx: &egui::Context) {
-        let Some(base) = self.models.base.as_ref() else { return };
-        let (wanted, now) = (self.groups.wanted, self.models.grouping().unwrap_or_default());
-        if self.groups.asked == Some(wanted) {
-            if !self.models.regrouping() && now != wanted {
-                self.groups.wanted = now;
-                self.groups.asked = Some(now);
+        let Some(base) = self.state.models.base.as_ref() else { return };
+        let (wanted, now) = (self.features.groups.wanted, self.state.models.grouping().unwrap_or_default());
+        if self.features.groups.asked == Some(wanted) {
+            if !self.state.models.regrouping() && now != wanted {
+                self.features.groups.wanted = now;
+                self.features.groups.asked = Some(now);
             }
             return;
         }
         if now == wanted {
-            self.groups.asked = Some(wanted);
+            self.features.groups.asked = Some(wanted);
             return;
         }
         if !base.oriented {
             return;
         }
         let centrelines = if wanted == Grouping::Branches {
-            let shown = self.models.shown().map_or(base.shape, |m| m.shape);
-            let known = match self.anatomy.of(shown) {
-                Known::No => self.anatomy.of(base.shape),
+            let shown = self.state.models.shown().map_or(base.shape, |m| m.shape);
+            let known = match self.features.anatomy.of(shown) {
+                Known::No => self.features.anatomy.of(base.shape),
                 k => k,
             };
             match known {
                 Known::Done(c) => Some(c),
                 Known::Coming => return,
-                Known::No if !std::mem::replace(&mut self.groups.computing, true) => {
-                    self.anatomy.compute(base, ctx);
+                Known::No if !std::mem::replace(&mut self.features.groups.computing, true) => {
+                    self.features.anatomy.compute(base, ctx);
                     return;
                 }
                 Known::No => {
                     // The centrelines failed or were cancelled.
-                    self.groups.computing = false;
-                    self.groups.wanted = now;
-                    self.groups.asked = Some(now);
+                    self.features.groups.computing = false;
+                    self.features.groups.wanted = now;
+                    self.features.groups.asked = Some(now);
                     return;
                 }
             }
         } else {
             None
         };
-        self.groups.computing = false;
-        self.models.regroup(wanted, centrelines, self.gpu.as_ref(), ctx);
-        self.groups.asked = Some(wanted);
+        self.features.groups.computing = false;
+        self.state.models.regroup(wanted, centrelines, self.gpu.as_ref(), ctx);
+        self.features.groups.asked = Some(wanted);
     }
 }

@@ -106,7 +106,7 @@ impl Anatomy {
     }
 
     /// What finished since the last poll.
-    pub fn poll(&mut self) -> Vec<Event> {
+    pub fn finished(&mut self) -> Vec<Event> {
         let Some(outcome) = self.job.as_ref().and_then(|(_, j)| j.poll()) else { return Vec::new() };
         self.job = None;
         match outcome {
@@ -337,5 +337,57 @@ impl crate::feature::Feature for Anatomy {
 
     fn cancel(&mut self) -> bool {
         Anatomy::cancel(self)
+    }
+
+    fn poll(&mut self, state: &mut crate::AppState, _ctx: &egui::Context) {
+        state.report(self.finished());
+    }
+
+    fn panel(&self) -> Option<crate::panels::PanelId> {
+        Some(crate::panels::PanelId::Branches)
+    }
+
+    /// The branch list shows once there are branches to list.
+    fn panel_open(&self) -> bool {
+        self.list_open && self.result.is_some()
+    }
+
+    fn set_panel_open(&mut self, open: bool) {
+        self.list_open = open;
+    }
+
+    fn panel_ui(&mut self, ui: &mut egui::Ui, _state: &mut crate::AppState) {
+        self.list_contents(ui);
+    }
+
+    fn menus(&self) -> &'static [crate::feature::Menu] {
+        &[crate::feature::Menu::Anatomy]
+    }
+
+    fn menu_ui(&mut self, _menu: crate::feature::Menu, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::Action;
+        let current = match (&self.result, state.models.shown()) {
+            (Some(r), Some(m)) => r.shape == m.shape,
+            _ => false,
+        };
+        if ui.button(Action::ComputeCentrelines.label()).clicked() {
+            state.push(Action::ComputeCentrelines);
+            ui.close();
+        }
+        if !current && self.result.is_some() {
+            ui.label("(computed for another level of this model)");
+        }
+        ui.separator();
+        let hint = |a: Action| format!("{}  ({})", a.label(), crate::bindings::shortcut_text(a));
+        ui.add_enabled_ui(self.result.is_some(), |ui| {
+            ui.checkbox(&mut self.show, "Show the centrelines").on_hover_text(hint(Action::Centrelines));
+            ui.checkbox(&mut self.marks, "Mark the ends and bifurcations").on_hover_text(hint(Action::CentrelineMarks));
+            let branches =
+                format!("Branches and bifurcations…    {}", crate::bindings::shortcut_text(Action::BranchList));
+            if ui.button(branches).clicked() {
+                self.list_open = true;
+                ui.close();
+            }
+        });
     }
 }

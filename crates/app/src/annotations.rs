@@ -14,44 +14,7 @@ use vena_render::OverlaySegment;
 use crate::loader::{Job, JobError, Model};
 use crate::models::Event;
 use crate::scene::Scene;
-
-/// What a click in the view does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum Tool {
-    /// Clicks select landmarks; drags turn the model.
-    #[default]
-    Look,
-    Landmark,
-    Distance,
-    SurfaceDistance,
-    Diameter,
-    Angle,
-}
-
-impl Tool {
-    pub const ALL: [Tool; 6] =
-        [Tool::Look, Tool::Landmark, Tool::Distance, Tool::SurfaceDistance, Tool::Diameter, Tool::Angle];
-
-    pub fn label(self) -> &'static str {
-        match self {
-            Tool::Look => "Look (clicks select landmarks)",
-            Tool::Landmark => "Place landmarks",
-            Tool::Distance => "Measure a straight distance (two clicks)",
-            Tool::SurfaceDistance => "Measure a distance along the surface (two clicks)",
-            Tool::Diameter => "Measure the vessel's diameter (one click)",
-            Tool::Angle => "Measure an angle (three clicks, the vertex second)",
-        }
-    }
-
-    fn points(self) -> usize {
-        match self {
-            Tool::Look => 0,
-            Tool::Landmark | Tool::Diameter => 1,
-            Tool::Distance | Tool::SurfaceDistance => 2,
-            Tool::Angle => 3,
-        }
-    }
-}
+pub use crate::tool::Tool;
 
 /// The hierarchy and edge structure of one model (by generation).
 struct Geometry {
@@ -92,6 +55,10 @@ pub struct Annotations {
     /// Changes since the case was last saved.
     pub unsaved: bool,
     pub open: bool,
+    /// The panel's path for Slicer markups.
+    pub markups_path: String,
+    /// The saved views' thumbnails as textures.
+    pub(crate) thumbnails: crate::thumbnails::Thumbnails,
 }
 
 impl Annotations {
@@ -132,7 +99,7 @@ impl Annotations {
     }
 
     /// What finished since the last poll.
-    pub fn poll(&mut self) -> Vec<Event> {
+    pub fn finished(&mut self) -> Vec<Event> {
         let mut events = Vec::new();
         if let Some(result) = self.geometry_job.as_ref().and_then(|(_, j)| j.poll()) {
             self.geometry_job = None;
@@ -547,5 +514,59 @@ impl crate::feature::Feature for Annotations {
 
     fn cancel(&mut self) -> bool {
         Annotations::cancel(self)
+    }
+
+    fn poll(&mut self, state: &mut crate::AppState, ctx: &egui::Context) {
+        self.follow(state.models.shown(), ctx);
+        state.report(self.finished());
+    }
+
+    crate::feature::panel_shown_by!(crate::panels::PanelId::Annotations, open);
+
+    fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        self.panel_contents(ui, state);
+    }
+    fn menus(&self) -> &'static [crate::feature::Menu] {
+        &[crate::feature::Menu::Mark]
+    }
+
+    /// The tools, undo and redo, saving the view, and the panel.
+    fn menu_ui(&mut self, _menu: crate::feature::Menu, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::{Action, shortcut_text};
+        for t in Tool::ALL {
+            let key = shortcut_text(Action::Tool(t));
+            if ui.radio(self.tool == t, format!("{}    {key}", t.label())).clicked() {
+                state.push(Action::Tool(t));
+                ui.close();
+            }
+        }
+        ui.separator();
+        let items = [
+            (self.can_undo(), "Undo", Action::Undo),
+            (self.can_redo(), "Redo", Action::Redo),
+            (state.scene.is_some(), "Save this view", Action::SaveView),
+            (true, "Annotations…", Action::AnnotationsPanel),
+        ];
+        menu_items(ui, state, &items, 2);
+    }
+}
+
+/// Menu items, each `(enabled, text, action)` with its key, a separator after the first `group`;
+/// the chosen one is pushed onto the queue.
+pub(crate) fn menu_items(
+    ui: &mut egui::Ui,
+    state: &mut crate::AppState,
+    items: &[(bool, &str, crate::bindings::Action)],
+    group: usize,
+) {
+    for (k, (enabled, text, action)) in items.iter().enumerate() {
+        if k == group {
+            ui.separator();
+        }
+        let label = format!("{text}    {}", crate::bindings::shortcut_text(action.clone()));
+        if ui.add_enabled(*enabled, egui::Button::new(label)).clicked() {
+            state.push(action.clone());
+            ui.close();
+        }
     }
 }

@@ -11,12 +11,12 @@ use std::time::Instant;
 use vena_mesh::{LoadOptions, NormalsSource, Orientation};
 use vena_render::GpuContext;
 
+use crate::app_state::AppState;
 use crate::display::Display;
-use crate::feature::Feature;
+use crate::features::Features;
 use crate::frame_log::{Benchmark, FrameLog};
-use crate::models::{Event, Models};
+use crate::models::Event;
 use crate::scene::Scene;
-use crate::settings::{Settings, SettingsStore};
 use crate::view_input::ViewControl;
 use crate::view3d::View3d;
 
@@ -24,32 +24,15 @@ use crate::view3d::View3d;
 const IDLE_GAP_MS: f32 = 250.0;
 
 pub struct VenaApp {
-    pub settings: Settings,
-    pub(crate) store: SettingsStore,
-    pub scene: Option<Scene>,
-    pub models: Models,
-    /// The centrelines of the model on screen, and how they are shown.
-    pub anatomy: crate::anatomy::Anatomy,
-    /// Colour by value (View > Colour by).
-    pub colouring: crate::colour::Colouring,
-    /// How each group is shown (View > Groups…).
-    pub groups: crate::groups::Groups,
-    /// The clipping plane (View > Clipping plane…).
-    pub clipping: crate::clipping::Clipping,
-    /// Landmarks, measurements and saved views (Mark menu, Annotations panel).
-    pub annotations: crate::annotations::Annotations,
-    /// The case library (Cases panel).
-    pub cases: crate::cases::Cases,
-    pub(crate) thumbnails: crate::thumbnails::Thumbnails,
+    /// The settings, models, scene, messages and action queue (app_state.rs).
+    pub state: AppState,
+    /// Centrelines, colour by value, groups, clipping, annotations and cases (feature.rs).
+    pub features: Features,
     /// The saved view waiting for its thumbnail.
     pub(crate) thumbnail_pending: Option<usize>,
-    /// The Annotations panel's path for Slicer markups.
-    pub markups_path: String,
     pub(crate) view: Option<View3d>,
     pub(crate) gpu: Option<GpuContext>,
     pub control: ViewControl,
-    /// What the user asked for this frame, carried out once per frame (actions.rs).
-    pub(crate) actions: Vec<crate::bindings::Action>,
     /// Which keys are down, to tell a press from auto-repeat.
     pub(crate) key_presses: crate::view_input::KeyPresses,
     pub help_open: bool,
@@ -63,9 +46,6 @@ pub struct VenaApp {
     /// The platform's file dialog, while it is open (in a worker).
     pub(crate) file_dialog: Option<crate::loader::Job<Option<PathBuf>>>,
     pub(crate) display: Display,
-    /// Messages for the user: errors stay until dismissed.
-    pub errors: Vec<String>,
-    pub notices: Vec<(String, Instant)>,
     pub(crate) last_frame: Option<Instant>,
     /// Smoothed time between frames, in milliseconds, while frames follow each other; 0 at rest.
     pub frame_ms: f32,
@@ -89,7 +69,7 @@ pub struct VenaApp {
 
 impl VenaApp {
     pub(crate) fn notify(&mut self, text: impl Into<String>) {
-        self.notices.push((text.into(), Instant::now()));
+        self.state.notify(text);
     }
 
     /// Starts loading `path` (or the sample, also when `path` names it); the current model stays
@@ -101,7 +81,7 @@ impl VenaApp {
             normals: NormalsSource::Compute,
             ..LoadOptions::default()
         };
-        self.models.open(path, options, self.gpu.clone(), ctx);
+        self.state.models.open(path, options, self.gpu.clone(), ctx);
     }
 
     /// What the 3D view shows now: the picture's triangles and level, and whether it is the full
@@ -110,25 +90,9 @@ impl VenaApp {
         self.view.as_ref().and_then(View3d::on_screen)
     }
 
-    /// Every feature, in the order Esc cancels their work: a new feature is one line here.
-    pub fn features_mut(&mut self) -> [&mut dyn Feature; 6] {
-        [
-            &mut self.annotations,
-            &mut self.anatomy,
-            &mut self.colouring,
-            &mut self.groups,
-            &mut self.clipping,
-            &mut self.cases,
-        ]
-    }
-
-    pub fn features(&self) -> [&dyn Feature; 6] {
-        [&self.annotations, &self.anatomy, &self.colouring, &self.groups, &self.clipping, &self.cases]
-    }
-
     /// The model on screen.
     pub fn shown(&self) -> Option<&crate::loader::Model> {
-        self.models.shown()
+        self.state.shown()
     }
 
     pub(crate) fn aspect(&self) -> f32 {
@@ -137,19 +101,20 @@ impl VenaApp {
 
     /// Acts on what the models' jobs finished.
     fn poll_models(&mut self, ctx: &egui::Context) {
-        self.models.follow_settings(self.settings.subdivision);
-        let (wireframe, lod) = (self.settings.render.wireframe, self.settings.render.lod);
-        for event in self.models.poll(wireframe, lod, self.gpu.as_ref(), ctx) {
+        self.state.models.follow_settings(self.state.settings.subdivision);
+        let (wireframe, lod) = (self.state.settings.render.wireframe, self.state.settings.render.lod);
+        for event in self.state.models.poll(wireframe, lod, self.gpu.as_ref(), ctx) {
             match event {
                 Event::Opened => {
-                    for feature in self.features_mut() {
+                    for feature in self.features.all_mut() {
                         feature.model_opened();
                     }
-                    let Some(model) = self.models.base.as_ref() else { continue };
-                    let fov = self.settings.fov_y_degrees.to_radians();
-                    self.scene = Some(Scene::new(&model.bounds, fov, self.aspect(), self.settings.orthographic));
+                    let Some(model) = self.state.models.base.as_ref() else { continue };
+                    let fov = self.state.settings.fov_y_degrees.to_radians();
+                    self.state.scene =
+                        Some(Scene::new(&model.bounds, fov, self.aspect(), self.state.settings.orthographic));
                     if let Some(p) = model.path.clone() {
-                        self.settings.remember(&p);
+                        self.state.settings.remember(&p);
                     }
                     self.case_arrived();
                 }
@@ -158,26 +123,21 @@ impl VenaApp {
                     if self.benchmark.take().is_some() {
                         self.fail(e.replace("\n\n", " "), ctx);
                     }
-                    self.errors.push(e);
+                    self.state.errors.push(e);
                 }
                 Event::Notice(n) => self.notify(n),
             }
         }
         self.follow_grouping(ctx);
-        self.groups.follow(self.models.shown());
-        self.annotations.follow(self.models.shown(), ctx);
-        let mut found = self.anatomy.poll();
-        found.extend(self.annotations.poll());
-        self.poll_cases(ctx);
-        let anatomy = &self.anatomy;
-        let coloured = self.colouring.update(self.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);
-        for event in found.into_iter().chain(coloured) {
-            match event {
-                Event::Error(e) => self.errors.push(e),
-                Event::Notice(n) => self.notify(n),
-                Event::Opened => {}
-            }
+        for feature in self.features.all_mut() {
+            feature.poll(&mut self.state, ctx);
         }
+        // What one feature's work means for another: the app's glue.
+        self.poll_cases(ctx);
+        let anatomy = &self.features.anatomy;
+        let coloured =
+            self.features.colouring.update(self.state.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);
+        self.state.report(coloured);
     }
 
     /// Where the reason the viewer stopped is kept (see [`Startup::failure`]).
@@ -195,18 +155,16 @@ impl VenaApp {
     }
 
     pub fn save_settings(&mut self) {
-        if let Err(e) = self.store.save(&self.settings) {
-            eprintln!("vena: could not save the settings: {e}");
-        }
+        self.state.save_settings();
     }
 
     fn keep_window_size(&mut self, ctx: &egui::Context) {
         if let Some(size) = ctx.input(|i| i.viewport().inner_rect.map(|r| r.size()))
-            && !self.settings.window.fullscreen
+            && !self.state.settings.window.fullscreen
             && size.x > 100.0
             && size.y > 100.0
         {
-            self.settings.window.size = [size.x, size.y];
+            self.state.settings.window.size = [size.x, size.y];
         }
         let title = match self.shown() {
             Some(m) => format!("Vena — {}", m.name()),
@@ -240,8 +198,8 @@ impl eframe::App for VenaApp {
             self.push(crate::bindings::Action::OpenFile(p));
         }
         self.keyboard(&ctx);
-        if self.models.busy()
-            || self.features().iter().any(|f| f.working().is_some())
+        if self.state.models.busy()
+            || self.features.all().iter().any(|f| f.working().is_some())
             || self.thumbnail_pending.is_some()
         {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
@@ -257,11 +215,11 @@ impl eframe::App for VenaApp {
         self.save_when_ready(&ctx);
         self.thumbnails_step();
         self.windows(&ctx);
-        self.display.window(&ctx, frame, &mut self.settings);
+        self.display.window(&ctx, frame, &mut self.state.settings);
         if self.quit {
             self.save_settings();
         }
-        if !self.actions.is_empty() {
+        if !self.state.actions.is_empty() {
             // Asked for after the drain (a floating panel's button): carried out next frame.
             ctx.request_repaint();
         }
@@ -269,7 +227,7 @@ impl eframe::App for VenaApp {
             let on_screen = self.view.as_ref().and_then(View3d::on_screen);
             let ui_ms = now.elapsed().as_secs_f32() * 1e3;
             let state = match on_screen {
-                _ if self.models.busy() => self.models.state(),
+                _ if self.state.models.busy() => self.state.models.state(),
                 Some(s) if s.drawing => "drawing",
                 _ if self.save_pending.is_some() || self.save_job.is_some() => "saving",
                 _ => "idle",

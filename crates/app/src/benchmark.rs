@@ -15,18 +15,18 @@ impl VenaApp {
         } else {
             self.moving_until = None;
         }
-        let (Some(scene), Some(model)) = (&mut self.scene, self.models.shown()) else { return };
+        let (Some(scene), Some(model)) = (&mut self.state.scene, self.state.models.shown()) else { return };
         ctx.request_repaint();
         let Some(b) = &mut self.benchmark else { return };
         if b.started.is_none() {
             // Frames are timed once the viewer is quiet: the orientation check and the wireframe
             // would share the cores with drawing.
-            if self.models.busy() {
+            if self.state.models.busy() {
                 return;
             }
             if b.phase == 0 {
                 let ms = |d: Option<std::time::Duration>| d.map_or(f32::NAN, |d| d.as_secs_f32() * 1e3);
-                let times = self.models.times;
+                let times = self.state.models.times;
                 println!(
                     "viewer load: file → first picture {:.0} ms, → whole model on the GPU {:.0} ms, → oriented outward {:.0} ms",
                     ms(times.shown),
@@ -57,7 +57,7 @@ impl VenaApp {
         let on_screen = self.view.as_ref().and_then(crate::view3d::View3d::on_screen);
         let resolution = if on_screen.is_some_and(|s| s.scale > 1) { "half" } else { "full" };
         let what = match (b.phase, model.proxy.is_some()) {
-            (0, _) if levels > 0 && self.settings.render.lod => {
+            (0, _) if levels > 0 && self.state.settings.render.lod => {
                 format!(
                     "moving (its levels of detail, up to 2 px of error, 1 sample, {resolution} resolution, of {levels})"
                 )
@@ -68,9 +68,12 @@ impl VenaApp {
             (0, false) => "moving".to_owned(),
             _ => {
                 let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
-                let render = &self.settings.render;
+                let render = &self.state.settings.render;
                 let lod = if levels > 0 && render.lod { ", levels of detail under half a pixel" } else { "" };
-                format!("full detail ({}{lod})", crate::view3d::at_rest_anti_aliasing(render, software).label(render.msaa))
+                format!(
+                    "full detail ({}{lod})",
+                    crate::view3d::at_rest_anti_aliasing(render, software).label(render.msaa)
+                )
             }
         };
         let frames = if b.moving() {

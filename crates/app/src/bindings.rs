@@ -5,7 +5,7 @@ use egui::{Key, Modifiers};
 use vena_camera::StandardView;
 use vena_render::ShadingMode;
 
-use crate::annotations::Tool;
+use crate::tool::Tool;
 
 /// Something the user asks for, from a key, a menu, a panel's button, a dropped file or a test:
 /// pushed onto the app's queue and carried out where the frame drains it, and written to the
@@ -32,6 +32,8 @@ pub enum Action {
     SwapEyes,
     #[serde(alias = "Centerlines")]
     Centrelines,
+    /// Compute the centrelines of the model on screen (again).
+    ComputeCentrelines,
     BranchColours,
     CentrelineMarks,
     BranchList,
@@ -43,6 +45,8 @@ pub enum Action {
     Undo,
     Redo,
     SaveView,
+    /// The n-th saved view, restored.
+    RestoreView(usize),
     CasesPanel,
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
@@ -83,6 +87,7 @@ impl Action {
             Action::ToggleStereo => "Stereo 3D on or off (the mode is in the Stereo menu)".to_owned(),
             Action::SwapEyes => "Swap the eyes (when the wrong eye sees each row)".to_owned(),
             Action::Centrelines => "Centrelines: compute them, then show or hide them".to_owned(),
+            Action::ComputeCentrelines => "Compute the centrelines".to_owned(),
             Action::BranchColours => "Colour the surface by vessel branch".to_owned(),
             Action::CentrelineMarks => "Mark the vessel ends and bifurcations".to_owned(),
             Action::BranchList => "List the branches and bifurcations with their measurements".to_owned(),
@@ -93,6 +98,7 @@ impl Action {
             Action::Undo => "Undo the last change to the landmarks and measurements".to_owned(),
             Action::Redo => "Redo it".to_owned(),
             Action::SaveView => "Save this view (camera and display settings)".to_owned(),
+            Action::RestoreView(k) => format!("Restore saved view {}", k + 1),
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
             Action::OpenFile(p) => format!("Open {}", p.display()),
@@ -283,6 +289,11 @@ pub const MOUSE: &[(&str, &str)] = &[
     ),
     ("Turn pad (HUD, right)", "press the circle to turn; its left and right ends roll"),
 ];
+
+/// The key of `action` as menus show it ("Ctrl+B"), or nothing.
+pub(crate) fn shortcut_text(action: Action) -> String {
+    shortcut(action).map(key_text).unwrap_or_default()
+}
 
 #[cfg(test)]
 mod tests {

@@ -29,6 +29,9 @@ pub struct Cases {
     job: Option<Job<Arrived>>,
     pub new_name: String,
     pub(crate) thumbnails: crate::thumbnails::Thumbnails,
+    /// Whether the marks on screen changed since the case was saved (the annotations say; the
+    /// app copies it here each frame).
+    pub(crate) marks_changed: bool,
     /// Each listed case's thumbnail, once read.
     pub(crate) thumbnail_bytes: std::collections::HashMap<CaseId, Option<Vec<u8>>>,
 }
@@ -111,5 +114,27 @@ impl crate::feature::Feature for Cases {
     /// A write to the library is never given up half way: no Cancel.
     fn working(&self) -> Option<crate::feature::Working> {
         self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, false))
+    }
+
+    crate::feature::panel_shown_by!(crate::panels::PanelId::Cases, open);
+
+    fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        self.panel_contents(ui, state);
+    }
+
+    fn menus(&self) -> &'static [crate::feature::Menu] {
+        &[crate::feature::Menu::Mark]
+    }
+
+    fn menu_ui(&mut self, _menu: crate::feature::Menu, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::Action;
+        let save = if self.current.is_some() { "Save the case" } else { "New case from the open file" };
+        let shown = state.shown().is_some();
+        crate::annotations::menu_items(
+            ui,
+            state,
+            &[(true, "Cases…", Action::CasesPanel), (shown, save, Action::SaveCase)],
+            2,
+        );
     }
 }

@@ -76,4 +76,10 @@ impl Clipping {
 }
 
 /// The plane stays where it is across models; it has no work of its own.
-impl crate::feature::Feature for Clipping {}
+impl crate::feature::Feature for Clipping {
+    crate::feature::panel_shown_by!(crate::panels::PanelId::Clipping, open);
+
+    fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        self.contents(ui, state.scene.as_ref());
+    }
+}

@@ -209,6 +209,22 @@ impl Colouring {
 }
 
 impl crate::feature::Feature for Colouring {
+    fn menus(&self) -> &'static [crate::feature::Menu] {
+        &[crate::feature::Menu::Anatomy]
+    }
+
+    /// Colour by branch, in the Anatomy menu (it computes the centrelines first when there are none).
+    fn menu_ui(&mut self, _menu: crate::feature::Menu, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::Action;
+        use vena_anatomy::field::{ColourSource, SurfaceField};
+        let mut by_branch = self.field == Some(ColourSource::Computed(SurfaceField::Branch));
+        let hint =
+            format!("{}  ({})", Action::BranchColours.label(), crate::bindings::shortcut_text(Action::BranchColours));
+        if ui.checkbox(&mut by_branch, "Colour the surface by branch").on_hover_text(hint).changed() {
+            state.push(Action::BranchColours);
+        }
+    }
+
     fn working(&self) -> Option<crate::feature::Working> {
         self.job().map(|(label, progress)| crate::feature::Working::of(label, progress, true))
     }

@@ -17,24 +17,24 @@ impl VenaApp {
         crate::help::licences_window(ctx, &mut self.licences_open);
         self.open_path_window(ctx);
         self.floating_panels(ctx);
-        if !self.errors.is_empty() {
+        if !self.state.errors.is_empty() {
             let mut dismiss = false;
             egui::Window::new("Problem").collapsible(false).resizable(false).show(ctx, |ui| {
-                ui.label(&self.errors[0]);
+                ui.label(&self.state.errors[0]);
                 if ui.button("OK").clicked() {
                     dismiss = true;
                 }
             });
             if dismiss {
-                self.errors.remove(0);
+                self.state.errors.remove(0);
             }
         }
-        self.notices.retain(|(_, t)| t.elapsed().as_secs() < NOTICE_SECONDS);
-        if !self.notices.is_empty() {
+        self.state.notices.retain(|(_, t)| t.elapsed().as_secs() < NOTICE_SECONDS);
+        if !self.state.notices.is_empty() {
             let area =
                 egui::Area::new(egui::Id::unique("notices")).anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 30.0));
             area.show(ctx, |ui| {
-                for (n, _) in &self.notices {
+                for (n, _) in &self.state.notices {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {
                         ui.set_max_width(420.0);
                         ui.label(n);

@@ -8,32 +8,18 @@ use crate::panels::{PanelId, WIDTHS};
 
 impl VenaApp {
     pub fn panel_open(&self, panel: PanelId) -> bool {
-        match panel {
-            PanelId::Groups => self.groups.open,
-            PanelId::Clipping => self.clipping.open,
-            PanelId::Annotations => self.annotations.open,
-            PanelId::Cases => self.cases.open,
-            PanelId::Branches => self.anatomy.list_open && self.anatomy.result.is_some(),
-        }
+        self.features.panel_open(panel)
     }
 
     pub(crate) fn set_panel_open(&mut self, panel: PanelId, open: bool) {
-        match panel {
-            PanelId::Groups => self.groups.open = open,
-            PanelId::Clipping => self.clipping.open = open,
-            PanelId::Annotations => self.annotations.open = open,
-            PanelId::Cases => self.cases.open = open,
-            PanelId::Branches => self.anatomy.list_open = open,
+        if let Some(f) = self.features.with_panel(panel) {
+            f.set_panel_open(open);
         }
     }
 
     fn panel_contents(&mut self, panel: PanelId, ui: &mut egui::Ui) {
-        match panel {
-            PanelId::Groups => self.groups.contents(ui, self.settings.render.material.colour),
-            PanelId::Clipping => self.clipping.contents(ui, self.scene.as_ref()),
-            PanelId::Annotations => self.annotations_panel(ui),
-            PanelId::Cases => self.cases_panel(ui),
-            PanelId::Branches => self.anatomy.list_contents(ui),
+        if let Some(f) = self.features.with_panel(panel) {
+            f.panel_ui(ui, &mut self.state);
         }
     }
 
@@ -41,11 +27,11 @@ impl VenaApp {
     /// before the view, so the view takes what is left.
     pub(crate) fn dock(&mut self, root: &mut egui::Ui) {
         let docked: Vec<PanelId> =
-            PanelId::ALL.into_iter().filter(|&p| self.panel_open(p) && !self.settings.dock.floats(p)).collect();
+            PanelId::ALL.into_iter().filter(|&p| self.panel_open(p) && !self.state.settings.dock.floats(p)).collect();
         if docked.is_empty() {
             return;
         }
-        let width = self.settings.dock.width.clamp(*WIDTHS.start(), *WIDTHS.end());
+        let width = self.state.settings.dock.width.clamp(*WIDTHS.start(), *WIDTHS.end());
         let shown =
             egui::Panel::right("dock").resizable(true).default_size(width).size_range(WIDTHS).show(root, |ui| {
                 egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
@@ -63,7 +49,7 @@ impl VenaApp {
                                         .on_hover_text("Show it as a window over the view")
                                         .clicked()
                                     {
-                                        self.settings.dock.set_floating(panel, true);
+                                        self.state.settings.dock.set_floating(panel, true);
                                     }
                                 });
                             })
@@ -72,19 +58,19 @@ impl VenaApp {
                     }
                 });
             });
-        self.settings.dock.width = shown.response.rect.width();
+        self.state.settings.dock.width = shown.response.rect.width();
     }
 
     /// The panels that float, as windows over the view.
     pub(crate) fn floating_panels(&mut self, ctx: &egui::Context) {
         for panel in PanelId::ALL {
-            if !self.panel_open(panel) || !self.settings.dock.floats(panel) {
+            if !self.panel_open(panel) || !self.state.settings.dock.floats(panel) {
                 continue;
             }
             let mut open = true;
             egui::Window::new(panel.title()).open(&mut open).default_width(panel.window_width()).show(ctx, |ui| {
                 if ui.small_button("Dock").on_hover_text("Back into the side panel").clicked() {
-                    self.settings.dock.set_floating(panel, false);
+                    self.state.settings.dock.set_floating(panel, false);
                 }
                 self.panel_contents(panel, ui);
             });

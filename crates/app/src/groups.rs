@@ -217,4 +217,14 @@ impl crate::feature::Feature for Groups {
     fn model_opened(&mut self) {
         self.reset_grouping();
     }
+
+    fn poll(&mut self, state: &mut crate::AppState, _ctx: &egui::Context) {
+        self.follow(state.models.shown());
+    }
+
+    crate::feature::panel_shown_by!(crate::panels::PanelId::Groups, open);
+
+    fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        self.contents(ui, state.settings.render.material.colour);
+    }
 }

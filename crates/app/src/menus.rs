@@ -4,7 +4,8 @@
 use vena_render::{ShadingMode, StereoMode};
 
 use crate::app::VenaApp;
-use crate::bindings::{Action, key_text, shortcut};
+use crate::bindings::{Action, key_text, shortcut, shortcut_text};
+use crate::feature::Menu;
 use crate::settings::StereoSettings;
 
 pub const FILE: &str = "File";
@@ -48,14 +49,13 @@ pub const MENU_PATHS: &[&str] = &[
 
 impl VenaApp {
     pub(crate) fn menu_bar(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button(FILE, |ui| self.file_menu(ui));
             ui.menu_button(VIEW, |ui| self.view_menu(ui));
             ui.menu_button(SUBDIVIDE, |ui| self.subdivide_menu(ui));
             ui.menu_button(STEREO, |ui| self.stereo_menu(ui));
-            ui.menu_button(ANATOMY, |ui| self.anatomy_menu(ui, &ctx));
-            ui.menu_button(MARK, |ui| self.mark_menu(ui));
+            ui.menu_button(ANATOMY, |ui| self.features_menu(Menu::Anatomy, ui));
+            ui.menu_button(MARK, |ui| self.features_menu(Menu::Mark, ui));
             ui.menu_button(HELP, |ui| {
                 self.menu_item(ui, Action::ToggleHelp);
                 if ui.button("Licences").clicked() {
@@ -63,7 +63,7 @@ impl VenaApp {
                     ui.close();
                 }
             });
-            let mut on = self.settings.stereo.on;
+            let mut on = self.state.settings.stereo.on;
             let hint = format!("{}  ({})", Action::ToggleStereo.label(), shortcut_text(Action::ToggleStereo));
             if ui.toggle_value(&mut on, "Stereo 3D").on_hover_text(hint).changed() {
                 self.push(Action::ToggleStereo);
@@ -77,12 +77,12 @@ impl VenaApp {
             self.push(Action::OpenPathDialog);
         }
         ui.menu_button(RECENT, |ui| {
-            if self.settings.recent.is_empty() {
+            if self.state.settings.recent.is_empty() {
                 ui.label("(none yet)");
             }
-            for (n, p) in self.settings.recent.iter().enumerate() {
+            for (n, p) in self.state.settings.recent.iter().enumerate() {
                 if ui.button(p.display().to_string()).clicked() {
-                    self.actions.push(Action::OpenRecent(n));
+                    self.state.actions.push(Action::OpenRecent(n));
                     ui.close();
                 }
             }
@@ -102,7 +102,7 @@ impl VenaApp {
         ui.menu_button(SHADING, |ui| {
             for m in ShadingMode::ALL {
                 let text = format!("{}    {}", crate::labels::shading(m), shortcut_text(Action::Shading(m)));
-                if ui.radio(self.settings.render.shading == m, text).clicked() {
+                if ui.radio(self.state.settings.render.shading == m, text).clicked() {
                     self.push(Action::Shading(m));
                     ui.close();
                 }
@@ -111,7 +111,7 @@ impl VenaApp {
         ui.menu_button(COLOUR_BY, |ui| {
             if ui
                 .radio(
-                    self.colouring.field.is_none(),
+                    self.features.colouring.field.is_none(),
                     format!("Nothing (the material colour)    {}", shortcut_text(Action::CycleColourBy)),
                 )
                 .clicked()
@@ -119,9 +119,10 @@ impl VenaApp {
                 self.push(Action::ColourBy(None));
                 ui.close();
             }
-            let all = self.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
+            let all =
+                self.state.models.shown().map(|m| vena_anatomy::field::ColourSource::all(&m.mesh)).unwrap_or_default();
             for f in all {
-                let chosen = self.colouring.field.as_ref() == Some(&f);
+                let chosen = self.features.colouring.field.as_ref() == Some(&f);
                 if ui.radio(chosen, crate::bindings::capitalised(&f.label())).clicked() {
                     self.push(Action::ColourBy(Some(f)));
                     ui.close();
@@ -130,14 +131,17 @@ impl VenaApp {
         });
         ui.menu_button(COLOUR_MAP, |ui| {
             if ui
-                .radio(self.colouring.map.is_none(), "Automatic (diverging for signed values, categorical for labels)")
+                .radio(
+                    self.features.colouring.map.is_none(),
+                    "Automatic (diverging for signed values, categorical for labels)",
+                )
                 .clicked()
             {
                 self.push(Action::ColourMap(None));
                 ui.close();
             }
             for m in vena_render::ColourMap::ALL {
-                if ui.radio(self.colouring.map == Some(m), m.name()).clicked() {
+                if ui.radio(self.features.colouring.map == Some(m), m.name()).clicked() {
                     self.push(Action::ColourMap(Some(m)));
                     ui.close();
                 }
@@ -149,7 +153,7 @@ impl VenaApp {
         }
         ui.menu_button("Groups from", |ui| {
             for g in crate::loader::Grouping::ALL {
-                if ui.radio(self.groups.wanted == g, g.label()).clicked() {
+                if ui.radio(self.features.groups.wanted == g, g.label()).clicked() {
                     self.push(Action::GroupsFrom(g));
                     ui.close();
                 }
@@ -167,9 +171,9 @@ impl VenaApp {
         self.menu_item(ui, Action::Fit);
         ui.separator();
         for (on, action, label) in [
-            (self.settings.orthographic, Action::ToggleOrthographic, "Orthographic projection"),
-            (self.settings.render.wireframe, Action::ToggleWireframe, "Wireframe"),
-            (self.settings.hud, Action::ToggleHud, "Move and turn pads (HUD)"),
+            (self.state.settings.orthographic, Action::ToggleOrthographic, "Orthographic projection"),
+            (self.state.settings.render.wireframe, Action::ToggleWireframe, "Wireframe"),
+            (self.state.settings.hud, Action::ToggleHud, "Move and turn pads (HUD)"),
         ] {
             let mut ticked = on;
             if ui.checkbox(&mut ticked, format!("{label}  ({})", shortcut_text(action.clone()))).changed() {
@@ -178,26 +182,34 @@ impl VenaApp {
         }
         ui.menu_button(ANTI_ALIASING, |ui| {
             for aa in vena_render::AntiAliasing::ALL {
-                if ui.radio(self.settings.render.aa == aa, aa.label(self.settings.render.msaa)).clicked() {
+                if ui.radio(self.state.settings.render.aa == aa, aa.label(self.state.settings.render.msaa)).clicked() {
                     self.push(Action::SetAntiAliasing(aa));
                     ui.close();
                 }
             }
             // What automatic means on this adapter.
             let software = self.gpu.as_ref().is_some_and(vena_render::GpuContext::is_software);
-            let now = crate::view3d::at_rest_anti_aliasing(&self.settings.render, software).label(self.settings.render.msaa);
+            let now = crate::view3d::at_rest_anti_aliasing(&self.state.settings.render, software)
+                .label(self.state.settings.render.msaa);
             ui.weak(format!("In use: {now}"));
         });
-        ui.checkbox(&mut self.settings.render.lod, "Levels of detail (fewer triangles where no pixel shows them)");
+        ui.checkbox(
+            &mut self.state.settings.render.lod,
+            "Levels of detail (fewer triangles where no pixel shows them)",
+        );
         ui.horizontal(|ui| {
             ui.label("Surface opacity");
-            ui.add(egui::Slider::new(&mut self.settings.render.opacity, 0.05..=1.0))
+            ui.add(egui::Slider::new(&mut self.state.settings.render.opacity, 0.05..=1.0))
                 .on_hover_text("Less than 1 shows what is behind the surface: the centrelines, the far wall");
         });
-        ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.settings.render));
+        ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.state.settings.render));
         ui.horizontal(|ui| {
             ui.label("Camera speed");
-            ui.add(egui::Slider::new(&mut self.settings.camera_speed, 0.05..=5.0).logarithmic(true).suffix(" radii/s"));
+            ui.add(
+                egui::Slider::new(&mut self.state.settings.camera_speed, 0.05..=5.0)
+                    .logarithmic(true)
+                    .suffix(" radii/s"),
+            );
         });
         ui.separator();
         self.menu_item(ui, Action::ToggleFullscreen);
@@ -208,12 +220,12 @@ impl VenaApp {
     }
 
     fn stereo_menu(&mut self, ui: &mut egui::Ui) {
-        let mut on = self.settings.stereo.on;
+        let mut on = self.state.settings.stereo.on;
         if ui.checkbox(&mut on, format!("Stereo 3D  ({})", shortcut_text(Action::ToggleStereo))).changed() {
             self.push(Action::ToggleStereo);
         }
         ui.separator();
-        let s = &mut self.settings.stereo;
+        let s = &mut self.state.settings.stereo;
         for mode in StereoMode::ALL.into_iter().filter(|m| m.is_stereo()) {
             if ui.radio(s.mode == mode, crate::labels::stereo(mode)).clicked() {
                 s.mode = mode;
@@ -230,62 +242,39 @@ impl VenaApp {
             self.push(Action::SwapEyes);
         }
         if ui.button("Defaults").clicked() {
-            self.settings.stereo =
-                StereoSettings { on: self.settings.stereo.on, mode: self.settings.stereo.mode, ..Default::default() };
+            self.state.settings.stereo = StereoSettings {
+                on: self.state.settings.stereo.on,
+                mode: self.state.settings.stereo.mode,
+                ..Default::default()
+            };
         }
-        if let Some(scene) = &self.scene {
-            let rig = self.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]).rig;
+        if let Some(scene) = &self.state.scene {
+            let rig = self.state.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]).rig;
             if let (Some(sep), Some(conv)) = (rig.eye_separation, rig.convergence) {
                 ui.weak(format!("Now: eyes {sep:.3} apart, converging at {conv:.3} (model units)"));
             }
         }
     }
 
-    fn anatomy_menu(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
-        let current = match (&self.anatomy.result, self.models.shown()) {
-            (Some(r), Some(m)) => r.shape == m.shape,
-            _ => false,
-        };
-        if ui.button("Compute the centrelines").clicked() {
-            self.compute_centrelines(ctx);
-            ui.close();
-        }
-        if !current && self.anatomy.result.is_some() {
-            ui.label("(computed for another level of this model)");
-        }
-        ui.separator();
-        let shortcut_of = |a: Action| shortcut_text(a);
-        ui.add_enabled_ui(self.anatomy.result.is_some(), |ui| {
-            let hint = |a: Action| format!("{}  ({})", a.label(), shortcut_of(a));
-            ui.checkbox(&mut self.anatomy.show, "Show the centrelines").on_hover_text(hint(Action::Centrelines));
-            ui.checkbox(&mut self.anatomy.marks, "Mark the ends and bifurcations")
-                .on_hover_text(hint(Action::CentrelineMarks));
-            let mut by_branch = self.coloured_by_branch();
-            if ui
-                .checkbox(&mut by_branch, "Colour the surface by branch")
-                .on_hover_text(hint(Action::BranchColours))
-                .changed()
-            {
-                self.colour_by_branch(by_branch, ui.ctx());
+    /// A menu made of the features' entries.
+    fn features_menu(&mut self, menu: Menu, ui: &mut egui::Ui) {
+        let adding = self.features.all_mut().into_iter().filter(|f| f.menus().contains(&menu));
+        for (k, feature) in adding.enumerate() {
+            if k > 0 {
+                ui.separator();
             }
-            if ui.button(format!("Branches and bifurcations…    {}", shortcut_of(Action::BranchList))).clicked() {
-                self.anatomy.list_open = true;
-                ui.close();
-            }
-        });
-        if self.settings.stereo.on {
-            ui.label("(the centrelines are drawn in mono views only)");
+            feature.menu_ui(menu, ui, &mut self.state);
         }
     }
 
     fn subdivide_menu(&mut self, ui: &mut egui::Ui) {
-        ui.label(format!("Level {} of {} made", self.models.level, self.models.levels.len()));
+        ui.label(format!("Level {} of {} made", self.state.models.level, self.state.models.levels.len()));
         self.menu_item(ui, Action::SubdivideMore);
         self.menu_item(ui, Action::SubdivideLess);
         self.menu_item(ui, Action::ShowBase);
         ui.separator();
         // Changed settings drop the levels made the other way (the models follow them each frame).
-        let s = &mut self.settings.subdivision;
+        let s = &mut self.state.settings.subdivision;
         ui.radio_value(&mut s.loop_scheme, false, "Original scheme (6 triangles per triangle)");
         ui.radio_value(&mut s.loop_scheme, true, "Loop (4 triangles per triangle)");
         ui.add_enabled_ui(!s.loop_scheme, |ui| {
@@ -309,7 +298,7 @@ impl VenaApp {
     pub(crate) fn status_bar(&mut self, ui: &mut egui::Ui) {
         use vena_mesh::stats::thousands;
         ui.horizontal(|ui| {
-            match self.models.shown() {
+            match self.state.models.shown() {
                 Some(m) => {
                     ui.label(m.name());
                     ui.separator();
@@ -324,10 +313,10 @@ impl VenaApp {
                 }
             }
             ui.separator();
-            ui.label(crate::labels::shading(self.settings.render.shading));
-            if self.settings.stereo.on {
+            ui.label(crate::labels::shading(self.state.settings.render.shading));
+            if self.state.settings.stereo.on {
                 ui.separator();
-                ui.label(format!("stereo: {}", crate::labels::stereo(self.settings.stereo.mode)));
+                ui.label(format!("stereo: {}", crate::labels::stereo(self.state.settings.stereo.mode)));
             }
             ui.separator();
             let draw = self.view.as_ref().map_or(0.0, |v| v.draw_ms);
@@ -341,15 +330,15 @@ impl VenaApp {
                 ui.label(format!("Saving {}…", job.label()));
             }
             let mut cancel = false;
-            for (label, (stage, fraction)) in self.models.jobs() {
+            for (label, (stage, fraction)) in self.state.models.jobs() {
                 cancel |= progress_row(ui, &format!("{stage} {label}…"), fraction);
             }
             let working: Vec<_> =
-                self.features().iter().enumerate().filter_map(|(k, f)| f.working().map(|w| (k, w))).collect();
+                self.features.all().iter().enumerate().filter_map(|(k, f)| f.working().map(|w| (k, w))).collect();
             for (k, w) in working {
                 if w.cancellable {
                     if progress_row(ui, &w.what, w.fraction) {
-                        self.features_mut()[k].cancel();
+                        self.features.all_mut()[k].cancel();
                     }
                 } else {
                     ui.separator();
@@ -357,7 +346,7 @@ impl VenaApp {
                 }
             }
             if cancel {
-                self.models.cancel();
+                self.state.models.cancel();
             }
         });
     }
@@ -369,10 +358,6 @@ fn progress_row(ui: &mut egui::Ui, what: &str, fraction: f32) -> bool {
     ui.label(what);
     ui.add(egui::ProgressBar::new(fraction).desired_width(160.0).show_percentage());
     ui.button("Cancel").clicked()
-}
-
-pub(crate) fn shortcut_text(action: Action) -> String {
-    shortcut(action).map(key_text).unwrap_or_default()
 }
 
 /// The status bar's timing: the frame rate while frames follow each other, and at rest only what

@@ -135,6 +135,8 @@ impl Models {
             || self.upload.is_some()
             || self.orient.is_some()
             || self.detail.is_some()
+            // The check edge by edge starts in the poll after the load's: busy in between too.
+            || self.base.as_ref().is_some_and(|b| !b.oriented)
     }
 
     /// A short word for what is going on (the frame log's `state`).
@@ -145,7 +147,7 @@ impl Models {
             "subdividing"
         } else if self.regroup.is_some() {
             "grouping"
-        } else if self.orient.is_some() {
+        } else if self.orient.is_some() || self.base.as_ref().is_some_and(|b| !b.oriented) {
             "orienting"
         } else if self.upload.is_some() {
             "uploading"

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use crate::app::VenaApp;
+use crate::app_state::AppState;
 use crate::display::Display;
 use crate::frame_log::{Benchmark, FrameLog};
-use crate::models::Models;
 use crate::settings::{Settings, SettingsStore};
 use crate::view_input::ViewControl;
 use crate::view3d::View3d;
@@ -53,23 +53,12 @@ impl VenaApp {
             }
         });
         let mut app = VenaApp {
-            settings: startup.settings,
-            store: startup.store,
-            scene: None,
-            models: Models::default(),
-            anatomy: crate::anatomy::Anatomy::default(),
-            colouring: crate::colour::Colouring::default(),
-            groups: crate::groups::Groups::default(),
-            clipping: crate::clipping::Clipping::default(),
-            annotations: crate::annotations::Annotations::default(),
-            cases: crate::cases::Cases::default(),
-            thumbnails: crate::thumbnails::Thumbnails::default(),
+            state: AppState { errors, ..AppState::new(startup.settings, startup.store) },
+            features: crate::features::Features::default(),
             thumbnail_pending: None,
-            markups_path: String::new(),
             view,
             gpu,
             control: ViewControl::default(),
-            actions: Vec::new(),
             key_presses: Default::default(),
             help_open: false,
             licences_open: false,
@@ -79,8 +68,6 @@ impl VenaApp {
             save_job: None,
             file_dialog: None,
             display: Display::default(),
-            errors,
-            notices: Vec::new(),
             last_frame: None,
             frame_ms: 0.0,
             view_size: [1, 1],
@@ -98,7 +85,7 @@ impl VenaApp {
         if let Some(n) = startup.notice {
             app.notify(n);
         }
-        app.models.follow_settings(app.settings.subdivision);
+        app.state.models.follow_settings(app.state.settings.subdivision);
         app.open(startup.file, &cc.egui_ctx);
         app
     }

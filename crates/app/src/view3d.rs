@@ -561,13 +561,25 @@ impl View3d {
         let jittered;
         let (target, options) = match &accumulation {
             Some(a) => {
-                jittered = RenderOptions { jitter: vena_render::accumulate::JITTER[build.sample as usize], ..d.options.clone() };
+                jittered = RenderOptions {
+                    jitter: vena_render::accumulate::JITTER[build.sample as usize],
+                    ..d.options.clone()
+                };
                 (&a.picture, &jittered)
             }
             None => (&slot.target, &d.options),
         };
         let drawn = renderer
-            .draw_stereo_part(&self.ctx, target, gpu, d.scene.model_matrix(), &eyes, options, &mut build.progress, budget)
+            .draw_stereo_part(
+                &self.ctx,
+                target,
+                gpu,
+                d.scene.model_matrix(),
+                &eyes,
+                options,
+                &mut build.progress,
+                budget,
+            )
             .map_err(|e| e.to_string());
         let done = build.progress.is_done();
         if done && let Some(a) = accumulation {
@@ -624,10 +636,9 @@ impl View3d {
         size: [u32; 2],
     ) -> Option<Result<image::RgbaImage, String>> {
         let full = plan(model, scene, options, size, false, self.ctx.is_software(), false);
-        let picture = self
-            .shown
-            .as_ref()
-            .filter(|s| s.drawn == full.drawn && s.samples >= s.wanted && full.drawn.options.wireframe == options.wireframe)?;
+        let picture = self.shown.as_ref().filter(|s| {
+            s.drawn == full.drawn && s.samples >= s.wanted && full.drawn.options.wireframe == options.wireframe
+        })?;
         let slot = self.slots[picture.slot].as_ref()?;
         Some(slot.target.read(&self.ctx).map_err(|e| e.to_string()))
     }

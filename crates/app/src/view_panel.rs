@@ -29,10 +29,10 @@ impl VenaApp {
     /// Everything the view draws `model` with now: the settings, stereo, and this model's colour by
     /// value, group styles and clipping plane (the saved picture uses the same).
     pub(crate) fn frame_options(&self, scene: &Scene, model: &crate::loader::Model) -> RenderOptions {
-        let mut options = view_options(&self.settings, scene, self.view_corner);
-        options.colour_by = self.colouring.colour_by(model.generation);
-        options.groups = self.groups.styles();
-        options.clip = self.clipping.plane(&model.bounds);
+        let mut options = view_options(&self.state.settings, scene, self.view_corner);
+        options.colour_by = self.features.colouring.colour_by(model.generation);
+        options.groups = self.features.groups.styles();
+        options.clip = self.features.clipping.plane(&model.bounds);
         options
     }
 
@@ -46,21 +46,23 @@ impl VenaApp {
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         let mut input = gather(ui, &response, rect);
         // Ctrl+drag moves the clipping plane instead of turning the model.
-        if self.clipping.on && ui.input(|i| i.modifiers.command) {
+        if self.features.clipping.on && ui.input(|i| i.modifiers.command) {
             if response.dragged() {
-                self.clipping.drag(response.drag_delta().y, rect.height());
+                self.features.clipping.drag(response.drag_delta().y, rect.height());
             }
             input.drag_started = None;
         }
-        if let (Some(model), Some(scene)) = (self.models.shown(), &self.scene) {
-            self.annotations.drawn = vena_render::VisibleSurface::of(&model.mesh, &self.frame_options(scene, model));
+        if let (Some(model), Some(scene)) = (self.state.models.shown(), &self.state.scene) {
+            self.features.annotations.drawn =
+                vena_render::VisibleSurface::of(&model.mesh, &self.frame_options(scene, model));
         }
         let message = self.annotate(ui, &response, rect, &mut input);
         if let Some(m) = message {
             self.notify(m);
         }
-        if let Some(scene) = &mut self.scene {
-            let outcome = self.control.apply(scene, rect, &input, self.settings.hud, self.settings.camera_speed);
+        if let Some(scene) = &mut self.state.scene {
+            let outcome =
+                self.control.apply(scene, rect, &input, self.state.settings.hud, self.state.settings.camera_speed);
             if outcome.animate {
                 ui.ctx().request_repaint();
             }
@@ -74,25 +76,25 @@ impl VenaApp {
         let window = ui.ctx().input(|i| i.viewport().inner_rect).map_or(egui::Pos2::ZERO, |r| r.min);
         let corner = ((window.to_vec2() + rect.min.to_vec2()) * ppp).round();
         self.view_corner = [corner.x as i32, corner.y as i32];
-        let options = match (self.models.shown(), &self.scene) {
+        let options = match (self.state.models.shown(), &self.state.scene) {
             (Some(model), Some(scene)) => {
                 let mut options = self.frame_options(scene, model);
                 // In stereo the lines and marks are drawn in each eye, at their depth.
-                if self.settings.stereo.on {
+                if self.state.settings.stereo.on {
                     let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
                     let mut overlay = Vec::new();
-                    self.anatomy.overlay(by_branch, ppp, &mut overlay);
-                    self.annotations.overlay(ppp, &mut overlay);
+                    self.features.anatomy.overlay(by_branch, ppp, &mut overlay);
+                    self.features.annotations.overlay(ppp, &mut overlay);
                     options.overlay = overlay.into();
                 }
                 Some(options)
             }
             _ => None,
         };
-        match (&mut self.view, self.models.shown(), &self.scene, options) {
+        match (&mut self.view, self.state.models.shown(), &self.state.scene, options) {
             (Some(view), Some(model), Some(scene), Some(options)) => {
                 let moving = self.moving_until.is_some_and(|t| Instant::now() < t);
-                if self.settings.stereo.on && self.settings.stereo.mode.uses_screen_parity() {
+                if self.state.settings.stereo.on && self.state.settings.stereo.mode.uses_screen_parity() {
                     // Moving the window sends no event that repaints: look again shortly, so that
                     // the rows follow the window (the picture is redrawn only if they must).
                     ui.ctx().request_repaint_after(WINDOW_POSITION_POLL);
@@ -100,20 +102,20 @@ impl VenaApp {
                 draw_ms = view.paint(&painter, rect, size, model, scene, &options, moving);
                 // In stereo the renderer draws the lines and marks in each eye (their labels,
                 // drawn once, would stand at the screen in one place for both eyes: left out).
-                if !self.settings.stereo.on {
+                if !self.state.settings.stereo.on {
                     let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
-                    self.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
-                    self.annotations.paint(&painter, rect, scene);
+                    self.features.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
+                    self.features.annotations.paint(&painter, rect, scene);
                 }
                 if options.colour_by.is_some() {
-                    self.colouring.legend(&painter, rect, model.generation);
+                    self.features.colouring.legend(&painter, rect, model.generation);
                 } else {
-                    self.groups.key(&painter, rect);
+                    self.features.groups.key(&painter, rect);
                 }
                 if let Some(e) = view.error.take()
-                    && !self.errors.contains(&e)
+                    && !self.state.errors.contains(&e)
                 {
-                    self.errors.push(e);
+                    self.state.errors.push(e);
                 }
                 if moving {
                     // Come back for the full picture once the motion stops.
@@ -123,7 +125,7 @@ impl VenaApp {
             }
             _ => {
                 painter.rect_filled(rect, 0.0, egui::Color32::from_gray(20));
-                let text = if self.models.load.is_some() {
+                let text = if self.state.models.load.is_some() {
                     "Loading…"
                 } else {
                     "Open a model with File > Open (Ctrl+O) or drop one here"
@@ -137,7 +139,7 @@ impl VenaApp {
                 );
             }
         }
-        if self.settings.hud {
+        if self.state.settings.hud {
             hud::paint(&painter, &hud::pads(rect), self.control.pad_active);
         }
         draw_ms
@@ -155,30 +157,30 @@ impl VenaApp {
         rect: egui::Rect,
         input: &mut InputFrame,
     ) -> Option<String> {
-        let scene = self.scene.as_ref()?;
-        let on_pad = |p: egui::Pos2| self.settings.hud && hud::hit(&hud::pads(rect), p).is_some();
+        let scene = self.state.scene.as_ref()?;
+        let on_pad = |p: egui::Pos2| self.state.settings.hud && hud::hit(&hud::pads(rect), p).is_some();
         if let Some((p, Button::Primary)) = input.drag_started
             && !on_pad(p)
-            && self.annotations.begin_drag(scene, rect, p)
+            && self.features.annotations.begin_drag(scene, rect, p)
         {
             input.drag_started = None;
         }
-        if self.annotations.dragging() {
+        if self.features.annotations.dragging() {
             if let Some(p) = input.pointer {
-                self.annotations.drag_to(scene, rect, p);
+                self.features.annotations.drag_to(scene, rect, p);
             }
             if !input.any_down {
-                self.annotations.end_drag();
+                self.features.annotations.end_drag();
             }
             input.drag_started = None;
             return None;
         }
         let p = response.interact_pointer_pos().filter(|_| response.clicked()).filter(|&p| !on_pad(p))?;
-        let centrelines = self.models.shown().and_then(|m| match self.anatomy.of(m.shape) {
+        let centrelines = self.state.models.shown().and_then(|m| match self.features.anatomy.of(m.shape) {
             crate::anatomy::Known::Done(c) => Some(c),
             _ => None,
         });
-        self.annotations.click(scene, rect, p, centrelines, ui.ctx())
+        self.features.annotations.click(scene, rect, p, centrelines, ui.ctx())
     }
 }
 

@@ -30,11 +30,11 @@ fn artery(library: Option<PathBuf>) -> Harness<'static, VenaApp> {
     let mut h = Harness::builder().wgpu().with_size(Vec2::new(900.0, 650.0)).build_eframe(move |cc| {
         assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
         let mut app = VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(file)));
-        app.cases.dir = library;
+        app.features.cases.dir = library;
         app
     });
     wait_until(&mut h, "the model and its picking", |app| {
-        app.shown().is_some_and(|m| app.annotations.ready(m)) && app.frames_drawn > 0
+        app.shown().is_some_and(|m| app.features.annotations.ready(m)) && app.frames_drawn > 0
     });
     h
 }
@@ -70,13 +70,16 @@ fn drag(h: &mut Harness<'_, VenaApp>, from: Pos2, to: Pos2) {
 fn centre_hit(h: &Harness<'_, VenaApp>) -> (Pos2, glam::Vec3) {
     let app = h.state();
     let rect = app.view_rect;
-    let hit =
-        app.annotations.pick(app.scene.as_ref().unwrap(), rect, rect.center()).expect("the artery is under the centre");
+    let hit = app
+        .features
+        .annotations
+        .pick(app.state.scene.as_ref().unwrap(), rect, rect.center())
+        .expect("the artery is under the centre");
     (rect.center(), hit.point)
 }
 
 fn position(app: &VenaApp, k: usize) -> glam::Vec3 {
-    let p = app.annotations.landmarks[k].position;
+    let p = app.features.annotations.landmarks[k].position;
     glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)
 }
 
@@ -86,31 +89,31 @@ fn landmarks_are_placed_edited_dragged_deleted_and_undone() {
     let (centre, surface_point) = centre_hit(&h);
     h.key_press(Key::P);
     h.run_steps(2);
-    assert_eq!(h.state().annotations.tool, Tool::Landmark);
+    assert_eq!(h.state().features.annotations.tool, Tool::Landmark);
     click(&mut h, centre);
-    assert_eq!(h.state().annotations.landmarks.len(), 1, "a click placed a landmark");
+    assert_eq!(h.state().features.annotations.landmarks.len(), 1, "a click placed a landmark");
     let placed = position(h.state(), 0);
     assert!((placed - surface_point).length() < 1e-3, "on the surface under the click: {placed} vs {surface_point}");
-    assert_eq!(h.state().annotations.landmarks[0].label, "L1");
+    assert_eq!(h.state().features.annotations.landmarks[0].label, "L1");
     // A second one, numbered on.
     click(&mut h, centre + Vec2::new(12.0, 30.0));
-    assert_eq!(h.state().annotations.landmarks.len(), 2);
-    assert_eq!(h.state().annotations.landmarks[1].label, "L2");
+    assert_eq!(h.state().features.annotations.landmarks.len(), 2);
+    assert_eq!(h.state().features.annotations.landmarks[1].label, "L2");
 
     // The panel lists them; its Delete removes one, Ctrl+Z brings it back.
     h.key_press(Key::T);
     h.run_steps(3);
-    assert!(h.state().annotations.open);
+    assert!(h.state().features.annotations.open);
     h.get_all_by_label("Delete").next().expect("a Delete button per landmark").click();
     h.run_steps(3);
-    assert_eq!(h.state().annotations.landmarks.len(), 1);
-    assert_eq!(h.state().annotations.landmarks[0].label, "L2");
+    assert_eq!(h.state().features.annotations.landmarks.len(), 1);
+    assert_eq!(h.state().features.annotations.landmarks[0].label, "L2");
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().annotations.landmarks.len(), 2, "undone");
+    assert_eq!(h.state().features.annotations.landmarks.len(), 2, "undone");
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Y);
     h.run_steps(2);
-    assert_eq!(h.state().annotations.landmarks.len(), 1, "redone");
+    assert_eq!(h.state().features.annotations.landmarks.len(), 1, "redone");
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
     h.run_steps(2);
 
@@ -120,24 +123,28 @@ fn landmarks_are_placed_edited_dragged_deleted_and_undone() {
     comment.focus();
     comment.type_text("aneurysm neck");
     h.run_steps(3);
-    assert_eq!(h.state().annotations.landmarks[0].comment, "aneurysm neck");
-    assert_eq!(h.state().annotations.landmarks[0].label, "L1");
+    assert_eq!(h.state().features.annotations.landmarks[0].comment, "aneurysm neck");
+    assert_eq!(h.state().features.annotations.landmarks[0].label, "L1");
     // Away from the field, T closes the panel.
     h.get_by_label_contains("Landmarks (").click();
     h.run_steps(2);
     h.key_press(Key::T);
     h.run_steps(2);
-    assert!(!h.state().annotations.open);
+    assert!(!h.state().features.annotations.open);
 
     // Dragging the landmark moves it along the surface; the model does not turn.
-    let rotation = h.state().scene.as_ref().unwrap().model_rotation;
+    let rotation = h.state().state.scene.as_ref().unwrap().model_rotation;
     h.key_press(Key::Z);
     drag(&mut h, centre, centre + Vec2::new(0.0, -25.0));
     let moved = position(h.state(), 0);
     assert!((moved - placed).length() > 0.2, "the landmark moved: {placed} → {moved}");
-    assert_eq!(h.state().scene.as_ref().unwrap().model_rotation, rotation, "the drag did not turn the model");
+    assert_eq!(h.state().state.scene.as_ref().unwrap().model_rotation, rotation, "the drag did not turn the model");
     let app = h.state();
-    let at = app.annotations.pick(app.scene.as_ref().unwrap(), app.view_rect, centre + Vec2::new(0.0, -25.0)).unwrap();
+    let at = app
+        .features
+        .annotations
+        .pick(app.state.scene.as_ref().unwrap(), app.view_rect, centre + Vec2::new(0.0, -25.0))
+        .unwrap();
     assert!((at.point - moved).length() < 1e-3, "it lies on the surface under the pointer");
     // The drag is one step of undo.
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Z);
@@ -155,26 +162,26 @@ fn distances_angles_and_diameters_are_measured_by_clicks() {
     click(&mut h, b);
     let (pa, pb) = {
         let app = h.state();
-        let s = app.scene.as_ref().unwrap();
+        let s = app.state.scene.as_ref().unwrap();
         (
-            app.annotations.pick(s, app.view_rect, a).unwrap().point,
-            app.annotations.pick(s, app.view_rect, b).unwrap().point,
+            app.features.annotations.pick(s, app.view_rect, a).unwrap().point,
+            app.features.annotations.pick(s, app.view_rect, b).unwrap().point,
         )
     };
-    let m = &h.state().annotations.measurements;
+    let m = &h.state().features.annotations.measurements;
     assert_eq!(m.len(), 1);
     assert!((m[0].value as f32 - (pb - pa).length()).abs() < 1e-3, "{} vs {}", m[0].value, (pb - pa).length());
     // Along the surface, in a worker: at least the straight distance.
     h.key_press(Key::Y);
     click(&mut h, a);
     click(&mut h, b);
-    wait_until(&mut h, "the distance along the surface", |app| app.annotations.measurements.len() == 2);
-    let along = h.state().annotations.measurements[1].value;
+    wait_until(&mut h, "the distance along the surface", |app| app.features.annotations.measurements.len() == 2);
+    let along = h.state().features.annotations.measurements[1].value;
     assert!(along >= m_value(&h, 0) - 1e-4 && along < m_value(&h, 0) * 2.0, "{along}");
     // The diameter at a point: a vessel's, a few millimetres.
     h.key_press(Key::I);
     click(&mut h, centre);
-    wait_until(&mut h, "the diameter", |app| app.annotations.measurements.len() == 3);
+    wait_until(&mut h, "the diameter", |app| app.features.annotations.measurements.len() == 3);
     let d = m_value(&h, 2);
     assert!(d > 1.0 && d < 9.0, "{d}");
     // An angle of three clicks.
@@ -182,20 +189,20 @@ fn distances_angles_and_diameters_are_measured_by_clicks() {
     for p in [a, centre, b] {
         click(&mut h, p);
     }
-    assert_eq!(h.state().annotations.measurements.len(), 4);
+    assert_eq!(h.state().features.annotations.measurements.len(), 4);
     let angle = m_value(&h, 3);
     assert!(angle > 0.0 && angle <= 180.0, "{angle}");
     // Esc drops points placed for a measurement not finished.
     h.key_press(Key::U);
     click(&mut h, a);
-    assert_eq!(h.state().annotations.pending.len(), 1);
+    assert_eq!(h.state().features.annotations.pending.len(), 1);
     h.key_press(Key::Escape);
     h.run_steps(2);
-    assert!(h.state().annotations.pending.is_empty());
+    assert!(h.state().features.annotations.pending.is_empty());
 }
 
 fn m_value(h: &Harness<'_, VenaApp>, k: usize) -> f64 {
-    h.state().annotations.measurements[k].value
+    h.state().features.annotations.measurements[k].value
 }
 
 #[test]
@@ -204,19 +211,19 @@ fn a_saved_view_comes_back_exactly() {
     h.key_press(Key::L); // wireframe on: display settings are part of the view
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::B);
     h.run_steps(3);
-    let saved = h.state().scene.clone().unwrap();
-    assert_eq!(h.state().annotations.views.len(), 1);
-    wait_until(&mut h, "the view's thumbnail", |app| app.annotations.views[0].thumbnail.is_some());
+    let saved = h.state().state.scene.clone().unwrap();
+    assert_eq!(h.state().features.annotations.views.len(), 1);
+    wait_until(&mut h, "the view's thumbnail", |app| app.features.annotations.views[0].thumbnail.is_some());
     let c = h.state().view_rect.center();
     h.key_press(Key::L);
     drag(&mut h, c + Vec2::new(-60.0, 0.0), c + Vec2::new(80.0, 30.0));
-    assert_ne!(h.state().scene.as_ref().unwrap().model_rotation, saved.model_rotation);
+    assert_ne!(h.state().state.scene.as_ref().unwrap().model_rotation, saved.model_rotation);
     h.state_mut().restore_view(0);
     h.run_steps(2);
-    let now = h.state().scene.clone().unwrap();
+    let now = h.state().state.scene.clone().unwrap();
     assert_eq!(now.camera, saved.camera);
     assert!(now.model_rotation.abs_diff_eq(saved.model_rotation, 1e-6));
-    assert!(h.state().settings.render.wireframe, "the display settings came back");
+    assert!(h.state().state.settings.render.wireframe, "the display settings came back");
 }
 
 #[test]
@@ -226,48 +233,48 @@ fn a_case_is_saved_and_opened_again_with_its_marks_and_view() {
     let (centre, _) = centre_hit(&h);
     h.key_press(Key::P);
     click(&mut h, centre);
-    h.state_mut().annotations.rename(0, "dome".into(), "aneurysm dome".into());
+    h.state_mut().features.annotations.rename(0, "dome".into(), "aneurysm dome".into());
     let c = h.state().view_rect.center();
     drag(&mut h, c + Vec2::new(-50.0, 10.0), c + Vec2::new(40.0, -20.0));
-    let camera = h.state().scene.clone().unwrap();
+    let camera = h.state().state.scene.clone().unwrap();
     // Ctrl+S makes a case of the open file.
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::S);
-    wait_until(&mut h, "the new case", |app| app.cases.current.is_some());
-    assert!(!h.state().annotations.unsaved);
+    wait_until(&mut h, "the new case", |app| app.features.cases.current.is_some());
+    assert!(!h.state().features.annotations.unsaved);
     // Reloading the file (F5) keeps the marks and the case.
     let generation = h.state().shown().unwrap().generation;
     h.key_press(Key::F5);
     wait_until(&mut h, "the reload", |app| {
-        app.models.load.is_none() && app.shown().is_some_and(|m| m.generation != generation)
+        app.state.models.load.is_none() && app.shown().is_some_and(|m| m.generation != generation)
     });
-    assert_eq!(h.state().annotations.landmarks.len(), 1);
-    assert!(h.state().cases.current.is_some());
+    assert_eq!(h.state().features.annotations.landmarks.len(), 1);
+    assert!(h.state().features.cases.current.is_some());
     // Another file: the marks go.
     drop_file(&mut h, &corpus("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
     wait_until(&mut h, "the other file", |app| {
-        app.models.load.is_none() && app.shown().is_some_and(|m| m.mesh.triangle_count() == 1402)
+        app.state.models.load.is_none() && app.shown().is_some_and(|m| m.mesh.triangle_count() == 1402)
     });
-    assert!(h.state().annotations.landmarks.is_empty());
-    assert!(h.state().cases.current.is_none());
+    assert!(h.state().features.annotations.landmarks.is_empty());
+    assert!(h.state().features.cases.current.is_none());
     // The Cases panel finds it by its landmark's comment and opens it.
     h.key_press(Key::K);
     h.run_steps(3);
-    h.state_mut().cases.search = "dome".into();
+    h.state_mut().features.cases.search = "dome".into();
     h.run_steps(3);
-    assert_eq!(h.state().cases.list.len(), 1, "found by the comment");
+    assert_eq!(h.state().features.cases.list.len(), 1, "found by the comment");
     h.get_by_label("Open").click();
     wait_until(&mut h, "the case's model", |app| {
-        app.models.load.is_none()
+        app.state.models.load.is_none()
             && app.shown().is_some_and(|m| m.mesh.triangle_count() == 7485)
-            && !app.annotations.landmarks.is_empty()
+            && !app.features.annotations.landmarks.is_empty()
     });
     let app = h.state();
-    assert_eq!(app.annotations.landmarks[0].label, "dome");
-    assert_eq!(app.annotations.landmarks[0].comment, "aneurysm dome");
-    let scene = app.scene.as_ref().unwrap();
+    assert_eq!(app.features.annotations.landmarks[0].label, "dome");
+    assert_eq!(app.features.annotations.landmarks[0].comment, "aneurysm dome");
+    let scene = app.state.scene.as_ref().unwrap();
     assert_eq!(scene.camera, camera.camera, "the view as it was saved");
     assert!(scene.model_rotation.abs_diff_eq(camera.model_rotation, 1e-6));
-    assert!(app.cases.current.is_some());
+    assert!(app.features.cases.current.is_some());
 }
 
 #[test]
@@ -279,10 +286,10 @@ fn landmarks_go_to_slicer_markups_and_come_back() {
     h.key_press(Key::P);
     click(&mut h, centre);
     click(&mut h, centre + Vec2::new(10.0, 25.0));
-    let before = h.state().annotations.landmarks.clone();
+    let before = h.state().features.annotations.landmarks.clone();
     h.key_press(Key::T);
     h.run_steps(3);
-    h.state_mut().markups_path = path.display().to_string();
+    h.state_mut().features.annotations.markups_path = path.display().to_string();
     h.get_by_label("Export").click();
     h.run_steps(3);
     let text = std::fs::read_to_string(&path).expect("the markups file was written");
@@ -292,10 +299,10 @@ fn landmarks_go_to_slicer_markups_and_come_back() {
         h.get_all_by_label("Delete").next().unwrap().click();
         h.run_steps(3);
     }
-    assert!(h.state().annotations.landmarks.is_empty());
+    assert!(h.state().features.annotations.landmarks.is_empty());
     h.get_by_label("Import").click();
     h.run_steps(3);
-    let after = &h.state().annotations.landmarks;
+    let after = &h.state().features.annotations.landmarks;
     assert_eq!(after.len(), 2);
     for (a, b) in after.iter().zip(&before) {
         assert_eq!(a.label, b.label);
@@ -305,6 +312,6 @@ fn landmarks_go_to_slicer_markups_and_come_back() {
     std::fs::write(&path, "{ not json").unwrap();
     h.get_by_label("Import").click();
     h.run_steps(3);
-    assert_eq!(h.state().annotations.landmarks.len(), 2);
-    assert!(h.state().errors.iter().any(|e| e.contains("not JSON")), "{:?}", h.state().errors);
+    assert_eq!(h.state().features.annotations.landmarks.len(), 2);
+    assert!(h.state().state.errors.iter().any(|e| e.contains("not JSON")), "{:?}", h.state().state.errors);
 }

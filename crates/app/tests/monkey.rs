@@ -52,7 +52,7 @@ const SIZE: Vec2 = Vec2::new(640.0, 480.0);
 /// Steps until the viewer has no job running (a frame that never comes back fails the test).
 fn settle(h: &mut Harness<'_, VenaApp>) {
     let start = Instant::now();
-    while h.state().models.busy() {
+    while h.state().state.models.busy() {
         assert!(start.elapsed() < Duration::from_secs(60), "the viewer did not finish its work in a minute");
         h.step();
         std::thread::sleep(Duration::from_millis(2));
@@ -72,7 +72,7 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
     let mut h = Harness::builder().wgpu().with_size(SIZE).build_eframe(move |cc| {
         let mut app = VenaApp::new(cc, Startup::new(SettingsStore::none(), Some(PathBuf::from("sample"))));
         // Ctrl+S would make cases: in a library of the test's own.
-        app.cases.dir = Some(library_dir.clone());
+        app.features.cases.dir = Some(library_dir.clone());
         app
     });
     settle(&mut h);
@@ -88,10 +88,10 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
         settle(&mut h);
         // The dropped file is shown, or the viewer says why not.
         let app = h.state();
-        if app.models.base.as_ref().is_some_and(|m| m.path.as_deref() == Some(file.as_path())) {
+        if app.state.models.base.as_ref().is_some_and(|m| m.path.as_deref() == Some(file.as_path())) {
             shown += 1;
         } else {
-            assert!(!app.errors.is_empty(), "{}: neither shown nor refused with a message", file.display());
+            assert!(!app.state.errors.is_empty(), "{}: neither shown nor refused with a message", file.display());
             refused += 1;
         }
         for _ in 0..40 {
@@ -158,21 +158,25 @@ fn random_input_over_every_file_of_the_corpus_never_panics_or_hangs() {
             }
             h.step();
             // Subdividing the larger files again and again is not what this test is after.
-            if h.state().models.level > 1 {
-                h.state_mut().models.subdivide_less();
+            if h.state().state.models.level > 1 {
+                h.state_mut().state.models.subdivide_less();
             }
         }
         settle(&mut h);
         // The input may have opened another model (reload, recent files, the sample): whatever
         // it did, a model is on screen or a message says why not, and frames keep coming.
         let app = h.state();
-        assert!(app.models.base.is_some() || !app.errors.is_empty(), "{}: no model and no message", file.display());
+        assert!(
+            app.state.models.base.is_some() || !app.state.errors.is_empty(),
+            "{}: no model and no message",
+            file.display()
+        );
         let drawn = app.frames_drawn;
-        h.state_mut().errors.clear();
+        h.state_mut().state.errors.clear();
         h.step();
         h.step();
         assert!(
-            h.state().models.base.is_none() || h.state().frames_drawn > drawn,
+            h.state().state.models.base.is_none() || h.state().frames_drawn > drawn,
             "{}: the view stopped drawing",
             file.display()
         );

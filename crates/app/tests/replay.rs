@@ -36,7 +36,7 @@ fn replay(name: &str) -> (egui_kittest::Harness<'static, vena_app::VenaApp>, ima
     let out = tempfile::tempdir().unwrap();
     let png = out.path().join("view.png");
     h.state_mut().save_image(Some(png.clone()));
-    wait_until(&mut h, |app| app.notices.iter().any(|(n, _)| n.starts_with("Saved")));
+    wait_until(&mut h, |app| app.state.notices.iter().any(|(n, _)| n.starts_with("Saved")));
     let picture = image::open(&png).unwrap().to_rgba8();
     let golden = dir.join("golden").join(format!("{name}.png"));
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
@@ -61,10 +61,10 @@ fn replay(name: &str) -> (egui_kittest::Harness<'static, vena_app::VenaApp>, ima
 fn a_recorded_session_of_keys_replays_to_the_same_settings_and_picture() {
     let (h, picture) = replay("sample_keys");
     let app = h.state();
-    assert_eq!(app.settings.render.shading, ShadingMode::Diffuse);
-    assert!(app.clipping.on && app.clipping.open, "the clipping plane is on, its panel docked");
-    assert_eq!(app.scene.as_ref().unwrap().camera.orientation, vena_camera::StandardView::Left.orientation());
-    assert!(app.settings.stereo.on && app.settings.stereo.mode == StereoMode::RowInterlaced);
+    assert_eq!(app.state.settings.render.shading, ShadingMode::Diffuse);
+    assert!(app.features.clipping.on && app.features.clipping.open, "the clipping plane is on, its panel docked");
+    assert_eq!(app.state.scene.as_ref().unwrap().camera.orientation, vena_camera::StandardView::Left.orientation());
+    assert!(app.state.settings.stereo.on && app.state.settings.stereo.mode == StereoMode::RowInterlaced);
     // Row-interlaced: even and odd rows show different eyes, so neighbouring rows differ often.
     let rows_differ = (0..picture.height() - 1)
         .filter(|&y| (0..picture.width()).any(|x| picture.get_pixel(x, y) != picture.get_pixel(x, y + 1)))

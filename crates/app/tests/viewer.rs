@@ -30,20 +30,24 @@ fn view_centre(h: &Harness<'_, VenaApp>) -> Pos2 {
 #[test]
 fn dropped_files_open_and_bad_ones_keep_the_old_model() {
     let mut h = aneurysm();
-    assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 7485);
+    assert_eq!(h.state().state.models.base.as_ref().unwrap().mesh.triangle_count(), 7485);
     drop_file(&mut h, &corpus("vascular/aneurisk_C0015_ica_clip_vampy_ascii.stl"));
-    wait_until(&mut h, |app| app.models.load.is_none());
-    assert_eq!(h.state().models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
+    wait_until(&mut h, |app| app.state.models.load.is_none());
+    assert_eq!(h.state().state.models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the dropped STL is shown");
     drop_file(&mut h, &corpus("quirks/trimesh/notenoughindices.obj"));
-    wait_until(&mut h, |app| app.models.load.is_none());
+    wait_until(&mut h, |app| app.state.models.load.is_none());
     let app = h.state();
-    assert_eq!(app.models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
-    assert_eq!(app.errors.len(), 1);
-    assert!(app.errors[0].contains("notenoughindices.obj:9: a face needs at least 3 vertices"), "{}", app.errors[0]);
+    assert_eq!(app.state.models.base.as_ref().unwrap().mesh.triangle_count(), 1402, "the previous model stays");
+    assert_eq!(app.state.errors.len(), 1);
+    assert!(
+        app.state.errors[0].contains("notenoughindices.obj:9: a face needs at least 3 vertices"),
+        "{}",
+        app.state.errors[0]
+    );
     // The message is on screen and can be dismissed.
     h.get_by_label("OK").click();
     settle(&mut h);
-    assert!(h.state().errors.is_empty());
+    assert!(h.state().state.errors.is_empty());
 }
 
 #[test]
@@ -55,7 +59,7 @@ fn keys_0_to_5_change_the_shading_and_the_picture() {
     {
         h.key_press(key);
         settle(&mut h);
-        assert_eq!(h.state().settings.render.shading, mode, "{key:?}");
+        assert_eq!(h.state().state.settings.render.shading, mode, "{key:?}");
         pictures.push(h.render().expect("render the window"));
     }
     for i in 1..pictures.len() {
@@ -95,7 +99,7 @@ fn arcball_drag_turns_the_model_about_its_centre_with_the_grabbed_point_under_th
     // The view's rectangle: everything below the menu and above the status bar.
     let (before, aspect, ndc) = {
         let app = h.state();
-        let scene = app.scene.clone().unwrap();
+        let scene = app.state.scene.clone().unwrap();
         let rect = view_rect(&h);
         let ndc = move |p: Pos2| {
             glam::Vec2::new(
@@ -109,7 +113,7 @@ fn arcball_drag_turns_the_model_about_its_centre_with_the_grabbed_point_under_th
     let ray = before.camera.ray_through(ndc(start).x, ndc(start).y, aspect);
     let grabbed = before.model_rotation.inverse() * vena_camera::arcball::sphere_point(&ray, before.radius);
     drag(&mut h, egui::PointerButton::Primary, &steps);
-    let after = h.state().scene.clone().unwrap();
+    let after = h.state().state.scene.clone().unwrap();
     assert!(after.model_rotation.angle_between(before.model_rotation) > 0.2, "the model turned");
     assert_eq!(after.camera, before.camera, "an arcball drag moves the model, not the camera");
     let model_centre = -before.model_offset;
@@ -132,14 +136,14 @@ fn view_rect(h: &Harness<'_, VenaApp>) -> egui::Rect {
 #[test]
 fn free_camera_keys_move_and_turn_in_the_camera_frame() {
     let mut h = aneurysm();
-    let before = h.state().scene.clone().unwrap().camera;
+    let before = h.state().state.scene.clone().unwrap().camera;
     h.key_down(Key::W);
     for _ in 0..10 {
         h.step();
     }
     h.key_up(Key::W);
     settle(&mut h);
-    let moved = h.state().scene.clone().unwrap().camera;
+    let moved = h.state().state.scene.clone().unwrap().camera;
     let delta = moved.position - before.position;
     assert!(delta.length() > 0.0, "W moves the camera");
     assert!(delta.normalize().dot(before.forward()) > 0.999, "along its own forward axis: {delta}");
@@ -151,7 +155,7 @@ fn free_camera_keys_move_and_turn_in_the_camera_frame() {
     }
     h.key_up(Key::ArrowRight);
     settle(&mut h);
-    let turned = h.state().scene.clone().unwrap().camera;
+    let turned = h.state().state.scene.clone().unwrap().camera;
     // Turning right is a right-multiplication by a rotation about the camera's own up axis.
     let relative = moved.orientation.inverse() * turned.orientation;
     let (axis, angle) = relative.to_axis_angle();
@@ -168,7 +172,7 @@ fn free_camera_keys_move_and_turn_in_the_camera_frame() {
     }
     h.key_up(Key::D);
     settle(&mut h);
-    let strafed = h.state().scene.clone().unwrap().camera;
+    let strafed = h.state().state.scene.clone().unwrap().camera;
     let d = strafed.position - turned.position;
     assert!(d.normalize().dot(turned.right()) > 0.999, "D strafes along the camera's right: {d}");
 }
@@ -179,7 +183,7 @@ fn hud_pads_move_and_turn_the_camera() {
     let rect = view_rect(&h);
     let pads = vena_app::hud::pads(rect);
     // Hold the move pad's top end: forward.
-    let before = h.state().scene.clone().unwrap().camera;
+    let before = h.state().state.scene.clone().unwrap().camera;
     let top = pads[0].centre - Vec2::new(0.0, pads[0].a * 0.85);
     pointer(&mut h, egui::Event::PointerMoved(top));
     button(&mut h, top, true);
@@ -190,11 +194,11 @@ fn hud_pads_move_and_turn_the_camera() {
     let pressed_picture = h.render().unwrap();
     button(&mut h, top, false);
     settle(&mut h);
-    let after = h.state().scene.clone().unwrap().camera;
+    let after = h.state().state.scene.clone().unwrap().camera;
     let delta = after.position - before.position;
     assert!(delta.length() > 0.0 && delta.normalize().dot(before.forward()) > 0.999, "forward: {delta}");
     assert_eq!(
-        h.state().scene.clone().unwrap().model_rotation,
+        h.state().state.scene.clone().unwrap().model_rotation,
         glam::Quat::IDENTITY,
         "the pad does not turn the model"
     );
@@ -210,7 +214,7 @@ fn hud_pads_move_and_turn_the_camera() {
     }
     button(&mut h, right, false);
     settle(&mut h);
-    let rolled = h.state().scene.clone().unwrap().camera;
+    let rolled = h.state().state.scene.clone().unwrap().camera;
     assert_eq!(rolled.position, after.position);
     let (axis, angle) = (after.orientation.inverse() * rolled.orientation).to_axis_angle();
     assert!(angle > 0.01 && (axis.z.abs() - 1.0).abs() < 1e-3, "a roll about the line of sight: {axis} {angle}");
@@ -225,7 +229,7 @@ fn hud_pads_move_and_turn_the_camera() {
     }
     button(&mut h, c, false);
     settle(&mut h);
-    let yawed = h.state().scene.clone().unwrap().camera;
+    let yawed = h.state().state.scene.clone().unwrap().camera;
     assert!(yawed.forward().dot(rolled.right()) > 0.0, "turned right");
 }
 
@@ -235,8 +239,8 @@ fn settings_survive_a_corrupt_file_and_round_trip() {
     let path = dir.path().join("settings.ron");
     std::fs::write(&path, "(version: 1, render: (shading: !!!").unwrap();
     let mut h = harness(None, SettingsStore::at(&path));
-    assert!(h.state().notices.iter().any(|(n, _)| n.contains("damaged")), "a notice says what happened");
-    assert_eq!(h.state().models.base.as_ref().unwrap().path, None, "the sample opens");
+    assert!(h.state().state.notices.iter().any(|(n, _)| n.contains("damaged")), "a notice says what happened");
+    assert_eq!(h.state().state.models.base.as_ref().unwrap().path, None, "the sample opens");
     h.key_press(Key::Num2);
     h.key_press(Key::H);
     settle(&mut h);
@@ -247,7 +251,7 @@ fn settings_survive_a_corrupt_file_and_round_trip() {
     assert!(!saved.hud);
     // A new viewer starts with them.
     let h2 = harness(None, SettingsStore::at(&path));
-    assert_eq!(h2.state().settings.render.shading, ShadingMode::Diffuse);
+    assert_eq!(h2.state().state.settings.render.shading, ShadingMode::Diffuse);
 }
 
 #[test]
@@ -275,7 +279,7 @@ fn save_image_writes_the_view_at_full_resolution() {
     let out = dir.path().join("view.png");
     h.state_mut().save_image(Some(out.clone()));
     // Written by a worker once the full picture is finished, with a notice.
-    wait_until(&mut h, |app| app.notices.iter().any(|(n, _)| n.starts_with("Saved")));
+    wait_until(&mut h, |app| app.state.notices.iter().any(|(n, _)| n.starts_with("Saved")));
     let saved = image::open(&out).unwrap().to_rgba8();
     let rect = view_rect(&h);
     assert_eq!((saved.width() as f32, saved.height() as f32), (rect.width().round(), rect.height().round()));
@@ -291,36 +295,36 @@ fn save_image_writes_the_view_at_full_resolution() {
 #[test]
 fn subdivision_keys_make_levels_in_the_background_and_come_back_at_once() {
     let mut h = aneurysm();
-    let base = h.state().models.base.as_ref().unwrap().mesh.triangle_count();
+    let base = h.state().state.models.base.as_ref().unwrap().mesh.triangle_count();
     // A level asked for while the model is still checked edge by edge waits for the check (on a
     // loaded machine the check can outlast the first picture): start from a quiet viewer.
-    wait_until(&mut h, |app| !app.models.busy());
+    wait_until(&mut h, |app| !app.state.models.busy());
     h.key_press(Key::Plus);
     h.step();
-    assert!(h.state().models.subdivide.is_some(), "the level is made in the background");
-    wait_until(&mut h, |app| app.models.subdivide.is_none());
-    assert_eq!(h.state().models.level, 1);
+    assert!(h.state().state.models.subdivide.is_some(), "the level is made in the background");
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none());
+    assert_eq!(h.state().state.models.level, 1);
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 6, "the original scheme: 6 per triangle");
     let subdivided_picture = h.render().unwrap();
     h.key_press(Key::Minus);
     settle(&mut h);
-    assert_eq!(h.state().models.level, 0);
-    assert!(h.state().models.subdivide.is_none());
+    assert_eq!(h.state().state.models.level, 0);
+    assert!(h.state().state.models.subdivide.is_none());
     assert_ne!(h.render().unwrap().as_raw(), subdivided_picture.as_raw(), "the picture follows the level");
     h.key_press(Key::Plus);
     h.step();
     assert!(
-        h.state().models.subdivide.is_none() && h.state().models.level == 1,
+        h.state().state.models.subdivide.is_none() && h.state().state.models.level == 1,
         "a level already made comes back at once"
     );
     // Loop instead: the levels made the other way are dropped by the viewer itself, and the next
     // level has 4 triangles per triangle.
-    h.state_mut().settings.subdivision.loop_scheme = true;
+    h.state_mut().state.settings.subdivision.loop_scheme = true;
     h.step();
-    assert!(h.state().models.levels.is_empty(), "the levels of the original scheme are dropped");
-    assert_eq!(h.state().models.level, 0);
+    assert!(h.state().state.models.levels.is_empty(), "the levels of the original scheme are dropped");
+    assert_eq!(h.state().state.models.level, 0);
     h.key_press(Key::Plus);
-    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), base * 4);
     assert!(h.state().shown().unwrap().name().contains("subdivided ×1"));
 }
@@ -343,18 +347,18 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
     let path = dir.path().join("settings.ron");
     let mut h = harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
     h.key_press(Key::H); // The pads would cover part of the view.
-    h.state_mut().settings.stereo.separation = 4.0;
+    h.state_mut().state.settings.stereo.separation = 4.0;
     let (mono, _) = view_pixels(&mut h);
     h.key_press(Key::F3);
     let (rows, top) = view_pixels(&mut h);
     // The menu bar puts the view's first row on an odd screen row, so counting rows from the view
     // instead of the screen would fail below.
     assert_eq!(top % 2, 1, "the view's top row ({top}) is no longer odd: move the view to keep this test sharp");
-    assert!(h.state().settings.stereo.on);
-    assert_eq!(h.state().settings.stereo.mode, StereoMode::RowInterlaced, "stereo starts row-interlaced");
+    assert!(h.state().state.settings.stereo.on);
+    assert_eq!(h.state().state.settings.stereo.mode, StereoMode::RowInterlaced, "stereo starts row-interlaced");
     assert_ne!(rows, mono);
     let mut eye = |mode| {
-        h.state_mut().settings.stereo.mode = mode;
+        h.state_mut().state.settings.stereo.mode = mode;
         view_pixels(&mut h).0
     };
     let (left, right) = (eye(StereoMode::Left), eye(StereoMode::Right));
@@ -364,10 +368,10 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
         let expected = if (top + y) % 2 == 0 { left.get_pixel(x, y) } else { right.get_pixel(x, y) };
         assert_eq!(p, expected, "view pixel ({x}, {y}), screen row {}", top + y);
     }
-    h.state_mut().settings.stereo.mode = StereoMode::RowInterlaced;
+    h.state_mut().state.settings.stereo.mode = StereoMode::RowInterlaced;
     h.key_press(Key::F4);
     let (swapped, _) = view_pixels(&mut h);
-    assert!(h.state().settings.stereo.swap_eyes);
+    assert!(h.state().state.settings.stereo.swap_eyes);
     for (x, y, p) in swapped.enumerate_pixels() {
         let expected = if (top + y) % 2 == 0 { right.get_pixel(x, y) } else { left.get_pixel(x, y) };
         assert_eq!(p, expected, "swapped: view pixel ({x}, {y})");
@@ -388,8 +392,8 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
 fn the_name_sample_opens_the_built_in_sample() {
     let h = harness(Some(PathBuf::from(vena_mesh::samples::SAMPLE_NAME)), SettingsStore::none());
     let app = h.state();
-    assert!(app.errors.is_empty(), "{:?}", app.errors);
-    let model = app.models.base.as_ref().unwrap();
+    assert!(app.state.errors.is_empty(), "{:?}", app.state.errors);
+    let model = app.state.models.base.as_ref().unwrap();
     assert_eq!(model.path, None, "the built-in sample, not a file");
     assert_eq!(model.mesh.triangle_count(), vena_mesh::samples::neck_veins().triangle_count());
 }
@@ -425,11 +429,11 @@ fn a_saved_wireframe_is_drawn_on_every_model_shown() {
     // On again, one level up and back to the model as loaded: each shown model has its edges.
     h.key_press(Key::L);
     h.key_press(Key::Plus);
-    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
     wait_until(&mut h, has_wireframe);
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Num0);
     settle(&mut h);
-    assert_eq!(h.state().models.level, 0, "Ctrl+0: back to the model as loaded");
+    assert_eq!(h.state().state.models.level, 0, "Ctrl+0: back to the model as loaded");
     assert!(has_wireframe(h.state()));
     assert_eq!(view_pixels(&mut h).0, wired, "the same wireframe picture as before");
 }
@@ -437,15 +441,15 @@ fn a_saved_wireframe_is_drawn_on_every_model_shown() {
 #[test]
 fn cancelled_loads_are_silent_and_models_are_told_apart() {
     let mut h = aneurysm();
-    let first = h.state().models.base.as_ref().unwrap().generation;
+    let first = h.state().state.models.base.as_ref().unwrap().generation;
     let ctx = h.ctx.clone();
     h.state_mut().open(Some(corpus("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
     h.key_press(Key::Escape);
-    wait_until(&mut h, |app| app.models.load.is_none());
-    assert!(h.state().errors.is_empty(), "a cancelled load says nothing: {:?}", h.state().errors);
+    wait_until(&mut h, |app| app.state.models.load.is_none());
+    assert!(h.state().state.errors.is_empty(), "a cancelled load says nothing: {:?}", h.state().state.errors);
     h.state_mut().open(Some(corpus("vascular/aneurisk_C0015_ica_vampy.obj")), &ctx);
-    wait_until(&mut h, |app| app.models.load.is_none());
-    let second = h.state().models.base.as_ref().unwrap().generation;
+    wait_until(&mut h, |app| app.state.models.load.is_none());
+    let second = h.state().state.models.base.as_ref().unwrap().generation;
     assert_ne!(first, second, "a new model, a new generation (the view's cache keys on it)");
     // The same without a race: a reader's own cancellation is the typed Cancelled, which the
     // viewer keeps quiet about, while a failure is shown.
@@ -456,10 +460,15 @@ fn cancelled_loads_are_silent_and_models_are_told_apart() {
     let e = vena_mesh::load_with(corpus("vascular/aneurisk_C0015_ica_vampy.obj"), &options).unwrap_err();
     assert_eq!(JobError::from(e), JobError::Cancelled);
     for (outcome, shown) in [(JobError::Cancelled, false), (JobError::failed("the disk is gone"), true)] {
-        h.state_mut().models.load = Some(Job::spawn("a test", "Reading", ctx.clone(), move |_, _| Err(outcome)));
-        wait_until(&mut h, |app| app.models.load.is_none());
-        assert_eq!(h.state().errors.iter().any(|e| e.contains("the disk is gone")), shown, "{:?}", h.state().errors);
-        assert_eq!(h.state().models.base.as_ref().unwrap().generation, second, "the model shown stays");
+        h.state_mut().state.models.load = Some(Job::spawn("a test", "Reading", ctx.clone(), move |_, _| Err(outcome)));
+        wait_until(&mut h, |app| app.state.models.load.is_none());
+        assert_eq!(
+            h.state().state.errors.iter().any(|e| e.contains("the disk is gone")),
+            shown,
+            "{:?}",
+            h.state().state.errors
+        );
+        assert_eq!(h.state().state.models.base.as_ref().unwrap().generation, second, "the model shown stays");
     }
 }
 
@@ -470,11 +479,15 @@ fn keys_still_work_after_a_menu_click_and_ctrl_shortcuts_while_typing() {
     settle(&mut h);
     h.get_by_label_contains("Wireframe").click();
     settle(&mut h);
-    assert!(h.state().settings.render.wireframe, "the menu's checkbox ticked");
+    assert!(h.state().state.settings.render.wireframe, "the menu's checkbox ticked");
     h.key_press(Key::Escape);
     h.key_press(Key::Num2);
     settle(&mut h);
-    assert_eq!(h.state().settings.render.shading, ShadingMode::Diffuse, "a clicked widget does not take the keys");
+    assert_eq!(
+        h.state().state.settings.render.shading,
+        ShadingMode::Diffuse,
+        "a clicked widget does not take the keys"
+    );
     // While a path is typed, plain keys are text, but Ctrl shortcuts still act.
     h.state_mut().open_path_open = true;
     settle(&mut h);
@@ -482,10 +495,10 @@ fn keys_still_work_after_a_menu_click_and_ctrl_shortcuts_while_typing() {
     settle(&mut h);
     h.key_press(Key::Num4);
     settle(&mut h);
-    assert_eq!(h.state().settings.render.shading, ShadingMode::Diffuse, "typing a 4 is not shading mode 4");
+    assert_eq!(h.state().state.settings.render.shading, ShadingMode::Diffuse, "typing a 4 is not shading mode 4");
     h.key_press_modifiers(egui::Modifiers::COMMAND, Key::Num5);
     settle(&mut h);
-    let top = h.state().scene.clone().unwrap().camera.orientation;
+    let top = h.state().state.scene.clone().unwrap().camera.orientation;
     assert_eq!(top, vena_camera::StandardView::Top.orientation(), "Ctrl+5 (top view) acts while typing");
 }
 
@@ -495,9 +508,9 @@ fn plus_twice_makes_two_levels() {
     for level in 1..=2 {
         h.key_press(Key::Plus);
         h.step();
-        wait_until(&mut h, |app| app.models.subdivide.is_none());
-        assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
-        assert_eq!(h.state().models.level, level);
+        wait_until(&mut h, |app| app.state.models.subdivide.is_none());
+        assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+        assert_eq!(h.state().state.models.level, level);
     }
     assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), 7485 * 36);
 }
@@ -510,7 +523,7 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
     assert!(on_screen(&h).full && on_screen(&h).level == 0);
     h.key_press(Key::Plus);
     h.step();
-    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
     // The sample's level 1 (775 k triangles) first as its stand-in, in the frame it arrives…
     let first = on_screen(&h);
     assert_eq!(first.level, 1, "the new level is on screen at once");
@@ -554,20 +567,20 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
 fn past_the_gpu_budget_the_least_recently_shown_levels_let_their_buffers_go_and_come_back() {
     let mut h = harness(None, SettingsStore::none());
     // Room for level 2 of the sample (4.65 M triangles, about 120 MB) and little else.
-    h.state_mut().models.gpu_budget = vena_app::models::GpuBudget(130 << 20);
+    h.state_mut().state.models.gpu_budget = vena_app::models::GpuBudget(130 << 20);
     for level in 1..=2 {
         h.key_press(Key::Plus);
         h.step();
-        wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == level);
+        wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == level);
     }
     settle(&mut h);
     let on_gpu = |h: &Harness<'_, VenaApp>| {
-        let m = &h.state().models;
+        let m = &h.state().state.models;
         let all: Vec<bool> = m.base.iter().chain(&m.levels).map(|m| m.gpu.is_some()).collect();
         all
     };
     assert_eq!(on_gpu(&h), [false, false, true], "only the shown level keeps its buffers");
-    assert!(h.state().models.levels.iter().all(|l| l.proxy.is_some()), "the stand-ins stay");
+    assert!(h.state().state.models.levels.iter().all(|l| l.proxy.is_some()), "the stand-ins stay");
     // Back to level 1: its stand-in at once, its buffers uploaded in a worker, then in full.
     h.key_press(Key::Minus);
     h.step();
@@ -591,7 +604,7 @@ fn shown(mesh: &vena_mesh::Mesh, name: &str) -> (Harness<'static, VenaApp>, Path
         .with_size(SIZE)
         .build_eframe(move |cc| VenaApp::new(cc, Startup::new(settings, Some(file.clone()))));
     let start = Instant::now();
-    while h.state().models.base.is_none() {
+    while h.state().state.models.base.is_none() {
         assert!(start.elapsed() < Duration::from_secs(120), "timed out waiting for the model");
         h.step();
     }
@@ -610,25 +623,25 @@ fn a_file_turned_inside_out_is_shown_turned_outward_at_once_and_checked_afterwar
     // frame, so this is the model as loading turned it.
     let ctx = h.ctx.clone();
     let app = h.state_mut();
-    let first = app.models.base.as_ref().unwrap();
+    let first = app.state.models.base.as_ref().unwrap();
     assert!(!first.oriented && !first.closed, "shown before the edge check, nothing culled");
     assert_eq!(first.mesh.triangles, vessel.triangles, "turned outward by loading");
     assert_eq!(first.mesh.normals, vessel.normals);
     let first_generation = first.generation;
-    assert!(app.notices.iter().any(|(n, _)| n.contains("faced inward")), "{:?}", app.notices);
-    app.models.subdivide_more(None, &ctx).unwrap();
-    assert!(app.models.subdivide.is_none(), "the level waits for the check");
+    assert!(app.state.notices.iter().any(|(n, _)| n.contains("faced inward")), "{:?}", app.state.notices);
+    app.state.models.subdivide_more(None, &ctx).unwrap();
+    assert!(app.state.models.subdivide.is_none(), "the level waits for the check");
 
-    wait_until(&mut h, |app| !app.models.busy() && app.models.level == 1);
+    wait_until(&mut h, |app| !app.state.models.busy() && app.state.models.level == 1);
     let app = h.state();
-    let base = app.models.base.as_ref().unwrap();
+    let base = app.state.models.base.as_ref().unwrap();
     assert!(base.oriented);
     assert_eq!(base.generation, first_generation, "nothing flipped: the same model (and picture)");
     assert_eq!(base.mesh.triangles, vessel.triangles);
-    let options = vena_mesh::subdivide::SubdivideOptions { levels: 1, ..app.settings.subdivision.options() };
+    let options = vena_mesh::subdivide::SubdivideOptions { levels: 1, ..app.state.settings.subdivision.options() };
     let expected = vena_mesh::subdivide::subdivide(&vessel, &options).unwrap();
-    assert!(app.models.levels[0].mesh.triangles == expected.triangles, "the level is of the oriented model");
-    let times = app.models.times;
+    assert!(app.state.models.levels[0].mesh.triangles == expected.triangles, "the level is of the oriented model");
+    let times = app.state.models.times;
     assert!(times.shown.unwrap() <= times.oriented.unwrap(), "{times:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -641,17 +654,17 @@ fn a_file_wound_inconsistently_is_made_consistent_afterwards() {
     let mut mixed = vessel.clone();
     mixed.triangles.iter_mut().step_by(7).for_each(|t| t.swap(1, 2));
     let (mut h, dir) = shown(&mixed, "mixed");
-    let first = h.state().models.base.as_ref().unwrap();
+    let first = h.state().state.models.base.as_ref().unwrap();
     assert!(!first.oriented);
     assert_ne!(first.mesh.triangles, vessel.triangles, "the check has not run yet");
     let first_generation = first.generation;
-    wait_until(&mut h, |app| !app.models.busy() && app.models.base.as_ref().is_some_and(|b| b.oriented));
+    wait_until(&mut h, |app| !app.state.models.busy() && app.state.models.base.as_ref().is_some_and(|b| b.oriented));
     let app = h.state();
-    let base = app.models.base.as_ref().unwrap();
+    let base = app.state.models.base.as_ref().unwrap();
     assert_ne!(base.generation, first_generation, "flipped triangles make a new model (and picture)");
     assert_eq!(base.mesh.triangles, vessel.triangles, "made consistent and outward as loading would have");
     assert_eq!(base.mesh.normals, vessel.normals);
-    assert!(app.notices.iter().any(|(n, _)| n.contains("flipped to match")), "{:?}", app.notices);
+    assert!(app.state.notices.iter().any(|(n, _)| n.contains("flipped to match")), "{:?}", app.state.notices);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -661,7 +674,7 @@ fn a_file_wound_inconsistently_is_made_consistent_afterwards() {
 fn the_anti_aliasing_menu_chooses_fxaa_msaa_accumulation_or_none() {
     use vena_render::AntiAliasing;
     let mut h = aneurysm();
-    assert_eq!(h.state().settings.render.aa, AntiAliasing::Auto, "the default");
+    assert_eq!(h.state().state.settings.render.aa, AntiAliasing::Auto, "the default");
     let auto = view_pixels(&mut h).0;
     let mut pictures = Vec::new();
     let accumulate = AntiAliasing::Accumulate.label(4);
@@ -677,7 +690,7 @@ fn the_anti_aliasing_menu_chooses_fxaa_msaa_accumulation_or_none() {
         settle(&mut h);
         h.get_by_label(label).click();
         settle(&mut h);
-        assert_eq!(h.state().settings.render.aa, aa, "{label}");
+        assert_eq!(h.state().state.settings.render.aa, aa, "{label}");
         h.key_press(Key::Escape);
         // The pointer away, as for the first picture (kittest draws it).
         h.event(egui::Event::PointerGone);
@@ -699,7 +712,7 @@ fn a_large_model_moves_and_rests_at_its_levels_of_detail() {
     h.key_press(Key::Plus);
     h.step();
     // The sample's level 1: 775,080 triangles.
-    wait_until(&mut h, |app| app.models.level == 1 && !app.models.busy());
+    wait_until(&mut h, |app| app.state.models.level == 1 && !app.state.models.busy());
     settle(&mut h);
     let model = h.state().shown().unwrap();
     let gpu = model.gpu.as_ref().expect("on the GPU");
@@ -734,16 +747,18 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     h.key_press(Key::H); // The pads would cover part of the view.
     let (plain, _) = view_pixels(&mut h);
     h.key_press(Key::C);
-    wait_until(&mut h, |app| app.anatomy.result.is_some());
-    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
-    assert!(h.state().notices.iter().any(|(n, _)| n.starts_with("Centrelines: 3 ends, 3 branches, 1 bifurcations")));
+    wait_until(&mut h, |app| app.features.anatomy.result.is_some());
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+    assert!(
+        h.state().state.notices.iter().any(|(n, _)| n.starts_with("Centrelines: 3 ends, 3 branches, 1 bifurcations"))
+    );
     let (lines, _) = view_pixels(&mut h);
     assert_ne!(plain, lines, "the centrelines are drawn over the view");
     // Coloured by branch, the red surface turns partly blue and green (Okabe–Ito colours).
     h.key_press(Key::B);
     h.step();
     let generation = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.colour_by(generation).is_some());
+    wait_until(&mut h, |app| app.features.colouring.colour_by(generation).is_some());
     let (coloured, _) = view_pixels(&mut h);
     let bluish =
         |img: &image::RgbaImage| img.pixels().filter(|p| u16::from(p[2]) > u16::from(p[0]) + 40 && p[2] > 90).count();
@@ -751,7 +766,7 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     // The list of branches, and the marks.
     h.key_press(Key::N);
     h.run_steps(2);
-    assert!(h.state().anatomy.list_open);
+    assert!(h.state().features.anatomy.list_open);
     let _ =
         h.get_by_label("3 ends (source: end 0), 3 branches, 1 bifurcations. Lengths and radii in the model's units.");
     h.key_press(Key::N);
@@ -761,11 +776,13 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     // C again hides the lines; another model forgets them.
     h.key_press(Key::C);
     h.step();
-    assert!(!h.state().anatomy.show);
+    assert!(!h.state().features.anatomy.show);
     let ctx = h.ctx.clone();
     h.state_mut().open(None, &ctx);
-    wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.as_ref().is_some_and(|m| m.path.is_none()));
-    assert!(h.state().anatomy.result.is_none());
+    wait_until(&mut h, |app| {
+        app.state.models.load.is_none() && app.state.models.base.as_ref().is_some_and(|m| m.path.is_none())
+    });
+    assert!(h.state().features.anatomy.result.is_none());
 }
 
 /// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
@@ -776,12 +793,12 @@ fn centrelines_are_drawn_in_both_eyes_in_stereo() {
     h.key_press(Key::H);
     h.key_press(Key::F3);
     h.key_press(Key::C);
-    wait_until(&mut h, |app| app.anatomy.result.is_some());
+    wait_until(&mut h, |app| app.features.anatomy.result.is_some());
     let (lines, top) = view_pixels(&mut h);
     // C again hides them: what changes is the lines.
     h.key_press(Key::C);
     h.step();
-    assert!(!h.state().anatomy.show);
+    assert!(!h.state().features.anatomy.show);
     let (plain, _) = view_pixels(&mut h);
     let changed = |parity: u32| {
         plain.enumerate_pixels().filter(|(x, y, p)| (y + top) % 2 == parity && lines.get_pixel(*x, *y) != *p).count()
@@ -801,33 +818,33 @@ fn colour_by_key_colours_the_surface_and_follows_the_level() {
         h.key_press(Key::V);
         h.step();
     }
-    assert_eq!(h.state().colouring.field, Some(ColourSource::Computed(SurfaceField::Radius)));
+    assert_eq!(h.state().features.colouring.field, Some(ColourSource::Computed(SurfaceField::Radius)));
     let generation = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.colour_by(generation).is_some());
+    wait_until(&mut h, |app| app.features.colouring.colour_by(generation).is_some());
     let (coloured, _) = view_pixels(&mut h);
     assert_ne!(plain, coloured);
     let greenish = coloured.pixels().filter(|p| u16::from(p[1]) > u16::from(p[0]) + 30).count();
     assert!(greenish > 1000, "viridis shows: {greenish} greenish pixels");
     // A subdivided level gets its own values.
     h.key_press(Key::Plus);
-    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
     let level = h.state().shown().unwrap().generation;
-    wait_until(&mut h, |app| app.colouring.colour_by(level).is_some());
+    wait_until(&mut h, |app| app.features.colouring.colour_by(level).is_some());
     // V past the last field turns colouring off.
     h.key_press(Key::V);
     h.key_press(Key::V);
     h.step();
-    assert_eq!(h.state().colouring.field, None);
-    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    assert_eq!(h.state().features.colouring.field, None);
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
 }
 
 #[test]
 fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() {
     let mut h = harness(None, SettingsStore::none());
     h.key_press(Key::H);
-    assert_eq!(h.state().groups.count(), 13, "the sample's 13 vessels");
-    assert!(h.state().groups.by_group, "each vessel in its own colour");
-    let styles = h.state().groups.styles();
+    assert_eq!(h.state().features.groups.count(), 13, "the sample's 13 vessels");
+    assert!(h.state().features.groups.by_group, "each vessel in its own colour");
+    let styles = h.state().features.groups.styles();
     let mut colours: Vec<_> = styles.iter().map(|s| s.colour.unwrap().0).collect();
     colours.sort();
     colours.dedup();
@@ -842,41 +859,41 @@ fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() 
     // G opens the list of the vessels by name; hiding one changes the picture, isolating shows it alone.
     h.key_press(Key::G);
     h.run_steps(2);
-    assert!(h.state().groups.open);
+    assert!(h.state().features.groups.open);
     let _ = h.get_by_label("superior vena cava");
     h.key_press(Key::G);
-    h.state_mut().groups.choices[0].visible = false;
+    h.state_mut().features.groups.choices[0].visible = false;
     let (hidden, _) = view_pixels(&mut h);
     assert!(hidden != coloured, "hiding a vessel changes the picture");
-    h.state_mut().groups.isolate(0);
+    h.state_mut().features.groups.isolate(0);
     let (alone, _) = view_pixels(&mut h);
     // Vessel pixels are coloured; the background and the key's text are grey.
     let lit = |img: &image::RgbaImage| {
         img.pixels().filter(|p| i32::from(p[0].max(p[1]).max(p[2])) - i32::from(p[0].min(p[1]).min(p[2])) > 60).count()
     };
     assert!(lit(&alone) < lit(&coloured) / 2, "one vessel alone: {} of {} pixels", lit(&alone), lit(&coloured));
-    h.state_mut().groups.isolate(0);
-    assert!(h.state().groups.choices.iter().all(|c| c.visible), "isolate again shows all");
+    h.state_mut().features.groups.isolate(0);
+    assert!(h.state().features.groups.choices.iter().all(|c| c.visible), "isolate again shows all");
     // X cuts the model; the picture changes, and again X puts it back.
     let (whole, _) = view_pixels(&mut h);
     h.key_press(Key::X);
     h.step();
-    assert!(h.state().clipping.on && h.state().clipping.open);
+    assert!(h.state().features.clipping.on && h.state().features.clipping.open);
     let (cut, _) = view_pixels(&mut h);
     assert!(cut != whole, "the cut shows");
     h.key_press(Key::X);
-    h.state_mut().clipping.open = false;
+    h.state_mut().features.clipping.open = false;
     let (back, _) = view_pixels(&mut h);
     assert!(back == whole, "without the cut, the whole model again");
     // Half transparent (View > Surface opacity), then one vessel alone (its opacity in the list).
-    h.state_mut().settings.render.opacity = 0.5;
+    h.state_mut().state.settings.render.opacity = 0.5;
     let (glass, _) = view_pixels(&mut h);
     assert!(glass != whole, "a transparent surface looks different");
-    h.state_mut().settings.render.opacity = 1.0;
-    h.state_mut().groups.choices[12].opacity = 0.3;
+    h.state_mut().state.settings.render.opacity = 1.0;
+    h.state_mut().features.groups.choices[12].opacity = 0.3;
     let (one, _) = view_pixels(&mut h);
     assert!(one != whole && one != glass, "one transparent vessel");
-    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
 }
 
 #[test]
@@ -884,24 +901,24 @@ fn groups_come_from_the_branches_or_the_connected_parts_and_go_back_to_the_files
     use vena_app::loader::Grouping;
     let mut h = aneurysm();
     h.key_press(Key::H);
-    let file = h.state().models.base.as_ref().unwrap().mesh.clone();
+    let file = h.state().state.models.base.as_ref().unwrap().mesh.clone();
     let regrouped = |g: Grouping| {
-        move |app: &VenaApp| app.models.base.as_ref().is_some_and(|b| b.grouping == g) && !app.models.busy()
+        move |app: &VenaApp| app.state.models.base.as_ref().is_some_and(|b| b.grouping == g) && !app.state.models.busy()
     };
     // By branch: the centrelines are computed first, then each branch is a group in its own colour.
-    h.state_mut().groups.wanted = Grouping::Branches;
+    h.state_mut().features.groups.wanted = Grouping::Branches;
     wait_until(&mut h, regrouped(Grouping::Branches));
     settle(&mut h);
-    assert!(h.state().anatomy.result.is_some());
-    assert_eq!(h.state().groups.count(), 3, "the aneurysm's three branches");
-    assert!(h.state().groups.by_group);
+    assert!(h.state().features.anatomy.result.is_some());
+    assert_eq!(h.state().features.groups.count(), 3, "the aneurysm's three branches");
+    assert!(h.state().features.groups.by_group);
     h.key_press(Key::G);
     h.run_steps(2);
     for name in ["branch 0", "branch 1", "branch 2"] {
         let _ = h.get_by_label(name);
     }
     h.key_press(Key::G);
-    h.state_mut().anatomy.show = false;
+    h.state_mut().features.anatomy.show = false;
     let (branches, _) = view_pixels(&mut h);
     let coloured = |img: &image::RgbaImage| {
         img.pixels().filter(|p| i32::from(p[0].max(p[1]).max(p[2])) - i32::from(p[0].min(p[1]).min(p[2])) > 60).count()
@@ -911,36 +928,36 @@ fn groups_come_from_the_branches_or_the_connected_parts_and_go_back_to_the_files
         hues.insert((p[0] / 64, p[1] / 64, p[2] / 64));
     }
     assert!(hues.len() >= 3, "{} coarse colours", hues.len());
-    h.state_mut().groups.choices[0].visible = false;
+    h.state_mut().features.groups.choices[0].visible = false;
     let (hidden, _) = view_pixels(&mut h);
     assert!(coloured(&hidden) < coloured(&branches), "hiding a branch removes its pixels");
     // A level made from it keeps its groups; regrouping by part makes the level again.
     h.key_press(Key::Plus);
-    wait_until(&mut h, |app| app.models.subdivide.is_none() && app.models.level == 1);
+    wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
     assert_eq!(h.state().shown().unwrap().grouping, Grouping::Branches);
-    h.state_mut().groups.wanted = Grouping::Parts;
-    wait_until(&mut h, |app| regrouped(Grouping::Parts)(app) && app.models.level == 1);
+    h.state_mut().features.groups.wanted = Grouping::Parts;
+    wait_until(&mut h, |app| regrouped(Grouping::Parts)(app) && app.state.models.level == 1);
     assert_eq!(h.state().shown().unwrap().grouping, Grouping::Parts);
     let parts = vena_mesh::regroup::Labels::parts(&file).names;
-    assert_eq!(h.state().groups.count(), parts.len());
+    assert_eq!(h.state().features.groups.count(), parts.len());
     // The file's groups and order again, exactly.
-    h.state_mut().groups.wanted = Grouping::File;
-    wait_until(&mut h, |app| regrouped(Grouping::File)(app) && app.models.level == 1);
-    let back = h.state().models.base.as_ref().unwrap().mesh.clone();
+    h.state_mut().features.groups.wanted = Grouping::File;
+    wait_until(&mut h, |app| regrouped(Grouping::File)(app) && app.state.models.level == 1);
+    let back = h.state().state.models.base.as_ref().unwrap().mesh.clone();
     assert!(back.triangles == file.triangles && back.groups == file.groups, "the file's order is back");
-    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
 }
 
 #[test]
 fn a_segmentation_volume_opens_with_a_coloured_surface_per_label() {
     let nii = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../volume/tests/fixtures/nibabel_qform.nii.gz");
     let mut h = harness(Some(nii), SettingsStore::none());
-    assert!(h.state().errors.is_empty(), "{:?}", h.state().errors);
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
     let model = h.state().shown().unwrap();
     let names: Vec<&str> = model.mesh.groups.iter().map(|g| g.name.as_str()).collect();
     assert_eq!(names, ["label 1", "label 2"]);
     assert!(model.closed && model.oriented);
-    assert!(h.state().groups.by_group, "each label in its own colour");
+    assert!(h.state().features.groups.by_group, "each label in its own colour");
     let (picture, _) = view_pixels(&mut h);
     let coloured = picture.pixels().filter(|p| p[0].max(p[1]).max(p[2]) > 80).count();
     assert!(coloured > 1000, "{coloured} lit pixels of the surfaces");
@@ -967,16 +984,21 @@ fn panels_dock_beside_the_view_and_can_float() {
     // Float the first panel (Groups): it leaves the dock, as a window of its own.
     h.get_all_by_label("Float").next().unwrap().click();
     settle(&mut h);
-    assert_eq!(h.state().settings.dock.floating, vec!["Groups".to_owned()]);
-    assert!(h.state().groups.open);
+    assert_eq!(h.state().state.settings.dock.floating, vec!["Groups".to_owned()]);
+    assert!(h.state().features.groups.open);
     h.get_by_label("Dock").click();
     settle(&mut h);
-    assert!(h.state().settings.dock.floating.is_empty());
+    assert!(h.state().state.settings.dock.floating.is_empty());
     // Closing every panel gives the view back its width.
     for _ in 0..4 {
         h.get_all_by_label("×").next().unwrap().click();
         settle(&mut h);
     }
-    assert!(!h.state().groups.open && !h.state().clipping.open && !h.state().annotations.open && !h.state().cases.open);
+    assert!(
+        !h.state().features.groups.open
+            && !h.state().features.clipping.open
+            && !h.state().features.annotations.open
+            && !h.state().features.cases.open
+    );
     assert!(view_rect(&h).width() > SIZE.x - 2.0, "{:?}", view_rect(&h));
 }

@@ -26,8 +26,8 @@ pub use context::{AdapterRequest, GpuContext, device_limits};
 pub use gpu_mesh::{GpuMesh, Levels, Wireframe};
 pub use offscreen::{OffscreenTarget, Part};
 pub use options::{
-    AntiAliasing, Background, CATEGORICAL, COLOUR_MAP_TEXELS, ClipPlane, ColourBy, ColourMap, GroupStyle, Light, LightKind,
-    Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_colour, own_group_colour,
+    AntiAliasing, Background, CATEGORICAL, COLOUR_MAP_TEXELS, ClipPlane, ColourBy, ColourMap, GroupStyle, Light,
+    LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_colour, own_group_colour,
 };
 pub use overlay::OverlaySegment;
 pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};

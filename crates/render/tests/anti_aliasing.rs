@@ -120,7 +120,8 @@ fn jittered_pictures_averaged_come_closer_to_supersampling_than_fxaa() {
     let reference = box_down(&render(AntiAliasing::Off, size * 6), 6);
     // The mean difference from the supersampled picture, in 1/255 of linear light, over the
     // pixels where the three pictures are not all alike (the edges).
-    let pictures = [AntiAliasing::Off, AntiAliasing::Fxaa, AntiAliasing::Accumulate].map(|aa| box_down(&render(aa, size), 1));
+    let pictures =
+        [AntiAliasing::Off, AntiAliasing::Fxaa, AntiAliasing::Accumulate].map(|aa| box_down(&render(aa, size), 1));
     let edge = |i: usize| pictures.iter().any(|p| (0..3).any(|c| (p[i][c] - reference[i][c]).abs() > 2.0 / 255.0));
     let edges: Vec<usize> = (0..reference.len()).filter(|&i| edge(i)).collect();
     assert!(edges.len() > 500, "the aneurysm has edges: {}", edges.len());
@@ -129,7 +130,9 @@ fn jittered_pictures_averaged_come_closer_to_supersampling_than_fxaa() {
             / (3 * edges.len()) as f32
     };
     let [off, fxaa, accumulated] = [error(&pictures[0]), error(&pictures[1]), error(&pictures[2])];
-    eprintln!("mean difference from 36× supersampling at edges: none {off:.2}, FXAA {fxaa:.2}, accumulated {accumulated:.2}");
+    eprintln!(
+        "mean difference from 36× supersampling at edges: none {off:.2}, FXAA {fxaa:.2}, accumulated {accumulated:.2}"
+    );
     // FXAA is further from it than no anti-aliasing (it blurs along the edges it finds).
     assert!(accumulated < 0.6 * off.min(fxaa), "none {off:.2}, FXAA {fxaa:.2}, accumulated {accumulated:.2}");
     // Hard steps between neighbouring pixels (the staircase of a silhouette): as few as the
@@ -139,12 +142,18 @@ fn jittered_pictures_averaged_come_closer_to_supersampling_than_fxaa() {
     let steps = |p: &Vec<[f32; 3]>| {
         let l = |i: usize| 0.299 * to_srgb(p[i][0]) + 0.587 * to_srgb(p[i][1]) + 0.114 * to_srgb(p[i][2]);
         let s = size as usize;
-        (0..s).flat_map(|y| (1..s).map(move |x| (y, x))).filter(|&(y, x)| (l(y * s + x) - l(y * s + x - 1)).abs() > 24.0).count()
+        (0..s)
+            .flat_map(|y| (1..s).map(move |x| (y, x)))
+            .filter(|&(y, x)| (l(y * s + x) - l(y * s + x - 1)).abs() > 24.0)
+            .count()
     };
     let [none, post, mean] = [steps(&pictures[0]), steps(&pictures[1]), steps(&pictures[2])];
     let exact = steps(&reference);
     eprintln!("hard steps: supersampled {exact}, none {none}, FXAA {post}, accumulated {mean}");
-    assert!(mean <= exact + exact / 5 && mean < none, "hard steps: supersampled {exact}, none {none}, accumulated {mean}");
+    assert!(
+        mean <= exact + exact / 5 && mean < none,
+        "hard steps: supersampled {exact}, none {none}, accumulated {mean}"
+    );
 }
 
 #[test]

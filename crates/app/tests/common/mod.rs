@@ -49,7 +49,9 @@ pub fn harness(file: Option<PathBuf>, settings: SettingsStore) -> Harness<'stati
         assert!(cc.wgpu_render_state.is_some(), "the viewer tests need a GPU adapter (lavapipe: mesa-vulkan-drivers)");
         VenaApp::new(cc, Startup::new(settings, file))
     });
-    wait_until(&mut h, |app| app.models.load.is_none() && app.models.base.is_some() && app.frames_drawn > 0);
+    wait_until(&mut h, |app| {
+        app.state.models.load.is_none() && app.state.models.base.is_some() && app.frames_drawn > 0
+    });
     settle(&mut h);
     h
 }

@@ -262,8 +262,9 @@ fn child_point_data(
 
 /// Colours of the new vertices: kept at old vertices, averaged at edge and face points.
 fn child_colours(colours: &[[f32; 3]], mesh: &Mesh, edges: &Edges, scheme: Scheme) -> Vec<[f32; 3]> {
-    let mean =
-        |ids: &[u32]| (ids.iter().map(|&i| Vec3::from(colours[i as usize])).sum::<Vec3>() / ids.len() as f32).to_array();
+    let mean = |ids: &[u32]| {
+        (ids.iter().map(|&i| Vec3::from(colours[i as usize])).sum::<Vec3>() / ids.len() as f32).to_array()
+    };
     let mut out = colours.to_vec();
     out.extend(edges.ends.iter().map(|e| mean(e)));
     if scheme == Scheme::Original {

@@ -1,0 +1,71 @@
+//! The registry: every feature of the viewer, in one list.
+
+use crate::feature::Feature;
+use crate::panels::PanelId;
+
+/// Every feature of the viewer.
+#[derive(Default)]
+pub struct Features {
+    /// The centrelines of the model on screen, and how they are shown (the Branches panel).
+    pub anatomy: crate::anatomy::Anatomy,
+    /// Colour by value (View > Colour by).
+    pub colouring: crate::colour::Colouring,
+    /// How each group is shown (the Groups panel).
+    pub groups: crate::groups::Groups,
+    /// The clipping plane (the Clipping panel).
+    pub clipping: crate::clipping::Clipping,
+    /// Landmarks, measurements and saved views (Mark menu, the Annotations panel).
+    pub annotations: crate::annotations::Annotations,
+    /// The case library (the Cases panel).
+    pub cases: crate::cases::Cases,
+}
+
+impl Features {
+    /// Every feature, in the order Esc cancels their work: a new feature is one line here.
+    pub fn all_mut(&mut self) -> [&mut dyn Feature; 6] {
+        [
+            &mut self.annotations,
+            &mut self.anatomy,
+            &mut self.colouring,
+            &mut self.groups,
+            &mut self.clipping,
+            &mut self.cases,
+        ]
+    }
+
+    pub fn all(&self) -> [&dyn Feature; 6] {
+        [&self.annotations, &self.anatomy, &self.colouring, &self.groups, &self.clipping, &self.cases]
+    }
+
+    /// The feature that draws `panel`.
+    pub fn with_panel(&mut self, panel: PanelId) -> Option<&mut dyn Feature> {
+        self.all_mut().into_iter().find(|f| f.panel() == Some(panel))
+    }
+
+    pub fn panel_open(&self, panel: PanelId) -> bool {
+        self.all().iter().any(|f| f.panel() == Some(panel) && f.panel_open())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::feature::Menu;
+
+    #[test]
+    fn every_panel_is_drawn_by_one_feature_and_every_feature_menu_has_entries() {
+        let mut features = Features::default();
+        for panel in PanelId::ALL {
+            let drawing = features.all().iter().filter(|f| f.panel() == Some(panel)).count();
+            assert_eq!(drawing, 1, "{panel:?} is drawn by {drawing} features");
+            let f = features.with_panel(panel).unwrap();
+            f.set_panel_open(true);
+            // The branch list opens once there are branches; the others at once.
+            assert_eq!(features.panel_open(panel), panel != PanelId::Branches, "{panel:?}");
+        }
+        for menu in [Menu::Anatomy, Menu::Mark] {
+            let adding = features.all().iter().filter(|f| f.menus().contains(&menu)).count();
+            assert!(adding >= 1, "{menu:?}");
+        }
+    }
+}
