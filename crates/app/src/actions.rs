@@ -7,7 +7,8 @@ use vena_camera::FlyInput;
 use crate::anatomy::Known;
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
-use crate::loader::{Grouping, Job, JobError};
+use crate::loader::{Job, JobError};
+use crate::model::Grouping;
 use vena_anatomy::field::{ColourSource, SurfaceField};
 
 impl VenaApp {

@@ -9,8 +9,9 @@ use glam::Vec3;
 use vena_anatomy::{Centrelines, EndKind, Node};
 use vena_render::OverlaySegment;
 
-use crate::loader::{Job, JobError, Model};
-use crate::models::Event;
+use crate::loader::{Job, JobError};
+use crate::model::Event;
+use crate::model::Model;
 use crate::scene::Scene;
 
 /// A branch's colour: the categorical colours the surface is coloured by branch with.

@@ -11,8 +11,9 @@ use vena_cases::{Landmark, Measurement, MeasurementKind, SavedView};
 use vena_measure::{Hit, Picker, Ray, Surface, SurfacePoint};
 use vena_render::OverlaySegment;
 
-use crate::loader::{Job, JobError, Model};
-use crate::models::Event;
+use crate::loader::{Job, JobError};
+use crate::model::Event;
+use crate::model::Model;
 use crate::scene::Scene;
 pub use crate::tool::Tool;
 

@@ -15,7 +15,7 @@ use crate::app_state::AppState;
 use crate::display::Display;
 use crate::features::Features;
 use crate::frame_log::{Benchmark, FrameLog};
-use crate::models::Event;
+use crate::model::Event;
 use crate::scene::Scene;
 use crate::view_input::ViewControl;
 use crate::view3d::View3d;
@@ -91,7 +91,7 @@ impl VenaApp {
     }
 
     /// The model on screen.
-    pub fn shown(&self) -> Option<&crate::loader::Model> {
+    pub fn shown(&self) -> Option<&crate::model::Model> {
         self.state.shown()
     }
 

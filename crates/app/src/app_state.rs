@@ -43,12 +43,12 @@ impl AppState {
     }
 
     /// Shows what a job said: errors stay, notices go after a while.
-    pub(crate) fn report(&mut self, events: impl IntoIterator<Item = crate::models::Event>) {
+    pub(crate) fn report(&mut self, events: impl IntoIterator<Item = crate::model::Event>) {
         for event in events {
             match event {
-                crate::models::Event::Error(e) => self.errors.push(e),
-                crate::models::Event::Notice(n) => self.notify(n),
-                crate::models::Event::Opened => {}
+                crate::model::Event::Error(e) => self.errors.push(e),
+                crate::model::Event::Notice(n) => self.notify(n),
+                crate::model::Event::Opened => {}
             }
         }
     }
@@ -58,7 +58,7 @@ impl AppState {
     }
 
     /// The model on screen.
-    pub fn shown(&self) -> Option<&crate::loader::Model> {
+    pub fn shown(&self) -> Option<&crate::model::Model> {
         self.models.shown()
     }
 

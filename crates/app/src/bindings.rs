@@ -62,7 +62,7 @@ pub enum Action {
     SetAntiAliasing(vena_render::AntiAliasing),
     ColourBy(Option<vena_anatomy::field::ColourSource>),
     ColourMap(Option<vena_render::ColourMap>),
-    GroupsFrom(crate::loader::Grouping),
+    GroupsFrom(crate::model::Grouping),
 }
 
 impl Action {

@@ -47,7 +47,7 @@ impl VenaApp {
             None => match self.shown().and_then(|m| m.path.clone()) {
                 Some(path) => {
                     let name = if self.features.cases.new_name.trim().is_empty() {
-                        crate::loader::display_name(&path)
+                        crate::model::display_name(&path)
                     } else {
                         self.features.cases.new_name.trim().to_owned()
                     };

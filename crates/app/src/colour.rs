@@ -9,8 +9,9 @@ use vena_anatomy::field::ColourSource;
 use vena_render::{ColourBy, ColourMap, GpuContext};
 
 use crate::anatomy::Known;
-use crate::loader::{Job, JobError, Model};
-use crate::models::Event;
+use crate::loader::{Job, JobError};
+use crate::model::Event;
+use crate::model::Model;
 
 /// The values of a field on one model, and how they are mapped.
 pub struct Applied {

@@ -7,7 +7,7 @@
 
 use vena_render::{GroupStyle, Srgb, own_group_colour};
 
-use crate::loader::{Grouping, Model};
+use crate::model::{Grouping, Model};
 
 /// One group's choices.
 #[derive(Debug, Clone, Copy, PartialEq)]

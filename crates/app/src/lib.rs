@@ -30,6 +30,7 @@ pub mod labels;
 pub mod licences;
 pub mod loader;
 pub mod menus;
+pub mod model;
 pub mod models;
 pub mod panels;
 pub mod scene;

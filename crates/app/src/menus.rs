@@ -152,7 +152,7 @@ impl VenaApp {
             ui.close();
         }
         ui.menu_button("Groups from", |ui| {
-            for g in crate::loader::Grouping::ALL {
+            for g in crate::model::Grouping::ALL {
                 if ui.radio(self.features.groups.wanted == g, g.label()).clicked() {
                     self.push(Action::GroupsFrom(g));
                     ui.close();

@@ -11,20 +11,10 @@ use std::path::PathBuf;
 use vena_mesh::LoadOptions;
 use vena_render::GpuContext;
 
-use crate::loader::Grouping;
-use crate::loader::{self, Job, JobError, LoadJob, Model, display_name};
+use crate::loader::{self, Job, JobError, LoadJob};
+pub use crate::model::Event;
+use crate::model::{Grouping, Model, display_name};
 use crate::settings::SubdivisionSettings;
-
-/// What finished since the last poll, for the app to act on.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Event {
-    /// A new model replaced the old one: frame it.
-    Opened,
-    /// A problem to show until dismissed.
-    Error(String),
-    /// Something to mention in passing.
-    Notice(String),
-}
 
 /// The GPU memory the models may hold together (wgpu cannot ask a device how much it has).
 pub const GPU_BUDGET: u64 = 2 << 30;

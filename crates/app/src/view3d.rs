@@ -22,7 +22,7 @@ use vena_render::{
     Accumulation, AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer,
 };
 
-use crate::loader::Model;
+use crate::model::Model;
 use crate::scene::Scene;
 
 /// About how long one frame's part of a full picture may take to draw.

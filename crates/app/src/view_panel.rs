@@ -28,7 +28,7 @@ pub fn view_options(settings: &Settings, scene: &Scene, corner: [i32; 2]) -> Ren
 impl VenaApp {
     /// Everything the view draws `model` with now: the settings, stereo, and this model's colour by
     /// value, group styles and clipping plane (the saved picture uses the same).
-    pub(crate) fn frame_options(&self, scene: &Scene, model: &crate::loader::Model) -> RenderOptions {
+    pub(crate) fn frame_options(&self, scene: &Scene, model: &crate::model::Model) -> RenderOptions {
         let mut options = view_options(&self.state.settings, scene, self.view_corner);
         options.colour_by = self.features.colouring.colour_by(model.generation);
         options.groups = self.features.groups.styles();

@@ -88,7 +88,7 @@ fn every_kind_of_action_goes_through_the_frame_log() {
         Action::ColourBy(Some(ColourSource::Computed(SurfaceField::Radius))),
         Action::ColourBy(Some(ColourSource::File { name: "Pressure".into(), component: Some(1), cell: true })),
         Action::ColourMap(Some(vena_render::ColourMap::Viridis)),
-        Action::GroupsFrom(vena_app::loader::Grouping::Parts),
+        Action::GroupsFrom(vena_app::model::Grouping::Parts),
     ]);
     let line = serde_json::json!({ "t": 1.0, "actions": all }).to_string();
     assert_eq!(vena_app::frame_log::recorded_actions(&line).unwrap(), vec![all]);

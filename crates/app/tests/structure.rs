@@ -39,7 +39,7 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
 #[test]
 fn no_module_of_the_viewer_reaches_itself_through_others() {
     let graph = imports();
-    assert!(graph.len() > 20 && graph["app"].contains("models"), "the modules were read: {graph:?}");
+    assert!(graph.len() > 20 && graph["app"].contains("features"), "the modules were read: {graph:?}");
     // Depth-first search for a path back to where it started.
     fn back(graph: &BTreeMap<String, BTreeSet<String>>, path: &mut Vec<String>, seen: &mut BTreeSet<String>) -> bool {
         let last = path.last().unwrap().clone();

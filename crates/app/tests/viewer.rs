@@ -898,7 +898,7 @@ fn the_sample_opens_with_its_vessels_coloured_and_g_and_x_hide_colour_and_cut() 
 
 #[test]
 fn groups_come_from_the_branches_or_the_connected_parts_and_go_back_to_the_files() {
-    use vena_app::loader::Grouping;
+    use vena_app::model::Grouping;
     let mut h = aneurysm();
     h.key_press(Key::H);
     let file = h.state().state.models.base.as_ref().unwrap().mesh.clone();
