@@ -3,7 +3,7 @@
 //! the model and take what its jobs finished, report its work in flight to the status bar, give
 //! that work up on Esc or Cancel, and draw its panel in the dock (or floating). The app reaches
 //! them through one list ([`crate::features::Features::all_mut`]), so it wires none of them by
-//! hand: a new feature is its module, its `impl Feature`, and a field and a line in features.rs.
+//! hand: a new feature is its module, its `impl Feature`, and one line in features.rs.
 //!
 //! A feature sees the [`AppState`] (settings, models, scene, messages, the action queue), never
 //! the app: what only the app can do (save a case with the view's thumbnail, restore a view into

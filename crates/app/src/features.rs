@@ -3,40 +3,45 @@
 use crate::feature::Feature;
 use crate::panels::PanelId;
 
-/// Every feature of the viewer.
-#[derive(Default)]
-pub struct Features {
-    /// The centrelines of the model on screen, and how they are shown (the Branches panel).
-    pub anatomy: crate::anatomy::Anatomy,
-    /// Colour by value (View > Colour by).
-    pub colouring: crate::colour::Colouring,
-    /// How each group is shown (the Groups panel).
-    pub groups: crate::groups::Groups,
-    /// The clipping plane (the Clipping panel).
-    pub clipping: crate::clipping::Clipping,
+/// The registry: the struct of every feature, and the one list of them in the order given (the
+/// order Esc cancels their work in, and the order they add to a menu in).
+macro_rules! registry {
+    ($($(#[$doc:meta])* $field:ident: $ty:ty,)*) => {
+        /// Every feature of the viewer.
+        #[derive(Default)]
+        pub struct Features {
+            $($(#[$doc])* pub $field: $ty,)*
+        }
+
+        impl Features {
+            pub fn all_mut(&mut self) -> Vec<&mut dyn Feature> {
+                vec![$(&mut self.$field),*]
+            }
+
+            pub fn all(&self) -> Vec<&dyn Feature> {
+                vec![$(&self.$field),*]
+            }
+        }
+    };
+}
+
+// A new feature is one line here (and its module).
+registry! {
     /// Landmarks, measurements and saved views (Mark menu, the Annotations panel).
-    pub annotations: crate::annotations::Annotations,
-    /// The case library (the Cases panel).
-    pub cases: crate::cases::Cases,
+    annotations: crate::annotations::Annotations,
+    /// The centrelines of the model on screen, and how they are shown (the Branches panel).
+    anatomy: crate::anatomy::Anatomy,
+    /// Colour by value (View > Colour by).
+    colouring: crate::colour::Colouring,
+    /// How each group is shown (the Groups panel).
+    groups: crate::groups::Groups,
+    /// The clipping plane (the Clipping panel).
+    clipping: crate::clipping::Clipping,
+    /// The case library (the Cases panel; Mark menu).
+    cases: crate::cases::Cases,
 }
 
 impl Features {
-    /// Every feature, in the order Esc cancels their work: a new feature is one line here.
-    pub fn all_mut(&mut self) -> [&mut dyn Feature; 6] {
-        [
-            &mut self.annotations,
-            &mut self.anatomy,
-            &mut self.colouring,
-            &mut self.groups,
-            &mut self.clipping,
-            &mut self.cases,
-        ]
-    }
-
-    pub fn all(&self) -> [&dyn Feature; 6] {
-        [&self.annotations, &self.anatomy, &self.colouring, &self.groups, &self.clipping, &self.cases]
-    }
-
     /// The feature that draws `panel`.
     pub fn with_panel(&mut self, panel: PanelId) -> Option<&mut dyn Feature> {
         self.all_mut().into_iter().find(|f| f.panel() == Some(panel))
