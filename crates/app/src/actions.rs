@@ -7,8 +7,10 @@ use vena_camera::FlyInput;
 use crate::anatomy::Known;
 use crate::app::VenaApp;
 use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
+use crate::edit::Edit;
 use crate::loader::{Job, JobError};
 use crate::model::Grouping;
+use crate::settings::StereoSettings;
 use vena_anatomy::field::{ColourSource, SurfaceField};
 
 impl VenaApp {
@@ -135,6 +137,7 @@ impl VenaApp {
             },
             Action::BranchColours => self.colour_by_branch(!self.coloured_by_branch(), ctx),
             Action::ComputeCentrelines => self.compute_centrelines(ctx),
+            Action::Set(edit) => self.set(edit, ctx),
             Action::GroupsPanel => self.features.groups.open = !self.features.groups.open,
             Action::AnnotationsPanel => self.features.annotations.open = !self.features.annotations.open,
             Action::Tool(t) => {
@@ -343,5 +346,76 @@ impl VenaApp {
         self.features.groups.computing = false;
         self.state.models.regroup(wanted, centrelines, self.gpu.as_ref(), ctx);
         self.features.groups.asked = Some(wanted);
+    }
+}
+
+impl VenaApp {
+    /// Sets the value a widget chose ([`Edit`]).
+    fn set(&mut self, edit: Edit, ctx: &egui::Context) {
+        let (settings, f) = (&mut self.state.settings, &mut self.features);
+        match edit {
+            Edit::Lod(on) => settings.render.lod = on,
+            Edit::Opacity(o) => settings.render.opacity = o.clamp(0.05, 1.0),
+            Edit::CameraSpeed(s) => settings.camera_speed = s,
+            Edit::Colours { model, background, wireframe, vertex_colours } => {
+                let r = &mut settings.render;
+                (r.material.colour, r.background, r.wireframe_colour, r.material.vertex_colours) =
+                    (model, background, wireframe, vertex_colours);
+            }
+            Edit::StereoMode(mode) => {
+                settings.stereo.mode = mode;
+                settings.stereo.on = true;
+            }
+            Edit::EyeSeparation(s) => settings.stereo.separation = s,
+            Edit::Convergence(c) => settings.stereo.convergence = c,
+            Edit::StereoDefaults => {
+                let s = &mut settings.stereo;
+                *s = StereoSettings { on: s.on, mode: s.mode, ..Default::default() };
+            }
+            Edit::Subdivision(s) => settings.subdivision = s,
+            Edit::ShowCentrelines(on) => f.anatomy.show = on,
+            Edit::MarkCentrelineEnds(on) => f.anatomy.marks = on,
+            Edit::WindowSize([w, h]) => {
+                settings.window.fullscreen = false;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(false));
+                ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(egui::vec2(w, h)));
+            }
+            Edit::ClipOn(on) => f.clipping.on = on,
+            Edit::ClipPlane { normal, offset } => {
+                f.clipping.normal = glam::Vec3::from(normal).normalize_or(glam::Vec3::NEG_Z);
+                f.clipping.offset = offset.clamp(-1.0, 1.0);
+            }
+            Edit::ClipOffset(o) => f.clipping.offset = o.clamp(-1.0, 1.0),
+            Edit::GroupColours(on) => f.groups.by_group = on,
+            Edit::Group { k, visible, colour, opacity } => {
+                if let Some(c) = f.groups.choices.get_mut(k) {
+                    *c = crate::groups::Choice { visible, colour, opacity: opacity.clamp(0.0, 1.0) };
+                }
+            }
+            Edit::IsolateGroup(k) if k < f.groups.choices.len() => f.groups.isolate(k),
+            Edit::IsolateGroup(_) => {}
+            Edit::AllGroups(shown) => f.groups.show_all(shown),
+            Edit::SelectLandmark(k) if k < f.annotations.landmarks.len() => f.annotations.selected = Some(k),
+            Edit::SelectLandmark(_) => {}
+            Edit::RenameLandmark { k, label, comment } if k < f.annotations.landmarks.len() => {
+                f.annotations.rename(k, label, comment);
+            }
+            Edit::RenameLandmark { .. } => {}
+            Edit::DeleteLandmark(k) if k < f.annotations.landmarks.len() => f.annotations.delete_landmark(k),
+            Edit::DeleteMeasurement(k) if k < f.annotations.measurements.len() => f.annotations.delete_measurement(k),
+            Edit::DeleteView(k) if k < f.annotations.views.len() => {
+                f.annotations.views.remove(k);
+                f.annotations.unsaved = true;
+            }
+            Edit::DeleteLandmark(_) | Edit::DeleteMeasurement(_) | Edit::DeleteView(_) => {}
+            Edit::Markups { export, path } => {
+                f.annotations.markups_path = path;
+                f.annotations.markups(export, &mut self.state);
+            }
+            Edit::OpenCase(id) => f.cases.open_case(id, ctx),
+            Edit::PanelOpen { panel, open } => self.set_panel_open(panel, open),
+            Edit::PanelFloats { panel, floats } => settings.dock.set_floating(panel, floats),
+            Edit::DisplayWindow => self.display.open = true,
+        }
     }
 }

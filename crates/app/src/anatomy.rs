@@ -381,12 +381,18 @@ impl crate::feature::Feature for Anatomy {
         ui.separator();
         let hint = |a: Action| format!("{}  ({})", a.label(), crate::bindings::shortcut_text(a));
         ui.add_enabled_ui(self.result.is_some(), |ui| {
-            ui.checkbox(&mut self.show, "Show the centrelines").on_hover_text(hint(Action::Centrelines));
-            ui.checkbox(&mut self.marks, "Mark the ends and bifurcations").on_hover_text(hint(Action::CentrelineMarks));
+            let (mut show, mut marks) = (self.show, self.marks);
+            if ui.checkbox(&mut show, "Show the centrelines").on_hover_text(hint(Action::Centrelines)).changed() {
+                state.push(Action::Set(crate::edit::Edit::ShowCentrelines(show)));
+            }
+            let marked = ui.checkbox(&mut marks, "Mark the ends and bifurcations");
+            if marked.on_hover_text(hint(Action::CentrelineMarks)).changed() {
+                state.push(Action::Set(crate::edit::Edit::MarkCentrelineEnds(marks)));
+            }
             let branches =
                 format!("Branches and bifurcations…    {}", crate::bindings::shortcut_text(Action::BranchList));
             if ui.button(branches).clicked() {
-                self.list_open = true;
+                state.push(Action::ShowPanel(crate::panels::PanelId::Branches));
                 ui.close();
             }
         });

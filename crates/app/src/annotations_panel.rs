@@ -5,6 +5,7 @@
 use crate::annotations::{Annotations, Tool, value_text};
 use crate::app_state::AppState;
 use crate::bindings::Action;
+use crate::edit::Edit;
 
 impl Annotations {
     /// Restores saved view `k`: camera, projection, model turn and display settings.
@@ -17,7 +18,7 @@ impl Annotations {
 
     /// Exports the landmarks to, or imports markups from, the path in the panel, in the open
     /// file's coordinate system (what its header says; LPS when it says nothing).
-    fn markups(&mut self, export: bool, state: &mut AppState) {
+    pub(crate) fn markups(&mut self, export: bool, state: &mut AppState) {
         let path = std::path::PathBuf::from(self.markups_path.trim());
         let space =
             state.shown().and_then(|m| m.path.as_deref()).map(vena_cases::space::Space::of_file).unwrap_or_default();
@@ -39,19 +40,22 @@ impl Annotations {
         let mut restore = None;
         let mut save_view = false;
         let mut markups = None;
+        let mut asked = Vec::new();
         ui.label("A click in the view:");
         for t in Tool::ALL {
-            ui.radio_value(&mut self.tool, t, t.label());
+            if ui.radio(self.tool == t, t.label()).clicked() && self.tool != t {
+                asked.push(Action::Tool(t));
+            }
         }
         if !self.pending.is_empty() {
             ui.label(format!("{} point(s) placed; Esc starts again", self.pending.len()));
         }
         ui.horizontal(|ui| {
             if ui.add_enabled(self.can_undo(), egui::Button::new("Undo (Ctrl+Z)")).clicked() {
-                self.undo();
+                asked.push(Action::Undo);
             }
             if ui.add_enabled(self.can_redo(), egui::Button::new("Redo (Ctrl+Y)")).clicked() {
-                self.redo();
+                asked.push(Action::Redo);
             }
         });
         ui.separator();
@@ -64,7 +68,7 @@ impl Annotations {
                 let selected = self.selected == Some(k);
                 ui.horizontal(|ui| {
                     if ui.selectable_label(selected, format!("{}", k + 1)).clicked() {
-                        self.selected = Some(k);
+                        asked.push(Action::Set(Edit::SelectLandmark(k)));
                     }
                     let (mut label, mut comment) = (l.label.clone(), l.comment.clone());
                     let r1 = ui.add(egui::TextEdit::singleline(&mut label).desired_width(70.0).id_salt(("label", k)));
@@ -80,10 +84,10 @@ impl Annotations {
             }
         });
         if let Some((k, label, comment)) = edit {
-            self.rename(k, label, comment);
+            asked.push(Action::Set(Edit::RenameLandmark { k, label, comment }));
         }
         if let Some(k) = delete {
-            self.delete_landmark(k);
+            asked.push(Action::Set(Edit::DeleteLandmark(k)));
         }
         ui.separator();
         ui.strong(format!("Measurements ({})", self.measurements.len()));
@@ -100,7 +104,7 @@ impl Annotations {
             }
         }
         if let Some(k) = delete {
-            self.delete_measurement(k);
+            asked.push(Action::Set(Edit::DeleteMeasurement(k)));
         }
         ui.separator();
         ui.horizontal(|ui| {
@@ -136,14 +140,16 @@ impl Annotations {
             });
         }
         if let Some(k) = delete {
-            self.views.remove(k);
-            self.unsaved = true;
+            asked.push(Action::Set(Edit::DeleteView(k)));
         }
         if ui.button("Save this view (Ctrl+B)").clicked() {
             save_view = true;
         }
         if let Some(export) = markups {
-            self.markups(export, state);
+            asked.push(Action::Set(Edit::Markups { export, path: self.markups_path.clone() }));
+        }
+        for action in asked {
+            state.push(action);
         }
         if save_view {
             state.push(Action::SaveView);

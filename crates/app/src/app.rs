@@ -215,7 +215,7 @@ impl eframe::App for VenaApp {
         self.save_when_ready(&ctx);
         self.thumbnails_step();
         self.windows(&ctx);
-        self.display.window(&ctx, frame, &mut self.state.settings);
+        self.display.window(&ctx, frame, &mut self.state);
         if self.quit {
             self.save_settings();
         }

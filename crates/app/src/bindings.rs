@@ -10,7 +10,7 @@ use crate::tool::Tool;
 /// Something the user asks for, from a key, a menu, a panel's button, a dropped file or a test:
 /// pushed onto the app's queue and carried out where the frame drains it, and written to the
 /// frame log (as JSON), so a recorded session can be replayed.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     Open,
     Reload,
@@ -63,11 +63,14 @@ pub enum Action {
     ColourBy(Option<vena_anatomy::field::ColourSource>),
     ColourMap(Option<vena_render::ColourMap>),
     GroupsFrom(crate::model::Grouping),
+    /// A value a widget set: a slider, a checkbox, a colour, a panel's row.
+    Set(crate::edit::Edit),
 }
 
 impl Action {
     pub fn label(&self) -> String {
         match self.clone() {
+            Action::Set(edit) => edit.label(),
             Action::Open => "Open a model…".to_owned(),
             Action::Reload => "Reload the model from disk".to_owned(),
             Action::SaveImage => "Save the view as a PNG at full resolution".to_owned(),

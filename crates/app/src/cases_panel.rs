@@ -70,7 +70,7 @@ impl Cases {
             state.push(Action::SaveCase);
         }
         if let Some(id) = to_open {
-            self.open_case(id, &ctx);
+            state.push(Action::Set(crate::edit::Edit::OpenCase(id)));
         }
     }
 }

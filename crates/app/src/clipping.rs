@@ -8,6 +8,7 @@ use vena_render::ClipPlane;
 
 use crate::scene::Scene;
 
+#[derive(Clone)]
 pub struct Clipping {
     pub on: bool,
     pub open: bool,
@@ -49,28 +50,43 @@ impl Clipping {
         self.offset = (self.offset - 2.0 * dy / height.max(1.0)).clamp(-1.0, 1.0);
     }
 
-    pub fn contents(&mut self, ui: &mut egui::Ui, scene: Option<&Scene>) {
-        ui.checkbox(&mut self.on, "Cut the model (X)");
+    /// The panel: each change is asked for as an action.
+    pub fn contents(&self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::Action;
+        use crate::edit::Edit;
+        let mut asked = Vec::new();
+        let mut on = self.on;
+        if ui.checkbox(&mut on, "Cut the model (X)").changed() {
+            asked.push(Edit::ClipOn(on));
+        }
         ui.horizontal(|ui| {
             ui.label("Across");
             for (label, n) in [("x", Vec3::X), ("y", Vec3::Y), ("z", Vec3::Z)] {
                 if ui.selectable_label(self.normal == n || self.normal == -n, label).clicked() {
-                    self.normal = n;
-                    self.on = true;
+                    asked.extend([Edit::ClipPlane { normal: n.into(), offset: self.offset }, Edit::ClipOn(true)]);
                 }
             }
-            if let Some(scene) = scene
+            if let Some(scene) = &state.scene
                 && ui.button("Facing the view").clicked()
             {
-                self.face_view(scene);
-                self.on = true;
+                let mut faced = self.clone();
+                faced.face_view(scene);
+                asked.extend([
+                    Edit::ClipPlane { normal: faced.normal.into(), offset: faced.offset },
+                    Edit::ClipOn(true),
+                ]);
             }
             if ui.button("Flip").on_hover_text("Keep the other side").clicked() {
-                self.normal = -self.normal;
-                self.offset = -self.offset;
+                asked.push(Edit::ClipPlane { normal: (-self.normal).into(), offset: -self.offset });
             }
         });
-        ui.add(egui::Slider::new(&mut self.offset, -1.0..=1.0).text("position"));
+        let mut offset = self.offset;
+        if ui.add(egui::Slider::new(&mut offset, -1.0..=1.0).text("position")).changed() {
+            asked.push(Edit::ClipOffset(offset));
+        }
+        for edit in asked {
+            state.push(Action::Set(edit));
+        }
         ui.weak("Ctrl+drag up or down in the view moves the plane. A closed model's cut is filled.");
     }
 }
@@ -80,6 +96,6 @@ impl crate::feature::Feature for Clipping {
     crate::feature::panel_shown_by!(crate::panels::PanelId::Clipping, open);
 
     fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
-        self.contents(ui, state.scene.as_ref());
+        self.contents(ui, state);
     }
 }

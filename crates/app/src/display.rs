@@ -4,8 +4,6 @@
 
 use vena_render::{Background, RenderOptions, Srgb};
 
-use crate::settings::Settings;
-
 /// Window sizes offered, in points.
 pub const PRESETS: &[(f32, f32)] = &[(1024.0, 768.0), (1280.0, 800.0), (1600.0, 900.0), (1920.0, 1080.0)];
 
@@ -60,7 +58,9 @@ fn modes(window: &winit::window::Window) -> Vec<(Mode, winit::monitor::VideoMode
 }
 
 impl Display {
-    pub fn window(&mut self, ctx: &egui::Context, frame: &eframe::Frame, settings: &mut Settings) {
+    /// The Display window. Window sizes and borderless fullscreen are asked for as actions; the
+    /// monitor's exclusive modes need the native window, so they are set here.
+    pub fn window(&mut self, ctx: &egui::Context, frame: &eframe::Frame, state: &mut crate::AppState) {
         if !self.open {
             return;
         }
@@ -70,16 +70,13 @@ impl Display {
             ui.horizontal_wrapped(|ui| {
                 for (w, h) in PRESETS {
                     if ui.button(format!("{w} × {h}")).clicked() {
-                        settings.window.fullscreen = false;
-                        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(false));
-                        ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(egui::vec2(*w, *h)));
+                        state.push(crate::bindings::Action::Set(crate::edit::Edit::WindowSize([*w, *h])));
                     }
                 }
             });
-            let mut full = settings.window.fullscreen;
+            let mut full = state.settings.window.fullscreen;
             if ui.checkbox(&mut full, "Fullscreen, borderless at the desktop's mode (F11)").changed() {
-                settings.window.fullscreen = full;
-                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(full));
+                state.push(crate::bindings::Action::ToggleFullscreen);
             }
             ui.separator();
             ui.heading("Video modes of this monitor");
@@ -98,7 +95,7 @@ impl Display {
                                 ui.label(mode.label());
                                 if ui.small_button("Exclusive fullscreen").clicked() {
                                     window.set_fullscreen(Some(winit::window::Fullscreen::Exclusive(handle.clone())));
-                                    settings.window.fullscreen = true;
+                                    state.settings.window.fullscreen = true;
                                     self.status =
                                         Some(format!("Asked for {}; press F11 or Esc to leave.", mode.label()));
                                 }
@@ -107,7 +104,7 @@ impl Display {
                     });
                     if ui.button("Leave fullscreen").clicked() {
                         window.set_fullscreen(None);
-                        settings.window.fullscreen = false;
+                        state.settings.window.fullscreen = false;
                     }
                 }
             }
@@ -129,8 +126,24 @@ fn colour_edit(ui: &mut egui::Ui, label: &str, colour: &mut Srgb) {
     });
 }
 
-/// Model and background colours.
-pub fn colour_menu(ui: &mut egui::Ui, options: &mut RenderOptions) {
+/// Model and background colours: edits a copy of the render options and asks for the change.
+pub fn colour_menu(ui: &mut egui::Ui, state: &mut crate::AppState) {
+    let mut copy = state.settings.render.clone();
+    colours(ui, &mut copy);
+    let (m, r) = (&copy.material, &state.settings.render);
+    if (m.colour, copy.background, copy.wireframe_colour, m.vertex_colours)
+        != (r.material.colour, r.background, r.wireframe_colour, r.material.vertex_colours)
+    {
+        state.push(crate::bindings::Action::Set(crate::edit::Edit::Colours {
+            model: m.colour,
+            background: copy.background,
+            wireframe: copy.wireframe_colour,
+            vertex_colours: m.vertex_colours,
+        }));
+    }
+}
+
+fn colours(ui: &mut egui::Ui, options: &mut RenderOptions) {
     colour_edit(ui, "Model", &mut options.material.colour);
     if ui.button("Blood red (default)").clicked() {
         options.material.colour = vena_render::Material::default().colour;

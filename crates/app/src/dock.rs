@@ -4,6 +4,8 @@
 //! settings.
 
 use crate::app::VenaApp;
+use crate::bindings::Action;
+use crate::edit::Edit;
 use crate::panels::{PanelId, WIDTHS};
 
 impl VenaApp {
@@ -42,14 +44,14 @@ impl VenaApp {
                                 ui.strong(panel.title());
                                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                                     if ui.small_button("×").on_hover_text("Close").clicked() {
-                                        self.set_panel_open(panel, false);
+                                        self.push(Action::Set(Edit::PanelOpen { panel, open: false }));
                                     }
                                     if ui
                                         .small_button("Float")
                                         .on_hover_text("Show it as a window over the view")
                                         .clicked()
                                     {
-                                        self.state.settings.dock.set_floating(panel, true);
+                                        self.push(Action::Set(Edit::PanelFloats { panel, floats: true }));
                                     }
                                 });
                             })
@@ -70,12 +72,12 @@ impl VenaApp {
             let mut open = true;
             egui::Window::new(panel.title()).open(&mut open).default_width(panel.window_width()).show(ctx, |ui| {
                 if ui.small_button("Dock").on_hover_text("Back into the side panel").clicked() {
-                    self.state.settings.dock.set_floating(panel, false);
+                    self.push(Action::Set(Edit::PanelFloats { panel, floats: false }));
                 }
                 self.panel_contents(panel, ui);
             });
             if !open {
-                self.set_panel_open(panel, false);
+                self.push(Action::Set(Edit::PanelOpen { panel, open: false }));
             }
         }
     }

@@ -115,26 +115,44 @@ impl Groups {
     }
 
     /// The panel; `model` is the colour of groups without one of their own.
-    pub fn contents(&mut self, ui: &mut egui::Ui, model: Srgb) {
+    /// The panel: each change is asked for as an action.
+    pub fn contents(&self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        use crate::bindings::Action;
+        let model = state.settings.render.material.colour;
+        let mut asked = Vec::new();
         ui.horizontal(|ui| {
             ui.label("Groups from");
             egui::ComboBox::from_id_salt("grouping").selected_text(self.wanted.label()).show_ui(ui, |ui| {
                 for g in Grouping::ALL {
-                    ui.selectable_value(&mut self.wanted, g, g.label());
+                    if ui.selectable_label(self.wanted == g, g.label()).clicked() {
+                        asked.push(Action::GroupsFrom(g));
+                    }
                 }
             });
         });
+        self.rows(ui, model, &mut asked);
+        for action in asked {
+            state.push(action);
+        }
+    }
+
+    fn rows(&self, ui: &mut egui::Ui, model: Srgb, asked: &mut Vec<crate::bindings::Action>) {
+        use crate::bindings::Action;
+        use crate::edit::Edit;
         if self.names.is_empty() {
             ui.label("The model on screen has no groups.");
             return;
         }
-        ui.checkbox(&mut self.by_group, "Each group in its own colour");
+        let mut by_group = self.by_group;
+        if ui.checkbox(&mut by_group, "Each group in its own colour").changed() {
+            asked.push(Action::Set(Edit::GroupColours(by_group)));
+        }
         ui.horizontal(|ui| {
             if ui.button("Show all").clicked() {
-                self.show_all(true);
+                asked.push(Action::Set(Edit::AllGroups(true)));
             }
             if ui.button("Hide all").clicked() {
-                self.show_all(false);
+                asked.push(Action::Set(Edit::AllGroups(false)));
             }
             let n = self.names.len();
             ui.weak(if n == 1 { "1 group".to_owned() } else { format!("{n} groups") });
@@ -145,20 +163,25 @@ impl Groups {
             for k in rows {
                 ui.horizontal(|ui| {
                     let (name, triangles) = self.names[k].clone();
-                    ui.checkbox(&mut self.choices[k].visible, "").on_hover_text("Show or hide");
+                    let mut c = self.choices[k];
+                    ui.checkbox(&mut c.visible, "").on_hover_text("Show or hide");
                     let mut rgb = self.colour_of(k).unwrap_or(model).0;
                     if ui.color_edit_button_srgb(&mut rgb).changed() {
-                        self.choices[k].colour = Some(Srgb(rgb));
+                        c.colour = Some(Srgb(rgb));
                     }
-                    if self.choices[k].colour.is_some()
+                    if c.colour.is_some()
                         && ui.small_button("×").on_hover_text("Back to the automatic colour").clicked()
                     {
-                        self.choices[k].colour = None;
+                        c.colour = None;
                     }
-                    ui.add(egui::DragValue::new(&mut self.choices[k].opacity).range(0.0..=1.0).speed(0.01))
+                    ui.add(egui::DragValue::new(&mut c.opacity).range(0.0..=1.0).speed(0.01))
                         .on_hover_text("Opacity: 1 opaque, less to see through it");
+                    if c != self.choices[k] {
+                        let Choice { visible, colour, opacity } = c;
+                        asked.push(Action::Set(Edit::Group { k, visible, colour, opacity }));
+                    }
                     if ui.small_button("Isolate").on_hover_text("Show only this group (again: show all)").clicked() {
-                        self.isolate(k);
+                        asked.push(Action::Set(Edit::IsolateGroup(k)));
                     }
                     ui.label(name).on_hover_text(format!("{triangles} triangles"));
                 });
@@ -225,6 +248,6 @@ impl crate::feature::Feature for Groups {
     crate::feature::panel_shown_by!(crate::panels::PanelId::Groups, open);
 
     fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
-        self.contents(ui, state.settings.render.material.colour);
+        self.contents(ui, state);
     }
 }

@@ -20,6 +20,7 @@ pub mod colour;
 mod dialogs;
 pub mod display;
 pub mod dock;
+pub mod edit;
 pub mod feature;
 pub mod features;
 pub mod frame_log;

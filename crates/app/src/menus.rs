@@ -5,6 +5,7 @@ use vena_render::{ShadingMode, StereoMode};
 
 use crate::app::VenaApp;
 use crate::bindings::{Action, key_text, shortcut, shortcut_text};
+use crate::edit::Edit;
 use crate::feature::Menu;
 use crate::settings::StereoSettings;
 
@@ -193,28 +194,34 @@ impl VenaApp {
                 .label(self.state.settings.render.msaa);
             ui.weak(format!("In use: {now}"));
         });
-        ui.checkbox(
-            &mut self.state.settings.render.lod,
-            "Levels of detail (fewer triangles where no pixel shows them)",
-        );
+        let mut lod = self.state.settings.render.lod;
+        if ui.checkbox(&mut lod, "Levels of detail (fewer triangles where no pixel shows them)").changed() {
+            self.push(Action::Set(Edit::Lod(lod)));
+        }
         ui.horizontal(|ui| {
             ui.label("Surface opacity");
-            ui.add(egui::Slider::new(&mut self.state.settings.render.opacity, 0.05..=1.0))
-                .on_hover_text("Less than 1 shows what is behind the surface: the centrelines, the far wall");
+            let mut opacity = self.state.settings.render.opacity;
+            if ui
+                .add(egui::Slider::new(&mut opacity, 0.05..=1.0))
+                .on_hover_text("Less than 1 shows what is behind the surface: the centrelines, the far wall")
+                .changed()
+            {
+                self.push(Action::Set(Edit::Opacity(opacity)));
+            }
         });
-        ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.state.settings.render));
+        ui.menu_button(COLOURS, |ui| crate::display::colour_menu(ui, &mut self.state));
         ui.horizontal(|ui| {
             ui.label("Camera speed");
-            ui.add(
-                egui::Slider::new(&mut self.state.settings.camera_speed, 0.05..=5.0)
-                    .logarithmic(true)
-                    .suffix(" radii/s"),
-            );
+            let mut speed = self.state.settings.camera_speed;
+            let slider = egui::Slider::new(&mut speed, 0.05..=5.0).logarithmic(true).suffix(" radii/s");
+            if ui.add(slider).changed() {
+                self.push(Action::Set(Edit::CameraSpeed(speed)));
+            }
         });
         ui.separator();
         self.menu_item(ui, Action::ToggleFullscreen);
         if ui.button(DISPLAY_ITEM).clicked() {
-            self.display.open = true;
+            self.push(Action::Set(Edit::DisplayWindow));
             ui.close();
         }
     }
@@ -225,28 +232,32 @@ impl VenaApp {
             self.push(Action::ToggleStereo);
         }
         ui.separator();
-        let s = &mut self.state.settings.stereo;
+        let mut s = self.state.settings.stereo;
+        let mut asked = Vec::new();
         for mode in StereoMode::ALL.into_iter().filter(|m| m.is_stereo()) {
             if ui.radio(s.mode == mode, crate::labels::stereo(mode)).clicked() {
-                s.mode = mode;
-                s.on = true;
+                asked.push(Edit::StereoMode(mode));
             }
         }
         ui.separator();
         ui.label("Eye separation (× the default; below 0 swaps the eyes)");
-        ui.add(egui::Slider::new(&mut s.separation, StereoSettings::SEPARATION_RANGE).step_by(0.05));
+        if ui.add(egui::Slider::new(&mut s.separation, StereoSettings::SEPARATION_RANGE).step_by(0.05)).changed() {
+            asked.push(Edit::EyeSeparation(s.separation));
+        }
         ui.label("Convergence distance (× the distance to the model's centre)");
-        ui.add(egui::Slider::new(&mut s.convergence, StereoSettings::CONVERGENCE_RANGE).logarithmic(true));
+        let convergence = egui::Slider::new(&mut s.convergence, StereoSettings::CONVERGENCE_RANGE).logarithmic(true);
+        if ui.add(convergence).changed() {
+            asked.push(Edit::Convergence(s.convergence));
+        }
         let mut swap = s.swap_eyes;
         if ui.checkbox(&mut swap, format!("Swap eyes  ({})", shortcut_text(Action::SwapEyes))).changed() {
             self.push(Action::SwapEyes);
         }
         if ui.button("Defaults").clicked() {
-            self.state.settings.stereo = StereoSettings {
-                on: self.state.settings.stereo.on,
-                mode: self.state.settings.stereo.mode,
-                ..Default::default()
-            };
+            asked.push(Edit::StereoDefaults);
+        }
+        for edit in asked {
+            self.push(Action::Set(edit));
         }
         if let Some(scene) = &self.state.scene {
             let rig = self.state.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]).rig;
@@ -274,7 +285,7 @@ impl VenaApp {
         self.menu_item(ui, Action::ShowBase);
         ui.separator();
         // Changed settings drop the levels made the other way (the models follow them each frame).
-        let s = &mut self.state.settings.subdivision;
+        let mut s = self.state.settings.subdivision;
         ui.radio_value(&mut s.loop_scheme, false, "Original scheme (6 triangles per triangle)");
         ui.radio_value(&mut s.loop_scheme, true, "Loop (4 triangles per triangle)");
         ui.add_enabled_ui(!s.loop_scheme, |ui| {
@@ -282,6 +293,9 @@ impl VenaApp {
             ui.radio_value(&mut s.textbook_rule, true, "  Vertex rule: textbook (mean of edge midpoints)");
         });
         ui.checkbox(&mut s.crease_groups, "Keep group borders sharp");
+        if s != self.state.settings.subdivision {
+            self.push(Action::Set(Edit::Subdivision(s)));
+        }
     }
 
     fn menu_item(&mut self, ui: &mut egui::Ui, action: Action) {

@@ -13,8 +13,9 @@ use std::path::Path;
 
 use common::{harness, settle, wait_until};
 use vena_app::bindings::Action;
+use vena_app::edit::Edit;
 use vena_app::settings::SettingsStore;
-use vena_render::{ShadingMode, StereoMode};
+use vena_render::{ShadingMode, Srgb, StereoMode};
 
 /// At most this share of pixels may differ from the golden picture by more than 8/255 (lavapipe
 /// draws the same picture every run; the slack allows another Mesa's rounding at edges).
@@ -89,7 +90,76 @@ fn every_kind_of_action_goes_through_the_frame_log() {
         Action::ColourBy(Some(ColourSource::File { name: "Pressure".into(), component: Some(1), cell: true })),
         Action::ColourMap(Some(vena_render::ColourMap::Viridis)),
         Action::GroupsFrom(vena_app::model::Grouping::Parts),
+        Action::RestoreView(1),
+        Action::ComputeCentrelines,
     ]);
+    all.extend(widget_edits().into_iter().map(Action::Set));
     let line = serde_json::json!({ "t": 1.0, "actions": all }).to_string();
     assert_eq!(vena_app::frame_log::recorded_actions(&line).unwrap(), vec![all]);
+}
+
+/// One of each kind of widget edit, with values a test can check.
+fn widget_edits() -> Vec<Edit> {
+    use vena_app::panels::PanelId;
+    vec![
+        Edit::Lod(false),
+        Edit::Opacity(0.5),
+        Edit::CameraSpeed(2.0),
+        Edit::Colours {
+            model: Srgb([10, 20, 30]),
+            background: vena_render::Background::Solid(Srgb([1, 2, 3])),
+            wireframe: Srgb([200, 0, 0]),
+            vertex_colours: false,
+        },
+        Edit::StereoMode(StereoMode::SideBySide),
+        Edit::EyeSeparation(1.5),
+        Edit::Convergence(2.0),
+        Edit::Subdivision(vena_app::settings::SubdivisionSettings { loop_scheme: true, ..Default::default() }),
+        Edit::ShowCentrelines(false),
+        Edit::MarkCentrelineEnds(true),
+        Edit::ClipOn(true),
+        Edit::ClipPlane { normal: [0.0, 1.0, 0.0], offset: 0.25 },
+        Edit::ClipOffset(0.5),
+        Edit::GroupColours(false),
+        Edit::AllGroups(false),
+        Edit::Group { k: 1, visible: true, colour: Some(Srgb([0, 255, 0])), opacity: 0.5 },
+        Edit::PanelOpen { panel: PanelId::Groups, open: true },
+        Edit::PanelFloats { panel: PanelId::Clipping, floats: true },
+        Edit::WindowSize([1024.0, 768.0]),
+        Edit::Markups { export: false, path: "/nowhere/points.mrk.json".into() },
+        Edit::DeleteView(7),
+    ]
+}
+
+/// What sliders, checkboxes, colours and panel rows set goes through the queue too: a session of
+/// them replays to the same state.
+#[test]
+fn widget_edits_replayed_set_what_they_name() {
+    let mut h = harness(None, SettingsStore::none());
+    settle(&mut h);
+    let shading = h.state().state.settings.render.shading;
+    // A key pressed in the same frame as the edits keeps its effect: each edit sets one field.
+    h.state_mut().push(Action::ToggleWireframe);
+    for edit in widget_edits() {
+        h.state_mut().push(Action::Set(edit));
+    }
+    h.step();
+    settle(&mut h);
+    let app = h.state();
+    let (s, f) = (&app.state.settings, &app.features);
+    assert!(s.render.wireframe && s.render.shading == shading, "the key's change stays");
+    assert!(!s.render.lod && s.render.opacity == 0.5 && s.camera_speed == 2.0);
+    assert_eq!((s.render.material.colour, s.render.wireframe_colour), (Srgb([10, 20, 30]), Srgb([200, 0, 0])));
+    assert!(!s.render.material.vertex_colours);
+    assert!(s.stereo.on && s.stereo.mode == StereoMode::SideBySide);
+    assert!(s.stereo.separation == 1.5 && s.stereo.convergence == 2.0 && s.subdivision.loop_scheme);
+    assert!(!f.anatomy.show && f.anatomy.marks);
+    assert!(f.clipping.on && f.clipping.normal == glam::Vec3::Y && f.clipping.offset == 0.5);
+    assert!(!f.groups.by_group && f.groups.open && s.dock.floats(vena_app::panels::PanelId::Clipping));
+    let choices: Vec<(bool, Option<Srgb>, f32)> =
+        f.groups.choices.iter().map(|c| (c.visible, c.colour, c.opacity)).collect();
+    assert!(choices.len() > 2, "the sample's vessels are groups");
+    assert_eq!(choices[1], (true, Some(Srgb([0, 255, 0])), 0.5));
+    assert!(choices.iter().enumerate().all(|(k, c)| c.0 == (k == 1)), "all hidden, then group 2 shown");
+    assert!(app.state.errors.iter().any(|e| e.contains("/nowhere/points.mrk.json")), "{:?}", app.state.errors);
 }
