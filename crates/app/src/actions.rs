@@ -10,6 +10,7 @@ use crate::bindings::{Action, BINDINGS, FLY_KEYS, FlyAxis};
 use crate::edit::Edit;
 use crate::loader::{Job, JobError};
 use crate::model::Grouping;
+use crate::panels::PanelId;
 use crate::settings::StereoSettings;
 use vena_anatomy::field::{ColourSource, SurfaceField};
 
@@ -66,7 +67,7 @@ impl VenaApp {
             Action::OpenPathDialog => self.open_path_open = true,
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
-                if panel == crate::panels::PanelId::Branches && self.features.anatomy.result.is_none() {
+                if panel == PanelId::Branches && self.features.anatomy.result.is_none() {
                     self.compute_centrelines(ctx);
                 }
                 self.set_panel_open(panel, true);
@@ -124,8 +125,12 @@ impl VenaApp {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(self.state.settings.window.fullscreen));
             }
             Action::CancelLoad => {
-                // The first feature with work in flight gives it up; else the model's own work.
-                if !self.features.all_mut().into_iter().any(|f| f.cancel()) {
+                // An unfinished measurement's clicks first (what the hand is doing in the view),
+                // then the topmost window or panel; then the first feature's work in flight, else
+                // the model's own.
+                if !self.features.annotations.pending.is_empty() {
+                    self.features.annotations.pending.clear();
+                } else if !self.close_topmost() && !self.features.all_mut().into_iter().any(|f| f.cancel()) {
                     self.state.models.cancel();
                 }
             }
@@ -417,5 +422,22 @@ impl VenaApp {
             Edit::PanelFloats { panel, floats } => settings.dock.set_floating(panel, floats),
             Edit::DisplayWindow => self.display.open = true,
         }
+    }
+}
+
+impl VenaApp {
+    /// Closes the topmost window (help, licences, the path dialog, the display window), else the
+    /// last floating panel, else the last docked one; whether one was open.
+    fn close_topmost(&mut self) -> bool {
+        for open in [&mut self.help_open, &mut self.licences_open, &mut self.open_path_open, &mut self.display.open] {
+            if std::mem::take(open) {
+                return true;
+            }
+        }
+        let open: Vec<PanelId> = PanelId::ALL.into_iter().filter(|&p| self.panel_open(p)).collect();
+        let floats = |p: &&PanelId| self.state.settings.dock.floats(**p);
+        let Some(&panel) = open.iter().rev().find(floats).or(open.last()) else { return false };
+        self.set_panel_open(panel, false);
+        true
     }
 }

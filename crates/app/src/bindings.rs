@@ -83,7 +83,9 @@ impl Action {
             Action::ToggleHud => "Show or hide the on-screen move and turn pads".to_owned(),
             Action::ToggleHelp => "This help".to_owned(),
             Action::ToggleFullscreen => "Fullscreen".to_owned(),
-            Action::CancelLoad => "Cancel loading or subdividing".to_owned(),
+            Action::CancelLoad => {
+                "Close the topmost window or panel; with none open, cancel the work in flight".to_owned()
+            }
             Action::SubdivideMore => "Subdivide one level more (cached levels come back at once)".to_owned(),
             Action::SubdivideLess => "Back one subdivision level".to_owned(),
             Action::ShowBase => "Back to the model as loaded".to_owned(),

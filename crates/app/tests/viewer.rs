@@ -1002,3 +1002,26 @@ fn panels_dock_beside_the_view_and_can_float() {
     );
     assert!(view_rect(&h).width() > SIZE.x - 2.0, "{:?}", view_rect(&h));
 }
+
+/// Esc closes the topmost window, then the panels (floating ones first), before it cancels work.
+#[test]
+fn esc_closes_the_topmost_window_or_panel_first() {
+    use vena_app::bindings::Action;
+    use vena_app::panels::PanelId;
+    let mut h = aneurysm();
+    h.state_mut().push(Action::ShowPanel(PanelId::Groups));
+    h.state_mut().push(Action::ShowPanel(PanelId::Clipping));
+    h.state_mut().push(Action::Set(vena_app::edit::Edit::PanelFloats { panel: PanelId::Groups, floats: true }));
+    h.state_mut().push(Action::ToggleHelp);
+    settle(&mut h);
+    let open = |h: &Harness<'_, VenaApp>| {
+        (h.state().help_open, h.state().panel_open(PanelId::Groups), h.state().panel_open(PanelId::Clipping))
+    };
+    assert_eq!(open(&h), (true, true, true));
+    for expected in [(false, true, true), (false, false, true), (false, false, false)] {
+        h.key_press(Key::Escape);
+        settle(&mut h);
+        assert_eq!(open(&h), expected, "help, then the floating Groups, then the docked Clipping");
+    }
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+}
