@@ -548,26 +548,6 @@ impl crate::feature::Feature for Annotations {
             (state.scene.is_some(), "Save this view", Action::SaveView),
             (true, "Annotations…", Action::AnnotationsPanel),
         ];
-        menu_items(ui, state, &items, 2);
-    }
-}
-
-/// Menu items, each `(enabled, text, action)` with its key, a separator after the first `group`;
-/// the chosen one is pushed onto the queue.
-pub(crate) fn menu_items(
-    ui: &mut egui::Ui,
-    state: &mut crate::AppState,
-    items: &[(bool, &str, crate::bindings::Action)],
-    group: usize,
-) {
-    for (k, (enabled, text, action)) in items.iter().enumerate() {
-        if k == group {
-            ui.separator();
-        }
-        let label = format!("{text}    {}", crate::bindings::shortcut_text(action.clone()));
-        if ui.add_enabled(*enabled, egui::Button::new(label)).clicked() {
-            state.push(action.clone());
-            ui.close();
-        }
+        crate::feature::menu_items(ui, state, &items, 2);
     }
 }

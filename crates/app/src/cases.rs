@@ -130,7 +130,7 @@ impl crate::feature::Feature for Cases {
         use crate::bindings::Action;
         let save = if self.current.is_some() { "Save the case" } else { "New case from the open file" };
         let shown = state.shown().is_some();
-        crate::annotations::menu_items(
+        crate::feature::menu_items(
             ui,
             state,
             &[(true, "Cases…", Action::CasesPanel), (shown, save, Action::SaveCase)],

@@ -71,7 +71,7 @@ pub enum Edit {
         path: String,
     },
     /// The listed case with this id, opened.
-    OpenCase(i64),
+    OpenCase(vena_cases::CaseId),
     /// A panel shown or closed.
     PanelOpen {
         panel: crate::panels::PanelId,

@@ -99,3 +99,23 @@ pub enum Menu {
     Anatomy,
     Mark,
 }
+
+/// Menu items, each `(enabled, text, action)` with its key, a separator after the first `group`;
+/// the chosen one is pushed onto the queue.
+pub(crate) fn menu_items(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    items: &[(bool, &str, crate::bindings::Action)],
+    group: usize,
+) {
+    for (k, (enabled, text, action)) in items.iter().enumerate() {
+        if k == group {
+            ui.separator();
+        }
+        let label = format!("{text}    {}", crate::bindings::shortcut_text(action.clone()));
+        if ui.add_enabled(*enabled, egui::Button::new(label)).clicked() {
+            state.push(action.clone());
+            ui.close();
+        }
+    }
+}

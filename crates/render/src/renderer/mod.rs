@@ -81,6 +81,8 @@ pub struct Renderer {
     compositor: Option<Compositor>,
     fxaa: Option<Fxaa>,
     overlay: Option<OverlayPass>,
+    /// The last mean drawn at once, kept for the next picture of its size.
+    accumulation: Option<Accumulation>,
     targets: targets::TargetCache,
 }
 
@@ -105,6 +107,7 @@ impl Renderer {
             compositor: None,
             fxaa: None,
             overlay: None,
+            accumulation: None,
             targets: targets::TargetCache::default(),
         }
     }
@@ -353,13 +356,18 @@ impl Renderer {
         eyes: &[FrameCamera; 2],
         options: &RenderOptions,
     ) -> Result<(), RenderError> {
-        let mut accumulation = Accumulation::new(ctx, target.size)?;
+        let mut accumulation = match self.accumulation.take() {
+            Some(a) if a.size() == target.size => a,
+            _ => Accumulation::new(ctx, target.size)?,
+        };
+        accumulation.restart();
         while !accumulation.is_done() {
             let jittered = RenderOptions { jitter: accumulation.next_jitter(), ..options.clone() };
             let mut progress = DrawProgress::default();
             self.draw_stereo_part(ctx, &accumulation.picture, mesh, model, eyes, &jittered, &mut progress, u64::MAX)?;
             accumulation.add(ctx, target);
         }
+        self.accumulation = Some(accumulation);
         Ok(())
     }
 
