@@ -14,7 +14,7 @@ use vena_render::GpuContext;
 use crate::app_state::AppState;
 use crate::display::Display;
 use crate::features::Features;
-use crate::frame_log::{Benchmark, FrameLog};
+use crate::frame_log::{Benchmark, Frame, FrameLog, Spans};
 use crate::model::Event;
 use crate::scene::Scene;
 use crate::view_input::ViewControl;
@@ -65,6 +65,8 @@ pub struct VenaApp {
     pub(crate) frame_draw_ms: f32,
     /// The view counts as moving (coarse, fast pictures) until then.
     pub(crate) moving_until: Option<Instant>,
+    /// The last action carried out, for the frame log: a slow frame says what started its work.
+    pub(crate) last_action: Option<crate::bindings::Action>,
 }
 
 impl VenaApp {
@@ -191,7 +193,9 @@ impl eframe::App for VenaApp {
             };
         }
         self.last_frame = Some(now);
+        let mut spans = Spans::start();
         self.poll_models(&ctx);
+        spans.mark("models", 0.0);
         self.poll_file_dialog(&ctx);
         let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
         if let Some(p) = dropped.into_iter().next() {
@@ -206,16 +210,25 @@ impl eframe::App for VenaApp {
         }
         self.keep_window_size(&ctx);
         self.benchmark_step(&ctx);
+        spans.mark("input", 0.0);
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
         self.dock(ui);
+        spans.mark("panels", 0.0);
         let actions = self.drain_actions(&ctx);
+        if let Some(last) = actions.last() {
+            self.last_action = Some(last.clone());
+        }
+        spans.mark("actions", 0.0);
         let draw_ms = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.view_panel(ui)).inner;
+        spans.mark("view", draw_ms);
         self.frame_draw_ms = draw_ms;
         self.save_when_ready(&ctx);
         self.thumbnails_step();
+        spans.mark("saving", 0.0);
         self.windows(&ctx);
         self.display.window(&ctx, frame, &mut self.state);
+        spans.mark("windows", 0.0);
         if self.quit {
             self.save_settings();
         }
@@ -242,7 +255,18 @@ impl eframe::App for VenaApp {
                     })
                     .collect()
             });
-            log.record(since_last.unwrap_or(0.0), draw_ms, ui_ms, on_screen, state, &keys, &actions);
+            log.record(&Frame {
+                frame_ms: since_last.unwrap_or(0.0),
+                draw_ms,
+                ui_ms,
+                on_screen,
+                state,
+                drew: self.view.as_ref().and_then(|v| v.drew),
+                spans: &spans.parts,
+                after: self.last_action.as_ref(),
+                keys: &keys,
+                actions: &actions,
+            });
         }
     }
 

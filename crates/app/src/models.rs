@@ -29,6 +29,13 @@ impl Default for GpuBudget {
     }
 }
 
+/// Lets `value` go in a worker: freeing a model's arrays and GPU buffers (hundreds of megabytes
+/// for a subdivided level) held the UI thread for tens of milliseconds.
+pub fn drop_in_worker<T: Send + 'static>(value: T) {
+    // Should the thread not start, the closure, and the value with it, goes here.
+    let _ = std::thread::Builder::new().name("vena drop".to_owned()).spawn(move || drop(value));
+}
+
 /// How long opening the last model took, from the start of reading.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct LoadTimes {
@@ -173,7 +180,7 @@ impl Models {
         }
         self.subdivide_when_oriented = false;
         self.rebuild_to = 0;
-        self.levels.clear();
+        drop_in_worker(std::mem::take(&mut self.levels));
         self.level = 0;
     }
 
@@ -245,7 +252,7 @@ impl Models {
                         oriented: shown.filter(|_| model.oriented),
                     };
                     self.load_started = started;
-                    self.base = Some(model);
+                    drop_in_worker(self.base.replace(model));
                     events.push(Event::Opened);
                 }
                 Err(JobError::Cancelled) => {}
@@ -333,7 +340,7 @@ impl Models {
                     let level = self.level;
                     self.drop_levels();
                     self.rebuild_to = level;
-                    self.base = Some(model);
+                    drop_in_worker(self.base.replace(model));
                 }
                 Ok(_) | Err(JobError::Cancelled) => {}
                 Err(JobError::Failed(e)) => events.push(Event::Error(format!("Could not regroup.\n\n{e}"))),
@@ -367,7 +374,7 @@ impl Models {
                     for w in model.mesh.warnings.iter().filter(|w| !known.contains(w)) {
                         events.push(Event::Notice(format!("{}: {w}", model.name())));
                     }
-                    self.base = Some(*model);
+                    drop_in_worker(self.base.replace(*model));
                 }
                 Err(JobError::Cancelled) => {}
                 Err(JobError::Failed(e)) => {

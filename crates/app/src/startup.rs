@@ -81,6 +81,7 @@ impl VenaApp {
             title: String::new(),
             moving_until: None,
             frame_draw_ms: 0.0,
+            last_action: None,
         };
         if let Some(n) = startup.notice {
             app.notify(n);

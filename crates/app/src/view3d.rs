@@ -3,10 +3,13 @@
 //! texel for texel (a blit with no filtering or colour conversion, at a pixel-aligned place), so
 //! row-interlaced stereo is pixel exact and the copy costs as little as possible.
 //!
-//! No frame waits long for the 3D draw: the full picture of a large model is drawn in parts, about
-//! [`PART_MS`] of drawing a frame, into a target that is not on screen, while the last finished
-//! picture stays there; when the model or the camera changed, the model's coarse stand-in is shown
-//! first, in the same frame. The picture on screen changes only when a new one is finished.
+//! No frame waits long for the 3D draw: every picture — moving or at rest, mono or stereo, clipped,
+//! transparent or with the wireframe — is drawn in parts of about [`PART_MS`] a frame into a
+//! target that is not on screen, while the last finished picture stays there (only a full picture
+//! measured quick, or a quick one expected quick, is drawn whole). A moving picture begun is
+//! finished before the next is begun, so the view follows the hand at the pace the pictures can be
+//! drawn while the window answers at once. When the model or the camera changed, a quick picture (the coarse stand-in of a large
+//! model) comes first. The picture on screen changes only when a new one is finished.
 //!
 //! On a software rasteriser the picture at rest is smoothed over frames: it is drawn again
 //! [`vena_render::accumulate::SAMPLES`] times with its pixels moved by fractions of a pixel, each
@@ -19,7 +22,8 @@ use eframe::egui_wgpu;
 use egui::{Pos2, Rect};
 use vena_render::accumulate::SAMPLES;
 use vena_render::{
-    Accumulation, AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, RenderOptions, Renderer,
+    Accumulation, AntiAliasing, Blit, DrawProgress, GpuContext, GpuMesh, OffscreenTarget, PartBudget, PartDrawn,
+    RenderOptions, Renderer,
 };
 
 use crate::model::Model;
@@ -27,10 +31,13 @@ use crate::scene::Scene;
 
 /// About how long one frame's part of a full picture may take to draw.
 pub const PART_MS: f64 = 12.0;
-/// The fewest triangles a part draws, so that a slow start still ends.
-const MIN_PART: u64 = 20_000;
-/// A full picture whose whole draw took at most this long is drawn whole, in one frame.
-const WHOLE_MS: f64 = 45.0;
+/// What a pass over every pixel costs at first, in milliseconds a pixel: measured on lavapipe,
+/// about 8 ms at 1280×760 (then as measured, [`Costs::measured`]).
+const PASS_MS_PER_PIXEL: f64 = 8.0 / (1280.0 * 760.0);
+/// A full picture whose whole draw took at most this long is drawn whole, in one frame: with the
+/// rest of a frame (a millisecond or two) and a picture that costs 1.5× its like at times (the
+/// machine is busy, the view came closer), well within 50 ms.
+const WHOLE_MS: f64 = 30.0;
 /// What a picture at rest costs over its moving picture, drawn whole: a finer level, and
 /// anti-aliasing (measured on lavapipe at 1280×720, a frame of the 940 k and 3.8 M bunnies: one of
 /// the jittered pictures 0.8–1.4×; with FXAA, 1.3–1.4× in mono, 1.7× in row-interlaced stereo).
@@ -40,6 +47,76 @@ const MOVING_FULL_PIXELS: u64 = 1_500_000;
 /// A moving picture of a large model expected to draw in at most this long is drawn at full
 /// resolution; a slower one at half resolution.
 const MOVING_FULL_MS: f64 = 40.0;
+
+/// What parts of pictures cost, as measured.
+#[derive(Debug, Clone, Copy)]
+struct Costs {
+    /// Triangles drawn per millisecond in parts of full pictures and of quick ones. Unmeasured,
+    /// one kind goes by the other's.
+    rate: [Option<f64>; 2],
+    /// What a pass over every pixel of a target costs, in milliseconds a pixel: with the rate, how
+    /// a part weighs its passes against its triangles.
+    pass_ms_per_pixel: f64,
+}
+
+impl Default for Costs {
+    fn default() -> Costs {
+        Costs { rate: [None; 2], pass_ms_per_pixel: PASS_MS_PER_PIXEL }
+    }
+}
+
+impl Costs {
+    /// What the next part of a quick picture (`true`) or of a full one may draw: about
+    /// [`PART_MS`] of triangles and passes, as measured.
+    fn part_budget(&self, quick: bool) -> PartBudget {
+        let rate = self.rate(quick);
+        PartBudget {
+            triangles: ((rate * PART_MS) as u64).max(1),
+            pass_triangles_per_pixel: self.pass_ms_per_pixel * rate,
+        }
+    }
+
+    /// Learns from a part that took `ms`: what its passes cost (from a part whose triangles
+    /// should have taken little of its time, or one that took less than its passes were thought
+    /// to cost), and its triangles the rest. Parts of the same size cost from one to ten times as
+    /// much, as they fall on or off the screen or face away, and a triangle that covers the view
+    /// costs a thousand small ones: slow down at once (at most by half a part, so that a part
+    /// the passes took is not blamed on its few triangles), speed up slowly.
+    fn measured(&mut self, quick: bool, drawn: PartDrawn, ms: f64) {
+        let slow_fast = |old: f64, new: f64, faster: bool| {
+            if faster { (0.9 * old + 0.1 * new).min(1.2 * old).max(new.min(old)) } else { new }
+        };
+        let rate = self.rate(quick);
+        let px = drawn.pass_pixels as f64;
+        let triangles_ms = drawn.triangles as f64 / rate;
+        let mut pass_ms = px * self.pass_ms_per_pixel;
+        if px > 0.0 && ms > 1.0 && (triangles_ms < 0.2 * ms || ms < pass_ms) {
+            let k = (ms - triangles_ms.min(0.2 * ms)) / px;
+            self.pass_ms_per_pixel = slow_fast(self.pass_ms_per_pixel, k, k < self.pass_ms_per_pixel);
+            pass_ms = px * self.pass_ms_per_pixel;
+        }
+        if drawn.triangles > 0 {
+            let left = ms - pass_ms;
+            let measured = if left > 1.0 { drawn.triangles as f64 / left } else { f64::INFINITY };
+            let next = slow_fast(rate, measured.max(0.5 * rate), measured > rate);
+            self.rate[usize::from(quick)] = Some(next);
+        }
+    }
+
+    /// What drawing `triangles` with passes over `pass_pixels` is expected to take, in
+    /// milliseconds.
+    fn expected_ms(&self, quick: bool, triangles: u64, pass_pixels: u64) -> f64 {
+        triangles as f64 / self.rate(quick) + pass_pixels as f64 * self.pass_ms_per_pixel
+    }
+
+    /// Triangles a millisecond in parts of quick pictures (`true`) or of full ones: as measured
+    /// for that kind, else for the other, else a slow start.
+    fn rate(&self, quick: bool) -> f64 {
+        let [full, moving] = self.rate;
+        let (own, other) = if quick { (moving, full) } else { (full, moving) };
+        own.or(other).unwrap_or(3_000.0)
+    }
+}
 
 /// What a picture shows, to tell whether it must be drawn again.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,6 +202,59 @@ struct Build {
     progress: DrawProgress,
     /// Milliseconds spent drawing it so far.
     spent: f64,
+    /// It draws the model's stand-in.
+    stand_in: bool,
+    /// It is drawn all in one frame.
+    whole: bool,
+    look: Look,
+    /// Finished, but its place in the mean is still to be added (in a frame of its own when
+    /// the last part took a frame's time).
+    add_pending: bool,
+}
+
+/// What a picture's cost depends on besides its camera and triangles: pictures of one look cost
+/// alike (a stereo picture draws two eyes and composes them, a clipped one fills the cut, a
+/// transparent one draws its layers, and each costs more than a picture of the same triangles
+/// without).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Look {
+    model: u64,
+    size: [u32; 2],
+    samples: u32,
+    stereo: vena_render::StereoMode,
+    wireframe: bool,
+    clipped: bool,
+    transparent: bool,
+}
+
+impl Look {
+    fn of(d: &Drawn, samples: u32) -> Look {
+        let o = &d.options;
+        Look {
+            model: d.model,
+            size: o.size,
+            samples,
+            stereo: o.stereo.mode,
+            wireframe: o.wireframe,
+            clipped: o.clip.is_some(),
+            transparent: o.opacity < 1.0 || o.groups.iter().any(|g| g.visible && g.opacity < 1.0),
+        }
+    }
+}
+
+/// What a frame drew, for the frame log: enough to tell why a slow one was slow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drew {
+    /// A quick (moving) picture, or a part of the full one.
+    pub quick: bool,
+    /// The whole picture in this frame, not a part of it.
+    pub whole: bool,
+    /// Triangles and wireframe lines drawn in this frame.
+    pub triangles: u64,
+    pub stereo: vena_render::StereoMode,
+    pub clipped: bool,
+    pub transparent: bool,
+    pub wireframe: bool,
 }
 
 /// An offscreen picture and the blit's binding of it.
@@ -133,9 +263,11 @@ struct Slot {
     source: wgpu::BindGroup,
 }
 
-/// The slot of quick pictures (moving, and the stand-in shown while a full one is drawn); the
-/// full pictures alternate between the other two, so that one is on screen while the next is drawn.
+/// The first of the two slots that quick pictures (moving, and the stand-in shown while a full one
+/// is drawn) alternate between, so that one is on screen while the next is drawn; the full
+/// pictures alternate between the two from [`FULL`].
 const QUICK: usize = 0;
+const FULL: usize = 2;
 
 pub struct View3d {
     pub ctx: GpuContext,
@@ -149,7 +281,7 @@ pub struct View3d {
     blit: Arc<Blit>,
     /// Whether the window's format encodes sRGB (then the blit reads the sRGB view).
     srgb_window: bool,
-    slots: [Option<Slot>; 3],
+    slots: [Option<Slot>; 4],
     /// The picture on screen.
     shown: Option<Picture>,
     build: Option<Build>,
@@ -157,17 +289,21 @@ pub struct View3d {
     accumulation: Option<Accumulation>,
     /// The model's full buffers are still on their way (its stand-in shows meanwhile).
     waiting: bool,
-    /// Triangles drawn per millisecond, as measured: how large the next part may be.
-    rate: f64,
+    /// What parts cost: how large the next may be.
+    costs: Costs,
+    /// What this frame drew, if anything.
+    pub drew: Option<Drew>,
+    /// Whether the view moved in the last frame drawn.
+    moving: bool,
     /// The last full picture finished: which model, how many triangles, and the milliseconds its
     /// parts took in all (pixels and anti-aliasing included, which the rate leaves out).
-    last_full: Option<(u64, usize, f64)>,
+    last_full: Option<(Look, usize, f64)>,
     /// The same for the last full picture drawn whole in one frame (drawn in parts, a picture
     /// costs more: every part loads and stores the whole target).
-    last_whole: Option<(u64, usize, f64)>,
+    last_whole: Option<(Look, usize, f64)>,
     moving_cost: Option<MovingCost>,
     /// The last quick picture drawn at full resolution: model, triangles, milliseconds.
-    last_moving: Option<(u64, usize, f64)>,
+    last_moving: Option<(Look, usize, f64)>,
     /// Whether this frame waited for the GPU.
     ctx_waited: bool,
     /// Milliseconds the last drawing took (a part or a quick picture), waiting for the GPU.
@@ -297,12 +433,14 @@ impl View3d {
             renderer_worker: renderer_worker.ok(),
             blit,
             srgb_window: state.target_format.is_srgb(),
-            slots: [None, None, None],
+            slots: [None, None, None, None],
             shown: None,
             build: None,
             accumulation: None,
             waiting: false,
-            rate: 3_000.0,
+            costs: Costs::default(),
+            drew: None,
+            moving: false,
             last_full: None,
             last_whole: None,
             moving_cost: None,
@@ -336,8 +474,10 @@ impl View3d {
     }
 
     /// Whether the picture on screen is a mean still growing.
+    /// Whether the picture on screen has more to come: the rest of its mean, or (at rest) the
+    /// full picture after a quick one.
     fn refining(&self) -> bool {
-        self.shown.as_ref().is_some_and(|p| p.samples < p.wanted)
+        self.shown.as_ref().is_some_and(|p| p.samples < p.wanted || (p.drawn.preview && !self.moving))
     }
 
     /// Draws whatever the view needs this frame (a quick picture at once, or the next part of the
@@ -357,6 +497,7 @@ impl View3d {
         moving: bool,
     ) -> f32 {
         let start = std::time::Instant::now();
+        self.drew = None;
         if let Some(making) = &self.making_renderer {
             match making.try_recv() {
                 Ok(renderer) => self.renderer = Some(renderer),
@@ -370,6 +511,7 @@ impl View3d {
                 painter.ctx().request_repaint_after(std::time::Duration::from_millis(10));
             }
         }
+        self.moving = moving;
         if self.renderer.is_some()
             && let Err(e) = self.update(model, scene, options, size, moving)
         {
@@ -408,15 +550,26 @@ impl View3d {
             return Ok(());
         }
         let shows = |p: &Plan| self.shown.as_ref().is_some_and(|s| s.drawn == p.drawn);
+        let software = self.ctx.is_software();
         if moving || model.gpu.is_none() {
-            self.build = None;
-            let quick = plan(model, scene, options, size, true, self.ctx.is_software(), self.moving_half(model, size));
-            if !shows(&quick) {
-                self.draw_quick(model, quick)?;
+            // A moving picture being drawn is finished first, though the view has moved on since:
+            // one begun again at every frame of a motion would never be shown.
+            if self.build.as_ref().is_some_and(|b| {
+                b.picture.drawn.preview
+                    && b.picture.drawn.model == model.generation
+                    && b.picture.drawn.view_size == size
+            }) {
+                return self.step(model);
             }
-            return Ok(());
+            let quick = plan(model, scene, options, size, true, software, self.moving_half(model, size));
+            if shows(&quick) {
+                self.build = None;
+                return Ok(());
+            }
+            self.begin(model, quick, false, 0)?;
+            return self.step(model);
         }
-        let full = plan(model, scene, options, size, false, self.ctx.is_software(), false);
+        let full = plan(model, scene, options, size, false, software, false);
         // The next of the mean's pictures, if the one on screen is of this state but unfinished.
         let mut sample = 0;
         if let Some(s) = self.shown.as_ref().filter(|s| s.drawn == full.drawn) {
@@ -427,7 +580,7 @@ impl View3d {
             sample = s.samples;
         }
         // A picture of another model, camera or size is wrong, not just coarse: show a quick
-        // picture at once (the stand-in, or a model without one drawn with one sample if that
+        // picture first (the stand-in, or a model without one drawn with one sample if that
         // takes no longer than two parts and the full picture more than one), then the full one.
         let stale = self.shown.as_ref().is_none_or(|s| {
             s.drawn.model != full.drawn.model || s.drawn.scene != full.drawn.scene || s.drawn.view_size != size
@@ -438,28 +591,32 @@ impl View3d {
         );
         // A picture whose like (same model, same triangles: a level of detail, often) took at
         // most WHOLE_MS drawn whole is drawn whole in this frame, its anti-aliasing too: a quick
-        // picture first would only add frames. So is one of at most twice the triangles of a
-        // full-resolution moving picture that took at most WHOLE_MS / AT_REST_OVER_MOVING: it
-        // costs mostly its pixels, which every part would load and store again.
+        // picture first would only add frames. Failing such a like, so is one of at most twice the
+        // triangles of a full-resolution moving picture that took at most WHOLE_MS /
+        // AT_REST_OVER_MOVING: it costs mostly its pixels, which every part would load and store
+        // again.
         // Measured, not estimated from the rate: a busy machine makes a picture cost more.
-        let like = |r: Option<(u64, usize, f64)>| {
-            r.filter(|&(generation, n, _)| generation == model.generation && n == triangles as usize).map(|r| r.2)
+        let full_look = Look::of(&full.drawn, full.samples);
+        let like = |r: Option<(Look, usize, f64)>| {
+            r.filter(|&(look, n, _)| look == full_look && n == triangles as usize).map(|r| r.2)
         };
-        let like_moving = self.last_moving.is_some_and(|(generation, n, ms)| {
-            generation == model.generation && triangles <= 2.0 * n as f64 && ms * AT_REST_OVER_MOVING <= WHOLE_MS
+        let like_moving = self.last_moving.is_some_and(|(look, n, ms)| {
+            look == full_look && triangles <= 2.0 * n as f64 && ms * AT_REST_OVER_MOVING <= WHOLE_MS
         });
-        let whole = like_moving
-            || match (like(self.last_whole), like(self.last_full)) {
-                (Some(ms), _) => ms <= WHOLE_MS,
-                (None, Some(ms)) => ms <= 2.0 * WHOLE_MS,
-                (None, None) => false,
-            };
-        let quick_pays = !whole && (model.proxy.is_some() || triangles <= 2.0 * self.rate * PART_MS);
-        let quick = plan(model, scene, options, size, true, self.ctx.is_software(), self.moving_half(model, size));
+        // What its like took at rest goes first: its anti-aliasing costs too.
+        let whole = match (like(self.last_whole), like(self.last_full)) {
+            (Some(ms), _) => ms <= WHOLE_MS,
+            (None, Some(ms)) => ms <= 1.5 * WHOLE_MS,
+            (None, None) => like_moving,
+        };
+        let quick_pays = !whole && (model.proxy.is_some() || triangles <= 2.0 * self.costs.rate(true) * PART_MS);
+        let quick = plan(model, scene, options, size, true, software, self.moving_half(model, size));
         if stale && quick_pays && !shows(&quick) {
-            return self.draw_quick(model, quick);
+            self.begin(model, quick, false, 0)?;
+        } else {
+            self.begin(model, full, whole, sample)?;
         }
-        self.draw_part(model, full, whole, sample)
+        self.step(model)
     }
 
     /// Whether a moving picture of `model` at `size` is drawn at half resolution: in a view of
@@ -470,9 +627,9 @@ impl View3d {
     }
 
     /// Keeps what a moving picture of a large view cost, for [`View3d::moving_half`].
-    fn note_moving(&mut self, model: &Model, size: [u32; 2], scale: u32, ms: f64) {
-        let mut c = self.moving_cost.filter(|c| c.model == model.generation && c.size == size).unwrap_or(MovingCost {
-            model: model.generation,
+    fn note_moving(&mut self, generation: u64, size: [u32; 2], scale: u32, ms: f64) {
+        let mut c = self.moving_cost.filter(|c| c.model == generation && c.size == size).unwrap_or(MovingCost {
+            model: generation,
             size,
             ..MovingCost::default()
         });
@@ -484,93 +641,105 @@ impl View3d {
         self.moving_cost = Some(c);
     }
 
-    fn draw_quick(&mut self, model: &Model, plan: Plan) -> Result<(), String> {
-        let start = self.drained();
+    /// Makes `plan` the picture being drawn, unless it is already (a picture in progress of
+    /// anything else is given up). It is drawn into the slot of its kind that is not on screen,
+    /// so the last finished picture stays there until it is done; in parts of about
+    /// [`PART_MS`], or all in one frame when `whole`. `sample`: which of the mean's pictures,
+    /// when it accumulates.
+    fn begin(&mut self, model: &Model, plan: Plan, whole: bool, mut sample: u32) -> Result<(), String> {
+        if self.build.as_ref().is_some_and(|b| b.picture.drawn == plan.drawn && b.sample == sample) {
+            return Ok(());
+        }
         let gpu = if plan.stand_in { model.proxy.as_ref() } else { model.gpu.as_ref() };
-        let Some(gpu) = gpu else { return Ok(()) };
-        self.slot(QUICK, plan.drawn.options.size, plan.samples)?;
-        let Some(slot) = &self.slots[QUICK] else { return Ok(()) };
-        let d = &plan.drawn;
-        let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
-        let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-        let Some(renderer) = &mut self.renderer else { return Ok(()) };
-        renderer
-            .draw_stereo(&self.ctx, &slot.target, gpu, d.scene.model_matrix(), &eyes, &d.options)
-            .map_err(|e| e.to_string())?;
-        self.wait();
-        let ms = start.elapsed().as_secs_f64() * 1e3;
-        if is_big(model, plan.drawn.view_size) {
-            self.note_moving(model, plan.drawn.view_size, plan.scale, ms);
+        let Some(gpu) = gpu else {
+            self.build = None;
+            return Ok(());
+        };
+        let pair = if plan.drawn.preview { QUICK } else { FULL };
+        let slot = if self.shown.as_ref().is_some_and(|s| s.slot == pair) { pair + 1 } else { pair };
+        let size = plan.drawn.options.size;
+        self.slot(slot, size, plan.samples)?;
+        if plan.accumulate {
+            if self.accumulation.as_ref().is_none_or(|a| a.size() != size) {
+                self.accumulation = Some(Accumulation::new(&self.ctx, size).map_err(|e| e.to_string())?);
+            }
+            // A mean that is not the one on screen's starts again.
+            if self.accumulation.as_ref().is_some_and(|a| a.count() != sample) {
+                sample = 0;
+            }
         }
         let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
-        if plan.scale == 1 && !plan.stand_in {
-            self.last_moving = Some((model.generation, triangles, ms));
-        }
-        self.shown = Some(Picture {
-            slot: QUICK,
+        let wanted = if plan.accumulate { SAMPLES } else { 1 };
+        // A quick picture expected to take at most WHOLE_MS is drawn whole: it is what answers a
+        // key (a level made already, a view restored), and in parts it would come frames later.
+        let eyes = if plan.drawn.options.stereo.mode.composites() { 3 } else { 1 };
+        let pixels = u64::from(size[0]) * u64::from(size[1]) * eyes;
+        let whole = whole || (plan.drawn.preview && self.costs.expected_ms(true, triangles as u64, pixels) <= WHOLE_MS);
+        // The quick picture is single-sampled: as the full one would be, for the look they share.
+        let look = Look::of(&plan.drawn, if plan.drawn.preview { 1 } else { plan.samples });
+        let picture = Picture {
+            slot,
             drawn: plan.drawn,
-            samples: 1,
-            wanted: 1,
+            samples: sample + 1,
+            wanted,
             scale: plan.scale,
             triangles,
             level: model.level,
+        };
+        self.build = Some(Build {
+            look,
+            add_pending: false,
+            picture,
+            sample,
+            progress: DrawProgress::default(),
+            spent: 0.0,
+            stand_in: plan.stand_in,
+            whole,
         });
         Ok(())
     }
 
-    /// Draws the next part of the full picture (all of it when `whole`); shows it once it is
-    /// finished. `sample`: which of the mean's pictures, when it accumulates.
-    fn draw_part(&mut self, model: &Model, plan: Plan, whole: bool, mut sample: u32) -> Result<(), String> {
-        let Some(gpu) = model.gpu.as_ref() else { return Ok(()) };
-        if self.build.as_ref().is_none_or(|b| b.picture.drawn != plan.drawn || b.sample != sample) {
-            // Into the full slot that is not on screen.
-            let slot = if self.shown.as_ref().is_some_and(|s| s.slot == 1) { 2 } else { 1 };
-            let size = plan.drawn.options.size;
-            self.slot(slot, size, plan.samples)?;
-            if plan.accumulate {
-                if self.accumulation.as_ref().is_none_or(|a| a.size() != size) {
-                    self.accumulation = Some(Accumulation::new(&self.ctx, size).map_err(|e| e.to_string())?);
-                }
-                // A mean that is not the one on screen's starts again.
-                if self.accumulation.as_ref().is_some_and(|a| a.count() != sample) {
-                    sample = 0;
-                }
-            }
-            let triangles = drawn_triangles(gpu, &plan.drawn) as usize;
-            let wanted = if plan.accumulate { SAMPLES } else { 1 };
-            let picture = Picture {
-                slot,
-                drawn: plan.drawn,
-                samples: sample + 1,
-                wanted,
-                scale: plan.scale,
-                triangles,
-                level: model.level,
-            };
-            self.build = Some(Build { picture, sample, progress: DrawProgress::default(), spent: 0.0 });
-        }
+    /// Draws the next part of the picture being drawn (all of it when it is drawn whole); shows
+    /// it once it is finished.
+    fn step(&mut self, model: &Model) -> Result<(), String> {
         let start = self.drained();
+        let budgets = [self.costs.part_budget(false), self.costs.part_budget(true)];
         let Some(build) = &mut self.build else { return Ok(()) };
-        let Some(slot) = &self.slots[build.picture.slot] else { return Ok(()) };
-        let accumulation = self.accumulation.as_mut().filter(|_| build.picture.wanted > 1);
-        let d = &build.picture.drawn;
-        let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
-        let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-        let budget = if whole { u64::MAX } else { ((self.rate * PART_MS) as u64).max(MIN_PART) };
-        let Some(renderer) = &mut self.renderer else { return Ok(()) };
-        let jittered;
-        let (target, options) = match &accumulation {
-            Some(a) => {
-                jittered = RenderOptions {
-                    jitter: vena_render::accumulate::JITTER[build.sample as usize],
-                    ..d.options.clone()
-                };
-                (&a.picture, &jittered)
-            }
-            None => (&slot.target, &d.options),
+        let gpu = if build.stand_in { model.proxy.as_ref() } else { model.gpu.as_ref() };
+        let (Some(gpu), Some(slot)) = (gpu, &self.slots[build.picture.slot]) else {
+            self.build = None;
+            return Ok(());
         };
-        let drawn = renderer
-            .draw_stereo_part(
+        let quick = build.picture.drawn.preview;
+        let accumulates = build.picture.wanted > 1;
+        let o = &build.picture.drawn.options;
+        let mut drew = Drew {
+            quick,
+            whole: build.whole,
+            triangles: 0,
+            stereo: o.stereo.mode,
+            clipped: build.look.clipped,
+            transparent: build.look.transparent,
+            wireframe: o.wireframe,
+        };
+        if !build.add_pending {
+            let d = &build.picture.drawn;
+            let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+            let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+            let budget = if build.whole { PartBudget::WHOLE } else { budgets[usize::from(quick)] };
+            let Some(renderer) = &mut self.renderer else { return Ok(()) };
+            let jittered;
+            let (target, options) = match self.accumulation.as_ref().filter(|_| accumulates) {
+                Some(a) => {
+                    jittered = RenderOptions {
+                        jitter: vena_render::accumulate::JITTER[build.sample as usize],
+                        ..d.options.clone()
+                    };
+                    (&a.picture, &jittered)
+                }
+                None => (&slot.target, &d.options),
+            };
+            let drawn = renderer.draw_stereo_part(
                 &self.ctx,
                 target,
                 gpu,
@@ -579,34 +748,63 @@ impl View3d {
                 options,
                 &mut build.progress,
                 budget,
-            )
-            .map_err(|e| e.to_string());
-        let done = build.progress.is_done();
-        if done && let Some(a) = accumulation {
+            );
+            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            self.ctx_waited = true;
+            let drawn = match drawn {
+                Ok(n) => n,
+                Err(e) => {
+                    self.build = None;
+                    return Err(e.to_string());
+                }
+            };
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            build.spent += ms;
+            drew.triangles = drawn.triangles;
+            drew.whole = build.whole || (build.progress.is_done() && build.spent == ms);
+            self.drew = Some(drew);
+            let done = build.progress.is_done();
+            self.costs.measured(quick, drawn, ms);
+            if !done {
+                return Ok(());
+            }
+            // Adding it to the mean is a pass over every pixel: in the next frame, if this one
+            // has had its time.
+            if accumulates && !build.whole && ms > PART_MS {
+                build.add_pending = true;
+                return Ok(());
+            }
+        }
+        if accumulates && let Some(a) = self.accumulation.as_mut() {
+            let added = self.drew.is_none().then(std::time::Instant::now);
             if build.sample == 0 {
                 a.restart();
             }
             a.add(&self.ctx, &slot.target);
+            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            self.ctx_waited = true;
+            if let Some(t) = added {
+                build.spent += t.elapsed().as_secs_f64() * 1e3;
+                self.drew = Some(drew);
+            }
         }
-        let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
-        self.ctx_waited = true;
-        let drawn = drawn?;
-        let ms = start.elapsed().as_secs_f64() * 1e3;
-        build.spent += ms;
-        // Parts of the same size cost from one to ten times as much, as they fall on or off the
-        // screen or face away: slow down at once, speed up slowly.
-        if drawn >= MIN_PART && ms > 1.0 {
-            let rate = drawn as f64 / ms;
-            self.rate = if rate < self.rate { rate } else { (0.9 * self.rate + 0.1 * rate).min(1.2 * self.rate) };
-        }
-        if done {
-            let record = Some((model.generation, build.picture.triangles, build.spent));
+        let Some(build) = self.build.take() else { return Ok(()) };
+        let p = &build.picture;
+        if quick {
+            if is_big(model, p.drawn.view_size) {
+                self.note_moving(model.generation, p.drawn.view_size, p.scale, build.spent);
+            }
+            if p.scale == 1 && !build.stand_in {
+                self.last_moving = Some((build.look, p.triangles, build.spent));
+            }
+        } else {
+            let record = Some((build.look, p.triangles, build.spent));
             self.last_full = record;
-            if whole {
+            if build.whole {
                 self.last_whole = record;
             }
-            self.shown = self.build.take().map(|b| b.picture);
         }
+        self.shown = Some(build.picture);
         Ok(())
     }
 
@@ -619,11 +817,6 @@ impl View3d {
 
     fn idle(&self) {
         let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
-    }
-
-    fn wait(&mut self) {
-        self.idle();
-        self.ctx_waited = true;
     }
 
     /// The finished full picture of this state, read back, once it is on screen (`None` until

@@ -524,9 +524,21 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
     h.key_press(Key::Plus);
     h.step();
     wait_until(&mut h, |app| app.state.models.subdivide.is_none() && app.state.models.level == 1);
-    // The sample's level 1 (775 k triangles) first as its stand-in, in the frame it arrives…
+    // The sample's level 1 (775 k triangles) first as its stand-in, drawn in parts, within a few
+    // frames of its arrival…
+    let frames_to = |h: &mut Harness<'_, VenaApp>, level| {
+        // A few frames; more on a busy machine, where the parts become small.
+        (0..100).find(|_| {
+            let there = on_screen(h).level == level;
+            if !there {
+                h.step();
+            }
+            there
+        })
+    };
+    frames_to(&mut h, 1);
     let first = on_screen(&h);
-    assert_eq!(first.level, 1, "the new level is on screen at once");
+    assert_eq!(first.level, 1, "the new level is on screen within a few frames");
     assert!(!first.full && first.drawing, "as its stand-in, while the full picture is drawn: {first:?}");
     assert!(first.triangles < 100_000, "{first:?}");
     let stand_in = h.render().unwrap();
@@ -557,10 +569,10 @@ fn a_large_level_shows_its_stand_in_at_once_and_its_full_picture_a_few_frames_la
     h.key_press(Key::Minus);
     settle(&mut h);
     assert_eq!((on_screen(&h).level, on_screen(&h).full), (0, true));
-    // …and forward to the level made already: on screen in the next frame.
+    // …and forward to the level made already: on screen as soon as its stand-in is drawn.
     h.key_press(Key::Plus);
     h.step();
-    assert_eq!(on_screen(&h).level, 1, "a cached level comes back in one frame");
+    assert!(frames_to(&mut h, 1).is_some(), "a cached level comes back within a few frames");
 }
 
 #[test]
@@ -584,6 +596,12 @@ fn past_the_gpu_budget_the_least_recently_shown_levels_let_their_buffers_go_and_
     // Back to level 1: its stand-in at once, its buffers uploaded in a worker, then in full.
     h.key_press(Key::Minus);
     h.step();
+    for _ in 0..100 {
+        if h.state().on_screen().unwrap().level == 1 {
+            break;
+        }
+        h.step();
+    }
     let first = h.state().on_screen().unwrap();
     assert_eq!((first.level, first.full), (1, false), "{first:?}");
     wait_until(&mut h, |app| app.on_screen().is_some_and(|s| s.level == 1 && s.full && !s.drawing));
@@ -724,16 +742,23 @@ fn a_large_model_moves_and_rests_at_its_levels_of_detail() {
     let button = egui::PointerButton::Primary;
     pointer(&mut h, egui::Event::PointerMoved(c));
     pointer(&mut h, egui::Event::PointerButton { pos: c, button, pressed: true, modifiers: egui::Modifiers::NONE });
-    for i in 1..4 {
-        pointer(&mut h, egui::Event::PointerMoved(c + Vec2::new(10.0 * i as f32, 0.0)));
+    // The picture at rest stays until the first moving picture, drawn in parts, is finished.
+    let (mut moving_pictures, mut i) = (0, 0);
+    while moving_pictures < 4 && i < 60 {
+        i += 1;
+        pointer(&mut h, egui::Event::PointerMoved(c + Vec2::new(i as f32, 0.0)));
         let moving = h.state().on_screen().unwrap();
-        assert!(!moving.full, "{moving:?}");
-        assert!(
-            levels.contains(&moving.triangles),
-            "moving as a level ({levels:?}), not {moving:?} (stand-in {proxy})"
-        );
+        if moving_pictures > 0 || !moving.full {
+            moving_pictures += 1;
+            assert!(!moving.full, "{moving:?}");
+            assert!(
+                levels.contains(&moving.triangles),
+                "moving as a level ({levels:?}), not {moving:?} (stand-in {proxy})"
+            );
+        }
     }
-    let last = c + Vec2::new(30.0, 0.0);
+    assert!(moving_pictures == 4, "moving pictures within a few frames: {moving_pictures} of {i}");
+    let last = c + Vec2::new(i as f32, 0.0);
     pointer(&mut h, egui::Event::PointerButton { pos: last, button, pressed: false, modifiers: egui::Modifiers::NONE });
     // A moment after the motion stops, the full picture.
     wait_until(&mut h, |app| app.on_screen().is_some_and(|s| s.full && !s.drawing));

@@ -30,7 +30,9 @@ pub use options::{
     LightKind, Material, RenderOptions, ShadingMode, Srgb, Stereo, StereoMode, group_colour, own_group_colour,
 };
 pub use overlay::OverlaySegment;
-pub use renderer::{DrawProgress, FrameCamera, LOD_PIXELS, Renderer, picture_level};
+pub use renderer::{
+    DrawProgress, FrameCamera, LOD_PIXELS, PASS_TRIANGLES_PER_PIXEL, PartBudget, PartDrawn, Renderer, picture_level,
+};
 pub use visible::VisibleSurface;
 
 /// What can go wrong while rendering.

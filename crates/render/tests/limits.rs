@@ -6,7 +6,8 @@ mod common;
 
 use glam::Mat4;
 use vena_render::{
-    AntiAliasing, DrawProgress, FrameCamera, GpuContext, GpuMesh, OffscreenTarget, RenderError, RenderOptions, Renderer,
+    AntiAliasing, DrawProgress, FrameCamera, GpuContext, GpuMesh, OffscreenTarget, PartBudget, RenderError,
+    RenderOptions, Renderer,
 };
 
 /// A device on the test adapter that allows buffers of at most `max_buffer_size` bytes.
@@ -46,7 +47,9 @@ fn draw_on(ctx: &GpuContext, mesh: &vena_mesh::Mesh, budget: u64) -> (image::Rgb
     let target = OffscreenTarget::new(ctx, options.size, 4).unwrap();
     let mut progress = DrawProgress::default();
     while !progress.is_done() {
-        renderer.draw_stereo_part(ctx, &target, &gpu, model, &eyes, &options, &mut progress, budget).unwrap();
+        renderer
+            .draw_stereo_part(ctx, &target, &gpu, model, &eyes, &options, &mut progress, PartBudget::triangles(budget))
+            .unwrap();
     }
     (whole, target.read(ctx).unwrap(), gpu.chunk_count())
 }

@@ -4,10 +4,10 @@
 mod common;
 
 use glam::{Mat4, Vec3};
-use vena_camera::{DEFAULT_FOV_Y_DEGREES, FrameCamera, Framing, Projection, StandardView};
+use vena_camera::{DEFAULT_FOV_Y_DEGREES, FrameCamera, Projection, StandardView};
 use vena_mesh::Mesh;
 use vena_mesh::subdivide::{Scheme, SubdivideOptions, subdivide};
-use vena_render::{DrawProgress, GpuMesh, LOD_PIXELS, OffscreenTarget, RenderOptions, Renderer};
+use vena_render::{GpuMesh, LOD_PIXELS, RenderOptions};
 
 fn fine(mesh: &Mesh, levels: u32) -> Mesh {
     subdivide(mesh, &SubdivideOptions { scheme: Scheme::Loop, levels, ..Default::default() }).unwrap()
@@ -16,23 +16,8 @@ fn fine(mesh: &Mesh, levels: u32) -> Mesh {
 /// The picture of `mesh` framed from `view` at 1280×720, at the level of detail chosen (or in
 /// full), and the level drawn.
 fn picture(mesh: &Mesh, gpu: &GpuMesh, view: StandardView, lod: bool) -> (image::RgbaImage, usize) {
-    let ctx = common::ctx();
     let options = RenderOptions { size: [1280, 720], lod, ..RenderOptions::default() };
-    let b = mesh.bounds();
-    let fov = DEFAULT_FOV_Y_DEGREES.to_radians();
-    let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
-    let camera = framing.camera(view.orientation(), false, fov, options.aspect());
-    let frame = FrameCamera {
-        view: camera.view_matrix(),
-        projection: camera.projection_matrix(options.aspect(), framing.radius),
-        orthographic: false,
-    };
-    let target = OffscreenTarget::new(ctx, options.size, options.sample_count(ctx.is_software())).unwrap();
-    let mut renderer = Renderer::new(ctx);
-    let mut progress = DrawProgress::default();
-    let model = Mat4::from_translation(framing.model_offset);
-    renderer.draw_stereo_part(ctx, &target, gpu, model, &[frame, frame], &options, &mut progress, u64::MAX).unwrap();
-    (target.read(ctx).unwrap(), progress.level().unwrap())
+    common::render_from(mesh, gpu, view, &options)
 }
 
 /// The share of pixels that differ by more than 32 (of 255) in any channel.

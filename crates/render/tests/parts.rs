@@ -3,7 +3,9 @@
 
 mod common;
 
-use vena_render::{AntiAliasing, DrawProgress, GpuMesh, OffscreenTarget, RenderOptions, Renderer, StereoMode};
+use vena_render::{
+    AntiAliasing, DrawProgress, GpuMesh, OffscreenTarget, PartBudget, RenderOptions, Renderer, StereoMode,
+};
 
 fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
     let ctx = common::ctx();
@@ -17,9 +19,11 @@ fn in_parts(budget: u64, options: &RenderOptions) -> (image::RgbaImage, usize) {
     let mut progress = DrawProgress::default();
     let mut parts = 0;
     while !progress.is_done() {
-        let drawn =
-            renderer.draw_stereo_part(ctx, &target, &gpu, model, &eyes, options, &mut progress, budget).unwrap();
-        assert!(drawn <= budget, "a part draws at most its budget");
+        let part = PartBudget::triangles(budget);
+        let drawn = renderer.draw_stereo_part(ctx, &target, &gpu, model, &eyes, options, &mut progress, part).unwrap();
+        // A part is at least one pass over the picture (and a triangle, to go on).
+        let (cost, pass) = (drawn.cost(&part), part.pass(u64::from(options.size[0] * options.size[1]) * 4) + 1);
+        assert!(cost <= budget.max(pass), "a part draws at most its budget: {cost} > {budget}");
         parts += 1;
         assert!(parts < 10_000, "the parts end");
     }

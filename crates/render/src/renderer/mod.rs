@@ -30,6 +30,63 @@ use crate::{GpuContext, GpuMesh, RenderError};
 
 pub use vena_camera::FrameCamera;
 
+/// What a pass over every pixel of a target costs (clearing and storing an eye's picture,
+/// composing the eyes, FXAA, resolving MSAA), in triangles per pixel and sample it covers: on
+/// lavapipe at 1280×760 such a pass takes about as long as drawing 1 triangle per 40 pixels of a
+/// vessel model. The default of [`PartBudget::triangles`]; a caller that measures both costs
+/// gives its own.
+pub const PASS_TRIANGLES_PER_PIXEL: f64 = 1.0 / 40.0;
+
+/// How much one part of a picture drawn in parts may draw ([`Renderer::draw_stereo_part`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartBudget {
+    /// Triangles (wireframe lines count as triangles), passes counted.
+    pub triangles: u64,
+    /// What a pass over one pixel (and sample) counts as, in triangles: passes over the whole
+    /// picture are what a stereo picture of a small model costs, and huge triangles cost far more
+    /// than small ones, so the caller weighs the two as it measures them.
+    pub pass_triangles_per_pixel: f64,
+}
+
+impl PartBudget {
+    /// The whole picture in one part.
+    pub const WHOLE: PartBudget = PartBudget { triangles: u64::MAX, pass_triangles_per_pixel: 0.0 };
+
+    /// `triangles` a part, each pass weighed as [`PASS_TRIANGLES_PER_PIXEL`].
+    pub fn triangles(triangles: u64) -> PartBudget {
+        PartBudget { triangles, pass_triangles_per_pixel: PASS_TRIANGLES_PER_PIXEL }
+    }
+
+    fn parted(&self) -> bool {
+        self.triangles != u64::MAX
+    }
+
+    /// The triangles a pass over `pixels` counts as.
+    pub fn pass(&self, pixels: u64) -> u64 {
+        (pixels as f64 * self.pass_triangles_per_pixel) as u64
+    }
+}
+
+/// What one part drew.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PartDrawn {
+    /// Triangles and wireframe lines.
+    pub triangles: u64,
+    /// Pixels (times samples) of the passes over whole targets.
+    pub pass_pixels: u64,
+}
+
+impl PartDrawn {
+    /// Its size against a [`PartBudget`].
+    pub fn cost(&self, budget: &PartBudget) -> u64 {
+        self.triangles + budget.pass(self.pass_pixels)
+    }
+}
+
+fn pixels(size: [u32; 2], samples: u32) -> u64 {
+    u64::from(size[0]) * u64::from(size[1]) * u64::from(samples)
+}
+
 /// The largest error a level of detail may show at rest, in pixels: below what the eye can tell
 /// apart (the default of [`RenderOptions::lod_pixels`]).
 pub const LOD_PIXELS: f32 = 0.5;
@@ -223,16 +280,17 @@ impl Renderer {
             return self.draw_accumulated(ctx, target, mesh, model, eyes, options);
         }
         let mut progress = DrawProgress::default();
-        self.draw_stereo_part(ctx, target, mesh, model, eyes, options, &mut progress, u64::MAX)?;
+        self.draw_stereo_part(ctx, target, mesh, model, eyes, options, &mut progress, PartBudget::WHOLE)?;
         Ok(())
     }
 
-    /// Draws about `budget` more triangles (wireframe lines count as triangles) of the picture
-    /// that [`Self::draw_stereo`] draws at once, going on from `progress`, and submits them; the
+    /// Draws about `budget` more triangles (wireframe lines count as triangles, and passes over
+    /// whole targets as the budget weighs them) of the picture that
+    /// [`Self::draw_stereo`] draws at once, going on from `progress`, and submits them; the
     /// picture is finished when [`DrawProgress::is_done`]. Each part waits for no earlier one, so
     /// that a large model can be drawn over several frames without any one of them waiting long
     /// on a software rasteriser. The same target, mesh, cameras and options must come with each
-    /// part (start a new `DrawProgress` when they change). Returns the triangles drawn.
+    /// part (start a new `DrawProgress` when they change). Returns what it drew.
     #[allow(clippy::too_many_arguments)]
     pub fn draw_stereo_part(
         &mut self,
@@ -243,8 +301,8 @@ impl Renderer {
         eyes: &[FrameCamera; 2],
         options: &RenderOptions,
         progress: &mut DrawProgress,
-        budget: u64,
-    ) -> Result<u64, RenderError> {
+        part_budget: PartBudget,
+    ) -> Result<PartDrawn, RenderError> {
         let lines = wireframe_edges(mesh, options)?.map_or(0, |(_, n)| n);
         let stereo = options.stereo;
         let (drawn_eyes, count) = drawn_eyes(options, eyes);
@@ -262,8 +320,12 @@ impl Renderer {
         if composed && progress.eye_targets.is_none() {
             progress.eye_targets = Some(self.targets.take_eyes(ctx, eye_size, options.sample_count(software))?);
         }
+        let budget = part_budget.triangles;
         let mut left = budget.max(1);
         let mut drawn = 0;
+        let mut pass_pixels = 0;
+        let mut triangles_drawn = 0;
+        let parted = part_budget.parted();
         while progress.eye < cameras.len() && left > 0 {
             let camera = &jittered(cameras[progress.eye], options.jitter, eye_size);
             let eye_target = match &progress.eye_targets {
@@ -272,6 +334,17 @@ impl Renderer {
                 None => target,
             };
             let first_pass = progress.triangles == 0 && progress.lines == 0;
+            if first_pass && parted {
+                // Clearing and storing the eye's picture: in the next part if this one is full.
+                let px = pixels(eye_size, eye_target.samples);
+                let cost = part_budget.pass(px);
+                if drawn > 0 && cost > left {
+                    break;
+                }
+                left = left.saturating_sub(cost).max(1);
+                drawn += cost;
+                pass_pixels += px;
+            }
             let t = (u64::from(triangles - progress.triangles).min(left)) as u32;
             left -= u64::from(t);
             let l = if progress.triangles + t == triangles {
@@ -285,9 +358,20 @@ impl Renderer {
             // Resolving MSAA, and FXAA, cost as much as a part: in parts, each is a part of its own,
             // unless this part drew less than half its budget.
             let parts = budget != u64::MAX && (eye_target.samples > 1 || fxaa);
-            if parts && last && t + l > 0 && 2 * u64::from(t + l) > budget {
+            let finish_pixels = pixels(eye_size, eye_target.samples);
+            let finish = part_budget.pass(finish_pixels);
+            if parts
+                && last
+                && t + l > 0
+                && (2 * u64::from(t + l) > budget || drawn + u64::from(t + l) + finish > budget)
+            {
                 last = false;
                 left = 0;
+            }
+            if parts && last {
+                drawn += finish;
+                pass_pixels += finish_pixels;
+                left = left.saturating_sub(finish);
             }
             let drawn_into = progress.scratch.as_ref().unwrap_or(eye_target);
             let part = Part { first: first_pass, last };
@@ -301,6 +385,7 @@ impl Renderer {
                 pass.draw(ctx, eye_target, &options.overlay, model, camera);
             }
             drawn += u64::from(t + l);
+            triangles_drawn += u64::from(t + l);
             progress.triangles += t;
             progress.lines += l;
             if last {
@@ -312,21 +397,28 @@ impl Renderer {
                 }
             }
         }
+        // Composing the eyes: in the next part if this one is full.
+        let compose_pixels = pixels(target.size, 1);
+        let compose = part_budget.pass(compose_pixels);
         if progress.eye == cameras.len()
             && !progress.done
+            && (!parted || drawn == 0 || drawn + compose <= budget)
             && let Some(eye_targets) = progress.eye_targets.take()
         {
+            if parted {
+                pass_pixels += compose_pixels;
+            }
             let compositor = self.compositor.get_or_insert_with(|| Compositor::new(ctx));
             compositor.compose(ctx, &eye_targets.left, &eye_targets.right, target, &stereo);
             self.targets.put_eyes(eye_targets);
         }
-        progress.done = progress.eye == cameras.len();
+        progress.done = progress.eye == cameras.len() && progress.eye_targets.is_none();
         if progress.done
             && let Some(scratch) = progress.scratch.take()
         {
             self.targets.put_scratch(scratch);
         }
-        Ok(drawn)
+        Ok(PartDrawn { triangles: triangles_drawn, pass_pixels })
     }
 
     /// Renders the stereo picture of `options.stereo` into a new target and reads it back.
@@ -364,7 +456,16 @@ impl Renderer {
         while !accumulation.is_done() {
             let jittered = RenderOptions { jitter: accumulation.next_jitter(), ..options.clone() };
             let mut progress = DrawProgress::default();
-            self.draw_stereo_part(ctx, &accumulation.picture, mesh, model, eyes, &jittered, &mut progress, u64::MAX)?;
+            self.draw_stereo_part(
+                ctx,
+                &accumulation.picture,
+                mesh,
+                model,
+                eyes,
+                &jittered,
+                &mut progress,
+                PartBudget::WHOLE,
+            )?;
             accumulation.add(ctx, target);
         }
         self.accumulation = Some(accumulation);

@@ -64,11 +64,22 @@ pub fn render_oriented(mesh: &Mesh, options: &RenderOptions, orientation: Quat, 
 
 /// Renders `mesh`, already uploaded as `gpu`, framed from the front (SPEC §1.5).
 pub fn render_uploaded(mesh: &Mesh, gpu: &GpuMesh, options: &RenderOptions) -> image::RgbaImage {
+    render_from(mesh, gpu, StandardView::Front, options).0
+}
+
+/// Renders `mesh`, already uploaded as `gpu`, framed from `view`; with the level of detail drawn.
+#[allow(dead_code)]
+pub fn render_from(
+    mesh: &Mesh,
+    gpu: &GpuMesh,
+    view: StandardView,
+    options: &RenderOptions,
+) -> (image::RgbaImage, usize) {
     let ctx = ctx();
     let b = mesh.bounds();
     let fov = FOV_Y_DEGREES.to_radians();
     let framing = Framing::for_box(b.min, b.max, fov, options.aspect());
-    let camera = framing.camera(StandardView::Front.orientation(), false, fov, options.aspect());
+    let camera = framing.camera(view.orientation(), false, fov, options.aspect());
     let frame = FrameCamera {
         view: camera.view_matrix(),
         projection: camera.projection_matrix(options.aspect(), framing.radius),
@@ -78,8 +89,9 @@ pub fn render_uploaded(mesh: &Mesh, gpu: &GpuMesh, options: &RenderOptions) -> i
     let mut renderer = Renderer::new(ctx);
     let mut progress = vena_render::DrawProgress::default();
     let model = Mat4::from_translation(framing.model_offset);
-    renderer.draw_stereo_part(ctx, &target, gpu, model, &[frame, frame], options, &mut progress, u64::MAX).unwrap();
-    target.read(ctx).unwrap()
+    let budget = vena_render::PartBudget::WHOLE;
+    renderer.draw_stereo_part(ctx, &target, gpu, model, &[frame, frame], options, &mut progress, budget).unwrap();
+    (target.read(ctx).unwrap(), progress.level().unwrap())
 }
 
 /// The model matrix and the two eyes' cameras for `options.stereo`, framed for a view of
