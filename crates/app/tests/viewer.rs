@@ -637,18 +637,22 @@ fn a_file_turned_inside_out_is_shown_turned_outward_at_once_and_checked_afterwar
     let mut inside_out = vessel.clone();
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
     let (mut h, dir) = shown(&inside_out, "inside-out");
-    // The frame that took the model started its check; the result can only be taken by a later
-    // frame, so this is the model as loading turned it.
+    // The frame that took the model started its check, whose result a later pass can take (egui
+    // may run a frame twice, and the check of 7 k triangles is quick): this is the model as
+    // loading turned it, shown before its check ended.
     let ctx = h.ctx.clone();
     let app = h.state_mut();
     let first = app.state.models.base.as_ref().unwrap();
-    assert!(!first.oriented && !first.closed, "shown before the edge check, nothing culled");
+    let times = app.state.models.times;
+    assert!(times.oriented.is_none_or(|o| Some(o) > times.shown), "shown before the edge check: {times:?}");
+    let checked = first.oriented;
+    assert!(checked || !first.closed, "nothing culled before the check");
     assert_eq!(first.mesh.triangles, vessel.triangles, "turned outward by loading");
     assert_eq!(first.mesh.normals, vessel.normals);
     let first_generation = first.generation;
     assert!(app.state.notices.iter().any(|(n, _)| n.contains("faced inward")), "{:?}", app.state.notices);
     app.state.models.subdivide_more(None, &ctx).unwrap();
-    assert!(app.state.models.subdivide.is_none(), "the level waits for the check");
+    assert!(checked || app.state.models.subdivide.is_none(), "the level waits for the check");
 
     wait_until(&mut h, |app| !app.state.models.busy() && app.state.models.level == 1);
     let app = h.state();
