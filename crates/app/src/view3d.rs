@@ -81,10 +81,10 @@ impl Costs {
     /// to cost), and its triangles the rest. Parts of the same size cost from one to ten times as
     /// much, as they fall on or off the screen or face away, and a triangle that covers the view
     /// costs a thousand small ones: slow down at once (at most by half a part, so that a part
-    /// the passes took is not blamed on its few triangles), speed up slowly.
+    /// the passes took is not blamed on its few triangles), speed up by at most a fifth a part.
     fn measured(&mut self, quick: bool, drawn: PartDrawn, ms: f64) {
         let slow_fast = |old: f64, new: f64, faster: bool| {
-            if faster { (0.9 * old + 0.1 * new).min(1.2 * old).max(new.min(old)) } else { new }
+            if faster { new.min(1.2 * old) } else { new }
         };
         let rate = self.rate(quick);
         let px = drawn.pass_pixels as f64;
