@@ -6,10 +6,10 @@
 //! No frame waits long for the 3D draw: every picture — moving or at rest, mono or stereo, clipped,
 //! transparent or with the wireframe — is drawn in parts of about [`PART_MS`] a frame into a
 //! target that is not on screen, while the last finished picture stays there (only a full picture
-//! measured quick, or a quick one expected quick, is drawn whole). A moving picture begun is
+//! measured quick, or a quick one whose like was, is drawn whole). A moving picture begun is
 //! finished before the next is begun, so the view follows the hand at the pace the pictures can be
-//! drawn while the window answers at once. When the model or the camera changed, a quick picture (the coarse stand-in of a large
-//! model) comes first. The picture on screen changes only when a new one is finished.
+//! drawn while the window answers at once. When the model or the camera changed, a quick picture
+//! (the coarse stand-in of a large model) comes first. The picture on screen changes only when a new one is finished.
 //!
 //! On a software rasteriser the picture at rest is smoothed over frames: it is drawn again
 //! [`vena_render::accumulate::SAMPLES`] times with its pixels moved by fractions of a pixel, each
@@ -101,12 +101,6 @@ impl Costs {
             let next = slow_fast(rate, measured.max(0.5 * rate), measured > rate);
             self.rate[usize::from(quick)] = Some(next);
         }
-    }
-
-    /// What drawing `triangles` with passes over `pass_pixels` is expected to take, in
-    /// milliseconds.
-    fn expected_ms(&self, quick: bool, triangles: u64, pass_pixels: u64) -> f64 {
-        triangles as f64 / self.rate(quick) + pass_pixels as f64 * self.pass_ms_per_pixel
     }
 
     /// Triangles a millisecond in parts of quick pictures (`true`) or of full ones: as measured
@@ -670,11 +664,15 @@ impl View3d {
         }
         let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
         let wanted = if plan.accumulate { SAMPLES } else { 1 };
-        // A quick picture expected to take at most WHOLE_MS is drawn whole: it is what answers a
-        // key (a level made already, a view restored), and in parts it would come frames later.
-        let eyes = if plan.drawn.options.stereo.mode.composites() { 3 } else { 1 };
-        let pixels = u64::from(size[0]) * u64::from(size[1]) * eyes;
-        let whole = whole || (plan.drawn.preview && self.costs.expected_ms(true, triangles as u64, pixels) <= WHOLE_MS);
+        // A quick picture whose like took at most WHOLE_MS is drawn whole: it is what answers a
+        // key, and in parts it would come frames later. Measured, not estimated: triangles that
+        // each cover the view, or a stereo picture of a box, cost many times the rate's guess.
+        let quick_look = Look::of(&plan.drawn, 1);
+        let whole = whole
+            || (plan.drawn.preview
+                && self
+                    .last_moving
+                    .is_some_and(|(look, n, ms)| look == quick_look && n == triangles && ms <= WHOLE_MS));
         // The quick picture is single-sampled: as the full one would be, for the look they share.
         let look = Look::of(&plan.drawn, if plan.drawn.preview { 1 } else { plan.samples });
         let picture = Picture {
