@@ -105,17 +105,12 @@ fn print_summary(c: &Centrelines) {
     }
     for (i, b) in c.branches.iter().enumerate() {
         println!(
-            "  branch {i}: {} -> {}, length {}, tortuosity {:.3}, inscribed radius {} ({}-{}), equivalent radius {} ({}-{})",
+            "  branch {i}: {} -> {}, length {}, tortuosity {:.3}, {}",
             node(b.start),
             node(b.stop),
             g(b.length),
             b.tortuosity,
-            g(b.inscribed_radius.mean),
-            g(b.inscribed_radius.min),
-            g(b.inscribed_radius.max),
-            g(b.equivalent_radius.mean),
-            g(b.equivalent_radius.min),
-            g(b.equivalent_radius.max)
+            radii(b)
         );
     }
     for (i, f) in c.bifurcations.iter().enumerate() {
@@ -132,6 +127,25 @@ fn print_summary(c: &Centrelines) {
             angles.join(", ")
         );
     }
+}
+
+/// A branch's radii over the part where they mean something, with where the least and greatest
+/// are (distances along the branch from its start).
+fn radii(b: &vena_anatomy::Branch) -> String {
+    let Some(over) = b.over else {
+        return "radii: none (too short between the zones of its ends)".to_owned();
+    };
+    let range = |r: Option<vena_anatomy::Range>| match r {
+        Some(r) => format!("{} (min {} at {}, max {} at {})", g(r.mean), g(r.min), g(r.min_at), g(r.max), g(r.max_at)),
+        None => "none".to_owned(),
+    };
+    format!(
+        "inscribed radius {}, equivalent radius {}, over {}-{}",
+        range(b.inscribed_radius),
+        range(b.equivalent_radius),
+        g(over.from),
+        g(over.to)
+    )
 }
 
 /// A length for people: four significant digits whatever the model's units (at micrometre scale

@@ -367,6 +367,43 @@ fn centreline_writes_vtp_and_json() {
     assert!(!said.contains("unexpected argument") && !said.contains("is not x,y,z"), "{said}");
 }
 
+/// Issue 34: the sample's branch radii leave out its tips and bifurcations. Counted, five
+/// branches had a least inscribed radius of 0 to 1.5e-5 (the line running into a dome) and
+/// several a greatest equivalent radius twice their mean (the section cutting two vessels).
+#[test]
+fn sample_branch_radii_leave_out_tips_and_bifurcations() {
+    let out = vena(&["centerline", "sample", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (mut measured, mut too_short) = (0, 0);
+    for (i, b) in json["branches"].as_array().unwrap().iter().enumerate() {
+        if b["over"].is_null() {
+            assert!(b["inscribed_radius"].is_null() && b["equivalent_radius"].is_null(), "branch {i}: {b}");
+            too_short += 1;
+            continue;
+        }
+        measured += 1;
+        let (from, to) = (b["over"]["from"].as_f64().unwrap(), b["over"]["to"].as_f64().unwrap());
+        assert!(from < to && to <= b["length"].as_f64().unwrap(), "branch {i}: over {from}-{to}");
+        for name in ["inscribed_radius", "equivalent_radius"] {
+            let r = &b[name];
+            let (mean, min, max) =
+                (r["mean"].as_f64().unwrap(), r["min"].as_f64().unwrap(), r["max"].as_f64().unwrap());
+            assert!(min > 0.6 * mean, "branch {i}: {name} min {min}, mean {mean}");
+            assert!(max < 1.4 * mean, "branch {i}: {name} max {max}, mean {mean}");
+            for at in ["min_at", "max_at"] {
+                let at = r[at].as_f64().unwrap();
+                assert!(at >= from && at <= to, "branch {i}: {name} extreme at {at}, outside {from}-{to}");
+            }
+        }
+    }
+    assert!(measured >= 12 && too_short >= 1, "{measured} branches measured, {too_short} too short");
+    // The text says the part and the places.
+    let out = vena(&["centerline", "sample"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("over ") && text.contains(" at ") && text.contains("radii: none (too short"), "{text}");
+}
+
 #[test]
 fn branches_split_the_surface_into_groups() {
     let obj = corpus("vascular/aneurisk_C0015_ica_vampy.obj");

@@ -26,6 +26,7 @@ mod output;
 mod parts;
 mod paths;
 mod refine;
+mod statistics;
 mod surface;
 mod tree;
 
@@ -41,7 +42,7 @@ pub use ends::{End, EndKind};
 pub use error::AnatomyError;
 pub use output::{NO_BRANCH, branch_groups, branch_labels, centreline_polydata, surface_polydata};
 pub use parts::Part;
-pub use tree::{Bifurcation, Branch, DaughterAngle, Node, ParentAngle, Range};
+pub use tree::{Bifurcation, Branch, DaughterAngle, Node, Over, ParentAngle, Range};
 
 use grid::Grid;
 use paths::Joint;
@@ -308,7 +309,24 @@ pub(crate) fn in_frame(
     if all_ends.is_empty() {
         let seed = (0..grid.radius.len()).max_by(|&a, &b| grid.radius[a].total_cmp(&grid.radius[b])).unwrap_or(0);
         let from_seed = paths::search(&grid, seed, &[], cancel)?;
-        for tip in paths::tips(&grid, &from_seed) {
+        let mut tips = paths::tips(&grid, &from_seed);
+        // Seen from a seed at one end of a vessel (its widest place), that end is no farthest
+        // point: the point farthest from the farthest tip is, unless a tip is there already.
+        if let Some(&far) = tips.first() {
+            let from_far = paths::search(&grid, far, &[], cancel)?;
+            let other = (0..from_far.cost.len())
+                .filter(|&v| from_far.cost[v].is_finite())
+                .max_by(|&a, &b| from_far.cost[a].total_cmp(&from_far.cost[b]));
+            // More than twice the widest radius from every tip (a sphere has no second one).
+            if let Some(other) = other {
+                let widest = grid.radius[seed];
+                let known = tips.iter().any(|&t| (grid.centre(t) - grid.centre(other)).length() <= 2.0 * widest);
+                if !known {
+                    tips.push(other);
+                }
+            }
+        }
+        for tip in tips {
             let (radius, normal) = paths::tip_radius(&grid, &from_seed, tip);
             all_ends.push(End {
                 position: grid.centre(tip).to_array(),
@@ -470,8 +488,9 @@ pub(crate) fn in_frame(
                 from_source: Vec::new(),
                 length: 0.0,
                 tortuosity: f32::NAN,
-                inscribed_radius: Range::of(&[]),
-                equivalent_radius: Range::of(&[]),
+                over: None,
+                inscribed_radius: None,
+                equivalent_radius: None,
             };
             tree::measure(&mut b);
             b
@@ -503,7 +522,7 @@ pub(crate) fn in_frame(
         branches[i].from_source = along;
     }
 
-    let bifurcations = forks
+    let bifurcations: Vec<Bifurcation> = forks
         .iter()
         .enumerate()
         .map(|(f, _)| {
@@ -538,6 +557,7 @@ pub(crate) fn in_frame(
             Bifurcation { position: position.to_array(), radius, parent, daughters, between_daughters, from_parent }
         })
         .collect();
+    statistics::statistics(&mut branches, &bifurcations, &all_ends, &surface);
     progress("done", 1.0);
     Ok(Centrelines { ends: all_ends, source, branches, bifurcations, voxel, warnings, parts: Vec::new() })
 }
@@ -565,6 +585,21 @@ fn genus(vertices: usize, triangles: &[[u32; 3]]) -> u32 {
 }
 
 impl Centrelines {
+    /// The point of branch `branch` at `at` along it from its start, and the inscribed radius
+    /// there (`None` when there is no such branch).
+    pub fn place(&self, branch: usize, at: f32) -> Option<(Vec3, f32)> {
+        let b = self.branches.get(branch)?;
+        let along = statistics::along(&b.points);
+        let k = along.iter().position(|&s| s >= at).unwrap_or(along.len().checked_sub(1)?);
+        if k == 0 {
+            return Some((Vec3::from(b.points[0]), b.inscribed[0]));
+        }
+        let (s0, s1) = (along[k - 1], along[k]);
+        let t = if s1 > s0 { ((at - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { 1.0 };
+        let p = Vec3::from(b.points[k - 1]).lerp(Vec3::from(b.points[k]), t);
+        Some((p, b.inscribed[k - 1] + (b.inscribed[k] - b.inscribed[k - 1]) * t))
+    }
+
     /// The centreline's unit direction at the point of it nearest `p`, and how far that is.
     pub fn tangent_near(&self, p: Vec3) -> Option<(Vec3, f32)> {
         let mut best: Option<(Vec3, f32)> = None;

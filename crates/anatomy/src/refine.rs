@@ -153,6 +153,13 @@ pub(crate) fn section_radius(surface: &Surface, p: Vec3, normal: Vec3) -> Option
     Some(((area.abs() * 0.5) as f32 / std::f32::consts::PI).sqrt())
 }
 
+/// The wall points of the closed section of the surface by the plane through `p` across
+/// `normal` ([`section`]).
+pub(crate) fn section_wall(surface: &Surface, p: Vec3, normal: Vec3) -> Option<Vec<Vec3>> {
+    let ring = section(surface, p, normal)?;
+    Some(ring.points.iter().map(|&[x, y]| p + ring.u * x as f32 + ring.w * y as f32).collect())
+}
+
 /// A closed section of the surface around a point, in the plane's coordinates from that point.
 struct Ring {
     points: Vec<[f64; 2]>,

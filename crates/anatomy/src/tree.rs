@@ -14,26 +14,47 @@ pub enum Node {
     Bifurcation(usize),
 }
 
-/// The mean, least and greatest of a radius along a branch (NaN where it was never measured).
+/// The mean, least and greatest of a radius over the part of a branch its statistics are taken
+/// over ([`Branch::over`]), and where along the branch (distance from its start) the least and
+/// greatest are.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Range {
     pub mean: f32,
     pub min: f32,
+    pub min_at: f32,
     pub max: f32,
+    pub max_at: f32,
 }
 
 impl Range {
-    pub(crate) fn of(values: &[f32]) -> Range {
-        let finite: Vec<f32> = values.iter().copied().filter(|v| v.is_finite()).collect();
-        if finite.is_empty() {
-            return Range { mean: f32::NAN, min: f32::NAN, max: f32::NAN };
+    /// Over the finite values whose `along` is within `over`; `None` when there are none.
+    pub(crate) fn of(values: &[f32], along: &[f32], over: Over) -> Option<Range> {
+        let mut sum = 0.0f64;
+        let mut n = 0usize;
+        let mut r = Range { mean: 0.0, min: f32::INFINITY, min_at: 0.0, max: f32::NEG_INFINITY, max_at: 0.0 };
+        for (&v, &s) in values.iter().zip(along) {
+            if !v.is_finite() || s < over.from || s > over.to {
+                continue;
+            }
+            sum += f64::from(v);
+            n += 1;
+            if v < r.min {
+                (r.min, r.min_at) = (v, s);
+            }
+            if v > r.max {
+                (r.max, r.max_at) = (v, s);
+            }
         }
-        Range {
-            mean: finite.iter().sum::<f32>() / finite.len() as f32,
-            min: finite.iter().copied().fold(f32::INFINITY, f32::min),
-            max: finite.iter().copied().fold(f32::NEG_INFINITY, f32::max),
-        }
+        (n > 0).then(|| Range { mean: (sum / n as f64) as f32, ..r })
     }
+}
+
+/// The part of a branch, in distance along it from its start, whose points its radius statistics
+/// are taken over: what is left when the zones of its joints are taken off ([`statistics`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Over {
+    pub from: f32,
+    pub to: f32,
 }
 
 /// A vessel segment from an end or bifurcation to the next, source side first.
@@ -57,8 +78,11 @@ pub struct Branch {
     pub length: f32,
     /// Length over the straight distance between its ends (1 for a straight vessel).
     pub tortuosity: f32,
-    pub inscribed_radius: Range,
-    pub equivalent_radius: Range,
+    /// Where the radius statistics are taken: `None` when the zones of its ends leave nothing
+    /// (the statistics are `None` too).
+    pub over: Option<Over>,
+    pub inscribed_radius: Option<Range>,
+    pub equivalent_radius: Option<Range>,
 }
 
 /// The angle (degrees) between two daughters of a bifurcation.
@@ -88,7 +112,7 @@ pub struct Bifurcation {
     pub from_parent: Vec<ParentAngle>,
 }
 
-/// Length and radii of a branch from its points.
+/// Length and tortuosity of a branch from its points.
 pub(crate) fn measure(branch: &mut Branch) {
     let p: Vec<Vec3> = branch.points.iter().map(|p| Vec3::from(*p)).collect();
     branch.length = p.windows(2).map(|w| (w[1] - w[0]).length()).sum();
@@ -97,8 +121,6 @@ pub(crate) fn measure(branch: &mut Branch) {
         _ => 0.0,
     };
     branch.tortuosity = if chord > 0.0 { branch.length / chord } else { f32::NAN };
-    branch.inscribed_radius = Range::of(&branch.inscribed);
-    branch.equivalent_radius = Range::of(&branch.equivalent);
 }
 
 /// The direction a branch leaves (or, `backward`, enters) its joint: the chord between its points

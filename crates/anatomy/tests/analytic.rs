@@ -240,3 +240,71 @@ fn a_triangle_listed_twice_on_the_rim_loses_no_end() {
         assert!(c.warnings.iter().any(|w| w.contains("listed twice")), "{:?}", c.warnings);
     }
 }
+
+/// The least and greatest of `values`.
+fn raw_range(values: &[f32]) -> (f32, f32) {
+    values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+}
+
+/// Checks a branch's statistics against its vessel's radius `r`: within `tolerance` of it (the
+/// least only when `min`), said where they are within the part they are taken over.
+fn check_statistics(b: &vena_anatomy::Branch, r: f32, tolerance: f32, min: bool, what: &str) {
+    let over = b.over.unwrap_or_else(|| panic!("{what}: no statistics"));
+    for (name, range) in [("inscribed", b.inscribed_radius), ("equivalent", b.equivalent_radius)] {
+        let range = range.unwrap_or_else(|| panic!("{what}: no {name} radius"));
+        assert!(!min || (range.min - r).abs() < tolerance * r, "{what}: {name} min {} of r = {r}, {over:?}", range.min);
+        assert!((range.max - r).abs() < tolerance * r, "{what}: {name} max {} of r = {r}, {over:?}", range.max);
+        assert!((range.mean - r).abs() < 0.03 * r, "{what}: {name} mean {} of r = {r}", range.mean);
+        for at in [range.min_at, range.max_at] {
+            assert!(at >= over.from && at <= over.to, "{what}: {name} extreme at {at}, outside {over:?}");
+        }
+    }
+}
+
+/// Issue 34: a tube closed by domes. Its line runs into each dome, where the inscribed sphere
+/// shrinks to nothing: counted, the branch's least radius would be about 0 (an occlusion).
+#[test]
+fn radius_statistics_leave_out_the_tips() {
+    let (r, length) = (1.0, 12.0);
+    let c = compute(&shapes::capsule_tube(r, length, 0.08));
+    assert!(c.ends.iter().all(|e| e.kind == EndKind::Tip), "{:?}", c.ends);
+    assert_eq!(c.branches.len(), 1);
+    let b = &c.branches[0];
+    let (raw_min, _) = raw_range(&b.inscribed);
+    assert!(raw_min < 0.3 * r, "the line stops short of the domes (raw min {raw_min}): the test shows nothing");
+    check_statistics(b, r, 0.05, true, "capsule");
+    // The part is the tube less one radius at each end.
+    let over = b.over.unwrap();
+    assert!((over.from - r).abs() < 0.15 * r && (b.length - over.to - r).abs() < 0.15 * r, "{over:?} of {}", b.length);
+}
+
+/// Issue 34: a Y, open and closed by domes. Near the bifurcation the inscribed sphere and the
+/// section take in the other vessels: counted, a daughter's greatest radius would be the trunk's
+/// and its section would cut through both daughters (an aneurysm). (The open Y's rims are
+/// bevelled by the contouring, a voxel and a half inward: its least radii are there, and real.)
+#[test]
+fn radius_statistics_leave_out_the_bifurcation() {
+    for (name, y, min) in [
+        ("open", shapes::y_bifurcation(2.0, 1.5, 1.2, 30.0, 12.0, 0.15), false),
+        ("closed", shapes::closed_y(2.0, 1.5, 1.2, 30.0, 12.0, 0.15), true),
+    ] {
+        let c = compute(&y.mesh);
+        assert_eq!((c.branches.len(), c.bifurcations.len()), (3, 1), "{name}");
+        let mut inflated = 0;
+        for b in &c.branches {
+            let Node::End(e) = (if matches!(b.stop, Node::End(_)) { b.stop } else { b.start }) else { unreachable!() };
+            let end = Vec3::from(c.ends[e].position);
+            let k = (0..3).min_by(|&a, &b| (y.ends[a] - end).length().total_cmp(&(y.ends[b] - end).length())).unwrap();
+            let r = y.radii[k];
+            let (_, raw_max) = raw_range(&b.equivalent);
+            if raw_max > 1.2 * r {
+                inflated += 1;
+            }
+            check_statistics(b, r, 0.06, min, &format!("{name} Y, branch to end {k}"));
+        }
+        assert!(inflated >= 2, "{name}: only {inflated} branches' raw sections are inflated: the test shows nothing");
+    }
+}

@@ -34,7 +34,7 @@ fn a_hairpin_gives_the_same_line_however_it_lies() {
         assert_eq!(c.branches.len(), 1, "{name}");
         let l = total_length(c);
         assert!((l - truth).abs() < 0.01 * truth, "{name}: length {l}, truth {truth}");
-        let mean = c.branches[0].inscribed_radius.mean;
+        let mean = c.branches[0].inscribed_radius.unwrap().mean;
         assert!((mean - r).abs() < 0.05 * r, "{name}: mean inscribed radius {mean}");
     }
     assert!((total_length(&c) - total_length(&straight)).abs() < 0.01 * truth);
@@ -171,7 +171,7 @@ proptest! {
             prop_assert!((la - lb).abs() < 0.01 * la, "length {} moved, {} in place", lb, la);
             let (ra, rb) = (mean_inscribed(&a), mean_inscribed(&b));
             prop_assert!((ra - rb).abs() < 0.01 * ra, "inscribed radius {} moved, {} in place", rb, ra);
-            let (ea, eb) = (&a.branches[0].equivalent_radius, &b.branches[0].equivalent_radius);
+            let (ea, eb) = (a.branches[0].equivalent_radius.unwrap(), b.branches[0].equivalent_radius.unwrap());
             prop_assert!((ea.mean - eb.mean).abs() < 0.01 * ea.mean, "equivalent radius {} moved, {} in place", eb.mean, ea.mean);
         }
     }

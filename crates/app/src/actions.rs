@@ -153,6 +153,13 @@ impl VenaApp {
             Action::Redo => self.features.annotations.redo(),
             Action::SaveView => self.save_view(None),
             Action::RestoreView(k) => self.restore_view(k),
+            Action::GoToBranch { branch, at } => {
+                let place = self.features.anatomy.result.as_ref().and_then(|r| r.centrelines.place(branch, at));
+                match (place, self.state.scene.as_mut()) {
+                    (Some((point, radius)), Some(scene)) => scene.look_at(point, 12.0 * radius),
+                    _ => self.state.errors.push(format!("There is no branch {branch} to look at.")),
+                }
+            }
             Action::CasesPanel => self.features.cases.open = !self.features.cases.open,
             Action::SaveCase => self.save_case(ctx),
             Action::ToggleClipping => {

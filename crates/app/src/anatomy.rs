@@ -268,8 +268,9 @@ impl Anatomy {
         }
     }
 
-    /// The branches and bifurcations with their measurements.
-    pub fn list_contents(&mut self, ui: &mut egui::Ui) {
+    /// The branches and bifurcations with their measurements; a click on a least or greatest
+    /// radius takes the camera there.
+    pub fn list_contents(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
         let Some(result) = &self.result else { return };
         let c = result.centrelines.clone();
         ui.label(format!(
@@ -288,7 +289,7 @@ impl Anatomy {
                     "length",
                     "tortuosity",
                     "inscribed r (mean, min–max)",
-                    "equivalent r (mean)",
+                    "equivalent r (mean, min–max)",
                 ] {
                     ui.strong(h);
                 }
@@ -304,9 +305,30 @@ impl Anatomy {
                     ui.label(format!("{}, {}", node(b.start), node(b.stop)));
                     ui.label(format!("{:.2}", b.length));
                     ui.label(format!("{:.3}", b.tortuosity));
-                    let r = b.inscribed_radius;
-                    ui.label(format!("{:.3} ({:.3}–{:.3})", r.mean, r.min, r.max));
-                    ui.label(format!("{:.3}", b.equivalent_radius.mean));
+                    for range in [b.inscribed_radius, b.equivalent_radius] {
+                        let Some(r) = range else {
+                            ui.label("–").on_hover_text(
+                                "Too short: nothing is left between the zones of its ends and bifurcations (docs/user/04-centrelines.md)",
+                            );
+                            continue;
+                        };
+                        ui.horizontal(|ui| {
+                            ui.spacing_mut().item_spacing.x = 2.0;
+                            ui.label(format!("{:.3} (", r.mean));
+                            for (value, at, what) in [(r.min, r.min_at, "least"), (r.max, r.max_at, "greatest")] {
+                                let go = ui
+                                    .link(format!("{value:.3}"))
+                                    .on_hover_text(format!("The {what}, {at:.2} along the branch: click to look there"));
+                                if go.clicked() {
+                                    state.push(crate::bindings::Action::GoToBranch { branch: i, at });
+                                }
+                                if what == "least" {
+                                    ui.label("–");
+                                }
+                            }
+                            ui.label(")");
+                        });
+                    }
                     ui.end_row();
                 }
             });
@@ -357,8 +379,8 @@ impl crate::feature::Feature for Anatomy {
         self.list_open = open;
     }
 
-    fn panel_ui(&mut self, ui: &mut egui::Ui, _state: &mut crate::AppState) {
-        self.list_contents(ui);
+    fn panel_ui(&mut self, ui: &mut egui::Ui, state: &mut crate::AppState) {
+        self.list_contents(ui, state);
     }
 
     fn menus(&self) -> &'static [crate::feature::Menu] {

@@ -47,6 +47,12 @@ pub enum Action {
     SaveView,
     /// The n-th saved view, restored.
     RestoreView(usize),
+    /// The camera to a place on a branch of the centrelines: `at` along it from its start (the
+    /// branch list's least and greatest radii).
+    GoToBranch {
+        branch: usize,
+        at: f32,
+    },
     CasesPanel,
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
@@ -104,6 +110,7 @@ impl Action {
             Action::Redo => "Redo it".to_owned(),
             Action::SaveView => "Save this view (camera and display settings)".to_owned(),
             Action::RestoreView(k) => format!("Restore saved view {}", k + 1),
+            Action::GoToBranch { branch, at } => format!("Look at branch {branch}, {at:.4} along it"),
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
             Action::OpenFile(p) => format!("Open {}", p.display()),

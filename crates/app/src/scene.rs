@@ -52,6 +52,14 @@ impl Scene {
         self.fit(aspect);
     }
 
+    /// The camera, turned as it is, looking at `point` (model coordinates) from `distance` (at
+    /// least a hundredth of the model, as the wheel allows).
+    pub fn look_at(&mut self, point: Vec3, distance: f32) {
+        let at = self.model_matrix().transform_point3(point);
+        self.camera.position = at - self.camera.forward() * distance.max(self.radius * 0.01);
+        self.update_projection();
+    }
+
     pub fn set_orthographic(&mut self, on: bool) {
         self.orthographic = on;
         self.update_projection();

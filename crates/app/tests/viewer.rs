@@ -798,6 +798,22 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     assert!(h.state().features.anatomy.list_open);
     let _ =
         h.get_by_label("3 ends (source: end 0), 3 branches, 1 bifurcations. Lengths and radii in the model's units.");
+    // Issue 34: a click on a branch's least radius takes the camera there.
+    let c = h.state().features.anatomy.result.as_ref().unwrap().centrelines.clone();
+    let least = c.branches[1].inscribed_radius.unwrap();
+    let before = h.state().state.scene.as_ref().unwrap().camera.position;
+    h.get_all_by_label(&format!("{:.3}", least.min)).next().unwrap().click();
+    h.run_steps(2);
+    let scene = h.state().state.scene.clone().unwrap();
+    let (place, radius) = c.place(1, least.min_at).unwrap();
+    let to = scene.model_matrix().transform_point3(place) - scene.camera.position;
+    assert_ne!(scene.camera.position, before);
+    assert!(to.normalize().dot(scene.camera.forward()) > 0.999, "the camera looks past the place: {to}");
+    assert!(
+        (to.length() - 12.0 * radius).abs() < 0.01 * to.length(),
+        "{} from a place of radius {radius}",
+        to.length()
+    );
     h.key_press(Key::N);
     h.key_press(Key::M);
     let (marked, _) = view_pixels(&mut h);

@@ -69,6 +69,68 @@ fn cylinder(p: Vec3, a: Vec3, b: Vec3, r: f32) -> f32 {
     dx.max(dy).min(0.0) + Vec3::new(dx.max(0.0), dy.max(0.0), 0.0).length()
 }
 
+/// A capsule from `a` to `b` (a cylinder with round ends): its signed distance.
+fn capsule(p: Vec3, a: Vec3, b: Vec3, r: f32) -> f32 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    (p - (a + ab * t)).length() - r
+}
+
+/// The zero surface of `field` over the box `lo`–`hi`, contoured at `voxel`.
+fn contour(field: impl Fn(Vec3) -> f32, lo: Vec3, hi: Vec3, voxel: f32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    let dims = ((hi - lo) / voxel).ceil().as_uvec3().to_array().map(|d| d as usize + 1);
+    let mut values = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+    for z in 0..dims[2] {
+        for y in 0..dims[1] {
+            for x in 0..dims[0] {
+                let v = field(lo + Vec3::new(x as f32, y as f32, z as f32) * voxel);
+                values.push(if v == 0.0 { 1e-6 } else { v });
+            }
+        }
+    }
+    vena_mesh::contour::marching_tetrahedra(&values, dims, lo, voxel)
+}
+
+/// A closed tube of radius `r` with round ends (domes: tips of the skeleton), its axis from the
+/// origin along +z for `length` between the domes' centres.
+pub fn capsule_tube(r: f32, length: f32, voxel: f32) -> Mesh {
+    let (a, b) = (Vec3::ZERO, Vec3::new(0.0, 0.0, length));
+    let pad = Vec3::splat(r + 3.0 * voxel);
+    let (positions, triangles) = contour(|p| capsule(p, a, b, r), a - pad, b + pad, voxel);
+    mesh(positions, triangles)
+}
+
+/// Where a Y's three ends are and which way each points out: the trunk along -y, the daughters
+/// `angle` degrees either side of +y.
+fn y_layout(angle: f32, length: f32) -> ([Vec3; 3], [Vec3; 3]) {
+    let a = angle.to_radians();
+    let d1 = Vec3::new(a.sin(), a.cos(), 0.0);
+    let d2 = Vec3::new(-a.sin(), a.cos(), 0.0);
+    ([Vec3::new(0.0, -length, 0.0), d1 * length, d2 * length], [Vec3::NEG_Y, d1, d2])
+}
+
+/// The box a Y of trunk radius `r0` and branches `length` long is contoured in.
+fn y_box(r0: f32, length: f32, voxel: f32) -> (Vec3, Vec3) {
+    let pad = Vec3::splat(r0 + 3.0 * voxel);
+    (Vec3::new(-length, -length, -r0) - pad, Vec3::new(length, length, r0) + pad)
+}
+
+/// The Y of [`y_bifurcation`] closed with domes: every end a tip of the skeleton.
+pub fn closed_y(r0: f32, r1: f32, r2: f32, angle: f32, length: f32, voxel: f32) -> Y {
+    let ([trunk_end, e1, e2], [_, d1, d2]) = y_layout(angle, length);
+    let field = |p: Vec3| {
+        capsule(p, trunk_end, Vec3::ZERO, r0).min(capsule(p, Vec3::ZERO, e1, r1)).min(capsule(p, Vec3::ZERO, e2, r2))
+    };
+    let (lo, hi) = y_box(r0, length, voxel);
+    let (positions, triangles) = contour(field, lo, hi, voxel);
+    Y {
+        mesh: mesh(positions, triangles),
+        ends: [trunk_end, e1, e2],
+        directions: [Vec3::NEG_Y, d1, d2],
+        radii: [r0, r1, r2],
+    }
+}
+
 /// A Y: a trunk of radius `r0` along -y ending at the origin, and two daughters of radii `r1`, `r2`
 /// leaving it at `angle` degrees either side of +y, each `length` long, joined by a sphere of
 /// radius `r0` at the origin. Contoured at `voxel`, then opened at the three flat ends.
@@ -80,11 +142,7 @@ pub struct Y {
 }
 
 pub fn y_bifurcation(r0: f32, r1: f32, r2: f32, angle: f32, length: f32, voxel: f32) -> Y {
-    let a = angle.to_radians();
-    let trunk_end = Vec3::new(0.0, -length, 0.0);
-    let d1 = Vec3::new(a.sin(), a.cos(), 0.0);
-    let d2 = Vec3::new(-a.sin(), a.cos(), 0.0);
-    let (e1, e2) = (d1 * length, d2 * length);
+    let ([trunk_end, e1, e2], [_, d1, d2]) = y_layout(angle, length);
     let field =
         |p: Vec3| {
             cylinder(p, trunk_end, Vec3::ZERO, r0)
@@ -92,19 +150,8 @@ pub fn y_bifurcation(r0: f32, r1: f32, r2: f32, angle: f32, length: f32, voxel: 
                 .min(cylinder(p, Vec3::ZERO, e1, r1))
                 .min(cylinder(p, Vec3::ZERO, e2, r2))
         };
-    let lo = Vec3::new(-length, -length, -r0) - Vec3::splat(r0 + 3.0 * voxel);
-    let hi = Vec3::new(length, length, r0) + Vec3::splat(r0 + 3.0 * voxel);
-    let dims = ((hi - lo) / voxel).ceil().as_uvec3().to_array().map(|d| d as usize + 1);
-    let mut values = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
-    for z in 0..dims[2] {
-        for y in 0..dims[1] {
-            for x in 0..dims[0] {
-                let v = field(lo + Vec3::new(x as f32, y as f32, z as f32) * voxel);
-                values.push(if v == 0.0 { 1e-6 } else { v });
-            }
-        }
-    }
-    let (positions, triangles) = vena_mesh::contour::marching_tetrahedra(&values, dims, lo, voxel);
+    let (lo, hi) = y_box(r0, length, voxel);
+    let (positions, triangles) = contour(field, lo, hi, voxel);
     // Open the three flat ends: drop the triangles lying in their planes.
     let planes = [(trunk_end, Vec3::NEG_Y), (e1, d1), (e2, d2)];
     let triangles: Vec<[u32; 3]> = triangles
