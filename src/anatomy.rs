@@ -57,10 +57,18 @@ pub fn centreline(args: &CentrelineArgs) -> Result<()> {
     if let Some(out) = &args.output {
         write_vtp(out, &vena_anatomy::centreline_polydata(&c))?;
     }
+    let units = loaded.units;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&c)?);
+        /// The centrelines with what their lengths are in ("mm", or null when the file does not say).
+        #[derive(serde::Serialize)]
+        struct WithUnits<'a> {
+            units: Option<&'static str>,
+            #[serde(flatten)]
+            centrelines: &'a Centrelines,
+        }
+        println!("{}", serde_json::to_string_pretty(&WithUnits { units: units.name(), centrelines: &c })?);
     } else {
-        print_summary(&c);
+        print_summary(&c, units);
     }
     eprintln!(
         "centrelines of {} in {:.3} s ({} triangles, {:.4} voxel){}",
@@ -80,13 +88,19 @@ fn node(n: Node) -> String {
     }
 }
 
-fn print_summary(c: &Centrelines) {
+fn print_summary(c: &Centrelines, units: vena_mesh::units::Units) {
+    let mm = units.length();
     println!(
-        "{} ends (source: end {}), {} branches, {} bifurcations",
+        "{} ends (source: end {}), {} branches, {} bifurcations; lengths in {mm}{}",
         c.ends.len(),
         c.source,
         c.branches.len(),
-        c.bifurcations.len()
+        c.bifurcations.len(),
+        if units.unknown_note().is_some() {
+            " (the file does not say; --units mm if they are millimetres)"
+        } else {
+            ""
+        }
     );
     // A coordinate a millionth of the tree's extent from zero is zero: what float rounding
     // leaves of it would print as 1.904e-6.
@@ -95,7 +109,7 @@ fn print_summary(c: &Centrelines) {
     for (i, e) in c.ends.iter().enumerate() {
         let [x, y, z] = e.position;
         println!(
-            "  end {i}: {:?} at ({}, {}, {}), radius {}",
+            "  end {i}: {:?} at ({}, {}, {}), radius {} {mm}",
             e.kind,
             coordinate(x),
             coordinate(y),
@@ -105,12 +119,12 @@ fn print_summary(c: &Centrelines) {
     }
     for (i, b) in c.branches.iter().enumerate() {
         println!(
-            "  branch {i}: {} -> {}, length {}, tortuosity {:.3}, {}",
+            "  branch {i}: {} -> {}, length {} {mm}, tortuosity {:.3}, {}",
             node(b.start),
             node(b.stop),
             g(b.length),
             b.tortuosity,
-            radii(b)
+            radii(b, mm)
         );
     }
     for (i, f) in c.bifurcations.iter().enumerate() {
@@ -118,7 +132,7 @@ fn print_summary(c: &Centrelines) {
         let angles: Vec<String> =
             f.between_daughters.iter().map(|a| format!("{}-{} {:.1}°", a.a, a.b, a.degrees)).collect();
         println!(
-            "  bifurcation {i}: at ({}, {}, {}), radius {}, daughters {:?}, angles {}",
+            "  bifurcation {i}: at ({}, {}, {}), radius {} {mm}, daughters {:?}, angles {}",
             g(x),
             g(y),
             g(z),
@@ -131,16 +145,18 @@ fn print_summary(c: &Centrelines) {
 
 /// A branch's radii over the part where they mean something, with where the least and greatest
 /// are (distances along the branch from its start).
-fn radii(b: &vena_anatomy::Branch) -> String {
+fn radii(b: &vena_anatomy::Branch, mm: &str) -> String {
     let Some(over) = b.over else {
         return "radii: none (too short between the zones of its ends)".to_owned();
     };
     let range = |r: Option<vena_anatomy::Range>| match r {
-        Some(r) => format!("{} (min {} at {}, max {} at {})", g(r.mean), g(r.min), g(r.min_at), g(r.max), g(r.max_at)),
+        Some(r) => {
+            format!("{} {mm} (min {} at {}, max {} at {})", g(r.mean), g(r.min), g(r.min_at), g(r.max), g(r.max_at))
+        }
         None => "none".to_owned(),
     };
     format!(
-        "inscribed radius {}, equivalent radius {}, over {}-{}",
+        "inscribed radius {}, equivalent radius {}, over {}-{} {mm} along it",
         range(b.inscribed_radius),
         range(b.equivalent_radius),
         g(over.from),
@@ -233,6 +249,7 @@ pub struct Colouring {
 pub fn colour_by(
     input: &Path,
     mesh: &Mesh,
+    units: vena_mesh::units::Units,
     source: &vena_anatomy::field::ColourSource,
     map: Option<vena_render::ColourMap>,
     range: Option<[f32; 2]>,
@@ -249,12 +266,12 @@ pub fn colour_by(
     let (map, range) = (automatic.map, range.unwrap_or(automatic.range));
     let text = format!(
         "coloured by {} ({}, {:.4} to {:.4}; values {:.4} to {:.4})",
-        source.label(),
+        source.title(units),
         map.name(),
         range[0],
         range[1],
         full[0],
         full[1]
     );
-    Ok((vena_render::ColourBy { map, range }, Colouring { values, text, title: source.label(), full }))
+    Ok((vena_render::ColourBy { map, range }, Colouring { values, text, title: source.title(units), full }))
 }

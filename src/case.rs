@@ -194,6 +194,7 @@ fn snap(lib: &Library, id: i64, at: [f32; 3]) -> Result<[f64; 3]> {
         grey: false,
         smooth: vena_volume::surface::DEFAULT_SMOOTHING,
         decimate: None,
+        units: None,
     };
     let loaded = crate::load::load(&path, &load)?;
     crate::measure::near_model(&format!("case {id}: --at"), at, &loaded.mesh.bounds())?;

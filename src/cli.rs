@@ -355,6 +355,14 @@ pub struct LoadArgs {
     /// A volume: keep about this fraction of each surface's triangles (0 to 1).
     #[arg(long, value_name = "R", value_parser = parse_fraction)]
     pub decimate: Option<f32>,
+    /// What the model's lengths are in, when its file does not say (STL, OBJ, PLY and VTK files
+    /// never do): `mm`, or `unknown` (numbers then say "model units"). A volume's are mm.
+    #[arg(long, value_name = "UNIT", value_parser = parse_units)]
+    pub units: Option<vena_mesh::units::Units>,
+}
+
+fn parse_units(s: &str) -> Result<vena_mesh::units::Units, String> {
+    vena_mesh::units::Units::parse(s).ok_or_else(|| format!("'{s}' is not a unit this knows: mm or unknown"))
 }
 
 /// A level within single precision, where volumes keep their values: NaN, inf or 1e40 (which

@@ -17,6 +17,11 @@ pub struct Report {
     pub file: String,
     pub format: String,
     pub file_size: u64,
+    /// What its lengths are in: "mm", or null when the file does not say (then every length,
+    /// area and volume here is in the model's own units).
+    pub units: Option<&'static str>,
+    #[serde(skip)]
+    pub unit: vena_mesh::units::Units,
     pub vertices: usize,
     pub triangles: usize,
     pub groups: Vec<GroupReport>,
@@ -83,6 +88,8 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         file: path.display().to_string(),
         format: loaded.origin.describe().to_owned(),
         file_size: loaded.file_size,
+        units: loaded.units.name(),
+        unit: loaded.units,
         vertices: stats.vertices,
         triangles: stats.triangles,
         groups: mesh.groups.iter().map(|g| GroupReport { name: g.name.clone(), triangles: g.len() }).collect(),
@@ -216,15 +223,27 @@ fn print_text(r: &Report) {
     let size = [0, 1, 2].map(|k| r.bounds_max[k] - r.bounds_min[k]);
     // Decimals from the model's size: a model in metres keeps its digits.
     let d = vena_mesh::stats::decimals(f64::from(r.radius), 5, 4, 20);
-    println!("  bounds       min {}  max {}", vec3(r.bounds_min, d), vec3(r.bounds_max, d));
-    println!("  size         {}  (bounding sphere radius {:.d$})", vec3(size, d), r.radius);
+    let u = r.unit;
+    match u.unknown_note() {
+        None => println!("  units        {}", u.length()),
+        Some(_) => println!("  units        model units: the file does not say (--units mm if they are millimetres)"),
+    }
+    let mm = u.length();
+    println!("  bounds       min {}  max {} {mm}", vec3(r.bounds_min, d), vec3(r.bounds_max, d));
+    println!("  size         {} {mm}  (bounding sphere radius {:.d$} {mm})", vec3(size, d), r.radius);
     println!(
-        "  stereo       framed at distance {:.d$} (square 30° view): default convergence there, eye separation {:.d$}",
+        "  stereo       framed at distance {:.d$} {mm} (square 30° view): default convergence there, eye separation {:.d$} {mm}",
         r.framing_distance, r.default_eye_separation
     );
-    println!("  area         {:.*}", vena_mesh::stats::decimals(r.area, 5, 6, 20), r.area);
+    println!("  area         {:.*} {}", vena_mesh::stats::decimals(r.area, 5, 6, 20), r.area, u.area());
     match r.volume {
-        Some(v) => println!("  volume       {v:.*} (closed components)", vena_mesh::stats::decimals(v, 5, 6, 20)),
+        Some(v) => {
+            println!(
+                "  volume       {v:.*} {} (closed components)",
+                vena_mesh::stats::decimals(v, 5, 6, 20),
+                u.volume()
+            )
+        }
         None => println!("  volume       none (no closed component)"),
     }
     if r.triangles_flipped > 0 {

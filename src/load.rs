@@ -52,7 +52,11 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
     };
     let loaded = vena_open::open(path, &vena_open::OpenOptions { mesh, volume });
     bar.finish_and_clear();
-    Ok(loaded?)
+    let mut loaded = loaded?;
+    if let Some(units) = args.units {
+        loaded.units = units;
+    }
+    Ok(loaded)
 }
 
 /// A progress bar on stderr that appears only once the work has taken over a second, and the

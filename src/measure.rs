@@ -107,6 +107,7 @@ pub fn pick(args: &PickArgs) -> Result<()> {
 pub fn measure(args: &MeasureArgs) -> Result<()> {
     let loaded = load(&args.file, &args.load)?;
     let mesh = &loaded.mesh;
+    let (mm, mm2, units) = (loaded.units.length(), loaded.units.area(), loaded.units.name());
     let name = args.file.display();
     let picker = Picker::new(&mesh.positions, &mesh.triangles).with_context(|| format!("{name}"))?;
     let bounds = mesh.bounds();
@@ -138,6 +139,7 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
             println!(
                 "{}",
                 serde_json::to_string_pretty(&json!({
+                    "units": units,
                     "point": v(point.point), "snapped_by": moved, "plane": how, "normal": v(s.normal), "centre": v(s.centre),
                     "diameter": s.diameter, "min_diameter": s.min_diameter, "max_diameter": s.max_diameter,
                     "area": s.area, "perimeter": s.perimeter,
@@ -145,8 +147,12 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
             );
         } else {
             println!(
-                "diameter {:.4} (circle of the same area; narrowest {:.4}, widest {:.4}), area {:.4}, perimeter {:.4}; section {how}",
-                s.diameter, s.min_diameter, s.max_diameter, s.area, s.perimeter
+                "diameter {} {mm} (circle of the same area; narrowest {} {mm}, widest {} {mm}), area {} {mm2}, perimeter {} {mm}; section {how}",
+                significant(f64::from(s.diameter)),
+                significant(f64::from(s.min_diameter)),
+                significant(f64::from(s.max_diameter)),
+                significant(f64::from(s.area)),
+                significant(f64::from(s.perimeter))
             );
         }
         return Ok(());
@@ -180,14 +186,18 @@ pub fn measure(args: &MeasureArgs) -> Result<()> {
         println!(
             "{}",
             serde_json::to_string_pretty(&json!({
+                "units": units,
                 "from": v(a.point), "to": v(b.point), "snapped_by": [moved_a, moved_b],
                 "straight": straight, "along_surface": path.length, "path_points": path.points.len(),
             }))?
         );
     } else {
         println!(
-            "straight {straight:.4}, along the surface {:.4} (points moved onto the surface by {moved_a:.4} and {moved_b:.4})",
-            path.length
+            "straight {} {mm}, along the surface {} {mm} (points moved onto the surface by {} and {} {mm})",
+            significant(f64::from(straight)),
+            significant(f64::from(path.length)),
+            significant(moved_a),
+            significant(moved_b)
         );
     }
     Ok(())

@@ -236,7 +236,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if let Some(spec) = args.colour_by.as_ref().filter(|s| !is_group_colouring(s, mesh)) {
         let source = vena_anatomy::field::ColourSource::parse(spec, mesh)
             .map_err(|e| anyhow::anyhow!("{}: {e}, or group (each group in its own colour)", path.display()))?;
-        let (colour_by, summary) = crate::anatomy::colour_by(&path, mesh, &source, args.colour_map, args.range)?;
+        let (colour_by, summary) =
+            crate::anatomy::colour_by(&path, mesh, loaded.units, &source, args.colour_map, args.range)?;
         gpu_mesh.set_scalars(&ctx, &summary.values)?;
         options.colour_by = Some(colour_by);
         println!("{}", summary.text);

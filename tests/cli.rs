@@ -404,6 +404,50 @@ fn sample_branch_radii_leave_out_tips_and_bifurcations() {
     assert!(text.contains("over ") && text.contains(" at ") && text.contains("radii: none (too short"), "{text}");
 }
 
+/// Issue 34, item 3: every number says its unit: mm for the sample (made in millimetres) and a
+/// volume's surfaces, "model units" (null in JSON) for a mesh file, which never says, unless
+/// `--units mm` says so.
+#[test]
+fn numbers_carry_their_units() {
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let text = |args: &[&str]| {
+        let out = vena(args);
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let json = |args: &[&str]| serde_json::from_str::<serde_json::Value>(&text(args)).unwrap();
+    // vena info: the unit once, then on each length, area and volume.
+    let info = text(&["info", s(&vtp)]);
+    assert!(info.contains("units        model units: the file does not say"), "{info}");
+    assert!(info.contains("model units²") && info.contains(") model units"), "{info}");
+    assert_eq!(json(&["info", "--json", s(&vtp)])[0]["units"], serde_json::Value::Null);
+    assert_eq!(json(&["info", "--json", "--units", "mm", s(&vtp)])[0]["units"], "mm");
+    let sample = text(&["info", "sample"]);
+    assert!(sample.contains("units        mm") && sample.contains(" mm²") && sample.contains(" mm³"), "{sample}");
+    let bad = vena(&["info", "--units", "inch", s(&vtp)]);
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("mm or unknown"));
+    // vena measure.
+    let (from, to) = ("37.5,28.7,29.8", "31.5,31.7,41.0");
+    let m = text(&["measure", s(&vtp), "--from", from, "--to", to]);
+    assert!(m.contains("straight ") && m.matches(" model units").count() >= 3, "{m}");
+    let m = text(&["measure", s(&vtp), "--units", "mm", "--from", from, "--to", to]);
+    assert!(m.contains(" mm, along the surface ") && !m.contains("model units"), "{m}");
+    assert_eq!(json(&["measure", s(&vtp), "--from", from, "--to", to, "--json"])["units"], serde_json::Value::Null);
+    // vena centerline.
+    assert_eq!(json(&["centerline", "sample", "--json"])["units"], "mm");
+    let c = text(&["centerline", s(&vtp)]);
+    assert!(c.contains("lengths in model units (the file does not say") && c.contains(" model units (min "), "{c}");
+    // The legend's title (vena render prints it too).
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("c.png");
+    for (file, unit) in [("sample", "mean curvature (1/mm)"), (s(&vtp), "mean curvature (1/model unit)")] {
+        let out = text(&["render", file, "-o", s(&png), "--size", "160x120", "--colour-by", "curvature-mean"]);
+        assert!(out.contains(&format!("coloured by {unit}")), "{out}");
+    }
+    let out = text(&["render", "sample", "-o", s(&png), "--size", "160x120", "--colour-by", "curvature-gaussian"]);
+    assert!(out.contains("coloured by Gaussian curvature (1/mm²)"), "{out}");
+}
+
 #[test]
 fn branches_split_the_surface_into_groups() {
     let obj = corpus("vascular/aneurisk_C0015_ica_vampy.obj");
@@ -455,7 +499,7 @@ fn render_colours_by_the_vessel_radius() {
     let out = vena(&["render", s(&vtp), "-o", s(&png), "--size", "400x300", "--color-by", "radius"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let said = String::from_utf8_lossy(&out.stdout);
-    assert!(said.contains("coloured by radius (distance to the centreline) (viridis"), "{said}");
+    assert!(said.contains("coloured by radius (distance to the centreline) (model units) (viridis"), "{said}");
     let plain = dir.path().join("plain.png");
     assert!(vena(&["render", s(&vtp), "-o", s(&plain), "--size", "400x300"]).status.success());
     let (a, b) = (image::open(&png).unwrap().to_rgb8(), image::open(&plain).unwrap().to_rgb8());

@@ -164,6 +164,25 @@ impl ColourSource {
         matches!(self, ColourSource::Computed(f) if f.needs_centrelines())
     }
 
+    /// The unit of its values for a model in `units` (curvature in 1/mm, Gaussian curvature in
+    /// 1/mm², radius in mm, or "model units"); `None` for branches and the file's own arrays.
+    pub fn unit(&self, units: vena_mesh::units::Units) -> Option<&'static str> {
+        match self {
+            ColourSource::Computed(SurfaceField::MeanCurvature) => Some(units.per_length()),
+            ColourSource::Computed(SurfaceField::GaussianCurvature) => Some(units.per_area()),
+            ColourSource::Computed(SurfaceField::Radius) => Some(units.length()),
+            ColourSource::Computed(SurfaceField::Branch) | ColourSource::File { .. } => None,
+        }
+    }
+
+    /// What a legend calls it: its label and its unit, if it has one.
+    pub fn title(&self, units: vena_mesh::units::Units) -> String {
+        match self.unit(units) {
+            Some(unit) => format!("{} ({unit})", self.label()),
+            None => self.label(),
+        }
+    }
+
     /// The values at each vertex, and whether they are labels: branches, and integer arrays of
     /// at most 16 distinct values.
     /// `known`: centrelines of this mesh already computed.

@@ -46,6 +46,8 @@ pub struct Anatomy {
     /// Mark the ends and bifurcations.
     pub marks: bool,
     pub list_open: bool,
+    /// What the model's lengths are in, for the readout and the list.
+    units: vena_mesh::units::Units,
 }
 
 impl Anatomy {
@@ -54,6 +56,7 @@ impl Anatomy {
         self.cancel();
         let mesh = model.mesh.clone();
         let shape = model.shape;
+        self.units = model.units;
         self.show = true;
         self.job = Some((
             shape,
@@ -249,11 +252,12 @@ impl Anatomy {
         }
         if let Some((_, b, k, s)) = nearest {
             let branch = &c.branches[b];
+            let mm = self.units.length();
             let text = format!(
-                "branch {b}\ninscribed radius {:.3}\nequivalent radius {}\n{:.2} from the source",
+                "branch {b}\ninscribed radius {:.3} {mm}\nequivalent radius {}\n{:.2} {mm} from the source",
                 branch.inscribed[k],
                 if branch.equivalent[k].is_finite() {
-                    format!("{:.3}", branch.equivalent[k])
+                    format!("{:.3} {mm}", branch.equivalent[k])
                 } else {
                     "(section not closed)".to_owned()
                 },
@@ -274,11 +278,15 @@ impl Anatomy {
         let Some(result) = &self.result else { return };
         let c = result.centrelines.clone();
         ui.label(format!(
-            "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in the model's units.",
+            "{} ends (source: end {}), {} branches, {} bifurcations. Lengths and radii in {}.",
             c.ends.len(),
             c.source,
             c.branches.len(),
-            c.bifurcations.len()
+            c.bifurcations.len(),
+            match self.units.unknown_note() {
+                None => self.units.length(),
+                Some(_) => "model units (the file does not say what they are)",
+            }
         ));
         egui::ScrollArea::vertical().max_height(420.0).show(ui, |ui| {
             egui::Grid::new("branches").striped(true).show(ui, |ui| {
@@ -339,8 +347,9 @@ impl Anatomy {
                 let turns: Vec<String> =
                     f.from_parent.iter().map(|a| format!("{}: {:.1}°", a.branch, a.degrees)).collect();
                 ui.label(format!(
-                    "B{i}: radius {:.3}; between daughters {}; turn from the parent {}",
+                    "B{i}: radius {:.3} {}; between daughters {}; turn from the parent {}",
                     f.radius,
+                    self.units.length(),
                     angles.join(", "),
                     if turns.is_empty() { "–".to_owned() } else { turns.join(", ") }
                 ));

@@ -47,6 +47,8 @@ pub struct Annotations {
     /// Points clicked so far for the measurement being made.
     pub pending: Vec<Vec3>,
     geometry: Option<Geometry>,
+    /// What the model's lengths are in: the unit its distances and diameters are kept with.
+    units: vena_mesh::units::Units,
     geometry_job: Option<(u64, Job<Geometry>)>,
     measure_job: Option<Job<(Measurement, Vec<Vec3>)>>,
     undo: Vec<Snapshot>,
@@ -66,6 +68,7 @@ impl Annotations {
     /// Starts building the model's hierarchy when it has none yet.
     pub fn follow(&mut self, model: Option<&Model>, ctx: &egui::Context) {
         let Some(model) = model else { return };
+        self.units = model.units;
         let generation = model.generation;
         if self.geometry.as_ref().is_some_and(|g| g.generation == generation)
             || self.geometry_job.as_ref().is_some_and(|(g, _)| *g == generation)
@@ -289,7 +292,7 @@ impl Annotations {
                     MeasurementKind::Distance,
                     self.next_label("D"),
                     (points[1] - points[0]).length(),
-                    "mm",
+                    self.units.length(),
                     &points,
                 );
                 self.measurements.push(m);
@@ -305,7 +308,7 @@ impl Annotations {
             }
             Tool::SurfaceDistance | Tool::Diameter => {
                 let g = self.geometry.as_ref()?;
-                let (surface, picker, tool) = (g.surface.clone(), g.picker.clone(), self.tool);
+                let (surface, picker, tool, units) = (g.surface.clone(), g.picker.clone(), self.tool, self.units);
                 let label = self.next_label(if tool == Tool::Diameter { "Ø" } else { "S" });
                 let what = if tool == Tool::Diameter { "the diameter" } else { "the distance along the surface" };
                 self.measure_job = Some(Job::spawn(what, "Measuring", ctx.clone(), move |cancel, progress| {
@@ -321,16 +324,22 @@ impl Annotations {
                         let path =
                             vena_measure::surface_distance(&surface, at(points[0]), at(points[1]), &cancel, &progress)
                                 .map_err(fail)?;
-                        let m = measurement(MeasurementKind::SurfaceDistance, label, path.length, "mm", &points);
+                        let m =
+                            measurement(MeasurementKind::SurfaceDistance, label, path.length, units.length(), &points);
                         return Ok((m, path.points));
                     }
                     let p = at(points[0]);
                     let axis = centrelines.as_ref().and_then(|c| c.tangent_near(p.point)).map(|(tangent, _)| tangent);
                     let section = vena_measure::diameter_section(&surface, p, axis).map_err(fail)?;
-                    let mut m = measurement(MeasurementKind::Diameter, label, section.diameter, "mm", &points);
+                    let mut m =
+                        measurement(MeasurementKind::Diameter, label, section.diameter, units.length(), &points);
                     m.comment = format!(
-                        "narrowest {:.2}, widest {:.2} mm, area {:.2} mm²",
-                        section.min_diameter, section.max_diameter, section.area
+                        "narrowest {:.2}, widest {:.2} {}, area {:.2} {}",
+                        section.min_diameter,
+                        section.max_diameter,
+                        units.length(),
+                        section.area,
+                        units.area()
                     );
                     let mut ring = section.points;
                     ring.push(ring[0]);

@@ -115,8 +115,14 @@ impl VenaApp {
                     let fov = self.state.settings.fov_y_degrees.to_radians();
                     self.state.scene =
                         Some(Scene::new(&model.bounds, fov, self.aspect(), self.state.settings.orthographic));
+                    // Once, as it opens: its numbers say "model units" from now on.
+                    let unknown = model.units.unknown_note().zip(model.path.as_deref());
+                    let note = unknown.map(|(note, p)| format!("{}: {note}.", crate::model::display_name(p)));
                     if let Some(p) = model.path.clone() {
                         self.state.settings.remember(&p);
+                    }
+                    if let Some(note) = note {
+                        self.state.notify(note);
                     }
                     self.case_arrived();
                 }

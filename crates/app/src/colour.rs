@@ -161,7 +161,8 @@ impl Colouring {
     }
 
     /// The legend, at the top left of `rect` (clear of the pads and the notices).
-    pub fn legend(&self, painter: &egui::Painter, rect: egui::Rect, generation: u64) {
+    /// `units`: the model's, which the field's unit is in.
+    pub fn legend(&self, painter: &egui::Painter, rect: egui::Rect, generation: u64, units: vena_mesh::units::Units) {
         let Some(a) =
             self.applied.as_ref().filter(|a| a.generation == generation && Some(&a.field) == self.field.as_ref())
         else {
@@ -169,12 +170,15 @@ impl Colouring {
         };
         let font = egui::FontId::proportional(12.0);
         let white = egui::Color32::WHITE;
-        let (w, h) = (220.0, 14.0);
+        let (w, h) = (220.0f32, 14.0);
         let origin = rect.left_top() + egui::vec2(20.0, 34.0);
-        let frame = egui::Rect::from_min_size(origin - egui::vec2(8.0, 22.0), egui::vec2(w + 16.0, 72.0));
+        let said = vena_render::legend::Legend::of(&a.field.title(units), a.colour_by, a.full);
+        let title = painter.layout_no_wrap(said.title.clone(), font.clone(), white);
+        // As wide as the bar, or the title with its unit.
+        let inner = w.max(title.size().x);
+        let frame = egui::Rect::from_min_size(origin - egui::vec2(8.0, 22.0), egui::vec2(inner + 16.0, 72.0));
         painter.rect_filled(frame, 4.0, egui::Color32::from_black_alpha(170));
-        let said = vena_render::legend::Legend::of(&a.field.label(), a.colour_by, a.full);
-        painter.text(origin - egui::vec2(0.0, 4.0), egui::Align2::LEFT_BOTTOM, &said.title, font.clone(), white);
+        painter.galley(origin - egui::vec2(0.0, 4.0 + title.size().y), title, white);
         let below = origin + egui::vec2(0.0, h + 3.0);
         match &said.bar {
             vena_render::legend::Bar::Key(entries) => {

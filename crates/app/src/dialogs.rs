@@ -31,8 +31,10 @@ impl VenaApp {
         }
         self.state.notices.retain(|(_, t)| t.elapsed().as_secs() < NOTICE_SECONDS);
         if !self.state.notices.is_empty() {
-            let area =
-                egui::Area::new(egui::Id::unique("notices")).anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 30.0));
+            // Clicks go through to what they cover (a docked panel's buttons): they only inform.
+            let area = egui::Area::new(egui::Id::unique("notices"))
+                .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 30.0))
+                .interactable(false);
             area.show(ctx, |ui| {
                 for (n, _) in &self.state.notices {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {

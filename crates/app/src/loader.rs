@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Instant;
+use vena_mesh::units::Units;
 
 use vena_mesh::{ErrorKind, LoadOptions, Mesh, Topology};
 use vena_render::{GpuContext, GpuMesh};
@@ -238,17 +239,18 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         options.cancel = cancel;
         let report = progress.clone();
         options.progress = report;
-        let (path, mesh, closed, oriented, wound) = match path {
-            None => (None, vena_mesh::samples::neck_veins(), true, true, None),
+        let (path, units, mesh, closed, oriented, wound) = match path {
+            // The sample is made in millimetres.
+            None => (None, Units::Millimetres, vena_mesh::samples::neck_veins(), true, true, None),
             Some(p) => {
                 let open = vena_open::OpenOptions { mesh: options, volume: Default::default() };
                 let loaded = vena_open::open(&p, &open)?;
                 let closed = loaded.closed_outward();
-                (Some(p), loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
+                (Some(p), loaded.units, loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
             }
         };
         progress.report("Preparing the picture", 0.97);
-        let mut model = finish(path, mesh, gpu.as_ref(), closed, 0)?;
+        let mut model = finish(path, units, mesh, gpu.as_ref(), closed, 0)?;
         model.oriented = oriented;
         model.unchecked = wound;
         Ok(model)
@@ -267,7 +269,7 @@ pub enum Oriented {
 /// topology and flips what must flip, exactly as loading with [`vena_mesh::Orientation::Checked`] would have.
 pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) -> Job<Oriented> {
     let mesh = model.mesh.clone();
-    let (path, shape, unchecked) = (model.path.clone(), model.shape, model.unchecked);
+    let (path, units, shape, unchecked) = (model.path.clone(), model.units, model.shape, model.unchecked);
     Job::spawn("the faces' orientation", "Checking", repaint, move |cancel, progress| {
         let mut topology = Topology::build(mesh.positions.len(), &mesh.triangles);
         if cancel.is_cancelled() {
@@ -282,7 +284,7 @@ pub fn orient(model: &Model, gpu: Option<GpuContext>, repaint: egui::Context) ->
             return Err(JobError::Cancelled);
         }
         progress.report("Preparing the picture", 0.8);
-        let mut model = finish(path, oriented, gpu.as_ref(), closed, 0)?;
+        let mut model = finish(path, units, oriented, gpu.as_ref(), closed, 0)?;
         model.oriented = true;
         model.shape = shape;
         Ok(Oriented::Changed(Box::new(model)))
@@ -298,14 +300,14 @@ pub fn subdivide(
     repaint: egui::Context,
 ) -> LoadJob {
     let mesh = base.mesh.clone();
-    let (path, closed, grouping) = (base.path.clone(), base.closed, base.grouping);
+    let (path, units, closed, grouping) = (base.path.clone(), base.units, base.closed, base.grouping);
     Job::spawn(format!("level {level}"), "Subdividing", repaint, move |cancel, progress| {
         let report = progress.clone();
         let options =
             vena_mesh::subdivide::SubdivideOptions { levels: 1, cancel, progress: report.part(0.0, 0.9), ..options };
         let next = vena_mesh::subdivide::subdivide(&mesh, &options)?;
         progress.report("Preparing the picture", 0.9);
-        let mut model = finish(path, next, gpu.as_ref(), closed, level)?;
+        let mut model = finish(path, units, next, gpu.as_ref(), closed, level)?;
         // Its triangles inherit their groups from the level they were made from.
         model.grouping = grouping;
         Ok(model)
@@ -322,8 +324,8 @@ pub fn regroup(
     repaint: egui::Context,
 ) -> LoadJob {
     let mesh = model.mesh.clone();
-    let (path, closed, oriented, level, shape) =
-        (model.path.clone(), model.closed, model.oriented, model.level, model.shape);
+    let (path, units, closed, oriented, level, shape) =
+        (model.path.clone(), model.units, model.closed, model.oriented, model.level, model.shape);
     let file_order = model.file_order.clone();
     Job::spawn("the groups", "Grouping", repaint, move |cancel, progress| {
         use vena_mesh::regroup;
@@ -359,7 +361,7 @@ pub fn regroup(
             return Err(JobError::Cancelled);
         }
         progress.report("Preparing the picture", 0.8);
-        let mut model = finish(path, mesh, gpu.as_ref(), closed, level)?;
+        let mut model = finish(path, units, mesh, gpu.as_ref(), closed, level)?;
         model.oriented = oriented;
         model.shape = shape;
         model.grouping = to;
@@ -411,6 +413,7 @@ pub fn upload(
 /// ([`upload`]) brings the full model while the stand-in is drawn.
 fn finish(
     path: Option<PathBuf>,
+    units: Units,
     mesh: Mesh,
     gpu: Option<&GpuContext>,
     closed: bool,
@@ -447,6 +450,7 @@ fn finish(
     let generation = next_generation();
     Ok(Model {
         path,
+        units,
         mesh: Arc::new(mesh),
         gpu: full,
         proxy,

@@ -262,7 +262,8 @@ impl VenaApp {
         if let Some(scene) = &self.state.scene {
             let rig = self.state.settings.stereo.stereo(&scene.camera, scene.radius, [0, 0]).rig;
             if let (Some(sep), Some(conv)) = (rig.eye_separation, rig.convergence) {
-                ui.weak(format!("Now: eyes {sep:.3} apart, converging at {conv:.3} (model units)"));
+                let mm = self.state.shown().map_or("model units", |m| m.units.length());
+                ui.weak(format!("Now: eyes {sep:.3} {mm} apart, converging at {conv:.3} {mm}"));
             }
         }
     }

@@ -57,6 +57,8 @@ impl Grouping {
 pub struct Model {
     /// `None` for the built-in sample.
     pub path: Option<PathBuf>,
+    /// What its lengths are in (a mesh file does not say; a volume's and the sample's are mm).
+    pub units: vena_mesh::units::Units,
     pub mesh: Arc<Mesh>,
     pub gpu: Option<GpuMesh>,
     /// A coarse stand-in drawn while the view moves, for models too large to move smoothly.

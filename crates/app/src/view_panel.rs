@@ -108,7 +108,7 @@ impl VenaApp {
                     self.features.annotations.paint(&painter, rect, scene);
                 }
                 if options.colour_by.is_some() {
-                    self.features.colouring.legend(&painter, rect, model.generation);
+                    self.features.colouring.legend(&painter, rect, model.generation, model.units);
                 } else {
                     self.features.groups.key(&painter, rect);
                 }

@@ -192,6 +192,16 @@ fn distances_angles_and_diameters_are_measured_by_clicks() {
     assert_eq!(h.state().features.annotations.measurements.len(), 4);
     let angle = m_value(&h, 3);
     assert!(angle > 0.0 && angle <= 180.0, "{angle}");
+    // Issue 34: a VTP file does not say its units: the lengths are kept (and go to the case
+    // library) in "model units", not passed off as millimetres; the angle in degrees.
+    let units: Vec<String> = h.state().features.annotations.measurements.iter().map(|m| m.unit.clone()).collect();
+    assert_eq!(units, ["model units", "model units", "model units", "deg"]);
+    assert!(h.state().features.annotations.measurements[2].comment.contains("model units²"));
+    assert!(
+        h.state().state.notices.iter().any(|(n, _)| n.contains("does not say what its lengths are in")),
+        "said once as it opened: {:?}",
+        h.state().state.notices
+    );
     // Esc drops points placed for a measurement not finished.
     h.key_press(Key::U);
     click(&mut h, a);

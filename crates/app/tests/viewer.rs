@@ -283,7 +283,10 @@ fn save_image_writes_the_view_at_full_resolution() {
     let saved = image::open(&out).unwrap().to_rgba8();
     let rect = view_rect(&h);
     assert_eq!((saved.width() as f32, saved.height() as f32), (rect.width().round(), rect.height().round()));
-    // The very picture on screen, where no HUD pad or notice covers it.
+    // The very picture on screen, where no HUD pad covers it (nor a notice: the saved one, and
+    // that the file does not say its units).
+    h.state_mut().state.notices.clear();
+    h.run_steps(2);
     let window = h.render().unwrap();
     let (x, y) = (rect.min.x as u32 + saved.width() / 5, rect.min.y as u32 + saved.height() / 8);
     let (w, hh) = (saved.width() * 3 / 5, saved.height() * 5 / 8);
@@ -797,7 +800,7 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     h.run_steps(2);
     assert!(h.state().features.anatomy.list_open);
     let _ =
-        h.get_by_label("3 ends (source: end 0), 3 branches, 1 bifurcations. Lengths and radii in the model's units.");
+        h.get_by_label("3 ends (source: end 0), 3 branches, 1 bifurcations. Lengths and radii in model units (the file does not say what they are).");
     // Issue 34: a click on a branch's least radius takes the camera there.
     let c = h.state().features.anatomy.result.as_ref().unwrap().centrelines.clone();
     let least = c.branches[1].inscribed_radius.unwrap();

@@ -20,6 +20,7 @@ pub mod subdivide;
 pub mod text;
 pub mod topology;
 pub mod triangulate;
+pub mod units;
 pub mod warning;
 pub mod work;
 

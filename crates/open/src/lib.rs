@@ -139,6 +139,8 @@ fn made(
     Loaded {
         mesh,
         origin: Origin::Made { what, closed },
+        // A volume's grid is placed in millimetres by its reader; the sample is made in them.
+        units: vena_mesh::units::Units::Millimetres,
         file_size,
         elapsed: start.elapsed(),
         orientation: Default::default(),

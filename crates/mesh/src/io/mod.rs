@@ -169,6 +169,8 @@ impl Origin {
 pub struct Loaded {
     pub mesh: Mesh,
     pub origin: Origin,
+    /// What its lengths are in: a mesh file's are unknown (none of the formats says).
+    pub units: crate::units::Units,
     pub file_size: u64,
     pub elapsed: Duration,
     pub orientation: crate::orient::OrientReport,
@@ -319,6 +321,7 @@ fn load_source(source: Source, path: &Path, options: &LoadOptions, start: Instan
     Ok(Loaded {
         mesh,
         origin: Origin::File(format),
+        units: crate::units::Units::Unknown,
         file_size: source.len() as u64,
         elapsed: start.elapsed(),
         orientation,
