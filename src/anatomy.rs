@@ -50,34 +50,48 @@ pub fn centreline(args: &CentrelineArgs) -> Result<()> {
     {
         bail!("{}: centrelines are written as .vtp", out.display());
     }
-    let loaded = load(&args.input, &args.load)?;
-    let start = Instant::now();
-    let c = compute(&args.input, &loaded.mesh, &args.ends)?;
-    let took = start.elapsed();
-    if let Some(out) = &args.output {
-        write_vtp(out, &vena_anatomy::centreline_polydata(&c))?;
+    if args.input.len() > 1 && (args.output.is_some() || args.json) {
+        bail!("-o and --json take one model; several go into one table with --csv FILE");
     }
-    let units = loaded.units;
-    if args.json {
-        /// The centrelines with what their lengths are in ("mm", or null when the file does not say).
-        #[derive(serde::Serialize)]
-        struct WithUnits<'a> {
-            units: Option<&'static str>,
-            #[serde(flatten)]
-            centrelines: &'a Centrelines,
+    let mut tables = crate::morphometry::Tables::default();
+    for input in &args.input {
+        let loaded = load(input, &args.load)?;
+        let start = Instant::now();
+        let c = compute(input, &loaded.mesh, &args.ends)?;
+        let took = start.elapsed();
+        if let Some(out) = &args.output {
+            write_vtp(out, &vena_anatomy::centreline_polydata(&c))?;
         }
-        println!("{}", serde_json::to_string_pretty(&WithUnits { units: units.name(), centrelines: &c })?);
-    } else {
-        print_summary(&c, units);
+        let units = loaded.units;
+        if args.json {
+            /// The centrelines with what their lengths are in ("mm", or null when the file does not say).
+            #[derive(serde::Serialize)]
+            struct WithUnits<'a> {
+                units: Option<&'static str>,
+                #[serde(flatten)]
+                centrelines: &'a Centrelines,
+            }
+            println!("{}", serde_json::to_string_pretty(&WithUnits { units: units.name(), centrelines: &c })?);
+        } else {
+            if args.input.len() > 1 {
+                println!("{}:", input.display());
+            }
+            print_summary(&c, units);
+        }
+        eprintln!(
+            "centrelines of {} in {:.3} s ({} triangles, {:.4} voxel){}",
+            input.display(),
+            took.as_secs_f64(),
+            loaded.mesh.triangle_count(),
+            c.voxel,
+            args.output.as_ref().map(|o| format!("; wrote {}", o.display())).unwrap_or_default()
+        );
+        tables.add(input, units, c);
     }
-    eprintln!(
-        "centrelines of {} in {:.3} s ({} triangles, {:.4} voxel){}",
-        args.input.display(),
-        took.as_secs_f64(),
-        loaded.mesh.triangle_count(),
-        c.voxel,
-        args.output.as_ref().map(|o| format!("; wrote {}", o.display())).unwrap_or_default()
-    );
+    if let Some(csv) = &args.csv {
+        let (branches, forks) = tables.write(csv)?;
+        eprintln!("wrote {} and {}", branches.display(), forks.display());
+    }
     Ok(())
 }
 
@@ -178,6 +192,12 @@ pub fn branches(args: &BranchesArgs) -> Result<()> {
     let loaded = load(&args.input, &args.load)?;
     let c = compute(&args.input, &loaded.mesh, &args.ends)?;
     let labels = c.triangle_branches(&loaded.mesh);
+    if let Some(csv) = &args.csv {
+        let mut tables = crate::morphometry::Tables::default();
+        tables.add(&args.input, loaded.units, c.clone());
+        let (branches, forks) = tables.write(csv)?;
+        eprintln!("wrote {} and {}", branches.display(), forks.display());
+    }
     if obj {
         let grouped = vena_anatomy::branch_groups(&loaded.mesh, &labels);
         vena_mesh::save(&grouped, &args.output, WriteFormat::Obj)

@@ -201,7 +201,13 @@ pub struct EndsArgs {
 
 #[derive(Debug, Args)]
 pub struct CentrelineArgs {
-    pub input: PathBuf,
+    /// The model, or several with --csv (one table for a study's batch).
+    #[arg(required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
+    /// Tables for statistics: one row per branch in FILE and one per bifurcation in FILE with
+    /// `-bifurcations` before its extension, each with the file and its units.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
     /// The centrelines as VTK XML PolyData (.vtp): one polyline per branch, point data
     /// MaximumInscribedSphereRadius, EquivalentRadius, Abscissas, BranchId; cell data BranchId.
     #[arg(short, long)]
@@ -221,6 +227,9 @@ pub struct BranchesArgs {
     /// Output file: .vtp (cell data BranchId) or .obj (one `g` per branch).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The branch and bifurcation tables too, as `vena centerline --csv` writes them.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub ends: EndsArgs,
     #[command(flatten)]

@@ -8,6 +8,7 @@ mod info;
 mod legend;
 mod load;
 mod measure;
+mod morphometry;
 mod render;
 
 use std::process::ExitCode;

@@ -448,6 +448,50 @@ fn numbers_carry_their_units() {
     assert!(out.contains("coloured by Gaussian curvature (1/mm²)"), "{out}");
 }
 
+/// Issue 28, item 3: the morphometry of a batch as two tables, one row per branch and one per
+/// bifurcation, each with the file and its units; numbers as the JSON gives them.
+#[test]
+fn centreline_tables_of_a_batch() {
+    let vtp = corpus("vascular/aneurisk_C0015_ica_vampy.vtp");
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("study.csv");
+    let out = vena(&["centerline", "sample", s(&vtp), "--csv", s(&csv)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let read = |p: &Path| {
+        let text = std::fs::read_to_string(p).unwrap();
+        text.lines().map(|l| l.split(',').map(str::to_owned).collect::<Vec<_>>()).collect::<Vec<_>>()
+    };
+    let rows = read(&csv);
+    let column = |name: &str| rows[0].iter().position(|c| c == name).unwrap_or_else(|| panic!("no column {name}"));
+    let json: serde_json::Value = serde_json::from_slice(&vena(&["centerline", "sample", "--json"]).stdout).unwrap();
+    let branches = json["branches"].as_array().unwrap();
+    let sample: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[column("file")] == "sample").collect();
+    let artery: Vec<&Vec<String>> = rows[1..].iter().filter(|r| r[column("file")] == s(&vtp)).collect();
+    assert_eq!((sample.len(), artery.len()), (branches.len(), 3), "a row per branch of each file");
+    assert!(
+        sample.iter().all(|r| r[column("units")] == "mm") && artery.iter().all(|r| r[column("units")] == "model units")
+    );
+    for (r, b) in sample.iter().zip(branches) {
+        let number = |name: &str| r[column(name)].parse::<f64>().ok();
+        assert!((number("length").unwrap() - b["length"].as_f64().unwrap()).abs() < 1e-4);
+        match b["inscribed_radius"]["min"].as_f64() {
+            Some(min) => assert!((number("inscribed_min").unwrap() - min).abs() < 1e-4),
+            // A branch too short for statistics has empty cells, not a number.
+            None => assert!(r[column("inscribed_min")].is_empty() && r[column("over_from")].is_empty()),
+        }
+    }
+    let forks = read(&dir.path().join("study-bifurcations.csv"));
+    assert_eq!(forks.len(), 1 + json["bifurcations"].as_array().unwrap().len() + 1, "a row per bifurcation");
+    // -o and --json are for one model; vena branches writes the same tables.
+    let two = vena(&["centerline", "sample", s(&vtp), "--json"]);
+    assert!(!two.status.success() && String::from_utf8_lossy(&two.stderr).contains("--csv"));
+    let split = dir.path().join("split.vtp");
+    let one = dir.path().join("one.csv");
+    let out = vena(&["branches", s(&vtp), "-o", s(&split), "--csv", s(&one)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(read(&one).len(), 4);
+}
+
 #[test]
 fn branches_split_the_surface_into_groups() {
     let obj = corpus("vascular/aneurisk_C0015_ica_vampy.obj");
