@@ -50,6 +50,10 @@ pub enum Command {
     /// Distances between two points (straight and along the surface), the angle at a point
     /// between two others (--third), or the vessel's diameter at a point (--at).
     Measure(MeasureArgs),
+    /// The distance from each vertex of one model to the other's surface and back (signed with
+    /// --signed), its statistics and the Hausdorff distance, after a rigid alignment with
+    /// --align icp; -o writes the first model with point data `Distance`.
+    Compare(CompareArgs),
     /// The case library: cases and their model files, notes, landmarks, Slicer markups; export,
     /// import and check.
     Case(CaseArgs),
@@ -99,6 +103,42 @@ pub struct MeasureArgs {
     pub json: bool,
     #[command(flatten)]
     pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The model measured from: the distance of each of its vertices.
+    pub a: PathBuf,
+    /// The model measured to: the closest point of its surface (not of its vertices).
+    pub b: PathBuf,
+    /// Write the first model (moved, with --align icp) with its distances as point data
+    /// `Distance`, VTK's name for it (a .vtp).
+    #[arg(short, long, value_name = "FILE.vtp")]
+    pub output: Option<PathBuf>,
+    /// Write the second model with its distances to the first likewise.
+    #[arg(long, value_name = "FILE.vtp")]
+    pub output_b: Option<PathBuf>,
+    /// Sign each distance by the other surface's outward side: negative inside it.
+    #[arg(long)]
+    pub signed: bool,
+    /// Put the first model onto the second before measuring: `icp`, a rigid alignment by
+    /// iterative closest points (reported as a 4×4 matrix), for models from two scans that are
+    /// not in one space.
+    #[arg(long, value_enum, default_value_t = Align::None)]
+    pub align: Align,
+    /// With --align icp, a uniform scale as well.
+    #[arg(long)]
+    pub scale: bool,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Align {
+    None,
+    Icp,
 }
 
 #[derive(Debug, Args)]

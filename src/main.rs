@@ -1,9 +1,10 @@
-//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centreline …` work
+//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centreline|compare …` work
 //! headless. Errors print their whole chain on one line and exit with status 2.
 
 mod anatomy;
 mod case;
 mod cli;
+mod compare;
 mod info;
 mod legend;
 mod load;
@@ -29,6 +30,7 @@ fn main() -> ExitCode {
         Some(Command::Branches(args)) => anatomy::branches(&args),
         Some(Command::Pick(args)) => measure::pick(&args),
         Some(Command::Measure(args)) => measure::measure(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Case(args)) => case::run(&args),
         None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };

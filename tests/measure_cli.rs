@@ -14,16 +14,20 @@ fn ok(out: &Output) -> String {
 
 /// A sphere of radius 10 around (1, 2, 3), as OBJ.
 fn sphere(dir: &Path) -> std::path::PathBuf {
+    sphere_of(dir, "sphere.obj", 10.0)
+}
+
+fn sphere_of(dir: &Path, name: &str, radius: f32) -> std::path::PathBuf {
     let m = vena_mesh::samples::icosphere(5);
     let mut text = String::new();
     for p in &m.positions {
-        let q = glam::Vec3::from(*p).normalize() * 10.0 + glam::Vec3::new(1.0, 2.0, 3.0);
+        let q = glam::Vec3::from(*p).normalize() * radius + glam::Vec3::new(1.0, 2.0, 3.0);
         text += &format!("v {} {} {}\n", q.x, q.y, q.z);
     }
     for t in &m.triangles {
         text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
     }
-    let path = dir.join("sphere.obj");
+    let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -183,4 +187,97 @@ fn case_text_is_printed_with_control_characters_escaped() {
     // JSON keeps the text exact for scripts.
     let json = json(&vena(&["case", "show", &id, "--json"], tmp.path()));
     assert_eq!(json["name"], hostile);
+}
+
+/// Two concentric spheres 1 apart: the inner one's vertices are 1 inside the outer one, the
+/// outer's 1 outside the inner, and -o writes the distances as VTK's `Distance` point data.
+#[test]
+fn compare_measures_to_the_other_surface_with_its_side() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (inner, outer) = (sphere_of(tmp.path(), "inner.obj", 10.0), sphere_of(tmp.path(), "outer.obj", 11.0));
+    let out = tmp.path().join("inner_with_distance.vtp");
+    let args = [
+        "compare",
+        inner.to_str().unwrap(),
+        outer.to_str().unwrap(),
+        "--signed",
+        "--json",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let said = json(&vena(&args, tmp.path()));
+    let (ab, ba) = (&said["a_to_b"], &said["b_to_a"]);
+    assert_eq!(ab["count"], 10242);
+    for (stats, side) in [(ab, -1.0), (ba, 1.0)] {
+        for key in ["mean", "area_weighted_mean", "rms", "median", "p95", "max"] {
+            let d = stats[key].as_f64().unwrap();
+            // The facets of a 10,242-vertex sphere of radius 11 sag by under 0.01 between vertices.
+            assert!((d - 1.0).abs() < 0.01, "{key}: {d}");
+        }
+        let signed = &stats["signed"];
+        assert!((signed["mean"].as_f64().unwrap() - side).abs() < 0.01, "{signed}");
+        let (inside, outside) = (signed["inside"].as_u64().unwrap(), signed["outside"].as_u64().unwrap());
+        assert_eq!(if side < 0.0 { (inside, outside) } else { (outside, inside) }, (10242, 0));
+    }
+    assert!((said["hausdorff"].as_f64().unwrap() - 1.0).abs() < 0.01);
+    assert!(said["alignment"].is_null() && said["units"].is_null());
+    let written = vena_mesh::load(&out).unwrap();
+    let d = written.point_data.iter().find(|a| a.name == "Distance").expect("a Distance array");
+    assert_eq!(d.values.len(), 10242);
+    assert!(d.values.iter().all(|&v| (v + 1.0).abs() < 0.01));
+    // Text names the direction and the unit it does not know.
+    let text = ok(&vena(&["compare", inner.to_str().unwrap(), outer.to_str().unwrap()], tmp.path()));
+    assert!(
+        text.contains("inner.obj → ") && text.contains("model units") && text.contains("Hausdorff distance 1.0"),
+        "{text}"
+    );
+    // Unsigned, there is no signed part; bad requests are refused before any work.
+    let plain = json(&vena(&["compare", inner.to_str().unwrap(), outer.to_str().unwrap(), "--json"], tmp.path()));
+    assert!(plain["a_to_b"]["signed"].is_null());
+    for (bad, why) in
+        [(vec!["-o", "x.stl"], "point data of a .vtp"), (vec!["--scale"], "--scale goes with --align icp")]
+    {
+        let mut a = vec!["compare", inner.to_str().unwrap(), outer.to_str().unwrap()];
+        a.extend(bad);
+        let r = vena(&a, tmp.path());
+        assert_eq!(r.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&r.stderr).contains(why), "{}", String::from_utf8_lossy(&r.stderr));
+    }
+}
+
+/// The real artery turned by 8° and moved by a few mm is put back by --align icp: the matrix
+/// is the move's inverse, and the distances after it are nothing.
+#[test]
+fn compare_aligns_a_moved_copy_of_the_real_artery() {
+    let tmp = tempfile::tempdir().unwrap();
+    let artery = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/vascular/aneurisk_C0015_ica_vampy.vtp");
+    let mut mesh = vena_mesh::load(&artery).unwrap();
+    let truth = glam::DMat4::from_rotation_translation(
+        glam::DQuat::from_axis_angle(glam::DVec3::new(0.3, 1.0, 0.2).normalize(), 8f64.to_radians()),
+        glam::DVec3::new(2.0, -1.0, 3.0),
+    );
+    for p in &mut mesh.positions {
+        *p = truth.transform_point3(glam::Vec3::from(*p).as_dvec3()).as_vec3().to_array();
+    }
+    let moved = tmp.path().join("moved.obj");
+    vena_mesh::save(&mesh, &moved, vena_mesh::WriteFormat::Obj).unwrap();
+    let args =
+        ["compare", moved.to_str().unwrap(), artery.to_str().unwrap(), "--align", "icp", "--json", "--units", "mm"];
+    let said = json(&vena(&args, tmp.path()));
+    let a = &said["alignment"];
+    let m: Vec<f64> = a["matrix"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
+        .collect();
+    let found = glam::DMat4::from_cols_slice(&m).transpose();
+    let back = found * truth;
+    assert!(back.abs_diff_eq(glam::DMat4::IDENTITY, 1e-3), "{a}");
+    assert!((a["rotation_degrees"].as_f64().unwrap() - 8.0).abs() < 0.01 && a["converged"] == true, "{a}");
+    assert!(a["rms_before"].as_f64().unwrap() > 2.0 && a["rms_after"].as_f64().unwrap() < 1e-3, "{a}");
+    assert!(said["hausdorff"].as_f64().unwrap() < 1e-2, "{said}");
+    assert_eq!(said["units"], "mm");
+    let text = ok(&vena(&args[..5], tmp.path()));
+    assert!(text.contains("aligned by iterative closest points (rigid): turned 8.0"), "{text}");
 }

@@ -171,6 +171,8 @@ impl ColourSource {
             ColourSource::Computed(SurfaceField::MeanCurvature) => Some(units.per_length()),
             ColourSource::Computed(SurfaceField::GaussianCurvature) => Some(units.per_area()),
             ColourSource::Computed(SurfaceField::Radius) => Some(units.length()),
+            // VTK's (and `vena compare`'s) distance to another surface, in the model's lengths.
+            ColourSource::File { name, component: None, cell: false } if name == "Distance" => Some(units.length()),
             ColourSource::Computed(SurfaceField::Branch) | ColourSource::File { .. } => None,
         }
     }

@@ -64,7 +64,10 @@ impl VenaApp {
                 None => self.state.errors.push(format!("There is no recent file {}.", n + 1)),
             },
             Action::OpenSample => self.open(None, ctx),
-            Action::OpenPathDialog => self.open_path_open = true,
+            Action::OpenPathDialog => {
+                self.path_for_compare = false;
+                self.open_path_open = true;
+            }
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
                 if panel == PanelId::Branches && self.features.anatomy.result.is_none() {
@@ -77,19 +80,18 @@ impl VenaApp {
             Action::ColourMap(map) => self.features.colouring.set_map(map),
             Action::GroupsFrom(grouping) => self.features.groups.wanted = grouping,
             Action::Open => {
-                // The platform's dialog runs in a worker: it can take long to appear (or never
-                // answer, without a desktop portal), and the window must keep drawing meanwhile.
-                if self.file_dialog.is_none() {
-                    self.file_dialog = Some(Job::spawn("the file dialog", "Waiting for", ctx.clone(), |_, _| {
-                        use vena_open::{Kind, dialog_extensions};
-                        Ok(rfd::FileDialog::new()
-                            .add_filter("Surface models", &dialog_extensions(Kind::Mesh))
-                            .add_filter("Segmentations and images (volumes)", &dialog_extensions(Kind::Volume))
-                            .add_filter("All files", &["*"])
-                            .pick_file())
-                    }));
+                self.path_for_compare = false;
+                self.file_dialog(ctx);
+            }
+            Action::CompareDialog => {
+                if self.state.models.base.is_some() {
+                    self.path_for_compare = true;
+                    self.file_dialog(ctx);
+                } else {
+                    self.state.errors.push("Open a model first: there is nothing to compare.".to_owned());
                 }
             }
+            Action::CompareWith(path) => self.compare_with(path, ctx),
             Action::Reload => {
                 let path = self.state.models.base.as_ref().and_then(|m| m.path.clone());
                 self.open(path, ctx);
@@ -244,14 +246,51 @@ impl VenaApp {
         }));
     }
 
-    /// Opens what the file dialog picked; without a choice (or a dialog), the "open a path" window.
+    /// The platform's file dialog, in a worker: it can take long to appear (or never answer,
+    /// without a desktop portal), and the window must keep drawing meanwhile.
+    fn file_dialog(&mut self, ctx: &egui::Context) {
+        if self.file_dialog.is_none() {
+            self.file_dialog = Some(Job::spawn("the file dialog", "Waiting for", ctx.clone(), |_, _| {
+                use vena_open::{Kind, dialog_extensions};
+                Ok(rfd::FileDialog::new()
+                    .add_filter("Surface models", &dialog_extensions(Kind::Mesh))
+                    .add_filter("Segmentations and images (volumes)", &dialog_extensions(Kind::Volume))
+                    .add_filter("All files", &["*"])
+                    .pick_file())
+            }));
+        }
+    }
+
+    /// Opens (or compares with) what the file dialog picked; without a choice (or a dialog), the
+    /// "open a path" window.
     pub(crate) fn poll_file_dialog(&mut self, ctx: &egui::Context) {
         let Some(result) = self.file_dialog.as_ref().and_then(Job::poll) else { return };
         self.file_dialog = None;
         match result {
-            Ok(Some(path)) => self.open(Some(path), ctx),
+            Ok(Some(path)) => self.open_picked(path, ctx),
             Ok(None) | Err(_) => self.open_path_open = true,
         }
+    }
+
+    /// A path the dialog or the "open a path" window gave: opened, or compared with.
+    pub(crate) fn open_picked(&mut self, path: PathBuf, ctx: &egui::Context) {
+        if self.path_for_compare {
+            self.push(Action::CompareWith(path));
+        } else {
+            self.open(Some(path), ctx);
+        }
+    }
+
+    /// Measures the model as loaded against the surface in `path`, in a worker; the comparison
+    /// replaces it on screen once made (File > Reload brings the model back alone).
+    fn compare_with(&mut self, path: PathBuf, ctx: &egui::Context) {
+        let Some(base) = self.state.models.base.as_ref() else {
+            self.state.errors.push("Open a model first: there is nothing to compare.".to_owned());
+            return;
+        };
+        let job = crate::compare::start(base, path, self.gpu.clone(), ctx.clone());
+        let named = base.path.clone();
+        self.state.models.open_job(job, named);
     }
 
     /// Keys run their actions unless text is being typed; Ctrl shortcuts run even then (Ctrl+Q

@@ -45,6 +45,9 @@ pub struct VenaApp {
     pub(crate) save_job: Option<crate::loader::Job<PathBuf>>,
     /// The platform's file dialog, while it is open (in a worker).
     pub(crate) file_dialog: Option<crate::loader::Job<Option<PathBuf>>>,
+    /// The file dialog and the "open a path" window pick the surface to compare with, not a
+    /// model to open.
+    pub(crate) path_for_compare: bool,
     pub(crate) display: Display,
     pub(crate) last_frame: Option<Instant>,
     /// Smoothed time between frames, in milliseconds, while frames follow each other; 0 at rest.

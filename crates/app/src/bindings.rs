@@ -57,6 +57,10 @@ pub enum Action {
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
     OpenFile(std::path::PathBuf),
+    /// File > Compare with…: the dialog (or the "open a path" window) for the other surface.
+    CompareDialog,
+    /// The model as loaded measured against the surface in this file.
+    CompareWith(std::path::PathBuf),
     /// The n-th of the recent files.
     OpenRecent(usize),
     OpenSample,
@@ -114,6 +118,8 @@ impl Action {
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
             Action::OpenFile(p) => format!("Open {}", p.display()),
+            Action::CompareDialog => "Compare with another surface (colour by the distance to it)…".to_owned(),
+            Action::CompareWith(p) => format!("Compare with {}", p.display()),
             Action::OpenRecent(n) => format!("Open recent file {}", n + 1),
             Action::OpenSample => "Open the built-in sample".to_owned(),
             Action::OpenPathDialog => "Open a path…".to_owned(),
@@ -152,6 +158,7 @@ const CTRL: Modifiers = Modifiers::COMMAND;
 pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::O, modifiers: CTRL, action: Action::Open },
     Binding { key: Key::F5, modifiers: NONE, action: Action::Reload },
+    Binding { key: Key::D, modifiers: CTRL, action: Action::CompareDialog },
     Binding { key: Key::F12, modifiers: NONE, action: Action::SaveImage },
     Binding { key: Key::Q, modifiers: CTRL, action: Action::Quit },
     Binding { key: Key::Num0, modifiers: NONE, action: Action::Shading(ShadingMode::Gouraud) },

@@ -160,6 +160,42 @@ impl Colouring {
             .map(|a| a.colour_by)
     }
 
+    /// The value the view is coloured by at a picked point of `model`, as the picture blends it
+    /// between its triangle's corners (a label: the nearest corner's); NaN where there is none,
+    /// `None` when the model is not coloured.
+    pub fn value_at(&self, model: &Model, hit: &vena_measure::Hit) -> Option<f32> {
+        let a = self
+            .applied
+            .as_ref()
+            .filter(|a| a.generation == model.generation && Some(&a.field) == self.field.as_ref())?;
+        let t = model.mesh.triangles.get(hit.triangle as usize)?;
+        let corners = t.map(|v| glam::Vec3::from(model.mesh.positions[v as usize]));
+        let value = |v: u32| a.values.get(v as usize).copied().unwrap_or(f32::NAN);
+        let [u, v, w] = barycentric(hit.point, corners);
+        Some(if a.labels {
+            let nearest = [u, v, w].iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1)).map_or(0, |(k, _)| k);
+            value(t[nearest])
+        } else {
+            u * value(t[0]) + v * value(t[1]) + w * value(t[2])
+        })
+    }
+
+    /// The value under the cursor, read out beside it, with its unit.
+    pub fn readout(&self, painter: &egui::Painter, at: egui::Pos2, model: &Model, hit: &vena_measure::Hit) {
+        let (Some(value), Some(field)) = (self.value_at(model, hit), self.field.as_ref()) else { return };
+        let unit = field.unit(model.units).map_or(String::new(), |u| format!(" {u}"));
+        let text = if value.is_finite() {
+            format!("{}: {}{unit}", field.label(), vena_render::legend::number(value))
+        } else {
+            format!("{}: no value here", field.label())
+        };
+        let galley = painter.layout_no_wrap(text, egui::FontId::proportional(13.0), egui::Color32::WHITE);
+        let origin = at + egui::vec2(14.0, 10.0);
+        let frame = egui::Rect::from_min_size(origin - egui::vec2(4.0, 2.0), galley.size() + egui::vec2(8.0, 4.0));
+        painter.rect_filled(frame, 3.0, egui::Color32::from_black_alpha(200));
+        painter.galley(origin, galley, egui::Color32::WHITE);
+    }
+
     /// The legend, at the top left of `rect` (clear of the pads and the notices).
     /// `units`: the model's, which the field's unit is in.
     pub fn legend(&self, painter: &egui::Painter, rect: egui::Rect, generation: u64, units: vena_mesh::units::Units) {
@@ -211,6 +247,20 @@ impl Colouring {
             painter.text(at, egui::Align2::CENTER_TOP, note, font, egui::Color32::LIGHT_GRAY);
         }
     }
+}
+
+/// The weights of `p`'s nearest point in the triangle's plane on its corners (equal thirds for a
+/// triangle with no area).
+fn barycentric(p: glam::Vec3, [a, b, c]: [glam::Vec3; 3]) -> [f32; 3] {
+    let (e0, e1, e2) = (b - a, c - a, p - a);
+    let (d00, d01, d11, d20, d21) = (e0.dot(e0), e0.dot(e1), e1.dot(e1), e2.dot(e0), e2.dot(e1));
+    let denom = d00 * d11 - d01 * d01;
+    if denom.abs() <= f32::EPSILON * d00 * d11 {
+        return [1.0 / 3.0; 3];
+    }
+    let v = ((d11 * d20 - d01 * d21) / denom).clamp(0.0, 1.0);
+    let w = ((d00 * d21 - d01 * d20) / denom).clamp(0.0, 1.0 - v);
+    [1.0 - v - w, v, w]
 }
 
 impl crate::feature::Feature for Colouring {

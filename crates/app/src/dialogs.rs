@@ -53,16 +53,23 @@ impl VenaApp {
         }
         let mut open_path = None;
         let mut open = true;
-        egui::Window::new("Open a path").open(&mut open).collapsible(false).show(ctx, |ui| {
-            ui.label("Path of an OBJ, STL, PLY, VTK or VTP file:");
+        let (title, button) =
+            if self.path_for_compare { ("Compare with a path", "Compare") } else { ("Open a path", "Open") };
+        egui::Window::new(title).open(&mut open).collapsible(false).show(ctx, |ui| {
+            ui.label("Path of an OBJ, STL, PLY, VTK or VTP file, or a volume:");
             let edit = ui.text_edit_singleline(&mut self.open_path_text);
-            if ui.button("Open").clicked() || (edit.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter))) {
+            if ui.button(button).clicked() || (edit.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter))) {
                 open_path = Some(PathBuf::from(self.open_path_text.trim()));
+            }
+            // Typing goes to the path, not to the view's keys, from the start (asked after the
+            // check above: the field that just gave up focus on Enter would take it back).
+            if open_path.is_none() && ui.memory(|m| m.focused().is_none()) {
+                edit.request_focus();
             }
         });
         self.open_path_open = open && open_path.is_none();
         if let Some(p) = open_path {
-            self.open(Some(p), ctx);
+            self.open_picked(p, ctx);
         }
     }
 }

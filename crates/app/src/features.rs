@@ -39,6 +39,8 @@ registry! {
     clipping: crate::clipping::Clipping,
     /// The case library (the Cases panel; Mark menu).
     cases: crate::cases::Cases,
+    /// File > Compare with…: colours a comparison by its distances once it is shown.
+    compare: crate::compare::Comparison,
 }
 
 impl Features {

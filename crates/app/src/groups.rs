@@ -60,6 +60,10 @@ impl Groups {
         // are told apart by colour from the start.
         let labels = model.path.as_deref().is_some_and(vena_volume::is_volume);
         self.by_group = (model.path.is_none() || labels || model.grouping != Grouping::File) && self.names.len() > 1;
+        // A comparison's other surface is seen through.
+        if let Some(choice) = model.compared.as_ref().and_then(|c| self.choices.get_mut(c.group)) {
+            choice.opacity = crate::model::Compared::OPACITY;
+        }
     }
 
     /// A new model starts with its file's groups.

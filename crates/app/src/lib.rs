@@ -17,6 +17,7 @@ mod cases_panel;
 mod cases_window;
 pub mod clipping;
 pub mod colour;
+pub mod compare;
 mod dialogs;
 pub mod display;
 pub mod dock;

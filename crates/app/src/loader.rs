@@ -411,7 +411,7 @@ pub fn upload(
 /// The GPU upload and, for large models, the moving stand-in. A large model is ready to show
 /// with only its stand-in on the GPU: the first picture comes sooner, and the models' upload job
 /// ([`upload`]) brings the full model while the stand-in is drawn.
-fn finish(
+pub(crate) fn finish(
     path: Option<PathBuf>,
     units: Units,
     mesh: Mesh,
@@ -465,6 +465,7 @@ fn finish(
         shape: generation,
         grouping: Grouping::File,
         file_order: None,
+        compared: None,
     })
 }
 

@@ -93,6 +93,7 @@ impl VenaApp {
             ui.close();
         }
         self.menu_item(ui, Action::Reload);
+        self.menu_item(ui, Action::CompareDialog);
         ui.separator();
         self.menu_item(ui, Action::SaveImage);
         ui.separator();

@@ -53,6 +53,22 @@ impl Grouping {
     }
 }
 
+/// What a model made by File > Compare with… knows of it (`crate::compare` makes it).
+#[derive(Debug, Clone)]
+pub struct Compared {
+    /// The other surface's file name.
+    pub other: String,
+    /// The group that is the other surface.
+    pub group: usize,
+    pub to_other: vena_measure::compare::DistanceStats,
+    pub from_other: vena_measure::compare::DistanceStats,
+}
+
+impl Compared {
+    /// The other surface's opacity at first: seen through.
+    pub const OPACITY: f32 = 0.3;
+}
+
 /// A model ready to show.
 pub struct Model {
     /// `None` for the built-in sample.
@@ -89,6 +105,8 @@ pub struct Model {
     /// While not in the file's groups: each triangle's index in the file's order, and the file's
     /// groups, to go back to them.
     pub file_order: Option<Arc<(Vec<u32>, Vec<vena_mesh::Group>)>>,
+    /// Made by File > Compare with…: the model and another surface, and their distances.
+    pub compared: Option<Arc<Compared>>,
 }
 
 impl Model {

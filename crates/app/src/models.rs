@@ -95,6 +95,15 @@ impl Models {
         self.load = Some(loader::load(path, options, gpu, ctx.clone()));
     }
 
+    /// Shows the model `job` makes (a comparison, made from the model as loaded) in place of the
+    /// model as loaded, as a load would; `path` is what a failure names.
+    pub fn open_job(&mut self, job: LoadJob, path: Option<PathBuf>) {
+        if let Some(old) = self.load.replace(job) {
+            old.cancel();
+        }
+        self.loading = path;
+    }
+
     /// The model on screen: the loaded one or one of its subdivided levels.
     pub fn shown(&self) -> Option<&Model> {
         match self.level {

@@ -67,6 +67,7 @@ impl VenaApp {
             save_pending: None,
             save_job: None,
             file_dialog: None,
+            path_for_compare: false,
             display: Display::default(),
             last_frame: None,
             frame_ms: 0.0,

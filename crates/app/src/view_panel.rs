@@ -109,6 +109,12 @@ impl VenaApp {
                 }
                 if options.colour_by.is_some() {
                     self.features.colouring.legend(&painter, rect, model.generation, model.units);
+                    if !self.state.settings.stereo.on
+                        && let Some(at) = input.hover
+                        && let Some(hit) = self.features.annotations.pick(scene, rect, at)
+                    {
+                        self.features.colouring.readout(&painter, at, model, &hit);
+                    }
                 } else {
                     self.features.groups.key(&painter, rect);
                 }

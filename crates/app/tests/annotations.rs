@@ -325,3 +325,59 @@ fn landmarks_go_to_slicer_markups_and_come_back() {
     assert_eq!(h.state().features.annotations.landmarks.len(), 2);
     assert!(h.state().state.errors.iter().any(|e| e.contains("not JSON")), "{:?}", h.state().state.errors);
 }
+
+/// File > Compare with…: the artery against a copy of it moved 0.4 mm along x. The comparison
+/// shows both (the copy a see-through group), is coloured by the signed distance on the diverging
+/// map, says its statistics, reads out the distance under the cursor, and Reload brings the
+/// artery back alone.
+#[test]
+fn comparing_with_a_moved_copy_colours_by_the_distance() {
+    use vena_anatomy::field::ColourSource;
+    use vena_app::bindings::Action;
+    let mut h = artery(None);
+    let tmp = tempfile::tempdir().unwrap();
+    let mut copy = vena_mesh::load(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")).unwrap();
+    for p in &mut copy.positions {
+        p[0] += 0.4;
+    }
+    let moved = tmp.path().join("moved.obj");
+    vena_mesh::save(&copy, &moved, vena_mesh::WriteFormat::Obj).unwrap();
+    let triangles = h.state().shown().unwrap().mesh.triangle_count();
+    h.state_mut().push(Action::CompareWith(moved));
+    wait_until(&mut h, "the comparison, coloured", |app| {
+        app.shown().is_some_and(|m| {
+            m.compared.is_some()
+                && app.features.colouring.colour_by(m.generation).is_some()
+                && app.features.annotations.ready(m)
+        })
+    });
+    let app = h.state();
+    let model = app.shown().unwrap();
+    let compared = model.compared.as_ref().unwrap();
+    assert_eq!(model.mesh.triangle_count(), 2 * triangles);
+    assert_eq!(model.mesh.groups[compared.group].name, "moved.obj (compared)");
+    assert_eq!(app.features.groups.choices[compared.group].opacity, vena_app::model::Compared::OPACITY);
+    // A shift of 0.4 puts no vertex farther than 0.4 from the other surface, and most a good part of it.
+    let (to, from) = (&compared.to_other, &compared.from_other);
+    assert!(to.max <= 0.4 + 1e-4 && from.max <= 0.4 + 1e-4 && to.max > 0.3, "{to:?} {from:?}");
+    assert!(to.mean > 0.05 && to.signed.as_ref().is_some_and(|s| s.inside > 0 && s.outside > 0), "{to:?}");
+    assert_eq!(
+        app.features.colouring.field,
+        Some(ColourSource::File { name: "Distance".into(), component: None, cell: false })
+    );
+    let by = app.features.colouring.colour_by(model.generation).unwrap();
+    assert_eq!(by.map, vena_render::ColourMap::CoolWarm);
+    assert!((by.range[0] + by.range[1]).abs() < 1e-6, "centred on 0: {:?}", by.range);
+    assert!(
+        app.state.notices.iter().any(|(n, _)| n.starts_with("Distance to moved.obj: mean ")),
+        "{:?}",
+        app.state.notices
+    );
+    // The distance under the centre of the view is a number within the shift.
+    let hit = app.features.annotations.pick(app.state.scene.as_ref().unwrap(), app.view_rect, app.view_rect.center());
+    let value = hit.and_then(|hit| app.features.colouring.value_at(model, &hit)).expect("a value under the centre");
+    assert!(value.abs() <= 0.4 + 1e-4, "{value}");
+    h.state_mut().push(Action::Reload);
+    wait_until(&mut h, "the artery alone", |app| app.shown().is_some_and(|m| m.compared.is_none()));
+    assert_eq!(h.state().shown().unwrap().mesh.triangle_count(), triangles);
+}

@@ -92,6 +92,7 @@ fn every_kind_of_action_goes_through_the_frame_log() {
         Action::GroupsFrom(vena_app::model::Grouping::Parts),
         Action::RestoreView(1),
         Action::ComputeCentrelines,
+        Action::CompareWith("/data/follow up.stl".into()),
     ]);
     all.extend(widget_edits().into_iter().map(Action::Set));
     let line = serde_json::json!({ "t": 1.0, "actions": all }).to_string();

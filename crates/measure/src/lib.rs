@@ -3,8 +3,10 @@
 //! viewer), the distance between two surface points along the surface (a shortest path through
 //! points placed along every edge, within a fraction of a percent of the exact polyhedral
 //! geodesic), plane sections with their area and diameters (the vessel's diameter at a point), and
-//! angles. It depends on `vena-mesh` only; it knows nothing of cameras, GPUs or windows.
+//! angles, and the distance from one surface to another (with a rigid alignment first when the
+//! two are not in one space). It depends on `vena-mesh` only; it knows nothing of cameras, GPUs or windows.
 
+pub mod compare;
 mod error;
 pub mod geodesic;
 pub mod pick;
@@ -13,7 +15,7 @@ mod surface;
 
 pub use error::MeasureError;
 pub use geodesic::{SurfacePath, SurfacePoint, surface_distance};
-pub use pick::{Hit, Picker, Ray};
+pub use pick::{Feature, Hit, Picker, Ray};
 pub use section::{Section, diameter_section, section_at, thinnest_section};
 pub use surface::Surface;
 

@@ -57,6 +57,15 @@ pub struct Hit {
     pub distance: f32,
 }
 
+/// Which part of its triangle a closest point is on: the inside, an edge or a corner (by the mesh's
+/// vertex numbers), for the pseudo-normal that says which side of the surface a point is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Feature {
+    Face,
+    Edge(u32, u32),
+    Vertex(u32),
+}
+
 /// The hierarchy over one mesh's triangles, with its own copy of the geometry so it can be shared
 /// with worker threads while the model changes: about 22 bytes per triangle for the geometry
 /// (positions, triangles, each triangle's number in the mesh) and 4 for the hierarchy.
@@ -176,6 +185,11 @@ impl Picker {
     /// squared distances of float32 tie over several units of the surface, and the snap moved
     /// by 5.2 there.
     pub fn closest(&self, p: Vec3) -> Hit {
+        self.closest_feature(p).0
+    }
+
+    /// [`Picker::closest`], and which part of the triangle the point is on.
+    pub fn closest_feature(&self, p: Vec3) -> (Hit, Feature) {
         let nodes = &self.bvh.nodes;
         let pd = p.as_dvec3();
         let box_distance = |k: usize| {
@@ -183,7 +197,7 @@ impl Picker {
             let q = pd.clamp(Vec3::from(b.min).as_dvec3(), Vec3::from(b.max).as_dvec3());
             (q - pd).length_squared()
         };
-        let mut best = (f64::INFINITY, 0u32, pd);
+        let mut best = (f64::INFINITY, 0u32, pd, Region::Face);
         let mut stack = vec![(0.0f64, 0usize)];
         while let Some((d, k)) = stack.pop() {
             if d >= best.0 {
@@ -195,10 +209,10 @@ impl Picker {
                     let run = self.bvh.primitive_indices[slot as usize] as usize * RUN;
                     for k in run..(run + RUN).min(self.triangles.len()) {
                         let [a, b, c] = self.triangles[k].map(|v| self.positions[v as usize].as_dvec3());
-                        let q = closest_on_triangle(pd, a, b, c);
+                        let (q, region) = closest_on_triangle(pd, a, b, c);
                         let e = (q - pd).length_squared();
                         if e < best.0 {
-                            best = (e, k as u32, q);
+                            best = (e, k as u32, q, region);
                         }
                     }
                 }
@@ -213,9 +227,21 @@ impl Picker {
                 }
             }
         }
-        let (e, k, q) = best;
+        let (e, k, q, region) = best;
         let triangle = self.original[k as usize];
-        Hit { point: q.as_vec3(), triangle, normal: self.normal_at(k as usize), distance: e.sqrt() as f32 }
+        let v = self.triangles[k as usize];
+        let feature = match region {
+            Region::Face => Feature::Face,
+            Region::Corner(i) => Feature::Vertex(v[i]),
+            Region::Edge(i, j) => Feature::Edge(v[i], v[j]),
+        };
+        let hit = Hit { point: q.as_vec3(), triangle, normal: self.normal_at(k as usize), distance: e.sqrt() as f32 };
+        (hit, feature)
+    }
+
+    /// The mesh's vertices, as the hierarchy holds them.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
     }
 
     /// The unit normal, as wound (zero for a degenerate triangle), of the triangle in `slot`.
@@ -242,37 +268,47 @@ fn intersect(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> {
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t >= 0.0).then_some(t)
 }
 
-/// The point of triangle `abc` nearest `p` (Ericson, Real-Time Collision Detection, 5.1.5).
-fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+/// Where on triangle `abc` its point nearest a point is: a corner or an edge (by the corners'
+/// places 0, 1, 2) or the inside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Region {
+    Face,
+    Edge(usize, usize),
+    Corner(usize),
+}
+
+/// The point of triangle `abc` nearest `p`, and where on the triangle it is (Ericson, Real-Time
+/// Collision Detection, 5.1.5).
+fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec3, Region) {
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
     if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
+        return (a, Region::Corner(0));
     }
     let bp = p - b;
     let (d3, d4) = (ab.dot(bp), ac.dot(bp));
     if d3 >= 0.0 && d4 <= d3 {
-        return b;
+        return (b, Region::Corner(1));
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
+        return (a + ab * (d1 / (d1 - d3)), Region::Edge(0, 1));
     }
     let cp = p - c;
     let (d5, d6) = (ab.dot(cp), ac.dot(cp));
     if d6 >= 0.0 && d5 <= d6 {
-        return c;
+        return (c, Region::Corner(2));
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
+        return (a + ac * (d2 / (d2 - d6)), Region::Edge(0, 2));
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+        return (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))), Region::Edge(1, 2));
     }
     let denom = 1.0 / (va + vb + vc);
-    a + ab * (vb * denom) + ac * (vc * denom)
+    (a + ab * (vb * denom) + ac * (vc * denom), Region::Face)
 }
 
 #[cfg(test)]
