@@ -54,6 +54,9 @@ pub enum Command {
     /// --signed), its statistics and the Hausdorff distance, after a rigid alignment with
     /// --align icp; -o writes the first model with point data `Distance`.
     Compare(CompareArgs),
+    /// The lumen's sections across the centrelines at steps along every branch (area,
+    /// perimeter, diameters, ellipticity) and each branch's stenosis, as CSV, JSON or VTP.
+    Sections(SectionsArgs),
     /// The case library: cases and their model files, notes, landmarks, Slicer markups; export,
     /// import and check.
     Case(CaseArgs),
@@ -101,6 +104,28 @@ pub struct MeasureArgs {
     pub third: Option<[f32; 3]>,
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SectionsArgs {
+    /// The model, or several (one table, a row per section with its file).
+    #[arg(required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
+    /// Write the sections: .csv (a row per section, units in the column names), .json (with each
+    /// branch's stenosis) or .vtp (each section a closed polyline, its values as cell data).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// The distance between sections along a branch, in model units (default: a fifth of the
+    /// vessel's radius there).
+    #[arg(long, value_name = "LENGTH")]
+    pub step: Option<f32>,
+    /// Print the sections and stenoses as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub ends: EndsArgs,
     #[command(flatten)]
     pub load: LoadArgs,
 }

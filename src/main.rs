@@ -1,4 +1,4 @@
-//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centreline|compare …` work
+//! `vena`: thin glue over the Vena crates. `vena [FILE]` opens a model; `vena info|convert|render|centreline|compare|sections …` work
 //! headless. Errors print their whole chain on one line and exit with status 2.
 
 mod anatomy;
@@ -11,6 +11,7 @@ mod load;
 mod measure;
 mod morphometry;
 mod render;
+mod sections;
 
 use std::process::ExitCode;
 
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
         Some(Command::Pick(args)) => measure::pick(&args),
         Some(Command::Measure(args)) => measure::measure(&args),
         Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Sections(args)) => sections::run(&args),
         Some(Command::Case(args)) => case::run(&args),
         None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };

@@ -490,6 +490,15 @@ fn centreline_tables_of_a_batch() {
     let out = vena(&["branches", s(&vtp), "-o", s(&split), "--csv", s(&one)]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(read(&one).len(), 4);
+    // A table that cannot be written is an error that names it, not a silent success.
+    let nowhere = dir.path().join("no such folder").join("t.csv");
+    let out = vena(&["centerline", s(&vtp), "--csv", s(&nowhere)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("t.csv: cannot write"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -902,4 +911,63 @@ fn info_of_a_tiny_model_keeps_its_digits() {
     // The radius is 9.921e-6 and the area 1.97484e-10, as for the model in mm scaled.
     assert!(line("size").contains("(bounding sphere radius 0.0000099"), "{text}");
     assert!(line("area").contains("0.000000000197"), "{text}");
+}
+
+/// An open tube along z of diameter 4, narrowed to 2 at z = 20 (a 50 % diameter stenosis), as OBJ.
+fn stenosed_tube(dir: &Path) -> PathBuf {
+    let r = |z: f32| 2.0 - (-((z - 20.0) / 2.0).powi(2)).exp();
+    let (rings, around) = (200u32, 48u32);
+    let mut text = String::new();
+    for i in 0..=rings {
+        let z = 40.0 * i as f32 / rings as f32;
+        for j in 0..around {
+            let a = std::f32::consts::TAU * j as f32 / around as f32;
+            text += &format!("v {} {} {}\n", r(z) * a.cos(), r(z) * a.sin(), z);
+        }
+    }
+    for i in 0..rings {
+        for j in 0..around {
+            let (a, b) = (i * around + j + 1, i * around + (j + 1) % around + 1);
+            text += &format!("f {a} {b} {}\nf {a} {} {}\n", b + around, b + around, a + around);
+        }
+    }
+    let path = dir.join("stenosis.obj");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn sections_along_a_stenosed_tube_give_its_degree() {
+    let dir = tempfile::tempdir().unwrap();
+    let tube = stenosed_tube(dir.path());
+    let out = vena(&["sections", s(&tube), "--json", "--units", "mm"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["units"], "mm");
+    let branches = json["branches"].as_array().unwrap();
+    assert_eq!(branches.len(), 1, "{json}");
+    let b = &branches[0];
+    assert!(b["sections"].as_array().unwrap().len() > 80);
+    let st = &b["stenosis"];
+    assert!((st["at"].as_f64().unwrap() - 20.0).abs() < 0.5, "{st}");
+    for reference in ["distal", "both_sides"] {
+        let r = &st[reference];
+        let (d, a) = (r["diameter_reduction_percent"].as_f64().unwrap(), r["area_reduction_percent"].as_f64().unwrap());
+        assert!((d - 50.0).abs() < 3.0 && (a - 75.0).abs() < 3.0, "{reference}: {r}");
+    }
+    // The text says it; the table has a row per section with the units in its header.
+    let text = String::from_utf8(vena(&["sections", s(&tube), "--units", "mm"]).stdout).unwrap();
+    assert!(text.contains("% diameter") && text.contains("mm across"), "{text}");
+    let csv = dir.path().join("sections.csv");
+    assert!(vena(&["sections", s(&tube), "--units", "mm", "-o", s(&csv)]).status.success());
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let header = table.lines().next().unwrap();
+    assert!(header.contains("area (mm²)") && header.contains("equivalent_diameter (mm)"), "{header}");
+    assert_eq!(table.lines().count(), 1 + b["sections"].as_array().unwrap().len());
+    let vtp = dir.path().join("sections.vtp");
+    assert!(vena(&["sections", s(&tube), "-o", s(&vtp)]).status.success());
+    let xml = std::fs::read_to_string(&vtp).unwrap();
+    assert!(xml.contains("Name=\"Area\"") && xml.contains("NumberOfLines=\""), "{}", &xml[..xml.len().min(600)]);
+    let bad = vena(&["sections", s(&tube), "-o", "x.txt"]);
+    assert_eq!(bad.status.code(), Some(2));
 }

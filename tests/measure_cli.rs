@@ -234,9 +234,12 @@ fn compare_measures_to_the_other_surface_with_its_side() {
     // Unsigned, there is no signed part; bad requests are refused before any work.
     let plain = json(&vena(&["compare", inner.to_str().unwrap(), outer.to_str().unwrap(), "--json"], tmp.path()));
     assert!(plain["a_to_b"]["signed"].is_null());
-    for (bad, why) in
-        [(vec!["-o", "x.stl"], "point data of a .vtp"), (vec!["--scale"], "--scale goes with --align icp")]
-    {
+    let nowhere = tmp.path().join("no such folder").join("x.vtp");
+    for (bad, why) in [
+        (vec!["-o", nowhere.to_str().unwrap()], "x.vtp: cannot write"),
+        (vec!["-o", "x.stl"], "point data of a .vtp"),
+        (vec!["--scale"], "--scale goes with --align icp"),
+    ] {
         let mut a = vec!["compare", inner.to_str().unwrap(), outer.to_str().unwrap()];
         a.extend(bad);
         let r = vena(&a, tmp.path());

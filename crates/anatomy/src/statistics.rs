@@ -29,6 +29,8 @@ use crate::tree::{Bifurcation, Branch, Node, Over, Range};
 pub(crate) fn statistics(branches: &mut [Branch], bifurcations: &[Bifurcation], ends: &[End], surface: &Surface) {
     use rayon::prelude::*;
     let lines = Lines::new(branches);
+    // How far from a point another branch's tube can reach: the largest inscribed radius.
+    let reach = branches.iter().flat_map(|b| b.inscribed.iter().copied()).filter(|r| r.is_finite()).fold(0.0, f32::max);
     // Whether each point's section reaches a wall nearer another branch's line than its own.
     let shared: Vec<Vec<bool>> = branches
         .par_iter()
@@ -49,7 +51,8 @@ pub(crate) fn statistics(branches: &mut [Branch], bifurcations: &[Bifurcation], 
         .map(|i| {
             let b = &branches[i];
             let length = along(&b.points).last().copied().unwrap_or(0.0);
-            let zone = |node, backward| zone(branches, i, node, backward, bifurcations, ends, &lines, &shared[i]);
+            let joints = Joints { bifurcations, ends, lines: &lines, reach };
+            let zone = |node, backward| zone(branches, i, node, backward, &joints, &shared[i]);
             let (from, to) = (zone(b.start, false), length - zone(b.stop, true));
             (from < to).then_some(Over { from, to })
         })
@@ -131,19 +134,19 @@ impl Lines {
     }
 }
 
+/// What the zones of the joints are found from: the joints, the lines and their tubes' reach.
+struct Joints<'a> {
+    bifurcations: &'a [Bifurcation],
+    ends: &'a [End],
+    lines: &'a Lines,
+    /// The largest inscribed radius of any branch.
+    reach: f32,
+}
+
 /// How far from the joint `node` (the branch's stop when `backward`, else its start) branch `i`'s
 /// statistics begin; `shared`: its points whose sections cut through another vessel.
-#[allow(clippy::too_many_arguments)]
-fn zone(
-    branches: &[Branch],
-    i: usize,
-    node: Node,
-    backward: bool,
-    bifurcations: &[Bifurcation],
-    ends: &[End],
-    lines: &Lines,
-    shared: &[bool],
-) -> f32 {
+fn zone(branches: &[Branch], i: usize, node: Node, backward: bool, joints: &Joints<'_>, shared: &[bool]) -> f32 {
+    let Joints { bifurcations, ends, lines, reach } = *joints;
     let b = &branches[i];
     let order: Vec<usize> = if backward { (0..b.points.len()).rev().collect() } else { (0..b.points.len()).collect() };
     let p: Vec<[f32; 3]> = order.iter().map(|&k| b.points[k]).collect();
@@ -157,27 +160,23 @@ fn zone(
         Node::Bifurcation(f) => {
             let Some(fork) = bifurcations.get(f) else { return 0.0 };
             let centre = Vec3::from(fork.position);
-            let reach =
-                branches.iter().flat_map(|b| b.inscribed.iter().copied()).filter(|r| r.is_finite()).fold(0.0, f32::max);
-            let blanked: Vec<bool> = (0..p.len())
-                .map(|k| {
-                    let q = Vec3::from(p[k]);
-                    (q - centre).length() < fork.radius || shared[order[k]] || lines.in_other_tube(i, q, reach)
-                })
-                .collect();
+            let blanked = |k: usize| {
+                let q = Vec3::from(p[k]);
+                (q - centre).length() < fork.radius || shared[order[k]] || lines.in_other_tube(i, q, reach)
+            };
             // The zone ends where a run of points over a radius is in none of them (a single
-            // section that misses the wall does not end it).
-            let mut k = 0;
-            while k < p.len() {
-                if blanked[k] {
-                    k += 1;
+            // section that misses the wall does not end it): the points are looked at from the
+            // joint on only until such a run is found.
+            let mut run: Option<usize> = None;
+            for k in 0..p.len() {
+                if blanked(k) {
+                    run = None;
                     continue;
                 }
-                let clear = (k..p.len()).take_while(|&m| !blanked[m]).last().unwrap_or(k);
-                if s[clear] - s[k] >= r[k].max(0.0) || clear == p.len() - 1 {
-                    return s[k];
+                let start = *run.get_or_insert(k);
+                if s[k] - s[start] >= r[start].max(0.0) || k == p.len() - 1 {
+                    return s[start];
                 }
-                k = clear + 1;
             }
             s.last().copied().unwrap_or(0.0)
         }

@@ -350,6 +350,8 @@ fn stereo_toggle_interlaces_screen_rows_and_is_kept_in_the_settings() {
     let path = dir.path().join("settings.ron");
     let mut h = harness(Some(corpus("vascular/aneurisk_C0015_ica_vampy.vtp")), SettingsStore::at(&path));
     h.key_press(Key::H); // The pads would cover part of the view.
+    // So would the notice that the file's units are unknown, fading as the pictures are taken.
+    h.state_mut().state.notices.clear();
     h.state_mut().state.settings.stereo.separation = 4.0;
     let (mono, _) = view_pixels(&mut h);
     h.key_press(Key::F3);

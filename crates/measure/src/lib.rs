@@ -3,9 +3,11 @@
 //! viewer), the distance between two surface points along the surface (a shortest path through
 //! points placed along every edge, within a fraction of a percent of the exact polyhedral
 //! geodesic), plane sections with their area and diameters (the vessel's diameter at a point), and
-//! angles, and the distance from one surface to another (with a rigid alignment first when the
+//! angles, sections across a centreline at steps along it with the degree of a stenosis, and
+//! the distance from one surface to another (with a rigid alignment first when the
 //! two are not in one space). It depends on `vena-mesh` only; it knows nothing of cameras, GPUs or windows.
 
+pub mod along;
 pub mod compare;
 mod error;
 pub mod geodesic;
