@@ -66,7 +66,7 @@ for surface_path in sys.argv[2:]:
             k = int(np.argmin(np.linalg.norm(points - c, axis=1)))
             if np.linalg.norm(points[k] - c) > 0.1 * radius[k] or not closed[k] or area[k] <= 0:
                 continue
-            rel.append(abs(s["section"]["area"] - area[k]) / area[k])
+            rel.append(abs(s["area"] - area[k]) / area[k])
     rel = np.array(rel)
     if len(rel) == 0:
         print(f"{surface_path}: no section matched")

@@ -23,8 +23,38 @@ struct BranchSections {
     over: Option<vena_anatomy::Over>,
     /// The distance from the source at the branch's start.
     from_source: f32,
+    #[serde(serialize_with = "lean")]
     sections: Vec<Along>,
     stenosis: Option<Stenosis>,
+}
+
+/// A section's numbers, without its loop's points (the .vtp has those): the sample's JSON was
+/// 20 MB with them.
+#[derive(Serialize)]
+struct Lean {
+    at: f32,
+    centre: Vec3,
+    direction: Vec3,
+    area: f32,
+    perimeter: f32,
+    diameter: f32,
+    min_diameter: f32,
+    max_diameter: f32,
+    ellipticity: f32,
+}
+
+fn lean<S: serde::Serializer>(sections: &[Along], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(sections.iter().map(|a| Lean {
+        at: a.at,
+        centre: a.centre,
+        direction: a.direction,
+        area: a.section.area,
+        perimeter: a.section.perimeter,
+        diameter: a.section.diameter,
+        min_diameter: a.section.min_diameter,
+        max_diameter: a.section.max_diameter,
+        ellipticity: ellipticity(a),
+    }))
 }
 
 /// One model's sections.

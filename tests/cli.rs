@@ -947,7 +947,10 @@ fn sections_along_a_stenosed_tube_give_its_degree() {
     let branches = json["branches"].as_array().unwrap();
     assert_eq!(branches.len(), 1, "{json}");
     let b = &branches[0];
-    assert!(b["sections"].as_array().unwrap().len() > 80);
+    let sections = b["sections"].as_array().unwrap();
+    assert!(sections.len() > 80);
+    // The numbers of each section, not its loop (the .vtp has that).
+    assert!(sections[0]["area"].as_f64().unwrap() > 12.0 && sections[0].get("points").is_none(), "{}", sections[0]);
     let st = &b["stenosis"];
     assert!((st["at"].as_f64().unwrap() - 20.0).abs() < 0.5, "{st}");
     for reference in ["distal", "both_sides"] {
