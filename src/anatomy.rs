@@ -33,7 +33,7 @@ pub(crate) fn compute(input: &Path, mesh: &Mesh, ends: &EndsArgs) -> Result<Cent
     Ok(c)
 }
 
-fn write_vtp(path: &Path, data: &vena_mesh::io::vtp_write::PolyData) -> Result<()> {
+pub(crate) fn write_vtp(path: &Path, data: &vena_mesh::io::vtp_write::PolyData) -> Result<()> {
     let mut w = BufWriter::new(File::create(path).with_context(|| format!("{}: cannot write", path.display()))?);
     vena_mesh::io::vtp_write::write_polydata(data, &mut w)
         .and_then(|()| w.flush())

@@ -217,7 +217,7 @@ fn write_csv(path: &Path, models: &[Model]) -> Result<()> {
 }
 
 fn write_vtp(path: &Path, m: &Model) -> Result<()> {
-    use vena_mesh::io::vtp_write::{DataArray, PolyData, write_polydata};
+    use vena_mesh::io::vtp_write::{DataArray, PolyData};
     let mut data = PolyData::default();
     let (mut branch, mut index, mut at, mut area, mut perimeter, mut diameter, mut lo, mut hi, mut ell) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
@@ -250,12 +250,7 @@ fn write_vtp(path: &Path, m: &Model) -> Result<()> {
         DataArray::f32("MaxDiameter", 1, hi),
         DataArray::f32("Ellipticity", 1, ell),
     ];
-    let write = || -> std::io::Result<()> {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
-        write_polydata(&data, &mut w)?;
-        std::io::Write::flush(&mut w)
-    };
-    write().with_context(|| format!("{}: cannot write", path.display()))
+    crate::anatomy::write_vtp(path, &data)
 }
 
 fn print_summary(m: &Model) {

@@ -189,14 +189,7 @@ fn section(surface: &Surface, p: Vec3, normal: Vec3) -> Option<Ring> {
                     [f64::from(d.dot(u)), f64::from(d.dot(w))]
                 })
                 .collect();
-            let mut inside = false;
-            for k in 0..points.len() {
-                let (a, b) = (points[k], points[(k + 1) % points.len()]);
-                if (a[1] > 0.0) != (b[1] > 0.0) && 0.0 < a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1]) {
-                    inside = !inside;
-                }
-            }
-            if inside {
+            if vena_mesh::section::goes_around_origin(&points) {
                 return Some(Ring { points, u, w });
             }
         }

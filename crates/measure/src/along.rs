@@ -165,18 +165,11 @@ fn around(surface: &Surface, picker: &Picker, centre: Vec3, direction: Vec3) -> 
     None
 }
 
-/// Whether the loop (in the plane of `u` and `w`) goes around `centre`: a ray from it crosses
-/// the loop an odd number of times.
+/// Whether the loop (in the plane of `u` and `w`) goes around `centre`.
 fn goes_around(points: &[Vec3], centre: Vec3, u: Vec3, w: Vec3) -> bool {
-    let flat: Vec<[f32; 2]> = points.iter().map(|&p| [(p - centre).dot(u), (p - centre).dot(w)]).collect();
-    let mut inside = false;
-    for k in 0..flat.len() {
-        let (a, b) = (flat[k], flat[(k + 1) % flat.len()]);
-        if (a[1] > 0.0) != (b[1] > 0.0) && 0.0 < a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1]) {
-            inside = !inside;
-        }
-    }
-    inside
+    let flat: Vec<[f64; 2]> =
+        points.iter().map(|&p| [f64::from((p - centre).dot(u)), f64::from((p - centre).dot(w))]).collect();
+    vena_mesh::section::goes_around_origin(&flat)
 }
 
 #[cfg(test)]
@@ -205,14 +198,22 @@ mod tests {
         (p, t)
     }
 
-    #[test]
-    fn a_narrowing_tube_gives_its_areas_at_steps_that_follow_the_radius() {
-        let narrow = |z: f32| 2.0 - (-((z - 20.0) / 3.0).powi(2)).exp();
+    /// A tube of radius 2 along z narrowed to 1 at z = 20 over about `width`: its surface, its
+    /// axis with the radius at each point, and its sections every fifth of the radius.
+    fn narrowed(width: f32) -> (Surface, Picker, Vec<Vec3>, Vec<f32>, Vec<Along>) {
+        let narrow = |z: f32| 2.0 - (-((z - 20.0) / width).powi(2)).exp();
         let (p, t) = tube(40.0, narrow);
         let (surface, picker) = (Surface::new(&p, &t).unwrap(), Picker::new(&p, &t).unwrap());
         let line: Vec<Vec3> = (0..=40).map(|z| Vec3::new(0.0, 0.0, z as f32)).collect();
         let radii: Vec<f32> = line.iter().map(|q| narrow(q.z)).collect();
         let all = sections_along(&surface, &picker, &line, &radii, |r| r / 5.0, || false).unwrap();
+        (surface, picker, line, radii, all)
+    }
+
+    #[test]
+    fn a_narrowing_tube_gives_its_areas_at_steps_that_follow_the_radius() {
+        let narrow = |z: f32| 2.0 - (-((z - 20.0) / 3.0).powi(2)).exp();
+        let (surface, picker, line, radii, all) = narrowed(3.0);
         assert!(all.len() > 80, "{}", all.len());
         for a in &all {
             let r = narrow(a.at);
@@ -243,12 +244,7 @@ mod tests {
     /// A tube of diameter 4 narrowed to 2 (a 50 % diameter stenosis) over a few millimetres.
     #[test]
     fn a_half_diameter_stenosis_is_fifty_and_seventy_five_percent() {
-        let narrow = |z: f32| 2.0 - (-((z - 20.0) / 2.0).powi(2)).exp();
-        let (p, t) = tube(40.0, narrow);
-        let (surface, picker) = (Surface::new(&p, &t).unwrap(), Picker::new(&p, &t).unwrap());
-        let line: Vec<Vec3> = (0..=40).map(|z| Vec3::new(0.0, 0.0, z as f32)).collect();
-        let radii: Vec<f32> = line.iter().map(|q| narrow(q.z)).collect();
-        let all = sections_along(&surface, &picker, &line, &radii, |r| r / 5.0, || false).unwrap();
+        let (.., all) = narrowed(2.0);
         let s = stenosis(&all, 2.0, 38.0).unwrap();
         assert!((s.at - 20.0).abs() < 0.3, "{s:?}");
         for r in [s.distal.as_ref().unwrap(), s.both_sides.as_ref().unwrap()] {

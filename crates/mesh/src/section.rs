@@ -73,3 +73,16 @@ pub fn plane_loop(
     }
     Err(NoLoop::Open)
 }
+
+/// Whether a closed loop, given in plane coordinates about a point, goes around that point: a ray
+/// from it crosses the loop an odd number of times.
+pub fn goes_around_origin(flat: &[[f64; 2]]) -> bool {
+    let mut inside = false;
+    for k in 0..flat.len() {
+        let (a, b) = (flat[k], flat[(k + 1) % flat.len()]);
+        if (a[1] > 0.0) != (b[1] > 0.0) && 0.0 < a[0] - a[1] * (b[0] - a[0]) / (b[1] - a[1]) {
+            inside = !inside;
+        }
+    }
+    inside
+}
