@@ -291,7 +291,7 @@ fn print_summary(m: &Model) {
                 println!(
                     "{}{}",
                     say("the healthy diameter distal to it", "distal to it", &s.distal),
-                    say("healthy sections on both sides", "on either side", &s.both_sides)
+                    say("healthy sections on both sides", "on each side of it", &s.both_sides)
                 );
             }
         }

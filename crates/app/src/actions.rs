@@ -70,7 +70,7 @@ impl VenaApp {
             }
             Action::ShowLicences => self.licences_open = true,
             Action::ShowPanel(panel) => {
-                if panel == PanelId::Branches && self.features.anatomy.result.is_none() {
+                if matches!(panel, PanelId::Branches | PanelId::Sections) && self.features.anatomy.result.is_none() {
                     self.compute_centrelines(ctx);
                 }
                 self.set_panel_open(panel, true);
@@ -160,6 +160,27 @@ impl VenaApp {
                 match (place, self.state.scene.as_mut()) {
                     (Some((point, radius)), Some(scene)) => scene.look_at(point, 12.0 * radius),
                     _ => self.state.errors.push(format!("There is no branch {branch} to look at.")),
+                }
+            }
+            Action::SectionsPanel => {
+                let open = !self.features.sections.open;
+                if open && self.features.anatomy.result.is_none() {
+                    self.compute_centrelines(ctx);
+                }
+                self.features.sections.open = open;
+            }
+            Action::SectionsOf(branch) => {
+                if self.features.anatomy.result.is_none() {
+                    self.compute_centrelines(ctx);
+                }
+                self.features.sections.show_branch(branch);
+            }
+            Action::LookAlongSection { branch, at } => {
+                match (self.features.sections.place(branch, at), self.state.scene.as_mut()) {
+                    (Some((centre, direction, radius)), Some(scene)) => {
+                        scene.look_along(centre, direction, 12.0 * radius)
+                    }
+                    _ => self.state.errors.push(format!("Branch {branch} has no section to look along.")),
                 }
             }
             Action::CasesPanel => self.features.cases.open = !self.features.cases.open,
@@ -304,9 +325,17 @@ impl VenaApp {
             if typing && !ctrl {
                 continue;
             }
-            if let Some(b) = BINDINGS.iter().find(|b| {
-                b.key == key && (b.modifiers.command || b.modifiers.ctrl) == ctrl && b.modifiers.alt == modifiers.alt
-            }) {
+            // Shift+N is its own command; a key without a Shift binding takes Shift as it is
+            // (Shift+= is how + is typed).
+            let with = |shift: bool| {
+                BINDINGS.iter().find(|b| {
+                    b.key == key
+                        && (b.modifiers.command || b.modifiers.ctrl) == ctrl
+                        && b.modifiers.alt == modifiers.alt
+                        && b.modifiers.shift == shift
+                })
+            };
+            if let Some(b) = with(modifiers.shift).or_else(|| with(false)) {
                 self.push(b.action.clone());
             }
         }

@@ -81,13 +81,7 @@ impl Anatomy {
 
     /// Cancels a computation; whether there was one.
     pub fn cancel(&mut self) -> bool {
-        match self.job.take() {
-            Some((_, job)) => {
-                job.cancel();
-                true
-            }
-            None => false,
-        }
+        crate::loader::cancel_kept(&mut self.job)
     }
 
     /// Forgets the centrelines (another model was opened).
@@ -298,6 +292,7 @@ impl Anatomy {
                     "tortuosity",
                     "inscribed r (mean, min–max)",
                     "equivalent r (mean, min–max)",
+                    "",
                 ] {
                     ui.strong(h);
                 }
@@ -336,6 +331,13 @@ impl Anatomy {
                             }
                             ui.label(")");
                         });
+                    }
+                    let plot = ui.link("sections").on_hover_text(format!(
+                        "Plot branch {i}'s area and diameters along it, with its narrowest section ({})",
+                        crate::bindings::shortcut_text(crate::bindings::Action::SectionsPanel)
+                    ));
+                    if plot.clicked() {
+                        state.push(crate::bindings::Action::SectionsOf(i));
                     }
                     ui.end_row();
                 }

@@ -145,6 +145,8 @@ impl VenaApp {
         }
         // What one feature's work means for another: the app's glue.
         self.poll_cases(ctx);
+        let centrelines = self.features.anatomy.result.as_ref().map(|r| &r.centrelines);
+        self.features.sections.follow(centrelines, self.state.models.shown(), ctx);
         let anatomy = &self.features.anatomy;
         let coloured =
             self.features.colouring.update(self.state.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);

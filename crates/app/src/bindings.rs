@@ -53,6 +53,16 @@ pub enum Action {
         branch: usize,
         at: f32,
     },
+    /// The Sections panel (on the branch it shows), opened or closed.
+    SectionsPanel,
+    /// The Sections panel on this branch.
+    SectionsOf(usize),
+    /// The camera looking along the vessel at the section of `branch` nearest `at` along it (a
+    /// click on the sections' plot).
+    LookAlongSection {
+        branch: usize,
+        at: f32,
+    },
     CasesPanel,
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
@@ -115,6 +125,13 @@ impl Action {
             Action::SaveView => "Save this view (camera and display settings)".to_owned(),
             Action::RestoreView(k) => format!("Restore saved view {}", k + 1),
             Action::GoToBranch { branch, at } => format!("Look at branch {branch}, {at:.4} along it"),
+            Action::SectionsPanel => {
+                "Sections along a branch: area and diameters plotted, the narrowest and the stenosis".to_owned()
+            }
+            Action::SectionsOf(b) => format!("The sections along branch {b}"),
+            Action::LookAlongSection { branch, at } => {
+                format!("Look along branch {branch} at its section {at:.4} along it")
+            }
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
             Action::OpenFile(p) => format!("Open {}", p.display()),
@@ -154,6 +171,7 @@ pub struct Binding {
 
 const NONE: Modifiers = Modifiers::NONE;
 const CTRL: Modifiers = Modifiers::COMMAND;
+const SHIFT: Modifiers = Modifiers::SHIFT;
 
 pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::O, modifiers: CTRL, action: Action::Open },
@@ -192,6 +210,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::B, modifiers: NONE, action: Action::BranchColours },
     Binding { key: Key::M, modifiers: NONE, action: Action::CentrelineMarks },
     Binding { key: Key::N, modifiers: NONE, action: Action::BranchList },
+    Binding { key: Key::N, modifiers: SHIFT, action: Action::SectionsPanel },
     Binding { key: Key::V, modifiers: NONE, action: Action::CycleColourBy },
     Binding { key: Key::G, modifiers: NONE, action: Action::GroupsPanel },
     Binding { key: Key::X, modifiers: NONE, action: Action::ToggleClipping },

@@ -1,4 +1,5 @@
-//! The side panel the viewer's panels dock in (Groups, Clipping, Annotations, Cases, Branches),
+//! The side panel the viewer's panels dock in (Groups, Clipping, Annotations, Cases, Branches,
+//! Sections),
 //! one collapsible section each, so the 3D view is never covered. A panel can be floated over
 //! the view as a window and docked again; the dock's width and which panels float are kept in the
 //! settings.

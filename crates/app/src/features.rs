@@ -31,6 +31,8 @@ registry! {
     annotations: crate::annotations::Annotations,
     /// The centrelines of the model on screen, and how they are shown (the Branches panel).
     anatomy: crate::anatomy::Anatomy,
+    /// The sections along a branch, plotted (the Sections panel).
+    sections: crate::sections::Sections,
     /// Colour by value (View > Colour by).
     colouring: crate::colour::Colouring,
     /// How each group is shown (the Groups panel).

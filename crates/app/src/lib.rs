@@ -1,6 +1,6 @@
 //! `vena-app` owns the interactive viewer: the eframe window, menus and status bar, the 3D view
 //! (drawn by vena-render at the view's physical pixel size), the arcball, free camera and HUD pads,
-//! background loading, the vessel centrelines' display, colour by value, per-group display, the clipping plane, landmarks, measurements, saved views and the case library, settings, help and licences. Only the `vena` binary depends on it, so the
+//! background loading, the vessel centrelines' display and the sections along them, colour by value, per-group display, the clipping plane, landmarks, measurements, saved views and the case library, settings, help and licences. Only the `vena` binary depends on it, so the
 //! headless paths never link egui or winit.
 
 mod actions;
@@ -36,6 +36,7 @@ pub mod model;
 pub mod models;
 pub mod panels;
 pub mod scene;
+pub mod sections;
 pub mod settings;
 pub mod startup;
 pub mod thumbnails;

@@ -214,6 +214,11 @@ impl<T: Send + 'static> Job<T> {
     }
 }
 
+/// Cancels the job kept in `slot` beside what it is for; whether there was one.
+pub fn cancel_kept<K, T>(slot: &mut Option<(K, Job<T>)>) -> bool {
+    slot.take().map(|(_, job)| job.cancel()).is_some()
+}
+
 impl<T> Job<T> {
     pub fn cancel(&self) {
         self.cancel.cancel();

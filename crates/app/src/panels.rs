@@ -1,4 +1,4 @@
-//! The panels that dock (Groups, Clipping, Annotations, Cases, Branches) and what the settings
+//! The panels that dock (Groups, Clipping, Annotations, Cases, Branches, Sections) and what the settings
 //! keep of the dock; the dock itself is dock.rs.
 
 use serde::{Deserialize, Serialize};
@@ -11,12 +11,19 @@ pub enum PanelId {
     Annotations,
     Cases,
     Branches,
+    Sections,
 }
 
 impl PanelId {
     /// In the order they are stacked in the dock.
-    pub const ALL: [PanelId; 5] =
-        [PanelId::Groups, PanelId::Clipping, PanelId::Annotations, PanelId::Cases, PanelId::Branches];
+    pub const ALL: [PanelId; 6] = [
+        PanelId::Groups,
+        PanelId::Clipping,
+        PanelId::Annotations,
+        PanelId::Cases,
+        PanelId::Branches,
+        PanelId::Sections,
+    ];
 
     pub fn title(self) -> &'static str {
         match self {
@@ -25,6 +32,7 @@ impl PanelId {
             PanelId::Annotations => "Annotations",
             PanelId::Cases => "Cases",
             PanelId::Branches => "Branches",
+            PanelId::Sections => "Sections",
         }
     }
 
@@ -36,6 +44,7 @@ impl PanelId {
             PanelId::Annotations => 340.0,
             PanelId::Cases => 420.0,
             PanelId::Branches => 640.0,
+            PanelId::Sections => 560.0,
         }
     }
 }

@@ -60,6 +60,26 @@ impl Scene {
         self.update_projection();
     }
 
+    /// The camera on the line through `point` along `direction` (model coordinates), `distance`
+    /// before it, looking along that direction; its up turned as little as it can be (a section
+    /// seen face on, the vessel going away from the eye).
+    pub fn look_along(&mut self, point: Vec3, direction: Vec3, distance: f32) {
+        let Some(forward) = (self.model_rotation * direction).try_normalize() else {
+            return self.look_at(point, distance);
+        };
+        let up = self.camera.up();
+        let up = (up - forward * up.dot(forward))
+            .try_normalize()
+            .or_else(|| {
+                let right = self.camera.right();
+                (right - forward * right.dot(forward)).try_normalize().map(|r| r.cross(forward))
+            })
+            .unwrap_or_else(|| forward.any_orthonormal_vector());
+        let right = forward.cross(up);
+        self.camera.orientation = Quat::from_mat3(&glam::Mat3::from_cols(right, up, -forward)).normalize();
+        self.look_at(point, distance);
+    }
+
     pub fn set_orthographic(&mut self, on: bool) {
         self.orthographic = on;
         self.update_projection();
@@ -182,6 +202,24 @@ mod tests {
         assert!(s.model_rotation.angle_between(Quat::IDENTITY) > 0.1);
         let c = s.project(Vec3::new(12.0, 23.0, 31.0), 1.5);
         assert!(c.x.abs() < 1e-5 && c.y.abs() < 1e-5, "the centre stays put: {c}");
+    }
+
+    #[test]
+    fn look_along_puts_the_point_ahead_on_the_line_and_keeps_up_up() {
+        let mut s = scene();
+        s.model_rotation = Quat::from_rotation_y(0.4);
+        let (point, direction) = (Vec3::new(11.0, 21.0, 31.0), Vec3::new(1.0, 0.2, -0.5).normalize());
+        s.look_along(point, direction, 3.0);
+        let forward = s.model_rotation * direction;
+        assert!(s.camera.forward().dot(forward) > 0.9999, "{} along {forward}", s.camera.forward());
+        let at = s.model_matrix().transform_point3(point);
+        assert!((s.camera.position + forward * 3.0 - at).length() < 1e-4);
+        assert!(s.camera.up().dot(Vec3::Y) > 0.9, "up stays up: {}", s.camera.up());
+        let c = s.project(point, 1.5);
+        assert!(c.x.abs() < 1e-4 && c.y.abs() < 1e-4, "the point is in the middle: {c}");
+        // Straight up or down, the up is made from the right.
+        s.look_along(point, s.model_rotation.inverse() * Vec3::Y, 3.0);
+        assert!(s.camera.forward().dot(Vec3::Y) > 0.9999 && s.camera.up().is_finite());
     }
 
     #[test]

@@ -84,6 +84,7 @@ impl VenaApp {
                     let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
                     let mut overlay = Vec::new();
                     self.features.anatomy.overlay(by_branch, ppp, &mut overlay);
+                    self.features.sections.overlay(ppp, &mut overlay);
                     self.features.annotations.overlay(ppp, &mut overlay);
                     options.overlay = overlay.into();
                 }
@@ -105,6 +106,7 @@ impl VenaApp {
                 if !self.state.settings.stereo.on {
                     let by_branch = options.colour_by.is_some_and(|c| c.map == vena_render::ColourMap::Categorical);
                     self.features.anatomy.paint(&painter, rect, scene, input.hover, by_branch);
+                    self.features.sections.paint(&painter, rect, scene);
                     self.features.annotations.paint(&painter, rect, scene);
                 }
                 if options.colour_by.is_some() {

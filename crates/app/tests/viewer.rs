@@ -835,6 +835,95 @@ fn anatomy_keys_compute_centrelines_colour_branches_and_list_them() {
     assert!(h.state().features.anatomy.result.is_none());
 }
 
+/// Issue 28 (2): Shift+N plots the sections along a branch; hovering the plot draws that section
+/// on the model, a click looks along the vessel there, the branch list's "sections" link changes
+/// the branch, and Esc closes the panel.
+#[test]
+fn sections_panel_plots_a_branch_shows_the_hovered_section_and_looks_along_it() {
+    use vena_app::panels::PanelId;
+    let mut h = aneurysm();
+    h.key_press(Key::H);
+    h.key_press_modifiers(egui::Modifiers::SHIFT, Key::N);
+    wait_until(&mut h, |app| app.features.sections.taken.is_some());
+    assert!(h.state().features.sections.open && !h.state().features.anatomy.list_open, "Shift+N is not N");
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+    let c = h.state().features.anatomy.result.as_ref().unwrap().centrelines.clone();
+    let t = h.state().features.sections.taken.as_ref().unwrap();
+    let branch = &c.branches[0];
+    assert_eq!(t.branch, 0);
+    // Every fifth of a radius along the branch, a section of about the branch's own size.
+    let spacing = branch.length / t.sections.len() as f32;
+    let r = branch.inscribed_radius.unwrap().mean;
+    assert!(
+        t.sections.len() > 20 && spacing < 0.5 * r,
+        "{} sections on {} (radius {r})",
+        t.sections.len(),
+        branch.length
+    );
+    let median = {
+        let mut d: Vec<f32> = t.sections.iter().map(|a| a.section.diameter).collect();
+        d.sort_by(f32::total_cmp);
+        d[d.len() / 2]
+    };
+    assert!((median / (2.0 * r) - 1.0).abs() < 0.25, "median diameter {median} against 2 × {r}");
+    let s = t.stenosis.clone().expect("a stenosis over the branch's statistics part");
+    let over = t.over.unwrap();
+    assert!((over.from..=over.to).contains(&s.at), "the narrowest lies where it is looked for");
+    h.run_steps(2);
+    let _ = h.get_by_label_contains("Narrowest:");
+    let (plotted, _) = view_pixels(&mut h);
+    // The plot's middle: the section there is drawn on the model.
+    let rect = h.state().features.sections.plot_rect.expect("the diameters' plot is drawn");
+    pointer(&mut h, egui::Event::PointerMoved(rect.center()));
+    h.step();
+    let hovered = h.state().features.sections.hovered.expect("the section under the plot's cursor");
+    let t = h.state().features.sections.taken.as_ref().unwrap();
+    let middle = t.sections[hovered].at;
+    assert!(
+        (middle - 0.5 * (t.sections[0].at + t.sections.last().unwrap().at)).abs() < 0.2 * branch.length,
+        "{middle}"
+    );
+    let (shown, _) = view_pixels(&mut h);
+    if let Ok(dir) = std::env::var("VENA_TEST_PICTURES") {
+        plotted.save(format!("{dir}/sections-plotted.png")).unwrap();
+        shown.save(format!("{dir}/sections-shown.png")).unwrap();
+        h.render().unwrap().save(format!("{dir}/sections-window.png")).unwrap();
+    }
+    // The hovered section is yellow over the view.
+    let yellow = |img: &image::RgbaImage| img.pixels().filter(|p| p[0] > 200 && p[1] > 180 && p[2] < 110).count();
+    assert!(
+        yellow(&shown) > 30 + yellow(&plotted),
+        "yellow pixels: {} with the section, {} before",
+        yellow(&shown),
+        yellow(&plotted)
+    );
+    // A click looks along the vessel at it.
+    button(&mut h, rect.center(), true);
+    button(&mut h, rect.center(), false);
+    h.run_steps(2);
+    let t = h.state().features.sections.taken.as_ref().unwrap();
+    let chosen = h.state().features.sections.chosen.expect("the clicked section");
+    let a = &t.sections[chosen];
+    let scene = h.state().state.scene.clone().unwrap();
+    let forward = scene.model_rotation * a.direction;
+    assert!(scene.camera.forward().dot(forward) > 0.999, "the camera looks along the vessel");
+    let to = scene.model_matrix().transform_point3(a.centre) - scene.camera.position;
+    assert!(to.normalize().dot(forward) > 0.999 && (to.length() - 6.0 * a.section.diameter).abs() < 0.01 * to.length());
+    // The branch list's link takes another branch.
+    h.key_press(Key::N);
+    h.run_steps(2);
+    h.get_all_by_label("sections").nth(1).expect("a link per branch").click();
+    wait_until(&mut h, |app| app.features.sections.taken.as_ref().is_some_and(|t| t.branch == 1));
+    assert_eq!(h.state().features.sections.branch, 1);
+    assert!(h.state().features.sections.chosen.is_none(), "the old branch's section is forgotten");
+    // Esc closes the topmost panel: the branch list first, then the sections.
+    h.key_press(Key::Escape);
+    h.key_press(Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().panel_open(PanelId::Sections) && !h.state().panel_open(PanelId::Branches));
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+}
+
 /// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
 /// 2-D through the centre camera only): the rows of each eye change when they appear.
 #[test]

@@ -88,7 +88,8 @@ pub struct Stenosis {
     pub area: f32,
     /// NASCET-style: against the healthy sections distal to it (further from the source).
     pub distal: Option<Reference>,
-    /// Against the healthy sections on both sides.
+    /// Against the healthy sections on both sides: `None` unless there are some on each side (a
+    /// vessel tapering to its end is narrowest there, and is not narrowed).
     pub both_sides: Option<Reference>,
 }
 
@@ -137,13 +138,16 @@ pub fn stenosis(sections: &[Along], from: f32, to: f32) -> Option<Stenosis> {
         })
     };
     let at = sections[narrowest].at;
+    let proximal = healthy.iter().any(|&k| sections[k].at < at);
+    let distal: Vec<usize> = healthy.iter().copied().filter(|&k| sections[k].at > at).collect();
+    let both = proximal && !distal.is_empty();
     Some(Stenosis {
         narrowest,
         at,
         diameter: d,
         area: a,
-        distal: reference(healthy.iter().copied().filter(|&k| sections[k].at > at).collect()),
-        both_sides: reference(healthy),
+        distal: reference(distal),
+        both_sides: if both { reference(healthy) } else { None },
     })
 }
 
@@ -254,5 +258,17 @@ mod tests {
         }
         assert!(s.distal.unwrap().sections.iter().all(|&k| all[k].at > 20.0));
         assert!(stenosis(&all, 50.0, 60.0).is_none());
+    }
+
+    /// Narrowest at one end of the part looked at (a taper, or the narrowing cut off): nothing is
+    /// healthy on both sides of it, and at the distal end nothing distal either.
+    #[test]
+    fn a_narrowing_at_the_end_of_the_part_is_not_measured_against_both_sides() {
+        let (.., all) = narrowed(2.0);
+        let proximal = stenosis(&all, 2.0, 20.0).unwrap();
+        assert!((proximal.at - 20.0).abs() < 0.3, "{proximal:?}");
+        assert!(proximal.distal.is_none() && proximal.both_sides.is_none(), "{proximal:?}");
+        let distal = stenosis(&all, 20.0, 38.0).unwrap();
+        assert!(distal.distal.is_some() && distal.both_sides.is_none(), "{distal:?}");
     }
 }
