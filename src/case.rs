@@ -190,11 +190,13 @@ fn snap(lib: &Library, id: i64, at: [f32; 3]) -> Result<[f64; 3]> {
         file_normals: true,
         label: None,
         level: None,
+        inside: None,
         labels: false,
         grey: false,
         smooth: vena_volume::surface::DEFAULT_SMOOTHING,
         decimate: None,
         units: None,
+        series: None,
     };
     let loaded = crate::load::load(&path, &load)?;
     crate::measure::near_model(&format!("case {id}: --at"), at, &loaded.mesh.bounds())?;

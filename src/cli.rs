@@ -415,6 +415,10 @@ pub struct LoadArgs {
     /// image: halfway between its least and greatest value).
     #[arg(long, value_name = "X", allow_hyphen_values = true, value_parser = parse_level)]
     pub level: Option<f32>,
+    /// A grey-level image: which side of the level is the object, `above` or `below` (default:
+    /// the side that does not touch the image's border: below for a level set, negative inside).
+    #[arg(long, value_name = "SIDE", value_parser = parse_inside)]
+    pub inside: Option<vena_volume::Inside>,
     /// A volume: read its values as labels, one surface each (default: as the file and its values
     /// say, which `vena info` tells).
     #[arg(long, conflicts_with_all = ["grey", "level"])]
@@ -433,6 +437,10 @@ pub struct LoadArgs {
     /// never do): `mm`, or `unknown` (numbers then say "model units"). A volume's are mm.
     #[arg(long, value_name = "UNIT", value_parser = parse_units)]
     pub units: Option<vena_mesh::units::Units>,
+    /// A DICOM folder: the series to read, by its number or SeriesInstanceUID (default: the
+    /// largest volume series; `vena info DIR` lists them).
+    #[arg(long, value_name = "N|UID")]
+    pub series: Option<String>,
 }
 
 fn parse_units(s: &str) -> Result<vena_mesh::units::Units, String> {
@@ -445,6 +453,14 @@ fn parse_level(s: &str) -> Result<f32, String> {
     match s.trim().parse::<f64>() {
         Ok(x) if x.is_finite() && x.abs() <= f64::from(f32::MAX) => Ok(x as f32),
         _ => Err(format!("'{s}' is not a level: give a finite number within ±3.4e38")),
+    }
+}
+
+fn parse_inside(s: &str) -> Result<vena_volume::Inside, String> {
+    match s.trim() {
+        "above" => Ok(vena_volume::Inside::Above),
+        "below" => Ok(vena_volume::Inside::Below),
+        _ => Err(format!("'{s}' is not a side: above or below")),
     }
 }
 
@@ -604,8 +620,60 @@ pub struct RenderArgs {
     /// modes count rows and columns from the screen's corner.
     #[arg(long, default_value = "0,0", value_parser = parse_offset, allow_hyphen_values = true)]
     pub screen_offset: [i32; 2],
+    /// A grey-level volume: a slice picture instead of the surface, axial, coronal or sagittal, at
+    /// MM along its axis (LPS: S, P or L; default: the middle), fitted within --size.
+    #[arg(long, value_name = "PLANE[:MM]", value_parser = parse_slice, allow_hyphen_values = true)]
+    pub slice: Option<(vena_volume::slice::Plane, Option<f64>)>,
+    /// The slice's window: WIDTH,LEVEL in the volume's units (HU for CT), or ct-angio,
+    /// soft-tissue, bone or auto (default: ct-angio for a CT, else auto: the 1st to 99th
+    /// percentile).
+    #[arg(long, value_name = "W,L|PRESET", requires = "slice", allow_hyphen_values = true, value_parser = parse_window)]
+    pub window: Option<Window>,
     #[command(flatten)]
     pub load: LoadArgs,
+}
+
+/// A slice's window, as given.
+#[derive(Debug, Clone, Copy)]
+pub enum Window {
+    Preset(vena_volume::slice::Preset),
+    Given(f32, f32),
+}
+
+fn parse_slice(s: &str) -> Result<(vena_volume::slice::Plane, Option<f64>), String> {
+    let (plane, at) = s.split_once(':').map_or((s, None), |(p, a)| (p, Some(a)));
+    let plane = vena_volume::slice::Plane::parse(plane)
+        .ok_or_else(|| format!("'{plane}' is not a plane: axial, coronal or sagittal"))?;
+    let at = match at {
+        None => None,
+        Some(a) => Some(
+            a.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("'{a}' is not a position in mm"))?,
+        ),
+    };
+    Ok((plane, at))
+}
+
+fn parse_window(s: &str) -> Result<Window, String> {
+    use vena_volume::slice::Preset;
+    let named = [
+        ("ct-angio", Preset::CtAngio),
+        ("soft-tissue", Preset::SoftTissue),
+        ("bone", Preset::Bone),
+        ("auto", Preset::Auto),
+    ];
+    if let Some((_, p)) = named.iter().find(|(n, _)| *n == s.trim()) {
+        return Ok(Window::Preset(*p));
+    }
+    let parts: Vec<Option<f32>> =
+        s.split(',').map(|v| v.trim().parse::<f32>().ok().filter(|x| x.is_finite())).collect();
+    match parts[..] {
+        [Some(w), Some(l)] if w > 0.0 => Ok(Window::Given(w, l)),
+        _ => Err(format!("'{s}' is not a window: WIDTH,LEVEL (width above 0) or ct-angio, soft-tissue, bone, auto")),
+    }
 }
 
 fn parse_stereo(s: &str) -> Result<vena_render::StereoMode, String> {

@@ -52,6 +52,69 @@ pub struct Report {
     pub analysis_ms: f64,
     /// Each step of loading and its milliseconds.
     pub timings: Vec<(String, f64)>,
+    /// A DICOM folder's series (null for other files).
+    pub dicom: Option<DicomReport>,
+}
+
+/// What a DICOM folder holds.
+#[derive(Debug, Serialize)]
+pub struct DicomReport {
+    pub series: Vec<SeriesReport>,
+    /// Files that are not DICOM images.
+    pub skipped_files: usize,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SeriesReport {
+    pub number: Option<i64>,
+    pub uid: String,
+    pub modality: String,
+    pub description: String,
+    /// Columns, rows, slices.
+    pub size: [u64; 3],
+    /// Between columns, between rows, between slices (from their positions), mm.
+    pub spacing_mm: [Option<f64>; 3],
+    pub files: usize,
+    pub transfer_syntaxes: Vec<String>,
+    /// Why it cannot be read as a volume (null when it can).
+    pub unsupported: Option<String>,
+    /// Whether it is the series read.
+    pub read: bool,
+}
+
+/// The series of a DICOM folder, the one read marked.
+fn dicom_report(path: &Path, series: Option<&str>) -> Option<DicomReport> {
+    if vena_open::reader_for(path).is_some_and(|r| !r.extensions.contains(&"dcm"))
+        || !vena_volume::dicom::is_dicom(path)
+    {
+        return None;
+    }
+    let scan = vena_volume::dicom::scan(path).ok()?;
+    // A file (not a DICOMDIR) reads its own series, which the files' list does not repeat.
+    let index = path.file_name().is_some_and(|n| n.eq_ignore_ascii_case("DICOMDIR"));
+    let chosen = vena_volume::dicom::choose(&scan, series)
+        .ok()
+        .map(|(s, _)| s.uid.clone())
+        .filter(|_| path.is_dir() || index || series.is_some());
+    Some(DicomReport {
+        series: scan
+            .series
+            .iter()
+            .map(|s| SeriesReport {
+                number: s.number,
+                uid: s.uid.clone(),
+                modality: s.modality.clone(),
+                description: s.description.clone(),
+                size: [u64::from(s.columns), u64::from(s.rows), s.slices as u64],
+                spacing_mm: [s.pixel_spacing.map(|p| p[1]), s.pixel_spacing.map(|p| p[0]), s.slice_spacing()],
+                files: s.files,
+                transfer_syntaxes: s.transfer_syntaxes.clone(),
+                unsupported: s.unsupported.clone(),
+                read: chosen.as_ref() == Some(&s.uid),
+            })
+            .collect(),
+        skipped_files: scan.skipped_count,
+    })
 }
 
 /// A data array: its name, where it lives, its components and the range of its values.
@@ -130,6 +193,7 @@ pub fn report(path: &Path, loaded: &Loaded) -> Report {
         load_ms: loaded.elapsed.as_secs_f64() * 1e3,
         analysis_ms: start.elapsed().as_secs_f64() * 1e3,
         timings: loaded.timings.iter().map(|(s, d)| (s.to_string(), d.as_secs_f64() * 1e3)).collect(),
+        dicom: None,
     }
 }
 
@@ -139,7 +203,8 @@ pub fn run(args: &InfoArgs) -> Result<()> {
     for path in &args.files {
         match load(path, &args.load) {
             Ok(loaded) => {
-                let r = report(path, &loaded);
+                let mut r = report(path, &loaded);
+                r.dicom = dicom_report(path, args.load.series.as_deref());
                 if !args.json {
                     print_text(&r);
                     if args.timings {
@@ -185,6 +250,34 @@ fn print_text(r: &Report) {
         r.load_ms,
         r.analysis_ms
     );
+    if let Some(d) = &r.dicom {
+        let skipped = match d.skipped_files {
+            0 => String::new(),
+            n => format!(" ({n} files that are not DICOM images skipped)"),
+        };
+        println!("  DICOM        {} series{skipped}", d.series.len());
+        for s in &d.series {
+            let mm = |v: Option<f64>| v.map_or_else(|| "?".to_owned(), |v| format!("{v:.3}"));
+            let number = s.number.map_or_else(|| "–".to_owned(), |n| n.to_string());
+            println!(
+                "    {} series {number:>3}  {:<3} {:?}  {}×{}×{} voxels, {}×{}×{} mm, {} files, {}{}",
+                if s.read { "*" } else { " " },
+                s.modality,
+                shown(&s.description, 64),
+                s.size[0],
+                s.size[1],
+                s.size[2],
+                mm(s.spacing_mm[0]),
+                mm(s.spacing_mm[1]),
+                mm(s.spacing_mm[2]),
+                s.files,
+                s.transfer_syntaxes.join(", "),
+                s.unsupported.as_ref().map_or_else(String::new, |w| format!("; cannot be read: {w}"))
+            );
+            println!("                 {}", s.uid);
+        }
+        println!("               (* the series read; --series N or UID reads another)");
+    }
     println!("  vertices     {}", vena_mesh::stats::thousands(r.vertices as u64));
     println!("  triangles    {}", vena_mesh::stats::thousands(r.triangles as u64));
     println!("  groups       {}", r.groups.len());

@@ -41,6 +41,7 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
     let volume = vena_volume::SurfaceOptions {
         label: args.label,
         level: args.level,
+        inside: args.inside.unwrap_or_default(),
         reading: match (args.labels, args.grey) {
             (true, _) => vena_volume::Reading::Labels,
             (_, true) => vena_volume::Reading::Grey,
@@ -50,7 +51,7 @@ fn load_oriented(path: &Path, args: &LoadArgs, orientation: Orientation) -> Resu
         decimate: args.decimate,
         ..Default::default()
     };
-    let loaded = vena_open::open(path, &vena_open::OpenOptions { mesh, volume });
+    let loaded = vena_open::open(path, &vena_open::OpenOptions { mesh, volume, series: args.series.clone() });
     bar.finish_and_clear();
     let mut loaded = loaded?;
     if let Some(units) = args.units {

@@ -159,6 +159,9 @@ pub fn picture_camera(args: &RenderArgs, options: &RenderOptions, bounds: &vena_
 }
 
 pub fn run(args: &RenderArgs) -> Result<()> {
+    if let Some((plane, at)) = args.slice {
+        return slice_picture(args, plane, at);
+    }
     let start = Instant::now();
     let mut steps = Steps::new(args.timings);
     let options = options(args);
@@ -373,4 +376,42 @@ impl Steps {
             eprintln!("timings (ms): {}", s.join(", "));
         }
     }
+}
+
+/// `--slice`: a grey-level volume's slice, windowed, fitted within `--size`; no GPU.
+fn slice_picture(args: &RenderArgs, plane: vena_volume::slice::Plane, at: Option<f64>) -> Result<()> {
+    use vena_volume::slice;
+    let path = args.file.clone().unwrap_or_else(|| SAMPLE.into());
+    if !vena_volume::is_volume(&path) {
+        anyhow::bail!("{}: --slice takes a volume (a DICOM folder, NIfTI, NRRD, MetaImage or VTI)", path.display());
+    }
+    let options = vena_volume::dicom::DicomOptions { series: args.load.series.clone(), ..Default::default() };
+    let volume = vena_volume::read_with(&path, &options)?;
+    let s = slice::slice(&volume, plane, at.unwrap_or(f64::NAN));
+    let (window, level) = match args.window {
+        Some(crate::cli::Window::Given(w, l)) => (w, l),
+        Some(crate::cli::Window::Preset(p)) => p.window(&volume),
+        None => slice::default_window(&volume),
+    };
+    let grey = image::RgbaImage::from_raw(s.width as u32, s.height as u32, s.rgba(window, level))
+        .context("the slice's pixels")?;
+    let [w, h] = args.size;
+    let scale = (f64::from(w) / s.width as f64).min(f64::from(h) / s.height as f64);
+    let (fw, fh) =
+        (((s.width as f64 * scale).round() as u32).max(1), ((s.height as f64 * scale).round() as u32).max(1));
+    let fitted = image::imageops::resize(&grey, fw, fh, image::imageops::FilterType::Triangle);
+    let mut out = image::RgbaImage::from_pixel(w, h, image::Rgba([0, 0, 0, 255]));
+    image::imageops::overlay(&mut out, &fitted, i64::from((w - fw) / 2), i64::from((h - fh) / 2));
+    out.save(&args.output).with_context(|| format!("{}: cannot write", args.output.display()))?;
+    eprintln!(
+        "wrote {} ({} slice at {} {:.2} mm, {}×{} pixels of {:.3} mm, window {window} level {level})",
+        args.output.display(),
+        plane.name(),
+        plane.letter(),
+        s.at,
+        s.width,
+        s.height,
+        s.pixel
+    );
+    Ok(())
 }

@@ -974,3 +974,72 @@ fn sections_along_a_stenosed_tube_give_its_degree() {
     let bad = vena(&["sections", s(&tube), "-o", "x.txt"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// Issue 27 (1): a DICOM folder is listed, read and drawn like any other volume.
+#[test]
+fn a_dicom_folder_lists_its_series_and_opens_the_one_chosen() {
+    let study = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/dicom/study");
+    let out = vena(&["info", s(&study), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let reports: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = &reports[0]["dicom"];
+    assert_eq!(d["skipped_files"], 1);
+    let series = d["series"].as_array().unwrap();
+    assert_eq!(series.len(), 2);
+    assert_eq!((series[0]["number"].as_i64(), series[0]["read"].as_bool()), (Some(3), Some(true)));
+    assert_eq!(series[0]["size"], serde_json::json!([12, 10, 8]));
+    assert!((series[0]["spacing_mm"][2].as_f64().unwrap() - 1.25).abs() < 1e-5);
+    assert_eq!((series[1]["modality"].as_str(), series[1]["read"].as_bool()), (Some("MR"), Some(false)));
+    assert!(reports[0]["format"].as_str().unwrap().contains("DICOM series 3 (CTA tilted)"));
+    // --series picks the other; the text says which was read.
+    let out = vena(&["info", s(&study), "--series", "5"]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && said.contains("DICOM series 5 (MR axial)"), "{said}");
+    assert!(said.contains("* series   5"), "{said}");
+    let out = vena(&["info", s(&study), "--series", "8"]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    assert!(said.contains("--series 8: no such series"), "{said}");
+    // Rendered and converted as a volume's surface.
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("ct.png");
+    let out = vena(&["render", s(&study), "-o", s(&png), "--size", "160x120"]);
+    assert!(out.status.success() && png.is_file(), "{}", String::from_utf8_lossy(&out.stderr));
+    let vtp = dir.path().join("ct.vtp");
+    let out = vena(&["convert", s(&study), s(&vtp), "--series", "3"]);
+    assert!(out.status.success() && vtp.is_file(), "{}", String::from_utf8_lossy(&out.stderr));
+    // Issue 27 (4): the side of the level is said, and --inside turns it.
+    let out = vena(&["info", s(&study)]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("at or above 72.5 (the side that does not touch the image's border"), "{said}");
+    let out = vena(&["info", s(&study), "--inside", "below"]);
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("below 72.5 (as asked; --inside above for the other)"), "{said}");
+    let out = vena(&["info", s(&study), "--inside", "sideways"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("'sideways' is not a side: above or below"));
+    // Issue 27 (2): a slice picture, windowed; the tilted series' slice is grey inside, black
+    // around.
+    let png = dir.path().join("axial.png");
+    let out =
+        vena(&["render", s(&study), "--slice", "axial", "--window", "2000,-1000", "-o", s(&png), "--size", "200x150"]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && said.contains("axial slice at S"), "{said}");
+    let picture = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(picture.dimensions(), (200, 150));
+    let centre = picture.get_pixel(100, 75);
+    assert!(centre[0] > 40 && centre[0] == centre[1], "grey in the middle: {centre:?}");
+    assert_eq!(picture.get_pixel(0, 0)[0], 0, "black outside the volume");
+    for (args, says) in [
+        (vec!["--slice", "oblique"], "is not a plane"),
+        (vec!["--slice", "axial", "--window", "0,40"], "is not a window"),
+    ] {
+        let mut all = vec!["render", s(&study), "-o", s(&png)];
+        all.extend(args.iter().copied());
+        let out = vena(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(says), "{args:?}");
+    }
+    let out = vena(&["render", "sample", "--slice", "axial", "-o", s(&png)]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--slice takes a volume"));
+}

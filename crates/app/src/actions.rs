@@ -83,6 +83,10 @@ impl VenaApp {
                 self.path_for_compare = false;
                 self.file_dialog(ctx);
             }
+            Action::OpenFolder => {
+                self.path_for_compare = false;
+                self.folder_dialog(ctx);
+            }
             Action::CompareDialog => {
                 if self.state.models.base.is_some() {
                     self.path_for_compare = true;
@@ -278,6 +282,15 @@ impl VenaApp {
                     .add_filter("Segmentations and images (volumes)", &dialog_extensions(Kind::Volume))
                     .add_filter("All files", &["*"])
                     .pick_file())
+            }));
+        }
+    }
+
+    /// The folder dialog (a DICOM series is a folder of files).
+    fn folder_dialog(&mut self, ctx: &egui::Context) {
+        if self.file_dialog.is_none() {
+            self.file_dialog = Some(Job::spawn("the folder dialog", "Waiting for", ctx.clone(), |_, _| {
+                Ok(rfd::FileDialog::new().set_title("Open a DICOM folder").pick_folder())
             }));
         }
     }

@@ -13,6 +13,8 @@ use crate::tool::Tool;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Action {
     Open,
+    /// The folder dialog, for a DICOM series.
+    OpenFolder,
     Reload,
     SaveImage,
     Quit,
@@ -92,6 +94,7 @@ impl Action {
         match self.clone() {
             Action::Set(edit) => edit.label(),
             Action::Open => "Open a model…".to_owned(),
+            Action::OpenFolder => "Open a DICOM folder (its largest series)…".to_owned(),
             Action::Reload => "Reload the model from disk".to_owned(),
             Action::SaveImage => "Save the view as a PNG at full resolution".to_owned(),
             Action::Quit => "Quit (settings are saved)".to_owned(),
@@ -172,9 +175,11 @@ pub struct Binding {
 const NONE: Modifiers = Modifiers::NONE;
 const CTRL: Modifiers = Modifiers::COMMAND;
 const SHIFT: Modifiers = Modifiers::SHIFT;
+const CTRL_SHIFT: Modifiers = Modifiers { shift: true, ..Modifiers::COMMAND };
 
 pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::O, modifiers: CTRL, action: Action::Open },
+    Binding { key: Key::O, modifiers: CTRL_SHIFT, action: Action::OpenFolder },
     Binding { key: Key::F5, modifiers: NONE, action: Action::Reload },
     Binding { key: Key::D, modifiers: CTRL, action: Action::CompareDialog },
     Binding { key: Key::F12, modifiers: NONE, action: Action::SaveImage },

@@ -35,7 +35,7 @@ pub fn start(base: &Model, other: PathBuf, gpu: Option<GpuContext>, repaint: egu
             progress: progress.part(0.0, 0.3),
             ..LoadOptions::default()
         };
-        let loaded = vena_open::open(&other, &vena_open::OpenOptions { mesh: options, volume: Default::default() })?;
+        let loaded = vena_open::open(&other, &vena_open::OpenOptions { mesh: options, ..Default::default() })?;
         let (b_closed, b_checked) = (loaded.closed_outward(), loaded.unchecked.is_none());
         let b = loaded.mesh;
         let fail = |e: vena_measure::MeasureError| match e {

@@ -248,7 +248,7 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
             // The sample is made in millimetres.
             None => (None, Units::Millimetres, vena_mesh::samples::neck_veins(), true, true, None),
             Some(p) => {
-                let open = vena_open::OpenOptions { mesh: options, volume: Default::default() };
+                let open = vena_open::OpenOptions { mesh: options, ..Default::default() };
                 let loaded = vena_open::open(&p, &open)?;
                 let closed = loaded.closed_outward();
                 (Some(p), loaded.units, loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)

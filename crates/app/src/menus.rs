@@ -74,6 +74,7 @@ impl VenaApp {
 
     fn file_menu(&mut self, ui: &mut egui::Ui) {
         self.menu_item(ui, Action::Open);
+        self.menu_item(ui, Action::OpenFolder);
         if ui.button("Open a path…").clicked() {
             self.push(Action::OpenPathDialog);
         }

@@ -924,6 +924,25 @@ fn sections_panel_plots_a_branch_shows_the_hovered_section_and_looks_along_it() 
     assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
 }
 
+/// Issue 27 (1): a DICOM folder dropped on the window opens as its largest series' surface.
+#[test]
+fn a_dropped_dicom_folder_opens_its_largest_series() {
+    let mut h = aneurysm();
+    let study = common::corpus_dir().join("dicom/study");
+    drop_file(&mut h, &study);
+    wait_until(&mut h, |app| {
+        app.state.models.load.is_none()
+            && app.state.models.base.as_ref().is_some_and(|m| m.path.as_deref() == Some(&study))
+    });
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+    let m = h.state().state.models.base.as_ref().unwrap();
+    assert!(m.mesh.triangles.len() > 100, "{} triangles", m.mesh.triangles.len());
+    assert_eq!(m.units, vena_mesh::units::Units::Millimetres);
+    // File > Open a DICOM folder… has its key.
+    let key = vena_app::bindings::shortcut(vena_app::bindings::Action::OpenFolder).unwrap();
+    assert_eq!(key_text(key), "Ctrl+Shift+O");
+}
+
 /// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
 /// 2-D through the centre camera only): the rows of each eye change when they appear.
 #[test]

@@ -42,6 +42,11 @@ pub const READERS: &[Reader] = &[
     },
     Reader { extensions: &["mha", "mhd"], description: "MetaImage", kind: Kind::Volume },
     Reader { extensions: &["vti"], description: "VTK XML image data", kind: Kind::Volume },
+    Reader {
+        extensions: &["dcm"],
+        description: "DICOM series (a folder, a DICOMDIR, or a file of one)",
+        kind: Kind::Volume,
+    },
 ];
 
 /// The reader for `path`, by its name.
@@ -78,6 +83,8 @@ pub struct OpenOptions {
     /// Labels, level, smoothing and decimation of a volume's surfaces (its progress and
     /// cancellation are taken from `mesh`).
     pub volume: SurfaceOptions,
+    /// The DICOM series to read (its number or UID; the largest when `None`).
+    pub series: Option<String>,
 }
 
 /// Why a model could not be opened.
@@ -105,7 +112,12 @@ pub fn open(path: &Path, options: &OpenOptions) -> Result<Loaded, OpenError> {
     if let Some(mesh) = vena_mesh::samples::named(path) {
         return Ok(made(mesh, "built-in sample".to_owned(), true, 0, start, vec![("generate", start.elapsed())]));
     }
-    if reader_for(path).is_some_and(|r| r.kind == Kind::Volume) {
+    let volume = match reader_for(path) {
+        Some(r) => r.kind == Kind::Volume,
+        // A folder, a DICOMDIR, a DICOM file without an extension.
+        None => vena_volume::dicom::is_dicom(path),
+    };
+    if volume {
         return open_volume(path, options, start);
     }
     Ok(vena_mesh::load_with(path, &options.mesh)?)
@@ -114,7 +126,12 @@ pub fn open(path: &Path, options: &OpenOptions) -> Result<Loaded, OpenError> {
 fn open_volume(path: &Path, options: &OpenOptions, start: Instant) -> Result<Loaded, OpenError> {
     let progress = &options.mesh.progress;
     progress.report("Reading the volume", 0.0);
-    let volume = vena_volume::read(path)?;
+    let dicom = vena_volume::dicom::DicomOptions {
+        series: options.series.clone(),
+        progress: progress.part(0.0, 0.1),
+        cancel: options.mesh.cancel.clone(),
+    };
+    let volume = vena_volume::read_with(path, &dicom)?;
     let read = start.elapsed();
     let surface_options = SurfaceOptions {
         progress: progress.part(0.1, 0.9),
@@ -175,7 +192,7 @@ mod tests {
         for f in vena_mesh::Format::ALL {
             assert_eq!(kind(&format!("x.{}", f.extension())), Some(Kind::Mesh));
         }
-        assert_eq!(dialog_extensions(Kind::Volume), ["gz", "mha", "mhd", "nhdr", "nii", "nrrd", "vti"]);
+        assert_eq!(dialog_extensions(Kind::Volume), ["dcm", "gz", "mha", "mhd", "nhdr", "nii", "nrrd", "vti"]);
         assert_eq!(dialog_extensions(Kind::Mesh), ["obj", "ply", "stl", "vtk", "vtp"]);
     }
 

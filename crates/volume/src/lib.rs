@@ -1,15 +1,18 @@
 //! `vena-volume` owns segmentation volumes: it reads label maps and grey-level images from NIfTI-1/2
 //! (`.nii`, `.nii.gz`), NRRD (`.nrrd`, `.nhdr`, Slicer's `.seg.nrrd` with its segment names and
-//! colours), MetaImage (`.mha`, `.mhd`) and VTK ImageData (`.vti`) into one [`Volume`] whose voxels
+//! colours), MetaImage (`.mha`, `.mhd`), VTK ImageData (`.vti`) and DICOM series (a folder, a
+//! DICOMDIR or a file of one; [`dicom`]) into one [`Volume`] whose voxels
 //! are placed in physical LPS coordinates (as 3D Slicer and ITK place them), and turns it into a
 //! smooth surface per label ([`surface`]), a [`vena_mesh::Mesh`] with one group per label. Headers
 //! are checked before any large allocation. It depends on vena-mesh only.
 
+pub mod dicom;
 pub mod error;
 pub mod meta;
 pub mod nifti;
 pub mod nrrd;
 mod samples;
+pub mod slice;
 pub mod surface;
 pub mod vti;
 
@@ -20,7 +23,7 @@ use rayon::prelude::*;
 
 pub use error::{ErrorKind, VolumeError};
 pub use samples::{Samples, ScalarType};
-pub use surface::{SurfaceOptions, surface};
+pub use surface::{Inside, SurfaceOptions, surface};
 
 /// The farthest from the origin (mm) a volume's grid may reach.
 pub const MAX_REACH_MM: f64 = 1e6;
@@ -94,6 +97,7 @@ pub enum Format {
     Nrrd,
     MetaImage,
     Vti,
+    Dicom,
 }
 
 impl Format {
@@ -120,17 +124,28 @@ impl Format {
             Format::Nrrd => "NRRD",
             Format::MetaImage => "MetaImage",
             Format::Vti => "VTK ImageData (VTI)",
+            Format::Dicom => "DICOM series",
         }
     }
 }
 
-/// Whether `path` names a volume (by its extension).
+/// Whether `path` names a volume (by its extension), or is DICOM (a folder, a DICOMDIR, a file
+/// that says it is).
 pub fn is_volume(path: &Path) -> bool {
-    Format::from_path(path).is_some()
+    Format::from_path(path).is_some() || dicom::is_dicom(path)
 }
 
-/// Reads a volume file.
+/// Reads a volume file, or the largest series of a DICOM folder.
 pub fn read(path: &Path) -> Result<Volume, VolumeError> {
+    read_with(path, &dicom::DicomOptions::default())
+}
+
+/// [`read`], with the DICOM series to read (and progress and cancel while its slices decode).
+pub fn read_with(path: &Path, options: &dicom::DicomOptions) -> Result<Volume, VolumeError> {
+    if Format::from_path(path).is_none() && dicom::is_dicom(path) {
+        let volume = dicom::read(path, options)?;
+        return checked(volume, path);
+    }
     regular_file(path, "the file").map_err(|k| k.at(path))?;
     read_input(&Input::File(path))
 }
@@ -189,8 +204,17 @@ fn read_input(input: &Input<'_>) -> Result<Volume, VolumeError> {
         Format::Nrrd => nrrd::read(input),
         Format::MetaImage => meta::read(input),
         Format::Vti => vti::read(input),
+        Format::Dicom => {
+            return Err(
+                ErrorKind::Unsupported("a DICOM series is read from its files, not from memory".into()).at(path)
+            );
+        }
     };
-    let volume = result.map_err(|k| k.at(path))?;
+    checked(result.map_err(|k| k.at(path))?, path)
+}
+
+/// A volume whose placement is usable and within reach.
+fn checked(volume: Volume, path: &Path) -> Result<Volume, VolumeError> {
     // Every corner of the grid must lie well within single precision, where surfaces are kept.
     let m = volume.ijk_to_lps;
     let reach = m.w_axis.truncate().abs()
@@ -434,7 +458,11 @@ pub fn describe(volume: &Volume, made: &surface::Made) -> String {
     let cubic = volume.voxel_volume();
     for &(value, voxels) in &made.labels {
         let what = match made.level {
-            Some(l) => format!("at or above {l}"),
+            Some(l) => match made.below {
+                Some((true, why)) => format!("below {l} ({why}; --inside above for the other)"),
+                Some((false, why)) => format!("at or above {l} ({why}; --inside below for the other)"),
+                None => format!("at or above {l}"),
+            },
             None if volume.segments.iter().any(|s| s.value == value) => {
                 format!("{} (label {value})", volume.label_name(value))
             }

@@ -28,6 +28,9 @@ pub struct SurfaceOptions {
     /// Threshold a grey-level image here (default: halfway between its least and greatest value);
     /// given for a label map, the label map is thresholded too.
     pub level: Option<f32>,
+    /// Which side of the level a grey-level image's object is (default: the side that does not
+    /// touch the image's border, [`Inside::Auto`]).
+    pub inside: Inside,
     /// Smoothing passes (each a λ and a μ step); 0 leaves the voxel faces.
     pub smooth: u32,
     /// Keep about this fraction of each label's triangles (meshoptimizer), 0–1.
@@ -43,12 +46,48 @@ impl Default for SurfaceOptions {
             reading: Reading::Auto,
             max_faces: None,
             level: None,
+            inside: Inside::Auto,
             smooth: DEFAULT_SMOOTHING,
             decimate: None,
             progress: vena_mesh::Progress::none(),
             cancel: vena_mesh::Cancel::never(),
         }
     }
+}
+
+/// Which side of a grey-level image's level is the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Inside {
+    /// The side the image's border is not on: below for a level set (negative inside, as VMTK
+    /// and ITK write them), above for a CT's contrast or a mask.
+    #[default]
+    Auto,
+    /// The voxels at or above the level.
+    Above,
+    /// The voxels below it.
+    Below,
+}
+
+/// Whether more than half of the image's border voxels are at or above `level`.
+fn border_mostly_above(volume: &Volume, level: f32) -> bool {
+    let [nx, ny, nz] = volume.dims;
+    let (mut above, mut all) = (0u64, 0u64);
+    let mut count = |i: usize, j: usize, k: usize| {
+        let v = volume.values.get(i + nx * (j + ny * k));
+        all += 1;
+        above += u64::from(v.is_finite() && v >= level);
+    };
+    for k in 0..nz {
+        for j in 0..ny {
+            if k == 0 || k + 1 == nz || j == 0 || j + 1 == ny {
+                (0..nx).for_each(|i| count(i, j, k));
+            } else {
+                count(0, j, k);
+                count(nx.saturating_sub(1), j, k);
+            }
+        }
+    }
+    2 * above > all
 }
 
 /// Smoothing passes by default: enough to take the steps of the voxels off a vessel.
@@ -63,6 +102,8 @@ pub struct Made {
     pub labels: Vec<(u32, u64)>,
     /// The threshold used, for a grey-level image.
     pub level: Option<f32>,
+    /// Whether its object was below the level (a level set), and why that side.
+    pub below: Option<(bool, &'static str)>,
     /// Voxels given to a label where two of its voxels touched along an edge only.
     pub mended: usize,
     /// Why the values were read as labels or as an image ([`Volume::kind`]).
@@ -108,12 +149,20 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
         return Err(ErrorKind::NoSurface("no voxel has a finite value".into()));
     }
     let level = (!kind.labels).then(|| options.level.unwrap_or((lo + hi) / 2.0));
+    let below = level.map(|l| match options.inside {
+        Inside::Above => (false, "as asked"),
+        Inside::Below => (true, "as asked"),
+        Inside::Auto if border_mostly_above(volume, l) => (true, "the side that does not touch the image's border"),
+        Inside::Auto => (false, "the side that does not touch the image's border"),
+    });
+    let is_below = below.is_some_and(|(b, _)| b);
     let wanted = |v: f32| match level {
-        Some(l) => v.is_finite() && v >= l,
+        Some(l) => v.is_finite() && (v >= l) != is_below,
         None => v != 0.0,
     };
     let nothing = || {
         ErrorKind::NoSurface(match level {
+            Some(l) if is_below => format!("no voxel is below the level {l}"),
             Some(l) => format!("no voxel is at or above the level {l}"),
             None => "the label map has no labelled voxel".to_owned(),
         })
@@ -164,9 +213,9 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
                 || 0u64,
                 |count, values, out| {
                     for (o, &v) in out.iter_mut().zip(values) {
-                        let above = v.is_finite() && v >= level;
-                        *o = u16::from(above);
-                        *count += u64::from(above);
+                        let inside = v.is_finite() && (v >= level) != is_below;
+                        *o = u16::from(inside);
+                        *count += u64::from(inside);
                     }
                     true
                 },
@@ -250,7 +299,7 @@ pub fn surface(volume: &Volume, options: &SurfaceOptions) -> Result<Made, ErrorK
     mesh.cell_data.push(PointArray { name: "Label".into(), components: 1, values: label_of });
     mesh.normals = Some(vena_mesh::compute_normals(&mesh.positions, &mesh.triangles));
     report("Making the surfaces", 1.0);
-    Ok(Made { mesh, labels, level, mended, why: kind.why })
+    Ok(Made { mesh, labels, level, below, mended, why: kind.why })
 }
 
 /// Each voxel's label, and each label's value and voxel count.

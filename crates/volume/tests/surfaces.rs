@@ -213,6 +213,45 @@ fn a_grey_level_image_gives_the_surface_at_its_level() {
     assert!(e.to_string().contains("no voxel is at or above the level"), "{e}");
 }
 
+/// Issue 27 (4): a level set (negative inside, as VMTK and ITK write them) at level 0 gives the
+/// one closed vessel surface; `--inside above` gives what it gave before: the box with a hole.
+#[test]
+fn a_level_set_gives_its_inside_below_the_level() {
+    let grid = ball_grid();
+    let c = grid.centre();
+    let [nx, ny, nz] = grid.dims;
+    let mut values = Vec::new();
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = grid.ijk_to_lps.transform_point3(DVec3::new(i as f64, j as f64, k as f64));
+                values.push((p.distance(c) - RADIUS) as f32);
+            }
+        }
+    }
+    let volume = volume_of_values(&grid, values, vena_volume::ScalarType::F32);
+    let made = surface(&volume, &SurfaceOptions { level: Some(0.0), ..Default::default() }).unwrap();
+    assert_eq!(made.below, Some((true, "the side that does not touch the image's border")));
+    let parts =
+        |m: &Mesh| vena_mesh::MeshStats::compute(m, &vena_mesh::Topology::build(m.positions.len(), &m.triangles));
+    assert_eq!(parts(&made.mesh).components, 1, "one surface");
+    check_ball(&made.mesh, &grid);
+    let said = vena_volume::describe(&volume, &made);
+    assert!(said.contains("below 0 (the side that does not touch the image's border; --inside above"), "{said}");
+    let above = surface(
+        &volume,
+        &SurfaceOptions { level: Some(0.0), inside: vena_volume::Inside::Above, ..Default::default() },
+    )
+    .unwrap();
+    assert_eq!(parts(&above.mesh).components, 2, "the box, and the ball as a hole in it");
+    // The ball of high values keeps its side: above.
+    let bright: Vec<f32> = (0..volume.values.len()).map(|i| -volume.values.get(i)).collect();
+    let bright = volume_of_values(&grid, bright, vena_volume::ScalarType::F32);
+    let made = surface(&bright, &SurfaceOptions { level: Some(0.0), ..Default::default() }).unwrap();
+    assert_eq!(made.below.map(|b| b.0), Some(false));
+    check_ball(&made.mesh, &grid);
+}
+
 #[test]
 fn decimation_keeps_each_label_closed_and_their_interface_shared() {
     let grid = Grid::oblique([30, 30, 30], [1.0, 1.0, 1.0]);
