@@ -187,6 +187,21 @@ impl VenaApp {
                     _ => self.state.errors.push(format!("Branch {branch} has no section to look along.")),
                 }
             }
+            Action::SlicesPanel => {
+                self.features.slices.open = !self.features.slices.open;
+                if self.features.slices.open && self.features.slices.volume.is_none() {
+                    self.state.notify(
+                        "The slices are of a volume: open a DICOM folder, NIfTI, NRRD, MetaImage or VTI file."
+                            .to_owned(),
+                    );
+                }
+            }
+            Action::SlicesMove { plane, to } => self.features.slices.move_plane(plane, to),
+            Action::SlicesThrough(p) => self.features.slices.through(glam::DVec3::from_array(p)),
+            Action::SlicesPreset(k) => match vena_volume::slice::Preset::ALL.get(k) {
+                Some(&p) => self.features.slices.set_preset(p),
+                None => self.state.errors.push(format!("There is no window preset {k}.")),
+            },
             Action::CasesPanel => self.features.cases.open = !self.features.cases.open,
             Action::SaveCase => self.save_case(ctx),
             Action::ToggleClipping => {

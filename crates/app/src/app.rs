@@ -147,6 +147,7 @@ impl VenaApp {
         self.poll_cases(ctx);
         let centrelines = self.features.anatomy.result.as_ref().map(|r| &r.centrelines);
         self.features.sections.follow(centrelines, self.state.models.shown(), ctx);
+        self.features.slices.follow(self.state.models.base.as_ref());
         let anatomy = &self.features.anatomy;
         let coloured =
             self.features.colouring.update(self.state.models.shown_mut(), self.gpu.as_ref(), |g| anatomy.of(g), ctx);

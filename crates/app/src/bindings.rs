@@ -65,6 +65,17 @@ pub enum Action {
         branch: usize,
         at: f32,
     },
+    /// The Slices panel (a volume's axial, coronal and sagittal slices), opened or closed.
+    SlicesPanel,
+    /// Plane k (axial, coronal, sagittal) of the slices to `to` mm along its axis.
+    SlicesMove {
+        plane: usize,
+        to: f64,
+    },
+    /// Every plane of the slices through this LPS point (a click on a slice).
+    SlicesThrough([f64; 3]),
+    /// The slices' window preset (an index into vena_volume's presets).
+    SlicesPreset(usize),
     CasesPanel,
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
@@ -134,6 +145,14 @@ impl Action {
             Action::SectionsOf(b) => format!("The sections along branch {b}"),
             Action::LookAlongSection { branch, at } => {
                 format!("Look along branch {branch} at its section {at:.4} along it")
+            }
+            Action::SlicesPanel => "A volume's axial, coronal and sagittal slices, with window and level".to_owned(),
+            Action::SlicesMove { plane, to } => {
+                format!("The {} slice to {to:.2} mm", ["axial", "coronal", "sagittal"].get(plane).unwrap_or(&"?"))
+            }
+            Action::SlicesThrough(p) => format!("The slices through L {:.1}, P {:.1}, S {:.1} mm", p[0], p[1], p[2]),
+            Action::SlicesPreset(k) => {
+                format!("Window the slices for {}", vena_volume::slice::Preset::ALL.get(k).map_or("?", |p| p.name()))
             }
             Action::CasesPanel => "The case library: search, open, save".to_owned(),
             Action::SaveCase => "Save the case (or make a case of the open file)".to_owned(),
@@ -216,6 +235,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding { key: Key::M, modifiers: NONE, action: Action::CentrelineMarks },
     Binding { key: Key::N, modifiers: NONE, action: Action::BranchList },
     Binding { key: Key::N, modifiers: SHIFT, action: Action::SectionsPanel },
+    Binding { key: Key::V, modifiers: SHIFT, action: Action::SlicesPanel },
     Binding { key: Key::V, modifiers: NONE, action: Action::CycleColourBy },
     Binding { key: Key::G, modifiers: NONE, action: Action::GroupsPanel },
     Binding { key: Key::X, modifiers: NONE, action: Action::ToggleClipping },

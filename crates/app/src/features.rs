@@ -33,6 +33,8 @@ registry! {
     anatomy: crate::anatomy::Anatomy,
     /// The sections along a branch, plotted (the Sections panel).
     sections: crate::sections::Sections,
+    /// A volume's slices (the Slices panel).
+    slices: crate::slices::Slices,
     /// Colour by value (View > Colour by).
     colouring: crate::colour::Colouring,
     /// How each group is shown (the Groups panel).

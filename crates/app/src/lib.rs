@@ -38,6 +38,7 @@ pub mod panels;
 pub mod scene;
 pub mod sections;
 pub mod settings;
+pub mod slices;
 pub mod startup;
 pub mod thumbnails;
 pub mod tool;

@@ -244,20 +244,21 @@ pub fn load(path: Option<PathBuf>, options: LoadOptions, gpu: Option<GpuContext>
         options.cancel = cancel;
         let report = progress.clone();
         options.progress = report;
-        let (path, units, mesh, closed, oriented, wound) = match path {
+        let (path, units, mesh, closed, oriented, wound, volume) = match path {
             // The sample is made in millimetres.
-            None => (None, Units::Millimetres, vena_mesh::samples::neck_veins(), true, true, None),
+            None => (None, Units::Millimetres, vena_mesh::samples::neck_veins(), true, true, None, None),
             Some(p) => {
                 let open = vena_open::OpenOptions { mesh: options, ..Default::default() };
-                let loaded = vena_open::open(&p, &open)?;
+                let (loaded, volume) = vena_open::open_keeping_volume(&p, &open)?;
                 let closed = loaded.closed_outward();
-                (Some(p), loaded.units, loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked)
+                (Some(p), loaded.units, loaded.mesh, closed, loaded.unchecked.is_none(), loaded.unchecked, volume)
             }
         };
         progress.report("Preparing the picture", 0.97);
         let mut model = finish(path, units, mesh, gpu.as_ref(), closed, 0)?;
         model.oriented = oriented;
         model.unchecked = wound;
+        model.volume = volume;
         Ok(model)
     })
 }
@@ -471,6 +472,7 @@ pub(crate) fn finish(
         grouping: Grouping::File,
         file_order: None,
         compared: None,
+        volume: None,
     })
 }
 

@@ -221,6 +221,7 @@ impl VenaApp {
             }
         });
         ui.separator();
+        self.menu_item(ui, Action::SlicesPanel);
         self.menu_item(ui, Action::ToggleFullscreen);
         if ui.button(DISPLAY_ITEM).clicked() {
             self.push(Action::Set(Edit::DisplayWindow));

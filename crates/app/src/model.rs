@@ -107,6 +107,8 @@ pub struct Model {
     pub file_order: Option<Arc<(Vec<u32>, Vec<vena_mesh::Group>)>>,
     /// Made by File > Compare with…: the model and another surface, and their distances.
     pub compared: Option<Arc<Compared>>,
+    /// The volume its surfaces were made from (the model as loaded; not its levels or regroupings).
+    pub volume: Option<Arc<vena_volume::Volume>>,
 }
 
 impl Model {

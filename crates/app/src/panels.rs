@@ -1,4 +1,5 @@
-//! The panels that dock (Groups, Clipping, Annotations, Cases, Branches, Sections) and what the settings
+//! The panels that dock (Groups, Clipping, Annotations, Cases, Branches, Sections,
+//! Slices) and what the settings
 //! keep of the dock; the dock itself is dock.rs.
 
 use serde::{Deserialize, Serialize};
@@ -12,17 +13,19 @@ pub enum PanelId {
     Cases,
     Branches,
     Sections,
+    Slices,
 }
 
 impl PanelId {
     /// In the order they are stacked in the dock.
-    pub const ALL: [PanelId; 6] = [
+    pub const ALL: [PanelId; 7] = [
         PanelId::Groups,
         PanelId::Clipping,
         PanelId::Annotations,
         PanelId::Cases,
         PanelId::Branches,
         PanelId::Sections,
+        PanelId::Slices,
     ];
 
     pub fn title(self) -> &'static str {
@@ -33,6 +36,7 @@ impl PanelId {
             PanelId::Cases => "Cases",
             PanelId::Branches => "Branches",
             PanelId::Sections => "Sections",
+            PanelId::Slices => "Slices",
         }
     }
 
@@ -45,6 +49,7 @@ impl PanelId {
             PanelId::Cases => 420.0,
             PanelId::Branches => 640.0,
             PanelId::Sections => 560.0,
+            PanelId::Slices => 420.0,
         }
     }
 }

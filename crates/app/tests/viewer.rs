@@ -943,6 +943,71 @@ fn a_dropped_dicom_folder_opens_its_largest_series() {
     assert_eq!(key_text(key), "Ctrl+Shift+O");
 }
 
+/// Issue 27 (2): Shift+V shows a volume's three slices; the wheel moves through one, a click puts
+/// the others through the point, the cursor reads out the value, presets set the window, and the
+/// surface is drawn where it cuts each slice.
+#[test]
+fn a_volume_shows_its_slices_with_readout_wheel_click_and_window() {
+    use vena_volume::slice::Plane;
+    let study = common::corpus_dir().join("dicom/study");
+    let mut h = harness(Some(study), SettingsStore::none());
+    h.key_press(Key::H);
+    h.key_press_modifiers(egui::Modifiers::SHIFT, Key::V);
+    h.run_steps(3);
+    let s = &h.state().features.slices;
+    assert!(s.open && s.volume.is_some());
+    assert_eq!(s.window, (600.0, 170.0), "a CT opens in the CT angio window");
+    for plane in Plane::ALL {
+        let (slice, cuts) = s.shown(plane).expect("each plane drawn");
+        assert!(slice.width > 4 && slice.height > 4, "{plane:?}");
+        assert!(cuts > 4, "{plane:?}: the surface cuts it ({cuts} segments)");
+    }
+    // The value under the cursor is the volume's there.
+    let rect = s.rects[0].unwrap();
+    pointer(&mut h, egui::Event::PointerMoved(rect.center()));
+    h.step();
+    let (p, value) = h.state().features.slices.hovered.expect("a value under the cursor");
+    let axial = h.state().features.slices.at[0];
+    assert!((p.z - axial).abs() < 1e-6, "on the axial plane");
+    let v = h.state().features.slices.volume.clone().unwrap();
+    let ijk = v.ijk_to_lps.inverse().transform_point3(p);
+    let near = ijk.round();
+    let index = |q: glam::DVec3| q.x as usize + v.dims[0] * (q.y as usize + v.dims[1] * q.z as usize);
+    let [lo, hi] = v.range();
+    assert!(value >= lo && value <= hi, "{value} within the volume's range");
+    if (ijk - near).length() < 0.05 {
+        assert!((value - v.values.get(index(near))).abs() < 2.0, "{value} at voxel {near}");
+    }
+    if let Ok(dir) = std::env::var("VENA_TEST_PICTURES") {
+        h.render().unwrap().save(format!("{dir}/slices-window.png")).unwrap();
+    }
+    // The wheel over the axial slice moves it.
+    h.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Line,
+        delta: egui::vec2(0.0, 1.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: egui::Modifiers::NONE,
+        source: egui::MouseWheelSource::Wheel,
+    });
+    h.run_steps(3);
+    let moved = h.state().features.slices.at[0];
+    assert!((moved - axial).abs() > 0.1, "the wheel moved the axial slice: {axial} to {moved}");
+    // A click puts the coronal and sagittal planes through the point.
+    let at = rect.center() + egui::vec2(rect.width() * 0.2, -rect.height() * 0.1);
+    pointer(&mut h, egui::Event::PointerMoved(at));
+    button(&mut h, at, true);
+    button(&mut h, at, false);
+    h.run_steps(2);
+    let (p, _) = h.state().features.slices.hovered.expect("under the cursor");
+    let s = &h.state().features.slices;
+    assert!((s.at[1] - p.y).abs() < 0.5 && (s.at[2] - p.x).abs() < 0.5, "{:?} through {p}", s.at);
+    // A preset.
+    h.state_mut().push(vena_app::bindings::Action::SlicesPreset(2));
+    h.run_steps(2);
+    assert_eq!(h.state().features.slices.window, (1800.0, 400.0));
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+}
+
 /// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
 /// 2-D through the centre camera only): the rows of each eye change when they appear.
 #[test]

@@ -108,9 +108,18 @@ impl OpenError {
 /// Opens `path`: the built-in sample by its name, a volume's surfaces by a volume reader, or a
 /// mesh file (whose format is sniffed when its name says nothing).
 pub fn open(path: &Path, options: &OpenOptions) -> Result<Loaded, OpenError> {
+    open_keeping_volume(path, options).map(|(loaded, _)| loaded)
+}
+
+/// [`open`], and the volume a volume's surfaces were made from (for its slices).
+pub fn open_keeping_volume(
+    path: &Path,
+    options: &OpenOptions,
+) -> Result<(Loaded, Option<std::sync::Arc<vena_volume::Volume>>), OpenError> {
     let start = Instant::now();
     if let Some(mesh) = vena_mesh::samples::named(path) {
-        return Ok(made(mesh, "built-in sample".to_owned(), true, 0, start, vec![("generate", start.elapsed())]));
+        let made = made(mesh, "built-in sample".to_owned(), true, 0, start, vec![("generate", start.elapsed())]);
+        return Ok((made, None));
     }
     let volume = match reader_for(path) {
         Some(r) => r.kind == Kind::Volume,
@@ -118,12 +127,12 @@ pub fn open(path: &Path, options: &OpenOptions) -> Result<Loaded, OpenError> {
         None => vena_volume::dicom::is_dicom(path),
     };
     if volume {
-        return open_volume(path, options, start);
+        return open_volume(path, options, start).map(|(l, v)| (l, Some(std::sync::Arc::new(v))));
     }
-    Ok(vena_mesh::load_with(path, &options.mesh)?)
+    Ok((vena_mesh::load_with(path, &options.mesh)?, None))
 }
 
-fn open_volume(path: &Path, options: &OpenOptions, start: Instant) -> Result<Loaded, OpenError> {
+fn open_volume(path: &Path, options: &OpenOptions, start: Instant) -> Result<(Loaded, vena_volume::Volume), OpenError> {
     let progress = &options.mesh.progress;
     progress.report("Reading the volume", 0.0);
     let dicom = vena_volume::dicom::DicomOptions {
@@ -142,7 +151,7 @@ fn open_volume(path: &Path, options: &OpenOptions, start: Instant) -> Result<Loa
     let size = std::fs::metadata(path).map_or(0, |m| m.len());
     let what = vena_volume::describe(&volume, &surfaces);
     let timings = vec![("read the volume", read), ("surfaces", start.elapsed() - read)];
-    Ok(made(surfaces.mesh, what, true, size, start, timings))
+    Ok((made(surfaces.mesh, what, true, size, start, timings), volume))
 }
 
 fn made(

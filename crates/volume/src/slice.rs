@@ -247,8 +247,13 @@ fn percentiles(volume: &Volume) -> (f32, f32) {
 /// The default window of a volume: CT angio for CT values (a minimum at or below −900, air in
 /// Hounsfield units), else the percentiles.
 pub fn default_window(volume: &Volume) -> (f32, f32) {
+    default_preset(volume).window(volume)
+}
+
+/// The preset [`default_window`] takes.
+pub fn default_preset(volume: &Volume) -> Preset {
     let [lo, _] = volume.range();
-    if lo <= -900.0 { Preset::CtAngio.window(volume) } else { Preset::Auto.window(volume) }
+    if lo <= -900.0 { Preset::CtAngio } else { Preset::Auto }
 }
 
 #[cfg(test)]
