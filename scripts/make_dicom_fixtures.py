@@ -175,6 +175,31 @@ def itk(folder, uid):
     }
 
 
+def cta(path):
+    dims = (40, 40, 50)  # x, y, z
+    origin = np.array([-20.0, -20.0, 0.0])
+    zz, yy, xx = np.meshgrid(*(np.arange(n, dtype=float) for n in dims[::-1]), indexing="ij")
+    p = np.stack([xx + origin[0], yy + origin[1], zz + origin[2]], axis=-1)
+
+    def dist(a, b):
+        a, b = np.array(a), np.array(b)
+        t = np.clip(((p - a) @ (b - a)) / ((b - a) @ (b - a)), 0, 1)
+        return np.linalg.norm(p - (a + t[..., None] * (b - a)), axis=-1)
+
+    d = np.minimum(np.minimum(dist([0, 0, 2], [0, 0, 25]), dist([0, 0, 25], [-11, 0, 48])), dist([0, 0, 25], [11, 0, 48]))
+    vessel = d <= 3.0
+    bone = (p[..., 0] > 9) & (p[..., 0] < 16) & (p[..., 1] > 2) & (p[..., 2] > 36) & (p[..., 2] < 44) & ~vessel
+    wall = np.clip(3.5 - d, 0, 1)
+    values = np.where(bone, 1000.0, 40.0 + 260.0 * wall) + np.random.default_rng(7).normal(0, 15, d.shape)
+    image = sitk.GetImageFromArray(np.round(values).astype(np.int16))
+    image.SetOrigin(tuple(origin))
+    image.SetSpacing((1.0, 1.0, 1.0))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    sitk.WriteImage(image, path)
+    return {"truth_voxels": int(vessel.sum()), "bone_voxels": int(bone.sum()), "seed": [0.0, 0.0, 10.0],
+            "left_end": [-10.0, 0.0, 46.0], "right_end": [10.0, 0.0, 46.0]}
+
+
 def main():
     if os.path.isdir(OUT):
         shutil.rmtree(OUT)
@@ -209,6 +234,10 @@ def main():
     expected["enhanced"] = {"7": {"uid": e, "stored": mr.astype(float).ravel().tolist(), "slope": 0.5, "intercept": -3.0,
                                   "spacing": [0.6, 0.5, 2.0], "origin": [10.0, -20.0, 30.0],
                                   "direction": rotation(-10.0, 25.0).ravel().tolist()}}
+    # A synthetic CTA for `vena segment`: a Y of contrast (300 HU, radius 3 mm) over soft tissue
+    # (40 HU), noise of σ 15 HU, a bone block (1000 HU) touching the right branch; 1 mm voxels,
+    # written as NIfTI by SimpleITK (which turns LPS into the file's RAS).
+    expected["synthetic_cta"] = cta(os.path.join(OUT, "..", "volumes", "synthetic_cta.nii.gz"))
     with open(os.path.join(OUT, "expected.json"), "w") as f:
         json.dump(expected, f, indent=1)
     print("wrote", OUT)

@@ -57,6 +57,9 @@ pub enum Command {
     /// The lumen's sections across the centrelines at steps along every branch (area,
     /// perimeter, diameters, ellipticity) and each branch's stenosis, as CSV, JSON or VTP.
     Sections(SectionsArgs),
+    /// A vessel segmented from a CT or MR angiogram by region growing from seeds, written as its
+    /// smoothed surface (and its centrelines with --centerlines).
+    Segment(SegmentArgs),
     /// The case library: cases and their model files, notes, landmarks, Slicer markups; export,
     /// import and check.
     Case(CaseArgs),
@@ -128,6 +131,61 @@ pub struct SectionsArgs {
     pub ends: EndsArgs,
     #[command(flatten)]
     pub load: LoadArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct SegmentArgs {
+    /// The volume: a DICOM folder, NIfTI, NRRD, MetaImage or VTI.
+    pub input: PathBuf,
+    /// A point inside the vessel, x,y,z in LPS mm (again for more: every seed grows in one run).
+    #[arg(long, required = true, value_parser = parse_point64, allow_hyphen_values = true)]
+    pub seed: Vec<[f64; 3]>,
+    /// A point the region must not pass, x,y,z in LPS mm: a ball of --stop-radius (again for more).
+    #[arg(long, value_parser = parse_point64, allow_hyphen_values = true)]
+    pub stop: Vec<[f64; 3]>,
+    /// The stoppers' radius, mm.
+    #[arg(long, default_value_t = 2.0, value_parser = parse_positive64)]
+    pub stop_radius: f64,
+    /// The values that belong, LO,HI (default --auto: the seeds' mean ± --multiplier standard
+    /// deviations, taken again over the region grown, as ITK's confidence-connected filter does).
+    #[arg(long, value_name = "LO,HI", value_parser = parse_range, allow_hyphen_values = true, conflicts_with = "auto")]
+    pub threshold: Option<[f32; 2]>,
+    /// The range from the seeds' statistics (the default).
+    #[arg(long)]
+    pub auto: bool,
+    /// How many standard deviations about the mean belong.
+    #[arg(long, default_value_t = 2.5, value_parser = parse_positive)]
+    pub multiplier: f32,
+    /// The box the region stays in, x0,y0,z0,x1,y1,z1 in LPS mm.
+    #[arg(long, value_name = "X0,Y0,Z0,X1,Y1,Z1", value_parser = parse_roi, allow_hyphen_values = true)]
+    pub roi: Option<[f64; 6]>,
+    /// The surface: .vtp, .stl, .obj or .ply.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also the centrelines of the result, as .vtp.
+    #[arg(long, value_name = "FILE")]
+    pub centerlines: Option<PathBuf>,
+    /// Surface smoothing passes after the mask's blur.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    pub smooth: u32,
+    /// A DICOM folder: the series (number or UID).
+    #[arg(long, value_name = "N|UID")]
+    pub series: Option<String>,
+    /// Print what was found as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_positive64(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("'{s}' is not a length above 0")),
+    }
+}
+
+fn parse_roi(s: &str) -> Result<[f64; 6], String> {
+    let v: Vec<f64> = s.split(',').filter_map(|x| x.trim().parse::<f64>().ok().filter(|x| x.is_finite())).collect();
+    <[f64; 6]>::try_from(v).map_err(|_| format!("'{s}' is not a box: give x0,y0,z0,x1,y1,z1 in mm"))
 }
 
 #[derive(Debug, Args)]
@@ -249,7 +307,7 @@ fn parse_key_value(s: &str) -> Result<(String, String), String> {
 }
 
 /// Which ends to join; shared by `vena centerline` and `vena branches`.
-#[derive(Debug, Args, Clone)]
+#[derive(Debug, Args, Clone, Default)]
 pub struct EndsArgs {
     /// The ends to join, as x,y,z;x,y,z;… in model units (default: every open end, else the caps
     /// or the tips of the vessel tree). Each snaps to the open end it lies in, or to the surface.

@@ -12,6 +12,7 @@ mod measure;
 mod morphometry;
 mod render;
 mod sections;
+mod segment;
 
 use std::process::ExitCode;
 
@@ -33,6 +34,7 @@ fn main() -> ExitCode {
         Some(Command::Measure(args)) => measure::measure(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Sections(args)) => sections::run(&args),
+        Some(Command::Segment(args)) => segment::run(&args),
         Some(Command::Case(args)) => case::run(&args),
         None => vena_app::run(vena_app::RunOptions { file: cli.file, frames: cli.frames, frame_log: cli.frame_log }),
     };

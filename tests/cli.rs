@@ -1043,3 +1043,51 @@ fn a_dicom_folder_lists_its_series_and_opens_the_one_chosen() {
     let out = vena(&["render", "sample", "--slice", "axial", "-o", s(&png)]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("--slice takes a volume"));
 }
+
+/// Issue 27 (3): one seed in a synthetic CTA (tests/data/volumes/synthetic_cta.nii.gz, a Y of
+/// contrast over soft tissue with noise and a bone touching a branch) gives the one closed vessel,
+/// both branches, none of the bone, and its centrelines.
+#[test]
+fn segment_grows_the_vessel_from_a_seed_into_a_surface_and_centrelines() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cta = root.join("tests/data/volumes/synthetic_cta.nii.gz");
+    let expected: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("tests/data/dicom/expected.json")).unwrap()).unwrap();
+    let truth = expected["synthetic_cta"]["truth_voxels"].as_f64().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let (vtp, lines) = (dir.path().join("vessel.vtp"), dir.path().join("lines.vtp"));
+    let out = vena(&["segment", s(&cta), "--seed", "0,0,10", "-o", s(&vtp), "--centerlines", s(&lines), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["centerlines"], 3, "a trunk and two branches: {r}");
+    let range = [r["range"][0].as_f64().unwrap(), r["range"][1].as_f64().unwrap()];
+    assert!(range[0] > 150.0 && range[1] < 500.0, "contrast, not tissue or bone: {range:?}");
+    let info = vena(&["info", s(&vtp), "--json"]);
+    let i: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(i[0]["components"], 1);
+    assert_eq!(i[0]["closed"], true);
+    let volume = i[0]["volume"].as_f64().unwrap();
+    assert!((volume / truth - 1.0).abs() < 0.15, "{volume} mm³ against {truth} voxels of 1 mm³");
+    // A stopper on the left branch cuts it off; a seed outside the volume is refused.
+    let cut = dir.path().join("cut.vtp");
+    let out = vena(&[
+        "segment",
+        s(&cta),
+        "--seed",
+        "0,0,10",
+        "--stop",
+        "-6,0,36",
+        "--stop-radius",
+        "4",
+        "-o",
+        s(&cut),
+        "--json",
+    ]);
+    let stopped: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(stopped["voxels"].as_u64().unwrap() < r["voxels"].as_u64().unwrap() * 9 / 10, "{stopped}");
+    let out = vena(&["segment", s(&cta), "--seed", "500,0,10", "-o", s(&cut)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("outside the volume"));
+    let out = vena(&["segment", s(&cta), "--seed", "0,0,10", "-o", s(&dir.path().join("x.png"))]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("written as .vtp, .stl, .obj or .ply"));
+}

@@ -12,6 +12,7 @@ pub mod meta;
 pub mod nifti;
 pub mod nrrd;
 mod samples;
+pub mod segment;
 pub mod slice;
 pub mod surface;
 pub mod vti;
@@ -275,6 +276,22 @@ impl<'a> Input<'a> {
 }
 
 impl Volume {
+    /// A float32 image of `values` on a grid placed by `ijk_to_lps`, made here (a derived field,
+    /// a test's phantom), with nothing read from a file.
+    pub fn made(dims: [usize; 3], values: Vec<f32>, ijk_to_lps: DMat4, placement: &str) -> Volume {
+        Volume {
+            dims,
+            values: Samples::from(values).in_rows(dims[0]),
+            ijk_to_lps,
+            scalar: ScalarType::F32,
+            segments: Vec::new(),
+            says_labels: None,
+            warnings: Vec::new(),
+            placement: placement.to_owned(),
+            format: Format::Nifti,
+        }
+    }
+
     pub fn voxel_count(&self) -> usize {
         self.dims.iter().product()
     }

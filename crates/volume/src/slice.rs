@@ -259,7 +259,6 @@ pub fn default_preset(volume: &Volume) -> Preset {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Format, ScalarType};
     use glam::DMat4;
 
     /// A volume whose value is its voxel's LPS x + 10 y + 100 z (mm), on a grid turned 90° about
@@ -282,17 +281,7 @@ mod tests {
                 }
             }
         }
-        Volume {
-            dims,
-            values: values.into(),
-            ijk_to_lps: m,
-            scalar: ScalarType::F32,
-            segments: Vec::new(),
-            says_labels: None,
-            warnings: Vec::new(),
-            placement: String::new(),
-            format: Format::Nifti,
-        }
+        Volume::made(dims, values, m, "a ramp")
     }
 
     #[test]
