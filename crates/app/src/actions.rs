@@ -198,6 +198,35 @@ impl VenaApp {
             }
             Action::SlicesMove { plane, to } => self.features.slices.move_plane(plane, to),
             Action::SlicesThrough(p) => self.features.slices.through(glam::DVec3::from_array(p)),
+            Action::SegmentSeed { point, stop } => {
+                let p = glam::DVec3::from_array(point);
+                if stop { self.features.slices.stops.push(p) } else { self.features.slices.seeds.push(p) }
+            }
+            Action::SegmentClear => {
+                self.features.slices.seeds.clear();
+                self.features.slices.stops.clear();
+            }
+            Action::Segment => {
+                let slices = &self.features.slices;
+                match (self.state.models.base.as_ref(), slices.volume.clone()) {
+                    (Some(base), Some(volume)) if !slices.seeds.is_empty() => {
+                        let job = crate::slices::segment_job(
+                            base,
+                            volume,
+                            slices.seeds.clone(),
+                            slices.stops.clone(),
+                            self.gpu.clone(),
+                            ctx.clone(),
+                        );
+                        let path = base.path.clone();
+                        self.state.models.open_job(job, path);
+                    }
+                    _ => self.state.errors.push(
+                        "Segmenting needs a volume and a seed: open a CT or MR, then Shift+click inside the vessel on a slice."
+                            .to_owned(),
+                    ),
+                }
+            }
             Action::SlicesPreset(k) => match vena_volume::slice::Preset::ALL.get(k) {
                 Some(&p) => self.features.slices.set_preset(p),
                 None => self.state.errors.push(format!("There is no window preset {k}.")),

@@ -76,6 +76,14 @@ pub enum Action {
     SlicesThrough([f64; 3]),
     /// The slices' window preset (an index into vena_volume's presets).
     SlicesPreset(usize),
+    /// A seed (or with `stop`, a stopper) for segmenting the vessel, LPS mm.
+    SegmentSeed {
+        point: [f64; 3],
+        stop: bool,
+    },
+    SegmentClear,
+    /// Grow the vessel from the seeds and show its surface.
+    Segment,
     CasesPanel,
     SaveCase,
     /// Open this file (a drop, a recent file, a path typed in).
@@ -151,6 +159,11 @@ impl Action {
                 format!("The {} slice to {to:.2} mm", ["axial", "coronal", "sagittal"].get(plane).unwrap_or(&"?"))
             }
             Action::SlicesThrough(p) => format!("The slices through L {:.1}, P {:.1}, S {:.1} mm", p[0], p[1], p[2]),
+            Action::SegmentSeed { point: p, stop } => {
+                format!("A {} at L {:.1}, P {:.1}, S {:.1} mm", if stop { "stopper" } else { "seed" }, p[0], p[1], p[2])
+            }
+            Action::SegmentClear => "Clear the seeds and stoppers".to_owned(),
+            Action::Segment => "Segment the vessel from the seeds (the Slices panel)".to_owned(),
             Action::SlicesPreset(k) => {
                 format!("Window the slices for {}", vena_volume::slice::Preset::ALL.get(k).map_or("?", |p| p.name()))
             }

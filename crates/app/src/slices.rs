@@ -40,16 +40,36 @@ pub struct Slices {
     pub hovered: Option<(DVec3, f32)>,
     /// Where each plane's slice was last drawn (tests point at them).
     pub rects: [Option<egui::Rect>; 3],
+    /// Seeds and stoppers for segmenting the vessel (Shift+click and Alt+click on a slice), LPS mm.
+    pub seeds: Vec<DVec3>,
+    pub stops: Vec<DVec3>,
+    /// A model opened since the last [`Self::follow`].
+    reopened: bool,
 }
 
 impl Slices {
     /// Follows the model as loaded: its volume, when it has one (the app's glue, each frame).
+    /// A model made from the same volume (its segmented vessel) keeps the slices where they
+    /// are, with the new surface's cuts; another volume starts them afresh; a model without one
+    /// (opened, not a level or regrouping of this one) clears them.
     pub fn follow(&mut self, base: Option<&crate::model::Model>) {
+        let reopened = std::mem::take(&mut self.reopened);
         let Some(m) = base else { return };
-        let Some(v) = &m.volume else { return };
+        let Some(v) = &m.volume else {
+            if reopened {
+                *self = Slices { open: self.open, ..Default::default() };
+            }
+            return;
+        };
         if self.volume.as_ref().is_some_and(|have| Arc::ptr_eq(have, v)) {
+            if reopened {
+                self.surface = Some(m.mesh.clone());
+                self.shown = Default::default();
+            }
             return;
         }
+        self.seeds.clear();
+        self.stops.clear();
         let (lo, hi) = slice::extent(v);
         let mid = (lo + hi) * 0.5;
         self.at = [mid.z, mid.y, mid.x];
@@ -215,12 +235,49 @@ impl Slices {
                 && let Some(pos) = response.interact_pointer_pos()
             {
                 let (_, _, p) = at_pointer(pos);
-                state.push(Action::SlicesThrough([p.x, p.y, p.z]));
+                let modifiers = ui.input(|i| i.modifiers);
+                state.push(if modifiers.shift {
+                    Action::SegmentSeed { point: [p.x, p.y, p.z], stop: false }
+                } else if modifiers.alt {
+                    Action::SegmentSeed { point: [p.x, p.y, p.z], stop: true }
+                } else {
+                    Action::SlicesThrough([p.x, p.y, p.z])
+                });
+            }
+            // The seeds (green) and stoppers (red) within a pixel of this slice.
+            for (points, colour) in [
+                (&self.seeds, egui::Color32::from_rgb(60, 220, 90)),
+                (&self.stops, egui::Color32::from_rgb(240, 60, 60)),
+            ] {
+                for &q in points.iter() {
+                    let normal = s.step_column.cross(s.step_row).normalize();
+                    if (q - s.corner).dot(normal).abs() <= s.pixel {
+                        painter.circle(
+                            to_screen(s.pixel_of(q)),
+                            4.0,
+                            colour,
+                            egui::Stroke::new(1.0, egui::Color32::BLACK),
+                        );
+                    }
+                }
             }
         }
         self.hovered = hovered;
+        ui.horizontal_wrapped(|ui| {
+            let segment = egui::Button::new(format!("Segment the vessel ({} seeds, {} stoppers)", self.seeds.len(), self.stops.len()));
+            if ui
+                .add_enabled(!self.seeds.is_empty(), segment)
+                .on_hover_text("Grow the vessel from the seeds (Shift+click on a slice; Alt+click for a stopper) and show its surface")
+                .clicked()
+            {
+                state.push(Action::Segment);
+            }
+            if ui.add_enabled(!self.seeds.is_empty() || !self.stops.is_empty(), egui::Button::new("Clear the seeds")).clicked() {
+                state.push(Action::SegmentClear);
+            }
+        });
         ui.label(
-            "Wheel: the next slices; drag: window (across) and level (up, down); click: the other planes through that point. Red: the surface.",
+            "Wheel: the next slices; drag: window (across) and level (up, down); click: the other planes through that point; Shift+click: a seed, Alt+click: a stopper. Red lines: the surface.",
         );
     }
 
@@ -255,6 +312,55 @@ impl Slices {
     }
 }
 
+/// Grows the vessel from `seeds` (avoiding `stops`) in the volume of the model as loaded, in a
+/// worker, and makes its surface the model (the volume kept, for the slices).
+pub fn segment_job(
+    base: &crate::model::Model,
+    volume: Arc<Volume>,
+    seeds: Vec<DVec3>,
+    stops: Vec<DVec3>,
+    gpu: Option<vena_render::GpuContext>,
+    repaint: egui::Context,
+) -> crate::loader::LoadJob {
+    use crate::loader::JobError;
+    let path = base.path.clone();
+    crate::loader::Job::spawn("the vessel", "Growing the region", repaint, move |cancel, progress| {
+        let options = vena_volume::segment::SegmentOptions {
+            seeds,
+            stops,
+            cancel: cancel.clone(),
+            progress: progress.part(0.0, 0.5),
+            ..Default::default()
+        };
+        let failed = |e: vena_volume::ErrorKind| match e {
+            vena_volume::ErrorKind::Cancelled => JobError::Cancelled,
+            e => JobError::within(e, "No vessel: ", "."),
+        };
+        let seg = vena_volume::segment::segment(&volume, &options).map_err(failed)?;
+        if seg.voxels < 8 {
+            return Err(JobError::failed(format!(
+                "No vessel: only {} voxels grew from the seeds (values {:.1} to {:.1}): is a seed inside the vessel?",
+                seg.voxels, seg.range.0, seg.range.1
+            )));
+        }
+        let (field, level) = vena_volume::segment::wall_field(&volume, &seg);
+        let surface = vena_volume::SurfaceOptions {
+            level: Some(level),
+            inside: vena_volume::Inside::Above,
+            smooth: 10,
+            cancel,
+            progress: progress.part(0.5, 0.4),
+            ..Default::default()
+        };
+        let mut mesh = vena_volume::surface(&field, &surface).map_err(failed)?.mesh;
+        mesh.groups[0].name = "segmented vessel".to_owned();
+        progress.report("Preparing the picture", 0.95);
+        let mut model = crate::loader::finish(path, vena_mesh::units::Units::Millimetres, mesh, gpu.as_ref(), true, 0)?;
+        model.volume = Some(volume);
+        Ok(model)
+    })
+}
+
 fn capitalised(s: &str) -> String {
     crate::bindings::capitalised(s)
 }
@@ -285,9 +391,7 @@ fn cuts(mesh: &vena_mesh::Mesh, s: &Slice) -> Vec<[egui::Pos2; 2]> {
 
 impl crate::feature::Feature for Slices {
     fn model_opened(&mut self) {
-        self.volume = None;
-        self.surface = None;
-        self.shown = Default::default();
+        self.reopened = true;
         self.hovered = None;
     }
 

@@ -1008,6 +1008,61 @@ fn a_volume_shows_its_slices_with_readout_wheel_click_and_window() {
     assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
 }
 
+/// Issue 27 (3): a seed clicked on a slice grows the vessel; its surface becomes the model, and
+/// the slices stay where they were, now cut by the vessel's surface.
+#[test]
+fn a_seed_on_a_slice_segments_the_vessel_into_the_model() {
+    use vena_app::bindings::Action;
+    let cta = common::corpus_dir().join("volumes/synthetic_cta.nii.gz");
+    let mut h = harness(Some(cta), SettingsStore::none());
+    h.key_press_modifiers(egui::Modifiers::SHIFT, Key::V);
+    h.run_steps(3);
+    let at = h.state().features.slices.at;
+    // Shift+click on the axial slice adds a seed there.
+    let rect = h.state().features.slices.rects[0].expect("the axial slice");
+    pointer(&mut h, egui::Event::PointerMoved(rect.center()));
+    let shift = egui::Modifiers::SHIFT;
+    let press = |pressed| egui::Event::PointerButton {
+        pos: rect.center(),
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: shift,
+    };
+    h.event(egui::Event::ModifiersChanged(shift));
+    pointer(&mut h, press(true));
+    pointer(&mut h, press(false));
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.run_steps(2);
+    assert_eq!(h.state().features.slices.seeds.len(), 1, "Shift+click adds a seed");
+    assert_eq!(h.state().features.slices.at, at, "and does not move the planes");
+    h.state_mut().push(Action::SegmentClear);
+    h.state_mut().push(Action::SegmentSeed { point: [0.0, 0.0, 10.0], stop: false });
+    h.state_mut().push(Action::Segment);
+    wait_until(&mut h, |app| {
+        app.state.models.load.is_none()
+            && app
+                .state
+                .models
+                .base
+                .as_ref()
+                .is_some_and(|m| m.mesh.groups.first().is_some_and(|g| g.name == "segmented vessel"))
+    });
+    assert!(h.state().state.errors.is_empty(), "{:?}", h.state().state.errors);
+    let m = h.state().state.models.base.as_ref().unwrap();
+    assert!(m.volume.is_some() && m.closed, "the vessel keeps the volume and is closed");
+    h.run_steps(3);
+    let s = &h.state().features.slices;
+    assert!(s.volume.is_some() && s.at == at && s.seeds.len() == 1, "the slices and the seed stay");
+    assert!(
+        s.shown(vena_volume::slice::Plane::Axial).is_some_and(|(_, cuts)| cuts > 4),
+        "the vessel cuts the axial slice"
+    );
+    if let Ok(dir) = std::env::var("VENA_TEST_PICTURES") {
+        settle(&mut h);
+        h.render().unwrap().save(format!("{dir}/segmented.png")).unwrap();
+    }
+}
+
 /// Issue 26 (9): in stereo the centrelines are drawn in both eyes (they were left out, drawn in
 /// 2-D through the centre camera only): the rows of each eye change when they appear.
 #[test]
