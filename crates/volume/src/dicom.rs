@@ -853,9 +853,49 @@ fn concat<T: Copy>(decoded: &[Decoded], get: impl Fn(&Decoded) -> Option<&Vec<T>
     all
 }
 
+/// Uncompressed pixel data read as it is stored, without dicom-pixeldata's per-value conversion
+/// (most of a CT's reading time went there): 8- and 16-bit single-sample frames, the bits above
+/// BitsStored masked off, or sign-extended from it when signed, as the standard says.
+/// `None` for anything else (compressed, colour, other widths), which takes the general path.
+fn stored_pixels(obj: &InMemDicomObject, frame: u32, n: usize) -> Option<Decoded> {
+    use dicom_core::PrimitiveValue;
+    if int(obj, tags::SAMPLES_PER_PIXEL).unwrap_or(1) != 1 {
+        return None;
+    }
+    let bits = int(obj, tags::BITS_ALLOCATED)?;
+    let stored = int(obj, tags::BITS_STORED).unwrap_or(bits).clamp(1, bits.max(1)) as u32;
+    let signed = int(obj, tags::PIXEL_REPRESENTATION) == Some(1);
+    let value = obj.element(tags::PIXEL_DATA).ok()?.value().primitive()?;
+    let start = frame as usize * n;
+    let widen = |r: u16| -> u16 { if stored < 16 { r & ((1u16 << stored) - 1) } else { r } };
+    let sign = |r: u16| -> i16 {
+        let shift = 16 - stored.min(16);
+        ((r << shift) as i16) >> shift
+    };
+    let words: Vec<u16> = match (bits, value) {
+        (16, PrimitiveValue::U16(v)) => v.get(start..start + n)?.to_vec(),
+        (16, PrimitiveValue::U8(b)) => {
+            b.get(2 * start..2 * (start + n))?.chunks_exact(2).map(|c| u16::from_le_bytes([c[0], c[1]])).collect()
+        }
+        (8, PrimitiveValue::U8(b)) if !signed => {
+            let mask = if stored < 8 { (1u8 << stored) - 1 } else { 0xff };
+            return Some(Decoded::U8(b.get(start..start + n)?.iter().map(|&x| x & mask).collect()));
+        }
+        _ => return None,
+    };
+    Some(if signed {
+        Decoded::I16(words.into_iter().map(sign).collect())
+    } else {
+        Decoded::U16(words.into_iter().map(widen).collect())
+    })
+}
+
 /// One frame's stored values (before rescaling), checked to be `rows × columns` of them.
 fn decode_frame(f: &Frame, rows: usize, columns: usize) -> Result<Decoded, ErrorKind> {
     let obj = open(&f.path, true).map_err(ErrorKind::Header)?;
+    if let Some(d) = stored_pixels(&obj, f.frame, rows * columns) {
+        return Ok(d);
+    }
     let failed = |e: dicom_pixeldata::Error| {
         ErrorKind::Unsupported(format!(
             "its pixel data (7FE0,0010) could not be decoded: {}",
@@ -893,6 +933,29 @@ fn decode_frame(f: &Frame, rows: usize, columns: usize) -> Result<Decoded, Error
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The straight read of uncompressed pixels gives what dicom-pixeldata's general path gives
+    /// (12 bits stored of 16 unsigned, 16 signed), and leaves compressed data to it.
+    #[test]
+    fn stored_pixels_agree_with_the_general_decoder() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/dicom");
+        let first = |dir: &str| {
+            std::fs::read_dir(root.join(dir)).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file()).min().unwrap()
+        };
+        for dir in ["syntax/implicit", "syntax/deflate", "study"] {
+            let path = first(dir);
+            let obj = open(&path, true).unwrap();
+            let (rows, columns) = (int(&obj, tags::ROWS).unwrap() as usize, int(&obj, tags::COLUMNS).unwrap() as usize);
+            let fast = stored_pixels(&obj, 0, rows * columns).expect("uncompressed: the straight read");
+            let pixels = obj.decode_pixel_data_frame(0).unwrap();
+            let raw = ConvertOptions::new().with_modality_lut(ModalityLutOption::None);
+            let general: Vec<f32> = pixels.to_vec_frame_with_options(0, &raw).unwrap();
+            let fast: Vec<f32> = fast.values().collect();
+            assert_eq!(fast, general, "{dir}");
+        }
+        let rle = open(&first("syntax/rle"), true).unwrap();
+        assert!(stored_pixels(&rle, 0, 48).is_none(), "compressed data takes the general path");
+    }
 
     #[test]
     fn transfer_syntaxes_are_named_and_the_undecodable_said() {
