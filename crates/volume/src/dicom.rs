@@ -76,9 +76,8 @@ impl Series {
         let normal = normal(&o);
         let mut at: Vec<f64> = self.frames.iter().filter_map(|f| f.position.map(|p| p.dot(normal))).collect();
         at.sort_by(f64::total_cmp);
-        let mut gaps: Vec<f64> = at.windows(2).map(|w| w[1] - w[0]).filter(|g| *g > 0.0).collect();
-        gaps.sort_by(f64::total_cmp);
-        gaps.get(gaps.len() / 2).copied()
+        let gaps: Vec<f64> = at.windows(2).map(|w| w[1] - w[0]).collect();
+        usual_gap(&gaps)
     }
 
     /// How it is named in messages: its number and description, or its UID.
@@ -89,6 +88,13 @@ impl Series {
             (None, _) => format!("series {}", self.uid),
         }
     }
+}
+
+/// The median of the gaps between sorted slice positions that are above 0 (the usual spacing).
+fn usual_gap(gaps: &[f64]) -> Option<f64> {
+    let mut g: Vec<f64> = gaps.iter().copied().filter(|g| *g > 0.0).collect();
+    g.sort_by(f64::total_cmp);
+    g.get(g.len() / 2).copied()
 }
 
 /// One slice: a frame of a file, with where it is.
@@ -624,12 +630,7 @@ fn layout(series: &Series) -> Result<Layout<'_>, (PathBuf, String)> {
         series.frames.iter().map(|f| (f.position.unwrap_or(DVec3::ZERO).dot(n), f)).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     let gaps: Vec<f64> = order.windows(2).map(|w| w[1].0 - w[0].0).collect();
-    let usual = {
-        let mut g: Vec<f64> = gaps.iter().copied().filter(|g| *g > 0.0).collect();
-        g.sort_by(f64::total_cmp);
-        g.get(g.len() / 2).copied()
-    };
-    let spacing = match usual {
+    let spacing = match usual_gap(&gaps) {
         Some(u) => u,
         None if series.frames.len() == 1 => 1.0,
         None => {
