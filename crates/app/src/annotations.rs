@@ -108,7 +108,8 @@ impl Annotations {
         if let Some(result) = self.geometry_job.as_ref().and_then(|(_, j)| j.poll()) {
             self.geometry_job = None;
             match result {
-                Ok(g) => self.geometry = Some(g),
+                // A large surface's hierarchy takes tens of milliseconds to free.
+                Ok(g) => crate::models::drop_in_worker(self.geometry.replace(g)),
                 Err(JobError::Cancelled) => {}
                 Err(e) => events.push(Event::Error(e.to_string())),
             }

@@ -270,6 +270,7 @@ impl eframe::App for VenaApp {
             log.record(&Frame {
                 frame_ms: since_last.unwrap_or(0.0),
                 draw_ms,
+                gpu_ms: self.view.as_mut().and_then(|v| v.gpu_ms.take()),
                 ui_ms,
                 on_screen,
                 state,

@@ -1,7 +1,8 @@
 //! `vena --frame-log FILE`: one JSON object per frame, appended, so tests and benchmarks can show
-//! that no frame was held up (`ui_ms`: the UI thread's time in the frame, the 3D drawing included
-//! when it waited for it; `draw_ms`: that drawing, a part of the full picture or a quick one), and
-//! why one was: what the frame drew (`drew`: quick or full, whole or a part, its triangles, and
+//! that no frame was held up (`ui_ms`: the UI thread's time in the frame; `draw_ms`: its part that
+//! recorded and queued the 3D drawing, which it never waits for; `gpu_ms`: what the part or quick
+//! picture the GPU finished just before this frame took there, from being queued to being done),
+//! and why one was: what the frame queued (`drew`: quick or full, whole or a part, its triangles, and
 //! the look it drew with — stereo mode, clipping, transparency, wireframe), the parts of the frame
 //! that took long (`spans`), and the last action before it (`after`), which started the work.
 //! Also where `vena --frames N` is in its run ([`Benchmark`]; the run itself is benchmark.rs).
@@ -37,6 +38,9 @@ impl FrameLog {
             "picture": on_screen.map(|s| if s.full { "full" } else { "quick" }),
             "state": frame.state,
         });
+        if let Some(ms) = frame.gpu_ms {
+            line["gpu_ms"] = serde_json::json!(ms);
+        }
         if let Some(drew) = &frame.drew {
             line["drew"] = serde_json::json!({
                 "picture": if drew.quick { "quick" } else { "full" },
@@ -70,6 +74,7 @@ pub struct Frame<'a> {
     /// Since the frame before.
     pub frame_ms: f32,
     pub draw_ms: f32,
+    pub gpu_ms: Option<f32>,
     pub ui_ms: f32,
     /// The picture in the view (its triangles, level, and whether it is the full picture or the
     /// stand-in), none before the first.

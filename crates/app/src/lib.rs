@@ -25,6 +25,7 @@ pub mod edit;
 pub mod feature;
 pub mod features;
 pub mod frame_log;
+mod gpu_watch;
 pub mod groups;
 pub mod help;
 pub mod hud;

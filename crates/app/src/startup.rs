@@ -42,7 +42,7 @@ impl VenaApp {
         let ppp = cc.egui_ctx.pixels_per_point();
         let [w, h] = startup.settings.window.size;
         let size = [(w * ppp).round().max(1.0) as u32, ((h - 50.0).max(1.0) * ppp).round() as u32];
-        let view = cc.wgpu_render_state.as_ref().map(|state| View3d::new(state, size));
+        let view = cc.wgpu_render_state.as_ref().map(|state| View3d::new(state, size, &cc.egui_ctx));
         let gpu = view.as_ref().map(|v| v.ctx.clone());
         let mut errors = Vec::new();
         let frame_log = startup.frame_log.as_deref().and_then(|p| match FrameLog::create(p) {

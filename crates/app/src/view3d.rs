@@ -26,6 +26,7 @@ use vena_render::{
     RenderOptions, Renderer,
 };
 
+use crate::gpu_watch::{GpuWatch, Watched};
 use crate::model::Model;
 use crate::scene::Scene;
 
@@ -54,14 +55,46 @@ struct Costs {
     /// Triangles drawn per millisecond in parts of full pictures and of quick ones. Unmeasured,
     /// one kind goes by the other's.
     rate: [Option<f64>; 2],
+    /// The last few parts' rates of each kind.
+    recent: [Recent; 2],
     /// What a pass over every pixel of a target costs, in milliseconds a pixel: with the rate, how
     /// a part weighs its passes against its triangles.
     pass_ms_per_pixel: f64,
+    recent_pass: Recent,
+}
+
+/// The last [`Recent::N`] measures of something.
+#[derive(Debug, Clone, Copy, Default)]
+struct Recent {
+    values: [Option<f64>; Recent::N],
+    next: usize,
+}
+
+impl Recent {
+    const N: usize = 4;
+
+    fn push(&mut self, value: f64) {
+        self.values[self.next] = Some(value);
+        self.next = (self.next + 1) % Self::N;
+    }
+
+    fn max(&self) -> Option<f64> {
+        self.values.iter().flatten().copied().reduce(f64::max)
+    }
+
+    fn min(&self) -> Option<f64> {
+        self.values.iter().flatten().copied().reduce(f64::min)
+    }
 }
 
 impl Default for Costs {
     fn default() -> Costs {
-        Costs { rate: [None; 2], pass_ms_per_pixel: PASS_MS_PER_PIXEL }
+        Costs {
+            rate: [None; 2],
+            recent: [Recent::default(); 2],
+            pass_ms_per_pixel: PASS_MS_PER_PIXEL,
+            recent_pass: Recent::default(),
+        }
     }
 }
 
@@ -82,7 +115,13 @@ impl Costs {
     /// much, as they fall on or off the screen or face away, and a triangle that covers the view
     /// costs a thousand small ones: slow down at once (at most by half a part, so that a part
     /// the passes took is not blamed on its few triangles), speed up by at most a fifth a part.
-    fn measured(&mut self, quick: bool, drawn: PartDrawn, ms: f64) {
+    ///
+    /// `noisy`: the part was not timed alone but from being queued to its end being seen, while
+    /// the window's frames (their presenting, which no submission tracks, included) share the
+    /// GPU and the driver holds up the polls, so a measure is at times many times what the part
+    /// cost. Then each goes by the quickest of the last few parts, so that one slow measure does
+    /// not make the next parts tiny: slowing down takes a few slow parts in a row.
+    fn measured(&mut self, quick: bool, drawn: PartDrawn, ms: f64, noisy: bool) {
         let slow_fast = |old: f64, new: f64, faster: bool| {
             if faster { new.min(1.2 * old) } else { new }
         };
@@ -91,15 +130,25 @@ impl Costs {
         let triangles_ms = drawn.triangles as f64 / rate;
         let mut pass_ms = px * self.pass_ms_per_pixel;
         if px > 0.0 && ms > 1.0 && (triangles_ms < 0.2 * ms || ms < pass_ms) {
-            let k = (ms - triangles_ms.min(0.2 * ms)) / px;
+            let mut k = (ms - triangles_ms.min(0.2 * ms)) / px;
+            if noisy {
+                self.recent_pass.push(k);
+                k = self.recent_pass.min().unwrap_or(k);
+            }
             self.pass_ms_per_pixel = slow_fast(self.pass_ms_per_pixel, k, k < self.pass_ms_per_pixel);
             pass_ms = px * self.pass_ms_per_pixel;
         }
         if drawn.triangles > 0 {
             let left = ms - pass_ms;
-            let measured = if left > 1.0 { drawn.triangles as f64 / left } else { f64::INFINITY };
-            let next = slow_fast(rate, measured.max(0.5 * rate), measured > rate);
-            self.rate[usize::from(quick)] = Some(next);
+            let kind = usize::from(quick);
+            let mut measured = if left > 1.0 { drawn.triangles as f64 / left } else { f64::INFINITY };
+            if noisy {
+                if measured.is_finite() {
+                    self.recent[kind].push(measured);
+                }
+                measured = self.recent[kind].max().unwrap_or(measured).max(measured);
+            }
+            self.rate[kind] = Some(slow_fast(rate, measured.max(0.5 * rate), measured > rate));
         }
     }
 
@@ -201,9 +250,23 @@ struct Build {
     /// It is drawn all in one frame.
     whole: bool,
     look: Look,
-    /// Finished, but its place in the mean is still to be added (in a frame of its own when
-    /// the last part took a frame's time).
+    /// Which picture it is, to tell the GPU's finished work for it from a given-up one's.
+    id: u64,
+    /// Parts queued so far.
+    parts: u32,
+    /// Finished, but its place in the mean is still to be added (when the frame waits for the
+    /// GPU: in a frame of its own when the last part took a frame's time).
     add_pending: bool,
+}
+
+/// What the view queued last, on the GPU until `watched` says it is finished.
+struct InFlight {
+    /// Not when the frame waits for it.
+    watched: Option<Watched>,
+    /// The [`Build`] it is for.
+    build: u64,
+    /// A part of the picture (or all of it) with, after its last part, its place in the mean.
+    drawn: PartDrawn,
 }
 
 /// What a picture's cost depends on besides its camera and triangles: pictures of one look cost
@@ -298,9 +361,19 @@ pub struct View3d {
     moving_cost: Option<MovingCost>,
     /// The last quick picture drawn at full resolution: model, triangles, milliseconds.
     last_moving: Option<(Look, usize, f64)>,
-    /// Whether this frame waited for the GPU.
-    ctx_waited: bool,
-    /// Milliseconds the last drawing took (a part or a quick picture), waiting for the GPU.
+    /// Tells when what the view queued is finished.
+    watch: GpuWatch,
+    /// Parts are waited for in the frame that draws them (see [`View3d::step`]).
+    waits: bool,
+    in_flight: Option<InFlight>,
+    /// Pictures begun, to number them.
+    builds: u64,
+    /// Pictures finished and shown.
+    pub pictures: u64,
+    /// Milliseconds the GPU took for the last part it finished (or quick picture), from being
+    /// queued to being done; set in the frame that learnt it, taken by the frame log.
+    pub gpu_ms: Option<f32>,
+    /// The same, kept for the status bar.
     pub draw_ms: f32,
     /// Why the last picture could not be drawn, if it could not.
     pub error: Option<String>,
@@ -405,7 +478,7 @@ fn half_while_moving(cost: Option<MovingCost>, model: u64, size: [u32; 2]) -> bo
 
 impl View3d {
     /// `size`: the view's likely size in pixels, to prepare the renderer for (in a worker).
-    pub fn new(state: &egui_wgpu::RenderState, size: [u32; 2]) -> View3d {
+    pub fn new(state: &egui_wgpu::RenderState, size: [u32; 2], egui_ctx: &egui::Context) -> View3d {
         let ctx = GpuContext::from_device(state.device.clone(), state.queue.clone(), &state.adapter).log_errors_only();
         let (send, making_renderer) = std::sync::mpsc::channel();
         let worker_ctx = ctx.clone();
@@ -420,6 +493,7 @@ impl View3d {
             let _ = send.send(renderer);
         });
         let blit = Arc::new(Blit::new(&ctx, state.target_format));
+        let waits = ctx.is_software() && std::env::var_os("VENA_ASYNC_DRAW").is_none();
         View3d {
             ctx,
             renderer: None,
@@ -439,7 +513,12 @@ impl View3d {
             last_whole: None,
             moving_cost: None,
             last_moving: None,
-            ctx_waited: false,
+            watch: GpuWatch::new(state.device.clone(), egui_ctx.clone()),
+            waits,
+            in_flight: None,
+            builds: 0,
+            pictures: 0,
+            gpu_ms: None,
             draw_ms: 0.0,
             error: None,
         }
@@ -506,18 +585,25 @@ impl View3d {
             }
         }
         self.moving = moving;
-        if self.renderer.is_some()
-            && let Err(e) = self.update(model, scene, options, size, moving)
-        {
-            self.error = Some(e);
+        if self.renderer.is_some() {
+            let shown = self.pictures;
+            let mut result = self.update(model, scene, options, size, moving);
+            // A picture finished: the next (the rest of the mean, or the full picture after a
+            // quick one) is queued in the same frame, not a frame later.
+            if result.is_ok() && self.pictures != shown && !self.waits && self.in_flight.is_none() {
+                result = self.update(model, scene, options, size, moving);
+            }
+            if let Err(e) = result {
+                self.error = Some(e);
+            }
         }
-        if self.build.is_some() || self.refining() {
+        // While the GPU has a part, the watch asks for the frame that carries on once it is done.
+        if self.in_flight.is_none() && (self.build.is_some() || self.refining()) {
             painter.ctx().request_repaint();
         }
-        let draw_ms = if self.ctx_waited { start.elapsed().as_secs_f32() * 1e3 } else { 0.0 };
-        self.ctx_waited = false;
-        if draw_ms > 0.0 {
-            self.draw_ms = draw_ms;
+        let draw_ms = start.elapsed().as_secs_f32() * 1e3;
+        if let Some(ms) = self.gpu_ms {
+            self.draw_ms = ms;
         }
         if let Some(picture) = &self.shown
             && let Some(slot) = &self.slots[picture.slot]
@@ -662,6 +748,7 @@ impl View3d {
                 sample = 0;
             }
         }
+        self.builds += 1;
         let triangles = if plan.stand_in { model.proxy_triangles } else { drawn_triangles(gpu, &plan.drawn) as usize };
         let wanted = if plan.accumulate { SAMPLES } else { 1 };
         // A quick picture whose like took at most WHOLE_MS is drawn whole: it is what answers a
@@ -686,6 +773,8 @@ impl View3d {
         };
         self.build = Some(Build {
             look,
+            id: self.builds,
+            parts: 0,
             add_pending: false,
             picture,
             sample,
@@ -697,10 +786,92 @@ impl View3d {
         Ok(())
     }
 
-    /// Draws the next part of the picture being drawn (all of it when it is drawn whole); shows
-    /// it once it is finished.
+    /// Carries the picture being drawn on: once the GPU has finished what was queued last, learns
+    /// what it cost and queues the next part (all of it when it is drawn whole), or shows it. Nothing more is queued while a part is on the
+    /// GPU, so the window's own frame never waits behind more than one part; the UI thread never
+    /// waits for any.
+    ///
+    /// On a software rasteriser (unless `VENA_ASYNC_DRAW` is set) the part is drawn and waited
+    /// for in this frame instead, one a frame: the "GPU" is these cores, and its driver makes the
+    /// window's own next submission wait for the part anyway, so not waiting here would only move
+    /// the wait out of sight (into egui's paint) and time the parts worse (see
+    /// [`Costs::measured`]).
     fn step(&mut self, model: &Model) -> Result<(), String> {
-        let start = self.drained();
+        if self.waits {
+            if self.build.as_ref().is_some_and(|b| b.add_pending) {
+                return self.add_to_mean(model, true);
+            }
+            let start = self.drained();
+            self.queue_part(model)?;
+            let Some(flight) = self.in_flight.take() else { return Ok(()) };
+            self.idle();
+            return self.carry_on(model, flight, start.elapsed().as_secs_f64() * 1e3, false);
+        }
+        if let Some(flight) = &self.in_flight {
+            let Some(ms) = flight.watched.as_ref().and_then(|w| self.watch.finished_ms(w)) else { return Ok(()) };
+            let Some(flight) = self.in_flight.take() else { return Ok(()) };
+            return self.carry_on(model, flight, ms, true);
+        }
+        self.queue_part(model)
+    }
+
+    /// Goes on from `flight`, which the GPU finished in `ms`: the next part (not when waiting:
+    /// in the next frame), or the finished picture shown.
+    fn carry_on(&mut self, model: &Model, flight: InFlight, ms: f64, noisy: bool) -> Result<(), String> {
+        self.gpu_ms = Some(ms as f32);
+        // A picture given up meanwhile: nothing to carry on.
+        let Some(build) = self.build.as_mut().filter(|b| b.id == flight.build) else {
+            return if noisy { self.queue_part(model) } else { Ok(()) };
+        };
+        build.spent += ms;
+        self.costs.measured(build.picture.drawn.preview, flight.drawn, ms, noisy);
+        if !build.progress.is_done() {
+            return if noisy { self.queue_part(model) } else { Ok(()) };
+        }
+        if !noisy && build.picture.wanted > 1 {
+            // Adding it to the mean is a pass over every pixel: in the next frame, if this one
+            // has had its time.
+            build.add_pending = true;
+            if !build.whole && ms > PART_MS {
+                return Ok(());
+            }
+            return self.add_to_mean(model, false);
+        }
+        self.finish(model);
+        Ok(())
+    }
+
+    /// When the frame waits for the GPU: adds the finished picture to the mean, and shows it.
+    /// Its time counts in the picture's either way, so that a picture whose like took long with
+    /// its mean is not drawn whole (`alone`: it has a frame of its own).
+    fn add_to_mean(&mut self, model: &Model, alone: bool) -> Result<(), String> {
+        let Some(build) = self.build.as_mut() else { return Ok(()) };
+        if let (Some(a), Some(slot)) = (self.accumulation.as_mut(), &self.slots[build.picture.slot]) {
+            let start = std::time::Instant::now();
+            if build.sample == 0 {
+                a.restart();
+            }
+            a.add(&self.ctx, &slot.target);
+            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            build.spent += start.elapsed().as_secs_f64() * 1e3;
+            if alone {
+                self.drew = self.drew.or(Some(Drew {
+                    quick: false,
+                    whole: build.whole,
+                    triangles: 0,
+                    stereo: build.picture.drawn.options.stereo.mode,
+                    clipped: build.look.clipped,
+                    transparent: build.look.transparent,
+                    wireframe: build.picture.drawn.options.wireframe,
+                }));
+            }
+        }
+        self.finish(model);
+        Ok(())
+    }
+
+    /// Queues the next part of the picture being drawn (all of it when it is drawn whole).
+    fn queue_part(&mut self, model: &Model) -> Result<(), String> {
         let budgets = [self.costs.part_budget(false), self.costs.part_budget(true)];
         let Some(build) = &mut self.build else { return Ok(()) };
         let gpu = if build.stand_in { model.proxy.as_ref() } else { model.gpu.as_ref() };
@@ -710,85 +881,77 @@ impl View3d {
         };
         let quick = build.picture.drawn.preview;
         let accumulates = build.picture.wanted > 1;
-        let o = &build.picture.drawn.options;
-        let mut drew = Drew {
-            quick,
-            whole: build.whole,
-            triangles: 0,
-            stereo: o.stereo.mode,
-            clipped: build.look.clipped,
-            transparent: build.look.transparent,
-            wireframe: o.wireframe,
+        let d = &build.picture.drawn;
+        let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
+        let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
+        let budget = if build.whole { PartBudget::WHOLE } else { budgets[usize::from(quick)] };
+        let Some(renderer) = &mut self.renderer else { return Ok(()) };
+        let jittered;
+        let (target, options) = match self.accumulation.as_ref().filter(|_| accumulates) {
+            Some(a) => {
+                jittered = RenderOptions {
+                    jitter: vena_render::accumulate::JITTER[build.sample as usize],
+                    ..d.options.clone()
+                };
+                (&a.picture, &jittered)
+            }
+            None => (&slot.target, &d.options),
         };
-        if !build.add_pending {
-            let d = &build.picture.drawn;
-            let aspect = d.options.stereo.mode.eye_aspect(d.view_size);
-            let eyes = d.options.stereo.eye_frames(&d.scene.camera, d.scene.radius, aspect);
-            let budget = if build.whole { PartBudget::WHOLE } else { budgets[usize::from(quick)] };
-            let Some(renderer) = &mut self.renderer else { return Ok(()) };
-            let jittered;
-            let (target, options) = match self.accumulation.as_ref().filter(|_| accumulates) {
-                Some(a) => {
-                    jittered = RenderOptions {
-                        jitter: vena_render::accumulate::JITTER[build.sample as usize],
-                        ..d.options.clone()
-                    };
-                    (&a.picture, &jittered)
-                }
-                None => (&slot.target, &d.options),
-            };
-            let drawn = renderer.draw_stereo_part(
-                &self.ctx,
-                target,
-                gpu,
-                d.scene.model_matrix(),
-                &eyes,
-                options,
-                &mut build.progress,
-                budget,
-            );
-            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
-            self.ctx_waited = true;
-            let drawn = match drawn {
-                Ok(n) => n,
-                Err(e) => {
-                    self.build = None;
-                    return Err(e.to_string());
-                }
-            };
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            build.spent += ms;
-            drew.triangles = drawn.triangles;
-            drew.whole = build.whole || (build.progress.is_done() && build.spent == ms);
-            self.drew = Some(drew);
-            let done = build.progress.is_done();
-            self.costs.measured(quick, drawn, ms);
-            if !done {
-                return Ok(());
+        let first = build.parts == 0;
+        build.parts += 1;
+        let begun = (!self.waits).then(|| self.watch.begin(&self.ctx.queue));
+        let drawn = renderer.draw_stereo_part(
+            &self.ctx,
+            target,
+            gpu,
+            d.scene.model_matrix(),
+            &eyes,
+            options,
+            &mut build.progress,
+            budget,
+        );
+        let drawn = match drawn {
+            Ok(n) => n,
+            Err(e) => {
+                self.build = None;
+                return Err(e.to_string());
             }
-            // Adding it to the mean is a pass over every pixel: in the next frame, if this one
-            // has had its time.
-            if accumulates && !build.whole && ms > PART_MS {
-                build.add_pending = true;
-                return Ok(());
-            }
-        }
-        if accumulates && let Some(a) = self.accumulation.as_mut() {
-            let added = self.drew.is_none().then(std::time::Instant::now);
+        };
+        // The last part of one of the mean's pictures is followed by its place in the mean, a
+        // pass over every pixel (the GPU does them in order; when the frame waits, it is added
+        // apart, see `add_to_mean`).
+        let mut queued = drawn;
+        if build.progress.is_done()
+            && accumulates
+            && !self.waits
+            && let Some(a) = self.accumulation.as_mut()
+        {
             if build.sample == 0 {
                 a.restart();
             }
             a.add(&self.ctx, &slot.target);
-            let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
-            self.ctx_waited = true;
-            if let Some(t) = added {
-                build.spent += t.elapsed().as_secs_f64() * 1e3;
-                self.drew = Some(drew);
-            }
+            queued.pass_pixels += pixels(build.picture.drawn.options.size);
         }
-        let Some(build) = self.build.take() else { return Ok(()) };
+        let watched = begun.map(|b| self.watch.watch(&self.ctx.queue, b));
+        self.in_flight = Some(InFlight { watched, build: build.id, drawn: queued });
+        let o = &build.picture.drawn.options;
+        self.drew = Some(Drew {
+            quick,
+            whole: build.whole || (first && build.progress.is_done()),
+            triangles: drawn.triangles,
+            stereo: o.stereo.mode,
+            clipped: build.look.clipped,
+            transparent: build.look.transparent,
+            wireframe: o.wireframe,
+        });
+        Ok(())
+    }
+
+    /// Shows the picture being drawn, which the GPU has finished, and keeps what it cost.
+    fn finish(&mut self, model: &Model) {
+        let Some(build) = self.build.take() else { return };
         let p = &build.picture;
-        if quick {
+        if p.drawn.preview {
             if is_big(model, p.drawn.view_size) {
                 self.note_moving(model.generation, p.drawn.view_size, p.scale, build.spent);
             }
@@ -802,8 +965,8 @@ impl View3d {
                 self.last_whole = record;
             }
         }
+        self.pictures += 1;
         self.shown = Some(build.picture);
-        Ok(())
     }
 
     /// Waits for the work already queued (the window's last frame, on a software rasteriser that
@@ -877,6 +1040,32 @@ impl egui_wgpu::CallbackTrait for ViewCallback {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_slow_measure_shrinks_parts_only_when_parts_are_timed_alone() {
+        let part = |triangles| PartDrawn { triangles, pass_pixels: 0 };
+        let mut alone = Costs::default();
+        let mut noisy = Costs::default();
+        for _ in 0..20 {
+            alone.measured(false, part(40_000), 10.0, false);
+            noisy.measured(false, part(40_000), 10.0, true);
+        }
+        let steady = alone.rate(false);
+        assert!((steady - 4_000.0).abs() < 1.0, "{steady}");
+        assert!((noisy.rate(false) - steady).abs() < 1.0);
+        // A part seen finished 20 times later than it took (the window's frame before it, a
+        // held-up poll): timed alone, the next part is half as large at once; timed from being
+        // queued, it stays as it was.
+        alone.measured(false, part(40_000), 200.0, false);
+        noisy.measured(false, part(40_000), 200.0, true);
+        assert!((alone.rate(false) - 0.5 * steady).abs() < 1.0);
+        assert!((noisy.rate(false) - steady).abs() < 1.0);
+        // Parts slow four times in a row are slow: the rate follows, by half a part at most.
+        for _ in 0..4 {
+            noisy.measured(false, part(40_000), 40.0, true);
+        }
+        assert!(noisy.rate(false) < 0.6 * steady, "{}", noisy.rate(false));
+    }
 
     #[test]
     fn moving_pictures_go_to_full_resolution_when_expected_to_be_quick() {
