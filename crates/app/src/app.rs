@@ -154,7 +154,7 @@ impl VenaApp {
         self.state.report(coloured);
     }
 
-    /// Where the reason the viewer stopped is kept (see [`Startup::failure`]).
+    /// Where the reason the viewer stopped is kept (see [`crate::startup::Startup::failure`]).
     pub fn failure(&self) -> Arc<Mutex<Option<String>>> {
         self.failure.clone()
     }

@@ -11,6 +11,10 @@
 //! drawn while the window answers at once. When the model or the camera changed, a quick picture
 //! (the coarse stand-in of a large model) comes first. The picture on screen changes only when a new one is finished.
 //!
+//! On a hardware GPU the UI thread queues a part and goes on; `gpu_watch` says when the
+//! GPU has done it, and the next frame queues the next part or shows the picture. On a software
+//! rasteriser each frame waits for its part (`View3d::step` says why).
+//!
 //! On a software rasteriser the picture at rest is smoothed over frames: it is drawn again
 //! [`vena_render::accumulate::SAMPLES`] times with its pixels moved by fractions of a pixel, each
 //! time costing about a moving picture, and the mean is shown as it grows (supersampling, where
