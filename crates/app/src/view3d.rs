@@ -263,6 +263,22 @@ struct Build {
     add_pending: bool,
 }
 
+impl Build {
+    /// What a frame that drew `triangles` of it drew, for the frame log.
+    fn drew(&self, whole: bool, triangles: u64) -> Drew {
+        let o = &self.picture.drawn.options;
+        Drew {
+            quick: self.picture.drawn.preview,
+            whole,
+            triangles,
+            stereo: o.stereo.mode,
+            clipped: self.look.clipped,
+            transparent: self.look.transparent,
+            wireframe: o.wireframe,
+        }
+    }
+}
+
 /// What the view queued last, on the GPU until `watched` says it is finished.
 struct InFlight {
     /// Not when the frame waits for it.
@@ -373,9 +389,10 @@ pub struct View3d {
     /// Pictures begun, to number them.
     builds: u64,
     /// Pictures finished and shown.
-    pub pictures: u64,
-    /// Milliseconds the GPU took for the last part it finished (or quick picture), from being
-    /// queued to being done; set in the frame that learnt it, taken by the frame log.
+    pictures: u64,
+    /// Milliseconds the GPU took for the last part it finished (or quick picture): timed alone
+    /// when the frame waits for it, else from when the work queued before it was done to when
+    /// it was seen done; set in the frame that learnt it, taken by the frame log.
     pub gpu_ms: Option<f32>,
     /// The same, kept for the status bar.
     pub draw_ms: f32,
@@ -791,9 +808,9 @@ impl View3d {
     }
 
     /// Carries the picture being drawn on: once the GPU has finished what was queued last, learns
-    /// what it cost and queues the next part (all of it when it is drawn whole), or shows it. Nothing more is queued while a part is on the
-    /// GPU, so the window's own frame never waits behind more than one part; the UI thread never
-    /// waits for any.
+    /// what it cost and queues the next part (all of it when it is drawn whole), or shows it.
+    /// Nothing more is queued while a part is on the GPU, so the window's own frame never waits
+    /// behind more than one part; the UI thread waits for none.
     ///
     /// On a software rasteriser (unless `VENA_ASYNC_DRAW` is set) the part is drawn and waited
     /// for in this frame instead, one a frame: the "GPU" is these cores, and its driver makes the
@@ -859,15 +876,7 @@ impl View3d {
             let _ = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
             build.spent += start.elapsed().as_secs_f64() * 1e3;
             if alone {
-                self.drew = self.drew.or(Some(Drew {
-                    quick: false,
-                    whole: build.whole,
-                    triangles: 0,
-                    stereo: build.picture.drawn.options.stereo.mode,
-                    clipped: build.look.clipped,
-                    transparent: build.look.transparent,
-                    wireframe: build.picture.drawn.options.wireframe,
-                }));
+                self.drew = self.drew.or(Some(build.drew(build.whole, 0)));
             }
         }
         self.finish(model);
@@ -938,16 +947,7 @@ impl View3d {
         }
         let watched = begun.map(|b| self.watch.watch(&self.ctx.queue, b));
         self.in_flight = Some(InFlight { watched, build: build.id, drawn: queued });
-        let o = &build.picture.drawn.options;
-        self.drew = Some(Drew {
-            quick,
-            whole: build.whole || (first && build.progress.is_done()),
-            triangles: drawn.triangles,
-            stereo: o.stereo.mode,
-            clipped: build.look.clipped,
-            transparent: build.look.transparent,
-            wireframe: o.wireframe,
-        });
+        self.drew = Some(build.drew(build.whole || (first && build.progress.is_done()), drawn.triangles));
         Ok(())
     }
 
